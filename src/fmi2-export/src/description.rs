@@ -1,0 +1,236 @@
+//! The validated, indexed model description shared by all instances of a model.
+
+use crate::variables::{Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variable};
+use crate::xml;
+
+/// What a model declares about itself.
+#[derive(Clone, Debug)]
+pub struct ModelDefinition {
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub copyright: &'static str,
+    pub license: &'static str,
+    /// (start, stop, step size) of the default experiment.
+    pub default_experiment: Option<(f64, f64, f64)>,
+    pub units: Vec<Unit>,
+    pub enumerations: Vec<EnumerationType>,
+    pub variables: Vec<Variable>,
+    /// HTML body of the FMU's documentation (model, equations, sources).
+    pub documentation_html: String,
+}
+
+/// A model definition checked for consistency, with lookup tables and its GUID.
+#[derive(Debug)]
+pub struct Description {
+    pub definition: ModelDefinition,
+    /// Per store, value reference -> index into `definition.variables`.
+    real_index: Vec<Option<usize>>,
+    integer_index: Vec<Option<usize>>,
+    boolean_index: Vec<Option<usize>>,
+    /// The `modelDescription.xml` without `generationDateAndTime`.
+    pub xml: String,
+    pub guid: String,
+    /// Values at the start values of the definition.
+    pub start_values: Values,
+}
+
+impl Description {
+    /// Checks the definition (unique names and value references, legal
+    /// causality/variability/initial combinations, start values where required,
+    /// units and types defined, dependencies naming inputs) and indexes it.
+    pub fn new(definition: ModelDefinition) -> Result<Self, String> {
+        check(&definition)?;
+        let mut index = [Vec::new(), Vec::new(), Vec::new()];
+        for (i, v) in definition.variables.iter().enumerate() {
+            let table = &mut index[store_slot(v.store())];
+            let vr = v.value_reference as usize;
+            if table.len() <= vr {
+                table.resize(vr + 1, None);
+            }
+            table[vr] = Some(i);
+        }
+        let [real_index, integer_index, boolean_index] = index;
+        let mut start_values = Values {
+            reals: vec![0.0; real_index.len()],
+            integers: vec![0; integer_index.len()],
+            booleans: vec![false; boolean_index.len()],
+        };
+        for v in &definition.variables {
+            let vr = v.value_reference as usize;
+            match v.start {
+                Some(Start::Real(x)) => start_values.reals[vr] = x,
+                Some(Start::Integer(x)) => start_values.integers[vr] = x,
+                Some(Start::Boolean(x)) => start_values.booleans[vr] = x,
+                None => {}
+            }
+        }
+        let body = xml::model_description(&definition, "GUID", None);
+        let guid = xml::guid_of(&body);
+        let xml = xml::model_description(&definition, &guid, None);
+        Ok(Description {
+            definition,
+            real_index,
+            integer_index,
+            boolean_index,
+            xml,
+            guid,
+            start_values,
+        })
+    }
+
+    /// The model description with a generation date (xs:dateTime) inserted.
+    pub fn xml_with_date(&self, date_time: &str) -> String {
+        xml::model_description(&self.definition, &self.guid, Some(date_time))
+    }
+
+    /// The variable with this value reference in this store.
+    #[inline]
+    pub fn variable(&self, store: Store, vr: u32) -> Option<&Variable> {
+        let table = match store {
+            Store::Real => &self.real_index,
+            Store::Integer => &self.integer_index,
+            Store::Boolean => &self.boolean_index,
+        };
+        table
+            .get(vr as usize)
+            .copied()
+            .flatten()
+            .map(|i| &self.definition.variables[i])
+    }
+
+    pub fn by_name(&self, name: &str) -> Option<&Variable> {
+        self.definition.variables.iter().find(|v| v.name == name)
+    }
+
+    pub fn enumeration(&self, name: &str) -> Option<&EnumerationType> {
+        self.definition.enumerations.iter().find(|e| e.name == name)
+    }
+
+    /// The variables with causality output, in document order.
+    pub fn outputs(&self) -> impl Iterator<Item = (usize, &Variable)> {
+        self.definition
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Output)
+    }
+}
+
+fn store_slot(store: Store) -> usize {
+    match store {
+        Store::Real => 0,
+        Store::Integer => 1,
+        Store::Boolean => 2,
+    }
+}
+
+fn check(def: &ModelDefinition) -> Result<(), String> {
+    use Causality as C;
+    use crate::variables::Variability as V;
+    let mut names = std::collections::HashSet::new();
+    let mut refs = std::collections::HashSet::new();
+    for v in &def.variables {
+        let who = &v.name;
+        if !names.insert(v.name.as_str()) {
+            return Err(format!("variable name {who} is declared twice"));
+        }
+        if !refs.insert((store_slot(v.store()), v.value_reference)) {
+            return Err(format!(
+                "value reference {} of {who} is used twice for one type",
+                v.value_reference
+            ));
+        }
+        if v.description.is_empty() {
+            return Err(format!("variable {who} has no description"));
+        }
+        // FMI 2.0 section 2.2.7: the legal combinations we use.
+        let legal = match (v.causality, v.variability) {
+            (C::Parameter, V::Fixed | V::Tunable) => v.initial == Some(Initial::Exact),
+            (C::CalculatedParameter, V::Fixed | V::Tunable) => {
+                matches!(v.initial, Some(Initial::Calculated) | Some(Initial::Approx))
+            }
+            (C::Input, V::Discrete | V::Continuous) => v.initial.is_none(),
+            (C::Output | C::Local, V::Discrete | V::Continuous) => v.initial.is_some(),
+            (C::Independent, V::Continuous) => v.initial.is_none(),
+            _ => false,
+        };
+        if !legal {
+            return Err(format!(
+                "variable {who}: causality {:?} with variability {:?} and initial {:?} is not legal",
+                v.causality, v.variability, v.initial
+            ));
+        }
+        if matches!(v.ty, VarType::Real { .. }) == false && v.variability == V::Continuous {
+            return Err(format!("variable {who}: only Reals may be continuous"));
+        }
+        let needs_start = v.causality == C::Input
+            || matches!(v.initial, Some(Initial::Exact) | Some(Initial::Approx));
+        let forbids_start = v.initial == Some(Initial::Calculated) || v.causality == C::Independent;
+        if needs_start && v.start.is_none() {
+            return Err(format!("variable {who} needs a start value"));
+        }
+        if forbids_start && v.start.is_some() {
+            return Err(format!("variable {who} must not have a start value"));
+        }
+        let start_fits = match (&v.ty, v.start) {
+            (_, None) => true,
+            (VarType::Real { min, max, .. }, Some(Start::Real(x))) => {
+                x.is_finite() && min.is_none_or(|m| x >= m) && max.is_none_or(|m| x <= m)
+            }
+            (VarType::Integer, Some(Start::Integer(_))) => true,
+            (VarType::Boolean, Some(Start::Boolean(_))) => true,
+            (VarType::Enumeration(t), Some(Start::Integer(x))) => def
+                .enumerations
+                .iter()
+                .find(|e| e.name == *t)
+                .is_some_and(|e| e.contains(x)),
+            _ => false,
+        };
+        if !start_fits {
+            return Err(format!("variable {who}: start value does not fit its type"));
+        }
+        match &v.ty {
+            VarType::Real {
+                unit, display_unit, ..
+            } => {
+                if let Some(u) = unit {
+                    let Some(def_unit) = def.units.iter().find(|x| x.name == *u) else {
+                        return Err(format!("variable {who}: unit {u} is not defined"));
+                    };
+                    if let Some(d) = display_unit {
+                        if !def_unit.display.iter().any(|(n, _)| n == d) {
+                            return Err(format!("variable {who}: display unit {d} is not defined"));
+                        }
+                    }
+                } else if display_unit.is_some() {
+                    return Err(format!("variable {who}: display unit without unit"));
+                }
+            }
+            VarType::Enumeration(t) => {
+                if !def.enumerations.iter().any(|e| e.name == *t) {
+                    return Err(format!("variable {who}: enumeration type {t} is not defined"));
+                }
+            }
+            _ => {}
+        }
+        match (&v.dependencies, v.causality) {
+            (Some(deps), C::Output) => {
+                for d in deps {
+                    let known = def
+                        .variables
+                        .iter()
+                        .any(|x| &x.name == d && x.causality == C::Input);
+                    if !known {
+                        return Err(format!("output {who} depends on {d}, which is not an input"));
+                    }
+                }
+            }
+            (Some(_), _) => return Err(format!("variable {who}: only outputs declare dependencies")),
+            _ => {}
+        }
+    }
+    Ok(())
+}

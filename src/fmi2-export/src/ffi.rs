@@ -1,0 +1,878 @@
+//! The C ABI of FMI 2.0 Co-Simulation. Every entry point checks its pointers,
+//! the instance and the calling sequence, and runs behind a panic firewall: no
+//! panic crosses into the importer's process.
+//!
+//! The functions here are generic over the model; [`crate::export_fmi2!`] stamps
+//! out the `#[no_mangle]` symbols for one model in its cdylib.
+
+use crate::description::Description;
+use crate::instance::{mask, Instance, Snapshot, Status, INSTANCE_MAGIC, SNAPSHOT_MAGIC};
+use crate::logger::{Category, Logger};
+use crate::Model;
+use std::ffi::{c_char, c_int, c_void, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+pub type Fmi2Component = *mut c_void;
+pub type Fmi2ValueReference = u32;
+pub type Fmi2Boolean = c_int;
+pub type Fmi2String = *const c_char;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fmi2Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+    Pending = 5,
+}
+
+impl From<Status> for Fmi2Status {
+    fn from(s: Status) -> Self {
+        match s {
+            Status::Ok => Fmi2Status::Ok,
+            Status::Warning => Fmi2Status::Warning,
+            Status::Discard => Fmi2Status::Discard,
+            Status::Error => Fmi2Status::Error,
+            Status::Fatal => Fmi2Status::Fatal,
+        }
+    }
+}
+
+/// fmi2Type: fmi2ModelExchange = 0, fmi2CoSimulation = 1.
+pub const FMI2_CO_SIMULATION: c_int = 1;
+
+/// fmi2StatusKind.
+pub const FMI2_DO_STEP_STATUS: c_int = 0;
+pub const FMI2_PENDING_STATUS: c_int = 1;
+pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
+pub const FMI2_TERMINATED: c_int = 3;
+
+pub type Fmi2CallbackLogger = unsafe extern "C" fn(
+    environment: *mut c_void,
+    instance_name: Fmi2String,
+    status: c_int,
+    category: Fmi2String,
+    message: Fmi2String,
+    ...
+);
+
+#[repr(C)]
+pub struct Fmi2CallbackFunctions {
+    pub logger: Option<Fmi2CallbackLogger>,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, Fmi2Status)>,
+    pub component_environment: *mut c_void,
+}
+
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".into()
+    }
+}
+
+/// Resolves the component pointer to our instance, checking it is one.
+///
+/// # Safety
+/// `c` must be null or a pointer returned by our fmi2Instantiate (a freed or
+/// foreign pointer is caught by the magic number only on a best-effort basis).
+unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
+    if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
+        return None;
+    }
+    let inst = &mut *(c as *mut Instance<M>);
+    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+}
+
+/// The firewall around every instance function: resolves the instance, checks the
+/// calling sequence against `mask`, runs `body`, and turns a panic into an error.
+///
+/// # Safety
+/// As for [`instance`].
+pub unsafe fn call<M: Model>(
+    c: Fmi2Component,
+    function: &str,
+    allowed: u32,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Fmi2Status {
+    let Some(inst) = instance::<M>(c) else {
+        // No instance: nothing to log to.
+        return Fmi2Status::Error;
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        if let Err(s) = inst.allowed(function, allowed) {
+            return s;
+        }
+        body(inst)
+    }));
+    match result {
+        Ok(s) => s.into(),
+        Err(payload) => {
+            let text = panic_text(&*payload);
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                inst.fail(function, &format!("internal error (panic): {text}"))
+            }));
+            Fmi2Status::Error
+        }
+    }
+}
+
+/// A slice from a C array, refusing null pointers where elements are expected.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        None
+    } else {
+        Some(std::slice::from_raw_parts(ptr, n))
+    }
+}
+
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        None
+    } else {
+        Some(std::slice::from_raw_parts_mut(ptr, n))
+    }
+}
+
+unsafe fn c_str<'a>(p: Fmi2String) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        CStr::from_ptr(p).to_str().ok()
+    }
+}
+
+/// Decodes a percent-encoded `file:` URI (`file:///a%20b`, `file:/a`,
+/// `file://localhost/a`) into a path.
+pub fn file_uri_to_path(uri: &str) -> Result<String, String> {
+    let rest = uri
+        .strip_prefix("file:")
+        .ok_or_else(|| format!("resource location '{uri}' is not a file: URI"))?;
+    let path = if let Some(after) = rest.strip_prefix("//") {
+        let (authority, path) = after.split_at(after.find('/').unwrap_or(after.len()));
+        if !(authority.is_empty() || authority.eq_ignore_ascii_case("localhost")) {
+            return Err(format!(
+                "resource location '{uri}' names the remote host '{authority}'"
+            ));
+        }
+        path
+    } else {
+        rest
+    };
+    let bytes = path.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = bytes
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .ok_or_else(|| format!("resource location '{uri}' has a bad percent escape"))?;
+            out.push(hex);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).map_err(|_| format!("resource location '{uri}' is not UTF-8"))
+}
+
+/// fmi2Instantiate for model `M`.
+///
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them (or null, which is refused).
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate<M: Model>(
+    description: fn() -> &'static Description,
+    instance_name: Fmi2String,
+    fmu_type: c_int,
+    guid: Fmi2String,
+    resource_location: Fmi2String,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: Fmi2Boolean,
+    logging_on: Fmi2Boolean,
+) -> Fmi2Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        let functions = &*functions;
+        let name = c_str(instance_name);
+        let logger = Logger::new(
+            functions.logger,
+            functions.component_environment,
+            name.unwrap_or(""),
+            logging_on != 0,
+        );
+        let refuse = |why: String| {
+            logger.error(&format!("fmi2Instantiate: {why}"));
+            std::ptr::null_mut()
+        };
+        let description = description();
+        let Some(name) = name else {
+            return refuse("instanceName is null or not UTF-8".into());
+        };
+        if name.is_empty() {
+            return refuse("instanceName is empty".into());
+        }
+        if fmu_type != FMI2_CO_SIMULATION {
+            return refuse(format!(
+                "fmuType {fmu_type} requested; this FMU implements Co-Simulation (1) only"
+            ));
+        }
+        match c_str(guid) {
+            Some(g) if g == description.guid => {}
+            Some(g) => {
+                return refuse(format!(
+                    "GUID {g} does not match this FMU's GUID {}",
+                    description.guid
+                ))
+            }
+            None => return refuse("fmuGUID is null".into()),
+        }
+        if !resource_location.is_null() {
+            let Some(uri) = c_str(resource_location) else {
+                return refuse("fmuResourceLocation is not UTF-8".into());
+            };
+            if let Err(e) = file_uri_to_path(uri) {
+                return refuse(e);
+            }
+        }
+        let inst: Instance<M> = Instance::new(description, logger);
+        Box::into_raw(Box::new(inst)) as Fmi2Component
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` is null or was returned by fmi2Instantiate and not freed.
+pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        if let Some(inst) = instance::<M>(c) {
+            inst.logger.log(Category::Calls, "fmi2FreeInstance");
+            inst.magic = 0;
+            drop(Box::from_raw(c as *mut Instance<M>));
+        }
+    }));
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Fmi2Component,
+    logging_on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
+    const F: &str = "fmi2SetDebugLogging";
+    call::<M>(c, F, mask::SET_DEBUG_LOGGING, |inst| {
+        let Some(cats) = slice(categories, n) else {
+            return inst.fail(F, "categories is null but nCategories > 0");
+        };
+        let on = logging_on != 0;
+        if cats.is_empty() {
+            inst.logger_mut().set_all(on);
+            return Status::Ok;
+        }
+        let mut parsed = Vec::with_capacity(cats.len());
+        for &p in cats {
+            match c_str(p).and_then(Category::from_name) {
+                Some(cat) => parsed.push(cat),
+                None => {
+                    let given = c_str(p).unwrap_or("<null>").to_string();
+                    let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
+                    return inst.fail(
+                        F,
+                        &format!("unknown log category '{given}' (known: {})", known.join(", ")),
+                    );
+                }
+            }
+        }
+        for cat in parsed {
+            inst.logger_mut().set(cat, on);
+        }
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn setup_experiment<M: Model>(
+    c: Fmi2Component,
+    tolerance_defined: Fmi2Boolean,
+    tolerance: f64,
+    start_time: f64,
+    stop_time_defined: Fmi2Boolean,
+    stop_time: f64,
+) -> Fmi2Status {
+    call::<M>(c, "fmi2SetupExperiment", mask::SETUP_EXPERIMENT, |inst| {
+        inst.setup_experiment(
+            (tolerance_defined != 0).then_some(tolerance),
+            start_time,
+            (stop_time_defined != 0).then_some(stop_time),
+        )
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    call::<M>(
+        c,
+        "fmi2EnterInitializationMode",
+        mask::ENTER_INITIALIZATION_MODE,
+        |inst| inst.enter_initialization_mode(),
+    )
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    call::<M>(
+        c,
+        "fmi2ExitInitializationMode",
+        mask::EXIT_INITIALIZATION_MODE,
+        |inst| inst.exit_initialization_mode(),
+    )
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    call::<M>(c, "fmi2Terminate", mask::TERMINATE, |inst| inst.terminate())
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    call::<M>(c, "fmi2Reset", mask::RESET, |inst| inst.reset())
+}
+
+macro_rules! getter {
+    ($name:ident, $fname:literal, $ty:ty, $method:ident) => {
+        /// # Safety
+        /// FMI 2.0 pointer rules.
+        pub unsafe fn $name<M: Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            n: usize,
+            value: *mut $ty,
+        ) -> Fmi2Status {
+            call::<M>(c, $fname, mask::GET, |inst| {
+                let (Some(vrs), Some(out)) = (slice(vr, n), slice_mut(value, n)) else {
+                    return inst.fail($fname, "vr or value is null but nvr > 0");
+                };
+                inst.$method(vrs, out)
+            })
+        }
+    };
+}
+
+macro_rules! setter {
+    ($name:ident, $fname:literal, $ty:ty, $method:ident) => {
+        /// # Safety
+        /// FMI 2.0 pointer rules.
+        pub unsafe fn $name<M: Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            n: usize,
+            value: *const $ty,
+        ) -> Fmi2Status {
+            call::<M>(c, $fname, mask::SET, |inst| {
+                let (Some(vrs), Some(vals)) = (slice(vr, n), slice(value, n)) else {
+                    return inst.fail($fname, "vr or value is null but nvr > 0");
+                };
+                inst.$method(vrs, vals)
+            })
+        }
+    };
+}
+
+getter!(get_real, "fmi2GetReal", f64, get_real);
+getter!(get_integer, "fmi2GetInteger", c_int, get_integer);
+getter!(get_boolean, "fmi2GetBoolean", Fmi2Boolean, get_boolean);
+setter!(set_real, "fmi2SetReal", f64, set_real);
+setter!(set_integer, "fmi2SetInteger", c_int, set_integer);
+setter!(set_boolean, "fmi2SetBoolean", Fmi2Boolean, set_boolean);
+
+/// The model has no String variables: any value reference is unknown.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    _value: *mut Fmi2String,
+) -> Fmi2Status {
+    const F: &str = "fmi2GetString";
+    call::<M>(c, F, mask::GET, |inst| no_strings(inst, F, vr, n))
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    _value: *const Fmi2String,
+) -> Fmi2Status {
+    const F: &str = "fmi2SetString";
+    call::<M>(c, F, mask::SET, |inst| no_strings(inst, F, vr, n))
+}
+
+unsafe fn no_strings<M: Model>(
+    inst: &mut Instance<M>,
+    function: &str,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+) -> Status {
+    match slice(vr, n) {
+        Some([]) => Status::Ok,
+        Some(vrs) => inst.fail(
+            function,
+            &format!("no String variable has value reference {}", vrs[0]),
+        ),
+        None => inst.fail(function, "vr is null but nvr > 0"),
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn do_step<M: Model>(
+    c: Fmi2Component,
+    point: f64,
+    step: f64,
+    _no_set_fmu_state_prior: Fmi2Boolean,
+) -> Fmi2Status {
+    call::<M>(c, "fmi2DoStep", mask::DO_STEP, |inst| inst.do_step(point, step))
+}
+
+/// Declared unsupported in the model description; bound so importers can load us.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn unsupported<M: Model>(c: Fmi2Component, function: &str, allowed: u32, why: &str) -> Fmi2Status {
+    call::<M>(c, function, allowed, |inst| {
+        inst.fail(function, &format!("not supported: {why}"))
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
+    const F: &str = "fmi2GetStatus";
+    call::<M>(c, F, mask::GET_STATUS, |inst| {
+        if value.is_null() {
+            return inst.fail(F, "value is null");
+        }
+        match kind {
+            FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS => {
+                inst.logger().log(
+                    Category::StatusDiscard,
+                    "fmi2GetStatus: no asynchronous step is ever pending",
+                );
+                Status::Discard
+            }
+            _ => {
+                inst.logger().log(
+                    Category::StatusDiscard,
+                    &format!("fmi2GetStatus: status kind {kind} has no fmi2Status value"),
+                );
+                Status::Discard
+            }
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+    const F: &str = "fmi2GetRealStatus";
+    call::<M>(c, F, mask::GET_STATUS, |inst| {
+        if value.is_null() {
+            return inst.fail(F, "value is null");
+        }
+        if kind == FMI2_LAST_SUCCESSFUL_TIME {
+            *value = inst.last_successful_time();
+            Status::Ok
+        } else {
+            inst.logger().log(
+                Category::StatusDiscard,
+                &format!("fmi2GetRealStatus: status kind {kind} has no Real value (fmi2LastSuccessfulTime = 2 has)"),
+            );
+            Status::Discard
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+    const F: &str = "fmi2GetIntegerStatus";
+    call::<M>(c, F, mask::GET_STATUS, |inst| {
+        if value.is_null() {
+            return inst.fail(F, "value is null");
+        }
+        inst.logger().log(
+            Category::StatusDiscard,
+            &format!("fmi2GetIntegerStatus: status kind {kind} has no Integer value"),
+        );
+        Status::Discard
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+    const F: &str = "fmi2GetBooleanStatus";
+    call::<M>(c, F, mask::GET_STATUS, |inst| {
+        if value.is_null() {
+            return inst.fail(F, "value is null");
+        }
+        if kind == FMI2_TERMINATED {
+            *value = inst.terminated() as Fmi2Boolean;
+            Status::Ok
+        } else {
+            inst.logger().log(
+                Category::StatusDiscard,
+                &format!("fmi2GetBooleanStatus: status kind {kind} has no Boolean value (fmi2Terminated = 3 has)"),
+            );
+            Status::Discard
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
+    const F: &str = "fmi2GetStringStatus";
+    call::<M>(c, F, mask::GET_STATUS, |inst| {
+        if value.is_null() {
+            return inst.fail(F, "value is null");
+        }
+        inst.logger().log(
+            Category::StatusDiscard,
+            &format!("fmi2GetStringStatus: status kind {kind} has no String value"),
+        );
+        Status::Discard
+    })
+}
+
+/// Resolves an FMU state pointer made by [`get_fmu_state`] for this model.
+unsafe fn snapshot_ref<'a, M: Model>(s: *mut c_void) -> Option<&'a mut Snapshot<M>> {
+    if s.is_null() || (s as usize) % std::mem::align_of::<Snapshot<M>>() != 0 {
+        return None;
+    }
+    let snap = &mut *(s as *mut Snapshot<M>);
+    (snap.magic == SNAPSHOT_MAGIC).then_some(snap)
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
+    const F: &str = "fmi2GetFMUstate";
+    call::<M>(c, F, mask::FMU_STATE, |inst| {
+        if state.is_null() {
+            return inst.fail(F, "FMUstate is null");
+        }
+        let snap = inst.snapshot();
+        match snapshot_ref::<M>(*state) {
+            // A state given back to us is overwritten in place (FMI 2.0, 2.1.8).
+            Some(existing) if existing.guid == inst.description.guid => *existing = snap,
+            _ => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+        }
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: *mut c_void) -> Fmi2Status {
+    const F: &str = "fmi2SetFMUstate";
+    call::<M>(c, F, mask::FMU_STATE, |inst| match snapshot_ref::<M>(state) {
+        Some(snap) if snap.guid == inst.description.guid => {
+            inst.restore(snap);
+            Status::Ok
+        }
+        Some(_) => inst.fail(F, "the FMU state belongs to another FMU"),
+        None => inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate"),
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
+    const F: &str = "fmi2FreeFMUstate";
+    call::<M>(c, F, mask::FMU_STATE, |inst| {
+        if state.is_null() {
+            return inst.fail(F, "FMUstate pointer is null");
+        }
+        if (*state).is_null() {
+            return Status::Ok;
+        }
+        match snapshot_ref::<M>(*state) {
+            Some(snap) => {
+                snap.magic = 0;
+                drop(Box::from_raw(*state as *mut Snapshot<M>));
+                *state = std::ptr::null_mut();
+                Status::Ok
+            }
+            None => inst.fail(F, "FMUstate is not a state made by fmi2GetFMUstate"),
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Fmi2Component,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Fmi2Status {
+    const F: &str = "fmi2SerializedFMUstateSize";
+    call::<M>(c, F, mask::FMU_STATE, |inst| {
+        if size.is_null() {
+            return inst.fail(F, "size is null");
+        }
+        match snapshot_ref::<M>(state) {
+            Some(snap) => {
+                *size = inst.serialize(snap).len();
+                Status::Ok
+            }
+            None => inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate"),
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    state: *mut c_void,
+    bytes: *mut c_char,
+    size: usize,
+) -> Fmi2Status {
+    const F: &str = "fmi2SerializeFMUstate";
+    call::<M>(c, F, mask::FMU_STATE, |inst| {
+        let Some(snap) = snapshot_ref::<M>(state) else {
+            return inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate");
+        };
+        let data = inst.serialize(snap);
+        if data.len() != size {
+            return inst.fail(
+                F,
+                &format!("size {size} given, the serialized state has {} bytes", data.len()),
+            );
+        }
+        let Some(out) = slice_mut(bytes as *mut u8, size) else {
+            return inst.fail(F, "serializedState is null");
+        };
+        out.copy_from_slice(&data);
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Fmi2Status {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    call::<M>(c, F, mask::FMU_STATE, |inst| {
+        if state.is_null() {
+            return inst.fail(F, "FMUstate is null");
+        }
+        let Some(data) = slice(bytes as *const u8, size) else {
+            return inst.fail(F, "serializedState is null");
+        };
+        match inst.deserialize(data) {
+            Ok(snap) => {
+                match snapshot_ref::<M>(*state) {
+                    Some(existing) => *existing = snap,
+                    None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+                }
+                Status::Ok
+            }
+            Err(e) => inst.fail(F, &format!("refused: {e}")),
+        }
+    })
+}
+
+/// Stamps out all FMI 2.0 Co-Simulation symbols for one model type. Use once, in
+/// the model's cdylib crate: `fmi2_export::export_fmi2!(MyModel);`
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        mod __fmi2_exports {
+            use super::*;
+            use std::ffi::{c_char, c_int, c_void};
+            use $crate::ffi as f;
+            use $crate::ffi::{Fmi2Boolean, Fmi2Component, Fmi2Status, Fmi2String, Fmi2ValueReference};
+            use $crate::instance::mask;
+            type M = $model;
+
+            /// The validated description, built once per process; immutable afterwards.
+            fn description() -> &'static $crate::Description {
+                static DESCRIPTION: std::sync::OnceLock<$crate::Description> =
+                    std::sync::OnceLock::new();
+                DESCRIPTION.get_or_init(|| {
+                    $crate::Description::new(<M as $crate::Model>::definition())
+                        .expect("the model definition is checked by the model's tests")
+                })
+            }
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                c"default".as_ptr()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                c"2.0".as_ptr()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status {
+                f::set_debug_logging::<M>(c, on, n, cats)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(name: Fmi2String, kind: c_int, guid: Fmi2String, resources: Fmi2String, functions: *const f::Fmi2CallbackFunctions, visible: Fmi2Boolean, logging_on: Fmi2Boolean) -> Fmi2Component {
+                f::instantiate::<M>(description, name, kind, guid, resources, functions, visible, logging_on)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+                f::free_instance::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(c: Fmi2Component, tol_defined: Fmi2Boolean, tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> Fmi2Status {
+                f::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                f::enter_initialization_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                f::exit_initialization_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+                f::terminate::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+                f::reset::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut f64) -> Fmi2Status {
+                f::get_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut c_int) -> Fmi2Status {
+                f::get_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status {
+                f::get_boolean::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2String) -> Fmi2Status {
+                f::get_string::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const f64) -> Fmi2Status {
+                f::set_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const c_int) -> Fmi2Status {
+                f::set_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Boolean) -> Fmi2Status {
+                f::set_boolean::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2String) -> Fmi2Status {
+                f::set_string::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, s: *mut *mut c_void) -> Fmi2Status {
+                f::get_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: *mut c_void) -> Fmi2Status {
+                f::set_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut *mut c_void) -> Fmi2Status {
+                f::free_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: *mut c_void, size: *mut usize) -> Fmi2Status {
+                f::serialized_fmu_state_size::<M>(c, s, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, s: *mut c_void, bytes: *mut c_char, size: usize) -> Fmi2Status {
+                f::serialize_fmu_state::<M>(c, s, bytes, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const c_char, size: usize, s: *mut *mut c_void) -> Fmi2Status {
+                f::deserialize_fmu_state::<M>(c, bytes, size, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: Fmi2Component, _u: *const Fmi2ValueReference, _nu: usize, _k: *const Fmi2ValueReference, _nk: usize, _dk: *const f64, _du: *mut f64) -> Fmi2Status {
+                f::unsupported::<M>(c, "fmi2GetDirectionalDerivative", mask::DIRECTIONAL_DERIVATIVE, "providesDirectionalDerivative is false")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _order: *const c_int, _v: *const f64) -> Fmi2Status {
+                f::unsupported::<M>(c, "fmi2SetRealInputDerivatives", mask::SET_INPUT_DERIVATIVES, "canInterpolateInputs is false")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _order: *const c_int, _v: *mut f64) -> Fmi2Status {
+                f::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", mask::GET_OUTPUT_DERIVATIVES, "maxOutputDerivativeOrder is 0")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_prior: Fmi2Boolean) -> Fmi2Status {
+                f::do_step::<M>(c, t, h, no_prior)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+                f::unsupported::<M>(c, "fmi2CancelStep", mask::CANCEL_STEP, "steps are never asynchronous")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2Status) -> Fmi2Status {
+                f::get_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, v: *mut f64) -> Fmi2Status {
+                f::get_real_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, v: *mut c_int) -> Fmi2Status {
+                f::get_integer_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2Boolean) -> Fmi2Status {
+                f::get_boolean_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2String) -> Fmi2Status {
+                f::get_string_status::<M>(c, kind, v)
+            }
+        }
+    };
+}

@@ -1,0 +1,690 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine, argument checks and
+//! value storage around a [`Model`].
+
+use crate::description::Description;
+use crate::logger::{Category, Logger};
+use crate::state::{Reader, Writer, FORMAT_VERSION, MAGIC};
+use crate::variables::{Store, VarType, Values, Variable};
+use crate::{Failure, Model, ModelError};
+
+/// The states of the FMI 2.0 Co-Simulation state machine (spec 4.2.4), as bits so
+/// that each function's allowed states are one mask.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub enum FmuState {
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepComplete = 4,
+    StepFailed = 8,
+    StepCanceled = 16,
+    Terminated = 32,
+    Error = 64,
+    Fatal = 128,
+}
+
+impl FmuState {
+    fn name(self) -> &'static str {
+        match self {
+            FmuState::Instantiated => "instantiated",
+            FmuState::InitializationMode => "initialization mode",
+            FmuState::StepComplete => "step complete",
+            FmuState::StepFailed => "step failed",
+            FmuState::StepCanceled => "step canceled",
+            FmuState::Terminated => "terminated",
+            FmuState::Error => "error",
+            FmuState::Fatal => "fatal",
+        }
+    }
+    fn from_bits(b: u32) -> Option<Self> {
+        [
+            FmuState::Instantiated,
+            FmuState::InitializationMode,
+            FmuState::StepComplete,
+            FmuState::StepFailed,
+            FmuState::StepCanceled,
+            FmuState::Terminated,
+            FmuState::Error,
+            FmuState::Fatal,
+        ]
+        .into_iter()
+        .find(|s| *s as u32 == b)
+    }
+}
+
+/// Allowed states per function (FMI 2.0 Co-Simulation, table of section 4.2.4).
+pub mod mask {
+    use super::FmuState::*;
+    const fn m(states: &[super::FmuState]) -> u32 {
+        let mut bits = 0;
+        let mut i = 0;
+        while i < states.len() {
+            bits |= states[i] as u32;
+            i += 1;
+        }
+        bits
+    }
+    pub const SET_DEBUG_LOGGING: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
+    pub const SETUP_EXPERIMENT: u32 = m(&[Instantiated]);
+    pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
+    pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
+    pub const TERMINATE: u32 = m(&[StepComplete, StepFailed, StepCanceled]);
+    pub const RESET: u32 = SET_DEBUG_LOGGING;
+    pub const GET: u32 = m(&[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
+    pub const SET: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
+    pub const FMU_STATE: u32 = SET_DEBUG_LOGGING;
+    pub const DIRECTIONAL_DERIVATIVE: u32 = GET;
+    pub const SET_INPUT_DERIVATIVES: u32 = SET;
+    pub const GET_OUTPUT_DERIVATIVES: u32 =
+        m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+    pub const DO_STEP: u32 = m(&[StepComplete]);
+    /// fmi2CancelStep is only allowed while an asynchronous step is pending, which
+    /// never happens here.
+    pub const CANCEL_STEP: u32 = 0;
+    pub const GET_STATUS: u32 = m(&[StepComplete, StepFailed, StepCanceled, Terminated]);
+}
+
+/// Outcome of a call, mapped to fmi2Status by the C layer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
+
+/// Everything that makes up the state of an instance, for FMU state get/set.
+#[derive(Clone)]
+pub(crate) struct Snapshot<M> {
+    pub magic: u64,
+    pub guid: &'static str,
+    state: FmuState,
+    values: Values,
+    model: M,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    outputs_current: bool,
+    terminated: bool,
+}
+
+pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
+
+#[repr(C)]
+pub struct Instance<M: Model> {
+    pub(crate) magic: u64,
+    pub(crate) description: &'static Description,
+    pub(crate) logger: Logger,
+    pub(crate) state: FmuState,
+    values: Values,
+    model: M,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    /// Whether the outputs in `values` belong to the current inputs and time.
+    outputs_current: bool,
+    /// Set when a step was discarded: the model cannot go on from this point.
+    terminated: bool,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(description: &'static Description, logger: Logger) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            description,
+            logger,
+            state: FmuState::Instantiated,
+            values: description.start_values.clone(),
+            model: M::new(),
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            outputs_current: false,
+            terminated: false,
+        }
+    }
+
+    pub fn state(&self) -> FmuState {
+        self.state
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn values(&self) -> &Values {
+        &self.values
+    }
+    pub fn logger(&self) -> &Logger {
+        &self.logger
+    }
+    pub fn logger_mut(&mut self) -> &mut Logger {
+        &mut self.logger
+    }
+
+    /// Logs `message` as an error, enters the error state, returns Error.
+    pub fn fail(&mut self, function: &str, message: &str) -> Status {
+        self.logger
+            .log(Category::StatusError, &format!("{function}: {message}"));
+        if self.state != FmuState::Fatal {
+            self.state = FmuState::Error;
+        }
+        Status::Error
+    }
+
+    /// Checks that `function` may be called in the current state.
+    pub fn allowed(&mut self, function: &str, mask: u32) -> Result<(), Status> {
+        if self.state as u32 & mask != 0 {
+            self.logger.log(Category::Calls, function);
+            Ok(())
+        } else {
+            let state = self.state.name();
+            Err(self.fail(
+                function,
+                &format!("not allowed in state '{state}' (see the FMI 2.0 calling sequence)"),
+            ))
+        }
+    }
+
+    fn model_failure(&mut self, function: &str, e: ModelError) -> Status {
+        match e.failure {
+            Failure::Discard => {
+                self.logger
+                    .log(Category::StatusDiscard, &format!("{function}: {}", e.message));
+                Status::Discard
+            }
+            Failure::Error => self.fail(function, &e.message),
+        }
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
+        const F: &str = "fmi2SetupExperiment";
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return self.fail(F, &format!("tolerance {tol} is not a positive finite number"));
+            }
+        }
+        if !start_time.is_finite() {
+            return self.fail(F, &format!("startTime {start_time} is not finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return self.fail(
+                    F,
+                    &format!("stopTime {stop} is not a finite time at or after startTime {start_time}"),
+                );
+            }
+        }
+        self.start_time = start_time;
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.state = FmuState::InitializationMode;
+        self.outputs_current = false;
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        const F: &str = "fmi2ExitInitializationMode";
+        if let Err(e) = self
+            .model
+            .initialize(self.start_time, &self.values, &self.logger)
+        {
+            // Invalid parameters cannot be stepped: an error, whatever the model said.
+            return self.fail(F, &e.message);
+        }
+        if let Err(e) = self
+            .model
+            .calculate_outputs(self.time, &mut self.values, &self.logger)
+        {
+            return self.fail(F, &e.message);
+        }
+        self.outputs_current = true;
+        self.state = FmuState::StepComplete;
+        Status::Ok
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.state = FmuState::Terminated;
+        Status::Ok
+    }
+
+    pub fn reset(&mut self) -> Status {
+        self.values = self.description.start_values.clone();
+        self.model = M::new();
+        self.state = FmuState::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.outputs_current = false;
+        self.terminated = false;
+        Status::Ok
+    }
+
+    /// Brings the computed variables up to date with the inputs, where the state
+    /// allows computing; elsewhere the last values stand.
+    fn refresh(&mut self, function: &str) -> Result<(), Status> {
+        if self.outputs_current {
+            return Ok(());
+        }
+        let result = match self.state {
+            FmuState::InitializationMode => self
+                .model
+                .initialize(self.start_time, &self.values, &self.logger)
+                .and_then(|()| {
+                    self.model
+                        .calculate_outputs(self.time, &mut self.values, &self.logger)
+                }),
+            FmuState::StepComplete => {
+                self.model
+                    .calculate_outputs(self.time, &mut self.values, &self.logger)
+            }
+            _ => return Ok(()),
+        };
+        match result {
+            Ok(()) => {
+                self.outputs_current = true;
+                Ok(())
+            }
+            Err(e) => {
+                if e.failure == Failure::Discard && self.state == FmuState::StepComplete {
+                    self.state = FmuState::StepFailed;
+                    self.terminated = true;
+                }
+                Err(self.model_failure(function, e))
+            }
+        }
+    }
+
+    fn lookup(&mut self, function: &str, store: Store, vr: u32) -> Result<&'static Variable, Status> {
+        match self.description.variable(store, vr) {
+            Some(v) => Ok(v),
+            None => Err(self.fail(
+                function,
+                &format!("no {store:?} variable has value reference {vr}"),
+            )),
+        }
+    }
+
+    /// Checks every value reference of a get and refreshes the outputs if one of
+    /// them is computed.
+    fn prepare_get(&mut self, function: &str, store: Store, vrs: &[u32]) -> Result<(), Status> {
+        let mut computed = false;
+        for &vr in vrs {
+            computed |= self.lookup(function, store, vr)?.is_computed();
+        }
+        if computed {
+            self.refresh(function)?;
+        }
+        Ok(())
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        if let Err(s) = self.prepare_get("fmi2GetReal", Store::Real, vrs) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values.reals[vr as usize];
+        }
+        Status::Ok
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        if let Err(s) = self.prepare_get("fmi2GetInteger", Store::Integer, vrs) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values.integers[vr as usize];
+        }
+        Status::Ok
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        if let Err(s) = self.prepare_get("fmi2GetBoolean", Store::Boolean, vrs) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values.booleans[vr as usize] as i32;
+        }
+        Status::Ok
+    }
+
+    /// Checks that the variable may be set now.
+    fn check_settable(&mut self, function: &str, v: &Variable) -> Result<(), Status> {
+        let ok = match self.state {
+            FmuState::Instantiated | FmuState::InitializationMode => v.settable_before_init(),
+            FmuState::StepComplete => v.settable_after_init(),
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            let state = self.state.name();
+            Err(self.fail(
+                function,
+                &format!(
+                    "{} ({:?} {:?}) cannot be set in state '{state}'",
+                    v.name, v.causality, v.variability
+                ),
+            ))
+        }
+    }
+
+    /// All values are checked before any is stored, so a refused call changes nothing.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        const F: &str = "fmi2SetReal";
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = match self.lookup(F, Store::Real, vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if let Err(s) = self.check_settable(F, v) {
+                return s;
+            }
+            if !x.is_finite() {
+                return self.fail(F, &format!("{} = {x} is not a finite number", v.name));
+            }
+            if let VarType::Real { min, max, .. } = v.ty {
+                if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                    return self.fail(
+                        F,
+                        &format!(
+                            "{} = {x} is outside its declared range [{}, {}]",
+                            v.name,
+                            min.unwrap_or(f64::NEG_INFINITY),
+                            max.unwrap_or(f64::INFINITY)
+                        ),
+                    );
+                }
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.values.reals[vr as usize] = x;
+        }
+        if !vrs.is_empty() {
+            self.outputs_current = false;
+        }
+        Status::Ok
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        const F: &str = "fmi2SetInteger";
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = match self.lookup(F, Store::Integer, vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if let Err(s) = self.check_settable(F, v) {
+                return s;
+            }
+            if let VarType::Enumeration(t) = v.ty {
+                let e = self
+                    .description
+                    .enumeration(t)
+                    .expect("enumeration types are checked when the description is built");
+                if !e.contains(x) {
+                    let items: Vec<String> = e
+                        .items
+                        .iter()
+                        .enumerate()
+                        .map(|(i, (n, _))| format!("{}={n}", i + 1))
+                        .collect();
+                    return self.fail(
+                        F,
+                        &format!("{} = {x} is not an item of {t} ({})", v.name, items.join(", ")),
+                    );
+                }
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.values.integers[vr as usize] = x;
+        }
+        if !vrs.is_empty() {
+            self.outputs_current = false;
+        }
+        Status::Ok
+    }
+
+    /// Any non-zero fmi2Boolean is true, as in C.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        const F: &str = "fmi2SetBoolean";
+        for &vr in vrs {
+            let v = match self.lookup(F, Store::Boolean, vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if let Err(s) = self.check_settable(F, v) {
+                return s;
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.values.booleans[vr as usize] = x != 0;
+        }
+        if !vrs.is_empty() {
+            self.outputs_current = false;
+        }
+        Status::Ok
+    }
+
+    pub fn do_step(&mut self, point: f64, step: f64) -> Status {
+        const F: &str = "fmi2DoStep";
+        if !point.is_finite() {
+            return self.fail(F, &format!("currentCommunicationPoint {point} is not finite"));
+        }
+        if !(step.is_finite() && step > 0.0) {
+            return self.fail(
+                F,
+                &format!("communicationStepSize {step} is not a positive finite number"),
+            );
+        }
+        // Communication points are compared with a relative tolerance: masters that
+        // accumulate t += h drift by a few ulps per step.
+        let tolerance = 1e-9 * self.time.abs().max(step).max(1.0);
+        if (point - self.time).abs() > tolerance {
+            return self.fail(
+                F,
+                &format!(
+                    "currentCommunicationPoint {point} does not match the FMU's time {}",
+                    self.time
+                ),
+            );
+        }
+        if let Some(stop) = self.stop_time {
+            if point + step > stop + tolerance {
+                return self.fail(
+                    F,
+                    &format!("the step to {} goes past stopTime {stop}", point + step),
+                );
+            }
+        }
+        if let Err(s) = self.refresh(F) {
+            return s;
+        }
+        match self.model.do_step(point, step, &self.values, &self.logger) {
+            Ok(()) => {
+                self.time = point + step;
+                self.outputs_current = false;
+                Status::Ok
+            }
+            Err(e) => {
+                if e.failure == Failure::Discard {
+                    self.state = FmuState::StepFailed;
+                    self.terminated = true;
+                }
+                self.model_failure(F, e)
+            }
+        }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.time
+    }
+    pub fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    pub(crate) fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            guid: &self.description.guid,
+            state: self.state,
+            values: self.values.clone(),
+            model: self.model.clone(),
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            outputs_current: self.outputs_current,
+            terminated: self.terminated,
+        }
+    }
+
+    pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
+        self.state = s.state;
+        self.values.clone_from(&s.values);
+        self.model = s.model.clone();
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.outputs_current = s.outputs_current;
+        self.terminated = s.terminated;
+    }
+
+    pub(crate) fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
+        let mut payload = Vec::with_capacity(1024);
+        {
+            let mut w = Writer(&mut payload);
+            w.u32(s.state as u32);
+            w.f64(s.time);
+            w.f64(s.start_time);
+            w.bool(s.stop_time.is_some());
+            w.f64(s.stop_time.unwrap_or(0.0));
+            w.bool(s.outputs_current);
+            w.bool(s.terminated);
+            w.u64(s.values.reals.len() as u64);
+            w.f64s(&s.values.reals);
+            w.u64(s.values.integers.len() as u64);
+            for x in &s.values.integers {
+                w.i32(*x);
+            }
+            w.u64(s.values.booleans.len() as u64);
+            for x in &s.values.booleans {
+                w.bool(*x);
+            }
+            let mut model = Vec::new();
+            s.model.save_state(&mut model);
+            w.bytes(&model);
+        }
+        let guid = self.description.guid.as_bytes();
+        let total = MAGIC.len() + 4 + 8 + 8 + guid.len() + payload.len();
+        let mut out = Vec::with_capacity(total);
+        out.extend_from_slice(MAGIC);
+        let mut w = Writer(&mut out);
+        w.u32(FORMAT_VERSION);
+        w.u64(total as u64);
+        w.bytes(guid);
+        out.extend_from_slice(&payload);
+        debug_assert_eq!(out.len(), total);
+        out
+    }
+
+    pub(crate) fn deserialize(&self, data: &[u8]) -> Result<Snapshot<M>, String> {
+        if data.len() < MAGIC.len() || &data[..MAGIC.len()] != MAGIC {
+            return Err("not an FMU state of this exporter (bad magic bytes)".into());
+        }
+        let mut r = Reader::new(&data[MAGIC.len()..]);
+        let version = r.u32()?;
+        if version != FORMAT_VERSION {
+            return Err(format!(
+                "state format version {version}, this FMU reads version {FORMAT_VERSION}"
+            ));
+        }
+        let total = r.u64()?;
+        if total != data.len() as u64 {
+            return Err(format!(
+                "state header says {total} bytes, {} were given",
+                data.len()
+            ));
+        }
+        let guid = r.bytes()?;
+        if guid != self.description.guid.as_bytes() {
+            return Err(format!(
+                "state belongs to the FMU with GUID {}, not {}",
+                String::from_utf8_lossy(guid),
+                self.description.guid
+            ));
+        }
+        let state = r.u32()?;
+        let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {state}"))?;
+        let time = r.f64()?;
+        let start_time = r.f64()?;
+        let has_stop = r.bool()?;
+        let stop = r.f64()?;
+        let outputs_current = r.bool()?;
+        let terminated = r.bool()?;
+        let start = &self.description.start_values;
+        let mut values = start.clone();
+        let n = r.u64()?;
+        if n != start.reals.len() as u64 {
+            return Err(format!("state has {n} Reals, this FMU {}", start.reals.len()));
+        }
+        r.f64_into(&mut values.reals)?;
+        let n = r.u64()?;
+        if n != start.integers.len() as u64 {
+            return Err(format!("state has {n} Integers, this FMU {}", start.integers.len()));
+        }
+        for x in values.integers.iter_mut() {
+            *x = r.i32()?;
+        }
+        let n = r.u64()?;
+        if n != start.booleans.len() as u64 {
+            return Err(format!("state has {n} Booleans, this FMU {}", start.booleans.len()));
+        }
+        for x in values.booleans.iter_mut() {
+            *x = r.bool()?;
+        }
+        let model_bytes = r.bytes()?;
+        r.finish()?;
+        let mut model = M::new();
+        let mut mr = Reader::new(model_bytes);
+        model.load_state(&mut mr)?;
+        mr.finish()?;
+        if !(time.is_finite() && start_time.is_finite() && (!has_stop || stop.is_finite())) {
+            return Err("state holds a non-finite time".into());
+        }
+        Ok(Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            guid: &self.description.guid,
+            state,
+            values,
+            model,
+            time,
+            start_time,
+            stop_time: has_stop.then_some(stop),
+            outputs_current,
+            terminated,
+        })
+    }
+}

@@ -1,0 +1,100 @@
+//! A generic FMI 2.0 Co-Simulation export layer.
+//!
+//! Exporting a model means implementing [`Model`] (its variables, how it
+//! initializes, computes its outputs and steps) and invoking [`export_fmi2!`]
+//! in a `cdylib` crate. Everything FMI — the C ABI, the calling-sequence state
+//! machine, argument checks, logging, the model description and its GUID, FMU
+//! state — lives here and knows nothing of the model's domain.
+
+pub mod description;
+pub mod ffi;
+pub mod instance;
+pub mod logger;
+pub mod state;
+pub mod variables;
+pub mod xml;
+
+pub use description::{Description, ModelDefinition};
+pub use logger::{Category, Logger};
+pub use variables::{
+    Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variability, Variable,
+};
+
+/// Status a model returns when a call cannot be completed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failure {
+    /// The step (or computation) cannot be done, but the instance is still usable
+    /// (restore a state, reset or terminate): `fmi2Discard`.
+    Discard,
+    /// The instance cannot go on: `fmi2Error`.
+    Error,
+}
+
+/// A model's refusal, with the message that tells the user what was wrong.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ModelError {
+    pub failure: Failure,
+    pub message: String,
+}
+
+impl ModelError {
+    pub fn error(message: impl Into<String>) -> Self {
+        ModelError {
+            failure: Failure::Error,
+            message: message.into(),
+        }
+    }
+    pub fn discard(message: impl Into<String>) -> Self {
+        ModelError {
+            failure: Failure::Discard,
+            message: message.into(),
+        }
+    }
+}
+
+/// A Co-Simulation model. The layer owns the values of all variables (in
+/// [`Values`], indexed by value reference, initialized from the start values) and
+/// guarantees the calling sequence; the model only computes.
+pub trait Model: Clone + Send + Sized + 'static {
+    /// The model's identity and variables; called once per process and cached.
+    fn definition() -> ModelDefinition;
+
+    /// A model before initialization.
+    fn new() -> Self;
+
+    /// Reads the parameters and sets the initial state at `start_time`. Called when
+    /// initialization mode is left, and before outputs are read during it, so it must
+    /// be idempotent. Invalid parameters are refused here with a message naming them.
+    fn initialize(
+        &mut self,
+        start_time: f64,
+        values: &Values,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
+
+    /// Computes the outputs at `time` from the current state and inputs. The layer
+    /// calls it before any output is read after an input changed, and before every
+    /// step, so a step may rely on the outputs being current.
+    fn calculate_outputs(
+        &mut self,
+        time: f64,
+        values: &mut Values,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
+
+    /// Advances the internal state from `time` to `time + step` with the inputs held.
+    fn do_step(
+        &mut self,
+        time: f64,
+        step: f64,
+        values: &Values,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
+
+    /// Appends the internal state (not the variable values, which the layer saves)
+    /// to `out` for FMU state serialization.
+    fn save_state(&self, out: &mut Vec<u8>);
+
+    /// Restores what [`Model::save_state`] wrote; `input` holds exactly those bytes.
+    fn load_state(&mut self, input: &mut state::Reader<'_>) -> Result<(), String>;
+}

@@ -1,0 +1,156 @@
+//! The importer's logger callback, with the log categories of the model description.
+
+use crate::ffi::{Fmi2CallbackLogger, Fmi2Status};
+use std::ffi::{c_void, CString};
+
+/// Log categories, declared in `LogCategories` and filtered by `fmi2SetDebugLogging`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    StatusWarning,
+    StatusDiscard,
+    StatusError,
+    StatusFatal,
+    /// Each FMI call as it arrives (verbose).
+    Calls,
+    /// Model events worth a line: faults detected, parameter choices.
+    Events,
+}
+
+impl Category {
+    pub const ALL: [Category; 6] = [
+        Category::StatusWarning,
+        Category::StatusDiscard,
+        Category::StatusError,
+        Category::StatusFatal,
+        Category::Calls,
+        Category::Events,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::StatusWarning => "logStatusWarning",
+            Category::StatusDiscard => "logStatusDiscard",
+            Category::StatusError => "logStatusError",
+            Category::StatusFatal => "logStatusFatal",
+            Category::Calls => "logCalls",
+            Category::Events => "logEvents",
+        }
+    }
+    pub fn description(self) -> &'static str {
+        match self {
+            Category::StatusWarning => "Messages of calls that return fmi2Warning",
+            Category::StatusDiscard => "Messages of calls that return fmi2Discard",
+            Category::StatusError => "Messages of calls that return fmi2Error",
+            Category::StatusFatal => "Messages of calls that return fmi2Fatal",
+            Category::Calls => "Every FMI function call with its arguments (verbose)",
+            Category::Events => "Model events: detected faults, initialization summaries",
+        }
+    }
+    fn status(self) -> Fmi2Status {
+        match self {
+            Category::StatusWarning => Fmi2Status::Warning,
+            Category::StatusDiscard => Fmi2Status::Discard,
+            Category::StatusError => Fmi2Status::Error,
+            Category::StatusFatal => Fmi2Status::Fatal,
+            Category::Calls | Category::Events => Fmi2Status::Ok,
+        }
+    }
+    fn index(self) -> usize {
+        Category::ALL.iter().position(|c| *c == self).unwrap_or(0)
+    }
+    pub fn from_name(name: &str) -> Option<Category> {
+        Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// Sends messages to the importer's logger with its componentEnvironment.
+#[derive(Debug)]
+pub struct Logger {
+    callback: Option<Fmi2CallbackLogger>,
+    environment: *mut c_void,
+    instance_name: CString,
+    enabled: [bool; Category::ALL.len()],
+}
+
+// SAFETY: the environment pointer is only handed back to the importer's callback,
+// on whichever thread the importer calls us from; FMI allows an instance to move
+// between threads as long as calls to it are not concurrent.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    /// Status categories are on from the start so that the reason for an error always
+    /// reaches the user; the verbose ones follow `logging_on`.
+    pub fn new(
+        callback: Option<Fmi2CallbackLogger>,
+        environment: *mut c_void,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        let mut enabled = [true; Category::ALL.len()];
+        enabled[Category::Calls.index()] = logging_on;
+        enabled[Category::Events.index()] = logging_on;
+        Logger {
+            callback,
+            environment,
+            instance_name: CString::new(instance_name.replace('\0', "")).unwrap_or_default(),
+            enabled,
+        }
+    }
+
+    /// A logger that drops everything (for models used outside an FMU).
+    pub fn silent() -> Self {
+        Logger::new(None, std::ptr::null_mut(), "", false)
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("")
+    }
+
+    pub fn set_all(&mut self, on: bool) {
+        self.enabled = [on; Category::ALL.len()];
+    }
+
+    pub fn set(&mut self, category: Category, on: bool) {
+        self.enabled[category.index()] = on;
+    }
+
+    pub fn is_enabled(&self, category: Category) -> bool {
+        self.enabled[category.index()]
+    }
+
+    /// Logs `message` in `category` if that category is enabled.
+    pub fn log(&self, category: Category, message: &str) {
+        if !self.is_enabled(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        // The message is the logger's format string: escape '%' so that loggers which
+        // format (C printf) and those which do not (fmpy's) both show the text.
+        let text = message.replace('\0', "").replace('%', "%%");
+        let Ok(text) = CString::new(text) else {
+            return;
+        };
+        let Ok(cat) = CString::new(category.name()) else {
+            return;
+        };
+        // SAFETY: the callback was given to fmi2Instantiate by the importer, which
+        // guarantees it stays valid for the lifetime of the instance.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                category.status() as i32,
+                cat.as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+
+    pub fn error(&self, message: &str) {
+        self.log(Category::StatusError, message);
+    }
+    pub fn event(&self, message: &str) {
+        self.log(Category::Events, message);
+    }
+}

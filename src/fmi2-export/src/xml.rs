@@ -1,0 +1,297 @@
+//! modelDescription.xml, generated from the model definition, and its GUID.
+
+use crate::description::ModelDefinition;
+use crate::variables::{Causality, Initial, Start, VarType, Variability};
+use crate::logger::Category;
+use std::fmt::Write;
+
+/// Escapes text for an XML attribute value.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\n' => out.push_str("&#10;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// A double as xs:double text that parses back to the same value.
+pub fn real_text(x: f64) -> String {
+    // Rust's shortest round-trip formatting; xs:double accepts "1e-5" and "0.5".
+    let s = format!("{x:?}");
+    s.replace("inf", "INF")
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// The GUID: a 128-bit FNV-1a hash of the model description written with a
+/// placeholder GUID and no date, so it changes when, and only when, the
+/// interface does.
+pub fn guid_of(body: &str) -> String {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013B;
+    let mut h = OFFSET;
+    for b in body.bytes() {
+        h ^= b as u128;
+        h = h.wrapping_mul(PRIME);
+    }
+    let x = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &x[0..8],
+        &x[8..12],
+        &x[12..16],
+        &x[16..20],
+        &x[20..32]
+    )
+}
+
+/// Writes modelDescription.xml.
+pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&str>) -> String {
+    let mut x = String::with_capacity(64 * 1024);
+    let w = &mut x;
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = write!(
+        w,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="{}" version="{}" copyright="{}" license="{}" generationTool="fmi2-export {}""#,
+        escape(def.model_name),
+        escape(guid),
+        escape(def.description),
+        escape(def.author),
+        escape(def.version),
+        escape(def.copyright),
+        escape(def.license),
+        env!("CARGO_PKG_VERSION"),
+    );
+    if let Some(d) = date_time {
+        let _ = write!(w, r#" generationDateAndTime="{}""#, escape(d));
+    }
+    let _ = writeln!(w, r#" variableNamingConvention="structured" numberOfEventIndicators="0">"#);
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        escape(def.model_identifier)
+    );
+
+    if !def.units.is_empty() {
+        let _ = writeln!(w, "  <UnitDefinitions>");
+        for u in &def.units {
+            let _ = writeln!(w, r#"    <Unit name="{}">"#, escape(u.name));
+            let mut base = String::new();
+            for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
+                if e != 0 {
+                    let _ = write!(base, r#" {name}="{e}""#);
+                }
+            }
+            let _ = writeln!(w, "      <BaseUnit{base}/>");
+            for (name, factor) in &u.display {
+                let _ = writeln!(
+                    w,
+                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
+                    escape(name),
+                    real_text(*factor)
+                );
+            }
+            let _ = writeln!(w, "    </Unit>");
+        }
+        let _ = writeln!(w, "  </UnitDefinitions>");
+    }
+
+    if !def.enumerations.is_empty() {
+        let _ = writeln!(w, "  <TypeDefinitions>");
+        for e in &def.enumerations {
+            let _ = writeln!(
+                w,
+                r#"    <SimpleType name="{}" description="{}">"#,
+                escape(e.name),
+                escape(e.description)
+            );
+            let _ = writeln!(w, "      <Enumeration>");
+            for (i, (name, desc)) in e.items.iter().enumerate() {
+                let _ = writeln!(
+                    w,
+                    r#"        <Item name="{}" value="{}" description="{}"/>"#,
+                    escape(name),
+                    i + 1,
+                    escape(desc)
+                );
+            }
+            let _ = writeln!(w, "      </Enumeration>");
+            let _ = writeln!(w, "    </SimpleType>");
+        }
+        let _ = writeln!(w, "  </TypeDefinitions>");
+    }
+
+    let _ = writeln!(w, "  <LogCategories>");
+    for c in Category::ALL {
+        let _ = writeln!(
+            w,
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name(),
+            escape(c.description())
+        );
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+
+    if let Some((start, stop, step)) = def.default_experiment {
+        let _ = writeln!(
+            w,
+            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+            real_text(start),
+            real_text(stop),
+            real_text(step)
+        );
+    }
+
+    let _ = writeln!(w, "  <ModelVariables>");
+    for (i, v) in def.variables.iter().enumerate() {
+        let _ = writeln!(w, "    <!-- index {} -->", i + 1);
+        let _ = write!(
+            w,
+            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+            escape(&v.name),
+            v.value_reference,
+            escape(&v.description),
+            causality(v.causality),
+            variability(v.variability)
+        );
+        if let Some(i) = v.initial {
+            let _ = write!(w, r#" initial="{}""#, initial(i));
+        }
+        let _ = writeln!(w, ">");
+        let start = match v.start {
+            Some(Start::Real(s)) => format!(r#" start="{}""#, real_text(s)),
+            Some(Start::Integer(s)) => format!(r#" start="{s}""#),
+            Some(Start::Boolean(s)) => format!(r#" start="{s}""#),
+            None => String::new(),
+        };
+        match &v.ty {
+            VarType::Real {
+                unit,
+                display_unit,
+                min,
+                max,
+            } => {
+                let mut attrs = String::new();
+                if let Some(u) = unit {
+                    let _ = write!(attrs, r#" unit="{}""#, escape(u));
+                }
+                if let Some(d) = display_unit {
+                    let _ = write!(attrs, r#" displayUnit="{}""#, escape(d));
+                }
+                if let Some(m) = min {
+                    let _ = write!(attrs, r#" min="{}""#, real_text(*m));
+                }
+                if let Some(m) = max {
+                    let _ = write!(attrs, r#" max="{}""#, real_text(*m));
+                }
+                let _ = writeln!(w, "      <Real{attrs}{start}/>");
+            }
+            VarType::Integer => {
+                let _ = writeln!(w, "      <Integer{start}/>");
+            }
+            VarType::Boolean => {
+                let _ = writeln!(w, "      <Boolean{start}/>");
+            }
+            VarType::Enumeration(t) => {
+                let _ = writeln!(w, r#"      <Enumeration declaredType="{}"{start}/>"#, escape(t));
+            }
+        }
+        let _ = writeln!(w, "    </ScalarVariable>");
+    }
+    let _ = writeln!(w, "  </ModelVariables>");
+
+    let index_of = |name: &str| {
+        def.variables
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| i + 1)
+            .expect("dependencies are checked to name variables")
+    };
+    let _ = writeln!(w, "  <ModelStructure>");
+    let outputs: Vec<_> = def
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .collect();
+    if !outputs.is_empty() {
+        let _ = writeln!(w, "    <Outputs>");
+        for (i, v) in &outputs {
+            match &v.dependencies {
+                Some(deps) => {
+                    let list: Vec<String> = deps.iter().map(|d| index_of(d).to_string()).collect();
+                    let kinds = vec!["dependent"; list.len()].join(" ");
+                    let _ = writeln!(
+                        w,
+                        r#"      <Unknown index="{}" dependencies="{}" dependenciesKind="{}"/>"#,
+                        i + 1,
+                        list.join(" "),
+                        kinds
+                    );
+                }
+                None => {
+                    let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, i + 1);
+                }
+            }
+        }
+        let _ = writeln!(w, "    </Outputs>");
+    }
+    // InitialUnknowns: outputs with initial approx or calculated, and calculated
+    // parameters (FMI 2.0, 2.2.8). Their dependencies are left undeclared, which
+    // means "depends on all knowns" and is always correct.
+    let initial_unknowns: Vec<_> = def
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            (v.causality == Causality::Output
+                && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .collect();
+    if !initial_unknowns.is_empty() {
+        let _ = writeln!(w, "    <InitialUnknowns>");
+        for (i, _) in initial_unknowns {
+            let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, i + 1);
+        }
+        let _ = writeln!(w, "    </InitialUnknowns>");
+    }
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}

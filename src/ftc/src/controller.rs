@@ -1,0 +1,366 @@
+//! The controller: one sampled update of CTC, PFTC or AFTC with TDE-based fault detection.
+
+use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
+use crate::estimator::{low_pass, BackwardDifferenceState, Soed, SoedState};
+use crate::math::{all_finite, NominalModel, Vec3};
+use crate::reference::Reference;
+use std::fmt;
+
+/// Why a control update failed. No output is produced then (never a non-finite torque).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControlError {
+    /// The FTSM equivalent control is singular (`e = 0` with `ė ≠ 0`) at joint index `joint`
+    /// (0-based).
+    SurfaceSingular {
+        /// 0-based joint index.
+        joint: usize,
+    },
+    /// A value was not finite (or, for `dt`, not positive): `what` names it.
+    NonFinite {
+        /// What was not finite, e.g. `"q"`, `"model"`, `"tau"`.
+        what: &'static str,
+    },
+}
+
+impl fmt::Display for ControlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ControlError::SurfaceSingular { joint } => write!(
+                f,
+                "FTSM sliding surface singular at joint index {joint} (e = 0 with nonzero error rate)"
+            ),
+            ControlError::NonFinite { what } => write!(f, "non-finite or invalid value: {what}"),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+/// The position measurement of one sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurement {
+    /// Joint positions `q`.
+    pub q: Vec3,
+    /// Joint velocities; used only with [`VelocitySource::Measured`].
+    pub qd: Vec3,
+}
+
+/// What one update computed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlOutput {
+    /// The commanded torque `τ` (= `u`).
+    pub tau: Vec3,
+    /// The filtered TDE residual `H̄` (acceleration, rad/s²), an estimate of `Δ + φ`.
+    pub residual: Vec3,
+    /// `M(q) H̄`, the residual as a torque (N m): the fault (plus uncertainty) estimate.
+    pub fault_estimate: Vec3,
+    /// Detection (30) per joint.
+    pub fault_detected: [bool; 3],
+    /// Tracking error `e = q − q_ref`.
+    pub error: Vec3,
+    /// Sliding variable `s`.
+    pub sliding: Vec3,
+    /// The velocity estimate `q̇` used.
+    pub velocity: Vec3,
+    /// The acceleration estimate `q̈` used by the TDE.
+    pub acceleration: Vec3,
+}
+
+/// State of the velocity/acceleration estimator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EstimatorState {
+    /// Measured velocity; the previous measured velocity for the acceleration.
+    Measured {
+        /// `q̇(t − L)`.
+        qd_prev: Vec3,
+    },
+    /// Backward differences.
+    BackwardDifference {
+        /// The previous two positions.
+        history: BackwardDifferenceState,
+        /// The interval between those two samples (`t − 2L` to `t − L`); 0 when unknown
+        /// (just after the first sample), then the current interval is used.
+        dt_prev: f64,
+    },
+    /// Levant's differentiator.
+    Soed(SoedState),
+}
+
+impl EstimatorState {
+    fn matches(&self, v: &VelocitySource) -> bool {
+        matches!(
+            (self, v),
+            (EstimatorState::Measured { .. }, VelocitySource::Measured)
+                | (
+                    EstimatorState::BackwardDifference { .. },
+                    VelocitySource::BackwardDifference
+                )
+                | (EstimatorState::Soed(_), VelocitySource::Soed(_))
+        )
+    }
+}
+
+/// What the TDE (29) needs from the previous sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TdeMemory {
+    /// `f(q, q̇) = −M⁻¹(V + G)` at the previous sample.
+    pub f: Vec3,
+    /// `M⁻¹ u` of the command issued at the previous sample.
+    pub minv_u: Vec3,
+}
+
+/// Everything the controller carries from one sample to the next. Time-independent: the
+/// sampling interval comes with each update.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ControllerState {
+    /// The estimator state; `None` before the first sample.
+    pub estimator: Option<EstimatorState>,
+    /// The super-twisting integral `z` (zero for the other reaching laws).
+    pub z: Vec3,
+    /// The sliding variable of the previous sample.
+    pub s_prev: Vec3,
+    /// TDE memory of the previous sample; `None` before the first sample.
+    pub tde: Option<TdeMemory>,
+    /// The filtered residual `H̄` of the previous sample (0 initially).
+    pub hbar: Vec3,
+}
+
+impl ControllerState {
+    /// The state before the first sample.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Whether a first sample has been processed.
+    pub fn started(&self) -> bool {
+        self.estimator.is_some()
+    }
+}
+
+/// A configured controller. It holds no state: see [`Controller::update`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controller {
+    /// The configuration. [`ControllerConfig::validate`] it before use (or use
+    /// [`Controller::new`]); `update` does not re-check it.
+    pub config: ControllerConfig,
+}
+
+fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
+    if all_finite(v) {
+        Ok(())
+    } else {
+        Err(ControlError::NonFinite { what })
+    }
+}
+
+impl Controller {
+    /// A controller with a validated configuration.
+    pub fn new(config: ControllerConfig) -> Result<Self, InvalidParameter> {
+        config.validate()?;
+        Ok(Controller { config })
+    }
+
+    /// One control update at sample `k` (time `t_k`).
+    ///
+    /// `dt = t_k − t_{k−1}` is the sampling interval just elapsed (`L` of the paper); it is
+    /// ignored at the first sample and must otherwise be positive and finite. The function is
+    /// pure: it returns the output and the state to commit; the caller may call it again from
+    /// the same `state` with other inputs before committing one result.
+    ///
+    /// Semantics, in order:
+    ///
+    /// 1. **Estimator.** At the first sample (`state` not started, or started under another
+    ///    velocity source, which is then treated as a fresh start of the whole state):
+    ///    SOED `z0 = q, z1 = z2 = 0`; BD history filled with `q`; so `q̇ = q̈ = 0` except
+    ///    Measured, where `q̇ = meas.qd` and `q̈ = 0`. Afterwards: SOED advances (45) over `dt`
+    ///    by one Euler step with the newest sample `x = q_k` and uses `z1` as `q̇`, `z2` as `q̈`;
+    ///    BD `q̇ = (q_k − q_{k−1})/dt` (43) and `q̈` the second difference (44) (its
+    ///    unequal-interval form if the previous interval differed); Measured `q̇ = meas.qd`,
+    ///    `q̈ = (qd_k − qd_{k−1})/dt`.
+    /// 2. `e = q − q_ref`, `ė = q̇ − q̇_ref`, `s = surface.value(e, ė)`.
+    /// 3. `(M, b) = model.terms(q, q̇)` (`b = V + G`), `f = −M⁻¹ b` (LU solve).
+    /// 4. **TDE (29).** With the previous sample's memory,
+    ///    `H = q̈_k − f_{k−1} − (M⁻¹u)_{k−1}`: the acceleration seen over the last interval
+    ///    minus what the nominal model predicted for the command applied over it. At the first
+    ///    sample `H = 0`. The filtered residual starts at `H̄ = 0` (the filter state (48) at
+    ///    rest) and is then `H̄_k = low_pass(H̄_{k−1}, H_k, dt, filter_time)`; at the first
+    ///    sample it stays 0.
+    /// 5. **Super-twisting integral**, explicit Euler with the previous `s`:
+    ///    `z_k = z_{k−1} − dt K2 sign(s_{k−1})`, `z = 0` at the first sample.
+    /// 6. **Command**, `τ = M a + b` with the commanded acceleration `a`:
+    ///    CTC (51) `a = q̈_ref − Kp e − Kv ė`;
+    ///    PFTC (16)-(18) `a = ë_eq + q̈_ref − v` (`u_eq` of (17) plus `u_re = −M v`);
+    ///    AFTC (35)-(37) `a = ë_eq + q̈_ref − H − v` (`u_TDE = −M H` with the *unfiltered* `H`).
+    ///    `ë_eq` is [`crate::Surface::equivalent_error_accel`], `v` is
+    ///    [`crate::ReachingLaw::accel`]`(s_k, z_k)`. CTC reports `s` but uses neither.
+    /// 7. **Detection (30)**: `fault_detected[i] = |x_i| > threshold_i` with `x = M H̄`
+    ///    (torque thresholds) or `x = H̄` (acceleration thresholds).
+    /// 8. The new state stores the estimator, `f_k` and `M⁻¹u_k = a − f_k` (exactly
+    ///    `M⁻¹(M a + b)`, no second solve), `s_k`, `z_k`, `H̄_k`.
+    ///
+    /// Errors: non-finite inputs (`q`, `qd` when measured, the reference, `dt`), a non-finite
+    /// or singular model, an FTSM singularity ([`ControlError::SurfaceSingular`]), a
+    /// non-finite torque or state.
+    pub fn update<N: NominalModel>(
+        &self,
+        model: &N,
+        state: &ControllerState,
+        meas: &Measurement,
+        reference: &Reference,
+        dt: f64,
+    ) -> Result<(ControlOutput, ControllerState), ControlError> {
+        let cfg = &self.config;
+        let prev = match state.estimator {
+            Some(est) if est.matches(&cfg.velocity) => Some((est, state)),
+            _ => None,
+        };
+        if prev.is_some() && !(dt.is_finite() && dt > 0.0) {
+            return Err(ControlError::NonFinite { what: "dt" });
+        }
+        let q = meas.q;
+        check(&q, "q")?;
+        if cfg.velocity == VelocitySource::Measured {
+            check(&meas.qd, "qd")?;
+        }
+        check(&reference.q, "reference")?;
+        check(&reference.qd, "reference")?;
+        check(&reference.qdd, "reference")?;
+
+        // 1. Velocity and acceleration estimates.
+        let (estimator, qd, qdd) = match (cfg.velocity, prev.map(|p| p.0)) {
+            (VelocitySource::Measured, Some(EstimatorState::Measured { qd_prev })) => (
+                EstimatorState::Measured { qd_prev: meas.qd },
+                meas.qd,
+                (meas.qd - qd_prev) / dt,
+            ),
+            (VelocitySource::Measured, _) => (
+                EstimatorState::Measured { qd_prev: meas.qd },
+                meas.qd,
+                Vec3::zeros(),
+            ),
+            (
+                VelocitySource::BackwardDifference,
+                Some(EstimatorState::BackwardDifference { history, dt_prev }),
+            ) => {
+                let v = history.velocity(&q, dt);
+                let a = if dt_prev > 0.0 && dt_prev != dt {
+                    history.acceleration_nonuniform(&q, dt, dt_prev)
+                } else {
+                    history.acceleration(&q, dt)
+                };
+                (
+                    EstimatorState::BackwardDifference {
+                        history: history.push(&q),
+                        dt_prev: dt,
+                    },
+                    v,
+                    a,
+                )
+            }
+            (VelocitySource::BackwardDifference, _) => (
+                EstimatorState::BackwardDifference {
+                    history: BackwardDifferenceState::start(&q),
+                    dt_prev: 0.0,
+                },
+                Vec3::zeros(),
+                Vec3::zeros(),
+            ),
+            (VelocitySource::Soed(soed), Some(EstimatorState::Soed(st))) => {
+                let st = soed.advance(&st, &q, dt);
+                (EstimatorState::Soed(st), st.z1, st.z2)
+            }
+            (VelocitySource::Soed(_), _) => {
+                (EstimatorState::Soed(Soed::start(&q)), Vec3::zeros(), Vec3::zeros())
+            }
+        };
+        check(&qd, "velocity estimate")?;
+        check(&qdd, "acceleration estimate")?;
+
+        // 2. Errors and sliding variable.
+        let e = q - reference.q;
+        let ed = qd - reference.qd;
+        let s = cfg.surface.value(&e, &ed);
+
+        // 3. Nominal model.
+        let (m, b) = model.terms(&q, &qd);
+        if !(m.iter().all(|x| x.is_finite()) && all_finite(&b)) {
+            return Err(ControlError::NonFinite { what: "model" });
+        }
+        let minv_b = m.lu().solve(&b).ok_or(ControlError::NonFinite {
+            what: "model (singular inertia matrix)",
+        })?;
+        let f = -minv_b;
+        check(&f, "model (singular inertia matrix)")?;
+
+        // 4. TDE residual and its filtered version.
+        let (h, hbar) = match prev.and_then(|p| p.1.tde) {
+            Some(mem) => {
+                let h = qdd - mem.f - mem.minv_u;
+                (h, low_pass(&state.hbar, &h, dt, cfg.filter_time))
+            }
+            None => (Vec3::zeros(), Vec3::zeros()),
+        };
+
+        // 5. Super-twisting integral.
+        let z = match prev {
+            Some((_, st)) => st.z + cfg.reaching.z_rate(&st.s_prev) * dt,
+            None => Vec3::zeros(),
+        };
+
+        // 6. Commanded acceleration a, τ = M a + b.
+        let a = match cfg.law {
+            Law::Ctc { kp, kv } => reference.qdd - e * kp - ed * kv,
+            Law::Pftc => {
+                cfg.surface.equivalent_error_accel(&e, &ed)? + reference.qdd
+                    - cfg.reaching.accel(&s, &z)
+            }
+            Law::Aftc => {
+                cfg.surface.equivalent_error_accel(&e, &ed)? + reference.qdd
+                    - h
+                    - cfg.reaching.accel(&s, &z)
+            }
+        };
+        let tau = m * a + b;
+        check(&tau, "tau")?;
+
+        // 7. Detection (30).
+        let fault_estimate = m * hbar;
+        let x = match cfg.detection {
+            Detection::Torque(th) => (fault_estimate, th),
+            Detection::Acceleration(th) => (hbar, th),
+        };
+        let fault_detected = [
+            x.0[0].abs() > x.1[0],
+            x.0[1].abs() > x.1[1],
+            x.0[2].abs() > x.1[2],
+        ];
+
+        // 8. State for the next sample.
+        let minv_u = a - f;
+        check(&minv_u, "state")?;
+        check(&hbar, "state")?;
+        check(&fault_estimate, "fault estimate")?;
+        check(&z, "state")?;
+        check(&s, "sliding variable")?;
+        let new_state = ControllerState {
+            estimator: Some(estimator),
+            z,
+            s_prev: s,
+            tde: Some(TdeMemory { f, minv_u }),
+            hbar,
+        };
+        Ok((
+            ControlOutput {
+                tau,
+                residual: hbar,
+                fault_estimate,
+                fault_detected,
+                error: e,
+                sliding: s,
+                velocity: qd,
+                acceleration: qdd,
+            },
+            new_state,
+        ))
+    }
+}

@@ -1,0 +1,165 @@
+//! Velocity and acceleration from positions: backward differences (43), (44) and Levant's
+//! second-order exact differentiator (45); the residual low-pass filter (48).
+
+use crate::math::{sig_pow, sign, Vec3};
+
+/// Levant's second-order exact differentiator (SOED) (45), applied to each joint separately:
+///
+/// ```text
+/// ż0 = v0,  v0 = −λ1 |z0 − x|^(2/3) sign(z0 − x) + z1
+/// ż1 = v1,  v1 = −λ2 |z1 − v0|^(1/2) sign(z1 − v0) + z2
+/// ż2 = −λ3 sign(z2 − v1)
+/// ```
+///
+/// so that `z0 → x`, `z1 → ẋ`, `z2 → ẍ`. Levant's gains for a signal with `|x'''| ≤ C` are
+/// `λ1 = 3 C^(1/3)`, `λ2 = 1.5 C^(1/2)`, `λ3 = 1.1 C` ([`Soed::levant`]). The study prints
+/// `λ1 = λ2 = λ3 = 5`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Soed {
+    /// `λ1` (FMU name `lambda1`).
+    pub lambda1: f64,
+    /// `λ2` (FMU name `lambda2`).
+    pub lambda2: f64,
+    /// `λ3` (FMU name `lambda3`).
+    pub lambda3: f64,
+}
+
+/// State of the [`Soed`]: `z0 ≈ x`, `z1 ≈ ẋ`, `z2 ≈ ẍ`, per joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoedState {
+    /// Estimate of the signal.
+    pub z0: Vec3,
+    /// Estimate of its first derivative.
+    pub z1: Vec3,
+    /// Estimate of its second derivative.
+    pub z2: Vec3,
+}
+
+impl Soed {
+    /// Levant's gains for signals whose third derivative is bounded by `c`:
+    /// `λ1 = 3 c^(1/3)`, `λ2 = 1.5 c^(1/2)`, `λ3 = 1.1 c`.
+    pub fn levant(c: f64) -> Self {
+        Soed {
+            lambda1: 3.0 * c.cbrt(),
+            lambda2: 1.5 * c.sqrt(),
+            lambda3: 1.1 * c,
+        }
+    }
+
+    /// The initial state for a first sample `x`: `z0 = x`, `z1 = z2 = 0`.
+    pub fn start(x: &Vec3) -> SoedState {
+        SoedState {
+            z0: *x,
+            z1: Vec3::zeros(),
+            z2: Vec3::zeros(),
+        }
+    }
+
+    /// Advances the state over one sampling interval `dt` with one explicit Euler step of (45),
+    /// the input held at the newest sample `x` (= `x(t_k)`). The returned `z1`, `z2` are the
+    /// estimates of `ẋ(t_k)`, `ẍ(t_k)`.
+    pub fn advance(&self, st: &SoedState, x: &Vec3, dt: f64) -> SoedState {
+        let mut out = *st;
+        for j in 0..3 {
+            let (z0, z1, z2) = (st.z0[j], st.z1[j], st.z2[j]);
+            let v0 = -self.lambda1 * sig_pow(z0 - x[j], 2.0 / 3.0) + z1;
+            let v1 = -self.lambda2 * sig_pow(z1 - v0, 0.5) + z2;
+            let w = -self.lambda3 * sign(z2 - v1);
+            out.z0[j] = z0 + dt * v0;
+            out.z1[j] = z1 + dt * v1;
+            out.z2[j] = z2 + dt * w;
+        }
+        out
+    }
+}
+
+/// Memory of the backward differences (43), (44): the two previous samples
+/// `q(t − L)` (`q1`) and `q(t − 2L)` (`q2`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BackwardDifferenceState {
+    /// `q(t − L)`.
+    pub q1: Vec3,
+    /// `q(t − 2L)`.
+    pub q2: Vec3,
+}
+
+impl BackwardDifferenceState {
+    /// The memory at a first sample `q`: both previous samples set to `q`, so the next velocity
+    /// and acceleration estimates treat the robot as having been at rest at `q`.
+    pub fn start(q: &Vec3) -> Self {
+        BackwardDifferenceState { q1: *q, q2: *q }
+    }
+
+    /// (43): `q̇(t) ≈ (q(t) − q(t − L)) / L`, with `L = dt`.
+    pub fn velocity(&self, q: &Vec3, dt: f64) -> Vec3 {
+        (q - self.q1) / dt
+    }
+
+    /// (44): `q̈(t) ≈ (q(t) − 2 q(t − L) + q(t − 2L)) / L²`, with `L = dt`.
+    pub fn acceleration(&self, q: &Vec3, dt: f64) -> Vec3 {
+        (q - self.q1 * 2.0 + self.q2) / (dt * dt)
+    }
+
+    /// (44) for unequal intervals: `dt = t − t1`, `dt_prev = t1 − t2`:
+    /// `q̈ ≈ 2 [ (q − q1)/dt − (q1 − q2)/dt_prev ] / (dt + dt_prev)`, the second derivative of
+    /// the parabola through the three samples (exact for quadratics). For `dt_prev = dt` it is
+    /// (44) (up to rounding).
+    pub fn acceleration_nonuniform(&self, q: &Vec3, dt: f64, dt_prev: f64) -> Vec3 {
+        ((q - self.q1) / dt - (self.q1 - self.q2) / dt_prev) * (2.0 / (dt + dt_prev))
+    }
+
+    /// The memory after sample `q`: `(q1, q2) ← (q, q1)`.
+    pub fn push(&self, q: &Vec3) -> Self {
+        BackwardDifferenceState {
+            q1: *q,
+            q2: self.q1,
+        }
+    }
+}
+
+/// First-order low-pass filter (48), `T_f dH̄/dt + H̄ = H`, discretised exactly for an input
+/// held over `dt`: `H̄ ← H̄ + (1 − exp(−dt/T_f)) (H − H̄)`. `T_f = 0` passes `H` through.
+pub fn low_pass(hbar: &Vec3, h: &Vec3, dt: f64, time_constant: f64) -> Vec3 {
+    if time_constant <= 0.0 {
+        return *h;
+    }
+    // 1 − exp(−x) without cancellation for small x.
+    let alpha = -(-dt / time_constant).exp_m1();
+    hbar + (h - hbar) * alpha
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn soed_start() {
+        let x = Vec3::new(1.0, 2.0, 3.0);
+        let st = Soed::start(&x);
+        assert_eq!(st.z0, x);
+        assert_eq!(st.z1, Vec3::zeros());
+        assert_eq!(st.z2, Vec3::zeros());
+        // At rest on a constant signal it stays put (every sign argument is 0).
+        let s = Soed::levant(6.0);
+        assert_eq!(s.advance(&st, &x, 1e-3), st);
+    }
+
+    #[test]
+    fn low_pass_basics() {
+        let hb = Vec3::new(1.0, 0.0, -1.0);
+        let h = Vec3::new(2.0, 2.0, 2.0);
+        assert_eq!(low_pass(&hb, &h, 1e-3, 0.0), h);
+        let y = low_pass(&hb, &h, 1e-3, 1e-2);
+        let a = 1.0 - (-0.1f64).exp();
+        for i in 0..3 {
+            assert!((y[i] - (hb[i] + a * (h[i] - hb[i]))).abs() < 1e-15);
+        }
+        // Exact discretisation: n steps of dt equal one step of n·dt for a held input.
+        let mut y = hb;
+        for _ in 0..10 {
+            y = low_pass(&y, &h, 1e-3, 2e-2);
+        }
+        let y1 = low_pass(&hb, &h, 1e-2, 2e-2);
+        assert!((y - y1).amax() < 1e-14);
+    }
+}

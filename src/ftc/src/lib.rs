@@ -1,0 +1,41 @@
+//! Fault-tolerant control of a 3-joint robot manipulator, after Van, Ge & Ren,
+//! "Finite Time Fault Tolerant Control for Robot Manipulators Using Time Delay
+//! Estimation and Continuous Nonsingular Fast Terminal Sliding Mode Control".
+//!
+//! Equation numbers in this crate are the paper's. Notation: `x^[c] = |x|^c sign(x)`
+//! elementwise ([`sig_pow`]), `e = q − q_ref`, `ė`, `ë` its time derivatives.
+//!
+//! The crate knows nothing of FMI and nothing of a particular robot: the nominal model
+//! the controller uses comes in through [`NominalModel`]. All vectors have three entries
+//! (joints 1..3, indexed 0..2 here); everything is done with static `nalgebra` types, so a
+//! control update ([`Controller::update`]) does not allocate.
+//!
+//! Contents:
+//! - sliding surfaces (10b), (11), (12) and their equivalent error accelerations (17): [`Surface`];
+//! - reaching laws sign (18)/(37), continuous (39), sigmoid (40), super-twisting (41), and the
+//!   super-twisting gain rule (42): [`ReachingLaw`], [`super_twisting_gains_ok`];
+//! - velocity/acceleration estimators: backward differences (43), (44)
+//!   ([`BackwardDifferenceState`]) and Levant's second-order exact differentiator (45) ([`Soed`]);
+//! - the TDE residual low-pass filter (48): [`low_pass`];
+//! - the study's reference trajectory: [`paper_reference`];
+//! - the controllers CTC (51), PFTC (16)-(18), AFTC (35)-(37) with TDE (29) and fault
+//!   detection (30): [`Controller`], [`ControllerConfig`].
+
+mod config;
+mod controller;
+mod estimator;
+mod math;
+mod reaching;
+mod reference;
+mod surface;
+
+pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
+pub use controller::{
+    ControlError, ControlOutput, Controller, ControllerState, EstimatorState, Measurement,
+    TdeMemory,
+};
+pub use estimator::{low_pass, BackwardDifferenceState, Soed, SoedState};
+pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
+pub use reaching::{super_twisting_gains_ok, ReachingLaw};
+pub use reference::{paper_reference, Reference};
+pub use surface::Surface;
