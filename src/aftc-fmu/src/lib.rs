@@ -1,1 +1,1 @@
-
+//! The shared library of Aftc.fmu: the controller model behind the FMI 2.0 C ABI.

@@ -1,6 +1,8 @@
 //! The validated, indexed model description shared by all instances of a model.
 
-use crate::variables::{Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variable};
+use crate::variables::{
+    Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variable,
+};
 use crate::xml;
 
 /// What a model declares about itself.
@@ -128,8 +130,8 @@ fn store_slot(store: Store) -> usize {
 }
 
 fn check(def: &ModelDefinition) -> Result<(), String> {
-    use Causality as C;
     use crate::variables::Variability as V;
+    use Causality as C;
     let mut names = std::collections::HashSet::new();
     let mut refs = std::collections::HashSet::new();
     for v in &def.variables {
@@ -211,7 +213,9 @@ fn check(def: &ModelDefinition) -> Result<(), String> {
             }
             VarType::Enumeration(t) => {
                 if !def.enumerations.iter().any(|e| e.name == *t) {
-                    return Err(format!("variable {who}: enumeration type {t} is not defined"));
+                    return Err(format!(
+                        "variable {who}: enumeration type {t} is not defined"
+                    ));
                 }
             }
             _ => {}
@@ -224,11 +228,15 @@ fn check(def: &ModelDefinition) -> Result<(), String> {
                         .iter()
                         .any(|x| &x.name == d && x.causality == C::Input);
                     if !known {
-                        return Err(format!("output {who} depends on {d}, which is not an input"));
+                        return Err(format!(
+                            "output {who} depends on {d}, which is not an input"
+                        ));
                     }
                 }
             }
-            (Some(_), _) => return Err(format!("variable {who}: only outputs declare dependencies")),
+            (Some(_), _) => {
+                return Err(format!("variable {who}: only outputs declare dependencies"))
+            }
             _ => {}
         }
     }

@@ -295,7 +295,10 @@ pub unsafe fn set_debug_logging<M: Model>(
                     let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
                     return inst.fail(
                         F,
-                        &format!("unknown log category '{given}' (known: {})", known.join(", ")),
+                        &format!(
+                            "unknown log category '{given}' (known: {})",
+                            known.join(", ")
+                        ),
                     );
                 }
             }
@@ -457,14 +460,21 @@ pub unsafe fn do_step<M: Model>(
     step: f64,
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Fmi2Status {
-    call::<M>(c, "fmi2DoStep", mask::DO_STEP, |inst| inst.do_step(point, step))
+    call::<M>(c, "fmi2DoStep", mask::DO_STEP, |inst| {
+        inst.do_step(point, step)
+    })
 }
 
 /// Declared unsupported in the model description; bound so importers can load us.
 ///
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn unsupported<M: Model>(c: Fmi2Component, function: &str, allowed: u32, why: &str) -> Fmi2Status {
+pub unsafe fn unsupported<M: Model>(
+    c: Fmi2Component,
+    function: &str,
+    allowed: u32,
+    why: &str,
+) -> Fmi2Status {
     call::<M>(c, function, allowed, |inst| {
         inst.fail(function, &format!("not supported: {why}"))
     })
@@ -472,7 +482,11 @@ pub unsafe fn unsupported<M: Model>(c: Fmi2Component, function: &str, allowed: u
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
+pub unsafe fn get_status<M: Model>(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Fmi2Status,
+) -> Fmi2Status {
     const F: &str = "fmi2GetStatus";
     call::<M>(c, F, mask::GET_STATUS, |inst| {
         if value.is_null() {
@@ -499,7 +513,11 @@ pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fm
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+pub unsafe fn get_real_status<M: Model>(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut f64,
+) -> Fmi2Status {
     const F: &str = "fmi2GetRealStatus";
     call::<M>(c, F, mask::GET_STATUS, |inst| {
         if value.is_null() {
@@ -520,7 +538,11 @@ pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *m
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+pub unsafe fn get_integer_status<M: Model>(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut c_int,
+) -> Fmi2Status {
     const F: &str = "fmi2GetIntegerStatus";
     call::<M>(c, F, mask::GET_STATUS, |inst| {
         if value.is_null() {
@@ -536,7 +558,11 @@ pub unsafe fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value:
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     const F: &str = "fmi2GetBooleanStatus";
     call::<M>(c, F, mask::GET_STATUS, |inst| {
         if value.is_null() {
@@ -557,7 +583,11 @@ pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value:
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
+pub unsafe fn get_string_status<M: Model>(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     const F: &str = "fmi2GetStringStatus";
     call::<M>(c, F, mask::GET_STATUS, |inst| {
         if value.is_null() {
@@ -602,13 +632,15 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void)
 /// FMI 2.0 pointer rules.
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: *mut c_void) -> Fmi2Status {
     const F: &str = "fmi2SetFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| match snapshot_ref::<M>(state) {
-        Some(snap) if snap.guid == inst.description.guid => {
-            inst.restore(snap);
-            Status::Ok
+    call::<M>(c, F, mask::FMU_STATE, |inst| {
+        match snapshot_ref::<M>(state) {
+            Some(snap) if snap.guid == inst.description.guid => {
+                inst.restore(snap);
+                Status::Ok
+            }
+            Some(_) => inst.fail(F, "the FMU state belongs to another FMU"),
+            None => inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate"),
         }
-        Some(_) => inst.fail(F, "the FMU state belongs to another FMU"),
-        None => inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate"),
     })
 }
 
@@ -674,7 +706,10 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         if data.len() != size {
             return inst.fail(
                 F,
-                &format!("size {size} given, the serialized state has {} bytes", data.len()),
+                &format!(
+                    "size {size} given, the serialized state has {} bytes",
+                    data.len()
+                ),
             );
         }
         let Some(out) = slice_mut(bytes as *mut u8, size) else {
@@ -723,7 +758,9 @@ macro_rules! export_fmi2 {
             use super::*;
             use std::ffi::{c_char, c_int, c_void};
             use $crate::ffi as f;
-            use $crate::ffi::{Fmi2Boolean, Fmi2Component, Fmi2Status, Fmi2String, Fmi2ValueReference};
+            use $crate::ffi::{
+                Fmi2Boolean, Fmi2Component, Fmi2Status, Fmi2String, Fmi2ValueReference,
+            };
             use $crate::instance::mask;
             type M = $model;
 
@@ -746,19 +783,48 @@ macro_rules! export_fmi2 {
                 c"2.0".as_ptr()
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                cats: *const Fmi2String,
+            ) -> Fmi2Status {
                 f::set_debug_logging::<M>(c, on, n, cats)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Instantiate(name: Fmi2String, kind: c_int, guid: Fmi2String, resources: Fmi2String, functions: *const f::Fmi2CallbackFunctions, visible: Fmi2Boolean, logging_on: Fmi2Boolean) -> Fmi2Component {
-                f::instantiate::<M>(description, name, kind, guid, resources, functions, visible, logging_on)
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: Fmi2String,
+                kind: c_int,
+                guid: Fmi2String,
+                resources: Fmi2String,
+                functions: *const f::Fmi2CallbackFunctions,
+                visible: Fmi2Boolean,
+                logging_on: Fmi2Boolean,
+            ) -> Fmi2Component {
+                f::instantiate::<M>(
+                    description,
+                    name,
+                    kind,
+                    guid,
+                    resources,
+                    functions,
+                    visible,
+                    logging_on,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
                 f::free_instance::<M>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: Fmi2Component, tol_defined: Fmi2Boolean, tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tol_defined: Fmi2Boolean,
+                tol: f64,
+                start: f64,
+                stop_defined: Fmi2Boolean,
+                stop: f64,
+            ) -> Fmi2Status {
                 f::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop)
             }
             #[no_mangle]
@@ -778,99 +844,227 @@ macro_rules! export_fmi2 {
                 f::reset::<M>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut f64,
+            ) -> Fmi2Status {
                 f::get_real::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut c_int) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut c_int,
+            ) -> Fmi2Status {
                 f::get_integer::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 f::get_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 f::get_string::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const f64,
+            ) -> Fmi2Status {
                 f::set_real::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const c_int) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const c_int,
+            ) -> Fmi2Status {
                 f::set_integer::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Boolean,
+            ) -> Fmi2Status {
                 f::set_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2String,
+            ) -> Fmi2Status {
                 f::set_string::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, s: *mut *mut c_void) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: Fmi2Component,
+                s: *mut *mut c_void,
+            ) -> Fmi2Status {
                 f::get_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: *mut c_void) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: Fmi2Component,
+                s: *mut c_void,
+            ) -> Fmi2Status {
                 f::set_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut *mut c_void) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: Fmi2Component,
+                s: *mut *mut c_void,
+            ) -> Fmi2Status {
                 f::free_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: *mut c_void, size: *mut usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                s: *mut c_void,
+                size: *mut usize,
+            ) -> Fmi2Status {
                 f::serialized_fmu_state_size::<M>(c, s, size)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, s: *mut c_void, bytes: *mut c_char, size: usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                s: *mut c_void,
+                bytes: *mut c_char,
+                size: usize,
+            ) -> Fmi2Status {
                 f::serialize_fmu_state::<M>(c, s, bytes, size)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const c_char, size: usize, s: *mut *mut c_void) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                bytes: *const c_char,
+                size: usize,
+                s: *mut *mut c_void,
+            ) -> Fmi2Status {
                 f::deserialize_fmu_state::<M>(c, bytes, size, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: Fmi2Component, _u: *const Fmi2ValueReference, _nu: usize, _k: *const Fmi2ValueReference, _nk: usize, _dk: *const f64, _du: *mut f64) -> Fmi2Status {
-                f::unsupported::<M>(c, "fmi2GetDirectionalDerivative", mask::DIRECTIONAL_DERIVATIVE, "providesDirectionalDerivative is false")
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: Fmi2Component,
+                _u: *const Fmi2ValueReference,
+                _nu: usize,
+                _k: *const Fmi2ValueReference,
+                _nk: usize,
+                _dk: *const f64,
+                _du: *mut f64,
+            ) -> Fmi2Status {
+                f::unsupported::<M>(
+                    c,
+                    "fmi2GetDirectionalDerivative",
+                    mask::DIRECTIONAL_DERIVATIVE,
+                    "providesDirectionalDerivative is false",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _order: *const c_int, _v: *const f64) -> Fmi2Status {
-                f::unsupported::<M>(c, "fmi2SetRealInputDerivatives", mask::SET_INPUT_DERIVATIVES, "canInterpolateInputs is false")
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _order: *const c_int,
+                _v: *const f64,
+            ) -> Fmi2Status {
+                f::unsupported::<M>(
+                    c,
+                    "fmi2SetRealInputDerivatives",
+                    mask::SET_INPUT_DERIVATIVES,
+                    "canInterpolateInputs is false",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: Fmi2Component, _vr: *const Fmi2ValueReference, _n: usize, _order: *const c_int, _v: *mut f64) -> Fmi2Status {
-                f::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", mask::GET_OUTPUT_DERIVATIVES, "maxOutputDerivativeOrder is 0")
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _order: *const c_int,
+                _v: *mut f64,
+            ) -> Fmi2Status {
+                f::unsupported::<M>(
+                    c,
+                    "fmi2GetRealOutputDerivatives",
+                    mask::GET_OUTPUT_DERIVATIVES,
+                    "maxOutputDerivativeOrder is 0",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_prior: Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Fmi2Component,
+                t: f64,
+                h: f64,
+                no_prior: Fmi2Boolean,
+            ) -> Fmi2Status {
                 f::do_step::<M>(c, t, h, no_prior)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                f::unsupported::<M>(c, "fmi2CancelStep", mask::CANCEL_STEP, "steps are never asynchronous")
+                f::unsupported::<M>(
+                    c,
+                    "fmi2CancelStep",
+                    mask::CANCEL_STEP,
+                    "steps are never asynchronous",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2Status) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut Fmi2Status,
+            ) -> Fmi2Status {
                 f::get_status::<M>(c, kind, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, v: *mut f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut f64,
+            ) -> Fmi2Status {
                 f::get_real_status::<M>(c, kind, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, v: *mut c_int) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> Fmi2Status {
                 f::get_integer_status::<M>(c, kind, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 f::get_boolean_status::<M>(c, kind, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 f::get_string_status::<M>(c, kind, v)
             }
         }

@@ -4,7 +4,7 @@
 use crate::description::Description;
 use crate::logger::{Category, Logger};
 use crate::state::{Reader, Writer, FORMAT_VERSION, MAGIC};
-use crate::variables::{Store, VarType, Values, Variable};
+use crate::variables::{Store, Values, VarType, Variable};
 use crate::{Failure, Model, ModelError};
 
 /// The states of the FMI 2.0 Co-Simulation state machine (spec 4.2.4), as bits so
@@ -204,8 +204,10 @@ impl<M: Model> Instance<M> {
     fn model_failure(&mut self, function: &str, e: ModelError) -> Status {
         match e.failure {
             Failure::Discard => {
-                self.logger
-                    .log(Category::StatusDiscard, &format!("{function}: {}", e.message));
+                self.logger.log(
+                    Category::StatusDiscard,
+                    &format!("{function}: {}", e.message),
+                );
                 Status::Discard
             }
             Failure::Error => self.fail(function, &e.message),
@@ -221,7 +223,10 @@ impl<M: Model> Instance<M> {
         const F: &str = "fmi2SetupExperiment";
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && tol > 0.0) {
-                return self.fail(F, &format!("tolerance {tol} is not a positive finite number"));
+                return self.fail(
+                    F,
+                    &format!("tolerance {tol} is not a positive finite number"),
+                );
             }
         }
         if !start_time.is_finite() {
@@ -231,7 +236,9 @@ impl<M: Model> Instance<M> {
             if !(stop.is_finite() && stop >= start_time) {
                 return self.fail(
                     F,
-                    &format!("stopTime {stop} is not a finite time at or after startTime {start_time}"),
+                    &format!(
+                        "stopTime {stop} is not a finite time at or after startTime {start_time}"
+                    ),
                 );
             }
         }
@@ -319,7 +326,12 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn lookup(&mut self, function: &str, store: Store, vr: u32) -> Result<&'static Variable, Status> {
+    fn lookup(
+        &mut self,
+        function: &str,
+        store: Store,
+        vr: u32,
+    ) -> Result<&'static Variable, Status> {
         match self.description.variable(store, vr) {
             Some(v) => Ok(v),
             None => Err(self.fail(
@@ -454,7 +466,11 @@ impl<M: Model> Instance<M> {
                         .collect();
                     return self.fail(
                         F,
-                        &format!("{} = {x} is not an item of {t} ({})", v.name, items.join(", ")),
+                        &format!(
+                            "{} = {x} is not an item of {t} ({})",
+                            v.name,
+                            items.join(", ")
+                        ),
                     );
                 }
             }
@@ -492,7 +508,10 @@ impl<M: Model> Instance<M> {
     pub fn do_step(&mut self, point: f64, step: f64) -> Status {
         const F: &str = "fmi2DoStep";
         if !point.is_finite() {
-            return self.fail(F, &format!("currentCommunicationPoint {point} is not finite"));
+            return self.fail(
+                F,
+                &format!("currentCommunicationPoint {point} is not finite"),
+            );
         }
         if !(step.is_finite() && step > 0.0) {
             return self.fail(
@@ -648,26 +667,42 @@ impl<M: Model> Instance<M> {
         let mut values = start.clone();
         let n = r.u64()?;
         if n != start.reals.len() as u64 {
-            return Err(format!("state has {n} Reals, this FMU {}", start.reals.len()));
+            return Err(format!(
+                "state has {n} Reals, this FMU {}",
+                start.reals.len()
+            ));
         }
         r.f64_into(&mut values.reals)?;
         let n = r.u64()?;
         if n != start.integers.len() as u64 {
-            return Err(format!("state has {n} Integers, this FMU {}", start.integers.len()));
+            return Err(format!(
+                "state has {n} Integers, this FMU {}",
+                start.integers.len()
+            ));
         }
         for x in values.integers.iter_mut() {
             *x = r.i32()?;
         }
         let n = r.u64()?;
         if n != start.booleans.len() as u64 {
-            return Err(format!("state has {n} Booleans, this FMU {}", start.booleans.len()));
+            return Err(format!(
+                "state has {n} Booleans, this FMU {}",
+                start.booleans.len()
+            ));
         }
         for x in values.booleans.iter_mut() {
             *x = r.bool()?;
         }
         let model_bytes = r.bytes()?;
         r.finish()?;
+        // The model's configuration follows from the parameters, which are among the
+        // values: rebuild it, then load the dynamic state over it.
         let mut model = M::new();
+        if !matches!(state, FmuState::Instantiated | FmuState::InitializationMode) {
+            model
+                .initialize(start_time, &values, &Logger::silent())
+                .map_err(|e| format!("its parameters are refused: {}", e.message))?;
+        }
         let mut mr = Reader::new(model_bytes);
         model.load_state(&mut mr)?;
         mr.finish()?;

@@ -122,7 +122,11 @@ impl Variable {
     pub fn boolean(name: impl Into<String>, value_reference: u32) -> Self {
         Self::new(name, value_reference, VarType::Boolean).variability(Variability::Discrete)
     }
-    pub fn enumeration(name: impl Into<String>, value_reference: u32, type_name: &'static str) -> Self {
+    pub fn enumeration(
+        name: impl Into<String>,
+        value_reference: u32,
+        type_name: &'static str,
+    ) -> Self {
         Self::new(name, value_reference, VarType::Enumeration(type_name))
             .variability(Variability::Discrete)
     }

@@ -1,8 +1,8 @@
 //! modelDescription.xml, generated from the model definition, and its GUID.
 
 use crate::description::ModelDefinition;
-use crate::variables::{Causality, Initial, Start, VarType, Variability};
 use crate::logger::Category;
+use crate::variables::{Causality, Initial, Start, VarType, Variability};
 use std::fmt::Write;
 
 /// Escapes text for an XML attribute value.
@@ -100,7 +100,10 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
     if let Some(d) = date_time {
         let _ = write!(w, r#" generationDateAndTime="{}""#, escape(d));
     }
-    let _ = writeln!(w, r#" variableNamingConvention="structured" numberOfEventIndicators="0">"#);
+    let _ = writeln!(
+        w,
+        r#" variableNamingConvention="structured" numberOfEventIndicators="0">"#
+    );
     let _ = writeln!(
         w,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
@@ -228,7 +231,11 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
                 let _ = writeln!(w, "      <Boolean{start}/>");
             }
             VarType::Enumeration(t) => {
-                let _ = writeln!(w, r#"      <Enumeration declaredType="{}"{start}/>"#, escape(t));
+                let _ = writeln!(
+                    w,
+                    r#"      <Enumeration declaredType="{}"{start}/>"#,
+                    escape(t)
+                );
             }
         }
         let _ = writeln!(w, "    </ScalarVariable>");

@@ -113,7 +113,10 @@ fn odd_positive_integer(name: &'static str, v: f64) -> Result<(), InvalidParamet
     if v > 0.0 && v.fract() == 0.0 && v % 2.0 == 1.0 {
         Ok(())
     } else {
-        Err(bad(name, format!("must be an odd positive integer, got {v}")))
+        Err(bad(
+            name,
+            format!("must be an odd positive integer, got {v}"),
+        ))
     }
 }
 
@@ -198,9 +201,7 @@ impl ControllerConfig {
         non_negative("filter_time", self.filter_time)?;
         match self.detection {
             Detection::Acceleration(th) => th.iter().try_for_each(|&t| positive("threshold", t)),
-            Detection::Torque(th) => th
-                .iter()
-                .try_for_each(|&t| positive("torque_threshold", t)),
+            Detection::Torque(th) => th.iter().try_for_each(|&t| positive("torque_threshold", t)),
         }
     }
 }

@@ -269,9 +269,11 @@ impl Controller {
                 let st = soed.advance(&st, &q, dt);
                 (EstimatorState::Soed(st), st.z1, st.z2)
             }
-            (VelocitySource::Soed(_), _) => {
-                (EstimatorState::Soed(Soed::start(&q)), Vec3::zeros(), Vec3::zeros())
-            }
+            (VelocitySource::Soed(_), _) => (
+                EstimatorState::Soed(Soed::start(&q)),
+                Vec3::zeros(),
+                Vec3::zeros(),
+            ),
         };
         check(&qd, "velocity estimate")?;
         check(&qdd, "acceleration estimate")?;

@@ -107,8 +107,8 @@ impl Surface {
                         // (…)·ė with ė = 0; also avoids 0·∞ at e = 0.
                         continue;
                     }
-                    let v = -(k1 * a1 * abs_pow(ej, a1 - 1.0) + k2 * a2 * abs_pow(ej, a2 - 1.0))
-                        * edj;
+                    let v =
+                        -(k1 * a1 * abs_pow(ej, a1 - 1.0) + k2 * a2 * abs_pow(ej, a2 - 1.0)) * edj;
                     if !v.is_finite() {
                         return Err(ControlError::SurfaceSingular { joint: j });
                     }
@@ -161,10 +161,15 @@ mod tests {
     #[test]
     fn zero_at_origin() {
         for s in surfaces() {
-            assert_eq!(s.value(&Vec3::zeros(), &Vec3::zeros()), Vec3::zeros(), "{s:?}");
+            assert_eq!(
+                s.value(&Vec3::zeros(), &Vec3::zeros()),
+                Vec3::zeros(),
+                "{s:?}"
+            );
             // At the origin the equivalent acceleration is 0 (FTSM included: ė = 0).
             assert_eq!(
-                s.equivalent_error_accel(&Vec3::zeros(), &Vec3::zeros()).unwrap(),
+                s.equivalent_error_accel(&Vec3::zeros(), &Vec3::zeros())
+                    .unwrap(),
                 Vec3::zeros(),
                 "{s:?}"
             );

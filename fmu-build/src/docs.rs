@@ -1,0 +1,128 @@
+//! Documentation generated from the model definitions: the FMU's
+//! `documentation/index.html` and the README's parameter tables.
+
+use fmi2_export::xml::{escape, real_text};
+use fmi2_export::{Causality, Description, Start, VarType, Variable};
+
+fn causality(v: &Variable) -> &'static str {
+    match v.causality {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculated parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn type_name(v: &Variable) -> String {
+    match &v.ty {
+        VarType::Real { .. } => "Real".into(),
+        VarType::Integer => "Integer".into(),
+        VarType::Boolean => "Boolean".into(),
+        VarType::Enumeration(t) => format!("Enumeration {t}"),
+    }
+}
+
+fn unit(v: &Variable) -> &'static str {
+    match &v.ty {
+        VarType::Real { unit, .. } => unit.unwrap_or(""),
+        _ => "",
+    }
+}
+
+/// The start value as a user writes it (enumeration items by name).
+pub fn start_text(d: &Description, v: &Variable) -> String {
+    match (&v.ty, v.start) {
+        (VarType::Enumeration(t), Some(Start::Integer(x))) => d
+            .enumeration(t)
+            .and_then(|e| e.items.get((x - 1) as usize))
+            .map(|(n, _)| n.to_string())
+            .unwrap_or_else(|| x.to_string()),
+        (_, Some(Start::Real(x))) => real_text(x),
+        (_, Some(Start::Integer(x))) => x.to_string(),
+        (_, Some(Start::Boolean(x))) => x.to_string(),
+        (_, None) => String::new(),
+    }
+}
+
+/// documentation/index.html of an FMU.
+pub fn index_html(d: &Description) -> String {
+    let def = &d.definition;
+    let mut rows = String::new();
+    for v in &def.variables {
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(&v.name),
+            causality(v),
+            escape(&type_name(v)),
+            escape(unit(v)),
+            escape(&start_text(d, v)),
+            v.value_reference,
+            escape(&v.description)
+        ));
+    }
+    let mut enums = String::new();
+    for e in &def.enumerations {
+        enums.push_str(&format!(
+            "<h3>{}</h3><p>{}</p><ol>\n",
+            escape(e.name),
+            escape(e.description)
+        ));
+        for (name, desc) in &e.items {
+            enums.push_str(&format!(
+                "<li><code>{}</code>: {}</li>\n",
+                escape(name),
+                escape(desc)
+            ));
+        }
+        enums.push_str("</ol>\n");
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{name}</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left}}</style>
+</head><body>
+<h1>{name}</h1>
+<p>{description}</p>
+<p>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>, version {version}, license {license}.</p>
+<h2>Model</h2>
+{doc}
+<h2>Variables</h2>
+<table><tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>value reference</th><th>description</th></tr>
+{rows}</table>
+<h2>Enumerations</h2>
+{enums}
+</body></html>
+"#,
+        name = escape(def.model_name),
+        description = escape(def.description),
+        id = escape(def.model_identifier),
+        guid = escape(&d.guid),
+        version = escape(def.version),
+        license = escape(def.license),
+        doc = def.documentation_html,
+    )
+}
+
+/// A Markdown table of the parameters (for the README).
+pub fn parameter_table(d: &Description) -> String {
+    let mut out =
+        String::from("| parameter | type | unit | default | meaning |\n|---|---|---|---|---|\n");
+    for v in d
+        .definition
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            v.name,
+            type_name(v),
+            unit(v),
+            start_text(d, v),
+            v.description.replace('|', "\\|")
+        ));
+    }
+    out
+}

@@ -1,0 +1,192 @@
+//! Builds the FMUs' shared libraries, writes their model descriptions and
+//! documentation from the model definitions, packages the `.fmu` archives, and
+//! loads them again as an FMI 2.0 master would ([`master`]).
+
+pub mod docs;
+pub mod master;
+
+use fmi2_export::{Description, Model, ModelDefinition};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// One FMU of the project: which crate builds its binary and which model it exports.
+#[derive(Clone, Copy)]
+pub struct FmuSpec {
+    /// The cdylib crate.
+    pub crate_name: &'static str,
+    /// The file cargo writes for it (`lib<crate>.so`).
+    pub library_file: &'static str,
+    pub definition: fn() -> ModelDefinition,
+}
+
+impl FmuSpec {
+    pub fn description(&self) -> Description {
+        Description::new((self.definition)()).expect("model definitions are valid")
+    }
+    pub fn model_identifier(&self) -> &'static str {
+        (self.definition)().model_identifier
+    }
+}
+
+pub const PUMA560: FmuSpec = FmuSpec {
+    crate_name: "puma560-fmu",
+    library_file: "libpuma560_fmu.so",
+    definition: <fmu_models::Puma560Fmu as Model>::definition,
+};
+
+pub const ALL: [FmuSpec; 1] = [PUMA560];
+
+/// The workspace root (the folder of the top-level Cargo.toml).
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("fmu-build lives one level below the workspace root")
+        .to_path_buf()
+}
+
+/// Cargo's target directory.
+pub fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target"))
+}
+
+/// Where the packaged FMUs go.
+pub fn fmu_dir() -> PathBuf {
+    target_dir().join("fmu")
+}
+
+/// The packaged FMU of a model.
+pub fn fmu_path(spec: &FmuSpec) -> PathBuf {
+    fmu_dir().join(format!("{}.fmu", spec.model_identifier()))
+}
+
+/// Builds the cdylibs in release mode.
+pub fn build_libraries(specs: &[FmuSpec]) -> Result<(), String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(workspace_root())
+        .args(["build", "--release"]);
+    for s in specs {
+        cmd.args(["-p", s.crate_name]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build failed: {status}"));
+    }
+    Ok(())
+}
+
+/// The current time as xs:dateTime (UTC), or SOURCE_DATE_EPOCH for reproducible builds.
+pub fn date_time_now() -> String {
+    let secs = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.parse::<i64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs() as i64)
+                .unwrap_or(0)
+        });
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + (month <= 2) as i64;
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+/// The committed copy of a model description.
+pub fn committed_description_path(spec: &FmuSpec) -> PathBuf {
+    workspace_root()
+        .join("modelDescription")
+        .join(format!("{}.xml", spec.model_identifier()))
+}
+
+/// Writes `modelDescription/<id>.xml` from the definition (no generation date, so
+/// the file changes only when the interface does).
+pub fn write_committed_description(spec: &FmuSpec) -> Result<PathBuf, String> {
+    let path = committed_description_path(spec);
+    std::fs::create_dir_all(path.parent().expect("has a parent"))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, spec.description().xml)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
+}
+
+/// Fails when the committed model description differs from the one the code declares.
+pub fn check_committed_description(spec: &FmuSpec) -> Result<(), String> {
+    let path = committed_description_path(spec);
+    let committed = std::fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "{}: {e} (run `cargo run -p fmu-build -- --write-descriptions`)",
+            path.display()
+        )
+    })?;
+    let generated = spec.description().xml;
+    if committed != generated {
+        return Err(format!(
+            "{} is out of date with the variables declared in the code; run `cargo run -p fmu-build -- --write-descriptions` and commit it",
+            path.display()
+        ));
+    }
+    Ok(())
+}
+
+/// Packages one FMU from the built library: modelDescription.xml at the root,
+/// `binaries/linux64/<id>.so` and `documentation/index.html`.
+pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
+    let description = spec.description();
+    let id = spec.model_identifier();
+    let library = target_dir().join("release").join(spec.library_file);
+    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+    let xml = description.xml_with_date(&date_time_now());
+    let html = docs::index_html(&description);
+    let out = fmu_path(spec);
+    std::fs::create_dir_all(fmu_dir()).map_err(|e| format!("{}: {e}", fmu_dir().display()))?;
+    // Write to a temporary file and rename, so a reader never sees half an archive.
+    let partial = out.with_extension(format!("fmu.{}.partial", std::process::id()));
+    let file =
+        std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let entries: [(String, &[u8], u32); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+        (format!("binaries/linux64/{id}.so"), &binary, 0o755),
+        ("documentation/index.html".into(), html.as_bytes(), 0o644),
+    ];
+    for (name, data, mode) in entries {
+        zip.start_file(name.as_str(), options.unix_permissions(mode))
+            .map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(data).map_err(|e| format!("{name}: {e}"))?;
+    }
+    zip.finish()
+        .map_err(|e| format!("{}: {e}", partial.display()))?;
+    std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out)
+}
+
+/// Builds and packages every FMU; returns their paths.
+pub fn build_all() -> Result<Vec<PathBuf>, String> {
+    build_libraries(&ALL)?;
+    ALL.iter().map(package).collect()
+}
+
+/// For tests: builds and packages the FMUs once per test process.
+pub fn ensure_packaged() -> &'static [PathBuf] {
+    static BUILT: std::sync::OnceLock<Vec<PathBuf>> = std::sync::OnceLock::new();
+    BUILT.get_or_init(|| build_all().unwrap_or_else(|e| panic!("building the FMUs failed: {e}")))
+}

@@ -1,0 +1,719 @@
+//! A small FMI 2.0 Co-Simulation master: unzips a `.fmu`, reads its
+//! modelDescription.xml, dlopens its binary and calls it through the C ABI, as any
+//! importer would. The tests, the study runner and the benchmarks use it.
+
+use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
+use std::collections::HashMap;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+type Component = *mut c_void;
+type Vr = u32;
+
+/// The C functions of an FMI 2.0 Co-Simulation binary.
+#[allow(non_snake_case)]
+pub struct Functions {
+    pub fmi2GetTypesPlatform: unsafe extern "C" fn() -> *const c_char,
+    pub fmi2GetVersion: unsafe extern "C" fn() -> *const c_char,
+    pub fmi2SetDebugLogging:
+        unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Fmi2Status,
+    pub fmi2Instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const Fmi2CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> Component,
+    pub fmi2FreeInstance: unsafe extern "C" fn(Component),
+    pub fmi2SetupExperiment:
+        unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Fmi2Status,
+    pub fmi2EnterInitializationMode: unsafe extern "C" fn(Component) -> Fmi2Status,
+    pub fmi2ExitInitializationMode: unsafe extern "C" fn(Component) -> Fmi2Status,
+    pub fmi2Terminate: unsafe extern "C" fn(Component) -> Fmi2Status,
+    pub fmi2Reset: unsafe extern "C" fn(Component) -> Fmi2Status,
+    pub fmi2GetReal: unsafe extern "C" fn(Component, *const Vr, usize, *mut f64) -> Fmi2Status,
+    pub fmi2GetInteger: unsafe extern "C" fn(Component, *const Vr, usize, *mut c_int) -> Fmi2Status,
+    pub fmi2GetBoolean: unsafe extern "C" fn(Component, *const Vr, usize, *mut c_int) -> Fmi2Status,
+    pub fmi2GetString:
+        unsafe extern "C" fn(Component, *const Vr, usize, *mut *const c_char) -> Fmi2Status,
+    pub fmi2SetReal: unsafe extern "C" fn(Component, *const Vr, usize, *const f64) -> Fmi2Status,
+    pub fmi2SetInteger:
+        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int) -> Fmi2Status,
+    pub fmi2SetBoolean:
+        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int) -> Fmi2Status,
+    pub fmi2SetString:
+        unsafe extern "C" fn(Component, *const Vr, usize, *const *const c_char) -> Fmi2Status,
+    pub fmi2GetFMUstate: unsafe extern "C" fn(Component, *mut *mut c_void) -> Fmi2Status,
+    pub fmi2SetFMUstate: unsafe extern "C" fn(Component, *mut c_void) -> Fmi2Status,
+    pub fmi2FreeFMUstate: unsafe extern "C" fn(Component, *mut *mut c_void) -> Fmi2Status,
+    pub fmi2SerializedFMUstateSize:
+        unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> Fmi2Status,
+    pub fmi2SerializeFMUstate:
+        unsafe extern "C" fn(Component, *mut c_void, *mut c_char, usize) -> Fmi2Status,
+    pub fmi2DeSerializeFMUstate:
+        unsafe extern "C" fn(Component, *const c_char, usize, *mut *mut c_void) -> Fmi2Status,
+    pub fmi2GetDirectionalDerivative: unsafe extern "C" fn(
+        Component,
+        *const Vr,
+        usize,
+        *const Vr,
+        usize,
+        *const f64,
+        *mut f64,
+    ) -> Fmi2Status,
+    pub fmi2SetRealInputDerivatives:
+        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *const f64) -> Fmi2Status,
+    pub fmi2GetRealOutputDerivatives:
+        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *mut f64) -> Fmi2Status,
+    pub fmi2DoStep: unsafe extern "C" fn(Component, f64, f64, c_int) -> Fmi2Status,
+    pub fmi2CancelStep: unsafe extern "C" fn(Component) -> Fmi2Status,
+    pub fmi2GetStatus: unsafe extern "C" fn(Component, c_int, *mut Fmi2Status) -> Fmi2Status,
+    pub fmi2GetRealStatus: unsafe extern "C" fn(Component, c_int, *mut f64) -> Fmi2Status,
+    pub fmi2GetIntegerStatus: unsafe extern "C" fn(Component, c_int, *mut c_int) -> Fmi2Status,
+    pub fmi2GetBooleanStatus: unsafe extern "C" fn(Component, c_int, *mut c_int) -> Fmi2Status,
+    pub fmi2GetStringStatus:
+        unsafe extern "C" fn(Component, c_int, *mut *const c_char) -> Fmi2Status,
+}
+
+/// The names of all FMI 2.0 Co-Simulation functions.
+pub const FUNCTION_NAMES: [&str; 34] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// The type family of a variable in the model description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration,
+}
+
+#[derive(Clone, Debug)]
+pub struct VariableInfo {
+    pub value_reference: Vr,
+    pub kind: Kind,
+    pub causality: String,
+    /// For enumerations: the declared type's name.
+    pub declared_type: Option<String>,
+}
+
+/// What the master reads from modelDescription.xml.
+#[derive(Clone, Debug, Default)]
+pub struct ModelInfo {
+    pub model_identifier: String,
+    pub guid: String,
+    pub variables: HashMap<String, VariableInfo>,
+    /// Enumeration type -> item name -> value.
+    pub enumerations: HashMap<String, HashMap<String, i32>>,
+    pub xml: String,
+}
+
+fn attribute(tag: &str, name: &str) -> Option<String> {
+    let key = format!(" {name}=\"");
+    let start = tag.find(&key)? + key.len();
+    let end = tag[start..].find('"')? + start;
+    Some(
+        tag[start..end]
+            .replace("&lt;", "<")
+            .replace("&gt;", ">")
+            .replace("&quot;", "\"")
+            .replace("&apos;", "'")
+            .replace("&#10;", "\n")
+            .replace("&amp;", "&"),
+    )
+}
+
+impl ModelInfo {
+    /// Reads the parts of a model description a master needs (a scanner for the
+    /// attribute-only elements of FMI 2.0, not a general XML parser).
+    pub fn parse(xml: &str) -> Result<ModelInfo, String> {
+        let root = xml
+            .find("<fmiModelDescription")
+            .map(|i| &xml[i..])
+            .ok_or("no fmiModelDescription element")?;
+        let root_tag = &root[..root.find('>').ok_or("unterminated root element")?];
+        let guid = attribute(root_tag, "guid").ok_or("no guid")?;
+        let cs = xml.find("<CoSimulation").ok_or("no CoSimulation element")?;
+        let cs_tag = &xml[cs..cs + xml[cs..].find('>').ok_or("bad CoSimulation")?];
+        let model_identifier = attribute(cs_tag, "modelIdentifier").ok_or("no modelIdentifier")?;
+        let mut enumerations = HashMap::new();
+        for chunk in xml.split("<SimpleType").skip(1) {
+            let tag = &chunk[..chunk.find('>').unwrap_or(chunk.len())];
+            let name = attribute(tag, "name").ok_or("SimpleType without name")?;
+            let body = &chunk[..chunk.find("</SimpleType>").unwrap_or(chunk.len())];
+            let mut items = HashMap::new();
+            for item in body.split("<Item").skip(1) {
+                let t = &item[..item.find('>').unwrap_or(item.len())];
+                let n = attribute(t, "name").ok_or("Item without name")?;
+                let v = attribute(t, "value")
+                    .and_then(|v| v.parse().ok())
+                    .ok_or("Item without value")?;
+                items.insert(n, v);
+            }
+            enumerations.insert(name, items);
+        }
+        let mut variables = HashMap::new();
+        for chunk in xml.split("<ScalarVariable").skip(1) {
+            let tag = &chunk[..chunk.find('>').ok_or("unterminated ScalarVariable")?];
+            let name = attribute(tag, "name").ok_or("ScalarVariable without name")?;
+            let value_reference = attribute(tag, "valueReference")
+                .and_then(|v| v.parse().ok())
+                .ok_or("ScalarVariable without valueReference")?;
+            let causality = attribute(tag, "causality").unwrap_or_else(|| "local".into());
+            let body = &chunk[tag.len()..];
+            let element = body.trim_start_matches(['>', '\n', ' ', '\r', '\t', '/']);
+            let (kind, declared_type) = if element.starts_with("<Real") {
+                (Kind::Real, None)
+            } else if element.starts_with("<Integer") {
+                (Kind::Integer, None)
+            } else if element.starts_with("<Boolean") {
+                (Kind::Boolean, None)
+            } else if element.starts_with("<Enumeration") {
+                let t = &element[..element.find('>').unwrap_or(element.len())];
+                (Kind::Enumeration, attribute(t, "declaredType"))
+            } else {
+                return Err(format!("variable {name}: unsupported type element"));
+            };
+            variables.insert(
+                name,
+                VariableInfo {
+                    value_reference,
+                    kind,
+                    causality,
+                    declared_type,
+                },
+            );
+        }
+        Ok(ModelInfo {
+            model_identifier,
+            guid,
+            variables,
+            enumerations,
+            xml: xml.to_string(),
+        })
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&VariableInfo, String> {
+        self.variables
+            .get(name)
+            .ok_or_else(|| format!("{}: no variable named {name}", self.model_identifier))
+    }
+
+    pub fn vr(&self, name: &str) -> Result<Vr, String> {
+        Ok(self.variable(name)?.value_reference)
+    }
+
+    /// Value references of `name[1]`, `name[2]`, `name[3]`.
+    pub fn vr3(&self, name: &str) -> Result<[Vr; 3], String> {
+        Ok([
+            self.vr(&format!("{name}[1]"))?,
+            self.vr(&format!("{name}[2]"))?,
+            self.vr(&format!("{name}[3]"))?,
+        ])
+    }
+
+    /// The value of enumeration item `item` for variable `name`.
+    pub fn enum_value(&self, name: &str, item: &str) -> Result<i32, String> {
+        let v = self.variable(name)?;
+        let t = v
+            .declared_type
+            .as_deref()
+            .ok_or_else(|| format!("{name} is not an enumeration"))?;
+        self.enumerations
+            .get(t)
+            .and_then(|items| items.get(item).copied())
+            .ok_or_else(|| format!("{item} is not an item of {t}"))
+    }
+}
+
+/// A loaded FMU: the extracted archive, its description and its binary.
+pub struct Fmu {
+    pub info: ModelInfo,
+    pub dir: PathBuf,
+    handle: *mut c_void,
+    pub functions: Functions,
+}
+
+// SAFETY: the library handle and function pointers may be used from any thread;
+// instances are not shared between threads by this master.
+unsafe impl Send for Fmu {}
+unsafe impl Sync for Fmu {}
+
+fn unique_dir(stem: &str) -> PathBuf {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    std::env::temp_dir().join(format!(
+        "fmu-{stem}-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+impl Fmu {
+    /// Unzips `path` into a fresh temporary folder and loads its linux64 binary.
+    pub fn load(path: &Path) -> Result<Fmu, String> {
+        let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut archive =
+            zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
+        let dir = unique_dir(stem);
+        archive
+            .extract(&dir)
+            .map_err(|e| format!("extracting {}: {e}", path.display()))?;
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
+            .map_err(|e| format!("modelDescription.xml: {e}"))?;
+        let info = ModelInfo::parse(&xml)?;
+        let binary = dir
+            .join("binaries/linux64")
+            .join(format!("{}.so", info.model_identifier));
+        let c_path =
+            CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
+        // SAFETY: loading a shared library runs its initializers; ours have none.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            // SAFETY: dlerror returns a static C string or null.
+            let err = unsafe { libc::dlerror() };
+            let msg = if err.is_null() {
+                "unknown error".into()
+            } else {
+                unsafe { CStr::from_ptr(err) }
+                    .to_string_lossy()
+                    .into_owned()
+            };
+            return Err(format!("dlopen {}: {msg}", binary.display()));
+        }
+        let functions = unsafe { Self::bind(handle)? };
+        Ok(Fmu {
+            info,
+            dir,
+            handle,
+            functions,
+        })
+    }
+
+    unsafe fn bind(handle: *mut c_void) -> Result<Functions, String> {
+        let sym = |name: &str| -> Result<*mut c_void, String> {
+            let c = CString::new(name).expect("no NUL in names");
+            let p = libc::dlsym(handle, c.as_ptr());
+            if p.is_null() {
+                Err(format!("the binary does not export {name}"))
+            } else {
+                Ok(p)
+            }
+        };
+        macro_rules! bind {
+            ($($name:ident),* $(,)?) => {
+                Functions { $($name: std::mem::transmute::<*mut c_void, _>(sym(stringify!($name))?),)* }
+            };
+        }
+        Ok(bind!(
+            fmi2GetTypesPlatform,
+            fmi2GetVersion,
+            fmi2SetDebugLogging,
+            fmi2Instantiate,
+            fmi2FreeInstance,
+            fmi2SetupExperiment,
+            fmi2EnterInitializationMode,
+            fmi2ExitInitializationMode,
+            fmi2Terminate,
+            fmi2Reset,
+            fmi2GetReal,
+            fmi2GetInteger,
+            fmi2GetBoolean,
+            fmi2GetString,
+            fmi2SetReal,
+            fmi2SetInteger,
+            fmi2SetBoolean,
+            fmi2SetString,
+            fmi2GetFMUstate,
+            fmi2SetFMUstate,
+            fmi2FreeFMUstate,
+            fmi2SerializedFMUstateSize,
+            fmi2SerializeFMUstate,
+            fmi2DeSerializeFMUstate,
+            fmi2GetDirectionalDerivative,
+            fmi2SetRealInputDerivatives,
+            fmi2GetRealOutputDerivatives,
+            fmi2DoStep,
+            fmi2CancelStep,
+            fmi2GetStatus,
+            fmi2GetRealStatus,
+            fmi2GetIntegerStatus,
+            fmi2GetBooleanStatus,
+            fmi2GetStringStatus,
+        ))
+    }
+
+    /// The resource location an importer passes: a percent-encoded file URI.
+    pub fn resource_uri(&self) -> String {
+        let path = self.dir.join("resources");
+        let mut uri = String::from("file://");
+        for b in path.to_string_lossy().bytes() {
+            if b.is_ascii_alphanumeric() || b"/-_.~".contains(&b) {
+                uri.push(b as char);
+            } else {
+                uri.push_str(&format!("%{b:02X}"));
+            }
+        }
+        uri
+    }
+
+    /// Instantiates with the FMU's own GUID.
+    pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance<'_>, String> {
+        self.instantiate_with(
+            name,
+            1,
+            &self.info.guid.clone(),
+            Some(&self.resource_uri()),
+            logging_on,
+        )
+    }
+
+    /// Instantiates with the given arguments (for tests of refusals).
+    pub fn instantiate_with(
+        &self,
+        name: &str,
+        fmu_type: c_int,
+        guid: &str,
+        resource_uri: Option<&str>,
+        logging_on: bool,
+    ) -> Result<Instance<'_>, String> {
+        let log = Box::new(LogSink::default());
+        let callbacks = Box::new(Fmi2CallbackFunctions {
+            // SAFETY: on the C ABIs we target, a callee with the fixed arguments of a
+            // variadic signature can be called through it (fmpy's ctypes callback does
+            // the same).
+            logger: Some(unsafe {
+                std::mem::transmute::<
+                    unsafe extern "C" fn(
+                        *mut c_void,
+                        *const c_char,
+                        c_int,
+                        *const c_char,
+                        *const c_char,
+                    ),
+                    Fmi2CallbackLogger,
+                >(log_message)
+            }),
+            allocate_memory: Some(libc_calloc),
+            free_memory: Some(libc_free),
+            step_finished: None,
+            component_environment: &*log as *const LogSink as *mut c_void,
+        });
+        let c_name = CString::new(name).map_err(|e| e.to_string())?;
+        let c_guid = CString::new(guid).map_err(|e| e.to_string())?;
+        let c_uri = resource_uri.map(|u| CString::new(u).expect("no NUL"));
+        let c = unsafe {
+            (self.functions.fmi2Instantiate)(
+                c_name.as_ptr(),
+                fmu_type,
+                c_guid.as_ptr(),
+                c_uri.as_ref().map_or(std::ptr::null(), |u| u.as_ptr()),
+                &*callbacks,
+                0,
+                logging_on as c_int,
+            )
+        };
+        if c.is_null() {
+            return Err(format!(
+                "fmi2Instantiate returned NULL: {}",
+                log.messages().join("; ")
+            ));
+        }
+        Ok(Instance {
+            fmu: self,
+            component: c,
+            log,
+            _callbacks: callbacks,
+        })
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // The library stays loaded: a process may still hold states of it, and
+        // unloading Rust libraries with thread-locals is not reliably safe.
+        let _ = self.handle;
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+unsafe extern "C" fn libc_calloc(n: usize, size: usize) -> *mut c_void {
+    libc::calloc(n, size)
+}
+unsafe extern "C" fn libc_free(p: *mut c_void) {
+    libc::free(p)
+}
+
+/// Collects what an instance logs.
+#[derive(Default)]
+pub struct LogSink {
+    entries: Mutex<Vec<(i32, String, String)>>,
+    /// Echo to stderr as messages arrive.
+    pub echo: bool,
+}
+
+impl LogSink {
+    /// The messages so far, as "category: message".
+    pub fn messages(&self) -> Vec<String> {
+        self.entries
+            .lock()
+            .map(|e| e.iter().map(|(_, c, m)| format!("{c}: {m}")).collect())
+            .unwrap_or_default()
+    }
+    pub fn clear(&self) {
+        if let Ok(mut e) = self.entries.lock() {
+            e.clear();
+        }
+    }
+}
+
+unsafe extern "C" fn log_message(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    if env.is_null() {
+        return;
+    }
+    let sink = &*(env as *const LogSink);
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            "<null>".to_string()
+        } else {
+            CStr::from_ptr(p).to_string_lossy().into_owned()
+        }
+    };
+    // The message is a printf format string without arguments.
+    let msg = text(message).replace("%%", "%");
+    let cat = text(category);
+    if sink.echo {
+        eprintln!("[{cat}] {msg}");
+    }
+    if let Ok(mut e) = sink.entries.lock() {
+        e.push((status, cat, msg));
+    }
+}
+
+/// An error status from a call, with what the FMU logged.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CallError {
+    pub status: Fmi2Status,
+    pub function: &'static str,
+    pub log: Vec<String>,
+}
+
+impl std::fmt::Display for CallError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} returned {:?}: {}",
+            self.function,
+            self.status,
+            self.log.join("; ")
+        )
+    }
+}
+
+impl std::error::Error for CallError {}
+
+/// One instance of a loaded FMU.
+pub struct Instance<'a> {
+    pub fmu: &'a Fmu,
+    pub component: *mut c_void,
+    pub log: Box<LogSink>,
+    _callbacks: Box<Fmi2CallbackFunctions>,
+}
+
+// SAFETY: an FMI instance may be used from another thread as long as calls are not
+// concurrent, which &mut self guarantees.
+unsafe impl Send for Instance<'_> {}
+
+macro_rules! check {
+    ($self:ident, $name:literal, $call:expr) => {{
+        let status = unsafe { $call };
+        if status == Fmi2Status::Ok || status == Fmi2Status::Warning {
+            Ok(())
+        } else {
+            Err(CallError {
+                status,
+                function: $name,
+                log: $self.log.messages(),
+            })
+        }
+    }};
+}
+
+impl Instance<'_> {
+    pub fn f(&self) -> &Functions {
+        &self.fmu.functions
+    }
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2SetupExperiment",
+            (self.f().fmi2SetupExperiment)(
+                self.component,
+                0,
+                0.0,
+                start,
+                stop.is_some() as c_int,
+                stop.unwrap_or(0.0)
+            )
+        )
+    }
+    pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2EnterInitializationMode",
+            (self.f().fmi2EnterInitializationMode)(self.component)
+        )
+    }
+    pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2ExitInitializationMode",
+            (self.f().fmi2ExitInitializationMode)(self.component)
+        )
+    }
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2DoStep",
+            (self.f().fmi2DoStep)(self.component, t, h, 1)
+        )
+    }
+    pub fn terminate(&mut self) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2Terminate",
+            (self.f().fmi2Terminate)(self.component)
+        )
+    }
+    pub fn reset(&mut self) -> Result<(), CallError> {
+        check!(self, "fmi2Reset", (self.f().fmi2Reset)(self.component))
+    }
+    pub fn set_real(&mut self, vr: &[Vr], v: &[f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2SetReal",
+            (self.f().fmi2SetReal)(self.component, vr.as_ptr(), vr.len(), v.as_ptr())
+        )
+    }
+    pub fn get_real(&mut self, vr: &[Vr], v: &mut [f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2GetReal",
+            (self.f().fmi2GetReal)(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
+        )
+    }
+    pub fn set_integer(&mut self, vr: &[Vr], v: &[i32]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2SetInteger",
+            (self.f().fmi2SetInteger)(self.component, vr.as_ptr(), vr.len(), v.as_ptr())
+        )
+    }
+    pub fn get_integer(&mut self, vr: &[Vr], v: &mut [i32]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2GetInteger",
+            (self.f().fmi2GetInteger)(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
+        )
+    }
+    pub fn set_boolean(&mut self, vr: &[Vr], v: &[bool]) -> Result<(), CallError> {
+        let ints: Vec<c_int> = v.iter().map(|b| *b as c_int).collect();
+        check!(
+            self,
+            "fmi2SetBoolean",
+            (self.f().fmi2SetBoolean)(self.component, vr.as_ptr(), vr.len(), ints.as_ptr())
+        )
+    }
+    pub fn get_boolean(&mut self, vr: &[Vr], v: &mut [bool]) -> Result<(), CallError> {
+        let mut ints = vec![0 as c_int; vr.len()];
+        check!(
+            self,
+            "fmi2GetBoolean",
+            (self.f().fmi2GetBoolean)(self.component, vr.as_ptr(), vr.len(), ints.as_mut_ptr())
+        )?;
+        for (o, i) in v.iter_mut().zip(ints) {
+            *o = i != 0;
+        }
+        Ok(())
+    }
+
+    /// Sets a parameter by name: a number for Reals and Integers, an item name for
+    /// enumerations, "true"/"false" for Booleans.
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let info = self.fmu.info.variable(name)?.clone();
+        let bad = |e: &dyn std::fmt::Display| format!("{name} = {value}: {e}");
+        let r = match info.kind {
+            Kind::Real => self.set_real(
+                &[info.value_reference],
+                &[value.parse::<f64>().map_err(|e| bad(&e))?],
+            ),
+            Kind::Integer => self.set_integer(
+                &[info.value_reference],
+                &[value.parse::<i32>().map_err(|e| bad(&e))?],
+            ),
+            Kind::Boolean => self.set_boolean(
+                &[info.value_reference],
+                &[value.parse::<bool>().map_err(|e| bad(&e))?],
+            ),
+            Kind::Enumeration => {
+                let v = self.fmu.info.enum_value(name, value)?;
+                self.set_integer(&[info.value_reference], &[v])
+            }
+        };
+        r.map_err(|e| e.to_string())
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        unsafe { (self.fmu.functions.fmi2FreeInstance)(self.component) };
+    }
+}
