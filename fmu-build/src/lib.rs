@@ -2,8 +2,10 @@
 //! documentation from the model definitions, packages the `.fmu` archives, and
 //! loads them again as an FMI 2.0 master would ([`master`]).
 
+pub mod closed_loop;
 pub mod docs;
 pub mod master;
+pub mod reference;
 
 use fmi2_export::{Description, Model, ModelDefinition};
 use std::io::Write;
@@ -35,7 +37,13 @@ pub const PUMA560: FmuSpec = FmuSpec {
     definition: <fmu_models::Puma560Fmu as Model>::definition,
 };
 
-pub const ALL: [FmuSpec; 1] = [PUMA560];
+pub const AFTC: FmuSpec = FmuSpec {
+    crate_name: "aftc-fmu",
+    library_file: "libaftc_fmu.so",
+    definition: <fmu_models::AftcFmu as Model>::definition,
+};
+
+pub const ALL: [FmuSpec; 2] = [PUMA560, AFTC];
 
 /// The workspace root (the folder of the top-level Cargo.toml).
 pub fn workspace_root() -> PathBuf {

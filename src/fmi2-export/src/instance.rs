@@ -695,6 +695,33 @@ impl<M: Model> Instance<M> {
         }
         let model_bytes = r.bytes()?;
         r.finish()?;
+        // Inputs and parameters are checked as fmi2SetReal/fmi2SetInteger check them,
+        // so that corrupted bytes are refused here and never reach the model.
+        for v in &self.description.definition.variables {
+            if v.is_computed() {
+                continue;
+            }
+            let vr = v.value_reference as usize;
+            match v.ty {
+                VarType::Real { min, max, .. } => {
+                    let x = values.reals[vr];
+                    if !x.is_finite() || min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                        return Err(format!("{} = {x} is not a valid value", v.name));
+                    }
+                }
+                VarType::Enumeration(t) => {
+                    let x = values.integers[vr];
+                    if !self
+                        .description
+                        .enumeration(t)
+                        .is_some_and(|e| e.contains(x))
+                    {
+                        return Err(format!("{} = {x} is not an item of {t}", v.name));
+                    }
+                }
+                VarType::Integer | VarType::Boolean => {}
+            }
+        }
         // The model's configuration follows from the parameters, which are among the
         // values: rebuild it, then load the dynamic state over it.
         let mut model = M::new();

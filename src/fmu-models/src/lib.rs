@@ -2,8 +2,10 @@
 //! they map onto the physics (`puma560`) and the control laws (`ftc`). No FMI code
 //! lives here; the cdylib crates only export these models.
 
+pub mod aftc;
 pub mod puma;
 
+pub use aftc::AftcFmu;
 pub use puma::Puma560Fmu;
 
 use fmi2_export::{Start, Unit, Variable};

@@ -17,7 +17,8 @@ pub enum Law {
     },
     /// Passive FTC (16)-(18): `u = u_eq + u_re`.
     Pftc,
-    /// Active FTC (35)-(37): `u = u_eq + u_TDE + u_re`, `u_TDE = −M H`.
+    /// Active FTC (35)-(37): `u = u_eq + u_TDE + u_re`, `u_TDE = −M H̄` (the filtered TDE
+    /// residual; `H̄ = H` when `filter_time = 0`).
     Aftc,
 }
 
@@ -145,7 +146,7 @@ impl ControllerConfig {
                     return Err(bad("l", format!("l/p must lie in (1, 2), got {l}/{p}")));
                 }
                 finite("phi", phi)?;
-                if !(phi > r) {
+                if phi <= r {
                     return Err(bad("phi", format!("must exceed l/p = {r}, got {phi}")));
                 }
                 non_negative("sigma1", sigma1)?;
@@ -160,7 +161,7 @@ impl ControllerConfig {
             }
             Surface::Ftsm { k1, a1, k2, a2 } => {
                 positive("ftsm_k1", k1)?;
-                if !(finite("ftsm_a1", a1)? >= 1.0) {
+                if finite("ftsm_a1", a1)? < 1.0 {
                     return Err(bad("ftsm_a1", format!("must be ≥ 1, got {a1}")));
                 }
                 positive("ftsm_k2", k2)?;

@@ -1,7 +1,7 @@
 //! The controller: one sampled update of CTC, PFTC or AFTC with TDE-based fault detection.
 
 use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
-use crate::estimator::{low_pass, BackwardDifferenceState, Soed, SoedState};
+use crate::estimator::{low_pass, BackwardDifferenceState, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
 use crate::reference::Reference;
 use std::fmt;
@@ -171,7 +171,7 @@ impl Controller {
     ///
     /// 1. **Estimator.** At the first sample (`state` not started, or started under another
     ///    velocity source, which is then treated as a fresh start of the whole state):
-    ///    SOED `z0 = q, z1 = z2 = 0`; BD history filled with `q`; so `q̇ = q̈ = 0` except
+    ///    SOED `z0 = q, z1 = q̇_ref, z2 = q̈_ref` (the reference as prior); BD history filled with `q`; so `q̇ = q̈ = 0` except
     ///    Measured, where `q̇ = meas.qd` and `q̈ = 0`. Afterwards: SOED advances (45) over `dt`
     ///    by one Euler step with the newest sample `x = q_k` and uses `z1` as `q̇`, `z2` as `q̈`;
     ///    BD `q̇ = (q_k − q_{k−1})/dt` (43) and `q̈` the second difference (44) (its
@@ -190,7 +190,9 @@ impl Controller {
     /// 6. **Command**, `τ = M a + b` with the commanded acceleration `a`:
     ///    CTC (51) `a = q̈_ref − Kp e − Kv ė`;
     ///    PFTC (16)-(18) `a = ë_eq + q̈_ref − v` (`u_eq` of (17) plus `u_re = −M v`);
-    ///    AFTC (35)-(37) `a = ë_eq + q̈_ref − H − v` (`u_TDE = −M H` with the *unfiltered* `H`).
+    ///    AFTC (35)-(37) `a = ë_eq + q̈_ref − H̄ − v` (`u_TDE = −M H̄`: the *filtered* residual
+    ///    of step 4, as Remark 8 filters the TDE against noise and chattering; with
+    ///    `filter_time = 0`, `H̄ = H` and this is (36) literally).
     ///    `ë_eq` is [`crate::Surface::equivalent_error_accel`], `v` is
     ///    [`crate::ReachingLaw::accel`]`(s_k, z_k)`. CTC reports `s` but uses neither.
     /// 7. **Detection (30)**: `fault_detected[i] = |x_i| > threshold_i` with `x = M H̄`
@@ -269,11 +271,17 @@ impl Controller {
                 let st = soed.advance(&st, &q, dt);
                 (EstimatorState::Soed(st), st.z1, st.z2)
             }
-            (VelocitySource::Soed(_), _) => (
-                EstimatorState::Soed(Soed::start(&q)),
-                Vec3::zeros(),
-                Vec3::zeros(),
-            ),
+            // Before any motion is seen, the best prior for the derivatives is the
+            // reference's: a run started on the reference then has no estimator
+            // transient, one started elsewhere converges as it would from zero.
+            (VelocitySource::Soed(_), _) => {
+                let st = SoedState {
+                    z0: q,
+                    z1: reference.qd,
+                    z2: reference.qdd,
+                };
+                (EstimatorState::Soed(st), st.z1, st.z2)
+            }
         };
         check(&qd, "velocity estimate")?;
         check(&qdd, "acceleration estimate")?;
@@ -295,12 +303,12 @@ impl Controller {
         check(&f, "model (singular inertia matrix)")?;
 
         // 4. TDE residual and its filtered version.
-        let (h, hbar) = match prev.and_then(|p| p.1.tde) {
+        let hbar = match prev.and_then(|p| p.1.tde) {
             Some(mem) => {
                 let h = qdd - mem.f - mem.minv_u;
-                (h, low_pass(&state.hbar, &h, dt, cfg.filter_time))
+                low_pass(&state.hbar, &h, dt, cfg.filter_time)
             }
-            None => (Vec3::zeros(), Vec3::zeros()),
+            None => Vec3::zeros(),
         };
 
         // 5. Super-twisting integral.
@@ -318,7 +326,7 @@ impl Controller {
             }
             Law::Aftc => {
                 cfg.surface.equivalent_error_accel(&e, &ed)? + reference.qdd
-                    - h
+                    - hbar
                     - cfg.reaching.accel(&s, &z)
             }
         };

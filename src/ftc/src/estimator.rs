@@ -58,6 +58,12 @@ impl Soed {
     /// Advances the state over one sampling interval `dt` with one explicit Euler step of (45),
     /// the input held at the newest sample `x` (= `x(t_k)`). The returned `z1`, `z2` are the
     /// estimates of `ẋ(t_k)`, `ẍ(t_k)`.
+    ///
+    /// Discrete behaviour (measured in the tests at `dt` = 1 ms): the step with the newest
+    /// sample predicts, `z0 ≈ x(t_k + dt)` and `z1 ≈ ẋ(t_k + 1.5 dt)`, so
+    /// `|z1 − ẋ(t_k)| ≈ 1.5 dt |ẍ|`; `z2` chatters by a few `λ3 dt`, so over-large gains hurt
+    /// (on smooth signals `|z2 − ẍ|` ≈ 0.017, 0.2, 1, 3 rad/s² for Levant's gains with
+    /// C = 6, 100, 500, 2000); and `|ż2| ≤ λ3` limits how fast `z2` follows an acceleration step.
     pub fn advance(&self, st: &SoedState, x: &Vec3, dt: f64) -> SoedState {
         let mut out = *st;
         for j in 0..3 {

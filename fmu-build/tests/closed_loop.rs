@@ -1,0 +1,146 @@
+//! The closed loop of both packaged FMUs, driven through their C ABI in the master
+//! order of the interface page, against the paper's claims for the default
+//! controller (AFTC, NFTSM, super-twisting, SOED) and against the direct Rust loop.
+
+use fmu_build::closed_loop::{run_direct, run_fmus, Scenario, Trace};
+use fmu_build::master::Fmu;
+use std::sync::OnceLock;
+
+fn fmus() -> &'static (Fmu, Fmu) {
+    static FMUS: OnceLock<(Fmu, Fmu)> = OnceLock::new();
+    FMUS.get_or_init(|| {
+        fmu_build::ensure_packaged();
+        let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).expect("load Puma560.fmu");
+        let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).expect("load Aftc.fmu");
+        (plant, ctrl)
+    })
+}
+
+fn run(s: &Scenario) -> Trace {
+    let (p, c) = fmus();
+    let t = run_fmus(p, c, s).expect("closed loop runs");
+    assert!(t.stopped.is_none(), "run stopped: {:?}", t.stopped);
+    t
+}
+
+fn paper1() -> Scenario {
+    Scenario::paper().plant("fault_scenario", "paper1").on_reference()
+}
+
+#[test]
+fn default_controller_tracks_and_isolates_fault_1() {
+    let t = run(&paper1());
+    let rmse = t.rmse(0.0);
+    println!("RMSE (rad) over 30 s, fault 1, start on the reference: {rmse:?}");
+    for (i, r) in rmse.iter().enumerate() {
+        assert!(*r < 1e-3, "link {} RMSE {r} >= 1e-3 rad", i + 1);
+    }
+    let before = t.first_detection(0.0);
+    let first = t.first_detection(10.0);
+    println!("first detections from t = 0: {before:?}, from t = 10 s: {first:?}");
+    let t1 = first[0].expect("fault on actuator 1 detected");
+    assert!((10.0..=10.05).contains(&t1), "actuator 1 detected at {t1} s, not within 50 ms of 10 s");
+    assert_eq!(before[0], Some(t1), "a detection on actuator 1 before the fault");
+    assert_eq!(before[1], None, "actuator 2 wrongly flagged");
+    assert_eq!(before[2], None, "actuator 3 wrongly flagged");
+}
+
+#[test]
+fn no_detection_in_a_fault_free_run() {
+    let t = run(&Scenario::paper().on_reference());
+    assert_eq!(t.first_detection(0.0), [None, None, None]);
+    let rmse = t.rmse(0.0);
+    assert!(rmse.iter().all(|r| *r < 1e-3), "RMSE {rmse:?}");
+}
+
+/// The thresholds: the largest healthy torque residual of a fault-free run (the
+/// paper's Fig. 2 reading) times a margin of 1.5, rounded up to a whole N.m. This run
+/// is the record of how the defaults were chosen; it fails if the model or the
+/// controller changes the healthy residual enough to make them stale.
+#[test]
+fn default_thresholds_come_from_the_healthy_residual() {
+    let t = run(&Scenario::paper().on_reference());
+    let (torque, accel) = t.max_residuals(0.0, f64::INFINITY);
+    println!("healthy residual maxima: torque {torque:?} N.m, acceleration {accel:?} rad/s2");
+    let chosen = fmu_models::aftc::DEFAULT_TORQUE_THRESHOLD;
+    let chosen_accel = fmu_models::aftc::DEFAULT_THRESHOLD;
+    for i in 0..3 {
+        let expect = (1.5 * torque[i]).ceil();
+        assert_eq!(chosen[i], expect, "torque_threshold[{}]: 1.5 x {} rounded up", i + 1, torque[i]);
+        let expect = (1.5 * accel[i]).ceil();
+        assert_eq!(chosen_accel[i], expect, "threshold[{}]: 1.5 x {} rounded up", i + 1, accel[i]);
+    }
+}
+
+#[test]
+fn from_rest_the_error_is_small_after_one_second() {
+    let t = run(&Scenario::paper().plant("fault_scenario", "paper1"));
+    // Reading: the error is below 1e-3 rad from 1 s on, except during the transient
+    // of the abrupt fault itself, which lasts as long as the TDE takes to see it.
+    let healthy = Trace {
+        time: t.time.iter().copied().filter(|x| *x < 10.0).collect(),
+        error: t.error[..t.time.iter().filter(|x| **x < 10.0).count()].to_vec(),
+        ..Trace::default()
+    };
+    let e = healthy.max_error(1.0);
+    let after_fault = t.max_error(10.5);
+    let peak = t.max_error(10.0);
+    let rmse = t.rmse(1.0);
+    println!("from rest: max |e| on [1, 10) s {e:?}, on [10.5, 30] s {after_fault:?}, fault transient peak {peak:?}, RMSE after 1 s {rmse:?}");
+    assert!(e.iter().all(|x| *x < 1e-3), "{e:?}");
+    assert!(after_fault.iter().all(|x| *x < 1e-3), "{after_fault:?}");
+    assert!(rmse.iter().all(|x| *x < 1e-3), "{rmse:?}");
+}
+
+#[test]
+fn fmu_loop_equals_the_direct_rust_loop() {
+    let s = Scenario { stop_time: 12.0, ..paper1() };
+    let a = run(&s);
+    let b = run_direct(&s).expect("direct loop");
+    assert_eq!(a.time.len(), b.time.len());
+    assert_eq!(a.q, b.q, "the FMU loop must reproduce the Rust loop exactly");
+    assert_eq!(a.tau, b.tau);
+    assert_eq!(a.detected, b.detected);
+}
+
+/// The printed SOED gains (lambda = 5) cannot follow the arm in this loop at 1 ms:
+/// the run diverges (ends in a discard) or its error is far above the default's.
+#[test]
+fn printed_soed_gains_do_not_work_at_one_millisecond() {
+    let (p, c) = fmus();
+    let s = Scenario { stop_time: 5.0, ..paper1() }
+        .controller("lambda1", 5)
+        .controller("lambda2", 5)
+        .controller("lambda3", 5);
+    let t = run_fmus(p, c, &s).expect("runs");
+    let failed = t.stopped.is_some() || t.rmse(0.0).iter().any(|r| *r > 1e-2);
+    println!("lambda = 5: stopped {:?}, RMSE {:?}", t.stopped, t.rmse(0.0));
+    assert!(failed, "printed gains unexpectedly work: {:?}", t.rmse(0.0));
+}
+
+/// FTSM may hit its singularity; the FMU must then refuse with a message, and every
+/// torque it did return is finite.
+#[test]
+fn ftsm_never_returns_a_non_finite_torque() {
+    let (p, c) = fmus();
+    for start in [Scenario::paper(), Scenario::paper().on_reference()] {
+        let s = Scenario { stop_time: 3.0, ..start }.controller("surface", "FTSM");
+        let t = run_fmus(p, c, &s).expect("runs");
+        assert!(t.tau.iter().flatten().all(|x| x.is_finite()));
+        if let Some(msg) = &t.stopped {
+            assert!(msg.contains("FTSM"), "{msg}");
+        }
+    }
+}
+
+#[test]
+fn ntsm_and_nftsm_track_from_rest() {
+    for surface in ["NTSM", "NFTSM"] {
+        let s = Scenario { stop_time: 5.0, ..Scenario::paper() }.controller("surface", surface);
+        let t = run(&s);
+        assert!(t.tau.iter().flatten().all(|x| x.is_finite()));
+        let e = t.max_error(3.0);
+        assert!(e.iter().all(|x| *x < 1e-2), "{surface}: {e:?}");
+    }
+}
+

@@ -1,0 +1,778 @@
+//! Aftc.fmu: the NFTSM controller family with TDE fault diagnosis, and the CTC and
+//! PFTC baselines, one control update per communication step.
+
+use crate::{element_names, per_joint, real_parameter, set_vec3, units, vec3};
+use fmi2_export::state::{Reader, Writer};
+use fmi2_export::{
+    EnumerationType, Logger, Model, ModelDefinition, ModelError, Start, Values, Variable,
+};
+use ftc::{
+    paper_reference, BackwardDifferenceState, ControlError, Controller, ControllerConfig,
+    ControllerState, Detection, EstimatorState, Law, Measurement, ReachingLaw, Reference, Soed,
+    SoedState, Surface, TdeMemory, Vec3, VelocitySource,
+};
+
+/// Value references.
+pub mod vr {
+    use crate::joints;
+    // Reals: inputs.
+    pub const Q: [u32; 3] = joints(0);
+    pub const QD: [u32; 3] = joints(3);
+    pub const Q_REF: [u32; 3] = joints(6);
+    pub const QD_REF: [u32; 3] = joints(9);
+    pub const QDD_REF: [u32; 3] = joints(12);
+    // Reals: outputs.
+    pub const TAU: [u32; 3] = joints(15);
+    pub const RESIDUAL: [u32; 3] = joints(18);
+    pub const FAULT_ESTIMATE: [u32; 3] = joints(21);
+    pub const ERROR: [u32; 3] = joints(24);
+    pub const SLIDING: [u32; 3] = joints(27);
+    // Reals: parameters.
+    pub const OMEGA: u32 = 30;
+    pub const THRESHOLD: [u32; 3] = joints(31);
+    pub const TORQUE_THRESHOLD: [u32; 3] = joints(34);
+    /// The scalar gains, in the order of [`super::GAINS`].
+    pub const FIRST_GAIN: u32 = 37;
+    // Integers (enumerations).
+    pub const CONTROLLER: u32 = 0;
+    pub const SURFACE: u32 = 1;
+    pub const REACHING: u32 = 2;
+    pub const VELOCITY_SOURCE: u32 = 3;
+    pub const REFERENCE: u32 = 4;
+    pub const DETECTION: u32 = 5;
+    // Booleans: outputs.
+    pub const FAULT_DETECTED: [u32; 3] = joints(0);
+}
+
+/// A scalar gain parameter: FMI name, default, unit, description.
+pub struct Gain {
+    pub name: &'static str,
+    pub default: f64,
+    pub unit: Option<&'static str>,
+    pub description: &'static str,
+}
+
+const fn gain(name: &'static str, default: f64, description: &'static str) -> Gain {
+    Gain {
+        name,
+        default,
+        unit: None,
+        description,
+    }
+}
+
+/// Defaults of the SOED gains: Levant's λ1 = 3 C^(1/3), λ2 = 1.5 C^(1/2), λ3 = 1.1 C for
+/// a bound C on |q'''|, chosen so that an abrupt fault's acceleration step is followed
+/// within a few milliseconds (the printed λ = 5 is too slow at 1 ms, see the tests).
+pub const SOED_C: f64 = 1000.0;
+
+/// The scalar gains with their defaults (section V of the paper, or the documented
+/// choices where it gives none). Their value references follow `vr::FIRST_GAIN`.
+pub const GAINS: [Gain; 27] = [
+    gain("l", 9.0, "NFTSM exponent numerator l (odd, 1 < l/p < 2); section V: 9"),
+    gain("p", 7.0, "NFTSM exponent denominator p (odd); section V: 7"),
+    gain("phi", 1.5, "NFTSM exponent phi (> l/p); section V: 1.5"),
+    gain("sigma1", 0.8, "NFTSM gain sigma1 (times identity); section V: 0.8"),
+    gain("sigma2", 1.0, "NFTSM gain sigma2 (times identity); section V: 1"),
+    gain("ntsm_k", 1.0, "NTSM gain k of (10b); not in the paper: 1, so that NTSM is NFTSM without its sigma1 term"),
+    gain("ntsm_a", 9.0 / 7.0, "NTSM exponent a of (10b), 1 < a < 2; not in the paper: l/p = 9/7"),
+    gain("ftsm_k1", 1.0, "FTSM gain k1 of (11); not in the paper: 1"),
+    gain("ftsm_a1", 1.0, "FTSM exponent a1 of (11), >= 1; not in the paper: 1"),
+    gain("ftsm_k2", 1.0, "FTSM gain k2 of (11); not in the paper: 1"),
+    gain("ftsm_a2", 7.0 / 9.0, "FTSM exponent a2 of (11), 0 < a2 < 1; not in the paper: p/l = 7/9"),
+    gain("k1", 7.0, "continuous reaching law (39) gain k1; section V: 7"),
+    gain("k2", 7.0, "continuous reaching law (39) gain k2; section V: 7"),
+    gain("nu", 0.5, "continuous reaching law (39) exponent nu, 0 < nu < 1; not in the paper: 0.5"),
+    gain("K1", 5.0, "super-twisting gain K1 of (41); section V: 5"),
+    gain("K2", 6.0, "super-twisting gain K2 of (41); section V: 6"),
+    gain("eta", 0.1, "eta of the AFTC sign law gain eta + epsilon_bar (37); not in the paper: 0.1"),
+    gain("epsilon_bar", 0.3, "bound epsilon_bar of the TDE error; not in the paper: 0.3, so that K1 = 5, K2 = 6 satisfy the gain rule (42)"),
+    gain("pftc_gain", 6.0, "PFTC sign law gain delta + eta of (18), a bound of the uncertainty plus fault; not in the paper: 6"),
+    gain("sigmoid_gain", 6.0, "sigmoid reaching law (40) gain; section V: rho + eta = 6"),
+    gain("b", 1000.0, "sigmoid reaching law (40) slope b; section V: 1000"),
+    gain("Kp", 15.0, "CTC position gain Kp (times identity); section V: 15"),
+    gain("Kv", 10.0, "CTC velocity gain Kv (times identity); section V: 10"),
+    gain("lambda1", 30.0, "SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 1000 rad/s3 (see documentation)"),
+    gain("lambda2", 47.43, "SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 1000 rad/s3"),
+    gain("lambda3", 1100.0, "SOED (45) gain lambda3; printed 5, default 1.1 C with C = 1000 rad/s3"),
+    Gain {
+        name: "filter_time",
+        default: 0.03,
+        unit: Some("s"),
+        description: "time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 30 ms",
+    },
+];
+
+/// Default detection thresholds; chosen from the healthy residual of a fault-free
+/// closed-loop run (the paper's Fig. 2) with a margin; the test `thresholds` records it.
+pub const DEFAULT_TORQUE_THRESHOLD: [f64; 3] = [4.0, 11.0, 5.0];
+pub const DEFAULT_THRESHOLD: [f64; 3] = [2.0, 2.0, 4.0];
+
+pub const CONTROLLERS: [(&str, &str); 3] = [
+    ("CTC", "computed-torque control (51), the baseline"),
+    ("PFTC", "passive fault tolerant control (16)-(18): equivalent control plus reaching law"),
+    ("AFTC", "active fault tolerant control (35)-(37): with time delay estimation of uncertainty and faults"),
+];
+pub const SURFACES: [(&str, &str); 3] = [
+    ("NTSM", "nonsingular terminal sliding mode (10b)"),
+    (
+        "FTSM",
+        "fast terminal sliding mode (11); singular when e = 0 with de/dt != 0",
+    ),
+    ("NFTSM", "nonsingular fast terminal sliding mode (12)"),
+];
+pub const REACHING_LAWS: [(&str, &str); 4] = [
+    ("sign", "discontinuous sign law (18)/(37)"),
+    ("continuous", "continuous law (39)"),
+    ("sigmoid", "sigmoid law (40)"),
+    ("superTwisting", "super-twisting law (41)"),
+];
+pub const VELOCITY_SOURCES: [(&str, &str); 3] = [
+    (
+        "measured",
+        "velocity input qd; acceleration by its backward difference",
+    ),
+    ("backwardDifference", "backward differences (43), (44) of q"),
+    (
+        "SOED",
+        "second-order exact (Levant) differentiator (45) of q",
+    ),
+];
+pub const REFERENCES: [(&str, &str); 2] = [
+    ("paper", "the section V trajectory with frequency omega"),
+    ("external", "the q_ref, qd_ref, qdd_ref inputs"),
+];
+pub const DETECTIONS: [(&str, &str); 2] = [
+    (
+        "torque",
+        "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i]",
+    ),
+    (
+        "acceleration",
+        "the paper's (30): compare |residual[i]| with threshold[i]",
+    ),
+];
+
+fn item(items: &[(&'static str, &'static str)], value: i32) -> &'static str {
+    items[(value - 1) as usize].0
+}
+
+fn value_of(items: &[(&'static str, &'static str)], name: &str) -> i32 {
+    1 + items
+        .iter()
+        .position(|(n, _)| *n == name)
+        .expect("item names are constants of this file") as i32
+}
+
+fn enumeration_types() -> Vec<EnumerationType> {
+    let t = |name, description, items: &[(&'static str, &'static str)]| EnumerationType {
+        name,
+        description,
+        items: items.to_vec(),
+    };
+    vec![
+        t("Controller", "control law", &CONTROLLERS),
+        t("Surface", "sliding surface", &SURFACES),
+        t("ReachingLaw", "reaching law", &REACHING_LAWS),
+        t(
+            "VelocitySource",
+            "source of velocity and acceleration",
+            &VELOCITY_SOURCES,
+        ),
+        t("Reference", "reference trajectory", &REFERENCES),
+        t("Detection", "fault detection test", &DETECTIONS),
+    ]
+}
+
+fn variables() -> Vec<Variable> {
+    let mut v = Vec::new();
+    let input = |name: &str, vr, unit: &'static str, what: &'static str| {
+        per_joint(name, vr, move |n, r, i| {
+            Variable::real(n, r)
+                .input(Start::Real(0.0))
+                .unit(unit)
+                .describe(format!("{what} of joint {i}"))
+        })
+    };
+    v.extend(input("q", vr::Q, "rad", "measured angle"));
+    v.extend(input(
+        "qd",
+        vr::QD,
+        "rad/s",
+        "measured velocity (used only when velocity_source = measured)",
+    ));
+    v.extend(input(
+        "q_ref",
+        vr::Q_REF,
+        "rad",
+        "reference angle (used only when reference = external)",
+    ));
+    v.extend(input(
+        "qd_ref",
+        vr::QD_REF,
+        "rad/s",
+        "reference velocity (used only when reference = external)",
+    ));
+    v.extend(input(
+        "qdd_ref",
+        vr::QDD_REF,
+        "rad/s2",
+        "reference acceleration (used only when reference = external)",
+    ));
+
+    // Which inputs each output depends on directly (structurally, for every setting).
+    let measurements: Vec<String> = [element_names("q"), element_names("qd")].concat();
+    let all_inputs: Vec<String> = [
+        measurements.clone(),
+        element_names("q_ref"),
+        element_names("qd_ref"),
+        element_names("qdd_ref"),
+    ]
+    .concat();
+    let tracking: Vec<String> = [
+        measurements.clone(),
+        element_names("q_ref"),
+        element_names("qd_ref"),
+    ]
+    .concat();
+    let error_inputs: Vec<String> = [element_names("q"), element_names("q_ref")].concat();
+    let output =
+        |name: &str, vr, unit: Option<&'static str>, deps: &Vec<String>, what: &'static str| {
+            per_joint(name, vr, |n, r, i| {
+                let x = Variable::real(n, r)
+                    .output(deps.clone())
+                    .describe(format!("{what} of joint {i}"));
+                match unit {
+                    Some(u) => x.unit(u),
+                    None => x,
+                }
+            })
+        };
+    v.extend(output(
+        "tau",
+        vr::TAU,
+        Some("N.m"),
+        &all_inputs,
+        "torque command for the coming step, computed from the current inputs",
+    ));
+    v.extend(output(
+        "residual",
+        vr::RESIDUAL,
+        Some("rad/s2"),
+        &measurements,
+        "filtered TDE residual H (estimate of uncertainty plus fault, as an acceleration)",
+    ));
+    v.extend(output(
+        "fault_estimate",
+        vr::FAULT_ESTIMATE,
+        Some("N.m"),
+        &measurements,
+        "M(q) H: the residual as a torque, estimated actuator fault plus uncertainty",
+    ));
+    v.extend(per_joint(
+        "fault_detected",
+        vr::FAULT_DETECTED,
+        |n, r, i| {
+            Variable::boolean(n, r)
+                .output(measurements.clone())
+                .describe(format!(
+                    "actuator {i} is faulty: its residual is beyond its threshold (see detection)"
+                ))
+        },
+    ));
+    v.extend(output(
+        "error",
+        vr::ERROR,
+        Some("rad"),
+        &error_inputs,
+        "tracking error e = q - q_ref",
+    ));
+    v.extend(output(
+        "sliding",
+        vr::SLIDING,
+        None,
+        &tracking,
+        "sliding variable s",
+    ));
+
+    let enumeration = |name: &'static str, vr, ty: &'static str, start: i32, what: &'static str| {
+        Variable::enumeration(name, vr, ty)
+            .parameter(Start::Integer(start))
+            .describe(what)
+    };
+    v.push(enumeration(
+        "controller",
+        vr::CONTROLLER,
+        "Controller",
+        value_of(&CONTROLLERS, "AFTC"),
+        "control law: CTC, PFTC or AFTC",
+    ));
+    v.push(enumeration(
+        "surface",
+        vr::SURFACE,
+        "Surface",
+        value_of(&SURFACES, "NFTSM"),
+        "sliding surface: NTSM, FTSM or NFTSM",
+    ));
+    v.push(enumeration(
+        "reaching",
+        vr::REACHING,
+        "ReachingLaw",
+        value_of(&REACHING_LAWS, "superTwisting"),
+        "reaching law: sign, continuous, sigmoid or superTwisting",
+    ));
+    v.push(enumeration(
+        "velocity_source",
+        vr::VELOCITY_SOURCE,
+        "VelocitySource",
+        value_of(&VELOCITY_SOURCES, "SOED"),
+        "velocity and acceleration: measured, backwardDifference or SOED",
+    ));
+    v.push(enumeration(
+        "reference",
+        vr::REFERENCE,
+        "Reference",
+        value_of(&REFERENCES, "paper"),
+        "reference trajectory: paper or external",
+    ));
+    v.push(enumeration(
+        "detection",
+        vr::DETECTION,
+        "Detection",
+        value_of(&DETECTIONS, "torque"),
+        "fault detection test: torque (default) or acceleration (the paper's (30))",
+    ));
+    v.push(
+        real_parameter("omega", vr::OMEGA, std::f64::consts::PI / 5.0, Some("rad/s"),
+            "frequency of the paper trajectory; pi/5 reads the printed t/5pi as (t/5) pi, 1/(5 pi) is the other reading"),
+    );
+    v.extend(per_joint("threshold", vr::THRESHOLD, |n, r, i| {
+        real_parameter(n, r, DEFAULT_THRESHOLD[i - 1], Some("rad/s2"),
+            format!("threshold H_th on |residual[{i}]| (detection = acceleration); from a fault-free run with a margin"))
+    }));
+    v.extend(per_joint("torque_threshold", vr::TORQUE_THRESHOLD, |n, r, i| {
+        real_parameter(n, r, DEFAULT_TORQUE_THRESHOLD[i - 1], Some("N.m"),
+            format!("threshold on |fault_estimate[{i}]| (detection = torque); from a fault-free run with a margin"))
+    }));
+    for (k, g) in GAINS.iter().enumerate() {
+        v.push(real_parameter(
+            g.name,
+            vr::FIRST_GAIN + k as u32,
+            g.default,
+            g.unit,
+            g.description,
+        ));
+    }
+    v
+}
+
+/// The value of the gain named `name`.
+fn gain_value(values: &Values, name: &str) -> f64 {
+    let k = GAINS
+        .iter()
+        .position(|g| g.name == name)
+        .expect("gain names are constants of this file");
+    values.real(vr::FIRST_GAIN + k as u32)
+}
+
+/// The controller configuration the parameters describe.
+pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
+    let g = |name| gain_value(values, name);
+    for name in ["eta", "epsilon_bar", "pftc_gain"] {
+        if g(name) < 0.0 {
+            return Err(ModelError::error(format!(
+                "invalid parameter {name}: must be >= 0, got {}",
+                g(name)
+            )));
+        }
+    }
+    let law = match item(&CONTROLLERS, values.integer(vr::CONTROLLER)) {
+        "CTC" => Law::Ctc {
+            kp: g("Kp"),
+            kv: g("Kv"),
+        },
+        "PFTC" => Law::Pftc,
+        _ => Law::Aftc,
+    };
+    let surface = match item(&SURFACES, values.integer(vr::SURFACE)) {
+        "NTSM" => Surface::Ntsm {
+            k: g("ntsm_k"),
+            a: g("ntsm_a"),
+        },
+        "FTSM" => Surface::Ftsm {
+            k1: g("ftsm_k1"),
+            a1: g("ftsm_a1"),
+            k2: g("ftsm_k2"),
+            a2: g("ftsm_a2"),
+        },
+        _ => Surface::Nftsm {
+            sigma1: g("sigma1"),
+            sigma2: g("sigma2"),
+            phi: g("phi"),
+            l: g("l"),
+            p: g("p"),
+        },
+    };
+    let reaching = match item(&REACHING_LAWS, values.integer(vr::REACHING)) {
+        "sign" => ReachingLaw::Sign {
+            gain: if law == Law::Pftc {
+                g("pftc_gain")
+            } else {
+                g("eta") + g("epsilon_bar")
+            },
+        },
+        "continuous" => ReachingLaw::Continuous {
+            k1: g("k1"),
+            k2: g("k2"),
+            nu: g("nu"),
+        },
+        "sigmoid" => ReachingLaw::Sigmoid {
+            gain: g("sigmoid_gain"),
+            b: g("b"),
+        },
+        _ => ReachingLaw::SuperTwisting {
+            k1: g("K1"),
+            k2: g("K2"),
+        },
+    };
+    let velocity = match item(&VELOCITY_SOURCES, values.integer(vr::VELOCITY_SOURCE)) {
+        "measured" => VelocitySource::Measured,
+        "backwardDifference" => VelocitySource::BackwardDifference,
+        _ => VelocitySource::Soed(Soed {
+            lambda1: g("lambda1"),
+            lambda2: g("lambda2"),
+            lambda3: g("lambda3"),
+        }),
+    };
+    let detection = match item(&DETECTIONS, values.integer(vr::DETECTION)) {
+        "acceleration" => Detection::Acceleration(values.real3(vr::THRESHOLD)),
+        _ => Detection::Torque(values.real3(vr::TORQUE_THRESHOLD)),
+    };
+    let config = ControllerConfig {
+        law,
+        surface,
+        reaching,
+        velocity,
+        filter_time: g("filter_time"),
+        detection,
+    };
+    config
+        .validate()
+        .map_err(|e| ModelError::error(e.to_string()))?;
+    Ok(config)
+}
+
+/// The nominal model: the plant's rigid-body model without uncertainty and faults,
+/// from the physics crate itself.
+fn nominal(q: &Vec3, qd: &Vec3) -> (ftc::Mat3, Vec3) {
+    let rb = puma560::rigid_body(q, qd);
+    (rb.m, rb.v + rb.g)
+}
+
+#[derive(Clone, Debug)]
+pub struct AftcFmu {
+    controller: Option<Controller>,
+    external_reference: bool,
+    omega: f64,
+    /// The state after the last committed sample, and that sample's time.
+    committed: ControllerState,
+    last_sample: Option<f64>,
+    /// The state computed from the current inputs, committed by the next step.
+    pending: ControllerState,
+    /// Detection flags of the last committed sample (to log changes once).
+    detected: [bool; 3],
+    pending_detected: [bool; 3],
+}
+
+const DOCUMENTATION: &str = include_str!("aftc.html");
+
+impl Model for AftcFmu {
+    fn definition() -> ModelDefinition {
+        ModelDefinition {
+            model_identifier: "Aftc",
+            model_name: "Aftc",
+            description: "NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)",
+            author: crate::AUTHOR,
+            version: env!("CARGO_PKG_VERSION"),
+            copyright: crate::COPYRIGHT,
+            license: crate::LICENSE,
+            default_experiment: Some((0.0, 30.0, 1e-3)),
+            units: units(),
+            enumerations: enumeration_types(),
+            variables: variables(),
+            documentation_html: DOCUMENTATION.to_string(),
+        }
+    }
+
+    fn new() -> Self {
+        AftcFmu {
+            controller: None,
+            external_reference: false,
+            omega: std::f64::consts::PI / 5.0,
+            committed: ControllerState::new(),
+            last_sample: None,
+            pending: ControllerState::new(),
+            detected: [false; 3],
+            pending_detected: [false; 3],
+        }
+    }
+
+    fn initialize(&mut self, _start: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
+        let config = configuration(values)?;
+        if let ReachingLaw::SuperTwisting { k1, k2 } = config.reaching {
+            let eps = gain_value(values, "epsilon_bar");
+            if !ftc::super_twisting_gains_ok(k1, k2, eps) {
+                log.log(
+                    fmi2_export::Category::StatusWarning,
+                    &format!("K1 = {k1}, K2 = {k2} do not satisfy the gain rule (42) for epsilon_bar = {eps}"),
+                );
+            }
+        }
+        *self = AftcFmu::new();
+        self.controller = Some(Controller { config });
+        self.external_reference = item(&REFERENCES, values.integer(vr::REFERENCE)) == "external";
+        self.omega = values.real(vr::OMEGA);
+        log.event(&format!("initialized: {config:?}"));
+        Ok(())
+    }
+
+    fn calculate_outputs(
+        &mut self,
+        time: f64,
+        values: &mut Values,
+        _log: &Logger,
+    ) -> Result<(), ModelError> {
+        let controller = self
+            .controller
+            .as_ref()
+            .ok_or_else(|| ModelError::error("not initialized"))?;
+        let meas = Measurement {
+            q: vec3(values, vr::Q),
+            qd: vec3(values, vr::QD),
+        };
+        let reference = if self.external_reference {
+            Reference {
+                q: vec3(values, vr::Q_REF),
+                qd: vec3(values, vr::QD_REF),
+                qdd: vec3(values, vr::QDD_REF),
+            }
+        } else {
+            paper_reference(self.omega, time)
+        };
+        let dt = self.last_sample.map_or(0.0, |t| time - t);
+        let (out, next) = controller
+            .update(&nominal, &self.committed, &meas, &reference, dt)
+            .map_err(|e| match e {
+                ControlError::SurfaceSingular { joint } => ModelError::discard(format!(
+                    "t = {time} s: the FTSM equivalent control is singular at joint {} (e = 0 with de/dt != 0); use NTSM or NFTSM",
+                    joint + 1
+                )),
+                ControlError::NonFinite { what } => ModelError::discard(format!(
+                    "t = {time} s: the control update produced a non-finite {what}; no torque is returned"
+                )),
+            })?;
+        set_vec3(values, vr::TAU, &out.tau);
+        set_vec3(values, vr::RESIDUAL, &out.residual);
+        set_vec3(values, vr::FAULT_ESTIMATE, &out.fault_estimate);
+        set_vec3(values, vr::ERROR, &out.error);
+        set_vec3(values, vr::SLIDING, &out.sliding);
+        for (r, d) in vr::FAULT_DETECTED.iter().zip(out.fault_detected) {
+            values.set_boolean(*r, d);
+        }
+        self.pending = next;
+        self.pending_detected = out.fault_detected;
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        time: f64,
+        _step: f64,
+        _values: &Values,
+        log: &Logger,
+    ) -> Result<(), ModelError> {
+        for i in 0..3 {
+            if self.pending_detected[i] != self.detected[i] {
+                let what = if self.pending_detected[i] {
+                    "detected"
+                } else {
+                    "no longer detected"
+                };
+                log.event(&format!("t = {time} s: fault on actuator {} {what}", i + 1));
+            }
+        }
+        self.committed = self.pending;
+        self.detected = self.pending_detected;
+        self.last_sample = Some(time);
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<u8>) {
+        let mut w = Writer(out);
+        w.bool(self.last_sample.is_some());
+        w.f64(self.last_sample.unwrap_or(0.0));
+        for s in [&self.committed, &self.pending] {
+            write_state(&mut w, s);
+        }
+        for d in self.detected.iter().chain(&self.pending_detected) {
+            w.bool(*d);
+        }
+    }
+
+    fn load_state(&mut self, input: &mut Reader<'_>) -> Result<(), String> {
+        let has_sample = input.bool()?;
+        let t = input.f64()?;
+        self.last_sample = has_sample.then_some(t);
+        self.committed = read_state(input)?;
+        self.pending = read_state(input)?;
+        for d in self.detected.iter_mut() {
+            *d = input.bool()?;
+        }
+        for d in self.pending_detected.iter_mut() {
+            *d = input.bool()?;
+        }
+        Ok(())
+    }
+}
+
+fn write_vec(w: &mut Writer<'_>, v: &Vec3) {
+    w.f64s(v.as_slice());
+}
+
+fn read_vec(r: &mut Reader<'_>) -> Result<Vec3, String> {
+    let mut x = [0.0; 3];
+    r.f64_into(&mut x)?;
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err("the controller state holds a non-finite value".into());
+    }
+    Ok(Vec3::from(x))
+}
+
+fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
+    match &s.estimator {
+        None => w.u8(0),
+        Some(EstimatorState::Measured { qd_prev }) => {
+            w.u8(1);
+            write_vec(w, qd_prev);
+        }
+        Some(EstimatorState::BackwardDifference { history, dt_prev }) => {
+            w.u8(2);
+            write_vec(w, &history.q1);
+            write_vec(w, &history.q2);
+            w.f64(*dt_prev);
+        }
+        Some(EstimatorState::Soed(z)) => {
+            w.u8(3);
+            write_vec(w, &z.z0);
+            write_vec(w, &z.z1);
+            write_vec(w, &z.z2);
+        }
+    }
+    write_vec(w, &s.z);
+    write_vec(w, &s.s_prev);
+    w.bool(s.tde.is_some());
+    let tde = s.tde.unwrap_or(TdeMemory {
+        f: Vec3::zeros(),
+        minv_u: Vec3::zeros(),
+    });
+    write_vec(w, &tde.f);
+    write_vec(w, &tde.minv_u);
+    write_vec(w, &s.hbar);
+}
+
+fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
+    let estimator = match r.u8()? {
+        0 => None,
+        1 => Some(EstimatorState::Measured {
+            qd_prev: read_vec(r)?,
+        }),
+        2 => Some(EstimatorState::BackwardDifference {
+            history: BackwardDifferenceState {
+                q1: read_vec(r)?,
+                q2: read_vec(r)?,
+            },
+            dt_prev: r.f64()?,
+        }),
+        3 => Some(EstimatorState::Soed(SoedState {
+            z0: read_vec(r)?,
+            z1: read_vec(r)?,
+            z2: read_vec(r)?,
+        })),
+        x => return Err(format!("unknown estimator tag {x}")),
+    };
+    let z = read_vec(r)?;
+    let s_prev = read_vec(r)?;
+    let has_tde = r.bool()?;
+    let f = read_vec(r)?;
+    let minv_u = read_vec(r)?;
+    let hbar = read_vec(r)?;
+    Ok(ControllerState {
+        estimator,
+        z,
+        s_prev,
+        tde: has_tde.then_some(TdeMemory { f, minv_u }),
+        hbar,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2_export::Description;
+
+    #[test]
+    fn definition_is_valid_and_follows_the_interface() {
+        let d = Description::new(AftcFmu::definition()).expect("valid definition");
+        for name in [
+            "q[1]",
+            "qd[3]",
+            "q_ref[2]",
+            "qd_ref[1]",
+            "qdd_ref[3]",
+            "tau[1]",
+            "residual[2]",
+            "fault_estimate[3]",
+            "fault_detected[1]",
+            "error[2]",
+            "sliding[3]",
+            "controller",
+            "surface",
+            "reaching",
+            "velocity_source",
+            "reference",
+            "omega",
+            "detection",
+            "threshold[1]",
+            "torque_threshold[3]",
+            "sigma1",
+            "K1",
+            "lambda1",
+            "filter_time",
+            "Kp",
+            "Kv",
+            "eta",
+            "epsilon_bar",
+        ] {
+            assert!(d.by_name(name).is_some(), "{name} missing");
+        }
+    }
+
+    #[test]
+    fn default_soed_gains_are_levant_gains_for_the_documented_bound() {
+        let s = Soed::levant(SOED_C);
+        let g = |n: &str| GAINS.iter().find(|g| g.name == n).unwrap().default;
+        assert!((g("lambda1") - s.lambda1).abs() < 0.05);
+        assert!((g("lambda2") - s.lambda2).abs() < 0.05);
+        assert!((g("lambda3") - s.lambda3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn default_parameters_form_a_valid_configuration() {
+        let d = Description::new(AftcFmu::definition()).unwrap();
+        let c = configuration(&d.start_values).expect("defaults valid");
+        assert_eq!(c.law, Law::Aftc);
+        assert!(matches!(c.surface, Surface::Nftsm { .. }));
+        assert!(matches!(c.reaching, ReachingLaw::SuperTwisting { .. }));
+        assert!(matches!(c.velocity, VelocitySource::Soed(_)));
+    }
+}

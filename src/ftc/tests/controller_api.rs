@@ -1,0 +1,745 @@
+//! Single-update semantics of the controller, error handling, and configuration validation.
+
+use ftc::*;
+
+const DT: f64 = 1e-3;
+
+fn toy(_q: &Vec3, _qd: &Vec3) -> (Mat3, Vec3) {
+    (
+        Mat3::from_diagonal(&Vec3::new(2.0, 3.0, 4.0)),
+        Vec3::new(0.5, -1.0, 2.0),
+    )
+}
+
+fn good() -> ControllerConfig {
+    ControllerConfig {
+        law: Law::Aftc,
+        surface: Surface::Nftsm {
+            sigma1: 0.8,
+            sigma2: 1.0,
+            phi: 1.5,
+            l: 9.0,
+            p: 7.0,
+        },
+        reaching: ReachingLaw::SuperTwisting { k1: 5.0, k2: 6.0 },
+        velocity: VelocitySource::Soed(Soed {
+            lambda1: 5.0,
+            lambda2: 5.0,
+            lambda3: 5.0,
+        }),
+        filter_time: 0.01,
+        detection: Detection::Torque([1.0; 3]),
+    }
+}
+
+fn meas(q: Vec3, qd: Vec3) -> Measurement {
+    Measurement { q, qd }
+}
+
+fn reference() -> Reference {
+    Reference {
+        q: Vec3::new(0.1, -0.2, 0.3),
+        qd: Vec3::new(0.5, 0.0, -0.5),
+        qdd: Vec3::new(1.0, 2.0, -3.0),
+    }
+}
+
+#[test]
+fn first_sample_semantics() {
+    let q = Vec3::new(0.2, -0.1, 0.25);
+    let qd = Vec3::new(1.0, 2.0, 3.0);
+    let r = reference();
+    for v in [
+        VelocitySource::Soed(Soed::levant(6.0)),
+        VelocitySource::BackwardDifference,
+        VelocitySource::Measured,
+    ] {
+        for law in [Law::Aftc, Law::Pftc, Law::Ctc { kp: 15.0, kv: 10.0 }] {
+            let ctl = Controller::new(ControllerConfig {
+                law,
+                velocity: v,
+                ..good()
+            })
+            .unwrap();
+            // dt is ignored at the first sample, even NaN.
+            let (o, st) = ctl
+                .update(&toy, &ControllerState::new(), &meas(q, qd), &r, f64::NAN)
+                .unwrap();
+            let want_v = if v == VelocitySource::Measured {
+                qd
+            } else {
+                Vec3::zeros()
+            };
+            assert_eq!(o.velocity, want_v, "{v:?}");
+            assert_eq!(o.acceleration, Vec3::zeros());
+            assert_eq!(o.residual, Vec3::zeros());
+            assert_eq!(o.fault_estimate, Vec3::zeros());
+            assert_eq!(o.fault_detected, [false; 3]);
+            assert_eq!(o.error, q - r.q);
+            let ed = want_v - r.qd;
+            assert_eq!(o.sliding, ctl.config.surface.value(&(q - r.q), &ed));
+            assert!(st.started());
+            assert_eq!(st.z, Vec3::zeros());
+            assert_eq!(st.s_prev, o.sliding);
+            // The command, recomputed from its definition (H = 0, z = 0 at the first sample).
+            let (m, b) = toy(&q, &want_v);
+            let e = q - r.q;
+            let a = match law {
+                Law::Ctc { kp, kv } => r.qdd - e * kp - ed * kv,
+                _ => {
+                    ctl.config.surface.equivalent_error_accel(&e, &ed).unwrap() + r.qdd
+                        - ctl.config.reaching.accel(&o.sliding, &Vec3::zeros())
+                }
+            };
+            assert!((o.tau - (m * a + b)).amax() < 1e-12, "{law:?} {v:?}");
+            // TDE memory: f = −M⁻¹b, M⁻¹u = a − f.
+            let mem = st.tde.unwrap();
+            let f = -m.lu().solve(&b).unwrap();
+            assert!((mem.f - f).amax() < 1e-15);
+            assert!((mem.minv_u - m.lu().solve(&o.tau).unwrap()).amax() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn second_sample_estimates_and_tde() {
+    let q0 = Vec3::new(0.2, -0.1, 0.25);
+    let q1 = Vec3::new(0.2005, -0.1002, 0.2499);
+    let (qd0, qd1) = (Vec3::new(0.4, -0.2, 0.0), Vec3::new(0.5, -0.25, -0.1));
+    let r = reference();
+    // BD: q̇ = (q1 − q0)/dt; q̈ = (q1 − 2q0 + q0)/dt² (history filled with q0).
+    let ctl = Controller::new(ControllerConfig {
+        velocity: VelocitySource::BackwardDifference,
+        filter_time: 0.0,
+        ..good()
+    })
+    .unwrap();
+    let (_, st0) = ctl
+        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
+        .unwrap();
+    let (o, st1) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    assert!((o.velocity - (q1 - q0) / DT).amax() < 1e-12);
+    assert!((o.acceleration - (q1 - q0) / (DT * DT)).amax() < 1e-9);
+    // H = q̈ − f_0 − (M⁻¹u)_0; with T_f = 0, H̄ = H.
+    let mem = st0.tde.unwrap();
+    assert_eq!(o.residual, o.acceleration - mem.f - mem.minv_u);
+    // Super-twisting integral: z1 = −dt K2 sign(s0).
+    assert_eq!(st1.z, st0.s_prev.map(|s| -DT * 6.0 * s.signum()));
+    // Measured: q̈ = (qd1 − qd0)/dt.
+    let ctl = Controller::new(ControllerConfig {
+        velocity: VelocitySource::Measured,
+        ..good()
+    })
+    .unwrap();
+    let (_, st0) = ctl
+        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
+        .unwrap();
+    let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    assert_eq!(o.velocity, qd1);
+    assert!((o.acceleration - (qd1 - qd0) / DT).amax() < 1e-12);
+    // SOED: one Euler step of (45) with the newest sample.
+    let soed = Soed::levant(6.0);
+    let ctl = Controller::new(ControllerConfig {
+        velocity: VelocitySource::Soed(soed),
+        ..good()
+    })
+    .unwrap();
+    let (_, st0) = ctl
+        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
+        .unwrap();
+    let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    let want = soed.advance(&Soed::start(&q0), &q1, DT);
+    assert_eq!(o.velocity, want.z1);
+    assert_eq!(o.acceleration, want.z2);
+}
+
+#[test]
+fn aftc_compensates_the_filtered_residual() {
+    // u = M (ë_eq + q̈_ref − H̄ − v) + b with H̄ the low-passed TDE residual.
+    let (q0, q1) = (
+        Vec3::new(0.2, -0.1, 0.25),
+        Vec3::new(0.2005, -0.1002, 0.2499),
+    );
+    let (qd0, qd1) = (Vec3::new(0.4, -0.2, 0.0), Vec3::new(0.5, -0.25, -0.1));
+    let r = reference();
+    let ctl = Controller::new(ControllerConfig {
+        velocity: VelocitySource::Measured,
+        filter_time: 0.01,
+        ..good()
+    })
+    .unwrap();
+    let (_, st0) = ctl
+        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
+        .unwrap();
+    let (o, st1) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    let mem = st0.tde.unwrap();
+    let h = (qd1 - qd0) / DT - mem.f - mem.minv_u;
+    let hbar = low_pass(&Vec3::zeros(), &h, DT, 0.01);
+    assert!((o.residual - hbar).amax() < 1e-12);
+    // The filter really filtered: H̄ = (1 − e^(−0.1)) H ≈ 0.095 H.
+    assert!((o.residual - h).amax() > 0.5 * h.amax());
+    let (e, ed) = (q1 - r.q, qd1 - r.qd);
+    let (m, b) = toy(&q1, &qd1);
+    let a = ctl.config.surface.equivalent_error_accel(&e, &ed).unwrap() + r.qdd
+        - hbar
+        - ctl.config.reaching.accel(&o.sliding, &st1.z);
+    assert!((o.tau - (m * a + b)).amax() < 1e-9);
+}
+
+#[test]
+fn update_is_pure() {
+    let ctl = Controller::new(good()).unwrap();
+    let r = reference();
+    let (_, st) = ctl
+        .update(
+            &toy,
+            &ControllerState::new(),
+            &meas(Vec3::zeros(), Vec3::zeros()),
+            &r,
+            DT,
+        )
+        .unwrap();
+    let m1 = meas(Vec3::new(1e-4, 2e-4, -1e-4), Vec3::zeros());
+    let m2 = meas(Vec3::new(-3e-4, 0.0, 5e-4), Vec3::zeros());
+    let a = ctl.update(&toy, &st, &m1, &r, DT).unwrap();
+    // A trial with another measurement from the same state does not disturb the first.
+    let _ = ctl.update(&toy, &st, &m2, &r, DT).unwrap();
+    let b = ctl.update(&toy, &st, &m1, &r, DT).unwrap();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn errors_instead_of_non_finite_torques() {
+    let ctl = Controller::new(ControllerConfig {
+        velocity: VelocitySource::Measured,
+        ..good()
+    })
+    .unwrap();
+    let r = reference();
+    let z = Vec3::zeros();
+    let fresh = ControllerState::new();
+    let (_, st) = ctl.update(&toy, &fresh, &meas(z, z), &r, DT).unwrap();
+    let nonfinite = |what| Err(ControlError::NonFinite { what });
+    let nan = Vec3::new(0.0, f64::NAN, 0.0);
+    assert_eq!(
+        ctl.update(&toy, &st, &meas(z, z), &r, 0.0).map(|_| ()),
+        nonfinite("dt")
+    );
+    assert_eq!(
+        ctl.update(&toy, &st, &meas(z, z), &r, -DT).map(|_| ()),
+        nonfinite("dt")
+    );
+    assert_eq!(
+        ctl.update(&toy, &st, &meas(z, z), &r, f64::INFINITY)
+            .map(|_| ()),
+        nonfinite("dt")
+    );
+    assert_eq!(
+        ctl.update(&toy, &st, &meas(nan, z), &r, DT).map(|_| ()),
+        nonfinite("q")
+    );
+    assert_eq!(
+        ctl.update(&toy, &st, &meas(z, nan), &r, DT).map(|_| ()),
+        nonfinite("qd")
+    );
+    let bad_ref = Reference { qdd: nan, ..r };
+    assert_eq!(
+        ctl.update(&toy, &st, &meas(z, z), &bad_ref, DT).map(|_| ()),
+        nonfinite("reference")
+    );
+    let nan_model = |_: &Vec3, _: &Vec3| (Mat3::identity(), Vec3::repeat(f64::NAN));
+    assert_eq!(
+        ctl.update(&nan_model, &st, &meas(z, z), &r, DT).map(|_| ()),
+        nonfinite("model")
+    );
+    let singular = |_: &Vec3, _: &Vec3| (Mat3::zeros(), Vec3::zeros());
+    assert!(matches!(
+        ctl.update(&singular, &st, &meas(z, z), &r, DT),
+        Err(ControlError::NonFinite { .. })
+    ));
+    // A huge but finite command overflows: error, not an infinite torque.
+    let huge = |_: &Vec3, _: &Vec3| (Mat3::identity() * 1e308, Vec3::zeros());
+    assert_eq!(
+        ctl.update(&huge, &st, &meas(z, Vec3::repeat(1e3)), &r, DT)
+            .map(|_| ()),
+        nonfinite("tau")
+    );
+    // Measured velocity is not checked when it is not used.
+    let bd = Controller::new(ControllerConfig {
+        velocity: VelocitySource::BackwardDifference,
+        ..good()
+    })
+    .unwrap();
+    assert!(bd.update(&toy, &fresh, &meas(z, nan), &r, DT).is_ok());
+}
+
+#[test]
+fn ftsm_singularity_is_reported() {
+    let ftsm = Surface::Ftsm {
+        k1: 2.0,
+        a1: 1.0,
+        k2: 1.5,
+        a2: 0.6,
+    };
+    let r = reference();
+    // e = 0 on joint 2 (index 1) with ė ≠ 0 there.
+    let q = Vec3::new(0.15, r.q[1], 0.3);
+    let qd = Vec3::new(0.0, 1.0, 0.0);
+    for law in [Law::Pftc, Law::Aftc] {
+        let ctl = Controller::new(ControllerConfig {
+            law,
+            surface: ftsm,
+            velocity: VelocitySource::Measured,
+            ..good()
+        })
+        .unwrap();
+        let res = ctl.update(&toy, &ControllerState::new(), &meas(q, qd), &r, DT);
+        assert_eq!(
+            res.map(|_| ()),
+            Err(ControlError::SurfaceSingular { joint: 1 })
+        );
+        let msg = ControlError::SurfaceSingular { joint: 1 }.to_string();
+        assert!(msg.contains("joint index 1"), "{msg}");
+    }
+    // CTC does not use the equivalent control: no error, s still reported.
+    let ctl = Controller::new(ControllerConfig {
+        law: Law::Ctc { kp: 15.0, kv: 10.0 },
+        surface: ftsm,
+        velocity: VelocitySource::Measured,
+        ..good()
+    })
+    .unwrap();
+    let (o, _) = ctl
+        .update(&toy, &ControllerState::new(), &meas(q, qd), &r, DT)
+        .unwrap();
+    assert_eq!(o.sliding, ftsm.value(&(q - r.q), &(qd - r.qd)));
+}
+
+#[test]
+fn detection_thresholds() {
+    // Drive a known residual: constant measured velocity changes give H = q̈ − f − M⁻¹u.
+    let r = reference();
+    let q = Vec3::zeros();
+    for (det, want) in [
+        // M H̄ = diag(2,3,4)·H̄; H̄ computed below.
+        (Detection::Torque([1.0, 1.0, 1.0]), 0),
+        (Detection::Acceleration([1.0, 1.0, 1.0]), 1),
+    ] {
+        let ctl = Controller::new(ControllerConfig {
+            velocity: VelocitySource::Measured,
+            filter_time: 0.0,
+            detection: det,
+            ..good()
+        })
+        .unwrap();
+        let (_, st) = ctl
+            .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
+            .unwrap();
+        let mem = st.tde.unwrap();
+        // Choose qd1 so that H = (0.4, 0.4, 0.4): M H = (0.8, 1.2, 1.6).
+        let h = Vec3::repeat(0.4);
+        let qd1 = (h + mem.f + mem.minv_u) * DT;
+        let (o, _) = ctl.update(&toy, &st, &meas(q, qd1), &r, DT).unwrap();
+        assert!((o.residual - h).amax() < 1e-9);
+        assert!((o.fault_estimate - Vec3::new(0.8, 1.2, 1.6)).amax() < 1e-9);
+        if want == 0 {
+            assert_eq!(o.fault_detected, [false, true, true]);
+        } else {
+            assert_eq!(o.fault_detected, [false; 3]);
+        }
+    }
+}
+
+#[test]
+fn changing_the_velocity_source_restarts() {
+    let r = reference();
+    let q = Vec3::new(0.1, 0.2, 0.3);
+    let a = Controller::new(good()).unwrap();
+    let (_, st) = a
+        .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
+        .unwrap();
+    let b = Controller::new(ControllerConfig {
+        velocity: VelocitySource::BackwardDifference,
+        ..good()
+    })
+    .unwrap();
+    let fresh = b
+        .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
+        .unwrap();
+    // A state from another estimator is treated as a fresh state (dt ignored, even NaN).
+    assert_eq!(
+        b.update(&toy, &st, &meas(q, q), &r, f64::NAN).unwrap(),
+        fresh
+    );
+}
+
+#[test]
+fn validation_accepts_the_study_settings() {
+    assert_eq!(good().validate(), Ok(()));
+    for surface in [
+        Surface::Ntsm { k: 1.0, a: 1.5 },
+        Surface::Ftsm {
+            k1: 1.0,
+            a1: 1.0,
+            k2: 1.0,
+            a2: 0.5,
+        },
+    ] {
+        assert_eq!(ControllerConfig { surface, ..good() }.validate(), Ok(()));
+    }
+    for reaching in [
+        ReachingLaw::Sign { gain: 0.0 },
+        ReachingLaw::Continuous {
+            k1: 7.0,
+            k2: 7.0,
+            nu: 0.5,
+        },
+        ReachingLaw::Sigmoid {
+            gain: 6.0,
+            b: 1000.0,
+        },
+    ] {
+        assert_eq!(ControllerConfig { reaching, ..good() }.validate(), Ok(()));
+    }
+    let ctc = ControllerConfig {
+        law: Law::Ctc { kp: 15.0, kv: 10.0 },
+        velocity: VelocitySource::Measured,
+        filter_time: 0.0,
+        detection: Detection::Acceleration([0.5; 3]),
+        ..good()
+    };
+    assert_eq!(ctc.validate(), Ok(()));
+}
+
+#[test]
+fn validation_names_each_bad_parameter() {
+    let nftsm = |sigma1, sigma2, phi, l, p| Surface::Nftsm {
+        sigma1,
+        sigma2,
+        phi,
+        l,
+        p,
+    };
+    let ftsm = |k1, a1, k2, a2| Surface::Ftsm { k1, a1, k2, a2 };
+    let soed = |lambda1, lambda2, lambda3| {
+        VelocitySource::Soed(Soed {
+            lambda1,
+            lambda2,
+            lambda3,
+        })
+    };
+    let g = good();
+    let nan = f64::NAN;
+    let cases: Vec<(&str, ControllerConfig)> = vec![
+        (
+            "l",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 1.5, 8.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "l",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 1.5, 9.5, 7.0),
+                ..g
+            },
+        ),
+        (
+            "l",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 1.5, -9.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "l",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 1.5, nan, 7.0),
+                ..g
+            },
+        ),
+        (
+            "p",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 1.5, 9.0, 6.0),
+                ..g
+            },
+        ),
+        (
+            "p",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 1.5, 9.0, 0.0),
+                ..g
+            },
+        ),
+        // l/p outside (1, 2).
+        (
+            "l",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 2.5, 7.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "l",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 2.5, 15.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "l",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 2.5, 5.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "phi",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, 1.2, 9.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "phi",
+            ControllerConfig {
+                surface: nftsm(0.8, 1.0, nan, 9.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "sigma1",
+            ControllerConfig {
+                surface: nftsm(-0.1, 1.0, 1.5, 9.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "sigma2",
+            ControllerConfig {
+                surface: nftsm(0.8, 0.0, 1.5, 9.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "sigma2",
+            ControllerConfig {
+                surface: nftsm(0.8, f64::INFINITY, 1.5, 9.0, 7.0),
+                ..g
+            },
+        ),
+        (
+            "ntsm_k",
+            ControllerConfig {
+                surface: Surface::Ntsm { k: 0.0, a: 1.5 },
+                ..g
+            },
+        ),
+        (
+            "ntsm_a",
+            ControllerConfig {
+                surface: Surface::Ntsm { k: 1.0, a: 2.0 },
+                ..g
+            },
+        ),
+        (
+            "ntsm_a",
+            ControllerConfig {
+                surface: Surface::Ntsm { k: 1.0, a: 1.0 },
+                ..g
+            },
+        ),
+        (
+            "ftsm_k1",
+            ControllerConfig {
+                surface: ftsm(0.0, 1.0, 1.0, 0.5),
+                ..g
+            },
+        ),
+        (
+            "ftsm_a1",
+            ControllerConfig {
+                surface: ftsm(1.0, 0.9, 1.0, 0.5),
+                ..g
+            },
+        ),
+        (
+            "ftsm_k2",
+            ControllerConfig {
+                surface: ftsm(1.0, 1.0, -1.0, 0.5),
+                ..g
+            },
+        ),
+        (
+            "ftsm_a2",
+            ControllerConfig {
+                surface: ftsm(1.0, 1.0, 1.0, 1.0),
+                ..g
+            },
+        ),
+        (
+            "ftsm_a2",
+            ControllerConfig {
+                surface: ftsm(1.0, 1.0, 1.0, 0.0),
+                ..g
+            },
+        ),
+        (
+            "k1",
+            ControllerConfig {
+                reaching: ReachingLaw::Continuous {
+                    k1: -1.0,
+                    k2: 7.0,
+                    nu: 0.5,
+                },
+                ..g
+            },
+        ),
+        (
+            "k2",
+            ControllerConfig {
+                reaching: ReachingLaw::Continuous {
+                    k1: 7.0,
+                    k2: nan,
+                    nu: 0.5,
+                },
+                ..g
+            },
+        ),
+        (
+            "nu",
+            ControllerConfig {
+                reaching: ReachingLaw::Continuous {
+                    k1: 7.0,
+                    k2: 7.0,
+                    nu: 1.0,
+                },
+                ..g
+            },
+        ),
+        (
+            "nu",
+            ControllerConfig {
+                reaching: ReachingLaw::Continuous {
+                    k1: 7.0,
+                    k2: 7.0,
+                    nu: 0.0,
+                },
+                ..g
+            },
+        ),
+        (
+            "K1",
+            ControllerConfig {
+                reaching: ReachingLaw::SuperTwisting { k1: -1.0, k2: 6.0 },
+                ..g
+            },
+        ),
+        (
+            "K2",
+            ControllerConfig {
+                reaching: ReachingLaw::SuperTwisting {
+                    k1: 5.0,
+                    k2: f64::INFINITY,
+                },
+                ..g
+            },
+        ),
+        (
+            "sign_gain",
+            ControllerConfig {
+                reaching: ReachingLaw::Sign { gain: -1.0 },
+                ..g
+            },
+        ),
+        (
+            "sigmoid_gain",
+            ControllerConfig {
+                reaching: ReachingLaw::Sigmoid {
+                    gain: nan,
+                    b: 1000.0,
+                },
+                ..g
+            },
+        ),
+        (
+            "b",
+            ControllerConfig {
+                reaching: ReachingLaw::Sigmoid { gain: 6.0, b: 0.0 },
+                ..g
+            },
+        ),
+        (
+            "Kp",
+            ControllerConfig {
+                law: Law::Ctc { kp: -1.0, kv: 10.0 },
+                ..g
+            },
+        ),
+        (
+            "Kv",
+            ControllerConfig {
+                law: Law::Ctc { kp: 15.0, kv: nan },
+                ..g
+            },
+        ),
+        (
+            "lambda1",
+            ControllerConfig {
+                velocity: soed(0.0, 5.0, 5.0),
+                ..g
+            },
+        ),
+        (
+            "lambda2",
+            ControllerConfig {
+                velocity: soed(5.0, -5.0, 5.0),
+                ..g
+            },
+        ),
+        (
+            "lambda3",
+            ControllerConfig {
+                velocity: soed(5.0, 5.0, nan),
+                ..g
+            },
+        ),
+        (
+            "filter_time",
+            ControllerConfig {
+                filter_time: -1e-3,
+                ..g
+            },
+        ),
+        (
+            "filter_time",
+            ControllerConfig {
+                filter_time: nan,
+                ..g
+            },
+        ),
+        (
+            "threshold",
+            ControllerConfig {
+                detection: Detection::Acceleration([1.0, 0.0, 1.0]),
+                ..g
+            },
+        ),
+        (
+            "torque_threshold",
+            ControllerConfig {
+                detection: Detection::Torque([1.0, 1.0, nan]),
+                ..g
+            },
+        ),
+    ];
+    for (name, cfg) in cases {
+        let err = cfg.validate().expect_err(name);
+        assert_eq!(err.name, name, "{cfg:?}: {err}");
+        assert!(err.to_string().contains(name));
+        assert!(!err.reason.is_empty());
+        assert!(Controller::new(cfg).is_err());
+    }
+}

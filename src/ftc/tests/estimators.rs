@@ -1,0 +1,263 @@
+//! Velocity/acceleration estimators: backward differences (43), (44) and Levant's
+//! second-order exact differentiator (45), sampled at 1 ms as in the study.
+
+use ftc::{BackwardDifferenceState, Soed, SoedState, Vec3};
+
+const DT: f64 = 1e-3;
+
+// ---------------------------------------------------------------------------------------------
+// Backward differences
+
+#[test]
+fn backward_difference_velocity_exact_on_linear_signals() {
+    let (a, b) = (Vec3::new(0.3, -1.2, 7.0), Vec3::new(2.5, -0.75, 1e-3));
+    let q = |t: f64| a + b * t;
+    for &(t, dt) in &[(0.0, 1e-3), (3.7, 1e-3), (100.0, 0.02)] {
+        let st = BackwardDifferenceState::start(&q(t - 2.0 * dt)).push(&q(t - dt));
+        let v = st.velocity(&q(t), dt);
+        // Only rounding of q(t) − q(t−dt) (|q| ≤ 270, ulp ≈ 6e-14) amplified by 1/dt:
+        // ≲ 1e-13/dt relative to |b|·dt-sized differences.
+        assert!(
+            (v - b).amax() < 1e-13 / dt * (1.0 + q(t).amax()),
+            "t={t}: {v:?}"
+        );
+        // Linear signal: the second difference is 0 up to the same rounding over dt².
+        assert!(st.acceleration(&q(t), dt).amax() < 1e-13 / (dt * dt) * (1.0 + q(t).amax()));
+    }
+}
+
+#[test]
+fn backward_difference_acceleration_exact_on_quadratics() {
+    let (a, b, c) = (
+        Vec3::new(0.1, -2.0, 0.5),
+        Vec3::new(1.0, 0.3, -4.0),
+        Vec3::new(-0.7, 2.0, 0.05),
+    );
+    let q = |t: f64| a + b * t + c * (t * t);
+    for &t in &[0.0, 0.5, 5.0] {
+        let st = BackwardDifferenceState::start(&q(t - 2.0 * DT)).push(&q(t - DT));
+        let acc = st.acceleration(&q(t), DT);
+        // The second difference of a quadratic is exactly 2c; rounding: a few ulps of |q| ≤ 30
+        // (≈ 1e-14) over dt² = 1e-6 → ≲ 1e-7 (measured far smaller at t = 0).
+        assert!((acc - c * 2.0).amax() < 1e-7, "t={t}: {acc:?}");
+        // (43) on a quadratic is the derivative at the interval's midpoint: q'(t) − c·dt.
+        let v = st.velocity(&q(t), DT);
+        let want = b + c * (2.0 * t) - c * DT;
+        assert!((v - want).amax() < 1e-10, "t={t}: {v:?} vs {want:?}");
+        // Unequal intervals: the three-point formula is exact for quadratics too.
+        let (h1, h2) = (1e-3, 2.5e-3);
+        let st = BackwardDifferenceState::start(&q(t - h1 - h2)).push(&q(t - h1));
+        let acc = st.acceleration_nonuniform(&q(t), h1, h2);
+        assert!((acc - c * 2.0).amax() < 1e-7, "t={t}: {acc:?}");
+        // …and equals (44) when the intervals are equal (rounding only).
+        let st = BackwardDifferenceState::start(&q(t - 2.0 * DT)).push(&q(t - DT));
+        assert!(
+            (st.acceleration_nonuniform(&q(t), DT, DT) - st.acceleration(&q(t), DT)).amax() < 1e-7
+        );
+    }
+}
+
+#[test]
+fn backward_difference_start_means_rest() {
+    let q0 = Vec3::new(1.0, -2.0, 3.0);
+    let st = BackwardDifferenceState::start(&q0);
+    assert_eq!(st.velocity(&q0, DT), Vec3::zeros());
+    assert_eq!(st.acceleration(&q0, DT), Vec3::zeros());
+    let st2 = st.push(&(q0 * 2.0));
+    assert_eq!(st2.q1, q0 * 2.0);
+    assert_eq!(st2.q2, q0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// SOED
+
+/// Test signal with `|x'''| ≤ 5` (`x''' = −cos t − 4 cos 2t`).
+fn sig(t: f64) -> (f64, f64, f64) {
+    (
+        t.sin() + 0.5 * (2.0 * t).sin(),
+        t.cos() + (2.0 * t).cos(),
+        -t.sin() - 2.0 * (2.0 * t).sin(),
+    )
+}
+
+fn quantize(x: f64, step: f64) -> f64 {
+    if step > 0.0 {
+        (x / step).round() * step
+    } else {
+        x
+    }
+}
+
+/// Runs the SOED at 1 ms on joint 0 over `(0, t_end]`; returns per sample
+/// `(t, z1 − x', z2 − x'', state)`.
+fn run_soed(
+    soed: &Soed,
+    step: f64,
+    f: impl Fn(f64) -> (f64, f64, f64),
+    t_end: f64,
+) -> Vec<(f64, f64, f64, SoedState)> {
+    let n = (t_end / DT).round() as usize;
+    let mut st = Soed::start(&Vec3::repeat(quantize(f(0.0).0, step)));
+    let mut out = Vec::with_capacity(n);
+    for k in 1..=n {
+        let t = k as f64 * DT;
+        let (x, xd, xdd) = f(t);
+        st = soed.advance(&st, &Vec3::repeat(quantize(x, step)), DT);
+        out.push((t, st.z1[0] - xd, st.z2[0] - xdd, st));
+    }
+    out
+}
+
+/// Max |error| of derivative `i` (1 or 2) over `t ≥ from`.
+fn max_err_after(run: &[(f64, f64, f64, SoedState)], from: f64, i: usize) -> f64 {
+    run.iter()
+        .filter(|r| r.0 >= from)
+        .map(|r| if i == 1 { r.1.abs() } else { r.2.abs() })
+        .fold(0.0, f64::max)
+}
+
+/// The time after which |error of derivative i| stays below `tol`.
+fn settle_time(run: &[(f64, f64, f64, SoedState)], tol: f64, i: usize) -> f64 {
+    run.iter()
+        .rev()
+        .find(|r| (if i == 1 { r.1 } else { r.2 }).abs() >= tol)
+        .map_or(0.0, |r| r.0 + DT)
+}
+
+/// C = 6 bounds |x'''| ≤ 5 with 20 % margin: λ1 = 5.45, λ2 = 3.67, λ3 = 6.6.
+const C: f64 = 6.0;
+
+#[test]
+fn soed_levant_gains_converge_on_smooth_signal() {
+    let soed = Soed::levant(C);
+    let run = run_soed(&soed, 0.0, sig, 20.0);
+    let (e1, e2) = (max_err_after(&run, 2.5, 1), max_err_after(&run, 2.5, 2));
+    println!(
+        "SOED levant(C=6): |z1-x'| < 1e-2 after {:.3} s, |z2-x''| < 3e-2 after {:.3} s; \
+         max over [2.5, 20] s: z1 {e1:.2e}, z2 {e2:.2e}",
+        settle_time(&run, 1e-2, 1),
+        settle_time(&run, 3e-2, 2)
+    );
+    // Started with z1 = z2 = 0 against x'(0) = 2: converged by 2.5 s (measured ≈ 1.8 s).
+    // z1: the explicit Euler step with the newest sample makes z1 lead x' by ≈ 1.5 samples
+    // (measured: z1(t_k) ≈ x'(t_k + 1.5 dt) to 3e-5), so |z1 − x'| ≈ 1.5 dt max|x''| ≈ 4.1e-3.
+    assert!(e1 < 6e-3, "z1 error {e1}");
+    // z2: sign-driven chattering of order λ3·dt = 6.6e-3 times a small factor (Levant's O(C τ));
+    // measured 1.7e-2.
+    assert!(e2 < 3e-2, "z2 error {e2}");
+}
+
+#[test]
+fn soed_quantized_input_errors_scale_as_levant_predicts() {
+    // Noise-induced deviation |z_i(quantized) − z_i(clean)| after 5 s, for quantization steps
+    // 1e-5 and 1e-4 (|noise| ≤ ε = step/2). Levant: ∝ C^(1/3) ε^(2/3) for z1, C^(2/3) ε^(1/3)
+    // for z2.
+    let soed = Soed::levant(C);
+    let clean = run_soed(&soed, 0.0, sig, 20.0);
+    let mut dev = [[0.0; 2]; 2];
+    for (j, step) in [1e-5, 1e-4].into_iter().enumerate() {
+        let noisy = run_soed(&soed, step, sig, 20.0);
+        let (mut d1, mut d2) = (0.0f64, 0.0f64);
+        for (a, b) in clean.iter().zip(&noisy).filter(|p| p.0 .0 >= 5.0) {
+            d1 = d1.max((a.3.z1[0] - b.3.z1[0]).abs());
+            d2 = d2.max((a.3.z2[0] - b.3.z2[0]).abs());
+        }
+        let eps: f64 = step / 2.0;
+        let (u1, u2) = (
+            C.cbrt() * eps.powf(2.0 / 3.0),
+            C.powf(2.0 / 3.0) * eps.cbrt(),
+        );
+        println!(
+            "SOED levant(C=6), quantization {step:e}: z1 deviation {d1:.2e} = {:.2} C^(1/3) eps^(2/3), \
+             z2 deviation {d2:.2e} = {:.2} C^(2/3) eps^(1/3); total errors after 5 s: z1 {:.2e}, z2 {:.2e}",
+            d1 / u1,
+            d2 / u2,
+            max_err_after(&noisy, 5.0, 1),
+            max_err_after(&noisy, 5.0, 2)
+        );
+        // Stated tolerances: 5 C^(1/3) ε^(2/3) and 4 C^(2/3) ε^(1/3) (measured factors 2.6-3.3 and
+        // 2.2-2.3; Levant's constants are of that order for these gains).
+        assert!(d1 < 5.0 * u1, "z1 deviation {d1} vs {}", 5.0 * u1);
+        assert!(d2 < 4.0 * u2, "z2 deviation {d2} vs {}", 4.0 * u2);
+        // Total error: clean bound of the previous test plus the noise bound.
+        assert!(max_err_after(&noisy, 5.0, 1) < 6e-3 + 5.0 * u1);
+        assert!(max_err_after(&noisy, 5.0, 2) < 3e-2 + 4.0 * u2);
+        dev[j] = [d1, d2];
+    }
+    // Tenfold noise: theory 10^(2/3) = 4.6 for z1, 10^(1/3) = 2.15 for z2 (measured 3.7, 2.0).
+    let (r1, r2) = (dev[1][0] / dev[0][0], dev[1][1] / dev[0][1]);
+    assert!((2.5..7.0).contains(&r1), "z1 ratio {r1}");
+    assert!((1.5..3.0).contains(&r2), "z2 ratio {r2}");
+}
+
+/// The study's printed gains.
+const PAPER: Soed = Soed {
+    lambda1: 5.0,
+    lambda2: 5.0,
+    lambda3: 5.0,
+};
+
+#[test]
+fn soed_paper_gains_on_the_faster_signal() {
+    // |x'''| ≤ 5: λ = 5 is at the edge of Levant's λ3 = 1.1 C (C = 4.5), yet it converges.
+    let run = run_soed(&PAPER, 0.0, sig, 20.0);
+    let (e1, e2) = (max_err_after(&run, 2.5, 1), max_err_after(&run, 2.5, 2));
+    println!(
+        "SOED λ=5 on sin t + 0.5 sin 2t: |z1-x'| < 1e-2 after {:.3} s, |z2-x''| < 3e-2 after {:.3} s; \
+         max over [2.5, 20] s: z1 {e1:.2e}, z2 {e2:.2e}",
+        settle_time(&run, 1e-2, 1),
+        settle_time(&run, 3e-2, 2)
+    );
+    // Same tolerances and reasons as for Levant's gains (measured 4.1e-3, 1.7e-2).
+    assert!(e1 < 6e-3, "z1 error {e1}");
+    assert!(e2 < 3e-2, "z2 error {e2}");
+}
+
+#[test]
+fn soed_paper_gains_converge_on_the_slow_reference() {
+    // The study's reference q1 = cos(ωt) − 1, ω = π/5: |x'''| = ω³ ≈ 0.25, well inside what
+    // λ3 = 5 can follow. Start z1 = z2 = 0 against x''(0) = −ω² = −0.39.
+    let w = std::f64::consts::PI / 5.0;
+    let f = move |t: f64| {
+        let (s, c) = (w * t).sin_cos();
+        (c - 1.0, -w * s, -w * w * c)
+    };
+    for step in [0.0, 1e-5] {
+        let run = run_soed(&PAPER, step, f, 20.0);
+        let (e1, e2) = (max_err_after(&run, 0.5, 1), max_err_after(&run, 0.5, 2));
+        println!(
+            "SOED λ=5 on the reference, quantization {step:e}: z2 within 5e-2 after {:.3} s; \
+             max over [0.5, 20] s: z1 {e1:.2e}, z2 {e2:.2e}",
+            settle_time(&run, 5e-2, 2)
+        );
+        // Measured: clean 6.1e-4 / 1.3e-2; quantized 1.4e-3 / 4.5e-2. Tolerances ×2-3.
+        assert!(e1 < 3e-3, "z1 {e1}");
+        assert!(e2 < 0.1, "z2 {e2}");
+    }
+}
+
+#[test]
+fn soed_paper_gains_cannot_follow_an_acceleration_step() {
+    // x = 2t² from rest: an acceleration step of 4 rad/s² at t = 0.
+    let f = |t: f64| (2.0 * t * t, 4.0 * t, 4.0);
+    let run = run_soed(&PAPER, 0.0, f, 3.0);
+    let at50 = run[49].3;
+    assert!((run[49].0 - 0.05).abs() < 1e-12);
+    // |ż2| ≤ λ3 = 5, so after 50 ms z2 ≤ 0.25 whatever happens: 94 % of the step is missing.
+    assert!(at50.z2[0] <= 0.25 + 1e-12, "{}", at50.z2[0]);
+    // z1 is 0.053 where ẋ = 0.2.
+    assert!(at50.z1[0] < 0.1);
+    let t10 = settle_time(&run, 0.4, 2);
+    println!(
+        "SOED λ=5, acceleration step 4: z2(50 ms) = {:.3}, z1(50 ms) = {:.4} (true 0.2); \
+         z2 within 10 % after {t10:.3} s",
+        at50.z2[0], at50.z1[0]
+    );
+    // Reaching 3.6 takes at least 3.6/λ3 = 0.72 s.
+    assert!(t10 >= 0.72 - 1e-9);
+    // Levant gains for C = 100 (λ3 = 110) follow the same step within 50 ms (measured 43 ms).
+    let run = run_soed(&Soed::levant(100.0), 0.0, f, 3.0);
+    let t = settle_time(&run, 0.4, 2);
+    println!("SOED levant(C=100), acceleration step 4: z2 within 10 % after {t:.3} s");
+    assert!(t < 0.05, "{t}");
+}
