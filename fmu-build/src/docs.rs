@@ -126,3 +126,22 @@ pub fn parameter_table(d: &Description) -> String {
     }
     out
 }
+
+const README_BEGIN: &str = "<!-- BEGIN generated: Aftc parameters (cargo run -p fmu-build -- --write-readme) -->";
+const README_END: &str = "<!-- END generated: Aftc parameters -->";
+
+/// The README with its generated parameter table replaced by the current one.
+pub fn readme_with_parameters(readme: &str, aftc: &Description) -> Result<String, String> {
+    let start = readme
+        .find(README_BEGIN)
+        .ok_or("README.md has no generated parameter section marker")?;
+    let end = readme
+        .find(README_END)
+        .ok_or("README.md has no end marker of the parameter section")?;
+    Ok(format!(
+        "{}{README_BEGIN}\n{}{}",
+        &readme[..start],
+        parameter_table(aftc),
+        &readme[end..]
+    ))
+}

@@ -2,7 +2,10 @@
 //!
 //! Options:
 //! - `--write-descriptions`: rewrite modelDescription/*.xml from the code (commit them);
-//! - `--check-descriptions`: fail if modelDescription/*.xml differ from the code.
+//! - `--check-descriptions`: fail if modelDescription/*.xml differ from the code;
+//! - `reference-plant <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]`: run the
+//!   physics crate directly (no FMI) for a documented input and write its trajectory
+//!   (see [`fmu_build::reference`]).
 
 use std::process::ExitCode;
 
@@ -16,11 +19,24 @@ fn run() -> Result<(), String> {
             }
             Ok(())
         }
+        Some("--write-readme") => {
+            let path = fmu_build::workspace_root().join("README.md");
+            let readme = std::fs::read_to_string(&path).map_err(|e| format!("README.md: {e}"))?;
+            let updated =
+                fmu_build::docs::readme_with_parameters(&readme, &fmu_build::AFTC.description())?;
+            std::fs::write(&path, updated).map_err(|e| format!("README.md: {e}"))?;
+            println!("updated the parameter table of README.md");
+            Ok(())
+        }
         Some("--check-descriptions") => {
             for spec in fmu_build::ALL {
                 fmu_build::check_committed_description(&spec)?;
             }
             println!("modelDescription/ is up to date");
+            Ok(())
+        }
+        Some("reference-plant") => {
+            println!("{}", fmu_build::reference::command(&args[1..])?);
             Ok(())
         }
         None => {
@@ -34,7 +50,7 @@ fn run() -> Result<(), String> {
             Ok(())
         }
         Some(other) => Err(format!(
-            "unknown option {other}; use no option, --write-descriptions or --check-descriptions"
+            "unknown option {other}; use no option, --write-descriptions, --check-descriptions or reference-plant <out.csv>"
         )),
     }
 }
