@@ -165,7 +165,7 @@ fn check(def: &ModelDefinition) -> Result<(), String> {
                 v.causality, v.variability, v.initial
             ));
         }
-        if matches!(v.ty, VarType::Real { .. }) == false && v.variability == V::Continuous {
+        if !matches!(v.ty, VarType::Real { .. }) && v.variability == V::Continuous {
             return Err(format!("variable {who}: only Reals may be continuous"));
         }
         let needs_start = v.causality == C::Input
@@ -211,12 +211,10 @@ fn check(def: &ModelDefinition) -> Result<(), String> {
                     return Err(format!("variable {who}: display unit without unit"));
                 }
             }
-            VarType::Enumeration(t) => {
-                if !def.enumerations.iter().any(|e| e.name == *t) {
-                    return Err(format!(
-                        "variable {who}: enumeration type {t} is not defined"
-                    ));
-                }
+            VarType::Enumeration(t) if !def.enumerations.iter().any(|e| e.name == *t) => {
+                return Err(format!(
+                    "variable {who}: enumeration type {t} is not defined"
+                ));
             }
             _ => {}
         }

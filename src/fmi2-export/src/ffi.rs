@@ -83,7 +83,7 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 /// `c` must be null or a pointer returned by our fmi2Instantiate (a freed or
 /// foreign pointer is caught by the magic number only on a best-effort basis).
 unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
+    if c.is_null() || !(c as *const Instance<M>).is_aligned() {
         return None;
     }
     let inst = &mut *(c as *mut Instance<M>);
@@ -603,7 +603,7 @@ pub unsafe fn get_string_status<M: Model>(
 
 /// Resolves an FMU state pointer made by [`get_fmu_state`] for this model.
 unsafe fn snapshot_ref<'a, M: Model>(s: *mut c_void) -> Option<&'a mut Snapshot<M>> {
-    if s.is_null() || (s as usize) % std::mem::align_of::<Snapshot<M>>() != 0 {
+    if s.is_null() || !(s as *const Snapshot<M>).is_aligned() {
         return None;
     }
     let snap = &mut *(s as *mut Snapshot<M>);
