@@ -328,6 +328,8 @@ impl Fmu {
         })
     }
 
+    // Each transmute's target type is the type of the `Functions` field it initializes.
+    #[allow(clippy::missing_transmute_annotations)]
     unsafe fn bind(handle: *mut c_void) -> Result<Functions, String> {
         let sym = |name: &str| -> Result<*mut c_void, String> {
             let c = CString::new(name).expect("no NUL in names");
