@@ -117,7 +117,12 @@ impl Trace {
     pub fn max_residuals(&self, from: f64, to: f64) -> ([f64; 3], [f64; 3]) {
         let mut torque = [0.0f64; 3];
         let mut accel = [0.0f64; 3];
-        for ((t, f), r) in self.time.iter().zip(&self.fault_estimate).zip(&self.residual) {
+        for ((t, f), r) in self
+            .time
+            .iter()
+            .zip(&self.fault_estimate)
+            .zip(&self.residual)
+        {
             if *t >= from && *t < to {
                 for i in 0..3 {
                     torque[i] = torque[i].max(f[i].abs());
@@ -155,17 +160,133 @@ pub fn values_for<M: Model>(parameters: &Parameters) -> Result<(Description, Val
     Ok((d, values))
 }
 
-fn get3(values: &Values, d: &Description, name: &str) -> [f64; 3] {
-    let vr = |i: usize| {
-        d.by_name(&format!("{name}[{i}]"))
-            .expect("the interface names exist")
-            .value_reference
-    };
-    [values.real(vr(1)), values.real(vr(2)), values.real(vr(3))]
+/// The controller outputs a closed loop reads each step, in the order of `u` in
+/// [`Recorder::record`].
+const CONTROLLER_OUTPUTS: [&str; 5] = ["tau", "error", "residual", "fault_estimate", "sliding"];
+
+/// What a closed loop keeps of each communication point t_k (before the step from
+/// t_k): the plant's outputs `y` = (q, qd), the controller's outputs `u` = (tau,
+/// error, residual, fault_estimate, sliding) and its detection flags. [`Trace`]
+/// keeps everything, [`Summary`] what the benchmarks compare; the loops are generic
+/// over it, so that a lean run makes exactly the calls of a recorded one.
+pub trait Recorder {
+    fn record(&mut self, t: f64, y: &[f64; 6], u: &[f64; 15], detected: [bool; 3]);
+    /// The run stopped early (a discard), with the message.
+    fn stop(&mut self, message: String);
+}
+
+impl Recorder for Trace {
+    fn record(&mut self, t: f64, y: &[f64; 6], u: &[f64; 15], detected: [bool; 3]) {
+        self.time.push(t);
+        self.q.push([y[0], y[1], y[2]]);
+        self.qd.push([y[3], y[4], y[5]]);
+        let at = |i: usize| [u[3 * i], u[3 * i + 1], u[3 * i + 2]];
+        self.tau.push(at(0));
+        self.error.push(at(1));
+        self.residual.push(at(2));
+        self.fault_estimate.push(at(3));
+        self.sliding.push(at(4));
+        self.detected.push(detected);
+    }
+    fn stop(&mut self, message: String) {
+        self.stopped = Some(message);
+    }
+}
+
+/// A run reduced to what the benchmarks compare, with no per-step storage: the
+/// number of samples, the last sample and the sums behind the RMSE.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Summary {
+    /// Communication points recorded (`Trace::time.len()`).
+    pub samples: usize,
+    /// The last communication point recorded, with the plant's q, qd and the torque there.
+    pub last_time: f64,
+    pub last_q: [f64; 3],
+    pub last_qd: [f64; 3],
+    pub last_tau: [f64; 3],
+    /// Sum over all samples of the squared tracking error, per link.
+    pub error_squares: [f64; 3],
+    /// Communication points at which a detection flag was up, per joint.
+    pub detections: [usize; 3],
+    pub stopped: Option<String>,
+}
+
+impl Summary {
+    /// RMSE of the tracking error per link over all samples: [`Trace::rmse`]`(0.0)`, to the bit.
+    pub fn rmse(&self) -> [f64; 3] {
+        self.error_squares
+            .map(|s| (s / self.samples.max(1) as f64).sqrt())
+    }
+
+    /// The summary of a recorded run (to check a lean run against a recorded one).
+    pub fn of(trace: &Trace) -> Summary {
+        let mut s = Summary::default();
+        for k in 0..trace.time.len() {
+            let mut y = [0.0; 6];
+            y[..3].copy_from_slice(&trace.q[k]);
+            y[3..].copy_from_slice(&trace.qd[k]);
+            let mut u = [0.0; 15];
+            for (j, x) in [
+                &trace.tau,
+                &trace.error,
+                &trace.residual,
+                &trace.fault_estimate,
+                &trace.sliding,
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                u[3 * j..3 * j + 3].copy_from_slice(&x[k]);
+            }
+            s.record(trace.time[k], &y, &u, trace.detected[k]);
+        }
+        s.stopped = trace.stopped.clone();
+        s
+    }
+}
+
+impl Recorder for Summary {
+    #[inline]
+    fn record(&mut self, t: f64, y: &[f64; 6], u: &[f64; 15], detected: [bool; 3]) {
+        self.samples += 1;
+        self.last_time = t;
+        self.last_q = [y[0], y[1], y[2]];
+        self.last_qd = [y[3], y[4], y[5]];
+        self.last_tau = [u[0], u[1], u[2]];
+        for i in 0..3 {
+            self.error_squares[i] += u[3 + i] * u[3 + i];
+            self.detections[i] += detected[i] as usize;
+        }
+    }
+    fn stop(&mut self, message: String) {
+        self.stopped = Some(message);
+    }
 }
 
 /// The closed loop on the models' Rust code, with no FMI in between.
 pub fn run_direct(s: &Scenario) -> Result<Trace, String> {
+    let mut trace = Trace::default();
+    direct_loop(s, &mut trace)?;
+    Ok(trace)
+}
+
+/// [`run_direct`] recording only a [`Summary`] (the benchmarks' floor).
+pub fn run_direct_summary(s: &Scenario) -> Result<Summary, String> {
+    let mut summary = Summary::default();
+    direct_loop(s, &mut summary)?;
+    Ok(summary)
+}
+
+/// Value references of `name[1..3]`.
+fn vr3_of(d: &Description, name: &str) -> [u32; 3] {
+    [1, 2, 3].map(|i| {
+        d.by_name(&format!("{name}[{i}]"))
+            .expect("the interface names exist")
+            .value_reference
+    })
+}
+
+fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
     let (pd, mut pv) = values_for::<Puma560Fmu>(&s.plant)?;
     let (cd, mut cv) = values_for::<AftcFmu>(&s.controller)?;
     let log = Logger::silent();
@@ -173,15 +294,16 @@ pub fn run_direct(s: &Scenario) -> Result<Trace, String> {
     let mut ctrl = AftcFmu::new();
     plant.initialize(0.0, &pv, &log).map_err(|e| e.message)?;
     ctrl.initialize(0.0, &cv, &log).map_err(|e| e.message)?;
-    let vr = |d: &Description, n: &str| d.by_name(n).expect("interface name").value_reference;
-    let plant_q = [1, 2, 3].map(|i| vr(&pd, &format!("q[{i}]")));
-    let plant_qd = [1, 2, 3].map(|i| vr(&pd, &format!("qd[{i}]")));
-    let plant_tau = [1, 2, 3].map(|i| vr(&pd, &format!("tau[{i}]")));
-    let ctrl_q = [1, 2, 3].map(|i| vr(&cd, &format!("q[{i}]")));
-    let ctrl_qd = [1, 2, 3].map(|i| vr(&cd, &format!("qd[{i}]")));
-    let ctrl_tau = [1, 2, 3].map(|i| vr(&cd, &format!("tau[{i}]")));
-    let detected = [1, 2, 3].map(|i| vr(&cd, &format!("fault_detected[{i}]")));
-    let mut trace = Trace::default();
+    let plant_q = vr3_of(&pd, "q");
+    let plant_qd = vr3_of(&pd, "qd");
+    let plant_tau = vr3_of(&pd, "tau");
+    let ctrl_q = vr3_of(&cd, "q");
+    let ctrl_qd = vr3_of(&cd, "qd");
+    let ctrl_out = CONTROLLER_OUTPUTS.map(|name| vr3_of(&cd, name));
+    let ctrl_tau = ctrl_out[0];
+    let detected = vr3_of(&cd, "fault_detected");
+    let mut y = [0.0; 6];
+    let mut u = [0.0; 15];
     let n = s.steps();
     // As in an FMU: the master passes communication points k h, the models compute
     // their outputs at their own time, the previous point plus the step.
@@ -190,49 +312,37 @@ pub fn run_direct(s: &Scenario) -> Result<Trace, String> {
     for k in 0..n {
         let h = if k + 1 == n { s.stop_time - t } else { s.step };
         if let Err(e) = plant.calculate_outputs(model_time, &mut pv, &log) {
-            trace.stopped = Some(e.message);
+            rec.stop(e.message);
             break;
         }
         cv.set_real3(ctrl_q, pv.real3(plant_q));
         cv.set_real3(ctrl_qd, pv.real3(plant_qd));
         if let Err(e) = ctrl.calculate_outputs(model_time, &mut cv, &log) {
-            trace.stopped = Some(e.message);
+            rec.stop(e.message);
             break;
         }
         pv.set_real3(plant_tau, cv.real3(ctrl_tau));
-        record(&mut trace, t, &pv, &pd, &cv, &cd, detected.map(|r| cv.boolean(r)));
+        y[..3].copy_from_slice(&pv.real3(plant_q));
+        y[3..].copy_from_slice(&pv.real3(plant_qd));
+        for (j, vr) in ctrl_out.iter().enumerate() {
+            u[3 * j..3 * j + 3].copy_from_slice(&cv.real3(*vr));
+        }
+        rec.record(t, &y, &u, detected.map(|r| cv.boolean(r)));
         if let Err(e) = plant.do_step(t, h, &pv, &log) {
-            trace.stopped = Some(e.message);
+            rec.stop(e.message);
             break;
         }
         ctrl.do_step(t, h, &cv, &log).map_err(|e| e.message)?;
         model_time = t + h;
         t = (k + 1) as f64 * s.step;
     }
-    Ok(trace)
+    Ok(())
 }
 
-fn record(
-    trace: &mut Trace,
-    t: f64,
-    pv: &Values,
-    pd: &Description,
-    cv: &Values,
-    cd: &Description,
-    detected: [bool; 3],
-) {
-    trace.time.push(t);
-    trace.q.push(get3(pv, pd, "q"));
-    trace.qd.push(get3(pv, pd, "qd"));
-    trace.tau.push(get3(cv, cd, "tau"));
-    trace.error.push(get3(cv, cd, "error"));
-    trace.residual.push(get3(cv, cd, "residual"));
-    trace.fault_estimate.push(get3(cv, cd, "fault_estimate"));
-    trace.sliding.push(get3(cv, cd, "sliding"));
-    trace.detected.push(detected);
-}
-
-fn set_parameters(inst: &mut crate::master::Instance<'_>, parameters: &Parameters) -> Result<(), String> {
+fn set_parameters(
+    inst: &mut crate::master::Instance<'_>,
+    parameters: &Parameters,
+) -> Result<(), String> {
     for (name, value) in parameters {
         inst.set_by_name(name, value)?;
     }
@@ -243,6 +353,148 @@ fn set_parameters(inst: &mut crate::master::Instance<'_>, parameters: &Parameter
 /// interface page: read q, qd from the plant; set them on the controller; read tau;
 /// set it on the plant; step both.
 pub fn run_fmus(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Trace, String> {
+    let mut trace = Trace::default();
+    fmu_loop(plant_fmu, ctrl_fmu, s, &mut trace)?;
+    Ok(trace)
+}
+
+/// [`run_fmus`] recording only a [`Summary`] (the benchmarks' FMI loop).
+pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Summary, String> {
+    let mut summary = Summary::default();
+    fmu_loop(plant_fmu, ctrl_fmu, s, &mut summary)?;
+    Ok(summary)
+}
+
+fn fmu_loop<R: Recorder>(
+    plant_fmu: &Fmu,
+    ctrl_fmu: &Fmu,
+    s: &Scenario,
+    rec: &mut R,
+) -> Result<(), String> {
+    let e = |x: crate::master::CallError| x.to_string();
+    let mut plant = plant_fmu.instantiate("plant", false)?;
+    let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
+    set_parameters(&mut plant, &s.plant)?;
+    set_parameters(&mut ctrl, &s.controller)?;
+    for inst in [&mut plant, &mut ctrl] {
+        inst.setup_experiment(0.0, Some(s.stop_time)).map_err(e)?;
+        inst.enter_initialization_mode().map_err(e)?;
+        inst.exit_initialization_mode().map_err(e)?;
+    }
+    let pi = &plant_fmu.info;
+    let ci = &ctrl_fmu.info;
+    let mut plant_out = [0u32; 6];
+    plant_out[..3].copy_from_slice(&pi.vr3("q")?);
+    plant_out[3..].copy_from_slice(&pi.vr3("qd")?);
+    let plant_tau = pi.vr3("tau")?;
+    let mut ctrl_in = [0u32; 6];
+    ctrl_in[..3].copy_from_slice(&ci.vr3("q")?);
+    ctrl_in[3..].copy_from_slice(&ci.vr3("qd")?);
+    let mut ctrl_out = [0u32; 15];
+    for (j, name) in CONTROLLER_OUTPUTS.iter().enumerate() {
+        ctrl_out[3 * j..3 * j + 3].copy_from_slice(&ci.vr3(name)?);
+    }
+    let detected_vr = ci.vr3("fault_detected")?;
+    debug_assert!(ci.variables.values().any(|v| v.kind == Kind::Boolean));
+    let mut y = [0.0; 6];
+    let mut u = [0.0; 15];
+    let mut d = [false; 3];
+    let n = s.steps();
+    let mut t = 0.0;
+    for k in 0..n {
+        let h = if k + 1 == n { s.stop_time - t } else { s.step };
+        if let Err(err) = plant.get_real(&plant_out, &mut y) {
+            rec.stop(err.to_string());
+            break;
+        }
+        ctrl.set_real(&ctrl_in, &y).map_err(e)?;
+        if let Err(err) = ctrl.get_real(&ctrl_out, &mut u) {
+            rec.stop(err.to_string());
+            break;
+        }
+        ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
+        plant.set_real(&plant_tau, &u[..3]).map_err(e)?;
+        rec.record(t, &y, &u, d);
+        if let Err(err) = plant.do_step(t, h) {
+            rec.stop(err.to_string());
+            break;
+        }
+        ctrl.do_step(t, h).map_err(e)?;
+        t = (k + 1) as f64 * s.step;
+    }
+    let _ = plant.terminate();
+    let _ = ctrl.terminate();
+    Ok(())
+}
+
+/// What a Jacobi master exchanges before the first step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JacobiStart {
+    /// The FMUs' outputs after initialization (Ecos, libcosim): the plant's first
+    /// torque is the controller's command for q(0), as in [`run_fmus`].
+    Outputs,
+    /// Zeros (fmpy's `simulate_ssp` starts every connector at 0): the plant gets
+    /// tau = 0 on the first step, the controller q = qd = 0.
+    Zero,
+}
+
+/// How a master computes its communication points t_k and step sizes. The Jacobi
+/// loop amplifies differences of one ulp in t_k into differences of 1e-3 rad within
+/// 30 s, so a reference for a master must reproduce its clock to the bit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    /// t_k = k h, steps of h, the last one ending on the stop time ([`run_fmus`]).
+    Product,
+    /// t_{k+1} = t_k + h, every step h (fmpy's `simulate_ssp`, Ecos).
+    Sum,
+    /// Integer nanoseconds: t_k = (k round(h / 1 ns)) / 1e9, steps t_{k+1} - t_k (libcosim).
+    Nanoseconds,
+}
+
+/// A Jacobi master: what it exchanges before the first step and how it keeps time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct JacobiMaster {
+    pub start: JacobiStart,
+    pub clock: Clock,
+}
+
+impl JacobiMaster {
+    /// The plain Jacobi loop on the grid of [`run_fmus`].
+    pub const PLAIN: JacobiMaster = JacobiMaster {
+        start: JacobiStart::Outputs,
+        clock: Clock::Product,
+    };
+    /// fmpy 0.3's `fmpy.ssp.simulation.simulate_ssp`.
+    pub const FMPY_SSP: JacobiMaster = JacobiMaster {
+        start: JacobiStart::Zero,
+        clock: Clock::Sum,
+    };
+    /// Ecos (ecospy 0.7), `fixed_step_algorithm`.
+    pub const ECOS: JacobiMaster = JacobiMaster {
+        start: JacobiStart::Outputs,
+        clock: Clock::Sum,
+    };
+    /// libcosim (libcosimpy 0.0.6), `fixed_step_algorithm`.
+    pub const LIBCOSIM: JacobiMaster = JacobiMaster {
+        start: JacobiStart::Outputs,
+        clock: Clock::Nanoseconds,
+    };
+}
+
+/// The closed loop as a Jacobi master (fmpy's SSP runner, Ecos, libcosim) runs it:
+/// at each t_k both FMUs get the values exchanged after the previous step, both
+/// step, then the outputs read after the steps are exchanged. The controller's
+/// `tau` read after its step (at t_k + h, still with the measurement of t_k) is what
+/// the plant gets on the next step: one step of delay on the measurement. A trace
+/// point t_k holds the plant's outputs at t_k, the torque the plant gets on
+/// [t_k, t_k + h] and the controller's other outputs read with it.
+pub fn run_fmus_jacobi(
+    plant_fmu: &Fmu,
+    ctrl_fmu: &Fmu,
+    s: &Scenario,
+    master: JacobiMaster,
+) -> Result<Trace, String> {
+    let start = master.start;
     let e = |x: crate::master::CallError| x.to_string();
     let mut plant = plant_fmu.instantiate("plant", false)?;
     let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
@@ -267,26 +519,34 @@ pub fn run_fmus(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Trace, 
         ctrl_out.extend_from_slice(&ci.vr3(name)?);
     }
     let detected_vr = ci.vr3("fault_detected")?;
-    debug_assert!(ci.variables.values().any(|v| v.kind == Kind::Boolean));
-    let mut trace = Trace::default();
+    // y: the plant's outputs at t_k; y_in: the measurement the controller gets at
+    // t_k (y, except on the first step of a zero start); u: the controller's outputs
+    // read after its previous step, the plant's torque for [t_k, t_k + h].
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
+    plant.get_real(&plant_out, &mut y).map_err(e)?;
+    let mut y_in = match start {
+        JacobiStart::Outputs => y,
+        JacobiStart::Zero => [0.0; 6],
+    };
+    ctrl.set_real(&ctrl_in, &y_in).map_err(e)?;
+    ctrl.get_real(&ctrl_out, &mut u).map_err(e)?;
+    ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
+    if start == JacobiStart::Zero {
+        u[..3].fill(0.0);
+    }
+    let mut trace = Trace::default();
     let n = s.steps();
+    let step_ns = (s.step * 1e9).round() as i64;
+    let ns_time = |k: usize| (k as i64 * step_ns) as f64 / 1e9;
     let mut t = 0.0;
     for k in 0..n {
-        let h = if k + 1 == n { s.stop_time - t } else { s.step };
-        if let Err(err) = plant.get_real(&plant_out, &mut y) {
-            trace.stopped = Some(err.to_string());
-            break;
-        }
-        ctrl.set_real(&ctrl_in, &y).map_err(e)?;
-        if let Err(err) = ctrl.get_real(&ctrl_out, &mut u) {
-            trace.stopped = Some(err.to_string());
-            break;
-        }
-        ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
-        plant.set_real(&plant_tau, &u[..3]).map_err(e)?;
+        let h = match master.clock {
+            Clock::Product if k + 1 == n => s.stop_time - t,
+            Clock::Product | Clock::Sum => s.step,
+            Clock::Nanoseconds => ns_time(k + 1) - t,
+        };
         trace.time.push(t);
         trace.q.push([y[0], y[1], y[2]]);
         trace.qd.push([y[3], y[4], y[5]]);
@@ -297,14 +557,54 @@ pub fn run_fmus(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Trace, 
         trace.fault_estimate.push(at(3));
         trace.sliding.push(at(4));
         trace.detected.push(d);
+        plant.set_real(&plant_tau, &u[..3]).map_err(e)?;
+        ctrl.set_real(&ctrl_in, &y_in).map_err(e)?;
         if let Err(err) = plant.do_step(t, h) {
             trace.stopped = Some(err.to_string());
             break;
         }
-        ctrl.do_step(t, h).map_err(e)?;
-        t = (k + 1) as f64 * s.step;
+        if let Err(err) = ctrl.do_step(t, h) {
+            trace.stopped = Some(err.to_string());
+            break;
+        }
+        let mut y_next = [0.0; 6];
+        if let Err(err) = plant.get_real(&plant_out, &mut y_next) {
+            trace.stopped = Some(err.to_string());
+            break;
+        }
+        if let Err(err) = ctrl.get_real(&ctrl_out, &mut u) {
+            trace.stopped = Some(err.to_string());
+            break;
+        }
+        ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
+        y = y_next;
+        y_in = y;
+        t = match master.clock {
+            Clock::Product => (k + 1) as f64 * s.step,
+            Clock::Sum => t + s.step,
+            Clock::Nanoseconds => ns_time(k + 1),
+        };
     }
     let _ = plant.terminate();
     let _ = ctrl.terminate();
     Ok(trace)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_summary_is_the_recorded_run_without_the_trace() {
+        let mut s = Scenario::paper()
+            .plant("fault_scenario", "paper1")
+            .on_reference();
+        s.stop_time = 0.5;
+        let trace = run_direct(&s).expect("direct loop");
+        let summary = run_direct_summary(&s).expect("direct loop");
+        assert_eq!(summary, Summary::of(&trace));
+        assert_eq!(summary.samples, 500);
+        assert_eq!(summary.rmse(), trace.rmse(0.0));
+        assert_eq!(Some(&summary.last_q), trace.q.last());
+    }
 }

@@ -127,7 +127,8 @@ pub fn parameter_table(d: &Description) -> String {
     out
 }
 
-const README_BEGIN: &str = "<!-- BEGIN generated: Aftc parameters (cargo run -p fmu-build -- --write-readme) -->";
+const README_BEGIN: &str =
+    "<!-- BEGIN generated: Aftc parameters (cargo run -p fmu-build -- --write-readme) -->";
 const README_END: &str = "<!-- END generated: Aftc parameters -->";
 
 /// The README with its generated parameter table replaced by the current one.

@@ -2,10 +2,16 @@
 //! documentation from the model definitions, packages the `.fmu` archives, and
 //! loads them again as an FMI 2.0 master would ([`master`]).
 
+pub mod adversary;
 pub mod closed_loop;
 pub mod docs;
+pub mod fixtures;
+pub mod fuzzing;
+pub mod inprocess;
 pub mod master;
 pub mod reference;
+pub mod ssp;
+pub mod study;
 
 use fmi2_export::{Description, Model, ModelDefinition};
 use std::io::Write;
@@ -156,14 +162,19 @@ pub fn check_committed_description(spec: &FmuSpec) -> Result<(), String> {
 /// Packages one FMU from the built library: modelDescription.xml at the root,
 /// `binaries/linux64/<id>.so` and `documentation/index.html`.
 pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
+    package_into(spec, &fmu_dir())
+}
+
+/// [`package`] into the folder `dir` (`<dir>/<id>.fmu`).
+pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
     let description = spec.description();
     let id = spec.model_identifier();
     let library = target_dir().join("release").join(spec.library_file);
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let xml = description.xml_with_date(&date_time_now());
     let html = docs::index_html(&description);
-    let out = fmu_path(spec);
-    std::fs::create_dir_all(fmu_dir()).map_err(|e| format!("{}: {e}", fmu_dir().display()))?;
+    let out = dir.join(format!("{id}.fmu"));
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     // Write to a temporary file and rename, so a reader never sees half an archive.
     let partial = out.with_extension(format!("fmu.{}.partial", std::process::id()));
     let file =
@@ -187,10 +198,13 @@ pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
     Ok(out)
 }
 
-/// Builds and packages every FMU; returns their paths.
+/// Builds and packages every FMU, then the SSP of their closed loop
+/// ([`ssp::package`]); returns the paths of the FMUs, then of the SSP.
 pub fn build_all() -> Result<Vec<PathBuf>, String> {
     build_libraries(&ALL)?;
-    ALL.iter().map(package).collect()
+    let mut paths = ALL.iter().map(package).collect::<Result<Vec<_>, _>>()?;
+    paths.push(ssp::package(&paths)?);
+    Ok(paths)
 }
 
 /// For tests: builds and packages the FMUs once per test process.

@@ -558,6 +558,29 @@ impl std::fmt::Display for CallError {
 
 impl std::error::Error for CallError {}
 
+/// fmi2Booleans (C ints) for a get or set of `bool`s: on the stack for the few of a
+/// step, so that a master loop does not allocate per call.
+enum BoolBuffer {
+    Stack([c_int; 16], usize),
+    Heap(Vec<c_int>),
+}
+
+impl BoolBuffer {
+    fn new(n: usize) -> Self {
+        if n <= 16 {
+            BoolBuffer::Stack([0; 16], n)
+        } else {
+            BoolBuffer::Heap(vec![0; n])
+        }
+    }
+    fn ints(&mut self) -> &mut [c_int] {
+        match self {
+            BoolBuffer::Stack(a, n) => &mut a[..*n],
+            BoolBuffer::Heap(v) => v,
+        }
+    }
+}
+
 /// One instance of a loaded FMU.
 pub struct Instance<'a> {
     pub fmu: &'a Fmu,
@@ -667,7 +690,11 @@ impl Instance<'_> {
         )
     }
     pub fn set_boolean(&mut self, vr: &[Vr], v: &[bool]) -> Result<(), CallError> {
-        let ints: Vec<c_int> = v.iter().map(|b| *b as c_int).collect();
+        let mut buffer = BoolBuffer::new(v.len());
+        let ints = buffer.ints();
+        for (o, b) in ints.iter_mut().zip(v) {
+            *o = *b as c_int;
+        }
         check!(
             self,
             "fmi2SetBoolean",
@@ -675,14 +702,15 @@ impl Instance<'_> {
         )
     }
     pub fn get_boolean(&mut self, vr: &[Vr], v: &mut [bool]) -> Result<(), CallError> {
-        let mut ints = vec![0 as c_int; vr.len()];
+        let mut buffer = BoolBuffer::new(vr.len());
+        let ints = buffer.ints();
         check!(
             self,
             "fmi2GetBoolean",
             (self.f().fmi2GetBoolean)(self.component, vr.as_ptr(), vr.len(), ints.as_mut_ptr())
         )?;
-        for (o, i) in v.iter_mut().zip(ints) {
-            *o = i != 0;
+        for (o, i) in v.iter_mut().zip(ints.iter()) {
+            *o = *i != 0;
         }
         Ok(())
     }

@@ -24,7 +24,9 @@ fn run(s: &Scenario) -> Trace {
 }
 
 fn paper1() -> Scenario {
-    Scenario::paper().plant("fault_scenario", "paper1").on_reference()
+    Scenario::paper()
+        .plant("fault_scenario", "paper1")
+        .on_reference()
 }
 
 #[test]
@@ -39,8 +41,15 @@ fn default_controller_tracks_and_isolates_fault_1() {
     let first = t.first_detection(10.0);
     println!("first detections from t = 0: {before:?}, from t = 10 s: {first:?}");
     let t1 = first[0].expect("fault on actuator 1 detected");
-    assert!((10.0..=10.05).contains(&t1), "actuator 1 detected at {t1} s, not within 50 ms of 10 s");
-    assert_eq!(before[0], Some(t1), "a detection on actuator 1 before the fault");
+    assert!(
+        (10.0..=10.05).contains(&t1),
+        "actuator 1 detected at {t1} s, not within 50 ms of 10 s"
+    );
+    assert_eq!(
+        before[0],
+        Some(t1),
+        "a detection on actuator 1 before the fault"
+    );
     assert_eq!(before[1], None, "actuator 2 wrongly flagged");
     assert_eq!(before[2], None, "actuator 3 wrongly flagged");
 }
@@ -66,9 +75,21 @@ fn default_thresholds_come_from_the_healthy_residual() {
     let chosen_accel = fmu_models::aftc::DEFAULT_THRESHOLD;
     for i in 0..3 {
         let expect = (1.5 * torque[i]).ceil();
-        assert_eq!(chosen[i], expect, "torque_threshold[{}]: 1.5 x {} rounded up", i + 1, torque[i]);
+        assert_eq!(
+            chosen[i],
+            expect,
+            "torque_threshold[{}]: 1.5 x {} rounded up",
+            i + 1,
+            torque[i]
+        );
         let expect = (1.5 * accel[i]).ceil();
-        assert_eq!(chosen_accel[i], expect, "threshold[{}]: 1.5 x {} rounded up", i + 1, accel[i]);
+        assert_eq!(
+            chosen_accel[i],
+            expect,
+            "threshold[{}]: 1.5 x {} rounded up",
+            i + 1,
+            accel[i]
+        );
     }
 }
 
@@ -94,11 +115,17 @@ fn from_rest_the_error_is_small_after_one_second() {
 
 #[test]
 fn fmu_loop_equals_the_direct_rust_loop() {
-    let s = Scenario { stop_time: 12.0, ..paper1() };
+    let s = Scenario {
+        stop_time: 12.0,
+        ..paper1()
+    };
     let a = run(&s);
     let b = run_direct(&s).expect("direct loop");
     assert_eq!(a.time.len(), b.time.len());
-    assert_eq!(a.q, b.q, "the FMU loop must reproduce the Rust loop exactly");
+    assert_eq!(
+        a.q, b.q,
+        "the FMU loop must reproduce the Rust loop exactly"
+    );
     assert_eq!(a.tau, b.tau);
     assert_eq!(a.detected, b.detected);
 }
@@ -108,13 +135,20 @@ fn fmu_loop_equals_the_direct_rust_loop() {
 #[test]
 fn printed_soed_gains_do_not_work_at_one_millisecond() {
     let (p, c) = fmus();
-    let s = Scenario { stop_time: 5.0, ..paper1() }
-        .controller("lambda1", 5)
-        .controller("lambda2", 5)
-        .controller("lambda3", 5);
+    let s = Scenario {
+        stop_time: 5.0,
+        ..paper1()
+    }
+    .controller("lambda1", 5)
+    .controller("lambda2", 5)
+    .controller("lambda3", 5);
     let t = run_fmus(p, c, &s).expect("runs");
     let failed = t.stopped.is_some() || t.rmse(0.0).iter().any(|r| *r > 1e-2);
-    println!("lambda = 5: stopped {:?}, RMSE {:?}", t.stopped, t.rmse(0.0));
+    println!(
+        "lambda = 5: stopped {:?}, RMSE {:?}",
+        t.stopped,
+        t.rmse(0.0)
+    );
     assert!(failed, "printed gains unexpectedly work: {:?}", t.rmse(0.0));
 }
 
@@ -124,7 +158,11 @@ fn printed_soed_gains_do_not_work_at_one_millisecond() {
 fn ftsm_never_returns_a_non_finite_torque() {
     let (p, c) = fmus();
     for start in [Scenario::paper(), Scenario::paper().on_reference()] {
-        let s = Scenario { stop_time: 3.0, ..start }.controller("surface", "FTSM");
+        let s = Scenario {
+            stop_time: 3.0,
+            ..start
+        }
+        .controller("surface", "FTSM");
         let t = run_fmus(p, c, &s).expect("runs");
         assert!(t.tau.iter().flatten().all(|x| x.is_finite()));
         if let Some(msg) = &t.stopped {
@@ -136,11 +174,14 @@ fn ftsm_never_returns_a_non_finite_torque() {
 #[test]
 fn ntsm_and_nftsm_track_from_rest() {
     for surface in ["NTSM", "NFTSM"] {
-        let s = Scenario { stop_time: 5.0, ..Scenario::paper() }.controller("surface", surface);
+        let s = Scenario {
+            stop_time: 5.0,
+            ..Scenario::paper()
+        }
+        .controller("surface", surface);
         let t = run(&s);
         assert!(t.tau.iter().flatten().all(|x| x.is_finite()));
         let e = t.max_error(3.0);
         assert!(e.iter().all(|x| *x < 1e-2), "{surface}: {e:?}");
     }
 }
-

@@ -24,14 +24,61 @@ pub struct ModelDefinition {
     pub documentation_html: String,
 }
 
+/// What every `fmi2Get*`/`fmi2Set*` checks of one value reference, derived once from
+/// its [`Variable`] when the description is built (instead of from causality,
+/// variability and initial at every call).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Access {
+    /// Index into `definition.variables`; [`Access::NONE`] for an unused value reference.
+    pub variable: u32,
+    /// [`Variable::is_computed`]: reading it needs the outputs to be current.
+    pub computed: bool,
+    /// [`Variable::settable_before_init`].
+    pub settable_before_init: bool,
+    /// [`Variable::settable_after_init`].
+    pub settable_after_init: bool,
+    /// The declared range of a Real (infinite when not declared).
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Access {
+    pub const NONE: u32 = u32::MAX;
+    const UNUSED: Access = Access {
+        variable: Access::NONE,
+        computed: false,
+        settable_before_init: false,
+        settable_after_init: false,
+        min: f64::NEG_INFINITY,
+        max: f64::INFINITY,
+    };
+    fn of(index: usize, v: &Variable) -> Access {
+        let (min, max) = match v.ty {
+            VarType::Real { min, max, .. } => (
+                min.unwrap_or(f64::NEG_INFINITY),
+                max.unwrap_or(f64::INFINITY),
+            ),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        };
+        Access {
+            variable: u32::try_from(index).expect("fewer than 2^32 variables"),
+            computed: v.is_computed(),
+            settable_before_init: v.settable_before_init(),
+            settable_after_init: v.settable_after_init(),
+            min,
+            max,
+        }
+    }
+}
+
 /// A model definition checked for consistency, with lookup tables and its GUID.
 #[derive(Debug)]
 pub struct Description {
     pub definition: ModelDefinition,
-    /// Per store, value reference -> index into `definition.variables`.
-    real_index: Vec<Option<usize>>,
-    integer_index: Vec<Option<usize>>,
-    boolean_index: Vec<Option<usize>>,
+    /// Per store, value reference -> what a get or set checks of it.
+    real_access: Vec<Access>,
+    integer_access: Vec<Access>,
+    boolean_access: Vec<Access>,
     /// The `modelDescription.xml` without `generationDateAndTime`.
     pub xml: String,
     pub guid: String,
@@ -45,20 +92,20 @@ impl Description {
     /// units and types defined, dependencies naming inputs) and indexes it.
     pub fn new(definition: ModelDefinition) -> Result<Self, String> {
         check(&definition)?;
-        let mut index = [Vec::new(), Vec::new(), Vec::new()];
+        let mut access = [Vec::new(), Vec::new(), Vec::new()];
         for (i, v) in definition.variables.iter().enumerate() {
-            let table = &mut index[store_slot(v.store())];
+            let table = &mut access[store_slot(v.store())];
             let vr = v.value_reference as usize;
             if table.len() <= vr {
-                table.resize(vr + 1, None);
+                table.resize(vr + 1, Access::UNUSED);
             }
-            table[vr] = Some(i);
+            table[vr] = Access::of(i, v);
         }
-        let [real_index, integer_index, boolean_index] = index;
+        let [real_access, integer_access, boolean_access] = access;
         let mut start_values = Values {
-            reals: vec![0.0; real_index.len()],
-            integers: vec![0; integer_index.len()],
-            booleans: vec![false; boolean_index.len()],
+            reals: vec![0.0; real_access.len()],
+            integers: vec![0; integer_access.len()],
+            booleans: vec![false; boolean_access.len()],
         };
         for v in &definition.variables {
             let vr = v.value_reference as usize;
@@ -74,9 +121,9 @@ impl Description {
         let xml = xml::model_description(&definition, &guid, None);
         Ok(Description {
             definition,
-            real_index,
-            integer_index,
-            boolean_index,
+            real_access,
+            integer_access,
+            boolean_access,
             xml,
             guid,
             start_values,
@@ -88,19 +135,25 @@ impl Description {
         xml::model_description(&self.definition, &self.guid, Some(date_time))
     }
 
-    /// The variable with this value reference in this store.
+    /// What a get or set checks of this value reference in this store; `None` when
+    /// no variable has it.
     #[inline]
-    pub fn variable(&self, store: Store, vr: u32) -> Option<&Variable> {
+    pub fn access(&self, store: Store, vr: u32) -> Option<&Access> {
         let table = match store {
-            Store::Real => &self.real_index,
-            Store::Integer => &self.integer_index,
-            Store::Boolean => &self.boolean_index,
+            Store::Real => &self.real_access,
+            Store::Integer => &self.integer_access,
+            Store::Boolean => &self.boolean_access,
         };
         table
             .get(vr as usize)
-            .copied()
-            .flatten()
-            .map(|i| &self.definition.variables[i])
+            .filter(|a| a.variable != Access::NONE)
+    }
+
+    /// The variable with this value reference in this store.
+    #[inline]
+    pub fn variable(&self, store: Store, vr: u32) -> Option<&Variable> {
+        self.access(store, vr)
+            .map(|a| &self.definition.variables[a.variable as usize])
     }
 
     pub fn by_name(&self, name: &str) -> Option<&Variable> {

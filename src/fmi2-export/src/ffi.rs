@@ -6,7 +6,9 @@
 //! out the `#[no_mangle]` symbols for one model in its cdylib.
 
 use crate::description::Description;
-use crate::instance::{mask, Instance, Snapshot, Status, INSTANCE_MAGIC, SNAPSHOT_MAGIC};
+use crate::instance::{
+    mask, Instance, Snapshot, SnapshotHeader, Status, INSTANCE_MAGIC, SNAPSHOT_MAGIC,
+};
 use crate::logger::{Category, Logger};
 use crate::Model;
 use std::ffi::{c_char, c_int, c_void, CStr};
@@ -86,8 +88,12 @@ unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>
     if c.is_null() || !(c as *const Instance<M>).is_aligned() {
         return None;
     }
-    let inst = &mut *(c as *mut Instance<M>);
-    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+    // `Instance` is repr(C) with the magic first: read it before taking the memory
+    // for an instance.
+    if std::ptr::read(c as *const u64) != INSTANCE_MAGIC {
+        return None;
+    }
+    Some(&mut *(c as *mut Instance<M>))
 }
 
 /// The firewall around every instance function: resolves the instance, checks the
@@ -601,13 +607,40 @@ pub unsafe fn get_string_status<M: Model>(
     })
 }
 
-/// Resolves an FMU state pointer made by [`get_fmu_state`] for this model.
-unsafe fn snapshot_ref<'a, M: Model>(s: *mut c_void) -> Option<&'a mut Snapshot<M>> {
+/// What an FMUstate pointer points to.
+enum StateRef<'a, M: Model> {
+    /// A state made by [`get_fmu_state`] or [`deserialize_fmu_state`] of this FMU.
+    Ours(&'a mut Snapshot<M>),
+    /// A state of another FMU (another GUID, so another model and layout): never
+    /// to be read, serialized or freed as ours.
+    Foreign(&'static str),
+    /// Null, misaligned or not a state.
+    NotAState,
+}
+
+/// Resolves an FMU state pointer for the FMU with `guid`. The header (magic, then
+/// GUID, at the same offsets for every model) is checked before the memory is
+/// taken for a `Snapshot<M>`.
+unsafe fn state_ref<'a, M: Model>(s: *mut c_void, guid: &str) -> StateRef<'a, M> {
     if s.is_null() || !(s as *const Snapshot<M>).is_aligned() {
-        return None;
+        return StateRef::NotAState;
     }
-    let snap = &mut *(s as *mut Snapshot<M>);
-    (snap.magic == SNAPSHOT_MAGIC).then_some(snap)
+    if std::ptr::read(s as *const u64) != SNAPSHOT_MAGIC {
+        return StateRef::NotAState;
+    }
+    let header = &*(s as *const SnapshotHeader);
+    if header.guid != guid {
+        return StateRef::Foreign(header.guid);
+    }
+    StateRef::Ours(&mut *(s as *mut Snapshot<M>))
+}
+
+/// A state of this FMU; None for null, not a state, or another FMU's state.
+unsafe fn snapshot_ref<'a, M: Model>(s: *mut c_void, guid: &str) -> Option<&'a mut Snapshot<M>> {
+    match state_ref::<M>(s, guid) {
+        StateRef::Ours(snap) => Some(snap),
+        _ => None,
+    }
 }
 
 /// # Safety
@@ -619,10 +652,10 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void)
             return inst.fail(F, "FMUstate is null");
         }
         let snap = inst.snapshot();
-        match snapshot_ref::<M>(*state) {
+        match snapshot_ref::<M>(*state, &inst.description.guid) {
             // A state given back to us is overwritten in place (FMI 2.0, 2.1.8).
-            Some(existing) if existing.guid == inst.description.guid => *existing = snap,
-            _ => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+            Some(existing) => *existing = snap,
+            None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
         }
         Status::Ok
     })
@@ -633,13 +666,18 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void)
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: *mut c_void) -> Fmi2Status {
     const F: &str = "fmi2SetFMUstate";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
-        match snapshot_ref::<M>(state) {
-            Some(snap) if snap.guid == inst.description.guid => {
+        match state_ref::<M>(state, &inst.description.guid) {
+            StateRef::Ours(snap) => {
                 inst.restore(snap);
                 Status::Ok
             }
-            Some(_) => inst.fail(F, "the FMU state belongs to another FMU"),
-            None => inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate"),
+            StateRef::Foreign(guid) => inst.fail(
+                F,
+                &format!("the FMU state belongs to another FMU (GUID {guid})"),
+            ),
+            StateRef::NotAState => {
+                inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate")
+            }
         }
     })
 }
@@ -655,14 +693,17 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void
         if (*state).is_null() {
             return Status::Ok;
         }
-        match snapshot_ref::<M>(*state) {
+        match snapshot_ref::<M>(*state, &inst.description.guid) {
             Some(snap) => {
                 snap.magic = 0;
                 drop(Box::from_raw(*state as *mut Snapshot<M>));
                 *state = std::ptr::null_mut();
                 Status::Ok
             }
-            None => inst.fail(F, "FMUstate is not a state made by fmi2GetFMUstate"),
+            None => inst.fail(
+                F,
+                "FMUstate is not a state made by this FMU's fmi2GetFMUstate",
+            ),
         }
     })
 }
@@ -679,7 +720,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         if size.is_null() {
             return inst.fail(F, "size is null");
         }
-        match snapshot_ref::<M>(state) {
+        match snapshot_ref::<M>(state, &inst.description.guid) {
             Some(snap) => {
                 *size = inst.serialize(snap).len();
                 Status::Ok
@@ -699,7 +740,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
-        let Some(snap) = snapshot_ref::<M>(state) else {
+        let Some(snap) = snapshot_ref::<M>(state, &inst.description.guid) else {
             return inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate");
         };
         let data = inst.serialize(snap);
@@ -738,7 +779,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         };
         match inst.deserialize(data) {
             Ok(snap) => {
-                match snapshot_ref::<M>(*state) {
+                match snapshot_ref::<M>(*state, &inst.description.guid) {
                     Some(existing) => *existing = snap,
                     None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
                 }

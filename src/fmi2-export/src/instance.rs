@@ -1,9 +1,9 @@
 //! One FMU instance: the FMI 2.0 Co-Simulation state machine, argument checks and
 //! value storage around a [`Model`].
 
-use crate::description::Description;
+use crate::description::{Access, Description};
 use crate::logger::{Category, Logger};
-use crate::state::{Reader, Writer, FORMAT_VERSION, MAGIC};
+use crate::state::{checksum, Reader, Writer, FORMAT_VERSION, MAGIC};
 use crate::variables::{Store, Values, VarType, Variable};
 use crate::{Failure, Model, ModelError};
 
@@ -111,7 +111,14 @@ pub enum Status {
 pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
 /// Everything that makes up the state of an instance, for FMU state get/set.
+///
+/// `repr(C)` with `magic` and `guid` first, as in [`SnapshotHeader`]: an FMUstate
+/// pointer is checked through the header before it is taken for a `Snapshot<M>`,
+/// and the header lies at the same offsets whatever the model, so a state of
+/// another FMU (another `M`, another layout) is recognized as foreign instead of
+/// being read, serialized or freed as ours.
 #[derive(Clone)]
+#[repr(C)]
 pub(crate) struct Snapshot<M> {
     pub magic: u64,
     pub guid: &'static str,
@@ -126,6 +133,13 @@ pub(crate) struct Snapshot<M> {
 }
 
 pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
+
+/// The first two fields of every [`Snapshot`], whatever its model.
+#[repr(C)]
+pub(crate) struct SnapshotHeader {
+    pub magic: u64,
+    pub guid: &'static str,
+}
 
 #[repr(C)]
 pub struct Instance<M: Model> {
@@ -178,6 +192,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Logs `message` as an error, enters the error state, returns Error.
+    #[cold]
     pub fn fail(&mut self, function: &str, message: &str) -> Status {
         self.logger
             .log(Category::StatusError, &format!("{function}: {message}"));
@@ -188,17 +203,28 @@ impl<M: Model> Instance<M> {
     }
 
     /// Checks that `function` may be called in the current state.
+    ///
+    /// This and the other checks of every get, set and step are inlined into the
+    /// calls, with their refusals (which format messages) out of line and cold: the
+    /// path of a valid call is a few comparisons per value.
+    #[inline]
     pub fn allowed(&mut self, function: &str, mask: u32) -> Result<(), Status> {
         if self.state as u32 & mask != 0 {
             self.logger.log(Category::Calls, function);
             Ok(())
         } else {
-            let state = self.state.name();
-            Err(self.fail(
-                function,
-                &format!("not allowed in state '{state}' (see the FMI 2.0 calling sequence)"),
-            ))
+            Err(self.not_allowed(function))
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_allowed(&mut self, function: &str) -> Status {
+        let state = self.state.name();
+        self.fail(
+            function,
+            &format!("not allowed in state '{state}' (see the FMI 2.0 calling sequence)"),
+        )
     }
 
     fn model_failure(&mut self, function: &str, e: ModelError) -> Status {
@@ -326,19 +352,26 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn lookup(
-        &mut self,
-        function: &str,
-        store: Store,
-        vr: u32,
-    ) -> Result<&'static Variable, Status> {
-        match self.description.variable(store, vr) {
-            Some(v) => Ok(v),
-            None => Err(self.fail(
-                function,
-                &format!("no {store:?} variable has value reference {vr}"),
-            )),
+    /// What the call checks of `vr` (precomputed in the description).
+    #[inline]
+    fn access(&mut self, function: &str, store: Store, vr: u32) -> Result<&'static Access, Status> {
+        match self.description.access(store, vr) {
+            Some(a) => Ok(a),
+            None => Err(self.unknown_reference(function, store, vr)),
         }
+    }
+
+    fn variable_of(&self, a: &Access) -> &'static Variable {
+        &self.description.definition.variables[a.variable as usize]
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn unknown_reference(&mut self, function: &str, store: Store, vr: u32) -> Status {
+        self.fail(
+            function,
+            &format!("no {store:?} variable has value reference {vr}"),
+        )
     }
 
     /// Checks every value reference of a get and refreshes the outputs if one of
@@ -346,7 +379,7 @@ impl<M: Model> Instance<M> {
     fn prepare_get(&mut self, function: &str, store: Store, vrs: &[u32]) -> Result<(), Status> {
         let mut computed = false;
         for &vr in vrs {
-            computed |= self.lookup(function, store, vr)?.is_computed();
+            computed |= self.access(function, store, vr)?.computed;
         }
         if computed {
             self.refresh(function)?;
@@ -385,52 +418,71 @@ impl<M: Model> Instance<M> {
     }
 
     /// Checks that the variable may be set now.
-    fn check_settable(&mut self, function: &str, v: &Variable) -> Result<(), Status> {
+    #[inline]
+    fn check_settable(&mut self, function: &str, a: &Access) -> Result<(), Status> {
         let ok = match self.state {
-            FmuState::Instantiated | FmuState::InitializationMode => v.settable_before_init(),
-            FmuState::StepComplete => v.settable_after_init(),
+            FmuState::Instantiated | FmuState::InitializationMode => a.settable_before_init,
+            FmuState::StepComplete => a.settable_after_init,
             _ => false,
         };
         if ok {
             Ok(())
         } else {
-            let state = self.state.name();
-            Err(self.fail(
-                function,
-                &format!(
-                    "{} ({:?} {:?}) cannot be set in state '{state}'",
-                    v.name, v.causality, v.variability
-                ),
-            ))
+            Err(self.not_settable(function, self.variable_of(a)))
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_settable(&mut self, function: &str, v: &Variable) -> Status {
+        let state = self.state.name();
+        self.fail(
+            function,
+            &format!(
+                "{} ({:?} {:?}) cannot be set in state '{state}'",
+                v.name, v.causality, v.variability
+            ),
+        )
+    }
+
+    /// The refusal of a Real that is not finite or outside the declared range.
+    #[cold]
+    #[inline(never)]
+    fn refuse_real(&mut self, function: &str, v: &Variable, x: f64) -> Status {
+        if !x.is_finite() {
+            return self.fail(
+                function,
+                &format!("{} = {x} is not a finite number", v.name),
+            );
+        }
+        let (min, max) = match v.ty {
+            VarType::Real { min, max, .. } => (min, max),
+            _ => (None, None),
+        };
+        self.fail(
+            function,
+            &format!(
+                "{} = {x} is outside its declared range [{}, {}]",
+                v.name,
+                min.unwrap_or(f64::NEG_INFINITY),
+                max.unwrap_or(f64::INFINITY)
+            ),
+        )
     }
 
     /// All values are checked before any is stored, so a refused call changes nothing.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi2SetReal";
         for (&vr, &x) in vrs.iter().zip(values) {
-            let v = match self.lookup(F, Store::Real, vr) {
-                Ok(v) => v,
+            let a = match self.access(F, Store::Real, vr) {
+                Ok(a) => a,
                 Err(s) => return s,
             };
-            if let Err(s) = self.check_settable(F, v) {
+            if let Err(s) = self.check_settable(F, a) {
                 return s;
             }
-            if !x.is_finite() {
-                return self.fail(F, &format!("{} = {x} is not a finite number", v.name));
-            }
-            if let VarType::Real { min, max, .. } = v.ty {
-                if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
-                    return self.fail(
-                        F,
-                        &format!(
-                            "{} = {x} is outside its declared range [{}, {}]",
-                            v.name,
-                            min.unwrap_or(f64::NEG_INFINITY),
-                            max.unwrap_or(f64::INFINITY)
-                        ),
-                    );
-                }
+            if !(x.is_finite() && x >= a.min && x <= a.max) {
+                return self.refuse_real(F, self.variable_of(a), x);
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -445,13 +497,14 @@ impl<M: Model> Instance<M> {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: &str = "fmi2SetInteger";
         for (&vr, &x) in vrs.iter().zip(values) {
-            let v = match self.lookup(F, Store::Integer, vr) {
-                Ok(v) => v,
+            let a = match self.access(F, Store::Integer, vr) {
+                Ok(a) => a,
                 Err(s) => return s,
             };
-            if let Err(s) = self.check_settable(F, v) {
+            if let Err(s) = self.check_settable(F, a) {
                 return s;
             }
+            let v = self.variable_of(a);
             if let VarType::Enumeration(t) = v.ty {
                 let e = self
                     .description
@@ -488,11 +541,11 @@ impl<M: Model> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: &str = "fmi2SetBoolean";
         for &vr in vrs {
-            let v = match self.lookup(F, Store::Boolean, vr) {
-                Ok(v) => v,
+            let a = match self.access(F, Store::Boolean, vr) {
+                Ok(a) => a,
                 Err(s) => return s,
             };
-            if let Err(s) = self.check_settable(F, v) {
+            if let Err(s) = self.check_settable(F, a) {
                 return s;
             }
         }
@@ -539,8 +592,12 @@ impl<M: Model> Instance<M> {
                 );
             }
         }
-        if let Err(s) = self.refresh(F) {
-            return s;
+        // A step that reads only the state and the inputs needs no outputs: those of
+        // the new inputs are computed when read (the values keep the last ones).
+        if M::STEP_USES_OUTPUTS {
+            if let Err(s) = self.refresh(F) {
+                return s;
+            }
         }
         match self.model.do_step(point, step, &self.values, &self.logger) {
             Ok(()) => {
@@ -617,7 +674,7 @@ impl<M: Model> Instance<M> {
             w.bytes(&model);
         }
         let guid = self.description.guid.as_bytes();
-        let total = MAGIC.len() + 4 + 8 + 8 + guid.len() + payload.len();
+        let total = MAGIC.len() + 4 + 8 + 8 + guid.len() + payload.len() + 8;
         let mut out = Vec::with_capacity(total);
         out.extend_from_slice(MAGIC);
         let mut w = Writer(&mut out);
@@ -625,6 +682,8 @@ impl<M: Model> Instance<M> {
         w.u64(total as u64);
         w.bytes(guid);
         out.extend_from_slice(&payload);
+        let sum = checksum(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
         debug_assert_eq!(out.len(), total);
         out
     }
@@ -647,6 +706,14 @@ impl<M: Model> Instance<M> {
                 data.len()
             ));
         }
+        // The size is right: the last 8 bytes are the checksum, verified once the
+        // contents have been parsed and checked (so that a damaged value is named).
+        let header = MAGIC.len() + 4 + 8;
+        if data.len() < header + 8 {
+            return Err(format!("truncated: {} bytes hold no checksum", data.len()));
+        }
+        let (body, sum) = data.split_at(data.len() - 8);
+        let mut r = Reader::new(&body[header..]);
         let guid = r.bytes()?;
         if guid != self.description.guid.as_bytes() {
             return Err(format!(
@@ -657,6 +724,15 @@ impl<M: Model> Instance<M> {
         }
         let state = r.u32()?;
         let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {state}"))?;
+        // fmi2GetFMUstate is not allowed in the fatal state and no step is ever
+        // pending: a state claiming either was not made by us (and a restored
+        // 'fatal' would leave the instance good for nothing but fmi2FreeInstance).
+        if matches!(state, FmuState::Fatal | FmuState::StepCanceled) {
+            return Err(format!(
+                "no FMU state is ever taken in state '{}'",
+                state.name()
+            ));
+        }
         let time = r.f64()?;
         let start_time = r.f64()?;
         let has_stop = r.bool()?;
@@ -698,10 +774,19 @@ impl<M: Model> Instance<M> {
         // Inputs and parameters are checked as fmi2SetReal/fmi2SetInteger check them,
         // so that corrupted bytes are refused here and never reach the model.
         for v in &self.description.definition.variables {
+            let vr = v.value_reference as usize;
             if v.is_computed() {
+                // Computed values are restored as they were and, when the state says
+                // they are current, read back without computing: a state made by
+                // fmi2GetFMUstate never holds a non-finite one.
+                if matches!(v.ty, VarType::Real { .. }) && !values.reals[vr].is_finite() {
+                    return Err(format!(
+                        "{} = {} is not a valid value",
+                        v.name, values.reals[vr]
+                    ));
+                }
                 continue;
             }
-            let vr = v.value_reference as usize;
             match v.ty {
                 VarType::Real { min, max, .. } => {
                     let x = values.reals[vr];
@@ -735,6 +820,12 @@ impl<M: Model> Instance<M> {
         mr.finish()?;
         if !(time.is_finite() && start_time.is_finite() && (!has_stop || stop.is_finite())) {
             return Err("state holds a non-finite time".into());
+        }
+        let expected = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
+        if checksum(body) != expected {
+            return Err(
+                "checksum mismatch: the bytes were altered after they were serialized".into(),
+            );
         }
         Ok(Snapshot {
             magic: SNAPSHOT_MAGIC,

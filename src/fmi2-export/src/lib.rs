@@ -56,6 +56,15 @@ impl ModelError {
 /// [`Values`], indexed by value reference, initialized from the start values) and
 /// guarantees the calling sequence; the model only computes.
 pub trait Model: Clone + Send + Sized + 'static {
+    /// Whether [`Model::do_step`] relies on [`Model::calculate_outputs`] having run
+    /// for the current inputs and time (it reads outputs from `values`, or state that
+    /// `calculate_outputs` prepares). When true, the layer brings the outputs up to
+    /// date before every step. A model whose step reads only its own state and the
+    /// inputs sets it to false: an input set after the outputs were read (the torque of
+    /// a plant in a closed loop) then costs no output computation nobody reads before
+    /// the step; the outputs are computed when next read.
+    const STEP_USES_OUTPUTS: bool = true;
+
     /// The model's identity and variables; called once per process and cached.
     fn definition() -> ModelDefinition;
 
@@ -74,7 +83,8 @@ pub trait Model: Clone + Send + Sized + 'static {
 
     /// Computes the outputs at `time` from the current state and inputs. The layer
     /// calls it before any output is read after an input changed, and before every
-    /// step, so a step may rely on the outputs being current.
+    /// step unless [`Model::STEP_USES_OUTPUTS`] is false, so a step may rely on the
+    /// outputs being current.
     fn calculate_outputs(
         &mut self,
         time: f64,

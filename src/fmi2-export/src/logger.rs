@@ -16,6 +16,15 @@ pub enum Category {
     Events,
 }
 
+// `Category::index` relies on ALL listing the categories in declaration order.
+const _: () = {
+    let mut i = 0;
+    while i < Category::ALL.len() {
+        assert!(Category::ALL[i] as usize == i);
+        i += 1;
+    }
+};
+
 impl Category {
     pub const ALL: [Category; 6] = [
         Category::StatusWarning,
@@ -54,8 +63,10 @@ impl Category {
             Category::Calls | Category::Events => Fmi2Status::Ok,
         }
     }
-    fn index(self) -> usize {
-        Category::ALL.iter().position(|c| *c == self).unwrap_or(0)
+    /// The position in [`Category::ALL`], which lists the categories in declaration order.
+    #[inline]
+    const fn index(self) -> usize {
+        self as usize
     }
     pub fn from_name(name: &str) -> Option<Category> {
         Category::ALL.into_iter().find(|c| c.name() == name)
@@ -113,18 +124,22 @@ impl Logger {
         self.enabled[category.index()] = on;
     }
 
+    #[inline]
     pub fn is_enabled(&self, category: Category) -> bool {
         self.enabled[category.index()]
     }
 
-    /// Logs `message` in `category` if that category is enabled.
+    /// Logs `message` in `category` if that category is enabled (the test is inlined
+    /// into every call, the formatting for the importer is not).
+    #[inline]
     pub fn log(&self, category: Category, message: &str) {
-        if !self.is_enabled(category) {
-            return;
+        if let (true, Some(callback)) = (self.is_enabled(category), self.callback) {
+            self.emit(callback, category, message);
         }
-        let Some(callback) = self.callback else {
-            return;
-        };
+    }
+
+    #[inline(never)]
+    fn emit(&self, callback: Fmi2CallbackLogger, category: Category, message: &str) {
         // The message is the logger's format string: escape '%' so that loggers which
         // format (C printf) and those which do not (fmpy's) both show the text.
         let text = message.replace('\0', "").replace('%', "%%");

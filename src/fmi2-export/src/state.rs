@@ -2,11 +2,25 @@
 //! state serialized by one process can be checked and restored by another.
 //!
 //! Layout: magic `FMI2STAT`, format version (u32), total size (u64), the GUID
-//! (length-prefixed UTF-8), then the payload written by the layer and the model.
+//! (length-prefixed UTF-8), then the payload written by the layer and the model,
+//! then the [`checksum`] (u64) of all the bytes before it.
 
-/// Increment when the layout of the payload changes.
-pub const FORMAT_VERSION: u32 = 1;
+/// Increment when the layout of the payload changes. Version 2 added the checksum.
+pub const FORMAT_VERSION: u32 = 2;
 pub const MAGIC: &[u8; 8] = b"FMI2STAT";
+
+/// FNV-1a (64 bit) of `data`: the last 8 bytes of a serialized state. Each byte
+/// step is a bijection of the running hash, so any change confined to one byte
+/// (every single bit flip among them) changes the checksum: a damaged state that
+/// would still parse (a flipped bit in a float) is refused instead of restored.
+pub fn checksum(data: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in data {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
 
 /// Appends little-endian values to a byte buffer.
 pub struct Writer<'a>(pub &'a mut Vec<u8>);

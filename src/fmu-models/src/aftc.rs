@@ -532,7 +532,9 @@ impl Model for AftcFmu {
         self.controller = Some(Controller { config });
         self.external_reference = item(&REFERENCES, values.integer(vr::REFERENCE)) == "external";
         self.omega = values.real(vr::OMEGA);
-        log.event(&format!("initialized: {config:?}"));
+        if log.is_enabled(fmi2_export::Category::Events) {
+            log.event(&format!("initialized: {config:?}"));
+        }
         Ok(())
     }
 
@@ -591,8 +593,11 @@ impl Model for AftcFmu {
         _values: &Values,
         log: &Logger,
     ) -> Result<(), ModelError> {
+        // The message is formatted only when the category is on: fmi2DoStep does not
+        // allocate when a flag changes with logging off.
+        let events = log.is_enabled(fmi2_export::Category::Events);
         for i in 0..3 {
-            if self.pending_detected[i] != self.detected[i] {
+            if events && self.pending_detected[i] != self.detected[i] {
                 let what = if self.pending_detected[i] {
                     "detected"
                 } else {

@@ -53,6 +53,10 @@ pub const FAULT_KINDS: [(&str, &str); 3] = [
     ),
 ];
 
+/// The most RK4 substeps one fmi2DoStep may take (seconds of computing): a
+/// step that needs more is refused with fmi2Error instead of hanging the importer.
+pub const MAX_SUBSTEPS: usize = 10_000_000;
+
 /// Default ψ of the custom faults: γ reaches 1 within nanoseconds, i.e. abrupt.
 pub const ABRUPT_RATE: f64 = 1e9;
 
@@ -225,6 +229,8 @@ and <code>custom</code> per-actuator bias or gain faults.</li>
 input held over the step. Any communication step size is accepted.</li>
 <li><code>qdd</code> and <code>tau_actual</code> depend directly on <code>tau</code>: after fmi2SetReal on
 <code>tau</code>, fmi2GetReal returns values for the new input without a step.</li>
+<li>A communication step that would need more than 10<sup>7</sup> substeps of <code>max_step</code>
+is refused with fmi2Error (rather than keeping the importer busy for hours).</li>
 <li>A step whose state becomes non-finite ends with fmi2Discard; fmi2GetBooleanStatus(fmi2Terminated)
 then answers true and fmi2GetRealStatus(fmi2LastSuccessfulTime) the time reached.</li>
 </ul>
@@ -269,7 +275,14 @@ impl Puma560Fmu {
 
     fn quantize(&self, q: f64) -> f64 {
         if self.encoder_resolution > 0.0 {
-            (q / self.encoder_resolution).round() * self.encoder_resolution
+            let x = (q / self.encoder_resolution).round() * self.encoder_resolution;
+            // A resolution so fine (subnormal) that q / resolution overflows would give
+            // an infinite angle: such an encoder is ideal.
+            if x.is_finite() {
+                x
+            } else {
+                q
+            }
         } else {
             q
         }
@@ -277,6 +290,10 @@ impl Puma560Fmu {
 }
 
 impl Model for Puma560Fmu {
+    /// The step integrates from the state and the torque input: the outputs
+    /// (qdd, tau_actual for a torque just set) are not computed for it.
+    const STEP_USES_OUTPUTS: bool = false;
+
     fn definition() -> ModelDefinition {
         ModelDefinition {
             model_identifier: "Puma560",
@@ -325,10 +342,12 @@ impl Model for Puma560Fmu {
         self.encoder_resolution = values.real(vr::ENCODER_RESOLUTION);
         self.plant = Plant::new(values.boolean(vr::UNCERTAINTY), Self::faults(values)?);
         self.state = State::new(vec3(values, vr::Q0), vec3(values, vr::QD0));
-        log.event(&format!(
-            "initialized: uncertainty {}, faults {:?}, max_step {max_step} s",
-            self.plant.uncertainty, self.plant.faults
-        ));
+        if log.is_enabled(fmi2_export::Category::Events) {
+            log.event(&format!(
+                "initialized: uncertainty {}, faults {:?}, max_step {max_step} s",
+                self.plant.uncertainty, self.plant.faults
+            ));
+        }
         Ok(())
     }
 
@@ -362,6 +381,15 @@ impl Model for Puma560Fmu {
         values: &Values,
         _log: &Logger,
     ) -> Result<(), ModelError> {
+        let substeps = puma560::substep_count(step, self.max_step);
+        if substeps > MAX_SUBSTEPS {
+            // ceil(h / max_step) saturates at usize::MAX: without this limit a huge step
+            // or a tiny max_step would keep the importer's thread busy for ever.
+            return Err(ModelError::error(format!(
+                "the step of {step} s would need {substeps} RK4 substeps of at most max_step = {} s (limit {MAX_SUBSTEPS}); use smaller communication steps or a larger max_step",
+                self.max_step
+            )));
+        }
         let tau = vec3(values, vr::TAU);
         self.state = self
             .plant

@@ -65,13 +65,15 @@ fn first_sample_semantics() {
             let (o, st) = ctl
                 .update(&toy, &ControllerState::new(), &meas(q, qd), &r, f64::NAN)
                 .unwrap();
-            let want_v = if v == VelocitySource::Measured {
-                qd
-            } else {
-                Vec3::zeros()
+            // The SOED starts from the reference's derivatives (the prior before any
+            // motion is seen), the backward differences from rest.
+            let (want_v, want_a) = match v {
+                VelocitySource::Measured => (qd, Vec3::zeros()),
+                VelocitySource::Soed(_) => (r.qd, r.qdd),
+                VelocitySource::BackwardDifference => (Vec3::zeros(), Vec3::zeros()),
             };
             assert_eq!(o.velocity, want_v, "{v:?}");
-            assert_eq!(o.acceleration, Vec3::zeros());
+            assert_eq!(o.acceleration, want_a, "{v:?}");
             assert_eq!(o.residual, Vec3::zeros());
             assert_eq!(o.fault_estimate, Vec3::zeros());
             assert_eq!(o.fault_detected, [false; 3]);
@@ -148,7 +150,12 @@ fn second_sample_estimates_and_tde() {
         .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
         .unwrap();
     let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
-    let want = soed.advance(&Soed::start(&q0), &q1, DT);
+    let start = SoedState {
+        z0: q0,
+        z1: r.qd,
+        z2: r.qdd,
+    };
+    let want = soed.advance(&start, &q1, DT);
     assert_eq!(o.velocity, want.z1);
     assert_eq!(o.acceleration, want.z2);
 }

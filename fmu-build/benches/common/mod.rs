@@ -1,0 +1,93 @@
+//! What the benchmarks share: the machine line, the mode, medians, the FMUs.
+#![allow(dead_code)]
+
+use fmu_build::master::Fmu;
+use std::time::{Duration, Instant};
+
+/// `nproc`, the CPU model of /proc/cpuinfo and the date (UTC): printed above every
+/// table, since absolute times mean nothing without the machine.
+pub fn machine() -> String {
+    let nproc = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!(
+        "machine: nproc {nproc}, {cpu}, {}",
+        fmu_build::date_time_now()
+    )
+}
+
+/// `cargo bench` passes `--bench`; `cargo test --benches` does not: then each
+/// benchmark only checks that it runs, on a short scenario.
+pub fn full_run() -> bool {
+    std::env::args().any(|a| a == "--bench")
+}
+
+/// The value of `--name N` on the command line (after `cargo bench ... --`).
+pub fn arg(name: &str) -> Option<usize> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .and_then(|v| v.parse().ok())
+}
+
+pub fn median(xs: &[f64]) -> f64 {
+    let mut v = xs.to_vec();
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+pub fn min(xs: &[f64]) -> f64 {
+    xs.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+pub fn max(xs: &[f64]) -> f64 {
+    xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Runs `f` and returns its result with the wall time in seconds.
+pub fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
+    let start = Instant::now();
+    let r = f();
+    (r, start.elapsed().as_secs_f64())
+}
+
+pub fn seconds(d: Duration) -> f64 {
+    d.as_secs_f64()
+}
+
+/// The packaged Puma560.fmu and Aftc.fmu, built and packaged first
+/// (`fmu_build::build_all`, as `cargo run --release -p fmu-build` does).
+pub fn fmus() -> (Fmu, Fmu) {
+    fmu_build::build_all().unwrap_or_else(|e| panic!("building the FMUs failed: {e}"));
+    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).expect("load Puma560.fmu");
+    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).expect("load Aftc.fmu");
+    (plant, ctrl)
+}
+
+/// The median point estimate (ns) criterion stored for `group/id` under `dir`
+/// (`<dir>/<group>/<id>/new/estimates.json`), if it ran.
+pub fn criterion_median_ns(dir: &std::path::Path, group: &str, id: &str) -> Option<f64> {
+    let path = dir.join(group).join(id).join("new").join("estimates.json");
+    let text = std::fs::read_to_string(path).ok()?;
+    let median = &text[text.find("\"median\"")?..];
+    let value = &median[median.find("\"point_estimate\":")? + "\"point_estimate\":".len()..];
+    let end = value.find([',', '}'])?;
+    value[..end].trim().parse().ok()
+}

@@ -1,0 +1,97 @@
+//! Restores a serialized FMU state in a process of its own and continues the run,
+//! for the tests of FMU state serialization across processes
+//! (`fmu-build/tests/fmu_state.rs`).
+//!
+//! `fmu-state-tool <file.fmu> <state.bin> <steps>`: loads the FMU, instantiates it,
+//! deserializes the bytes of `state.bin` (fmi2DeSerializeFMUstate), restores them
+//! (fmi2SetFMUstate), steps `steps` times by 1 ms from the state's time with the
+//! inputs of `fmu_build::adversary::Target::reference_input`, and prints the bits
+//! of every computed output after each step, one hexadecimal word a line.
+//!
+//! Exit status: 0 on success, 2 when the FMU refuses the bytes (its message on
+//! stderr), 1 on any other failure.
+
+use fmi2_export::ffi::Fmi2Status;
+use fmu_build::adversary::Target;
+use fmu_build::master::Fmu;
+use std::ffi::c_char;
+use std::process::ExitCode;
+
+fn run() -> Result<Vec<u64>, (u8, String)> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let [fmu_file, state_file, steps] = args.as_slice() else {
+        return Err((
+            1,
+            "usage: fmu-state-tool <file.fmu> <state.bin> <steps>".into(),
+        ));
+    };
+    let fail = |e: String| (1, e);
+    let steps: usize = steps.parse().map_err(|e| fail(format!("steps: {e}")))?;
+    let bytes = std::fs::read(state_file).map_err(|e| fail(format!("{state_file}: {e}")))?;
+    let fmu = Fmu::load(std::path::Path::new(fmu_file)).map_err(fail)?;
+    let spec = fmu_build::ALL
+        .into_iter()
+        .find(|s| s.model_identifier() == fmu.info.model_identifier)
+        .ok_or_else(|| {
+            fail(format!(
+                "{}: not an FMU of this project",
+                fmu.info.model_identifier
+            ))
+        })?;
+    let target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
+    let inst = fmu.instantiate("fmu-state-tool", false).map_err(fail)?;
+    let f = inst.f();
+    let mut state = std::ptr::null_mut();
+    let st = unsafe {
+        (f.fmi2DeSerializeFMUstate)(
+            inst.component,
+            bytes.as_ptr() as *const c_char,
+            bytes.len(),
+            &mut state,
+        )
+    };
+    if st != Fmi2Status::Ok {
+        return Err((
+            2,
+            format!(
+                "fmi2DeSerializeFMUstate returned {st:?}: {}",
+                inst.log.messages().join("; ")
+            ),
+        ));
+    }
+    let st = unsafe { (f.fmi2SetFMUstate)(inst.component, state) };
+    let _ = unsafe { (f.fmi2FreeFMUstate)(inst.component, &mut state) };
+    if st != Fmi2Status::Ok {
+        return Err((
+            1,
+            format!(
+                "fmi2SetFMUstate returned {st:?}: {}",
+                inst.log.messages().join("; ")
+            ),
+        ));
+    }
+    let mut t = 0.0;
+    let st = unsafe { (f.fmi2GetRealStatus)(inst.component, 2, &mut t) };
+    if st != Fmi2Status::Ok {
+        return Err((1, format!("fmi2GetRealStatus returned {st:?}")));
+    }
+    // SAFETY: a live instance of this FMU.
+    unsafe { target.drive(inst.component, t, steps) }.map_err(fail)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(bits) => {
+            let mut out = String::with_capacity(bits.len() * 17);
+            for b in bits {
+                out.push_str(&format!("{b:016x}\n"));
+            }
+            print!("{out}");
+            ExitCode::SUCCESS
+        }
+        Err((code, e)) => {
+            eprintln!("fmu-state-tool: {e}");
+            ExitCode::from(code)
+        }
+    }
+}

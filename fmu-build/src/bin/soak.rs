@@ -1,0 +1,168 @@
+//! Long runs for memory checks (`scripts/memcheck.sh`, `fmu-build/tests/soak.rs`):
+//! many instance lifecycles of each packaged FMU, then one long closed loop, with
+//! the resident set size sampled from /proc/self/statm along the way.
+//!
+//! `soak [--cycles N] [--loop-steps M] [--max-growth-kib K]`
+//!
+//! - `--cycles N` (1000): N times, for each FMU: instantiate, set up, initialize,
+//!   100 steps of 1 ms with changing inputs, read the outputs, terminate, free;
+//! - `--loop-steps M` (600000, 10 minutes of simulated time): the closed loop of
+//!   Puma560 and Aftc with the paper's defaults, one control update per 1 ms step;
+//! - `--max-growth-kib K` (2048): fail (exit 1) if the RSS grew by more than K KiB
+//!   after the first tenth of the cycles, or after the first tenth of the loop.
+//!
+//! Prints `name kib` lines: the RSS at each checkpoint.
+
+use fmu_build::adversary::Target;
+use fmu_build::master::Fmu;
+use std::process::ExitCode;
+
+/// The resident set size in KiB.
+fn rss_kib() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    let pages: u64 = statm
+        .split_whitespace()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
+    // SAFETY: sysconf has no preconditions.
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(1) as u64;
+    pages * page / 1024
+}
+
+fn arg(args: &[String], name: &str, default: u64) -> Result<u64, String> {
+    match args.iter().position(|a| a == name) {
+        None => Ok(default),
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| format!("{name} needs a number")),
+    }
+}
+
+fn cycle(fmu: &Fmu, target: &Target<'_>, k: u64) -> Result<(), String> {
+    let mut inst = fmu.instantiate(&format!("cycle {k}"), false)?;
+    inst.setup_experiment(0.0, Some(1.0))
+        .map_err(|e| e.to_string())?;
+    inst.enter_initialization_mode()
+        .map_err(|e| e.to_string())?;
+    inst.exit_initialization_mode().map_err(|e| e.to_string())?;
+    // SAFETY: a live instance of this FMU.
+    let bits = unsafe { target.drive(inst.component, 0.0, 100) }?;
+    if bits.is_empty() {
+        return Err("no outputs".into());
+    }
+    inst.terminate().map_err(|e| e.to_string())?;
+    Ok(()) // dropped: fmi2FreeInstance
+}
+
+fn closed_loop(
+    plant: &Fmu,
+    ctrl: &Fmu,
+    steps: u64,
+    checkpoint: &mut dyn FnMut(u64),
+) -> Result<(), String> {
+    let e = |e: fmu_build::master::CallError| e.to_string();
+    let mut p = plant.instantiate("plant", false)?;
+    let mut c = ctrl.instantiate("controller", false)?;
+    let stop = steps as f64 * 1e-3;
+    for inst in [&mut p, &mut c] {
+        inst.setup_experiment(0.0, Some(stop)).map_err(e)?;
+        inst.enter_initialization_mode().map_err(e)?;
+    }
+    // On the reference at t = 0: qd0 = qd_ref(0) = (0, -omega, 0).
+    p.set_by_name("qd0[2]", &(-std::f64::consts::PI / 5.0).to_string())?;
+    for inst in [&mut p, &mut c] {
+        inst.exit_initialization_mode().map_err(e)?;
+    }
+    let vr3 = |f: &Fmu, n: &str| f.info.vr3(n);
+    let (p_q, p_qd, p_tau) = (vr3(plant, "q")?, vr3(plant, "qd")?, vr3(plant, "tau")?);
+    let (c_q, c_qd, c_tau) = (vr3(ctrl, "q")?, vr3(ctrl, "qd")?, vr3(ctrl, "tau")?);
+    let (mut q, mut qd, mut tau) = ([0.0f64; 3], [0.0f64; 3], [0.0f64; 3]);
+    for k in 0..steps {
+        let t = k as f64 * 1e-3;
+        p.get_real(&p_q, &mut q).map_err(e)?;
+        p.get_real(&p_qd, &mut qd).map_err(e)?;
+        c.set_real(&c_q, &q).map_err(e)?;
+        c.set_real(&c_qd, &qd).map_err(e)?;
+        c.get_real(&c_tau, &mut tau).map_err(e)?;
+        p.set_real(&p_tau, &tau).map_err(e)?;
+        c.do_step(t, 1e-3).map_err(e)?;
+        p.do_step(t, 1e-3).map_err(e)?;
+        checkpoint(k + 1);
+    }
+    if !q.iter().all(|x| x.is_finite() && x.abs() < 10.0) {
+        return Err(format!("the loop left the reference: q = {q:?}"));
+    }
+    p.terminate().map_err(e)?;
+    c.terminate().map_err(e)?;
+    Ok(())
+}
+
+fn run() -> Result<bool, String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cycles = arg(&args, "--cycles", 1000)?;
+    let loop_steps = arg(&args, "--loop-steps", 600_000)?;
+    let max_growth = arg(&args, "--max-growth-kib", 2048)?;
+    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560))?;
+    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC))?;
+    let targets = [
+        Target::new(&plant.functions, &fmu_build::PUMA560, plant.resource_uri()),
+        Target::new(&ctrl.functions, &fmu_build::AFTC, ctrl.resource_uri()),
+    ];
+    let fmus = [&plant, &ctrl];
+    println!("start {}", rss_kib());
+    let mut ok = true;
+    let warm = (cycles / 10).max(1);
+    let mut after_warmup = 0;
+    for k in 0..cycles {
+        for (fmu, target) in fmus.iter().zip(&targets) {
+            cycle(fmu, target, k)?;
+        }
+        if k + 1 == warm {
+            after_warmup = rss_kib();
+            println!("cycles_warm {after_warmup}");
+        }
+    }
+    let after_cycles = rss_kib();
+    println!("cycles_end {after_cycles}");
+    if cycles > 0 && after_cycles > after_warmup + max_growth {
+        eprintln!(
+            "soak: RSS grew by {} KiB over the cycles",
+            after_cycles - after_warmup
+        );
+        ok = false;
+    }
+    let warm_steps = (loop_steps / 10).max(1);
+    let mut loop_warm = 0;
+    closed_loop(&plant, &ctrl, loop_steps, &mut |k| {
+        if k == warm_steps {
+            loop_warm = rss_kib();
+        }
+    })?;
+    let loop_end = rss_kib();
+    if loop_steps > 0 {
+        println!("loop_warm {loop_warm}");
+        println!("loop_end {loop_end}");
+        if loop_end > loop_warm + max_growth {
+            eprintln!(
+                "soak: RSS grew by {} KiB over the loop",
+                loop_end - loop_warm
+            );
+            ok = false;
+        }
+    }
+    println!("cycles {cycles} loop_steps {loop_steps}");
+    Ok(ok)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("soak: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

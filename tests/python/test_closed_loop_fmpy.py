@@ -1,0 +1,134 @@
+"""The closed loop of Puma560.fmu and Aftc.fmu with fmpy as the master: a hand-written
+``fmpy.fmi2.FMU2Slave`` loop in the order of the interface page (read q, qd from the plant;
+set them on the controller; read tau; set it on the plant; doStep both), compared with the
+Rust master of the project on the same FMUs (``closed_loop::run_fmus`` through the
+``closed-loop`` CLI), and the copy-paste example examples/fmpy_closed_loop.py.
+
+Scenario: fault 1 of the paper (fault_scenario = paper1), the arm starting on the reference
+(plant qd0[2] = -pi/5), 30 s at h = 1 ms, the controller's default parameters.
+"""
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from closed_loop_support import (  # noqa: F401  (fixtures)
+    OMEGA,
+    RMSE_BOUND,
+    ROOT,
+    assert_fault_1_isolated,
+    packaged,
+    read_trajectory,
+    rmse,
+    rust_run,
+)
+
+STOP = 30.0
+H = 1e-3
+# Both masters make the same calls with the same arguments on the same binaries: the
+# trajectories agree to the bit today (observed 0). The bound leaves room for a libm or
+# compiler difference between the two processes, far below what a wrong wiring would give.
+TOL = 1e-9  # rad
+
+
+def names(base):
+    return [f"{base}[{i}]" for i in (1, 2, 3)]
+
+
+class Slave:
+    def __init__(self, path, name):
+        md = read_model_description(str(path))
+        self.vars = {v.name: v for v in md.modelVariables}
+        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)),
+                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu.instantiate()
+
+    def vr(self, names_):
+        return [self.vars[n].valueReference for n in names_]
+
+    def enum(self, name, item):
+        return {i.name: int(i.value) for i in self.vars[name].declaredType.items}[item]
+
+
+def fmpy_loop(plant_path, controller_path, stop=STOP, h=H):
+    plant = Slave(plant_path, "plant")
+    ctrl = Slave(controller_path, "controller")
+    for s in (plant, ctrl):
+        s.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+    plant.fmu.setInteger(plant.vr(["fault_scenario"]), [plant.enum("fault_scenario", "paper1")])
+    plant.fmu.setReal(plant.vr(["qd0[2]"]), [-OMEGA])
+    for s in (plant, ctrl):
+        s.fmu.enterInitializationMode()
+        s.fmu.exitInitializationMode()
+    y_vr = plant.vr(names("q") + names("qd"))
+    u_vr = ctrl.vr(names("q") + names("qd"))
+    tau_c, tau_p = ctrl.vr(names("tau")), plant.vr(names("tau"))
+    det_vr = ctrl.vr(names("fault_detected"))
+    n = math.ceil(stop / h - 1e-9)
+    time, q, tau, det = np.empty(n), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3), bool)
+    t = 0.0
+    for k in range(n):
+        step = stop - t if k + 1 == n else h
+        y = plant.fmu.getReal(y_vr)        # 1. read q, qd from the plant
+        ctrl.fmu.setReal(u_vr, y)          # 2. set them on the controller,
+        u = ctrl.fmu.getReal(tau_c)        #    read its torque
+        plant.fmu.setReal(tau_p, u)        # 3. set it on the plant
+        time[k], q[k], tau[k] = t, y[:3], u
+        det[k] = ctrl.fmu.getBoolean(det_vr)
+        plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)  # 4. step both
+        ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        t = (k + 1) * h
+    for s in (plant, ctrl):
+        s.fmu.terminate()
+        s.fmu.freeInstance()
+    return {"time": time, "q": q, "tau": tau, "detected": det}
+
+
+@pytest.fixture(scope="module")
+def fmpy_run(packaged):  # noqa: F811
+    return fmpy_loop(packaged["Puma560.fmu"], packaged["Aftc.fmu"])
+
+
+def test_fmpy_master_reproduces_the_rust_master(fmpy_run, rust_run):  # noqa: F811
+    rust = rust_run()
+    assert len(fmpy_run["time"]) == len(rust["time"]) == 30000
+    assert np.array_equal(fmpy_run["time"], rust["time"])
+    dq = np.abs(fmpy_run["q"] - rust["q"]).max()
+    print(f"max |q_fmpy - q_rust| = {dq:.3e} rad")
+    assert dq <= TOL
+    assert np.abs(fmpy_run["tau"] - rust["tau"]).max() <= 1e-6  # N.m
+    assert np.array_equal(fmpy_run["detected"], rust["detected"])
+
+
+def test_fmpy_master_tracks_and_isolates_fault_1(fmpy_run):
+    r = rmse(fmpy_run["time"], fmpy_run["q"])
+    print(f"RMSE (rad) {r}")
+    assert (r < RMSE_BOUND).all(), r
+    t1 = assert_fault_1_isolated(fmpy_run["time"], fmpy_run["detected"])
+    print(f"fault on actuator 1 detected at {t1:.3f} s")
+
+
+def test_example_script(packaged, rust_run, tmp_path):  # noqa: F811
+    """examples/fmpy_closed_loop.py as a user runs it, shortened to 10.5 s (past the fault)."""
+    out = tmp_path / "example.csv"
+    result = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "fmpy_closed_loop.py"), "--stop", "10.5",
+         "--fmu-dir", str(packaged["Puma560.fmu"].parent), "--out", str(out)],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode == 0, result.stderr
+    print(result.stdout)
+    assert "fault_detected[1]: first at 10.0" in result.stdout
+    assert "fault_detected[2]: first at never" in result.stdout
+    assert "fault_detected[3]: first at never" in result.stdout
+    example = read_trajectory(out)
+    rust = rust_run()
+    n = len(example["time"])
+    assert n == 10500
+    assert np.abs(example["q"] - rust["q"][:n]).max() <= TOL
+    assert np.array_equal(example["detected"], rust["detected"][:n])
