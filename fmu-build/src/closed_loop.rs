@@ -4,7 +4,7 @@
 //! and the benchmarks' floor), [`run_fmus`] drives the packaged FMUs through the C
 //! ABI in the master order of the interface page.
 
-use crate::master::{Fmu, Kind};
+use crate::master::Fmu;
 use fmi2_export::{Description, Logger, Model, Values, VarType};
 use fmu_models::{AftcFmu, Puma560Fmu};
 
@@ -365,6 +365,57 @@ pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result
     Ok(summary)
 }
 
+/// Both FMUs of a scenario, instantiated, parameterized and initialized, with the
+/// value references a closed loop exchanges.
+struct FmuPair<'a> {
+    plant: crate::master::Instance<'a>,
+    ctrl: crate::master::Instance<'a>,
+    /// The plant's q[1..3], qd[1..3].
+    plant_out: [u32; 6],
+    plant_tau: [u32; 3],
+    /// The controller's q[1..3], qd[1..3].
+    ctrl_in: [u32; 6],
+    /// The controller's [`CONTROLLER_OUTPUTS`], three each.
+    ctrl_out: [u32; 15],
+    detected_vr: [u32; 3],
+}
+
+impl<'a> FmuPair<'a> {
+    fn open(plant_fmu: &'a Fmu, ctrl_fmu: &'a Fmu, s: &Scenario) -> Result<Self, String> {
+        let e = |x: crate::master::CallError| x.to_string();
+        let mut plant = plant_fmu.instantiate("plant", false)?;
+        let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
+        set_parameters(&mut plant, &s.plant)?;
+        set_parameters(&mut ctrl, &s.controller)?;
+        for inst in [&mut plant, &mut ctrl] {
+            inst.setup_experiment(0.0, Some(s.stop_time)).map_err(e)?;
+            inst.enter_initialization_mode().map_err(e)?;
+            inst.exit_initialization_mode().map_err(e)?;
+        }
+        let pi = &plant_fmu.info;
+        let ci = &ctrl_fmu.info;
+        let mut plant_out = [0u32; 6];
+        plant_out[..3].copy_from_slice(&pi.vr3("q")?);
+        plant_out[3..].copy_from_slice(&pi.vr3("qd")?);
+        let mut ctrl_in = [0u32; 6];
+        ctrl_in[..3].copy_from_slice(&ci.vr3("q")?);
+        ctrl_in[3..].copy_from_slice(&ci.vr3("qd")?);
+        let mut ctrl_out = [0u32; 15];
+        for (j, name) in CONTROLLER_OUTPUTS.iter().enumerate() {
+            ctrl_out[3 * j..3 * j + 3].copy_from_slice(&ci.vr3(name)?);
+        }
+        Ok(FmuPair {
+            plant,
+            ctrl,
+            plant_out,
+            plant_tau: pi.vr3("tau")?,
+            ctrl_in,
+            ctrl_out,
+            detected_vr: ci.vr3("fault_detected")?,
+        })
+    }
+}
+
 fn fmu_loop<R: Recorder>(
     plant_fmu: &Fmu,
     ctrl_fmu: &Fmu,
@@ -372,30 +423,15 @@ fn fmu_loop<R: Recorder>(
     rec: &mut R,
 ) -> Result<(), String> {
     let e = |x: crate::master::CallError| x.to_string();
-    let mut plant = plant_fmu.instantiate("plant", false)?;
-    let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
-    set_parameters(&mut plant, &s.plant)?;
-    set_parameters(&mut ctrl, &s.controller)?;
-    for inst in [&mut plant, &mut ctrl] {
-        inst.setup_experiment(0.0, Some(s.stop_time)).map_err(e)?;
-        inst.enter_initialization_mode().map_err(e)?;
-        inst.exit_initialization_mode().map_err(e)?;
-    }
-    let pi = &plant_fmu.info;
-    let ci = &ctrl_fmu.info;
-    let mut plant_out = [0u32; 6];
-    plant_out[..3].copy_from_slice(&pi.vr3("q")?);
-    plant_out[3..].copy_from_slice(&pi.vr3("qd")?);
-    let plant_tau = pi.vr3("tau")?;
-    let mut ctrl_in = [0u32; 6];
-    ctrl_in[..3].copy_from_slice(&ci.vr3("q")?);
-    ctrl_in[3..].copy_from_slice(&ci.vr3("qd")?);
-    let mut ctrl_out = [0u32; 15];
-    for (j, name) in CONTROLLER_OUTPUTS.iter().enumerate() {
-        ctrl_out[3 * j..3 * j + 3].copy_from_slice(&ci.vr3(name)?);
-    }
-    let detected_vr = ci.vr3("fault_detected")?;
-    debug_assert!(ci.variables.values().any(|v| v.kind == Kind::Boolean));
+    let FmuPair {
+        mut plant,
+        mut ctrl,
+        plant_out,
+        plant_tau,
+        ctrl_in,
+        ctrl_out,
+        detected_vr,
+    } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
@@ -496,29 +532,15 @@ pub fn run_fmus_jacobi(
 ) -> Result<Trace, String> {
     let start = master.start;
     let e = |x: crate::master::CallError| x.to_string();
-    let mut plant = plant_fmu.instantiate("plant", false)?;
-    let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
-    set_parameters(&mut plant, &s.plant)?;
-    set_parameters(&mut ctrl, &s.controller)?;
-    for inst in [&mut plant, &mut ctrl] {
-        inst.setup_experiment(0.0, Some(s.stop_time)).map_err(e)?;
-        inst.enter_initialization_mode().map_err(e)?;
-        inst.exit_initialization_mode().map_err(e)?;
-    }
-    let pi = &plant_fmu.info;
-    let ci = &ctrl_fmu.info;
-    let mut plant_out = [0u32; 6];
-    plant_out[..3].copy_from_slice(&pi.vr3("q")?);
-    plant_out[3..].copy_from_slice(&pi.vr3("qd")?);
-    let plant_tau = pi.vr3("tau")?;
-    let mut ctrl_in = [0u32; 6];
-    ctrl_in[..3].copy_from_slice(&ci.vr3("q")?);
-    ctrl_in[3..].copy_from_slice(&ci.vr3("qd")?);
-    let mut ctrl_out = Vec::new();
-    for name in ["tau", "error", "residual", "fault_estimate", "sliding"] {
-        ctrl_out.extend_from_slice(&ci.vr3(name)?);
-    }
-    let detected_vr = ci.vr3("fault_detected")?;
+    let FmuPair {
+        mut plant,
+        mut ctrl,
+        plant_out,
+        plant_tau,
+        ctrl_in,
+        ctrl_out,
+        detected_vr,
+    } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
     // y: the plant's outputs at t_k; y_in: the measurement the controller gets at
     // t_k (y, except on the first step of a zero start); u: the controller's outputs
     // read after its previous step, the plant's torque for [t_k, t_k + h].
@@ -547,16 +569,7 @@ pub fn run_fmus_jacobi(
             Clock::Product | Clock::Sum => s.step,
             Clock::Nanoseconds => ns_time(k + 1) - t,
         };
-        trace.time.push(t);
-        trace.q.push([y[0], y[1], y[2]]);
-        trace.qd.push([y[3], y[4], y[5]]);
-        let at = |i: usize| [u[3 * i], u[3 * i + 1], u[3 * i + 2]];
-        trace.tau.push(at(0));
-        trace.error.push(at(1));
-        trace.residual.push(at(2));
-        trace.fault_estimate.push(at(3));
-        trace.sliding.push(at(4));
-        trace.detected.push(d);
+        trace.record(t, &y, &u, d);
         plant.set_real(&plant_tau, &u[..3]).map_err(e)?;
         ctrl.set_real(&ctrl_in, &y_in).map_err(e)?;
         if let Err(err) = plant.do_step(t, h) {
