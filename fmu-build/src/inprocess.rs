@@ -7,7 +7,6 @@
 
 use crate::master::Functions;
 use fmi2_export::ffi::{self as f, Fmi2CallbackFunctions, Fmi2Status};
-use fmi2_export::instance::mask;
 use fmi2_export::{Description, Model};
 use fmu_models::{AftcFmu, Puma560Fmu};
 use std::ffi::{c_char, c_int, c_void};
@@ -36,10 +35,10 @@ impl Exported for AftcFmu {
 }
 
 unsafe extern "C" fn types_platform() -> *const c_char {
-    c"default".as_ptr()
+    f::TYPES_PLATFORM.as_ptr()
 }
 unsafe extern "C" fn version() -> *const c_char {
-    c"2.0".as_ptr()
+    f::VERSION.as_ptr()
 }
 unsafe extern "C" fn set_debug_logging<M: Exported>(
     c: Component,
@@ -199,12 +198,7 @@ unsafe extern "C" fn directional_derivative<M: Exported>(
     _dk: *const f64,
     _du: *mut f64,
 ) -> Fmi2Status {
-    f::unsupported::<M>(
-        c,
-        "fmi2GetDirectionalDerivative",
-        mask::DIRECTIONAL_DERIVATIVE,
-        "providesDirectionalDerivative is false",
-    )
+    f::get_directional_derivative::<M>(c)
 }
 unsafe extern "C" fn set_input_derivatives<M: Exported>(
     c: Component,
@@ -213,12 +207,7 @@ unsafe extern "C" fn set_input_derivatives<M: Exported>(
     _order: *const c_int,
     _v: *const f64,
 ) -> Fmi2Status {
-    f::unsupported::<M>(
-        c,
-        "fmi2SetRealInputDerivatives",
-        mask::SET_INPUT_DERIVATIVES,
-        "canInterpolateInputs is false",
-    )
+    f::set_real_input_derivatives::<M>(c)
 }
 unsafe extern "C" fn get_output_derivatives<M: Exported>(
     c: Component,
@@ -227,23 +216,13 @@ unsafe extern "C" fn get_output_derivatives<M: Exported>(
     _order: *const c_int,
     _v: *mut f64,
 ) -> Fmi2Status {
-    f::unsupported::<M>(
-        c,
-        "fmi2GetRealOutputDerivatives",
-        mask::GET_OUTPUT_DERIVATIVES,
-        "maxOutputDerivativeOrder is 0",
-    )
+    f::get_real_output_derivatives::<M>(c)
 }
 unsafe extern "C" fn do_step<M: Exported>(c: Component, t: f64, h: f64, p: c_int) -> Fmi2Status {
     f::do_step::<M>(c, t, h, p)
 }
 unsafe extern "C" fn cancel_step<M: Exported>(c: Component) -> Fmi2Status {
-    f::unsupported::<M>(
-        c,
-        "fmi2CancelStep",
-        mask::CANCEL_STEP,
-        "steps are never asynchronous",
-    )
+    f::cancel_step::<M>(c)
 }
 unsafe extern "C" fn get_status<M: Exported>(
     c: Component,

@@ -486,6 +486,62 @@ pub unsafe fn unsupported<M: Model>(
     })
 }
 
+/// fmi2GetTypesPlatform and fmi2GetVersion.
+pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
+pub const VERSION: &std::ffi::CStr = c"2.0";
+
+/// fmi2GetDirectionalDerivative: declared unsupported.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_directional_derivative<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2GetDirectionalDerivative",
+        mask::DIRECTIONAL_DERIVATIVE,
+        "providesDirectionalDerivative is false",
+    )
+}
+
+/// fmi2SetRealInputDerivatives: declared unsupported.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_real_input_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2SetRealInputDerivatives",
+        mask::SET_INPUT_DERIVATIVES,
+        "canInterpolateInputs is false",
+    )
+}
+
+/// fmi2GetRealOutputDerivatives: declared unsupported.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_real_output_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        mask::GET_OUTPUT_DERIVATIVES,
+        "maxOutputDerivativeOrder is 0",
+    )
+}
+
+/// fmi2CancelStep: never a step to cancel.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsupported::<M>(
+        c,
+        "fmi2CancelStep",
+        mask::CANCEL_STEP,
+        "steps are never asynchronous",
+    )
+}
+
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn get_status<M: Model>(
@@ -802,7 +858,6 @@ macro_rules! export_fmi2 {
             use $crate::ffi::{
                 Fmi2Boolean, Fmi2Component, Fmi2Status, Fmi2String, Fmi2ValueReference,
             };
-            use $crate::instance::mask;
             type M = $model;
 
             /// The validated description, built once per process; immutable afterwards.
@@ -817,11 +872,11 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
-                c"default".as_ptr()
+                f::TYPES_PLATFORM.as_ptr()
             }
             #[no_mangle]
             pub extern "C" fn fmi2GetVersion() -> *const c_char {
-                c"2.0".as_ptr()
+                f::VERSION.as_ptr()
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
@@ -1013,12 +1068,7 @@ macro_rules! export_fmi2 {
                 _dk: *const f64,
                 _du: *mut f64,
             ) -> Fmi2Status {
-                f::unsupported::<M>(
-                    c,
-                    "fmi2GetDirectionalDerivative",
-                    mask::DIRECTIONAL_DERIVATIVE,
-                    "providesDirectionalDerivative is false",
-                )
+                f::get_directional_derivative::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
@@ -1028,12 +1078,7 @@ macro_rules! export_fmi2 {
                 _order: *const c_int,
                 _v: *const f64,
             ) -> Fmi2Status {
-                f::unsupported::<M>(
-                    c,
-                    "fmi2SetRealInputDerivatives",
-                    mask::SET_INPUT_DERIVATIVES,
-                    "canInterpolateInputs is false",
-                )
+                f::set_real_input_derivatives::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
@@ -1043,12 +1088,7 @@ macro_rules! export_fmi2 {
                 _order: *const c_int,
                 _v: *mut f64,
             ) -> Fmi2Status {
-                f::unsupported::<M>(
-                    c,
-                    "fmi2GetRealOutputDerivatives",
-                    mask::GET_OUTPUT_DERIVATIVES,
-                    "maxOutputDerivativeOrder is 0",
-                )
+                f::get_real_output_derivatives::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(
@@ -1061,12 +1101,7 @@ macro_rules! export_fmi2 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                f::unsupported::<M>(
-                    c,
-                    "fmi2CancelStep",
-                    mask::CANCEL_STEP,
-                    "steps are never asynchronous",
-                )
+                f::cancel_step::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(
