@@ -88,9 +88,15 @@ unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>
     if c.is_null() || !(c as *const Instance<M>).is_aligned() {
         return None;
     }
-    // `Instance` is repr(C) with the magic first: read it before taking the memory
-    // for an instance.
-    if std::ptr::read(c as *const u64) != INSTANCE_MAGIC {
+    // `Instance` is repr(C) with the magic and the model type first, the same prefix
+    // for every model: read them before taking the memory for an instance of `M`.
+    #[repr(C)]
+    struct Prefix {
+        magic: u64,
+        model_type: std::any::TypeId,
+    }
+    let prefix = std::ptr::read(c as *const Prefix);
+    if prefix.magic != INSTANCE_MAGIC || prefix.model_type != std::any::TypeId::of::<M>() {
         return None;
     }
     Some(&mut *(c as *mut Instance<M>))

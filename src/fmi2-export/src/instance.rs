@@ -144,6 +144,9 @@ pub(crate) struct SnapshotHeader {
 #[repr(C)]
 pub struct Instance<M: Model> {
     pub(crate) magic: u64,
+    /// The model type, checked with the magic: a component pointer of another FMU
+    /// loaded in the same process (whose instances share the magic) is refused.
+    pub(crate) model_type: std::any::TypeId,
     pub(crate) description: &'static Description,
     pub(crate) logger: Logger,
     pub(crate) state: FmuState,
@@ -162,6 +165,7 @@ impl<M: Model> Instance<M> {
     pub fn new(description: &'static Description, logger: Logger) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
+            model_type: std::any::TypeId::of::<M>(),
             description,
             logger,
             state: FmuState::Instantiated,
