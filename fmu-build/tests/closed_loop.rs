@@ -2,7 +2,9 @@
 //! order of the interface page, against the paper's claims for the default
 //! controller (AFTC, NFTSM, super-twisting, SOED) and against the direct Rust loop.
 
-use fmu_build::closed_loop::{run_direct, run_fmus, Scenario, Trace};
+use fmu_build::closed_loop::{
+    run_direct, run_fmus, run_fmus_jacobi, JacobiMaster, Scenario, Trace,
+};
 use fmu_build::master::Fmu;
 use std::sync::OnceLock;
 
@@ -93,24 +95,100 @@ fn default_thresholds_come_from_the_healthy_residual() {
     }
 }
 
+/// The arm at rest at q = 0 while the reference starts moving (qd_ref(0) = (0, -omega, 0)),
+/// fault 1 at 10 s: from 1 s on, the error stays below 1e-3 rad on every link, the abrupt
+/// fault's transient included.
 #[test]
 fn from_rest_the_error_is_small_after_one_second() {
     let t = run(&Scenario::paper().plant("fault_scenario", "paper1"));
-    // Reading: the error is below 1e-3 rad from 1 s on, except during the transient
-    // of the abrupt fault itself, which lasts as long as the TDE takes to see it.
-    let healthy = Trace {
-        time: t.time.iter().copied().filter(|x| *x < 10.0).collect(),
-        error: t.error[..t.time.iter().filter(|x| **x < 10.0).count()].to_vec(),
-        ..Trace::default()
-    };
-    let e = healthy.max_error(1.0);
+    let e = t.max_error(1.0);
     let after_fault = t.max_error(10.5);
-    let peak = t.max_error(10.0);
     let rmse = t.rmse(1.0);
-    println!("from rest: max |e| on [1, 10) s {e:?}, on [10.5, 30] s {after_fault:?}, fault transient peak {peak:?}, RMSE after 1 s {rmse:?}");
+    println!("from rest: max |e| over [1, 30] s {e:?} (over [10.5, 30] s {after_fault:?}), RMSE after 1 s {rmse:?}");
     assert!(e.iter().all(|x| *x < 1e-3), "{e:?}");
-    assert!(after_fault.iter().all(|x| *x < 1e-3), "{after_fault:?}");
-    assert!(rmse.iter().all(|x| *x < 1e-3), "{rmse:?}");
+}
+
+/// Why the defaults are not (45) as written: stepped by explicit Euler with z2 as the
+/// acceleration, the TDE loop needs a slow residual filter to be stable, and the slow
+/// filter lets the abrupt fault's transient exceed 1e-3 rad. With the default gains and
+/// the default 10 ms filter that loop diverges from rest, with a 30 ms filter its error
+/// exceeds 1e-3 rad; with the previous defaults (C = 1000, 30 ms) it holds 1e-3 rad until
+/// the fault and misses it at the fault.
+#[test]
+fn soed_as_written_misses_the_fault_transient_bound() {
+    let (p, c) = fmus();
+    let literal = Scenario::paper()
+        .plant("fault_scenario", "paper1")
+        .controller("soed_discretization", "euler")
+        .controller("soed_acceleration", "z2");
+    let fast = run_fmus(p, c, &literal).expect("runs");
+    println!("(45) as written, filter 10 ms: stopped {:?}", fast.stopped);
+    assert!(
+        fast.stopped.is_some() || fast.max_error(1.0).iter().any(|x| *x > 1e-2),
+        "{:?}",
+        fast.max_error(1.0)
+    );
+    let slow = literal.clone().controller("filter_time", 0.03);
+    let t = run_fmus(p, c, &slow).expect("runs");
+    println!(
+        "(45) as written, filter 30 ms: stopped {:?}, max |e| over [1, 30] s {:?}",
+        t.stopped,
+        t.max_error(1.0)
+    );
+    assert!(t.stopped.is_some() || t.max_error(1.0).iter().any(|x| *x > 1e-3));
+    let soed = ftc::Soed::levant(1000.0);
+    let previous = slow
+        .controller("lambda1", soed.lambda1)
+        .controller("lambda2", soed.lambda2)
+        .controller("lambda3", soed.lambda3);
+    let t = run_fmus(p, c, &previous).expect("runs");
+    assert!(t.stopped.is_none(), "{:?}", t.stopped);
+    let all = t.max_error(1.0);
+    let healthy = Trace {
+        time: t.time[..10_000].to_vec(),
+        error: t.error[..10_000].to_vec(),
+        ..Trace::default()
+    }
+    .max_error(1.0);
+    println!("(45) as written, C = 1000, filter 30 ms: max |e| over [1, 10) s {healthy:?}, over [1, 30] s {all:?}");
+    assert!(healthy.iter().all(|x| *x < 1e-3), "{healthy:?}");
+    assert!(all[0] > 1e-3, "the fault transient is {all:?}");
+}
+
+/// A Jacobi master (fmpy's simulate_ssp, Ecos, libcosim) reads the controller's command
+/// after the step, before it sets the new measurement. The controller then predicts the
+/// position instead of treating the held one as a new sample: without that, the
+/// differentiator sees the arm stop for a sample at every step, and at the start that
+/// raises a false alarm on actuator 2.
+#[test]
+fn jacobi_masters_get_commands_from_the_predicted_position() {
+    let (p, c) = fmus();
+    let master = JacobiMaster::ECOS;
+    let s = paper1();
+    let predicted = run_fmus_jacobi(p, c, &s, master).expect("runs");
+    let held = run_fmus_jacobi(
+        p,
+        c,
+        &s.clone().controller("predict_held_measurement", false),
+        master,
+    )
+    .expect("runs");
+    let (healthy, _) = predicted.max_residuals(0.0, 10.0);
+    let (healthy_held, _) = held.max_residuals(0.0, 10.0);
+    println!(
+        "Jacobi: healthy torque residual {healthy:?} (held q: {healthy_held:?}); first detections {:?} (held q: {:?})",
+        predicted.first_detection(0.0),
+        held.first_detection(0.0)
+    );
+    let thresholds = fmu_models::aftc::DEFAULT_TORQUE_THRESHOLD;
+    assert!((0..3).all(|i| healthy[i] < thresholds[i]), "{healthy:?}");
+    let first = predicted.first_detection(0.0);
+    assert!(
+        first[0].is_some_and(|t| (10.0..10.05).contains(&t)),
+        "{first:?}"
+    );
+    assert_eq!(first[1..], [None, None]);
+    assert!(healthy_held[1] > thresholds[1], "{healthy_held:?}");
 }
 
 #[test]
@@ -130,13 +208,14 @@ fn fmu_loop_equals_the_direct_rust_loop() {
     assert_eq!(a.detected, b.detected);
 }
 
-/// The printed SOED gains (lambda = 5) cannot follow the arm in this loop at 1 ms:
-/// the run diverges (ends in a discard) or its error is far above the default's.
+/// The printed SOED gains (lambda = 5) follow the smooth reference, but not the
+/// acceleration step of the fault at 10 s in this loop at 1 ms: the run diverges (ends
+/// in a discard) or its error is far above the default's.
 #[test]
 fn printed_soed_gains_do_not_work_at_one_millisecond() {
     let (p, c) = fmus();
     let s = Scenario {
-        stop_time: 5.0,
+        stop_time: 12.0,
         ..paper1()
     }
     .controller("lambda1", 5)
@@ -152,8 +231,10 @@ fn printed_soed_gains_do_not_work_at_one_millisecond() {
     assert!(failed, "printed gains unexpectedly work: {:?}", t.rmse(0.0));
 }
 
-/// FTSM may hit its singularity; the FMU must then refuse with a message, and every
-/// torque it did return is finite.
+/// FTSM may hit its singularity: near e = 0 its equivalent control is a velocity
+/// feedback of unbounded gain (k2 a2 |e|^(a2 - 1)); from rest with the default 10 ms
+/// filter the loop diverges. Whichever FMU stops the run must say so with a message,
+/// and every torque the controller did return is finite.
 #[test]
 fn ftsm_never_returns_a_non_finite_torque() {
     let (p, c) = fmus();
@@ -166,7 +247,8 @@ fn ftsm_never_returns_a_non_finite_torque() {
         let t = run_fmus(p, c, &s).expect("runs");
         assert!(t.tau.iter().flatten().all(|x| x.is_finite()));
         if let Some(msg) = &t.stopped {
-            assert!(msg.contains("FTSM"), "{msg}");
+            println!("FTSM stopped: {msg}");
+            assert!(msg.contains("FTSM") || msg.contains("non-finite"), "{msg}");
         }
     }
 }

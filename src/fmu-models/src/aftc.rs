@@ -7,9 +7,10 @@ use fmi2_export::{
     EnumerationType, Logger, Model, ModelDefinition, ModelError, Start, Values, Variable,
 };
 use ftc::{
-    paper_reference, BackwardDifferenceState, ControlError, Controller, ControllerConfig,
-    ControllerState, Detection, EstimatorState, Law, Measurement, ReachingLaw, Reference, Soed,
-    SoedState, Surface, TdeMemory, Vec3, VelocitySource,
+    paper_reference, BackwardDifferenceState, ControlError, ControlOutput, Controller,
+    ControllerConfig, ControllerState, Detection, EstimatorState, Law, Measurement, ReachingLaw,
+    Reference, Soed, SoedAcceleration, SoedDiscretization, SoedState, Surface, TdeMemory, Vec3,
+    VelocitySource,
 };
 
 /// Value references.
@@ -40,8 +41,12 @@ pub mod vr {
     pub const VELOCITY_SOURCE: u32 = 3;
     pub const REFERENCE: u32 = 4;
     pub const DETECTION: u32 = 5;
+    pub const SOED_DISCRETIZATION: u32 = 6;
+    pub const SOED_ACCELERATION: u32 = 7;
     // Booleans: outputs.
     pub const FAULT_DETECTED: [u32; 3] = joints(0);
+    // Booleans: parameters.
+    pub const PREDICT_HELD_MEASUREMENT: u32 = 3;
 }
 
 /// A scalar gain parameter: FMI name, default, unit, description.
@@ -64,7 +69,7 @@ const fn gain(name: &'static str, default: f64, description: &'static str) -> Ga
 /// Defaults of the SOED gains: Levant's λ1 = 3 C^(1/3), λ2 = 1.5 C^(1/2), λ3 = 1.1 C for
 /// a bound C on |q'''|, chosen so that an abrupt fault's acceleration step is followed
 /// within a few milliseconds (the printed λ = 5 is too slow at 1 ms, see the tests).
-pub const SOED_C: f64 = 1000.0;
+pub const SOED_C: f64 = 2000.0;
 
 /// The scalar gains with their defaults (section V of the paper, or the documented
 /// choices where it gives none). Their value references follow `vr::FIRST_GAIN`.
@@ -92,21 +97,21 @@ pub const GAINS: [Gain; 27] = [
     gain("b", 1000.0, "sigmoid reaching law (40) slope b; section V: 1000"),
     gain("Kp", 15.0, "CTC position gain Kp (times identity); section V: 15"),
     gain("Kv", 10.0, "CTC velocity gain Kv (times identity); section V: 10"),
-    gain("lambda1", 30.0, "SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 1000 rad/s3 (see documentation)"),
-    gain("lambda2", 47.43, "SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 1000 rad/s3"),
-    gain("lambda3", 1100.0, "SOED (45) gain lambda3; printed 5, default 1.1 C with C = 1000 rad/s3"),
+    gain("lambda1", 37.8, "SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 2000 rad/s3 (see documentation)"),
+    gain("lambda2", 67.08, "SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 2000 rad/s3"),
+    gain("lambda3", 2200.0, "SOED (45) gain lambda3; printed 5, default 1.1 C with C = 2000 rad/s3"),
     Gain {
         name: "filter_time",
-        default: 0.03,
+        default: 0.01,
         unit: Some("s"),
-        description: "time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 30 ms",
+        description: "time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 10 ms (see documentation)",
     },
 ];
 
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
 /// closed-loop run (the paper's Fig. 2) with a margin; the test `thresholds` records it.
-pub const DEFAULT_TORQUE_THRESHOLD: [f64; 3] = [4.0, 11.0, 5.0];
-pub const DEFAULT_THRESHOLD: [f64; 3] = [2.0, 2.0, 4.0];
+pub const DEFAULT_TORQUE_THRESHOLD: [f64; 3] = [5.0, 8.0, 5.0];
+pub const DEFAULT_THRESHOLD: [f64; 3] = [2.0, 2.0, 5.0];
 
 pub const CONTROLLERS: [(&str, &str); 3] = [
     ("CTC", "computed-torque control (51), the baseline"),
@@ -136,6 +141,20 @@ pub const VELOCITY_SOURCES: [(&str, &str); 3] = [
     (
         "SOED",
         "second-order exact (Levant) differentiator (45) of q",
+    ),
+];
+pub const SOED_DISCRETIZATIONS: [(&str, &str); 2] = [
+    ("euler", "explicit Euler step of (45), as written"),
+    (
+        "taylor",
+        "Euler plus the second-order term dt^2/2 z2 in z0 (Livne and Levant); default",
+    ),
+];
+pub const SOED_ACCELERATIONS: [(&str, &str); 2] = [
+    ("z2", "z2 of (45), as written"),
+    (
+        "v1",
+        "v1 = dz1/dt of (45): the same limit, one integration less lag; default",
     ),
 ];
 pub const REFERENCES: [(&str, &str); 2] = [
@@ -178,6 +197,16 @@ fn enumeration_types() -> Vec<EnumerationType> {
             "VelocitySource",
             "source of velocity and acceleration",
             &VELOCITY_SOURCES,
+        ),
+        t(
+            "SoedDiscretization",
+            "how the SOED (45) is stepped over a sampling interval",
+            &SOED_DISCRETIZATIONS,
+        ),
+        t(
+            "SoedAcceleration",
+            "which SOED estimate is the acceleration the TDE uses",
+            &SOED_ACCELERATIONS,
         ),
         t("Reference", "reference trajectory", &REFERENCES),
         t("Detection", "fault detection test", &DETECTIONS),
@@ -329,6 +358,25 @@ fn variables() -> Vec<Variable> {
         "velocity and acceleration: measured, backwardDifference or SOED",
     ));
     v.push(enumeration(
+        "soed_discretization",
+        vr::SOED_DISCRETIZATION,
+        "SoedDiscretization",
+        value_of(&SOED_DISCRETIZATIONS, "taylor"),
+        "SOED step: euler ((45) as written) or taylor (default; see documentation)",
+    ));
+    v.push(enumeration(
+        "soed_acceleration",
+        vr::SOED_ACCELERATION,
+        "SoedAcceleration",
+        value_of(&SOED_ACCELERATIONS, "v1"),
+        "SOED acceleration estimate used by the TDE: z2 ((45) as written) or v1 (default; see documentation)",
+    ));
+    v.push(
+        Variable::boolean("predict_held_measurement", vr::PREDICT_HELD_MEASUREMENT)
+            .parameter(Start::Boolean(true))
+            .describe("outputs read at a new communication point while q still holds the last sample's value (a Jacobi master reads before it sets) are computed from the controller's prediction of q; the step always uses q as set"),
+    );
+    v.push(enumeration(
         "reference",
         vr::REFERENCE,
         "Reference",
@@ -442,6 +490,17 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
             lambda1: g("lambda1"),
             lambda2: g("lambda2"),
             lambda3: g("lambda3"),
+            discretization: match item(
+                &SOED_DISCRETIZATIONS,
+                values.integer(vr::SOED_DISCRETIZATION),
+            ) {
+                "euler" => SoedDiscretization::Euler,
+                _ => SoedDiscretization::Taylor,
+            },
+            acceleration: match item(&SOED_ACCELERATIONS, values.integer(vr::SOED_ACCELERATION)) {
+                "z2" => SoedAcceleration::Z2,
+                _ => SoedAcceleration::V1,
+            },
         }),
     };
     let detection = match item(&DETECTIONS, values.integer(vr::DETECTION)) {
@@ -474,17 +533,60 @@ pub struct AftcFmu {
     controller: Option<Controller>,
     external_reference: bool,
     omega: f64,
-    /// The state after the last committed sample, and that sample's time.
+    predict_held_measurement: bool,
+    /// The state after the last committed sample, that sample's time and measurement.
     committed: ControllerState,
     last_sample: Option<f64>,
-    /// The state computed from the current inputs, committed by the next step.
+    last_measurement: Option<Measurement>,
+    /// The state computed from the current inputs, committed by the next step, and the
+    /// measurement it was computed from.
     pending: ControllerState,
+    pending_measurement: Measurement,
+    /// Whether `pending` was computed from a predicted position (the inputs held the
+    /// last sample's); the step then recomputes it from the inputs as set.
+    pending_predicted: bool,
     /// Detection flags of the last committed sample (to log changes once).
     detected: [bool; 3],
     pending_detected: [bool; 3],
 }
 
 const DOCUMENTATION: &str = include_str!("aftc.html");
+
+impl AftcFmu {
+    /// One control update at `time` from the committed state with measurement `meas`.
+    fn sample(
+        &self,
+        time: f64,
+        values: &Values,
+        meas: &Measurement,
+        dt: f64,
+    ) -> Result<(ControlOutput, ControllerState), ModelError> {
+        let controller = self
+            .controller
+            .as_ref()
+            .ok_or_else(|| ModelError::error("not initialized"))?;
+        let reference = if self.external_reference {
+            Reference {
+                q: vec3(values, vr::Q_REF),
+                qd: vec3(values, vr::QD_REF),
+                qdd: vec3(values, vr::QDD_REF),
+            }
+        } else {
+            paper_reference(self.omega, time)
+        };
+        controller
+            .update(&nominal, &self.committed, meas, &reference, dt)
+            .map_err(|e| match e {
+                ControlError::SurfaceSingular { joint } => ModelError::discard(format!(
+                    "t = {time} s: the FTSM equivalent control is singular at joint {} (e = 0 with de/dt != 0); use NTSM or NFTSM",
+                    joint + 1
+                )),
+                ControlError::NonFinite { what } => ModelError::discard(format!(
+                    "t = {time} s: the control update produced a non-finite {what}; no torque is returned"
+                )),
+            })
+    }
+}
 
 impl Model for AftcFmu {
     fn definition() -> ModelDefinition {
@@ -509,9 +611,16 @@ impl Model for AftcFmu {
             controller: None,
             external_reference: false,
             omega: std::f64::consts::PI / 5.0,
+            predict_held_measurement: true,
             committed: ControllerState::new(),
             last_sample: None,
+            last_measurement: None,
             pending: ControllerState::new(),
+            pending_measurement: Measurement {
+                q: Vec3::zeros(),
+                qd: Vec3::zeros(),
+            },
+            pending_predicted: false,
             detected: [false; 3],
             pending_detected: [false; 3],
         }
@@ -532,6 +641,7 @@ impl Model for AftcFmu {
         self.controller = Some(Controller { config });
         self.external_reference = item(&REFERENCES, values.integer(vr::REFERENCE)) == "external";
         self.omega = values.real(vr::OMEGA);
+        self.predict_held_measurement = values.boolean(vr::PREDICT_HELD_MEASUREMENT);
         if log.is_enabled(fmi2_export::Category::Events) {
             log.event(&format!("initialized: {config:?}"));
         }
@@ -544,35 +654,27 @@ impl Model for AftcFmu {
         values: &mut Values,
         _log: &Logger,
     ) -> Result<(), ModelError> {
-        let controller = self
-            .controller
-            .as_ref()
-            .ok_or_else(|| ModelError::error("not initialized"))?;
-        let meas = Measurement {
+        let measured = Measurement {
             q: vec3(values, vr::Q),
             qd: vec3(values, vr::QD),
         };
-        let reference = if self.external_reference {
-            Reference {
-                q: vec3(values, vr::Q_REF),
-                qd: vec3(values, vr::QD_REF),
-                qdd: vec3(values, vr::QDD_REF),
+        let dt = self.last_sample.map_or(0.0, |t| time - t);
+        // A position identical to the last sample's carries no news: a moving arm's angle
+        // changes every sample. A Jacobi master reads the command at t_k before it sets
+        // q(t_k); computed from q(t_(k-1)) as is, the differentiator would see the arm
+        // stop for a sample.
+        let held = self.predict_held_measurement
+            && dt > 0.0
+            && self.last_measurement.is_some_and(|m| m.q == measured.q);
+        let meas = if held {
+            Measurement {
+                q: self.committed.predicted_position(&measured, dt),
+                qd: measured.qd,
             }
         } else {
-            paper_reference(self.omega, time)
+            measured
         };
-        let dt = self.last_sample.map_or(0.0, |t| time - t);
-        let (out, next) = controller
-            .update(&nominal, &self.committed, &meas, &reference, dt)
-            .map_err(|e| match e {
-                ControlError::SurfaceSingular { joint } => ModelError::discard(format!(
-                    "t = {time} s: the FTSM equivalent control is singular at joint {} (e = 0 with de/dt != 0); use NTSM or NFTSM",
-                    joint + 1
-                )),
-                ControlError::NonFinite { what } => ModelError::discard(format!(
-                    "t = {time} s: the control update produced a non-finite {what}; no torque is returned"
-                )),
-            })?;
+        let (out, next) = self.sample(time, values, &meas, dt)?;
         set_vec3(values, vr::TAU, &out.tau);
         set_vec3(values, vr::RESIDUAL, &out.residual);
         set_vec3(values, vr::FAULT_ESTIMATE, &out.fault_estimate);
@@ -582,6 +684,8 @@ impl Model for AftcFmu {
             values.set_boolean(*r, d);
         }
         self.pending = next;
+        self.pending_measurement = measured;
+        self.pending_predicted = held;
         self.pending_detected = out.fault_detected;
         Ok(())
     }
@@ -590,9 +694,22 @@ impl Model for AftcFmu {
         &mut self,
         time: f64,
         _step: f64,
-        _values: &Values,
+        values: &Values,
         log: &Logger,
     ) -> Result<(), ModelError> {
+        // The state advances on the measurement as set, never on a prediction: a master
+        // that never sets q must not have the controller coast on its own estimate.
+        if self.pending_predicted {
+            let (out, next) = self.sample(
+                time,
+                values,
+                &self.pending_measurement,
+                time - self.last_sample.unwrap_or(time),
+            )?;
+            self.pending = next;
+            self.pending_detected = out.fault_detected;
+            self.pending_predicted = false;
+        }
         // The message is formatted only when the category is on: fmi2DoStep does not
         // allocate when a flag changes with logging off.
         let events = log.is_enabled(fmi2_export::Category::Events);
@@ -609,6 +726,7 @@ impl Model for AftcFmu {
         self.committed = self.pending;
         self.detected = self.pending_detected;
         self.last_sample = Some(time);
+        self.last_measurement = Some(self.pending_measurement);
         Ok(())
     }
 
@@ -619,6 +737,13 @@ impl Model for AftcFmu {
         for s in [&self.committed, &self.pending] {
             write_state(&mut w, s);
         }
+        w.bool(self.last_measurement.is_some());
+        let last = self.last_measurement.unwrap_or(self.pending_measurement);
+        for m in [&last, &self.pending_measurement] {
+            write_vec(&mut w, &m.q);
+            write_vec(&mut w, &m.qd);
+        }
+        w.bool(self.pending_predicted);
         for d in self.detected.iter().chain(&self.pending_detected) {
             w.bool(*d);
         }
@@ -630,6 +755,17 @@ impl Model for AftcFmu {
         self.last_sample = has_sample.then_some(t);
         self.committed = read_state(input)?;
         self.pending = read_state(input)?;
+        let has_last = input.bool()?;
+        let mut measurement = || -> Result<Measurement, String> {
+            Ok(Measurement {
+                q: read_vec(input)?,
+                qd: read_vec(input)?,
+            })
+        };
+        let last = measurement()?;
+        self.pending_measurement = measurement()?;
+        self.last_measurement = has_last.then_some(last);
+        self.pending_predicted = input.bool()?;
         for d in self.detected.iter_mut() {
             *d = input.bool()?;
         }
@@ -666,6 +802,12 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
             write_vec(w, &history.q2);
             w.f64(*dt_prev);
         }
+        Some(EstimatorState::SoedStart(z)) => {
+            w.u8(4);
+            write_vec(w, &z.z0);
+            write_vec(w, &z.z1);
+            write_vec(w, &z.z2);
+        }
         Some(EstimatorState::Soed(z)) => {
             w.u8(3);
             write_vec(w, &z.z0);
@@ -685,6 +827,14 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &s.hbar);
 }
 
+fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
+    Ok(SoedState {
+        z0: read_vec(r)?,
+        z1: read_vec(r)?,
+        z2: read_vec(r)?,
+    })
+}
+
 fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     let estimator = match r.u8()? {
         0 => None,
@@ -698,11 +848,8 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
             },
             dt_prev: r.f64()?,
         }),
-        3 => Some(EstimatorState::Soed(SoedState {
-            z0: read_vec(r)?,
-            z1: read_vec(r)?,
-            z2: read_vec(r)?,
-        })),
+        3 => Some(EstimatorState::Soed(read_soed(r)?)),
+        4 => Some(EstimatorState::SoedStart(read_soed(r)?)),
         x => return Err(format!("unknown estimator tag {x}")),
     };
     let z = read_vec(r)?;

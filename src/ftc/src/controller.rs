@@ -84,6 +84,9 @@ pub enum EstimatorState {
     },
     /// Levant's differentiator.
     Soed(SoedState),
+    /// Levant's differentiator at the first sample, before its first step: `z0` is the
+    /// sample, `z1`, `z2` the prior (see [`SoedState::ahead`]).
+    SoedStart(SoedState),
 }
 
 impl EstimatorState {
@@ -95,7 +98,10 @@ impl EstimatorState {
                     EstimatorState::BackwardDifference { .. },
                     VelocitySource::BackwardDifference
                 )
-                | (EstimatorState::Soed(_), VelocitySource::Soed(_))
+                | (
+                    EstimatorState::Soed(_) | EstimatorState::SoedStart(_),
+                    VelocitySource::Soed(_)
+                )
         )
     }
 }
@@ -135,6 +141,29 @@ impl ControllerState {
     pub fn started(&self) -> bool {
         self.estimator.is_some()
     }
+
+    /// The controller's prediction of the position at a sample `dt` after the last one,
+    /// from its estimator: SOED `z0` (which runs one sample ahead of its input, see
+    /// [`crate::SoedState::ahead`]; the start state moved ahead by `dt`); BD the linear
+    /// extrapolation of the last two samples; Measured `q + q̇ dt` from the measurement
+    /// `last` of the last sample. Before the first sample: `last.q`.
+    ///
+    /// For a sample without a new measurement: a master that reads the controller's
+    /// command before it sets the newest position (Jacobi masters) would otherwise have
+    /// it computed from the last sample's position as if the arm had stopped, which the
+    /// differentiator reads as a jerk.
+    pub fn predicted_position(&self, last: &Measurement, dt: f64) -> Vec3 {
+        match self.estimator {
+            Some(EstimatorState::Soed(st)) => st.z0,
+            Some(EstimatorState::SoedStart(st)) => st.ahead(dt).z0,
+            Some(EstimatorState::BackwardDifference { history, dt_prev }) if dt_prev > 0.0 => {
+                history.q1 + (history.q1 - history.q2) * (dt / dt_prev)
+            }
+            Some(EstimatorState::BackwardDifference { history, .. }) => history.q1,
+            Some(EstimatorState::Measured { .. }) => last.q + last.qd * dt,
+            None => last.q,
+        }
+    }
 }
 
 /// A configured controller. It holds no state: see [`Controller::update`].
@@ -171,9 +200,12 @@ impl Controller {
     ///
     /// 1. **Estimator.** At the first sample (`state` not started, or started under another
     ///    velocity source, which is then treated as a fresh start of the whole state):
-    ///    SOED `z0 = q, z1 = q̇_ref, z2 = q̈_ref` (the reference as prior); BD history filled with `q`; so `q̇ = q̈ = 0` except
-    ///    Measured, where `q̇ = meas.qd` and `q̈ = 0`. Afterwards: SOED advances (45) over `dt`
-    ///    by one Euler step with the newest sample `x = q_k` and uses `z1` as `q̇`, `z2` as `q̈`;
+    ///    SOED `z0 = q, z1 = q̇_ref, z2 = q̈_ref` (the reference as prior, reported as
+    ///    `q̇`, `q̈`; [`EstimatorState::SoedStart`]); BD history filled with `q`, so
+    ///    `q̇ = q̈ = 0`; Measured `q̇ = meas.qd` and `q̈ = 0`. Afterwards: SOED advances (45)
+    ///    over `dt` with the newest sample `x = q_k` ([`crate::Soed::step`]; the first time
+    ///    from the start moved [`crate::SoedState::ahead`] by `dt`) and uses `z1` as `q̇`,
+    ///    `z2` or `v1` as `q̈` ([`crate::SoedAcceleration`]);
     ///    BD `q̇ = (q_k − q_{k−1})/dt` (43) and `q̈` the second difference (44) (its
     ///    unequal-interval form if the previous interval differed); Measured `q̇ = meas.qd`,
     ///    `q̈ = (qd_k − qd_{k−1})/dt`.
@@ -268,8 +300,12 @@ impl Controller {
                 Vec3::zeros(),
             ),
             (VelocitySource::Soed(soed), Some(EstimatorState::Soed(st))) => {
-                let st = soed.advance(&st, &q, dt);
-                (EstimatorState::Soed(st), st.z1, st.z2)
+                let (st, qd, qdd) = soed.step(&st, &q, dt);
+                (EstimatorState::Soed(st), qd, qdd)
+            }
+            (VelocitySource::Soed(soed), Some(EstimatorState::SoedStart(st))) => {
+                let (st, qd, qdd) = soed.step(&st.ahead(dt), &q, dt);
+                (EstimatorState::Soed(st), qd, qdd)
             }
             // Before any motion is seen, the best prior for the derivatives is the
             // reference's: a run started on the reference then has no estimator
@@ -280,7 +316,7 @@ impl Controller {
                     z1: reference.qd,
                     z2: reference.qdd,
                 };
-                (EstimatorState::Soed(st), st.z1, st.z2)
+                (EstimatorState::SoedStart(st), st.z1, st.z2)
             }
         };
         check(&qd, "velocity estimate")?;

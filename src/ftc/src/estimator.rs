@@ -11,9 +11,9 @@ use crate::math::{sig_pow, sign, Vec3};
 /// ż2 = −λ3 sign(z2 − v1)
 /// ```
 ///
-/// so that `z0 → x`, `z1 → ẋ`, `z2 → ẍ`. Levant's gains for a signal with `|x'''| ≤ C` are
-/// `λ1 = 3 C^(1/3)`, `λ2 = 1.5 C^(1/2)`, `λ3 = 1.1 C` ([`Soed::levant`]). The study prints
-/// `λ1 = λ2 = λ3 = 5`.
+/// so that `z0 → x`, `z1 → ẋ`, `z2 → ẍ`, and also `v0 → ẋ`, `v1 = ż1 → ẍ`. Levant's gains
+/// for a signal with `|x'''| ≤ C` are `λ1 = 3 C^(1/3)`, `λ2 = 1.5 C^(1/2)`, `λ3 = 1.1 C`
+/// ([`Soed::levant`]). The study prints `λ1 = λ2 = λ3 = 5`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Soed {
     /// `λ1` (FMU name `lambda1`).
@@ -22,6 +22,37 @@ pub struct Soed {
     pub lambda2: f64,
     /// `λ3` (FMU name `lambda3`).
     pub lambda3: f64,
+    /// How one sampling interval is stepped (FMU name `soed_discretization`).
+    pub discretization: SoedDiscretization,
+    /// Which estimate is reported as the acceleration (FMU name `soed_acceleration`).
+    pub acceleration: SoedAcceleration,
+}
+
+/// How [`Soed::advance`] steps (45) over one sampling interval `τ`, the input held at the
+/// newest sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SoedDiscretization {
+    /// Explicit Euler: `z0 += τ v0`, `z1 += τ v1`, `z2 += τ ż2`. (45) as written.
+    Euler,
+    /// Euler plus the second-order Taylor term of `z0`: `z0 += τ v0 + τ²/2 z2` (Livne and
+    /// Levant's proper discretization of the homogeneous differentiator). On a smooth
+    /// signal the Euler form leaves `z0` short of the parabola by `τ²/2 ẍ` every step,
+    /// which the correction terms must make up; with the Taylor term they do not, so `z1`
+    /// and `v1` are not biased by `ẍ` and the loop that uses them (TDE) is better damped.
+    Taylor,
+}
+
+/// What the differentiator reports as the acceleration `q̈`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SoedAcceleration {
+    /// `z2`, the third state: the literal reading of (45), "z2 → q̈". It is the output of
+    /// one more integrator than `v1`, so it lags an acceleration change by more: with it
+    /// the TDE in the loop needs a slower residual filter (see the controller).
+    Z2,
+    /// `v1 = ż1`, the rate of the velocity estimate over the interval just stepped. The
+    /// same limit as `z2` (on the sliding set `v1 = z2` exactly in continuous time), one
+    /// integration less lag.
+    V1,
 }
 
 /// State of the [`Soed`]: `z0 ≈ x`, `z1 ≈ ẋ`, `z2 ≈ ẍ`, per joint.
@@ -35,14 +66,45 @@ pub struct SoedState {
     pub z2: Vec3,
 }
 
+impl SoedState {
+    /// The state one interval `dt` ahead on the quadratic its estimates describe:
+    /// `z0 + dt z1 + dt²/2 z2`, `z1 + dt z2`, `z2`.
+    ///
+    /// Why a start needs it: [`Soed::advance`] pairs the state with the *newest* sample,
+    /// so on a smooth signal `z0` runs one sample ahead of the sample it was last given
+    /// (`z0(t_k) ≈ x(t_k + dt)`). A state made from one sample and a prior (`z0 = x(t_0)`)
+    /// is one sample behind that; stepped as it is, its first step sees a position error
+    /// of one sample's motion and kicks `z1` and `v1` (by `λ2 (λ1 (|ẋ| dt)^(2/3))^(1/2)`
+    /// rad/s², about 22 rad/s² at 0.63 rad/s with C = 1000 and 1 ms).
+    pub fn ahead(&self, dt: f64) -> SoedState {
+        SoedState {
+            z0: self.z0 + self.z1 * dt + self.z2 * (0.5 * dt * dt),
+            z1: self.z1 + self.z2 * dt,
+            z2: self.z2,
+        }
+    }
+}
+
 impl Soed {
     /// Levant's gains for signals whose third derivative is bounded by `c`:
-    /// `λ1 = 3 c^(1/3)`, `λ2 = 1.5 c^(1/2)`, `λ3 = 1.1 c`.
+    /// `λ1 = 3 c^(1/3)`, `λ2 = 1.5 c^(1/2)`, `λ3 = 1.1 c`; (45) stepped by explicit Euler
+    /// and `z2` as the acceleration, as written.
     pub fn levant(c: f64) -> Self {
         Soed {
             lambda1: 3.0 * c.cbrt(),
             lambda2: 1.5 * c.sqrt(),
             lambda3: 1.1 * c,
+            discretization: SoedDiscretization::Euler,
+            acceleration: SoedAcceleration::Z2,
+        }
+    }
+
+    /// The same gains with another discretization and acceleration estimate.
+    pub fn with(self, discretization: SoedDiscretization, acceleration: SoedAcceleration) -> Self {
+        Soed {
+            discretization,
+            acceleration,
+            ..self
         }
     }
 
@@ -65,17 +127,33 @@ impl Soed {
     /// (on smooth signals `|z2 − ẍ|` ≈ 0.017, 0.2, 1, 3 rad/s² for Levant's gains with
     /// C = 6, 100, 500, 2000); and `|ż2| ≤ λ3` limits how fast `z2` follows an acceleration step.
     pub fn advance(&self, st: &SoedState, x: &Vec3, dt: f64) -> SoedState {
+        self.step(st, x, dt).0
+    }
+
+    /// [`Soed::advance`], also returning the velocity and acceleration estimates of the
+    /// new sample: `z1`, and `z2` or `v1` as [`Soed::acceleration`] says.
+    pub fn step(&self, st: &SoedState, x: &Vec3, dt: f64) -> (SoedState, Vec3, Vec3) {
         let mut out = *st;
+        let mut rate = Vec3::zeros();
+        let taylor = match self.discretization {
+            SoedDiscretization::Euler => 0.0,
+            SoedDiscretization::Taylor => 0.5 * dt * dt,
+        };
         for j in 0..3 {
             let (z0, z1, z2) = (st.z0[j], st.z1[j], st.z2[j]);
             let v0 = -self.lambda1 * sig_pow(z0 - x[j], 2.0 / 3.0) + z1;
             let v1 = -self.lambda2 * sig_pow(z1 - v0, 0.5) + z2;
             let w = -self.lambda3 * sign(z2 - v1);
-            out.z0[j] = z0 + dt * v0;
+            out.z0[j] = z0 + dt * v0 + taylor * z2;
             out.z1[j] = z1 + dt * v1;
             out.z2[j] = z2 + dt * w;
+            rate[j] = v1;
         }
-        out
+        let acceleration = match self.acceleration {
+            SoedAcceleration::Z2 => out.z2,
+            SoedAcceleration::V1 => rate,
+        };
+        (out, out.z1, acceleration)
     }
 }
 

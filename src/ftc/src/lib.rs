@@ -34,7 +34,9 @@ pub use controller::{
     ControlError, ControlOutput, Controller, ControllerState, EstimatorState, Measurement,
     TdeMemory,
 };
-pub use estimator::{low_pass, BackwardDifferenceState, Soed, SoedState};
+pub use estimator::{
+    low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState,
+};
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};
 pub use reference::{paper_reference, Reference};

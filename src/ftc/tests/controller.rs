@@ -284,6 +284,8 @@ fn aftc_with_soed_acceleration_diverges_known_limitation() {
             lambda1: 5.0,
             lambda2: 5.0,
             lambda3: 5.0,
+            discretization: SoedDiscretization::Euler,
+            acceleration: SoedAcceleration::Z2,
         },
         Soed::levant(100.0),
     ] {

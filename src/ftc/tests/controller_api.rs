@@ -26,6 +26,8 @@ fn good() -> ControllerConfig {
             lambda1: 5.0,
             lambda2: 5.0,
             lambda3: 5.0,
+            discretization: SoedDiscretization::Euler,
+            acceleration: SoedAcceleration::Z2,
         }),
         filter_time: 0.01,
         detection: Detection::Torque([1.0; 3]),
@@ -139,7 +141,8 @@ fn second_sample_estimates_and_tde() {
     let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
     assert_eq!(o.velocity, qd1);
     assert!((o.acceleration - (qd1 - qd0) / DT).amax() < 1e-12);
-    // SOED: one Euler step of (45) with the newest sample.
+    // SOED: one Euler step of (45) with the newest sample, from the start moved one
+    // interval ahead.
     let soed = Soed::levant(6.0);
     let ctl = Controller::new(ControllerConfig {
         velocity: VelocitySource::Soed(soed),
@@ -155,7 +158,7 @@ fn second_sample_estimates_and_tde() {
         z1: r.qd,
         z2: r.qdd,
     };
-    let want = soed.advance(&start, &q1, DT);
+    let want = soed.advance(&start.ahead(DT), &q1, DT);
     assert_eq!(o.velocity, want.z1);
     assert_eq!(o.acceleration, want.z2);
 }
@@ -433,6 +436,8 @@ fn validation_names_each_bad_parameter() {
             lambda1,
             lambda2,
             lambda3,
+            discretization: SoedDiscretization::Euler,
+            acceleration: SoedAcceleration::Z2,
         })
     };
     let g = good();

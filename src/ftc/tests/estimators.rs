@@ -1,7 +1,7 @@
 //! Velocity/acceleration estimators: backward differences (43), (44) and Levant's
 //! second-order exact differentiator (45), sampled at 1 ms as in the study.
 
-use ftc::{BackwardDifferenceState, Soed, SoedState, Vec3};
+use ftc::{BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState, Vec3};
 
 const DT: f64 = 1e-3;
 
@@ -195,6 +195,8 @@ const PAPER: Soed = Soed {
     lambda1: 5.0,
     lambda2: 5.0,
     lambda3: 5.0,
+    discretization: SoedDiscretization::Euler,
+    acceleration: SoedAcceleration::Z2,
 };
 
 #[test]
