@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{3b912129-5073-2e6a-4474-4712dd5c6c86}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{6e349949-7687-d150-6c80-79b6a8d35c6f}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -392,6 +392,10 @@
     <!-- index 76 -->
     <ScalarVariable name="filter_time" valueReference="63" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="detection_hysteresis" valueReference="64" description="a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault&apos;s residual rises through the threshold" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -139,13 +139,13 @@ def test_fmpy_simulate_ssp(packaged, rust_run):  # noqa: F811
     assert np.array_equal(detected[:-1], rust["detected"][1:])
     time = r["time"] + H
     report("fmpy simulate_ssp", time, q, detected)
-    # simulate_ssp starts every connector at 0: the plant gets tau = 0 for the first
-    # millisecond. The Jacobi loop's larger healthy residual (ssp/README.md) then crosses
-    # actuator 1's threshold at 3.375 s: a false alarm the Rust reference has too.
-    alarm = first_detections(rust["time"], rust["detected"])[0]
-    assert alarm is not None and alarm < FAULT_TIME
-    t1 = assert_fault_1_isolated(time, detected, allow_false_alarm_before=pytest.approx(alarm))
-    print(f"fmpy simulate_ssp: false alarm on actuator 1 at {alarm:.3f} s, fault detected at {t1:.3f} s")
+    # simulate_ssp starts every connector at 0: the plant runs its first millisecond
+    # without torque, which the controller's TDE reads as an actuator deficit (up to 8 N.m
+    # on actuator 2, against a threshold of 8). Whatever that flags (the Rust reference the
+    # same, asserted above) is judged as the master's doing and must be over within 0.1 s.
+    start_up = 0.1
+    t1 = assert_fault_1_isolated(time, detected, ignore_before=start_up)
+    print(f"fmpy simulate_ssp: start-up flags {first_detections(time, detected)}, fault detected at {t1:.3f} s")
 
 
 # ---------------------------------------------------------------------------------------------

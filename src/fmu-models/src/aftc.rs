@@ -73,7 +73,7 @@ pub const SOED_C: f64 = 2000.0;
 
 /// The scalar gains with their defaults (section V of the paper, or the documented
 /// choices where it gives none). Their value references follow `vr::FIRST_GAIN`.
-pub const GAINS: [Gain; 27] = [
+pub const GAINS: [Gain; 28] = [
     gain("l", 9.0, "NFTSM exponent numerator l (odd, 1 < l/p < 2); section V: 9"),
     gain("p", 7.0, "NFTSM exponent denominator p (odd); section V: 7"),
     gain("phi", 1.5, "NFTSM exponent phi (> l/p); section V: 1.5"),
@@ -106,6 +106,7 @@ pub const GAINS: [Gain; 27] = [
         unit: Some("s"),
         description: "time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 10 ms (see documentation)",
     },
+    gain("detection_hysteresis", 0.2, "a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault's residual rises through the threshold"),
 ];
 
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
@@ -514,6 +515,7 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
         velocity,
         filter_time: g("filter_time"),
         detection,
+        detection_hysteresis: g("detection_hysteresis"),
     };
     config
         .validate()
@@ -545,9 +547,10 @@ pub struct AftcFmu {
     /// Whether `pending` was computed from a predicted position (the inputs held the
     /// last sample's); the step then recomputes it from the inputs as set.
     pending_predicted: bool,
-    /// Detection flags of the last committed sample (to log changes once).
-    detected: [bool; 3],
-    pending_detected: [bool; 3],
+    /// The outputs of the last committed sample (its flags log changes once; its
+    /// diagnosis is what a read of a predicted sample reports) and of `pending`.
+    committed_output: ControlOutput,
+    pending_output: ControlOutput,
 }
 
 const DOCUMENTATION: &str = include_str!("aftc.html");
@@ -621,8 +624,8 @@ impl Model for AftcFmu {
                 qd: Vec3::zeros(),
             },
             pending_predicted: false,
-            detected: [false; 3],
-            pending_detected: [false; 3],
+            committed_output: ControlOutput::default(),
+            pending_output: ControlOutput::default(),
         }
     }
 
@@ -676,17 +679,21 @@ impl Model for AftcFmu {
         };
         let (out, next) = self.sample(time, values, &meas, dt)?;
         set_vec3(values, vr::TAU, &out.tau);
-        set_vec3(values, vr::RESIDUAL, &out.residual);
-        set_vec3(values, vr::FAULT_ESTIMATE, &out.fault_estimate);
-        set_vec3(values, vr::ERROR, &out.error);
-        set_vec3(values, vr::SLIDING, &out.sliding);
-        for (r, d) in vr::FAULT_DETECTED.iter().zip(out.fault_detected) {
+        // The command of a predicted sample bridges the missing measurement; the
+        // diagnosis stays the one of the last measured sample, the differentiator's
+        // prediction being no evidence of a fault.
+        let diagnosis = if held { &self.committed_output } else { &out };
+        set_vec3(values, vr::RESIDUAL, &diagnosis.residual);
+        set_vec3(values, vr::FAULT_ESTIMATE, &diagnosis.fault_estimate);
+        set_vec3(values, vr::ERROR, &diagnosis.error);
+        set_vec3(values, vr::SLIDING, &diagnosis.sliding);
+        for (r, d) in vr::FAULT_DETECTED.iter().zip(diagnosis.fault_detected) {
             values.set_boolean(*r, d);
         }
         self.pending = next;
         self.pending_measurement = measured;
         self.pending_predicted = held;
-        self.pending_detected = out.fault_detected;
+        self.pending_output = out;
         Ok(())
     }
 
@@ -707,15 +714,19 @@ impl Model for AftcFmu {
                 time - self.last_sample.unwrap_or(time),
             )?;
             self.pending = next;
-            self.pending_detected = out.fault_detected;
+            self.pending_output = out;
             self.pending_predicted = false;
         }
         // The message is formatted only when the category is on: fmi2DoStep does not
         // allocate when a flag changes with logging off.
         let events = log.is_enabled(fmi2_export::Category::Events);
         for i in 0..3 {
-            if events && self.pending_detected[i] != self.detected[i] {
-                let what = if self.pending_detected[i] {
+            let (now, before) = (
+                self.pending_output.fault_detected[i],
+                self.committed_output.fault_detected[i],
+            );
+            if events && now != before {
+                let what = if now {
                     "detected"
                 } else {
                     "no longer detected"
@@ -724,7 +735,7 @@ impl Model for AftcFmu {
             }
         }
         self.committed = self.pending;
-        self.detected = self.pending_detected;
+        self.committed_output = self.pending_output;
         self.last_sample = Some(time);
         self.last_measurement = Some(self.pending_measurement);
         Ok(())
@@ -744,8 +755,8 @@ impl Model for AftcFmu {
             write_vec(&mut w, &m.qd);
         }
         w.bool(self.pending_predicted);
-        for d in self.detected.iter().chain(&self.pending_detected) {
-            w.bool(*d);
+        for o in [&self.committed_output, &self.pending_output] {
+            write_output(&mut w, o);
         }
     }
 
@@ -766,14 +777,44 @@ impl Model for AftcFmu {
         self.pending_measurement = measurement()?;
         self.last_measurement = has_last.then_some(last);
         self.pending_predicted = input.bool()?;
-        for d in self.detected.iter_mut() {
-            *d = input.bool()?;
-        }
-        for d in self.pending_detected.iter_mut() {
-            *d = input.bool()?;
-        }
+        self.committed_output = read_output(input)?;
+        self.pending_output = read_output(input)?;
         Ok(())
     }
+}
+
+fn write_output(w: &mut Writer<'_>, o: &ControlOutput) {
+    for v in [
+        &o.tau,
+        &o.residual,
+        &o.fault_estimate,
+        &o.error,
+        &o.sliding,
+        &o.velocity,
+        &o.acceleration,
+    ] {
+        write_vec(w, v);
+    }
+    for d in o.fault_detected {
+        w.bool(d);
+    }
+}
+
+fn read_output(r: &mut Reader<'_>) -> Result<ControlOutput, String> {
+    let mut o = ControlOutput {
+        tau: read_vec(r)?,
+        residual: read_vec(r)?,
+        fault_estimate: read_vec(r)?,
+        error: read_vec(r)?,
+        sliding: read_vec(r)?,
+        velocity: read_vec(r)?,
+        acceleration: read_vec(r)?,
+        ..ControlOutput::default()
+    };
+    for d in o.fault_detected.iter_mut() {
+        *d = r.bool()?;
+    }
+    Ok(o)
 }
 
 fn write_vec(w: &mut Writer<'_>, v: &Vec3) {
@@ -825,6 +866,9 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &tde.f);
     write_vec(w, &tde.minv_u);
     write_vec(w, &s.hbar);
+    for d in s.fault_detected {
+        w.bool(d);
+    }
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -858,12 +902,17 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     let f = read_vec(r)?;
     let minv_u = read_vec(r)?;
     let hbar = read_vec(r)?;
+    let mut fault_detected = [false; 3];
+    for d in fault_detected.iter_mut() {
+        *d = r.bool()?;
+    }
     Ok(ControllerState {
         estimator,
         z,
         s_prev,
         tde: has_tde.then_some(TdeMemory { f, minv_u }),
         hbar,
+        fault_detected,
     })
 }
 

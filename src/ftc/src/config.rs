@@ -59,6 +59,12 @@ pub struct ControllerConfig {
     pub filter_time: f64,
     /// Fault detection thresholds.
     pub detection: Detection,
+    /// Hysteresis `h` of the detection, `0 ≤ h < 1`: a raised flag drops only when the
+    /// residual falls below `(1 − h)` times its threshold (FMU name
+    /// `detection_hysteresis`). `h = 0` is (30) as written. Why: a residual rising through
+    /// the threshold carries the estimator's sample-to-sample ripple, and a plain
+    /// comparison then flickers at the onset of a fault.
+    pub detection_hysteresis: f64,
 }
 
 /// A parameter that fails validation; `name` is the FMU's name of the parameter.
@@ -129,7 +135,7 @@ impl ControllerConfig {
     /// `l`); `φ > l/p`; `σ1 ≥ 0`, `σ2 > 0`; NTSM `k > 0`, `1 < a < 2`; FTSM `k1, k2 > 0`,
     /// `a1 ≥ 1`, `0 < a2 < 1`; continuous `0 < ν < 1`, `k1, k2 ≥ 0`; sign, sigmoid,
     /// super-twisting and CTC gains `≥ 0`; `b > 0`; `λ1, λ2, λ3 > 0`; `filter_time ≥ 0`;
-    /// thresholds `> 0`.
+    /// thresholds `> 0`; `0 ≤ detection_hysteresis < 1`.
     pub fn validate(&self) -> Result<(), InvalidParameter> {
         match self.surface {
             Surface::Nftsm {
@@ -200,6 +206,13 @@ impl ControllerConfig {
             positive("lambda3", s.lambda3)?;
         }
         non_negative("filter_time", self.filter_time)?;
+        let h = finite("detection_hysteresis", self.detection_hysteresis)?;
+        if !(0.0..1.0).contains(&h) {
+            return Err(bad(
+                "detection_hysteresis",
+                format!("must lie in [0, 1), got {h}"),
+            ));
+        }
         match self.detection {
             Detection::Acceleration(th) => th.iter().try_for_each(|&t| positive("threshold", t)),
             Detection::Torque(th) => th.iter().try_for_each(|&t| positive("torque_threshold", t)),

@@ -46,7 +46,7 @@ pub struct Measurement {
 }
 
 /// What one update computed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ControlOutput {
     /// The commanded torque `τ` (= `u`).
     pub tau: Vec3,
@@ -129,6 +129,8 @@ pub struct ControllerState {
     pub tde: Option<TdeMemory>,
     /// The filtered residual `H̄` of the previous sample (0 initially).
     pub hbar: Vec3,
+    /// The detection flags of the previous sample (for the hysteresis).
+    pub fault_detected: [bool; 3],
 }
 
 impl ControllerState {
@@ -228,7 +230,9 @@ impl Controller {
     ///    `ë_eq` is [`crate::Surface::equivalent_error_accel`], `v` is
     ///    [`crate::ReachingLaw::accel`]`(s_k, z_k)`. CTC reports `s` but uses neither.
     /// 7. **Detection (30)**: `fault_detected[i] = |x_i| > threshold_i` with `x = M H̄`
-    ///    (torque thresholds) or `x = H̄` (acceleration thresholds).
+    ///    (torque thresholds) or `x = H̄` (acceleration thresholds); a joint flagged at the
+    ///    previous sample stays flagged while `|x_i| > (1 − h) threshold_i`
+    ///    (`h = detection_hysteresis`).
     /// 8. The new state stores the estimator, `f_k` and `M⁻¹u_k = a − f_k` (exactly
     ///    `M⁻¹(M a + b)`, no second solve), `s_k`, `z_k`, `H̄_k`.
     ///
@@ -375,11 +379,12 @@ impl Controller {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
         };
-        let fault_detected = [
-            x.0[0].abs() > x.1[0],
-            x.0[1].abs() > x.1[1],
-            x.0[2].abs() > x.1[2],
-        ];
+        let was = prev.map_or([false; 3], |p| p.1.fault_detected);
+        let keep = 1.0 - cfg.detection_hysteresis;
+        let fault_detected: [bool; 3] = std::array::from_fn(|i| {
+            let limit = if was[i] { keep * x.1[i] } else { x.1[i] };
+            x.0[i].abs() > limit
+        });
 
         // 8. State for the next sample.
         let minv_u = a - f;
@@ -394,6 +399,7 @@ impl Controller {
             s_prev: s,
             tde: Some(TdeMemory { f, minv_u }),
             hbar,
+            fault_detected,
         };
         Ok((
             ControlOutput {

@@ -49,6 +49,7 @@ fn config(law: Law, reaching: ReachingLaw, velocity: VelocitySource, tf: f64) ->
         velocity,
         filter_time: tf,
         detection: Detection::Torque([0.3; 3]),
+        detection_hysteresis: 0.0,
     }
 }
 

@@ -31,6 +31,7 @@ fn good() -> ControllerConfig {
         }),
         filter_time: 0.01,
         detection: Detection::Torque([1.0; 3]),
+        detection_hysteresis: 0.0,
     }
 }
 
@@ -357,6 +358,53 @@ fn detection_thresholds() {
         } else {
             assert_eq!(o.fault_detected, [false; 3]);
         }
+    }
+}
+
+#[test]
+fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_share() {
+    // Thresholds 1 N.m, h = 0.25: a flag rises above 1 and drops below 0.75.
+    let r = reference();
+    let q = Vec3::zeros();
+    let ctl = Controller::new(ControllerConfig {
+        velocity: VelocitySource::Measured,
+        filter_time: 0.0,
+        detection: Detection::Torque([1.0; 3]),
+        detection_hysteresis: 0.25,
+        ..good()
+    })
+    .unwrap();
+    let (_, mut st) = ctl
+        .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
+        .unwrap();
+    let mut qd = q;
+    // Joint 1's torque residual (M11 = 2) over the samples, and the flag it must give.
+    let mut flags = Vec::new();
+    for torque in [0.9, 1.1, 0.8, 0.76, 0.74, 0.9, 1.01] {
+        let mem = st.tde.unwrap();
+        // q̈ = (qd_new − qd)/dt must equal H + f + M⁻¹u with H = (torque / 2, 0, 0).
+        let h = Vec3::new(torque / 2.0, 0.0, 0.0);
+        qd += (h + mem.f + mem.minv_u) * DT;
+        let (o, next) = ctl.update(&toy, &st, &meas(q, qd), &r, DT).unwrap();
+        assert!((o.fault_estimate[0] - torque).abs() < 1e-9, "{o:?}");
+        flags.push(o.fault_detected[0]);
+        st = next;
+    }
+    assert_eq!(flags, [false, true, true, true, false, false, true]);
+    // h = 0 is (30) as written.
+    let plain = ControllerConfig {
+        detection_hysteresis: 0.0,
+        ..ctl.config
+    };
+    assert_eq!(plain.validate(), Ok(()));
+    for bad in [-0.1, 1.0, f64::NAN] {
+        let e = ControllerConfig {
+            detection_hysteresis: bad,
+            ..ctl.config
+        }
+        .validate()
+        .unwrap_err();
+        assert_eq!(e.name, "detection_hysteresis");
     }
 }
 

@@ -80,6 +80,7 @@ fn update_does_not_allocate() {
                         velocity,
                         filter_time: 0.01,
                         detection: Detection::Torque([1.0; 3]),
+                        detection_hysteresis: 0.0,
                     },
                 };
                 let before = allocations();
