@@ -544,6 +544,9 @@ pub struct AftcFmu {
     /// measurement it was computed from.
     pending: ControllerState,
     pending_measurement: Measurement,
+    /// The time `pending` was computed at (the FMU's time, which may differ by a few ulps
+    /// from the communication point the master passes to the step).
+    pending_time: f64,
     /// Whether `pending` was computed from a predicted position (the inputs held the
     /// last sample's); the step then recomputes it from the inputs as set.
     pending_predicted: bool,
@@ -623,6 +626,7 @@ impl Model for AftcFmu {
                 q: Vec3::zeros(),
                 qd: Vec3::zeros(),
             },
+            pending_time: 0.0,
             pending_predicted: false,
             committed_output: ControlOutput::default(),
             pending_output: ControlOutput::default(),
@@ -692,6 +696,7 @@ impl Model for AftcFmu {
         }
         self.pending = next;
         self.pending_measurement = measured;
+        self.pending_time = time;
         self.pending_predicted = held;
         self.pending_output = out;
         Ok(())
@@ -707,12 +712,9 @@ impl Model for AftcFmu {
         // The state advances on the measurement as set, never on a prediction: a master
         // that never sets q must not have the controller coast on its own estimate.
         if self.pending_predicted {
-            let (out, next) = self.sample(
-                time,
-                values,
-                &self.pending_measurement,
-                time - self.last_sample.unwrap_or(time),
-            )?;
+            let t = self.pending_time;
+            let dt = self.last_sample.map_or(0.0, |last| t - last);
+            let (out, next) = self.sample(t, values, &self.pending_measurement, dt)?;
             self.pending = next;
             self.pending_output = out;
             self.pending_predicted = false;
@@ -754,6 +756,7 @@ impl Model for AftcFmu {
             write_vec(&mut w, &m.q);
             write_vec(&mut w, &m.qd);
         }
+        w.f64(self.pending_time);
         w.bool(self.pending_predicted);
         for o in [&self.committed_output, &self.pending_output] {
             write_output(&mut w, o);
@@ -776,6 +779,7 @@ impl Model for AftcFmu {
         let last = measurement()?;
         self.pending_measurement = measurement()?;
         self.last_measurement = has_last.then_some(last);
+        self.pending_time = input.f64()?;
         self.pending_predicted = input.bool()?;
         self.committed_output = read_output(input)?;
         self.pending_output = read_output(input)?;

@@ -37,8 +37,10 @@ pub enum SoedDiscretization {
     /// Euler plus the second-order Taylor term of `z0`: `z0 += τ v0 + τ²/2 z2` (Livne and
     /// Levant's proper discretization of the homogeneous differentiator). On a smooth
     /// signal the Euler form leaves `z0` short of the parabola by `τ²/2 ẍ` every step,
-    /// which the correction terms must make up; with the Taylor term they do not, so `z1`
-    /// and `v1` are not biased by `ẍ` and the loop that uses them (TDE) is better damped.
+    /// which the correction terms must make up. Open-loop the two forms estimate about
+    /// equally well (tests); in the study's closed loop with `v1` as the TDE's
+    /// acceleration, the Euler form is unstable from rest with a 10 ms residual filter
+    /// and the Taylor form is not (fmu-build's closed-loop tests).
     Taylor,
 }
 
@@ -75,7 +77,7 @@ impl SoedState {
     /// (`z0(t_k) ≈ x(t_k + dt)`). A state made from one sample and a prior (`z0 = x(t_0)`)
     /// is one sample behind that; stepped as it is, its first step sees a position error
     /// of one sample's motion and kicks `z1` and `v1` (by `λ2 (λ1 (|ẋ| dt)^(2/3))^(1/2)`
-    /// rad/s², about 22 rad/s² at 0.63 rad/s with C = 1000 and 1 ms).
+    /// rad/s², about 35 rad/s² at 0.63 rad/s with C = 2000 and 1 ms).
     pub fn ahead(&self, dt: f64) -> SoedState {
         SoedState {
             z0: self.z0 + self.z1 * dt + self.z2 * (0.5 * dt * dt),
@@ -117,9 +119,10 @@ impl Soed {
         }
     }
 
-    /// Advances the state over one sampling interval `dt` with one explicit Euler step of (45),
-    /// the input held at the newest sample `x` (= `x(t_k)`). The returned `z1`, `z2` are the
-    /// estimates of `ẋ(t_k)`, `ẍ(t_k)`.
+    /// Advances the state over one sampling interval `dt` with one step of (45) as
+    /// [`Soed::discretization`] says (explicit Euler, or Euler plus the Taylor term of
+    /// `z0`), the input held at the newest sample `x` (= `x(t_k)`). The returned `z1`, `z2`
+    /// are the estimates of `ẋ(t_k)`, `ẍ(t_k)`.
     ///
     /// Discrete behaviour (measured in the tests at `dt` = 1 ms): the step with the newest
     /// sample predicts, `z0 ≈ x(t_k + dt)` and `z1 ≈ ẋ(t_k + 1.5 dt)`, so

@@ -409,6 +409,41 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
 }
 
 #[test]
+fn predicted_position_extrapolates_each_estimator() {
+    // On a ramp q(t) = q0 + v t, every estimator predicts the next sample (the SOED
+    // started from a reference moving with the arm, its prior).
+    let (q0, v) = (Vec3::new(0.1, -0.2, 0.3), Vec3::new(0.5, -0.25, 1.0));
+    let r = Reference {
+        q: q0,
+        qd: v,
+        qdd: Vec3::zeros(),
+    };
+    let q = |k: f64| q0 + v * (k * DT);
+    let last = |k: f64| meas(q(k), v);
+    for velocity in [
+        VelocitySource::Measured,
+        VelocitySource::BackwardDifference,
+        VelocitySource::Soed(Soed::levant(2000.0)),
+    ] {
+        let ctl = Controller::new(ControllerConfig { velocity, ..good() }).unwrap();
+        let before = ControllerState::new();
+        assert_eq!(before.predicted_position(&last(0.0), DT), q(0.0));
+        let (_, mut st) = ctl.update(&toy, &before, &last(0.0), &r, DT).unwrap();
+        for k in 1..=3 {
+            let (_, next) = ctl.update(&toy, &st, &last(k as f64), &r, DT).unwrap();
+            st = next;
+        }
+        let p = st.predicted_position(&last(3.0), DT);
+        let err = (p - q(4.0)).amax();
+        println!("{velocity:?}: |prediction - q(t + dt)| = {err:.2e}");
+        // Exact up to rounding: Measured and BD extrapolate linearly, the SOED started
+        // on the ramp stays on it (every correction term is 0).
+        let tol = 1e-15;
+        assert!(err < tol, "{velocity:?}: {err}");
+    }
+}
+
+#[test]
 fn changing_the_velocity_source_restarts() {
     let r = reference();
     let q = Vec3::new(0.1, 0.2, 0.3);

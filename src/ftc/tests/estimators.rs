@@ -263,3 +263,126 @@ fn soed_paper_gains_cannot_follow_an_acceleration_step() {
     println!("SOED levant(C=100), acceleration step 4: z2 within 10 % after {t:.3} s");
     assert!(t < 0.05, "{t}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// SOED as the controller uses it by default: Taylor-stepped, v1 = ż1 as the acceleration.
+
+/// Runs `soed.step` at 1 ms over `(0, t_end]`, started from the exact derivatives at 0
+/// (as the controller starts from the reference) moved one sample ahead; returns per
+/// sample `(t, q̇ estimate − x', q̈ estimate − x'', z0 − x(t + dt))`.
+fn run_step(
+    soed: &Soed,
+    step: f64,
+    f: impl Fn(f64) -> (f64, f64, f64),
+    t_end: f64,
+) -> Vec<(f64, f64, f64, f64)> {
+    let (x0, v0, a0) = f(0.0);
+    let mut st = SoedState {
+        z0: Vec3::repeat(quantize(x0, step)),
+        z1: Vec3::repeat(v0),
+        z2: Vec3::repeat(a0),
+    }
+    .ahead(DT);
+    let n = (t_end / DT).round() as usize;
+    let mut out = Vec::with_capacity(n);
+    for k in 1..=n {
+        let t = k as f64 * DT;
+        let (x, xd, xdd) = f(t);
+        let (next, v, a) = soed.step(&st, &Vec3::repeat(quantize(x, step)), DT);
+        st = next;
+        out.push((t, v[0] - xd, a[0] - xdd, st.z0[0] - f(t + DT).0));
+    }
+    out
+}
+
+fn max_abs(
+    run: &[(f64, f64, f64, f64)],
+    from: f64,
+    pick: impl Fn(&(f64, f64, f64, f64)) -> f64,
+) -> f64 {
+    run.iter()
+        .filter(|r| r.0 >= from)
+        .map(|r| pick(r).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The study's reference, joint 1: `cos(ωt) − 1`, ω = π/5.
+fn reference(t: f64) -> (f64, f64, f64) {
+    let w = std::f64::consts::PI / 5.0;
+    let (s, c) = (w * t).sin_cos();
+    (c - 1.0, -w * s, -w * w * c)
+}
+
+/// An 18-bit encoder, the study's quantized case.
+const ENCODER: f64 = 2.0 * std::f64::consts::PI / 262144.0;
+
+#[test]
+fn soed_taylor_with_v1_converges_on_known_signals() {
+    // The controller's default form with gains scaled to the signal (C = 6 bounds
+    // |x'''| <= 5): velocity z1 and acceleration v1 = ż1.
+    let soed = Soed::levant(C).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
+    let signals: [(&str, &dyn Fn(f64) -> (f64, f64, f64)); 2] =
+        [("sin t + 0.5 sin 2t", &sig), ("reference", &reference)];
+    for (name, f) in signals {
+        let clean = run_step(&soed, 0.0, f, 20.0);
+        let (v, a, p) = (
+            max_abs(&clean, 1.0, |r| r.1),
+            max_abs(&clean, 1.0, |r| r.2),
+            max_abs(&clean, 1.0, |r| r.3),
+        );
+        let noisy = run_step(&soed, ENCODER, f, 20.0);
+        let (vq, aq) = (max_abs(&noisy, 1.0, |r| r.1), max_abs(&noisy, 1.0, |r| r.2));
+        println!(
+            "SOED taylor/v1, C = 6, {name}, over [1, 20] s: |z1 - x'| {v:.2e}, |v1 - x''| {a:.2e}, \
+             |z0 - x(t + dt)| {p:.2e}; 18-bit encoder: {vq:.2e}, {aq:.2e}"
+        );
+        // Measured 2.8e-3 / 4.1e-4, 1.8e-2 / 1.7e-2, 1.4e-8 / 8.6e-9: the tolerances of the
+        // Euler/z2 tests above (6e-3, 3e-2) hold, and z0 predicts the next sample.
+        assert!(v < 6e-3, "{v}");
+        assert!(a < 3e-2, "{a}");
+        assert!(p < 1e-7, "{p}");
+        // Quantized: measured 4.2e-3 / 1.6e-3 and 0.32 / 0.26. v1 carries the quantization
+        // noise of one integration less than z2 (0.17 / 0.075): it is the noisier
+        // estimate, the price of its smaller lag.
+        assert!(vq < 1e-2, "{vq}");
+        assert!(aq < 0.5, "{aq}");
+    }
+}
+
+#[test]
+fn soed_start_moved_ahead_does_not_kick() {
+    // Levant gains for C = 2000 (the controller's default) on the reference, started from
+    // its exact derivatives: as given (z0 = x(t0)), the first step sees a position error of
+    // one sample's motion; moved one sample ahead, it does not.
+    let soed = Soed::levant(2000.0).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
+    let t0 = 2.5;
+    let (x0, v0, a0) = reference(t0);
+    let prior = SoedState {
+        z0: Vec3::repeat(x0),
+        z1: Vec3::repeat(v0),
+        z2: Vec3::repeat(a0),
+    };
+    let (x1, _, a1) = reference(t0 + DT);
+    let kick = |st: &SoedState| (soed.step(st, &Vec3::repeat(x1), DT).2[0] - a1).abs();
+    let (as_given, ahead) = (kick(&prior), kick(&prior.ahead(DT)));
+    // The steady chattering of v1 at these gains on this signal.
+    let steady = max_abs(&run_step(&soed, 0.0, reference, 5.0), 1.0, |r| r.2);
+    println!(
+        "first-step |v1 - x''|: as given {as_given:.2}, moved ahead {ahead:.2e}; steady {steady:.2} rad/s2"
+    );
+    // λ2 (λ1 (|ẋ| dt)^(2/3))^(1/2) at the top speed |ẋ| = ω = 0.63 rad/s: 35 rad/s²
+    // (measured 35.3, against a steady chattering of 5).
+    assert!(as_given > 2.0 * steady, "{as_given} vs {steady}");
+    assert!(ahead < 1.0, "{ahead}");
+}
+
+#[test]
+fn soed_predicts_the_next_sample() {
+    // What the controller uses when the measurement of a sample is missing: z0 after a
+    // step is x(t + dt). Default gains on the reference (measured 2.8e-6 rad, against
+    // 6.3e-4 rad of motion per sample at the reference's top speed).
+    let soed = Soed::levant(2000.0).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
+    let p = max_abs(&run_step(&soed, 0.0, reference, 20.0), 1.0, |r| r.3);
+    println!("SOED C = 2000 on the reference: |z0 - x(t + dt)| <= {p:.2e} rad");
+    assert!(p < 1e-5, "{p}");
+}
