@@ -306,6 +306,9 @@ fn max_abs(
         .fold(0.0, f64::max)
 }
 
+/// A test signal: `t ↦ (x, ẋ, ẍ)`.
+type Signal = dyn Fn(f64) -> (f64, f64, f64);
+
 /// The study's reference, joint 1: `cos(ωt) − 1`, ω = π/5.
 fn reference(t: f64) -> (f64, f64, f64) {
     let w = std::f64::consts::PI / 5.0;
@@ -321,8 +324,7 @@ fn soed_taylor_with_v1_converges_on_known_signals() {
     // The controller's default form with gains scaled to the signal (C = 6 bounds
     // |x'''| <= 5): velocity z1 and acceleration v1 = ż1.
     let soed = Soed::levant(C).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
-    let signals: [(&str, &dyn Fn(f64) -> (f64, f64, f64)); 2] =
-        [("sin t + 0.5 sin 2t", &sig), ("reference", &reference)];
+    let signals: [(&str, &Signal); 2] = [("sin t + 0.5 sin 2t", &sig), ("reference", &reference)];
     for (name, f) in signals {
         let clean = run_step(&soed, 0.0, f, 20.0);
         let (v, a, p) = (
