@@ -231,23 +231,39 @@ fn printed_soed_gains_do_not_work_at_one_millisecond() {
     assert!(failed, "printed gains unexpectedly work: {:?}", t.rmse(0.0));
 }
 
-/// FTSM may hit its singularity: near e = 0 its equivalent control is a velocity
-/// feedback of unbounded gain (k2 a2 |e|^(a2 - 1)); from rest with the default 10 ms
-/// filter the loop diverges. Whichever FMU stops the run must say so with a message,
-/// and every torque the controller did return is finite.
+/// FTSM may hit its singularity, and near e = 0 its equivalent control is a velocity
+/// feedback of unbounded gain (k2 a2 |e|^(a2 - 1)) that can destabilize the sampled loop:
+/// with the SOED gains for C = 1000 it diverges from rest within 2 s. Whichever FMU stops
+/// a run must say so with a message, and every torque the controller did return is finite.
 #[test]
 fn ftsm_never_returns_a_non_finite_torque() {
     let (p, c) = fmus();
-    for start in [Scenario::paper(), Scenario::paper().on_reference()] {
+    let soed = ftc::Soed::levant(1000.0);
+    let slower_soed = |s: Scenario| {
+        s.controller("lambda1", soed.lambda1)
+            .controller("lambda2", soed.lambda2)
+            .controller("lambda3", soed.lambda3)
+    };
+    let cases = [
+        ("defaults, from rest", Scenario::paper(), false),
+        (
+            "defaults, on the reference",
+            Scenario::paper().on_reference(),
+            false,
+        ),
+        ("C = 1000, from rest", slower_soed(Scenario::paper()), true),
+    ];
+    for (label, start, diverges) in cases {
         let s = Scenario {
             stop_time: 3.0,
             ..start
         }
         .controller("surface", "FTSM");
         let t = run_fmus(p, c, &s).expect("runs");
-        assert!(t.tau.iter().flatten().all(|x| x.is_finite()));
+        assert!(t.tau.iter().flatten().all(|x| x.is_finite()), "{label}");
+        println!("FTSM, {label}: stopped {:?}", t.stopped);
+        assert_eq!(t.stopped.is_some(), diverges, "{label}");
         if let Some(msg) = &t.stopped {
-            println!("FTSM stopped: {msg}");
             assert!(msg.contains("FTSM") || msg.contains("non-finite"), "{msg}");
         }
     }
