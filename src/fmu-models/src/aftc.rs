@@ -765,7 +765,7 @@ impl Model for AftcFmu {
 
     fn load_state(&mut self, input: &mut Reader<'_>) -> Result<(), String> {
         let has_sample = input.bool()?;
-        let t = input.f64()?;
+        let t = finite_time(input.f64()?)?;
         self.last_sample = has_sample.then_some(t);
         self.committed = read_state(input)?;
         self.pending = read_state(input)?;
@@ -779,11 +779,21 @@ impl Model for AftcFmu {
         let last = measurement()?;
         self.pending_measurement = measurement()?;
         self.last_measurement = has_last.then_some(last);
-        self.pending_time = input.f64()?;
+        self.pending_time = finite_time(input.f64()?)?;
         self.pending_predicted = input.bool()?;
         self.committed_output = read_output(input)?;
         self.pending_output = read_output(input)?;
         Ok(())
+    }
+}
+
+fn finite_time(t: f64) -> Result<f64, String> {
+    if t.is_finite() {
+        Ok(t)
+    } else {
+        Err(format!(
+            "the controller state holds a non-finite sample time {t}"
+        ))
     }
 }
 
