@@ -76,6 +76,7 @@ def test_interface_page(aftc):
     ("K1", -1.0, "K1"),     # negative gain
     ("lambda1", 0.0, "lambda1"),
     ("filter_time", -0.01, "filter_time"),
+    ("detection_hysteresis", 1.0, "detection_hysteresis"),  # must lie in [0, 1)
 ])
 def test_invalid_parameters_are_refused_naming_the_parameter(aftc, name, value, culprit):
     md = read_model_description(aftc)
