@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{6e349949-7687-d150-6c80-79b6a8d35c6f}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{15dcbf34-eaba-9038-d21b-0c35f7105295}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -84,7 +84,7 @@
     <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
     <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
     <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
-    <Category name="logCalls" description="Every FMI function call with its arguments (verbose)"/>
+    <Category name="logCalls" description="Every FMI function call, by name (verbose)"/>
     <Category name="logEvents" description="Model events: detected faults, initialization summaries"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="30.0" stepSize="0.001"/>

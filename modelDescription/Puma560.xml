@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Puma560" guid="{c2c95449-2940-6024-f509-ee4befce3077}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Puma560" guid="{3eb18afc-8666-ac36-cc7d-0b36b5873c81}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Puma560" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -47,7 +47,7 @@
     <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
     <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
     <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
-    <Category name="logCalls" description="Every FMI function call with its arguments (verbose)"/>
+    <Category name="logCalls" description="Every FMI function call, by name (verbose)"/>
     <Category name="logEvents" description="Model events: detected faults, initialization summaries"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="30.0" stepSize="0.001"/>

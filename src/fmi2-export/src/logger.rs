@@ -50,7 +50,7 @@ impl Category {
             Category::StatusDiscard => "Messages of calls that return fmi2Discard",
             Category::StatusError => "Messages of calls that return fmi2Error",
             Category::StatusFatal => "Messages of calls that return fmi2Fatal",
-            Category::Calls => "Every FMI function call with its arguments (verbose)",
+            Category::Calls => "Every FMI function call, by name (verbose)",
             Category::Events => "Model events: detected faults, initialization summaries",
         }
     }
