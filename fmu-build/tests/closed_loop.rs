@@ -283,3 +283,22 @@ fn ntsm_and_nftsm_track_from_rest() {
         assert!(e.iter().all(|x| *x < 1e-2), "{surface}: {e:?}");
     }
 }
+
+/// The defaults are chosen at the study's 1 ms, but a master may step otherwise: at 0.1,
+/// 0.5 and 2 ms the loop from rest under fault 1 stays within 1e-3 rad after 1 s
+/// (measured 7.0e-4, 7.5e-4, 8.9e-4 on link 1), and still runs at 5 ms (2.6e-3, 4.1e-3).
+#[test]
+fn other_step_sizes_keep_the_loop_stable() {
+    let (p, c) = fmus();
+    for (h, bound) in [(1e-4, 1e-3), (5e-4, 1e-3), (2e-3, 1e-3), (5e-3, 1e-2)] {
+        let s = Scenario {
+            step: h,
+            ..Scenario::paper().plant("fault_scenario", "paper1")
+        };
+        let t = run_fmus(p, c, &s).expect("runs");
+        assert!(t.stopped.is_none(), "h = {h}: {:?}", t.stopped);
+        let e = t.max_error(1.0);
+        println!("h = {h} s: max |e| after 1 s {e:?}");
+        assert!(e.iter().all(|x| *x < bound), "h = {h}: {e:?}");
+    }
+}
