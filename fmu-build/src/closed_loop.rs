@@ -89,9 +89,13 @@ impl Trace {
     }
     /// Largest |error| per link over the samples with time >= `from`.
     pub fn max_error(&self, from: f64) -> [f64; 3] {
+        self.max_error_in(from, f64::INFINITY)
+    }
+    /// Largest |error| per link over the samples with `from` <= time < `to`.
+    pub fn max_error_in(&self, from: f64, to: f64) -> [f64; 3] {
         let mut m = [0.0f64; 3];
         for (t, e) in self.time.iter().zip(&self.error) {
-            if *t >= from - 1e-12 {
+            if *t >= from - 1e-12 && *t < to {
                 for i in 0..3 {
                     m[i] = m[i].max(e[i].abs());
                 }

@@ -212,3 +212,17 @@ pub fn ensure_packaged() -> &'static [PathBuf] {
     static BUILT: std::sync::OnceLock<Vec<PathBuf>> = std::sync::OnceLock::new();
     BUILT.get_or_init(|| build_all().unwrap_or_else(|e| panic!("building the FMUs failed: {e}")))
 }
+
+/// For tests: the packaged Puma560.fmu and Aftc.fmu, built, packaged and loaded once per
+/// test process.
+pub fn packaged_fmus() -> &'static (master::Fmu, master::Fmu) {
+    static FMUS: std::sync::OnceLock<(master::Fmu, master::Fmu)> = std::sync::OnceLock::new();
+    FMUS.get_or_init(|| {
+        ensure_packaged();
+        let load = |spec: &FmuSpec| {
+            master::Fmu::load(&fmu_path(spec))
+                .unwrap_or_else(|e| panic!("loading {}.fmu failed: {e}", spec.model_identifier()))
+        };
+        (load(&PUMA560), load(&AFTC))
+    })
+}

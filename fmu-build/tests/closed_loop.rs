@@ -6,16 +6,9 @@ use fmu_build::closed_loop::{
     run_direct, run_fmus, run_fmus_jacobi, JacobiMaster, Scenario, Trace,
 };
 use fmu_build::master::Fmu;
-use std::sync::OnceLock;
 
 fn fmus() -> &'static (Fmu, Fmu) {
-    static FMUS: OnceLock<(Fmu, Fmu)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        fmu_build::ensure_packaged();
-        let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).expect("load Puma560.fmu");
-        let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).expect("load Aftc.fmu");
-        (plant, ctrl)
-    })
+    fmu_build::packaged_fmus()
 }
 
 fn run(s: &Scenario) -> Trace {
@@ -144,12 +137,7 @@ fn soed_as_written_misses_the_fault_transient_bound() {
     let t = run_fmus(p, c, &previous).expect("runs");
     assert!(t.stopped.is_none(), "{:?}", t.stopped);
     let all = t.max_error(1.0);
-    let healthy = Trace {
-        time: t.time[..10_000].to_vec(),
-        error: t.error[..10_000].to_vec(),
-        ..Trace::default()
-    }
-    .max_error(1.0);
+    let healthy = t.max_error_in(1.0, 10.0);
     println!("(45) as written, C = 1000, filter 30 ms: max |e| over [1, 10) s {healthy:?}, over [1, 30] s {all:?}");
     assert!(healthy.iter().all(|x| *x < 1e-3), "{healthy:?}");
     assert!(all[0] > 1e-3, "the fault transient is {all:?}");

@@ -2,13 +2,10 @@
 //! loaded in the same process) gets fmi2Error, not a crash or a silent misuse.
 
 use fmi2_export::ffi::Fmi2Status;
-use fmu_build::master::Fmu;
 
 #[test]
 fn another_fmus_component_is_refused() {
-    fmu_build::ensure_packaged();
-    let puma = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).expect("load Puma560.fmu");
-    let aftc = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).expect("load Aftc.fmu");
+    let (puma, aftc) = fmu_build::packaged_fmus();
     let mut plant = puma.instantiate("plant", false).expect("instantiate");
     let mut ctrl = aftc.instantiate("controller", false).expect("instantiate");
     for inst in [&mut plant, &mut ctrl] {

@@ -6,9 +6,8 @@ use fmu_build::master::{Fmu, Instance};
 
 const H: f64 = 1e-3;
 
-fn controller() -> Fmu {
-    fmu_build::ensure_packaged();
-    Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).expect("load Aftc.fmu")
+fn controller() -> &'static Fmu {
+    &fmu_build::packaged_fmus().1
 }
 
 fn start<'a>(fmu: &'a Fmu, parameters: &[(&str, &str)]) -> Instance<'a> {
@@ -67,9 +66,9 @@ fn read(c: &mut Instance<'_>, v: &Vrs) -> ([f64; 3], [f64; 9], [bool; 3]) {
 #[test]
 fn a_read_before_the_measurement_predicts_the_command_and_keeps_the_diagnosis() {
     let fmu = controller();
-    let v = vrs(&fmu);
-    let mut predicting = start(&fmu, &[]);
-    let mut holding = start(&fmu, &[("predict_held_measurement", "false")]);
+    let v = vrs(fmu);
+    let mut predicting = start(fmu, &[]);
+    let mut holding = start(fmu, &[("predict_held_measurement", "false")]);
     let steps = 500;
     for k in 0..steps {
         let t = k as f64 * H;
@@ -104,7 +103,7 @@ fn a_read_before_the_measurement_predicts_the_command_and_keeps_the_diagnosis() 
     assert_ne!(last.0, fresh.0);
     // The diagnosis of the predicted read is the one read at t - H after setting q(t - H):
     // run a third instance to t - H and read it there.
-    let mut third = start(&fmu, &[]);
+    let mut third = start(fmu, &[]);
     for k in 0..steps {
         let tk = k as f64 * H;
         third.set_real(&v.inputs, &arm(tk)).unwrap();
@@ -124,10 +123,10 @@ fn a_read_before_the_measurement_predicts_the_command_and_keeps_the_diagnosis() 
 #[test]
 fn steps_advance_on_the_measurement_as_set() {
     let fmu = controller();
-    let v = vrs(&fmu);
+    let v = vrs(fmu);
     let q = [0.1, -0.2, 0.3, 0.0, 0.0, 0.0];
-    let mut a = start(&fmu, &[]);
-    let mut b = start(&fmu, &[("predict_held_measurement", "false")]);
+    let mut a = start(fmu, &[]);
+    let mut b = start(fmu, &[("predict_held_measurement", "false")]);
     for c in [&mut a, &mut b] {
         c.set_real(&v.inputs, &q).unwrap();
     }

@@ -10,13 +10,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 fn fmus() -> &'static (Fmu, Fmu) {
-    static FMUS: OnceLock<(Fmu, Fmu)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        fmu_build::ensure_packaged();
-        let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).expect("load Puma560.fmu");
-        let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).expect("load Aftc.fmu");
-        (plant, ctrl)
-    })
+    fmu_build::packaged_fmus()
 }
 
 fn temp_dir(name: &str) -> PathBuf {

@@ -530,42 +530,44 @@ fn nominal(q: &Vec3, qd: &Vec3) -> (ftc::Mat3, Vec3) {
     (rb.m, rb.v + rb.g)
 }
 
+/// One control update: when, from which measurement (as set), the controller state it
+/// leads to and its outputs.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    time: f64,
+    measurement: Measurement,
+    state: ControllerState,
+    output: ControlOutput,
+}
+
 #[derive(Clone, Debug)]
 pub struct AftcFmu {
     controller: Option<Controller>,
     external_reference: bool,
     omega: f64,
     predict_held_measurement: bool,
-    /// The state after the last committed sample, that sample's time and measurement.
-    committed: ControllerState,
-    last_sample: Option<f64>,
-    last_measurement: Option<Measurement>,
-    /// The state computed from the current inputs, committed by the next step, and the
-    /// measurement it was computed from.
-    pending: ControllerState,
-    pending_measurement: Measurement,
-    /// The time `pending` was computed at (the FMU's time, which may differ by a few ulps
-    /// from the communication point the master passes to the step).
-    pending_time: f64,
+    /// The last committed sample, `None` before the first step; its time is the
+    /// communication point of the step that committed it. Its flags log changes once;
+    /// its diagnosis is what a read of a predicted sample reports.
+    committed: Option<Sample>,
+    /// The update of the current inputs, committed by the next step; its time is the
+    /// FMU's time it was computed at (which may differ by a few ulps from the
+    /// communication point the master passes to the step).
+    pending: Sample,
     /// Whether `pending` was computed from a predicted position (the inputs held the
     /// last sample's); the step then recomputes it from the inputs as set.
     pending_predicted: bool,
-    /// The outputs of the last committed sample (its flags log changes once; its
-    /// diagnosis is what a read of a predicted sample reports) and of `pending`.
-    committed_output: ControlOutput,
-    pending_output: ControlOutput,
 }
 
 const DOCUMENTATION: &str = include_str!("aftc.html");
 
 impl AftcFmu {
-    /// One control update at `time` from the committed state with measurement `meas`.
-    fn sample(
+    /// One control update at `time` from the committed sample with measurement `meas`.
+    fn update(
         &self,
         time: f64,
         values: &Values,
         meas: &Measurement,
-        dt: f64,
     ) -> Result<(ControlOutput, ControllerState), ModelError> {
         let controller = self
             .controller
@@ -580,8 +582,12 @@ impl AftcFmu {
         } else {
             paper_reference(self.omega, time)
         };
+        let (state, dt) = match &self.committed {
+            Some(c) => (c.state, time - c.time),
+            None => (ControllerState::new(), 0.0),
+        };
         controller
-            .update(&nominal, &self.committed, meas, &reference, dt)
+            .update(&nominal, &state, meas, &reference, dt)
             .map_err(|e| match e {
                 ControlError::SurfaceSingular { joint } => ModelError::discard(format!(
                     "t = {time} s: the FTSM equivalent control is singular at joint {} (e = 0 with de/dt != 0); use NTSM or NFTSM",
@@ -618,18 +624,17 @@ impl Model for AftcFmu {
             external_reference: false,
             omega: std::f64::consts::PI / 5.0,
             predict_held_measurement: true,
-            committed: ControllerState::new(),
-            last_sample: None,
-            last_measurement: None,
-            pending: ControllerState::new(),
-            pending_measurement: Measurement {
-                q: Vec3::zeros(),
-                qd: Vec3::zeros(),
+            committed: None,
+            pending: Sample {
+                time: 0.0,
+                measurement: Measurement {
+                    q: Vec3::zeros(),
+                    qd: Vec3::zeros(),
+                },
+                state: ControllerState::new(),
+                output: ControlOutput::default(),
             },
-            pending_time: 0.0,
             pending_predicted: false,
-            committed_output: ControlOutput::default(),
-            pending_output: ControlOutput::default(),
         }
     }
 
@@ -665,28 +670,26 @@ impl Model for AftcFmu {
             q: vec3(values, vr::Q),
             qd: vec3(values, vr::QD),
         };
-        let dt = self.last_sample.map_or(0.0, |t| time - t);
         // A position identical to the last sample's carries no news: a moving arm's angle
         // changes every sample. A Jacobi master reads the command at t_k before it sets
         // q(t_k); computed from q(t_(k-1)) as is, the differentiator would see the arm
         // stop for a sample.
-        let held = self.predict_held_measurement
-            && dt > 0.0
-            && self.last_measurement.is_some_and(|m| m.q == measured.q);
-        let meas = if held {
-            Measurement {
-                q: self.committed.predicted_position(&measured, dt),
+        let held = self.committed.as_ref().filter(|c| {
+            self.predict_held_measurement && time > c.time && c.measurement.q == measured.q
+        });
+        let meas = match held {
+            Some(c) => Measurement {
+                q: c.state.predicted_position(&measured, time - c.time),
                 qd: measured.qd,
-            }
-        } else {
-            measured
+            },
+            None => measured,
         };
-        let (out, next) = self.sample(time, values, &meas, dt)?;
-        set_vec3(values, vr::TAU, &out.tau);
+        let (output, state) = self.update(time, values, &meas)?;
+        set_vec3(values, vr::TAU, &output.tau);
         // The command of a predicted sample bridges the missing measurement; the
         // diagnosis stays the one of the last measured sample, the differentiator's
         // prediction being no evidence of a fault.
-        let diagnosis = if held { &self.committed_output } else { &out };
+        let diagnosis = held.map_or(&output, |c| &c.output);
         set_vec3(values, vr::RESIDUAL, &diagnosis.residual);
         set_vec3(values, vr::FAULT_ESTIMATE, &diagnosis.fault_estimate);
         set_vec3(values, vr::ERROR, &diagnosis.error);
@@ -694,11 +697,13 @@ impl Model for AftcFmu {
         for (r, d) in vr::FAULT_DETECTED.iter().zip(diagnosis.fault_detected) {
             values.set_boolean(*r, d);
         }
-        self.pending = next;
-        self.pending_measurement = measured;
-        self.pending_time = time;
-        self.pending_predicted = held;
-        self.pending_output = out;
+        self.pending_predicted = held.is_some();
+        self.pending = Sample {
+            time,
+            measurement: measured,
+            state,
+            output,
+        };
         Ok(())
     }
 
@@ -712,21 +717,20 @@ impl Model for AftcFmu {
         // The state advances on the measurement as set, never on a prediction: a master
         // that never sets q must not have the controller coast on its own estimate.
         if self.pending_predicted {
-            let t = self.pending_time;
-            let dt = self.last_sample.map_or(0.0, |last| t - last);
-            let (out, next) = self.sample(t, values, &self.pending_measurement, dt)?;
-            self.pending = next;
-            self.pending_output = out;
+            let p = self.pending;
+            let (output, state) = self.update(p.time, values, &p.measurement)?;
+            self.pending = Sample { output, state, ..p };
             self.pending_predicted = false;
         }
         // The message is formatted only when the category is on: fmi2DoStep does not
         // allocate when a flag changes with logging off.
         let events = log.is_enabled(fmi2_export::Category::Events);
-        for i in 0..3 {
-            let (now, before) = (
-                self.pending_output.fault_detected[i],
-                self.committed_output.fault_detected[i],
-            );
+        let before = self
+            .committed
+            .as_ref()
+            .map_or([false; 3], |c| c.output.fault_detected);
+        let now = self.pending.output.fault_detected;
+        for (i, (now, before)) in now.into_iter().zip(before).enumerate() {
             if events && now != before {
                 let what = if now {
                     "detected"
@@ -736,55 +740,49 @@ impl Model for AftcFmu {
                 log.event(&format!("t = {time} s: fault on actuator {} {what}", i + 1));
             }
         }
-        self.committed = self.pending;
-        self.committed_output = self.pending_output;
-        self.last_sample = Some(time);
-        self.last_measurement = Some(self.pending_measurement);
+        self.committed = Some(Sample {
+            time,
+            ..self.pending
+        });
         Ok(())
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
-        w.bool(self.last_sample.is_some());
-        w.f64(self.last_sample.unwrap_or(0.0));
-        for s in [&self.committed, &self.pending] {
-            write_state(&mut w, s);
-        }
-        w.bool(self.last_measurement.is_some());
-        let last = self.last_measurement.unwrap_or(self.pending_measurement);
-        for m in [&last, &self.pending_measurement] {
-            write_vec(&mut w, &m.q);
-            write_vec(&mut w, &m.qd);
-        }
-        w.f64(self.pending_time);
+        w.bool(self.committed.is_some());
+        write_sample(&mut w, self.committed.as_ref().unwrap_or(&self.pending));
+        write_sample(&mut w, &self.pending);
         w.bool(self.pending_predicted);
-        for o in [&self.committed_output, &self.pending_output] {
-            write_output(&mut w, o);
-        }
     }
 
     fn load_state(&mut self, input: &mut Reader<'_>) -> Result<(), String> {
-        let has_sample = input.bool()?;
-        let t = finite_time(input.f64()?)?;
-        self.last_sample = has_sample.then_some(t);
-        self.committed = read_state(input)?;
-        self.pending = read_state(input)?;
-        let has_last = input.bool()?;
-        let mut measurement = || -> Result<Measurement, String> {
-            Ok(Measurement {
-                q: read_vec(input)?,
-                qd: read_vec(input)?,
-            })
-        };
-        let last = measurement()?;
-        self.pending_measurement = measurement()?;
-        self.last_measurement = has_last.then_some(last);
-        self.pending_time = finite_time(input.f64()?)?;
+        let has_committed = input.bool()?;
+        let committed = read_sample(input)?;
+        self.committed = has_committed.then_some(committed);
+        self.pending = read_sample(input)?;
         self.pending_predicted = input.bool()?;
-        self.committed_output = read_output(input)?;
-        self.pending_output = read_output(input)?;
         Ok(())
     }
+}
+
+fn write_sample(w: &mut Writer<'_>, s: &Sample) {
+    w.f64(s.time);
+    write_vec(w, &s.measurement.q);
+    write_vec(w, &s.measurement.qd);
+    write_state(w, &s.state);
+    write_output(w, &s.output);
+}
+
+fn read_sample(r: &mut Reader<'_>) -> Result<Sample, String> {
+    Ok(Sample {
+        time: finite_time(r.f64()?)?,
+        measurement: Measurement {
+            q: read_vec(r)?,
+            qd: read_vec(r)?,
+        },
+        state: read_state(r)?,
+        output: read_output(r)?,
+    })
 }
 
 fn finite_time(t: f64) -> Result<f64, String> {
