@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{15dcbf34-eaba-9038-d21b-0c35f7105295}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{ac76b7e5-ace3-5ebc-498a-c83f23962787}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -262,27 +262,27 @@
       <Real unit="rad/s" start="0.6283185307179586"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="threshold[1]" valueReference="31" description="threshold H_th on |residual[1]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="threshold[1]" valueReference="31" description="threshold H_th on |residual[1]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad/s2" start="2.0"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="threshold[2]" valueReference="32" description="threshold H_th on |residual[2]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="threshold[2]" valueReference="32" description="threshold H_th on |residual[2]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad/s2" start="2.0"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="threshold[3]" valueReference="33" description="threshold H_th on |residual[3]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="threshold[3]" valueReference="33" description="threshold H_th on |residual[3]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad/s2" start="5.0"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="8.0"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
     <!-- index 50 -->
@@ -298,15 +298,15 @@
       <Real start="1.5"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="sigma1" valueReference="40" description="NFTSM gain sigma1 (times identity); section V: 0.8" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sigma1" valueReference="40" description="NFTSM gain sigma1 (times identity); section V: 0.8" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.8"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="sigma2" valueReference="41" description="NFTSM gain sigma2 (times identity); section V: 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sigma2" valueReference="41" description="NFTSM gain sigma2 (times identity); section V: 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="ntsm_k" valueReference="42" description="NTSM gain k of (10b); not in the paper: 1, so that NTSM is NFTSM without its sigma1 term" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ntsm_k" valueReference="42" description="NTSM gain k of (10b); not in the paper: 1, so that NTSM is NFTSM without its sigma1 term" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
     <!-- index 56 -->
@@ -314,7 +314,7 @@
       <Real start="1.2857142857142858"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="ftsm_k1" valueReference="44" description="FTSM gain k1 of (11); not in the paper: 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ftsm_k1" valueReference="44" description="FTSM gain k1 of (11); not in the paper: 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
     <!-- index 58 -->
@@ -322,7 +322,7 @@
       <Real start="1.0"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="ftsm_k2" valueReference="46" description="FTSM gain k2 of (11); not in the paper: 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ftsm_k2" valueReference="46" description="FTSM gain k2 of (11); not in the paper: 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
     <!-- index 60 -->
@@ -330,71 +330,71 @@
       <Real start="0.7777777777777778"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="k1" valueReference="48" description="continuous reaching law (39) gain k1; section V: 7" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k1" valueReference="48" description="continuous reaching law (39) gain k1; section V: 7" causality="parameter" variability="tunable" initial="exact">
       <Real start="7.0"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="k2" valueReference="49" description="continuous reaching law (39) gain k2; section V: 7" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k2" valueReference="49" description="continuous reaching law (39) gain k2; section V: 7" causality="parameter" variability="tunable" initial="exact">
       <Real start="7.0"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="nu" valueReference="50" description="continuous reaching law (39) exponent nu, 0 &lt; nu &lt; 1; not in the paper: 0.5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nu" valueReference="50" description="continuous reaching law (39) exponent nu, 0 &lt; nu &lt; 1; not in the paper: 0.5" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.5"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="K1" valueReference="51" description="super-twisting gain K1 of (41); section V: 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K1" valueReference="51" description="super-twisting gain K1 of (41); section V: 5" causality="parameter" variability="tunable" initial="exact">
       <Real start="5.0"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="K2" valueReference="52" description="super-twisting gain K2 of (41); section V: 6" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K2" valueReference="52" description="super-twisting gain K2 of (41); section V: 6" causality="parameter" variability="tunable" initial="exact">
       <Real start="6.0"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="eta" valueReference="53" description="eta of the AFTC sign law gain eta + epsilon_bar (37); not in the paper: 0.1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="eta" valueReference="53" description="eta of the AFTC sign law gain eta + epsilon_bar (37); not in the paper: 0.1" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.1"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="epsilon_bar" valueReference="54" description="bound epsilon_bar of the TDE error; not in the paper: 0.3, so that K1 = 5, K2 = 6 satisfy the gain rule (42)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="epsilon_bar" valueReference="54" description="bound epsilon_bar of the TDE error; not in the paper: 0.3, so that K1 = 5, K2 = 6 satisfy the gain rule (42)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.3"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="pftc_gain" valueReference="55" description="PFTC sign law gain delta + eta of (18), a bound of the uncertainty plus fault; not in the paper: 6" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pftc_gain" valueReference="55" description="PFTC sign law gain delta + eta of (18), a bound of the uncertainty plus fault; not in the paper: 6" causality="parameter" variability="tunable" initial="exact">
       <Real start="6.0"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="sigmoid_gain" valueReference="56" description="sigmoid reaching law (40) gain; section V: rho + eta = 6" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sigmoid_gain" valueReference="56" description="sigmoid reaching law (40) gain; section V: rho + eta = 6" causality="parameter" variability="tunable" initial="exact">
       <Real start="6.0"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="b" valueReference="57" description="sigmoid reaching law (40) slope b; section V: 1000" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b" valueReference="57" description="sigmoid reaching law (40) slope b; section V: 1000" causality="parameter" variability="tunable" initial="exact">
       <Real start="1000.0"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="Kp" valueReference="58" description="CTC position gain Kp (times identity); section V: 15" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kp" valueReference="58" description="CTC position gain Kp (times identity); section V: 15" causality="parameter" variability="tunable" initial="exact">
       <Real start="15.0"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="Kv" valueReference="59" description="CTC velocity gain Kv (times identity); section V: 10" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kv" valueReference="59" description="CTC velocity gain Kv (times identity); section V: 10" causality="parameter" variability="tunable" initial="exact">
       <Real start="10.0"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="lambda1" valueReference="60" description="SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 2000 rad/s3 (see documentation)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lambda1" valueReference="60" description="SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 2000 rad/s3 (see documentation)" causality="parameter" variability="tunable" initial="exact">
       <Real start="37.8"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="lambda2" valueReference="61" description="SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 2000 rad/s3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lambda2" valueReference="61" description="SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 2000 rad/s3" causality="parameter" variability="tunable" initial="exact">
       <Real start="67.08"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="lambda3" valueReference="62" description="SOED (45) gain lambda3; printed 5, default 1.1 C with C = 2000 rad/s3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lambda3" valueReference="62" description="SOED (45) gain lambda3; printed 5, default 1.1 C with C = 2000 rad/s3" causality="parameter" variability="tunable" initial="exact">
       <Real start="2200.0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="filter_time" valueReference="63" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="filter_time" valueReference="63" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" start="0.01"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="detection_hysteresis" valueReference="64" description="a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault&apos;s residual rises through the threshold" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="detection_hysteresis" valueReference="64" description="a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault&apos;s residual rises through the threshold" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.2"/>
     </ScalarVariable>
   </ModelVariables>
@@ -403,41 +403,41 @@
       <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="19" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="20" dependencies="1 2 3 5" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="1 2 3 6" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="22" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="23" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="24" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="25" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="26" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="27" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="28" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="29" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="28" dependencies="1 2 3 7" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="29" dependencies="1 2 3 8" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="1 2 3 9" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="1 2 3 4 7 10" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 5 8 11" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="1 2 3 6 9 12" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="19" dependencies="1 2 3 4 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="20" dependencies="1 2 3 5 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="1 2 3 6 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="28" dependencies="1 2 3 7 40 41 43" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="29" dependencies="1 2 3 8 40 41 43" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="1 2 3 9 40 41 43" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="1 2 3 4 7 10 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 5 8 11 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="1 2 3 6 9 12 34 35 36 37 38 39 40 41 43 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

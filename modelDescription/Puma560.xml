@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Puma560" guid="{3eb18afc-8666-ac36-cc7d-0b36b5873c81}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Puma560" guid="{2874075e-579a-5478-6bf2-0b622af0bfd2}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Puma560" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -145,51 +145,51 @@
       <Enumeration declaredType="FaultScenario" start="1"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="fault[1].kind" valueReference="1" description="kind of the fault of actuator 1 when fault_scenario = custom" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[1].kind" valueReference="1" description="kind of the fault of actuator 1 when fault_scenario = custom (tunable: a master injects a fault during a run)" causality="parameter" variability="tunable" initial="exact">
       <Enumeration declaredType="FaultKind" start="1"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="fault[1].time" valueReference="21" description="occurrence time Tf of the fault of actuator 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[1].time" valueReference="21" description="occurrence time Tf of the fault of actuator 1" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" start="10.0"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="fault[1].value" valueReference="24" description="bias (N.m) or gain (1) of the fault of actuator 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[1].value" valueReference="24" description="bias (N.m) or gain (1) of the fault of actuator 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.0"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="fault[1].rate" valueReference="27" description="rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 1; large is abrupt, small incipient" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[1].rate" valueReference="27" description="rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 1; large is abrupt, small incipient" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="1000000000.0"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="fault[2].kind" valueReference="2" description="kind of the fault of actuator 2 when fault_scenario = custom" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[2].kind" valueReference="2" description="kind of the fault of actuator 2 when fault_scenario = custom (tunable: a master injects a fault during a run)" causality="parameter" variability="tunable" initial="exact">
       <Enumeration declaredType="FaultKind" start="1"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="fault[2].time" valueReference="22" description="occurrence time Tf of the fault of actuator 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[2].time" valueReference="22" description="occurrence time Tf of the fault of actuator 2" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" start="10.0"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="fault[2].value" valueReference="25" description="bias (N.m) or gain (1) of the fault of actuator 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[2].value" valueReference="25" description="bias (N.m) or gain (1) of the fault of actuator 2" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="fault[2].rate" valueReference="28" description="rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 2; large is abrupt, small incipient" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[2].rate" valueReference="28" description="rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 2; large is abrupt, small incipient" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="1000000000.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="fault[3].kind" valueReference="3" description="kind of the fault of actuator 3 when fault_scenario = custom" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[3].kind" valueReference="3" description="kind of the fault of actuator 3 when fault_scenario = custom (tunable: a master injects a fault during a run)" causality="parameter" variability="tunable" initial="exact">
       <Enumeration declaredType="FaultKind" start="1"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="fault[3].time" valueReference="23" description="occurrence time Tf of the fault of actuator 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[3].time" valueReference="23" description="occurrence time Tf of the fault of actuator 3" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" start="10.0"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="fault[3].value" valueReference="26" description="bias (N.m) or gain (1) of the fault of actuator 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[3].value" valueReference="26" description="bias (N.m) or gain (1) of the fault of actuator 3" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.0"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="fault[3].rate" valueReference="29" description="rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 3; large is abrupt, small incipient" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fault[3].rate" valueReference="29" description="rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 3; large is abrupt, small incipient" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="1000000000.0"/>
     </ScalarVariable>
     <!-- index 36 -->
@@ -212,23 +212,23 @@
       <Unknown index="10" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="11" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="12" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="14" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="15" dependencies="3" dependenciesKind="dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
+      <Unknown index="4" dependencies="16 36" dependenciesKind="dependent dependent"/>
+      <Unknown index="5" dependencies="17 36" dependenciesKind="dependent dependent"/>
+      <Unknown index="6" dependencies="18 36" dependenciesKind="dependent dependent"/>
+      <Unknown index="7" dependencies="19" dependenciesKind="dependent"/>
+      <Unknown index="8" dependencies="20" dependenciesKind="dependent"/>
+      <Unknown index="9" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="10" dependencies="1 2 3 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="1 2 3 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 23 24 25 26 27" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="2 16 17 23 28 29 30 31" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="3 23 32 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1244,8 +1244,10 @@ impl<'t, 'f> Driver<'t, 'f> {
                 }
             }
             let m = self.mirror(comp).expect("an instance");
-            let computes =
-                any_computed && matches!(m.state, State::InitializationMode | State::StepComplete);
+            // Terminated after a good step: a read computes the final values.
+            let computes = any_computed
+                && (matches!(m.state, State::InitializationMode | State::StepComplete)
+                    || m.state == State::Terminated && !m.terminated);
             if unknown {
                 Expect::Exactly(Fmi2Status::Error)
             } else if computes && (m.hostile || extreme(m)) {
@@ -1308,14 +1310,9 @@ impl<'t, 'f> Driver<'t, 'f> {
             }
         };
         self.check(function, comp, got, expect, eb, db)?;
-        if let Comp::Live(i) = comp {
-            if got == Fmi2Status::Discard {
-                let m = &mut self.live[i].m;
-                if m.state == State::StepComplete {
-                    m.state = State::StepFailed;
-                    m.terminated = true;
-                }
-            }
+        // A read that cannot be computed (fmi2Discard) changes nothing: the instance
+        // stays in its state, other inputs may be set.
+        if let Comp::Live(_) = comp {
             if got == Fmi2Status::Ok && !null_value && n > 0 {
                 match function {
                     10 => {
@@ -1427,6 +1424,7 @@ impl<'t, 'f> Driver<'t, 'f> {
         let state = self.mirror(comp).map(|m| m.state);
         let state_refused = self.refused(comp, Group::Set);
         let mut hostile = false;
+        let mut tunes = false;
         let expect = if state_refused || (n > 0 && (null_vr || null_value && function != 17)) {
             Fmi2Status::Error
         } else if function == 17 {
@@ -1447,6 +1445,9 @@ impl<'t, 'f> Driver<'t, 'f> {
                     status = Fmi2Status::Error;
                     break;
                 }
+                tunes |= state == State::StepComplete
+                    && v.causality == Causality::Parameter
+                    && v.variability == Variability::Tunable;
                 match &v.ty {
                     VarType::Real { min, max, .. } => {
                         let x = reals[k];
@@ -1531,9 +1532,25 @@ impl<'t, 'f> Driver<'t, 'f> {
                 ),
             }
         };
-        self.check(function, comp, got, Expect::Exactly(expect), eb, db)?;
-        if let (Comp::Live(i), Fmi2Status::Ok) = (comp, got) {
-            self.live[i].m.hostile |= hostile;
+        // Tunable parameters are checked by the model as a combination: a valid
+        // value of its own may still be refused (fmi2Error), which changes nothing
+        // and leaves the instance in step complete.
+        let tuning_refusable = tunes && expect == Fmi2Status::Ok;
+        let before = self.mirror(comp).map(|m| m.state);
+        let expect = if tuning_refusable {
+            Expect::OneOf(OK_OR_ERROR)
+        } else {
+            Expect::Exactly(expect)
+        };
+        self.check(function, comp, got, expect, eb, db)?;
+        if let Comp::Live(i) = comp {
+            match got {
+                Fmi2Status::Ok => self.live[i].m.hostile |= hostile,
+                Fmi2Status::Error if tuning_refusable => {
+                    self.live[i].m.state = before.expect("an instance");
+                }
+                _ => {}
+            }
         }
         Ok(())
     }

@@ -315,13 +315,16 @@ fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
     let mut model_time = 0.0;
     for k in 0..n {
         let h = if k + 1 == n { s.stop_time - t } else { s.step };
-        if let Err(e) = plant.calculate_outputs(model_time, &mut pv, &log) {
+        // The loop reads only the plant's state (q, qd), as the FMU loop does: the
+        // plant's dynamics group (qdd, tau_actual) is not computed.
+        let state = fmu_models::puma::group::STATE as usize;
+        if let Err(e) = plant.calculate_outputs(state, model_time, &mut pv, &log) {
             rec.stop(e.message);
             break;
         }
         cv.set_real3(ctrl_q, pv.real3(plant_q));
         cv.set_real3(ctrl_qd, pv.real3(plant_qd));
-        if let Err(e) = ctrl.calculate_outputs(model_time, &mut cv, &log) {
+        if let Err(e) = ctrl.calculate_outputs(0, model_time, &mut cv, &log) {
             rec.stop(e.message);
             break;
         }

@@ -107,16 +107,22 @@ pub fn index_html(d: &Description) -> String {
 
 /// A Markdown table of the parameters (for the README).
 pub fn parameter_table(d: &Description) -> String {
-    let mut out =
-        String::from("| parameter | type | unit | default | meaning |\n|---|---|---|---|---|\n");
+    let mut out = String::from(
+        "| parameter | type | variability | unit | default | meaning |\n|---|---|---|---|---|---|\n",
+    );
     for v in d
         .definition
         .variables
         .iter()
         .filter(|v| v.causality == Causality::Parameter)
     {
+        let variability = if v.is_tunable_parameter() {
+            "**tunable**"
+        } else {
+            "fixed"
+        };
         out.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} |\n",
+            "| `{}` | {} | {variability} | {} | {} | {} |\n",
             v.name,
             type_name(v),
             unit(v),

@@ -130,6 +130,7 @@ impl Model for TrivialPlant {
 
     fn calculate_outputs(
         &mut self,
+        _group: usize,
         _time: f64,
         values: &mut Values,
         _log: &Logger,
@@ -250,6 +251,7 @@ impl Model for TrivialController {
 
     fn calculate_outputs(
         &mut self,
+        _group: usize,
         _time: f64,
         values: &mut Values,
         _log: &Logger,

@@ -37,6 +37,15 @@ pub struct Access {
     pub settable_before_init: bool,
     /// [`Variable::settable_after_init`].
     pub settable_after_init: bool,
+    /// [`Variable::is_tunable_parameter`]: a set after initialization goes through
+    /// [`crate::Model::tune`].
+    pub tunable: bool,
+    /// For a computed variable: the output groups a read of it needs current (its
+    /// own group; every group for a computed variable that is not an output).
+    pub needs: u64,
+    /// For a known (input, parameter): the output groups that depend on it directly,
+    /// made stale when it is set.
+    pub invalidates: u64,
     /// The declared range of a Real (infinite when not declared).
     pub min: f64,
     pub max: f64,
@@ -49,10 +58,13 @@ impl Access {
         computed: false,
         settable_before_init: false,
         settable_after_init: false,
+        tunable: false,
+        needs: 0,
+        invalidates: 0,
         min: f64::NEG_INFINITY,
         max: f64::INFINITY,
     };
-    fn of(index: usize, v: &Variable) -> Access {
+    fn of(index: usize, v: &Variable, def: &ModelDefinition, all_groups: u64) -> Access {
         let (min, max) = match v.ty {
             VarType::Real { min, max, .. } => (
                 min.unwrap_or(f64::NEG_INFINITY),
@@ -60,11 +72,33 @@ impl Access {
             ),
             _ => (f64::NEG_INFINITY, f64::INFINITY),
         };
+        let needs = match v.causality {
+            Causality::Output => 1u64 << v.group,
+            _ if v.is_computed() => all_groups,
+            _ => 0,
+        };
+        // The groups with an output that depends on v (or on everything).
+        let invalidates = if v.is_computed() {
+            0
+        } else {
+            def.variables
+                .iter()
+                .filter(|o| o.causality == Causality::Output)
+                .filter(|o| {
+                    o.dependencies
+                        .as_ref()
+                        .is_none_or(|deps| deps.iter().any(|d| *d == v.name))
+                })
+                .fold(0, |mask, o| mask | 1u64 << o.group)
+        };
         Access {
             variable: u32::try_from(index).expect("fewer than 2^32 variables"),
             computed: v.is_computed(),
             settable_before_init: v.settable_before_init(),
             settable_after_init: v.settable_after_init(),
+            tunable: v.is_tunable_parameter(),
+            needs,
+            invalidates,
             min,
             max,
         }
@@ -84,6 +118,8 @@ pub struct Description {
     pub guid: String,
     /// Values at the start values of the definition.
     pub start_values: Values,
+    /// One bit per output group (bit g for group g).
+    pub all_groups: u64,
 }
 
 impl Description {
@@ -92,6 +128,12 @@ impl Description {
     /// units and types defined, dependencies naming inputs) and indexes it.
     pub fn new(definition: ModelDefinition) -> Result<Self, String> {
         check(&definition)?;
+        let groups = group_count(&definition);
+        let all_groups = if groups == 64 {
+            u64::MAX
+        } else {
+            (1u64 << groups) - 1
+        };
         let mut access = [Vec::new(), Vec::new(), Vec::new()];
         for (i, v) in definition.variables.iter().enumerate() {
             let table = &mut access[store_slot(v.store())];
@@ -99,7 +141,7 @@ impl Description {
             if table.len() <= vr {
                 table.resize(vr + 1, Access::UNUSED);
             }
-            table[vr] = Access::of(i, v);
+            table[vr] = Access::of(i, v, &definition, all_groups);
         }
         let [real_access, integer_access, boolean_access] = access;
         let mut start_values = Values {
@@ -127,7 +169,13 @@ impl Description {
             xml,
             guid,
             start_values,
+            all_groups,
         })
+    }
+
+    /// The number of output groups.
+    pub fn group_count(&self) -> usize {
+        self.all_groups.count_ones() as usize
     }
 
     /// The model description with a generation date (xs:dateTime) inserted.
@@ -172,6 +220,16 @@ impl Description {
             .enumerate()
             .filter(|(_, v)| v.causality == Causality::Output)
     }
+}
+
+/// Output groups are numbered 0..n; a model without outputs has one (empty) group.
+fn group_count(def: &ModelDefinition) -> usize {
+    def.variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.group as usize + 1)
+        .max()
+        .unwrap_or(1)
 }
 
 fn store_slot(store: Store) -> usize {
@@ -273,15 +331,18 @@ fn check(def: &ModelDefinition) -> Result<(), String> {
         }
         match (&v.dependencies, v.causality) {
             (Some(deps), C::Output) => {
-                for d in deps {
+                for (k, d) in deps.iter().enumerate() {
                     let known = def
                         .variables
                         .iter()
-                        .any(|x| &x.name == d && x.causality == C::Input);
+                        .any(|x| &x.name == d && x.is_known_at_initialization());
                     if !known {
                         return Err(format!(
-                            "output {who} depends on {d}, which is not an input"
+                            "output {who} depends on {d}, which is neither an input nor a parameter"
                         ));
+                    }
+                    if deps[..k].contains(d) {
+                        return Err(format!("output {who} names the dependency {d} twice"));
                     }
                 }
             }
@@ -289,6 +350,29 @@ fn check(def: &ModelDefinition) -> Result<(), String> {
                 return Err(format!("variable {who}: only outputs declare dependencies"))
             }
             _ => {}
+        }
+        if v.group != 0 && v.causality != C::Output {
+            return Err(format!(
+                "variable {who}: only outputs belong to output groups"
+            ));
+        }
+        if v.group >= 64 {
+            return Err(format!(
+                "variable {who}: output group {} (at most 64 groups)",
+                v.group
+            ));
+        }
+    }
+    let groups = group_count(def);
+    for g in 0..groups {
+        let used = def
+            .variables
+            .iter()
+            .any(|v| v.causality == C::Output && v.group as usize == g);
+        if !used && def.variables.iter().any(|v| v.causality == C::Output) {
+            return Err(format!(
+                "output group {g} has no output (groups are 0, 1, ... without gaps)"
+            ));
         }
     }
     Ok(())

@@ -128,7 +128,7 @@ pub(crate) struct Snapshot<M> {
     time: f64,
     start_time: f64,
     stop_time: Option<f64>,
-    outputs_current: bool,
+    stale: u64,
     terminated: bool,
 }
 
@@ -155,8 +155,9 @@ pub struct Instance<M: Model> {
     time: f64,
     start_time: f64,
     stop_time: Option<f64>,
-    /// Whether the outputs in `values` belong to the current inputs and time.
-    outputs_current: bool,
+    /// One bit per output group whose outputs in `values` do not belong to the
+    /// current inputs, parameters and time (see [`Model::calculate_outputs`]).
+    stale: u64,
     /// Set when a step was discarded: the model cannot go on from this point.
     terminated: bool,
 }
@@ -174,7 +175,7 @@ impl<M: Model> Instance<M> {
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
-            outputs_current: false,
+            stale: description.all_groups,
             terminated: false,
         }
     }
@@ -280,7 +281,7 @@ impl<M: Model> Instance<M> {
 
     pub fn enter_initialization_mode(&mut self) -> Status {
         self.state = FmuState::InitializationMode;
-        self.outputs_current = false;
+        self.stale = self.description.all_groups;
         Status::Ok
     }
 
@@ -293,17 +294,17 @@ impl<M: Model> Instance<M> {
             // Invalid parameters cannot be stepped: an error, whatever the model said.
             return self.fail(F, &e.message);
         }
-        if let Err(e) = self
-            .model
-            .calculate_outputs(self.time, &mut self.values, &self.logger)
-        {
-            return self.fail(F, &e.message);
-        }
-        self.outputs_current = true;
+        // Initializing again rebuilt the model: what outputs computed during
+        // initialization mode prepared is gone. They are computed when read (or
+        // before the first step when it uses them).
+        self.stale = self.description.all_groups;
         self.state = FmuState::StepComplete;
         Status::Ok
     }
 
+    /// The model and its time stay as they were: a read after fmi2Terminate computes
+    /// what a read just before it would have (the final values), also for outputs
+    /// never read during the run.
     pub fn terminate(&mut self) -> Status {
         self.state = FmuState::Terminated;
         Status::Ok
@@ -316,44 +317,50 @@ impl<M: Model> Instance<M> {
         self.time = 0.0;
         self.start_time = 0.0;
         self.stop_time = None;
-        self.outputs_current = false;
+        self.stale = self.description.all_groups;
         self.terminated = false;
         Status::Ok
     }
 
-    /// Brings the computed variables up to date with the inputs, where the state
-    /// allows computing; elsewhere the last values stand.
-    fn refresh(&mut self, function: &str) -> Result<(), Status> {
-        if self.outputs_current {
+    /// Brings the output groups in `needs` up to date with the inputs, parameters
+    /// and time, where the state allows computing; elsewhere the last values stand.
+    /// A group that cannot be computed stays stale and the call answers with the
+    /// model's refusal; the state of the instance does not change (the model's state
+    /// is intact: other inputs may be set, other groups read; a step that needs the
+    /// group fails on its own).
+    fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
+        let mut todo = needs & self.stale;
+        if todo == 0 {
             return Ok(());
         }
-        let result = match self.state {
-            FmuState::InitializationMode => self
-                .model
-                .initialize(self.start_time, &self.values, &self.logger)
-                .and_then(|()| {
-                    self.model
-                        .calculate_outputs(self.time, &mut self.values, &self.logger)
-                }),
-            FmuState::StepComplete => {
-                self.model
-                    .calculate_outputs(self.time, &mut self.values, &self.logger)
-            }
-            _ => return Ok(()),
-        };
-        match result {
-            Ok(()) => {
-                self.outputs_current = true;
-                Ok(())
-            }
-            Err(e) => {
-                if e.failure == Failure::Discard && self.state == FmuState::StepComplete {
-                    self.state = FmuState::StepFailed;
-                    self.terminated = true;
+        match self.state {
+            FmuState::InitializationMode => {
+                if let Err(e) = self
+                    .model
+                    .initialize(self.start_time, &self.values, &self.logger)
+                {
+                    return Err(self.model_failure(function, e));
                 }
-                Err(self.model_failure(function, e))
             }
+            FmuState::StepComplete => {}
+            // Terminated after a successful step: the model is where it ended, and
+            // computes the final values. After a failed step nothing is computed.
+            FmuState::Terminated if !self.terminated => {}
+            _ => return Ok(()),
         }
+        while todo != 0 {
+            let group = todo.trailing_zeros() as usize;
+            if let Err(e) =
+                self.model
+                    .calculate_outputs(group, self.time, &mut self.values, &self.logger)
+            {
+                return Err(self.model_failure(function, e));
+            }
+            let bit = 1u64 << group;
+            self.stale &= !bit;
+            todo &= !bit;
+        }
+        Ok(())
     }
 
     /// What the call checks of `vr` (precomputed in the description).
@@ -378,17 +385,14 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// Checks every value reference of a get and refreshes the outputs if one of
-    /// them is computed.
+    /// Checks every value reference of a get and brings the output groups of the
+    /// computed ones up to date.
     fn prepare_get(&mut self, function: &str, store: Store, vrs: &[u32]) -> Result<(), Status> {
-        let mut computed = false;
+        let mut needs = 0;
         for &vr in vrs {
-            computed |= self.access(function, store, vr)?.computed;
+            needs |= self.access(function, store, vr)?.needs;
         }
-        if computed {
-            self.refresh(function)?;
-        }
-        Ok(())
+        self.refresh(function, needs)
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
@@ -489,13 +493,7 @@ impl<M: Model> Instance<M> {
                 return self.refuse_real(F, self.variable_of(a), x);
             }
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            self.values.reals[vr as usize] = x;
-        }
-        if !vrs.is_empty() {
-            self.outputs_current = false;
-        }
-        Status::Ok
+        self.commit(F, Store::Real, vrs, |k| values[k], |v| &mut v.reals)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
@@ -532,13 +530,7 @@ impl<M: Model> Instance<M> {
                 }
             }
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            self.values.integers[vr as usize] = x;
-        }
-        if !vrs.is_empty() {
-            self.outputs_current = false;
-        }
-        Status::Ok
+        self.commit(F, Store::Integer, vrs, |k| values[k], |v| &mut v.integers)
     }
 
     /// Any non-zero fmi2Boolean is true, as in C.
@@ -553,13 +545,71 @@ impl<M: Model> Instance<M> {
                 return s;
             }
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            self.values.booleans[vr as usize] = x != 0;
+        self.commit(
+            F,
+            Store::Boolean,
+            vrs,
+            |k| values[k] != 0,
+            |v| &mut v.booleans,
+        )
+    }
+
+    /// Stores checked values and marks the output groups that depend on them stale.
+    /// Tunable parameters set after initialization are handed to [`Model::tune`]
+    /// first; when it refuses them, the old values are put back, nothing changed and
+    /// the call answers fmi2Error with the model's message, the instance staying in
+    /// step complete (the previous values remain in force).
+    fn commit<T: Copy>(
+        &mut self,
+        function: &str,
+        store: Store,
+        vrs: &[u32],
+        value: impl Fn(usize) -> T,
+        slot: fn(&mut Values) -> &mut Vec<T>,
+    ) -> Status {
+        let mut invalidates = 0;
+        let mut tunes = false;
+        for &vr in vrs {
+            if let Some(a) = self.description.access(store, vr) {
+                invalidates |= a.invalidates;
+                tunes |= a.tunable;
+            }
         }
-        if !vrs.is_empty() {
-            self.outputs_current = false;
+        let tunes = tunes && self.state == FmuState::StepComplete;
+        // Only a tuning keeps the old values (no allocation for the inputs of a step).
+        let old: Vec<T> = if tunes {
+            vrs.iter()
+                .map(|&vr| slot(&mut self.values)[vr as usize])
+                .collect()
+        } else {
+            Vec::new()
+        };
+        for (k, &vr) in vrs.iter().enumerate() {
+            slot(&mut self.values)[vr as usize] = value(k);
         }
+        if tunes {
+            if let Err(e) = self.model.tune(self.time, &self.values, &self.logger) {
+                // In reverse, so that a reference given twice gets its first old value.
+                for (k, &vr) in vrs.iter().enumerate().rev() {
+                    slot(&mut self.values)[vr as usize] = old[k];
+                }
+                return self.refuse_tuning(function, &e.message);
+            }
+        }
+        self.stale |= invalidates;
         Status::Ok
+    }
+
+    /// The refusal of an invalid tuning: an error with a message, but the instance
+    /// stays usable with the values it had (the call changed nothing).
+    #[cold]
+    #[inline(never)]
+    fn refuse_tuning(&mut self, function: &str, message: &str) -> Status {
+        self.logger.log(
+            Category::StatusError,
+            &format!("{function}: {message}; the previous values stay in force"),
+        );
+        Status::Error
     }
 
     pub fn do_step(&mut self, point: f64, step: f64) -> Status {
@@ -599,14 +649,18 @@ impl<M: Model> Instance<M> {
         // A step that reads only the state and the inputs needs no outputs: those of
         // the new inputs are computed when read (the values keep the last ones).
         if M::STEP_USES_OUTPUTS {
-            if let Err(s) = self.refresh(F) {
+            if let Err(s) = self.refresh(F, self.description.all_groups) {
+                if s == Status::Discard {
+                    self.state = FmuState::StepFailed;
+                    self.terminated = true;
+                }
                 return s;
             }
         }
         match self.model.do_step(point, step, &self.values, &self.logger) {
             Ok(()) => {
                 self.time = point + step;
-                self.outputs_current = false;
+                self.stale = self.description.all_groups;
                 Status::Ok
             }
             Err(e) => {
@@ -636,7 +690,7 @@ impl<M: Model> Instance<M> {
             time: self.time,
             start_time: self.start_time,
             stop_time: self.stop_time,
-            outputs_current: self.outputs_current,
+            stale: self.stale,
             terminated: self.terminated,
         }
     }
@@ -648,7 +702,7 @@ impl<M: Model> Instance<M> {
         self.time = s.time;
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;
-        self.outputs_current = s.outputs_current;
+        self.stale = s.stale;
         self.terminated = s.terminated;
     }
 
@@ -661,7 +715,7 @@ impl<M: Model> Instance<M> {
             w.f64(s.start_time);
             w.bool(s.stop_time.is_some());
             w.f64(s.stop_time.unwrap_or(0.0));
-            w.bool(s.outputs_current);
+            w.u64(s.stale);
             w.bool(s.terminated);
             w.u64(s.values.reals.len() as u64);
             w.f64s(&s.values.reals);
@@ -741,7 +795,13 @@ impl<M: Model> Instance<M> {
         let start_time = r.f64()?;
         let has_stop = r.bool()?;
         let stop = r.f64()?;
-        let outputs_current = r.bool()?;
+        let stale = r.u64()?;
+        if stale & !self.description.all_groups != 0 {
+            return Err(format!(
+                "stale output groups {stale:#x}: this FMU has groups {:#x}",
+                self.description.all_groups
+            ));
+        }
         let terminated = r.bool()?;
         let start = &self.description.start_values;
         let mut values = start.clone();
@@ -781,7 +841,7 @@ impl<M: Model> Instance<M> {
             let vr = v.value_reference as usize;
             if v.is_computed() {
                 // Computed values are restored as they were and, when the state says
-                // they are current, read back without computing: a state made by
+                // their group is current, read back without computing: a state made by
                 // fmi2GetFMUstate never holds a non-finite one.
                 if matches!(v.ty, VarType::Real { .. }) && !values.reals[vr].is_finite() {
                     return Err(format!(
@@ -840,7 +900,7 @@ impl<M: Model> Instance<M> {
             time,
             start_time,
             stop_time: has_stop.then_some(stop),
-            outputs_current,
+            stale,
             terminated,
         })
     }

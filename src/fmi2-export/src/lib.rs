@@ -58,11 +58,11 @@ impl ModelError {
 pub trait Model: Clone + Send + Sized + 'static {
     /// Whether [`Model::do_step`] relies on [`Model::calculate_outputs`] having run
     /// for the current inputs and time (it reads outputs from `values`, or state that
-    /// `calculate_outputs` prepares). When true, the layer brings the outputs up to
-    /// date before every step. A model whose step reads only its own state and the
-    /// inputs sets it to false: an input set after the outputs were read (the torque of
-    /// a plant in a closed loop) then costs no output computation nobody reads before
-    /// the step; the outputs are computed when next read.
+    /// `calculate_outputs` prepares). When true, the layer brings every output group
+    /// up to date before every step. A model whose step reads only its own state and
+    /// the inputs sets it to false: an input set after the outputs were read (the
+    /// torque of a plant in a closed loop) then costs no output computation nobody
+    /// reads before the step; the outputs are computed when next read.
     const STEP_USES_OUTPUTS: bool = true;
 
     /// The model's identity and variables; called once per process and cached.
@@ -81,16 +81,34 @@ pub trait Model: Clone + Send + Sized + 'static {
         log: &Logger,
     ) -> Result<(), ModelError>;
 
-    /// Computes the outputs at `time` from the current state and inputs. The layer
-    /// calls it before any output is read after an input changed, and before every
-    /// step unless [`Model::STEP_USES_OUTPUTS`] is false, so a step may rely on the
-    /// outputs being current.
+    /// Computes the outputs of output group `group` ([`Variable::in_group`]) at `time`
+    /// from the current state and inputs, and writes them (only them) to `values`.
+    ///
+    /// The layer keeps one "stale" bit per group: a step makes every group stale, a
+    /// set makes stale the groups with an output that declares the variable set among
+    /// its dependencies. A read computes only the stale groups of the variables read,
+    /// so an output is computed only when it, or something it depends on, is read (and
+    /// a group that cannot be computed, a plant's acceleration for a huge torque, does
+    /// not keep the others from being read). Before every step all stale groups are
+    /// computed unless [`Model::STEP_USES_OUTPUTS`] is false.
     fn calculate_outputs(
         &mut self,
+        group: usize,
         time: f64,
         values: &mut Values,
         log: &Logger,
     ) -> Result<(), ModelError>;
+
+    /// Applies tunable parameters set after initialization (between steps): `values`
+    /// hold the new values. Effective from the current communication point on: the
+    /// outputs read after the set and the step that follows use them. An invalid
+    /// combination is refused (checked as [`Model::initialize`] checks it); the layer
+    /// then puts the old values back and answers fmi2Error, and the model must be left
+    /// as it was. A model without tunable parameters is never called.
+    fn tune(&mut self, time: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
+        let _ = (time, values, log);
+        Err(ModelError::error("this model has no tunable parameters"))
+    }
 
     /// Advances the internal state from `time` to `time + step` with the inputs held.
     fn do_step(

@@ -5,8 +5,10 @@
 //! (length-prefixed UTF-8), then the payload written by the layer and the model,
 //! then the [`checksum`] (u64) of all the bytes before it.
 
-/// Increment when the layout of the payload changes. Version 2 added the checksum.
-pub const FORMAT_VERSION: u32 = 2;
+/// Increment when the layout of the payload changes. Version 2 added the checksum;
+/// version 3 replaced the one "outputs current" flag by the stale output groups
+/// (u64), and its values carry the tunable parameters as tuned.
+pub const FORMAT_VERSION: u32 = 3;
 pub const MAGIC: &[u8; 8] = b"FMI2STAT";
 
 /// FNV-1a (64 bit) of `data`: the last 8 bytes of a serialized state. Each byte

@@ -84,9 +84,15 @@ pub struct Variable {
     pub variability: Variability,
     pub initial: Option<Initial>,
     pub start: Option<Start>,
-    /// For outputs: the names of the inputs the output depends on directly
-    /// (ModelStructure `dependencies`); `None` declares "depends on all".
+    /// For outputs: the names of the inputs and parameters the output depends on
+    /// directly, the one source of the ModelStructure `dependencies` (the inputs for
+    /// `Outputs`, inputs and parameters for `InitialUnknowns`) and of which outputs a
+    /// set makes stale; `None` declares "depends on all".
     pub dependencies: Option<Vec<String>>,
+    /// For outputs: the output group it is computed in (see [`crate::Model::calculate_outputs`]).
+    /// Groups are numbered 0, 1, ... without gaps; a read computes only the stale
+    /// groups of the variables read.
+    pub group: u8,
 }
 
 impl Variable {
@@ -101,6 +107,7 @@ impl Variable {
             initial: None,
             start: None,
             dependencies: None,
+            group: 0,
         }
     }
 
@@ -145,11 +152,23 @@ impl Variable {
         self.start = Some(start);
         self
     }
-    /// An output computed by the model, depending directly on the named inputs.
+    /// An output computed by the model, depending directly on the named inputs and
+    /// parameters (its value at the current time changes when one of them is set).
     pub fn output<S: Into<String>>(mut self, depends_on: impl IntoIterator<Item = S>) -> Self {
         self.causality = Causality::Output;
         self.initial = Some(Initial::Calculated);
         self.dependencies = Some(depends_on.into_iter().map(Into::into).collect());
+        self
+    }
+    /// The output group the output is computed in (0 unless set).
+    pub fn in_group(mut self, group: u8) -> Self {
+        self.group = group;
+        self
+    }
+    /// A tunable parameter: settable between steps, effective from the current
+    /// communication point on ([`crate::Model::tune`] applies and validates it).
+    pub fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
         self
     }
     pub fn variability(mut self, variability: Variability) -> Self {
@@ -193,6 +212,15 @@ impl Variable {
     pub fn settable_after_init(&self) -> bool {
         self.causality == Causality::Input
             || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
+    }
+    /// Whether it is a parameter that may change after initialization.
+    pub fn is_tunable_parameter(&self) -> bool {
+        self.causality == Causality::Parameter && self.variability == Variability::Tunable
+    }
+    /// Whether it is a known of the initialization (FMI 2.0, 2.2.8): an input or a
+    /// variable with initial exact, on which an InitialUnknown may depend.
+    pub fn is_known_at_initialization(&self) -> bool {
+        self.causality == Causality::Input || self.initial == Some(Initial::Exact)
     }
     /// Whether reading it needs the model's outputs to be up to date.
     pub fn is_computed(&self) -> bool {

@@ -242,14 +242,40 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
     }
     let _ = writeln!(w, "  </ModelVariables>");
 
-    let index_of = |name: &str| {
-        def.variables
-            .iter()
-            .position(|v| v.name == name)
-            .map(|i| i + 1)
-            .expect("dependencies are checked to name variables")
-    };
     let _ = writeln!(w, "  <ModelStructure>");
+    // One list of dependencies per output (the variables' declarations) gives both
+    // lists: at communication points an output depends on inputs only (parameters
+    // cannot change there, or are knowns of neither list), at initialization on the
+    // inputs and the variables with initial exact (FMI 2.0, 2.2.8). Indices ascend.
+    let unknown = |w: &mut String,
+                   i: usize,
+                   v: &crate::variables::Variable,
+                   keep: &dyn Fn(&crate::variables::Variable) -> bool| {
+        match &v.dependencies {
+            Some(deps) => {
+                let mut list: Vec<usize> = def
+                    .variables
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, x)| keep(x) && deps.contains(&x.name))
+                    .map(|(k, _)| k + 1)
+                    .collect();
+                list.sort_unstable();
+                let text: Vec<String> = list.iter().map(|k| k.to_string()).collect();
+                let kinds = vec!["dependent"; list.len()].join(" ");
+                let _ = writeln!(
+                    w,
+                    r#"      <Unknown index="{}" dependencies="{}" dependenciesKind="{}"/>"#,
+                    i + 1,
+                    text.join(" "),
+                    kinds
+                );
+            }
+            None => {
+                let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, i + 1);
+            }
+        }
+    };
     let outputs: Vec<_> = def
         .variables
         .iter()
@@ -259,28 +285,12 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
     if !outputs.is_empty() {
         let _ = writeln!(w, "    <Outputs>");
         for (i, v) in &outputs {
-            match &v.dependencies {
-                Some(deps) => {
-                    let list: Vec<String> = deps.iter().map(|d| index_of(d).to_string()).collect();
-                    let kinds = vec!["dependent"; list.len()].join(" ");
-                    let _ = writeln!(
-                        w,
-                        r#"      <Unknown index="{}" dependencies="{}" dependenciesKind="{}"/>"#,
-                        i + 1,
-                        list.join(" "),
-                        kinds
-                    );
-                }
-                None => {
-                    let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, i + 1);
-                }
-            }
+            unknown(w, *i, v, &|x| x.causality == Causality::Input);
         }
         let _ = writeln!(w, "    </Outputs>");
     }
     // InitialUnknowns: outputs with initial approx or calculated, and calculated
-    // parameters (FMI 2.0, 2.2.8). Their dependencies are left undeclared, which
-    // means "depends on all knowns" and is always correct.
+    // parameters (FMI 2.0, 2.2.8), in index order.
     let initial_unknowns: Vec<_> = def
         .variables
         .iter()
@@ -293,8 +303,8 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
         .collect();
     if !initial_unknowns.is_empty() {
         let _ = writeln!(w, "    <InitialUnknowns>");
-        for (i, _) in initial_unknowns {
-            let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, i + 1);
+        for (i, v) in initial_unknowns {
+            unknown(w, i, v, &|x| x.is_known_at_initialization());
         }
         let _ = writeln!(w, "    </InitialUnknowns>");
     }

@@ -74,6 +74,7 @@ impl Model for Integrator {
     }
     fn calculate_outputs(
         &mut self,
+        _group: usize,
         _t: f64,
         v: &mut Values,
         _log: &Logger,
@@ -142,7 +143,7 @@ fn invalid_definitions_are_refused_with_the_culprit_named() {
     );
     assert!(Description::new(definition(dep))
         .unwrap_err()
-        .contains("not an input"));
+        .contains("neither an input nor a parameter"));
     let mut start = toy_variables();
     start.push(
         Variable::enumeration("m2", 3, "Mode")

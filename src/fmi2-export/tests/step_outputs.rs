@@ -51,6 +51,7 @@ impl<const USES: bool> Model for Integrator<USES> {
     }
     fn calculate_outputs(
         &mut self,
+        _group: usize,
         _t: f64,
         v: &mut Values,
         _log: &Logger,
@@ -107,9 +108,9 @@ fn a_step_that_needs_no_outputs_does_not_compute_them() {
     // The same values either way: y = x + u, x = 0.5 per step with u = 1.
     assert_eq!(with, without);
     assert_eq!(without, vec![0.0, 1.5, 2.0, 2.5, 3.0, 4.0]);
-    // The first read comes after initialization computed the outputs; each later
-    // read follows a change and computes once (5); a step computes them first only
-    // when the model uses them (4 more).
-    assert_eq!(computed_without, 5);
-    assert_eq!(computed_with, 9);
+    // Leaving initialization computes nothing; each read follows a change and
+    // computes once (6); a step computes them first only when the model uses them
+    // (4 more).
+    assert_eq!(computed_without, 6);
+    assert_eq!(computed_with, 10);
 }

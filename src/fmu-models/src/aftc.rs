@@ -109,6 +109,42 @@ pub const GAINS: [Gain; 28] = [
     gain("detection_hysteresis", 0.2, "a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault's residual rises through the threshold"),
 ];
 
+/// The gains a master may retune during a run (variability tunable, effective from
+/// the current communication point). The surface exponents (l, p, phi, ntsm_a,
+/// ftsm_a1, ftsm_a2) stay fixed: they choose the shape of the surface (with l and p
+/// odd, 1 < l/p < 2 and phi > l/p checked together), and the sliding variable's
+/// memory (the super-twisting integral, the previous s) would belong to another
+/// surface after a change. `nu` is the reaching law's exponent but only shapes how
+/// strongly |s| is pushed, so it is tuned like a gain.
+pub const TUNABLE_GAINS: [&str; 22] = [
+    "sigma1",
+    "sigma2",
+    "ntsm_k",
+    "ftsm_k1",
+    "ftsm_k2",
+    "k1",
+    "k2",
+    "nu",
+    "K1",
+    "K2",
+    "eta",
+    "epsilon_bar",
+    "pftc_gain",
+    "sigmoid_gain",
+    "b",
+    "Kp",
+    "Kv",
+    "lambda1",
+    "lambda2",
+    "lambda3",
+    "filter_time",
+    "detection_hysteresis",
+];
+
+/// The parameters that only the detection reads (not the torque, the residual or the
+/// sliding variable).
+const DETECTION_PARAMETERS: [&str; 2] = ["detection", "detection_hysteresis"];
+
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
 /// closed-loop run (the paper's Fig. 2) with a margin; the test `thresholds` records it.
 pub const DEFAULT_TORQUE_THRESHOLD: [f64; 3] = [5.0, 8.0, 5.0];
@@ -259,44 +295,60 @@ fn variables() -> Vec<Variable> {
         element_names("qdd_ref"),
     ]
     .concat();
-    let tracking: Vec<String> = [
-        measurements.clone(),
-        element_names("q_ref"),
-        element_names("qd_ref"),
-    ]
-    .concat();
-    let error_inputs: Vec<String> = [element_names("q"), element_names("q_ref")].concat();
-    let output =
-        |name: &str, vr, unit: Option<&'static str>, deps: &Vec<String>, what: &'static str| {
-            per_joint(name, vr, |n, r, i| {
-                let x = Variable::real(n, r)
-                    .output(deps.clone())
-                    .describe(format!("{what} of joint {i}"));
-                match unit {
-                    Some(u) => x.unit(u),
-                    None => x,
-                }
-            })
-        };
+    // The error and the sliding variable of joint i are computed from joint i only
+    // (diagonal gains, per-joint differentiators), the residual too (with the TDE
+    // memory of the last sample); the command and the torque-space residual mix the
+    // joints through M(q). Every diagnosis output also depends on all angles: a read
+    // while q holds the last sample's value reports that sample's diagnosis
+    // (`predict_held_measurement`), any change of q a new one.
+    let angles = element_names("q");
+    let joint = |names: &[&str], i: usize| -> Vec<String> {
+        let mut d = angles.clone();
+        d.extend(
+            names
+                .iter()
+                .map(|n| format!("{n}[{i}]"))
+                .filter(|n| !n.starts_with("q[")),
+        );
+        d
+    };
+    let residual_inputs = |i: usize| joint(&["qd"], i);
+    let tracking = |i: usize| joint(&["qd", "q_ref", "qd_ref"], i);
+    let error_inputs = |i: usize| joint(&["q_ref"], i);
+    let output = |name: &str,
+                  vr,
+                  unit: Option<&'static str>,
+                  deps: &dyn Fn(usize) -> Vec<String>,
+                  what: &'static str| {
+        per_joint(name, vr, |n, r, i| {
+            let x = Variable::real(n, r)
+                .output(deps(i))
+                .describe(format!("{what} of joint {i}"));
+            match unit {
+                Some(u) => x.unit(u),
+                None => x,
+            }
+        })
+    };
     v.extend(output(
         "tau",
         vr::TAU,
         Some("N.m"),
-        &all_inputs,
+        &|_| all_inputs.clone(),
         "torque command for the coming step, computed from the current inputs",
     ));
     v.extend(output(
         "residual",
         vr::RESIDUAL,
         Some("rad/s2"),
-        &measurements,
+        &residual_inputs,
         "filtered TDE residual H (estimate of uncertainty plus fault, as an acceleration)",
     ));
     v.extend(output(
         "fault_estimate",
         vr::FAULT_ESTIMATE,
         Some("N.m"),
-        &measurements,
+        &|_| measurements.clone(),
         "M(q) H: the residual as a torque, estimated actuator fault plus uncertainty",
     ));
     v.extend(per_joint(
@@ -398,19 +450,68 @@ fn variables() -> Vec<Variable> {
     v.extend(per_joint("threshold", vr::THRESHOLD, |n, r, i| {
         real_parameter(n, r, DEFAULT_THRESHOLD[i - 1], Some("rad/s2"),
             format!("threshold H_th on |residual[{i}]| (detection = acceleration); from a fault-free run with a margin"))
+        .tunable()
     }));
     v.extend(per_joint("torque_threshold", vr::TORQUE_THRESHOLD, |n, r, i| {
         real_parameter(n, r, DEFAULT_TORQUE_THRESHOLD[i - 1], Some("N.m"),
             format!("threshold on |fault_estimate[{i}]| (detection = torque); from a fault-free run with a margin"))
+        .tunable()
     }));
     for (k, g) in GAINS.iter().enumerate() {
-        v.push(real_parameter(
+        let p = real_parameter(
             g.name,
             vr::FIRST_GAIN + k as u32,
             g.default,
             g.unit,
             g.description,
-        ));
+        );
+        v.push(if TUNABLE_GAINS.contains(&g.name) {
+            p.tunable()
+        } else {
+            p
+        });
+    }
+    with_parameter_dependencies(v)
+}
+
+/// Adds to each output the parameters it depends on directly (the inputs are
+/// declared with the output). One control update computes every output, from the
+/// whole configuration; which parameters matter depends on the structural choices
+/// (the gains of a law not selected move nothing), so each output names every
+/// parameter that can move it for some choice: the detection parameters only the
+/// flags, the error only the reference (and whether a held measurement is
+/// predicted, which decides the sample it reports).
+fn with_parameter_dependencies(mut v: Vec<Variable>) -> Vec<Variable> {
+    let parameters: Vec<String> = v
+        .iter()
+        .filter(|x| x.causality == fmi2_export::Causality::Parameter)
+        .map(|x| x.name.clone())
+        .collect();
+    let detection_only = |name: &str| {
+        DETECTION_PARAMETERS.contains(&name)
+            || name.starts_with("threshold[")
+            || name.starts_with("torque_threshold[")
+    };
+    for x in v
+        .iter_mut()
+        .filter(|x| x.causality == fmi2_export::Causality::Output)
+    {
+        let flags = x.name.starts_with("fault_detected[");
+        let error = x.name.starts_with("error[");
+        let deps = x.dependencies.get_or_insert_with(Vec::new);
+        for p in &parameters {
+            let moves = if error {
+                matches!(
+                    p.as_str(),
+                    "reference" | "omega" | "predict_held_measurement"
+                )
+            } else {
+                flags || !detection_only(p)
+            };
+            if moves {
+                deps.push(p.clone());
+            }
+        }
     }
     v
 }
@@ -422,6 +523,24 @@ fn gain_value(values: &Values, name: &str) -> f64 {
         .position(|g| g.name == name)
         .expect("gain names are constants of this file");
     values.real(vr::FIRST_GAIN + k as u32)
+}
+
+/// [`configuration`], with a warning when the super-twisting gains miss the gain rule
+/// (42) (legal, but finite-time convergence is no longer guaranteed).
+fn checked_configuration(values: &Values, log: &Logger) -> Result<ControllerConfig, ModelError> {
+    let config = configuration(values)?;
+    if let ReachingLaw::SuperTwisting { k1, k2 } = config.reaching {
+        let eps = gain_value(values, "epsilon_bar");
+        if !ftc::super_twisting_gains_ok(k1, k2, eps) {
+            log.log(
+                fmi2_export::Category::StatusWarning,
+                &format!(
+                    "K1 = {k1}, K2 = {k2} do not satisfy the gain rule (42) for epsilon_bar = {eps}"
+                ),
+            );
+        }
+    }
+    Ok(config)
 }
 
 /// The controller configuration the parameters describe.
@@ -639,16 +758,7 @@ impl Model for AftcFmu {
     }
 
     fn initialize(&mut self, _start: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
-        let config = configuration(values)?;
-        if let ReachingLaw::SuperTwisting { k1, k2 } = config.reaching {
-            let eps = gain_value(values, "epsilon_bar");
-            if !ftc::super_twisting_gains_ok(k1, k2, eps) {
-                log.log(
-                    fmi2_export::Category::StatusWarning,
-                    &format!("K1 = {k1}, K2 = {k2} do not satisfy the gain rule (42) for epsilon_bar = {eps}"),
-                );
-            }
-        }
+        let config = checked_configuration(values, log)?;
         *self = AftcFmu::new();
         self.controller = Some(Controller { config });
         self.external_reference = item(&REFERENCES, values.integer(vr::REFERENCE)) == "external";
@@ -660,8 +770,22 @@ impl Model for AftcFmu {
         Ok(())
     }
 
+    /// Retuned gains and thresholds: the next control update (the one at the current
+    /// communication point) uses them; the controller's state (differentiator, TDE
+    /// memory, super-twisting integral, flags) carries on.
+    fn tune(&mut self, time: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
+        let config = checked_configuration(values, log)?;
+        if log.is_enabled(fmi2_export::Category::Events) {
+            log.event(&format!("t = {time} s: tuned: {config:?}"));
+        }
+        self.controller = Some(Controller { config });
+        Ok(())
+    }
+
+    /// One group: a control update computes every output.
     fn calculate_outputs(
         &mut self,
+        _group: usize,
         time: f64,
         values: &mut Values,
         _log: &Logger,

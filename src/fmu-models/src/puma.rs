@@ -75,8 +75,59 @@ fn enum_value(items: &[(&str, &str)], name: &str) -> i32 {
         .expect("item names are constants of this file") as i32
 }
 
+/// The output groups: what one computation produces ([`Model::calculate_outputs`]).
+pub mod group {
+    /// `q`, `qd`: read from the state (and the encoder), no dynamics.
+    pub const STATE: u8 = 0;
+    /// `qdd`, `tau_actual`: one forward dynamics solve for the torque input.
+    pub const DYNAMICS: u8 = 1;
+}
+
+/// The names of the per-actuator fault parameters `fault[i].kind/time/value/rate`.
+fn fault_parameters(i: usize) -> [String; 4] {
+    ["kind", "time", "value", "rate"].map(|p| format!("fault[{i}].{p}"))
+}
+
+/// What each output depends on directly, at initialization and at a communication
+/// point, for some setting of the others (the one source of the model description's
+/// dependencies and of which groups a set makes stale).
+fn dependencies(output: &str, i: usize) -> Vec<String> {
+    let joint = |name: &str| format!("{name}[{i}]");
+    let mut deps = match output {
+        // The state: the initial state (quantized by the encoder), nothing of the torque.
+        "q" => vec![joint("q0"), "encoder_resolution".to_string()],
+        "qd" => vec![joint("qd0")],
+        // M(q)^-1 (tau_actual - V - G - F - tau_d): every torque, the whole state, the
+        // uncertainty and every actuator's fault.
+        "qdd" => {
+            let mut d = [
+                element_names("tau"),
+                element_names("q0"),
+                element_names("qd0"),
+            ]
+            .concat();
+            d.extend(["uncertainty".to_string(), "fault_scenario".to_string()]);
+            for j in 1..=3 {
+                d.extend(fault_parameters(j));
+            }
+            d
+        }
+        // tau0_i + gamma_i delta tau_i: its own torque and fault; delta tau_2 of
+        // paper2 is 20 q1^2 + 15 q2^2 + 25 cos q1.
+        _ => {
+            let mut d = vec![joint("tau"), "fault_scenario".to_string()];
+            d.extend(fault_parameters(i));
+            if i == 2 {
+                d.extend(["q0[1]".to_string(), "q0[2]".to_string()]);
+            }
+            d
+        }
+    };
+    deps.sort();
+    deps
+}
+
 fn variables() -> Vec<Variable> {
-    let tau_names = element_names("tau");
     let mut v = Vec::new();
     v.extend(per_joint("tau", vr::TAU, |n, r, i| {
         Variable::real(n, r)
@@ -84,10 +135,10 @@ fn variables() -> Vec<Variable> {
             .unit("N.m")
             .describe(format!("commanded torque tau0 of actuator {i}"))
     }));
-    let no_inputs: [&str; 0] = [];
     v.extend(per_joint("q", vr::Q, |n, r, i| {
         Variable::real(n, r)
-            .output(no_inputs)
+            .output(dependencies("q", i))
+            .in_group(group::STATE)
             .unit("rad")
             .display_unit("deg")
             .describe(format!(
@@ -96,14 +147,16 @@ fn variables() -> Vec<Variable> {
     }));
     v.extend(per_joint("qd", vr::QD, |n, r, i| {
         Variable::real(n, r)
-            .output(no_inputs)
+            .output(dependencies("qd", i))
+            .in_group(group::STATE)
             .unit("rad/s")
             .display_unit("deg/s")
             .describe(format!("velocity of joint {i}"))
     }));
     v.extend(per_joint("qdd", vr::QDD, |n, r, i| {
         Variable::real(n, r)
-            .output(tau_names.clone())
+            .output(dependencies("qdd", i))
+            .in_group(group::DYNAMICS)
             .unit("rad/s2")
             .describe(format!(
                 "acceleration of joint {i} at the current time, state and torque input"
@@ -111,7 +164,8 @@ fn variables() -> Vec<Variable> {
     }));
     v.extend(per_joint("tau_actual", vr::TAU_ACTUAL, |n, r, i| {
         Variable::real(n, r)
-            .output(tau_names.clone())
+            .output(dependencies("tau_actual", i))
+            .in_group(group::DYNAMICS)
             .unit("N.m")
             .describe(format!(
                 "torque actuator {i} delivers: tau0 + gamma(t) delta tau (faults included)"
@@ -154,24 +208,31 @@ fn variables() -> Vec<Variable> {
         v.push(
             Variable::enumeration(format!("fault[{j}].kind"), vr::FAULT_KIND[i], "FaultKind")
                 .parameter(Start::Integer(enum_value(&FAULT_KINDS, "none")))
+                .tunable()
                 .describe(format!(
-                    "kind of the fault of actuator {j} when fault_scenario = custom"
+                    "kind of the fault of actuator {j} when fault_scenario = custom (tunable: a master injects a fault during a run)"
                 )),
         );
-        v.push(real_parameter(
-            format!("fault[{j}].time"),
-            vr::FAULT_TIME[i],
-            10.0,
-            Some("s"),
-            format!("occurrence time Tf of the fault of actuator {j}"),
-        ));
-        v.push(real_parameter(
-            format!("fault[{j}].value"),
-            vr::FAULT_VALUE[i],
-            0.0,
-            None,
-            format!("bias (N.m) or gain (1) of the fault of actuator {j}"),
-        ));
+        v.push(
+            real_parameter(
+                format!("fault[{j}].time"),
+                vr::FAULT_TIME[i],
+                10.0,
+                Some("s"),
+                format!("occurrence time Tf of the fault of actuator {j}"),
+            )
+            .tunable(),
+        );
+        v.push(
+            real_parameter(
+                format!("fault[{j}].value"),
+                vr::FAULT_VALUE[i],
+                0.0,
+                None,
+                format!("bias (N.m) or gain (1) of the fault of actuator {j}"),
+            )
+            .tunable(),
+        );
         v.push(
             real_parameter(
                 format!("fault[{j}].rate"),
@@ -182,7 +243,8 @@ fn variables() -> Vec<Variable> {
                     "rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator {j}; large is abrupt, small incipient"
                 ),
             )
-            .range(Some(0.0), None),
+            .range(Some(0.0), None)
+            .tunable(),
         );
     }
     v.push(
@@ -228,7 +290,14 @@ and <code>custom</code> per-actuator bias or gain faults.</li>
 <li>Integration: classic RK4 inside fmi2DoStep with ceil(h / max_step) equal substeps, the torque
 input held over the step. Any communication step size is accepted.</li>
 <li><code>qdd</code> and <code>tau_actual</code> depend directly on <code>tau</code>: after fmi2SetReal on
-<code>tau</code>, fmi2GetReal returns values for the new input without a step.</li>
+<code>tau</code>, fmi2GetReal returns values for the new input without a step. <code>q</code> and
+<code>qd</code> do not (the model structure declares it): they are read from the state, so they stay
+readable whatever the torque; a torque the dynamics cannot take fails a read of <code>qdd</code> or
+<code>tau_actual</code>, or the next step, with fmi2Discard.</li>
+<li>The <code>fault[i].*</code> parameters are tunable: set between steps (with
+<code>fault_scenario = custom</code> chosen at initialization), they act from the current communication
+point on; an invalid combination (a fault with rate 0) is refused with fmi2Error and the previous
+faults stay in force.</li>
 <li>A communication step that would need more than 10<sup>7</sup> substeps of <code>max_step</code>
 is refused with fmi2Error (rather than keeping the importer busy for hours).</li>
 <li>A step whose state becomes non-finite ends with fmi2Discard; fmi2GetBooleanStatus(fmi2Terminated)
@@ -353,24 +422,39 @@ impl Model for Puma560Fmu {
 
     fn calculate_outputs(
         &mut self,
+        group: usize,
         time: f64,
         values: &mut Values,
         _log: &Logger,
     ) -> Result<(), ModelError> {
+        if group == group::STATE as usize {
+            let q = Vec3::new(
+                self.quantize(self.state.q[0]),
+                self.quantize(self.state.q[1]),
+                self.quantize(self.state.q[2]),
+            );
+            set_vec3(values, vr::Q, &q);
+            set_vec3(values, vr::QD, &self.state.qd);
+            return Ok(());
+        }
         let tau = vec3(values, vr::TAU);
         let (qdd, tau_actual) = self
             .plant
             .acceleration(time, &self.state, &tau)
             .map_err(|e| ModelError::discard(format!("{e} (torque input {tau:?})")))?;
-        let q = Vec3::new(
-            self.quantize(self.state.q[0]),
-            self.quantize(self.state.q[1]),
-            self.quantize(self.state.q[2]),
-        );
-        set_vec3(values, vr::Q, &q);
-        set_vec3(values, vr::QD, &self.state.qd);
         set_vec3(values, vr::QDD, &qdd);
         set_vec3(values, vr::TAU_ACTUAL, &tau_actual);
+        Ok(())
+    }
+
+    /// A fault injected (or changed) between steps: the profile is evaluated with
+    /// the new parameters from the current time on; the state is untouched.
+    fn tune(&mut self, _time: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
+        let faults = Self::faults(values)?;
+        if log.is_enabled(fmi2_export::Category::Events) {
+            log.event(&format!("faults tuned: {faults:?}"));
+        }
+        self.plant.faults = faults;
         Ok(())
     }
 
