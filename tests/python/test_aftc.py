@@ -67,6 +67,16 @@ def test_interface_page(aftc):
     # tau depends directly on the inputs: the ModelStructure says so.
     tau1 = next(u for u in md.outputs if u.variable.name == "tau[1]")
     assert {d.name for d in tau1.dependencies} >= {"q[1]", "q[2]", "q[3]"}
+    # Tunable: the gains and thresholds (interface page, round 2); fixed: the structure.
+    for name in ["K1", "K2", "k1", "k2", "Kp", "Kv", "sigmoid_gain", "pftc_gain", "eta",
+                 "epsilon_bar", "lambda1", "b", "nu", "sigma1", "sigma2", "threshold[1]",
+                 "torque_threshold[3]", "detection_hysteresis", "filter_time"]:
+        assert v[name].variability == "tunable", name
+    for name in ["controller", "surface", "reaching", "velocity_source", "reference", "detection",
+                 "l", "p", "phi", "ntsm_a", "ftsm_a1", "ftsm_a2", "omega"]:
+        assert v[name].variability == "fixed", name
+    # Every initial unknown declares its dependencies (no "depends on everything").
+    assert md.initialUnknowns and all(u.dependencies is not None for u in md.initialUnknowns)
 
 
 @pytest.mark.parametrize("name,value,culprit", [

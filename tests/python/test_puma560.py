@@ -115,11 +115,12 @@ for i in JOINTS:
     INTERFACE[f"tau_actual[{i}]"] = ("output", "continuous", "Real", "N.m", None)
     INTERFACE[f"q0[{i}]"] = ("parameter", "fixed", "Real", "rad", 0.0)
     INTERFACE[f"qd0[{i}]"] = ("parameter", "fixed", "Real", "rad/s", 0.0)
-    INTERFACE[f"fault[{i}].kind"] = ("parameter", "fixed", "Enumeration", None, "none")
-    INTERFACE[f"fault[{i}].time"] = ("parameter", "fixed", "Real", "s", None)
+    # Tunable (the interface page's round 2): a master injects a fault during a run.
+    INTERFACE[f"fault[{i}].kind"] = ("parameter", "tunable", "Enumeration", None, "none")
+    INTERFACE[f"fault[{i}].time"] = ("parameter", "tunable", "Real", "s", None)
     # "N.m or 1": the unit depends on the kind, so none is declared.
-    INTERFACE[f"fault[{i}].value"] = ("parameter", "fixed", "Real", None, None)
-    INTERFACE[f"fault[{i}].rate"] = ("parameter", "fixed", "Real", "1/s", None)
+    INTERFACE[f"fault[{i}].value"] = ("parameter", "tunable", "Real", None, None)
+    INTERFACE[f"fault[{i}].rate"] = ("parameter", "tunable", "Real", "1/s", None)
 INTERFACE["uncertainty"] = ("parameter", "fixed", "Boolean", None, True)
 INTERFACE["fault_scenario"] = ("parameter", "fixed", "Enumeration", None, "none")
 INTERFACE["encoder_resolution"] = ("parameter", "fixed", "Real", "rad", 0.0)
@@ -170,10 +171,21 @@ def test_model_structure_and_capabilities(md, variables):
     for u in md.outputs:
         deps = {d.name for d in (u.dependencies or [])}
         assert u.dependencies is not None, f"{u.variable.name}: dependencies must be declared"
-        if u.variable.name.startswith(("qdd", "tau_actual")):
-            assert deps == tau, (u.variable.name, deps)
+        name = u.variable.name
+        if name.startswith("qdd"):
+            assert deps == tau, (name, deps)
+        elif name.startswith("tau_actual"):
+            # tau0_i + gamma_i delta tau_i: its own actuator's torque only.
+            assert deps == {name.replace("tau_actual", "tau")}, (name, deps)
         else:
-            assert deps == set(), (u.variable.name, deps)
+            assert deps == set(), (name, deps)
+    # At initialization q, qd depend on the initial state (and the encoder) only, not on
+    # tau: a closed loop has no algebraic loop through the plant.
+    initial = {u.variable.name: {d.name for d in u.dependencies} for u in md.initialUnknowns}
+    for i in JOINTS:
+        assert initial[f"q[{i}]"] == {f"q0[{i}]", "encoder_resolution"}
+        assert initial[f"qd[{i}]"] == {f"qd0[{i}]"}
+        assert tau <= initial[f"qdd[{i}]"]
     cs = md.coSimulation
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
