@@ -275,8 +275,28 @@ fn hostile_controller_gains_end_the_loop_gracefully() {
         };
         if end.error.status == Fmi2Status::Discard {
             let (terminated, last) = status_after_discard(failed);
-            assert!(terminated, "{what}: fmi2Terminated");
             assert_eq!(last, end.reached, "{what}: fmi2LastSuccessfulTime");
+            if end.error.function == "fmi2DoStep" {
+                assert!(terminated, "{what}: fmi2Terminated");
+            } else {
+                // A read that cannot be computed changes nothing (the model's state is
+                // intact): not terminated; the step from there fails on its own.
+                assert!(!terminated, "{what}: a refused read does not terminate");
+                let e = if end.failed == "plant" {
+                    &mut plant
+                } else {
+                    &mut controller
+                }
+                .do_step(end.time, H)
+                .expect_err("the step of what cannot be computed");
+                assert_eq!(e.status, Fmi2Status::Discard, "{what}: {e}");
+                let failed = if end.failed == "plant" {
+                    &plant
+                } else {
+                    &controller
+                };
+                assert!(status_after_discard(failed).0, "{what}: fmi2Terminated");
+            }
         }
         // The failed FMU answers with the outputs of its last successful step; the
         // other one computes its outputs for the inputs it was given last, which may

@@ -355,7 +355,7 @@ fn damaged_bytes(spec: FmuSpec, other: FmuSpec) {
     let mut magic = bytes.clone();
     magic[..8].copy_from_slice(b"FMI2XXXX");
     assert_refused(&inst, &magic, "magic", "wrong magic");
-    for version in [0u32, 1, 3, u32::MAX] {
+    for version in [0u32, 1, 2, 4, u32::MAX] {
         let mut b = bytes.clone();
         b[8..12].copy_from_slice(&version.to_le_bytes());
         assert_refused(&inst, &b, "version", &format!("version {version}"));
@@ -594,15 +594,20 @@ fn crafted_states_with_valid_checksums_are_refused() {
             &format!("state {code}"),
         );
     }
-    // The Reals follow: state 4, time 8, start 8, has-stop 1, stop 8, current 1,
-    // terminated 1, count 8. q[1] (value reference 3) is an output.
-    let reals = payload + 4 + 8 + 8 + 1 + 8 + 1 + 1 + 8;
+    // The Reals follow: state 4, time 8, start 8, has-stop 1, stop 8, stale output
+    // groups 8, terminated 1, count 8. q[1] (value reference 3) is an output.
+    let reals = payload + 4 + 8 + 8 + 1 + 8 + 8 + 1 + 8;
     for bad in [f64::NAN, f64::INFINITY] {
         let mut b = bytes.clone();
         let at = reals + 3 * 8;
         b[at..at + 8].copy_from_slice(&bad.to_le_bytes());
         assert_refused(&inst, &reseal(b), "q[1]", &format!("q[1] = {bad}"));
     }
+    // Stale bits of groups the FMU does not have (it has two).
+    let mut b = bytes.clone();
+    let stale = payload + 4 + 8 + 8 + 1 + 8;
+    b[stale..stale + 8].copy_from_slice(&0b100u64.to_le_bytes());
+    assert_refused(&inst, &reseal(b), "stale output groups", "group 2");
     // The same edits without resealing: the checksum (or the value check) refuses.
     let mut b = bytes.clone();
     b[payload..payload + 4].copy_from_slice(&128u32.to_le_bytes());

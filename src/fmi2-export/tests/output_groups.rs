@@ -39,7 +39,9 @@ impl Model for Toy {
             units: vec![],
             enumerations: vec![],
             variables: vec![
-                Variable::real("u", U).input(Start::Real(0.0)).describe("input"),
+                Variable::real("u", U)
+                    .input(Start::Real(0.0))
+                    .describe("input"),
                 Variable::real("x", X)
                     .output(Vec::<String>::new())
                     .in_group(0)
