@@ -131,7 +131,7 @@ fn perturbations(fmu: &Fmu, c: &mut Instance<'_>, name: &str) -> Vec<String> {
             let d = 0.05 * x.abs().max(1.0);
             // Upward and downward (a bound may refuse one), and an odd integer two up
             // (exponents such as l, p are odd integers).
-            vec![x + d, x - d, x + 2.0]
+            [x + d, x - d, x + 2.0]
                 .iter()
                 .map(|y| y.to_string())
                 .collect()

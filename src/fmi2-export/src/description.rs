@@ -87,7 +87,7 @@ impl Access {
                 .filter(|o| {
                     o.dependencies
                         .as_ref()
-                        .is_none_or(|deps| deps.iter().any(|d| *d == v.name))
+                        .is_none_or(|deps| deps.contains(&v.name))
                 })
                 .fold(0, |mask, o| mask | 1u64 << o.group)
         };
