@@ -98,6 +98,22 @@ pub mod mask {
     pub const GET_STATUS: u32 = m(&[StepComplete, StepFailed, StepCanceled, Terminated]);
 }
 
+/// What a set of checked values does besides storing them: the output groups it
+/// makes stale, and whether it tunes a parameter.
+#[derive(Clone, Copy, Default)]
+struct Effect {
+    invalidates: u64,
+    tunes: bool,
+}
+
+impl Effect {
+    #[inline]
+    fn add(&mut self, a: &Access) {
+        self.invalidates |= a.invalidates;
+        self.tunes |= a.tunable;
+    }
+}
+
 /// Outcome of a call, mapped to fmi2Status by the C layer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
@@ -481,11 +497,13 @@ impl<M: Model> Instance<M> {
     /// All values are checked before any is stored, so a refused call changes nothing.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi2SetReal";
+        let mut effect = Effect::default();
         for (&vr, &x) in vrs.iter().zip(values) {
             let a = match self.access(F, Store::Real, vr) {
                 Ok(a) => a,
                 Err(s) => return s,
             };
+            effect.add(a);
             if let Err(s) = self.check_settable(F, a) {
                 return s;
             }
@@ -493,16 +511,18 @@ impl<M: Model> Instance<M> {
                 return self.refuse_real(F, self.variable_of(a), x);
             }
         }
-        self.commit(F, Store::Real, vrs, |k| values[k], |v| &mut v.reals)
+        self.commit(F, effect, vrs, |k| values[k], |v| &mut v.reals)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: &str = "fmi2SetInteger";
+        let mut effect = Effect::default();
         for (&vr, &x) in vrs.iter().zip(values) {
             let a = match self.access(F, Store::Integer, vr) {
                 Ok(a) => a,
                 Err(s) => return s,
             };
+            effect.add(a);
             if let Err(s) = self.check_settable(F, a) {
                 return s;
             }
@@ -530,28 +550,24 @@ impl<M: Model> Instance<M> {
                 }
             }
         }
-        self.commit(F, Store::Integer, vrs, |k| values[k], |v| &mut v.integers)
+        self.commit(F, effect, vrs, |k| values[k], |v| &mut v.integers)
     }
 
     /// Any non-zero fmi2Boolean is true, as in C.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: &str = "fmi2SetBoolean";
+        let mut effect = Effect::default();
         for &vr in vrs {
             let a = match self.access(F, Store::Boolean, vr) {
                 Ok(a) => a,
                 Err(s) => return s,
             };
+            effect.add(a);
             if let Err(s) = self.check_settable(F, a) {
                 return s;
             }
         }
-        self.commit(
-            F,
-            Store::Boolean,
-            vrs,
-            |k| values[k] != 0,
-            |v| &mut v.booleans,
-        )
+        self.commit(F, effect, vrs, |k| values[k] != 0, |v| &mut v.booleans)
     }
 
     /// Stores checked values and marks the output groups that depend on them stale.
@@ -559,22 +575,16 @@ impl<M: Model> Instance<M> {
     /// first; when it refuses them, the old values are put back, nothing changed and
     /// the call answers fmi2Error with the model's message, the instance staying in
     /// step complete (the previous values remain in force).
+    #[inline]
     fn commit<T: Copy>(
         &mut self,
         function: &str,
-        store: Store,
+        effect: Effect,
         vrs: &[u32],
         value: impl Fn(usize) -> T,
-        slot: fn(&mut Values) -> &mut Vec<T>,
+        slot: impl Fn(&mut Values) -> &mut Vec<T>,
     ) -> Status {
-        let mut invalidates = 0;
-        let mut tunes = false;
-        for &vr in vrs {
-            if let Some(a) = self.description.access(store, vr) {
-                invalidates |= a.invalidates;
-                tunes |= a.tunable;
-            }
-        }
+        let Effect { invalidates, tunes } = effect;
         let tunes = tunes && self.state == FmuState::StepComplete;
         // Only a tuning keeps the old values (no allocation for the inputs of a step).
         let old: Vec<T> = if tunes {

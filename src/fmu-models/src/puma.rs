@@ -342,6 +342,21 @@ impl Puma560Fmu {
         })
     }
 
+    /// The dynamics group: qdd and tau_actual for the torque input. Not inlined into
+    /// the output dispatch, so that a read of the state never pays for any of it (the
+    /// optimizer may otherwise evaluate the pure trigonometry ahead of the branch).
+    #[inline(never)]
+    fn dynamics(&self, time: f64, values: &mut Values) -> Result<(), ModelError> {
+        let tau = vec3(values, vr::TAU);
+        let (qdd, tau_actual) = self
+            .plant
+            .acceleration(time, &self.state, &tau)
+            .map_err(|e| ModelError::discard(format!("{e} (torque input {tau:?})")))?;
+        set_vec3(values, vr::QDD, &qdd);
+        set_vec3(values, vr::TAU_ACTUAL, &tau_actual);
+        Ok(())
+    }
+
     fn quantize(&self, q: f64) -> f64 {
         if self.encoder_resolution > 0.0 {
             let x = (q / self.encoder_resolution).round() * self.encoder_resolution;
@@ -437,14 +452,7 @@ impl Model for Puma560Fmu {
             set_vec3(values, vr::QD, &self.state.qd);
             return Ok(());
         }
-        let tau = vec3(values, vr::TAU);
-        let (qdd, tau_actual) = self
-            .plant
-            .acceleration(time, &self.state, &tau)
-            .map_err(|e| ModelError::discard(format!("{e} (torque input {tau:?})")))?;
-        set_vec3(values, vr::QDD, &qdd);
-        set_vec3(values, vr::TAU_ACTUAL, &tau_actual);
-        Ok(())
+        self.dynamics(time, values)
     }
 
     /// A fault injected (or changed) between steps: the profile is evaluated with
