@@ -14,7 +14,9 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy import calloc, free
 
 from closed_loop_support import packaged  # noqa: F401  (fixture)
 
@@ -30,7 +32,16 @@ class Slave:
         self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
                              modelIdentifier=self.md.coSimulation.modelIdentifier,
                              instanceName=name)
-        self.fmu.instantiate()
+        # A logger of our own that records the messages. (fmpy's default logger goes
+        # through its printf proxy, which keeps one process-wide logger: after a
+        # simulate_fmu(logger=...) elsewhere in the process that one may be gone.)
+        self.messages = []
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(
+            lambda env, name, status, category, message: self.messages.append(message.decode()))
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self.fmu.instantiate(callbacks=self.callbacks)
 
     def vrs(self, base):
         return [self.v[f"{base}[{i}]"].valueReference for i in (1, 2, 3)]
@@ -95,6 +106,7 @@ def test_a_fault_injected_and_a_threshold_retuned_mid_run(packaged):  # noqa: F8
             with pytest.raises(FMICallException):
                 ctrl.set("torque_threshold[2]", -1.0)  # refused: thresholds are > 0
             refused.append(t)
+            assert "torque_threshold" in ctrl.messages[-1], ctrl.messages[-1:]
         if k_of(t) == 4600:
             ctrl.set("torque_threshold[2]", 1000.0)
 
