@@ -6,6 +6,7 @@ pub mod adversary;
 pub mod closed_loop;
 pub mod docs;
 pub mod fixtures;
+pub mod fmi3;
 pub mod fuzzing;
 pub mod inprocess;
 pub mod master;
@@ -199,11 +200,15 @@ pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
 }
 
 /// Builds and packages every FMU, then the SSP of their closed loop
-/// ([`ssp::package`]); returns the paths of the FMUs, then of the SSP.
+/// ([`ssp::package`]), then the FMI 3.0 FMUs ([`fmi3::package`]); returns the paths
+/// of the FMUs, of the SSP, then of the FMI 3.0 FMUs.
 pub fn build_all() -> Result<Vec<PathBuf>, String> {
-    build_libraries(&ALL)?;
+    build_libraries(&[ALL, fmi3::ALL].concat())?;
     let mut paths = ALL.iter().map(package).collect::<Result<Vec<_>, _>>()?;
     paths.push(ssp::package(&paths)?);
+    for spec in fmi3::ALL {
+        paths.push(fmi3::package(&spec)?);
+    }
     Ok(paths)
 }
 

@@ -1,8 +1,9 @@
 //! `cargo run --release -p fmu-build` builds and packages every FMU into target/fmu/.
 //!
 //! Options:
-//! - `--write-descriptions`: rewrite modelDescription/*.xml from the code (commit them);
-//! - `--check-descriptions`: fail if modelDescription/*.xml differ from the code;
+//! - `--write-descriptions`: rewrite modelDescription/*.xml and modelDescription/fmi3/*.xml
+//!   from the code (commit them);
+//! - `--check-descriptions`: fail if they differ from the code;
 //! - `reference-plant <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]`: run the
 //!   physics crate directly (no FMI) for a documented input and write its trajectory
 //!   (see [`fmu_build::reference`]).
@@ -15,6 +16,10 @@ fn run() -> Result<(), String> {
         Some("--write-descriptions") => {
             for spec in fmu_build::ALL {
                 let path = fmu_build::write_committed_description(&spec)?;
+                println!("wrote {}", path.display());
+            }
+            for spec in fmu_build::fmi3::ALL {
+                let path = fmu_build::fmi3::write_committed_description(&spec)?;
                 println!("wrote {}", path.display());
             }
             Ok(())
@@ -32,6 +37,9 @@ fn run() -> Result<(), String> {
             for spec in fmu_build::ALL {
                 fmu_build::check_committed_description(&spec)?;
             }
+            for spec in fmu_build::fmi3::ALL {
+                fmu_build::fmi3::check_committed_description(&spec)?;
+            }
             println!("modelDescription/ is up to date");
             Ok(())
         }
@@ -42,6 +50,9 @@ fn run() -> Result<(), String> {
         None => {
             for spec in fmu_build::ALL {
                 fmu_build::check_committed_description(&spec)?;
+            }
+            for spec in fmu_build::fmi3::ALL {
+                fmu_build::fmi3::check_committed_description(&spec)?;
             }
             for path in fmu_build::build_all()? {
                 let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);

@@ -1,7 +1,25 @@
 //! The importer's logger callback, with the log categories of the model description.
 
 use crate::ffi::{Fmi2CallbackLogger, Fmi2Status};
-use std::ffi::{c_void, CString};
+use std::ffi::{c_char, c_int, c_void, CString};
+
+/// FMI 3.0's `fmi3LogMessageCallback(instanceEnvironment, status, category, message)`:
+/// no instance name and no format arguments. A logger may send to it instead of an
+/// FMI 2.0 callback, so that the same models (which log through [`Logger`]) run behind
+/// an FMI 3.0 layer; the status codes of both versions are the same numbers.
+pub type Fmi3LogMessageCallback = unsafe extern "C" fn(
+    environment: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+);
+
+/// Where the messages go.
+#[derive(Clone, Copy, Debug)]
+enum Callback {
+    Fmi2(Fmi2CallbackLogger),
+    Fmi3(Fmi3LogMessageCallback),
+}
 
 /// Log categories, declared in `LogCategories` and filtered by `fmi2SetDebugLogging`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,7 +94,7 @@ impl Category {
 /// Sends messages to the importer's logger with its componentEnvironment.
 #[derive(Debug)]
 pub struct Logger {
-    callback: Option<Fmi2CallbackLogger>,
+    callback: Option<Callback>,
     environment: *mut c_void,
     instance_name: CString,
     enabled: [bool; Category::ALL.len()],
@@ -100,11 +118,23 @@ impl Logger {
         enabled[Category::Calls.index()] = logging_on;
         enabled[Category::Events.index()] = logging_on;
         Logger {
-            callback,
+            callback: callback.map(Callback::Fmi2),
             environment,
             instance_name: CString::new(instance_name.replace('\0', "")).unwrap_or_default(),
             enabled,
         }
+    }
+
+    /// A logger that sends to an FMI 3.0 `fmi3LogMessageCallback`; otherwise as [`Logger::new`].
+    pub fn new_fmi3(
+        callback: Option<Fmi3LogMessageCallback>,
+        environment: *mut c_void,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        let mut logger = Logger::new(None, environment, instance_name, logging_on);
+        logger.callback = callback.map(Callback::Fmi3);
+        logger
     }
 
     /// A logger that drops everything (for models used outside an FMU).
@@ -139,26 +169,38 @@ impl Logger {
     }
 
     #[inline(never)]
-    fn emit(&self, callback: Fmi2CallbackLogger, category: Category, message: &str) {
-        // The message is the logger's format string: escape '%' so that loggers which
-        // format (C printf) and those which do not (fmpy's) both show the text.
-        let text = message.replace('\0', "").replace('%', "%%");
+    fn emit(&self, callback: Callback, category: Category, message: &str) {
+        // An FMI 2.0 message is the logger's format string: escape '%' so that loggers
+        // which format (C printf) and those which do not (fmpy's) both show the text.
+        // FMI 3.0 messages are plain text.
+        let text = match callback {
+            Callback::Fmi2(_) => message.replace('\0', "").replace('%', "%%"),
+            Callback::Fmi3(_) => message.replace('\0', ""),
+        };
         let Ok(text) = CString::new(text) else {
             return;
         };
         let Ok(cat) = CString::new(category.name()) else {
             return;
         };
-        // SAFETY: the callback was given to fmi2Instantiate by the importer, which
-        // guarantees it stays valid for the lifetime of the instance.
+        // SAFETY: the callback was given to fmi2Instantiate (fmi3Instantiate*) by the
+        // importer, which guarantees it stays valid for the lifetime of the instance.
         unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                category.status() as i32,
-                cat.as_ptr(),
-                text.as_ptr(),
-            );
+            match callback {
+                Callback::Fmi2(f) => f(
+                    self.environment,
+                    self.instance_name.as_ptr(),
+                    category.status() as i32,
+                    cat.as_ptr(),
+                    text.as_ptr(),
+                ),
+                Callback::Fmi3(f) => f(
+                    self.environment,
+                    category.status() as i32,
+                    cat.as_ptr(),
+                    text.as_ptr(),
+                ),
+            }
         }
     }
 

@@ -1,0 +1,256 @@
+//! The FMI 3.0 variants of the FMUs: the same models as the FMI 2.0 ones, exported by
+//! `fmi3-export` from their own cdylib crates, packaged to `target/fmu/fmi3/`, with
+//! their model descriptions committed under `modelDescription/fmi3/`.
+
+use crate::{date_time_now, docs, fmu_dir, target_dir, workspace_root, FmuSpec};
+use fmi2_export::xml::escape;
+use fmi2_export::Model;
+use fmi3_export::{Fmi3Description, Fmi3Type};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub const PUMA560: FmuSpec = FmuSpec {
+    crate_name: "puma560-fmu3",
+    library_file: "libpuma560_fmu3.so",
+    definition: <fmu_models::Puma560Fmu as Model>::definition,
+};
+
+pub const AFTC: FmuSpec = FmuSpec {
+    crate_name: "aftc-fmu3",
+    library_file: "libaftc_fmu3.so",
+    definition: <fmu_models::AftcFmu as Model>::definition,
+};
+
+pub const ALL: [FmuSpec; 2] = [PUMA560, AFTC];
+
+/// The FMI 3.0 platform tuple of the binaries (FMI 3.0, 2.5.1.1).
+pub const PLATFORM: &str = "x86_64-linux";
+
+pub fn description(spec: &FmuSpec) -> Fmi3Description {
+    Fmi3Description::new((spec.definition)()).expect("model definitions are valid")
+}
+
+/// Where the FMI 3.0 FMUs go.
+pub fn fmu3_dir() -> PathBuf {
+    fmu_dir().join("fmi3")
+}
+
+pub fn fmu3_path(spec: &FmuSpec) -> PathBuf {
+    fmu3_dir().join(format!("{}.fmu", spec.model_identifier()))
+}
+
+pub fn committed_description_path(spec: &FmuSpec) -> PathBuf {
+    workspace_root()
+        .join("modelDescription")
+        .join("fmi3")
+        .join(format!("{}.xml", spec.model_identifier()))
+}
+
+/// Writes `modelDescription/fmi3/<id>.xml` from the definition (no generation date).
+pub fn write_committed_description(spec: &FmuSpec) -> Result<PathBuf, String> {
+    let path = committed_description_path(spec);
+    std::fs::create_dir_all(path.parent().expect("has a parent"))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, description(spec).xml).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
+}
+
+/// Fails when the committed FMI 3.0 model description differs from the code's.
+pub fn check_committed_description(spec: &FmuSpec) -> Result<(), String> {
+    let path = committed_description_path(spec);
+    let committed = std::fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "{}: {e} (run `cargo run -p fmu-build -- --write-descriptions`)",
+            path.display()
+        )
+    })?;
+    if committed != description(spec).xml {
+        return Err(format!(
+            "{} is out of date with the variables declared in the code; run `cargo run -p fmu-build -- --write-descriptions` and commit it",
+            path.display()
+        ));
+    }
+    Ok(())
+}
+
+fn type_text(d: &Fmi3Description, ty: Fmi3Type) -> String {
+    let _ = d;
+    match ty {
+        Fmi3Type::Float64 => "Float64".into(),
+        Fmi3Type::Int32 => "Int32".into(),
+        Fmi3Type::Boolean => "Boolean".into(),
+        Fmi3Type::Enumeration(t) => format!("Enumeration {t}"),
+    }
+}
+
+/// documentation/index.html of an FMI 3.0 FMU: the variables under their FMI 3.0
+/// names, each with the FMI 2.0 names of its elements, then the model's own text.
+pub fn index_html(d: &Fmi3Description) -> String {
+    let def = d.definition();
+    let mut rows = String::new();
+    for v in &d.variables {
+        let s = d.source(v);
+        let starts: Vec<String> = v
+            .sources
+            .iter()
+            .map(|&i| docs::start_text(&d.base, &def.variables[i]))
+            .filter(|t| !t.is_empty())
+            .collect();
+        let unit = match &s.ty {
+            fmi2_export::VarType::Real { unit, .. } => unit.unwrap_or(""),
+            _ => "",
+        };
+        let fmi2_names: Vec<String> = v
+            .sources
+            .iter()
+            .map(|&i| format!("<code>{}</code>", escape(&def.variables[i].name)))
+            .collect();
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}, {:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(&v.name),
+            v.value_reference,
+            s.causality,
+            s.variability,
+            escape(&type_text(d, v.ty)),
+            v.dimension.map_or("scalar".to_string(), |n| format!("[{n}]")),
+            escape(unit),
+            escape(&starts.join(" ")),
+            fmi2_names.join(" "),
+            escape(&v.description)
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{name} (FMI 3.0)</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left}}</style>
+</head><body>
+<h1>{name} (FMI 3.0)</h1>
+<p>{description}</p>
+<p>FMI 3.0 Co-Simulation, modelIdentifier <code>{id}</code>, instantiationToken <code>{token}</code>,
+version {version}, license {license}. The same model code as the FMI 2.0 {id}.fmu: the same
+calls give the same numbers to the bit.</p>
+<h2>FMI 3.0 names</h2>
+<p>Every per-joint vector of the FMI 2.0 FMU, the scalars <code>name[1]</code>, <code>name[2]</code>,
+<code>name[3]</code>, is one FMI 3.0 array <code>name</code> of three elements (element i is joint i);
+<code>fault[i].kind</code>, <code>fault[i].time</code>, <code>fault[i].value</code> and
+<code>fault[i].rate</code> are the arrays <code>fault.kind</code>, <code>fault.time</code>,
+<code>fault.value</code> and <code>fault.rate</code>. Scalars keep their names; enumerations keep
+their items and are read and written with fmi3GetInt64/fmi3SetInt64. Value reference 0 is the
+independent variable <code>time</code>.</p>
+<p>Where the model text below names FMI 2.0 functions, their FMI 3.0 counterparts behave the same:
+fmi3EnterInitializationMode takes fmi2SetupExperiment's arguments; fmi3Error is returned where
+fmi2Error is; a discarded step returns fmi3Discard with <code>terminateSimulation = true</code> and
+<code>lastSuccessfulTime</code> the time reached (FMI 2.0's fmi2Terminated and
+fmi2LastSuccessfulTime statuses). Event Mode is not declared (<code>hasEventMode="false"</code>).</p>
+<h2>Variables</h2>
+<table><tr><th>name</th><th>value reference</th><th>causality, variability</th><th>type</th><th>dimension</th><th>unit</th><th>start</th><th>FMI 2.0 names</th><th>description</th></tr>
+{rows}</table>
+<h2>Model</h2>
+{doc}
+</body></html>
+"#,
+        name = escape(def.model_name),
+        description = escape(def.description),
+        id = escape(def.model_identifier),
+        token = escape(&d.instantiation_token),
+        version = escape(def.version),
+        license = escape(def.license),
+        doc = def.documentation_html,
+    )
+}
+
+/// Packages one FMI 3.0 FMU from its built library: modelDescription.xml,
+/// `binaries/x86_64-linux/<id>.so` and `documentation/index.html`.
+pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
+    package_into(spec, &fmu3_dir())
+}
+
+pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
+    let d = description(spec);
+    let id = spec.model_identifier();
+    let library = target_dir().join("release").join(spec.library_file);
+    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+    let xml = d.xml_with_date(&date_time_now());
+    let html = index_html(&d);
+    let out = dir.join(format!("{id}.fmu"));
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let partial = out.with_extension(format!("fmu.{}.partial", std::process::id()));
+    let file =
+        std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let entries: [(String, &[u8], u32); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+        (format!("binaries/{PLATFORM}/{id}.so"), &binary, 0o755),
+        ("documentation/index.html".into(), html.as_bytes(), 0o644),
+    ];
+    for (name, data, mode) in entries {
+        zip.start_file(name.as_str(), options.unix_permissions(mode))
+            .map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(data).map_err(|e| format!("{name}: {e}"))?;
+    }
+    zip.finish()
+        .map_err(|e| format!("{}: {e}", partial.display()))?;
+    std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names of the interface page's round-2 section.
+    #[test]
+    fn fmi3_names_follow_the_interface() {
+        let p = description(&PUMA560);
+        for (name, dim) in [
+            ("tau", Some(3)),
+            ("q", Some(3)),
+            ("qd", Some(3)),
+            ("qdd", Some(3)),
+            ("tau_actual", Some(3)),
+            ("q0", Some(3)),
+            ("qd0", Some(3)),
+            ("fault.kind", Some(3)),
+            ("fault.time", Some(3)),
+            ("fault.value", Some(3)),
+            ("fault.rate", Some(3)),
+            ("uncertainty", None),
+            ("fault_scenario", None),
+            ("encoder_resolution", None),
+            ("max_step", None),
+        ] {
+            let v = p.by_name(name).unwrap_or_else(|| panic!("Puma560 {name}"));
+            assert_eq!(v.dimension, dim, "{name}");
+        }
+        let a = description(&AFTC);
+        for name in [
+            "q",
+            "qd",
+            "q_ref",
+            "qd_ref",
+            "qdd_ref",
+            "tau",
+            "residual",
+            "fault_estimate",
+            "fault_detected",
+            "error",
+            "sliding",
+            "threshold",
+            "torque_threshold",
+        ] {
+            let v = a.by_name(name).unwrap_or_else(|| panic!("Aftc {name}"));
+            assert_eq!(v.dimension, Some(3), "{name}");
+        }
+        assert_eq!(a.by_name("fault_detected").unwrap().ty, Fmi3Type::Boolean);
+        assert!(matches!(
+            a.by_name("controller").unwrap().ty,
+            Fmi3Type::Enumeration("Controller")
+        ));
+        // No FMI 2.0 element name survives.
+        for d in [&p, &a] {
+            assert!(d.variables.iter().all(|v| !v.name.contains('[')));
+        }
+    }
+}

@@ -1,0 +1,1010 @@
+//! One FMI 3.0 Co-Simulation instance: the calling sequence, argument checks and
+//! value storage around an [`fmi2_export::Model`], the same model the FMI 2.0 layer
+//! drives (same calls, same arithmetic).
+
+use crate::description::{Fmi3Description, Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
+use fmi2_export::logger::{Category, Logger};
+use fmi2_export::state::{checksum, Reader, Writer};
+use fmi2_export::{Failure, Model, ModelError, Values, VarType};
+
+/// The states of the FMI 3.0 Co-Simulation state machine (FMI 3.0, 4.3) this FMU
+/// reaches, as bits so that each function's allowed states are one mask. The FMU
+/// declares `hasEventMode="false"` and no structural parameters: the importer never
+/// enters Event Mode or Configuration Mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub enum FmuState {
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepMode = 4,
+    Terminated = 8,
+    Error = 16,
+    Fatal = 32,
+}
+
+impl FmuState {
+    pub fn name(self) -> &'static str {
+        match self {
+            FmuState::Instantiated => "Instantiated",
+            FmuState::InitializationMode => "Initialization Mode",
+            FmuState::StepMode => "Step Mode",
+            FmuState::Terminated => "Terminated",
+            FmuState::Error => "Error",
+            FmuState::Fatal => "Fatal",
+        }
+    }
+    fn from_bits(b: u32) -> Option<Self> {
+        [
+            FmuState::Instantiated,
+            FmuState::InitializationMode,
+            FmuState::StepMode,
+            FmuState::Terminated,
+            FmuState::Error,
+            FmuState::Fatal,
+        ]
+        .into_iter()
+        .find(|s| *s as u32 == b)
+    }
+}
+
+/// Allowed states per function (FMI 3.0, the state machine of section 4.3 without
+/// the modes this FMU does not declare).
+pub mod mask {
+    use super::FmuState::*;
+    const fn m(states: &[super::FmuState]) -> u32 {
+        let mut bits = 0;
+        let mut i = 0;
+        while i < states.len() {
+            bits |= states[i] as u32;
+            i += 1;
+        }
+        bits
+    }
+    pub const SET_DEBUG_LOGGING: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepMode,
+        Terminated,
+        Error,
+    ]);
+    pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
+    pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
+    pub const TERMINATE: u32 = m(&[StepMode]);
+    pub const RESET: u32 = SET_DEBUG_LOGGING;
+    pub const GET: u32 = m(&[InitializationMode, StepMode, Terminated, Error]);
+    pub const SET: u32 = m(&[Instantiated, InitializationMode, StepMode]);
+    pub const FMU_STATE: u32 = SET_DEBUG_LOGGING;
+    pub const DO_STEP: u32 = m(&[StepMode]);
+    pub const ENTER_STEP_MODE: u32 = 0;
+    /// Functions of modes this FMU does not have (Event, Configuration, Model
+    /// Exchange's continuous time, Scheduled Execution): never allowed.
+    pub const NEVER: u32 = 0;
+    pub const DERIVATIVES: u32 = GET;
+}
+
+/// Outcome of a call, mapped to fmi3Status by the C layer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4933_494e_5354; // "FMI3INST"
+pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4933_5354_4154; // "FMI3STAT"
+
+/// The serialized state: magic, format version, total size, instantiation token,
+/// payload, FNV-1a checksum; the layout of the FMI 2.0 layer's states.
+pub const STATE_MAGIC: &[u8; 8] = b"FMI3STAT";
+pub const STATE_FORMAT_VERSION: u32 = 1;
+
+/// Everything that makes up the state of an instance, for FMU state get/set.
+/// `repr(C)` with `magic` and `token` first, the same offsets for every model, so
+/// that another FMU's state is recognized as foreign before it is read.
+#[derive(Clone)]
+#[repr(C)]
+pub(crate) struct Snapshot<M> {
+    pub magic: u64,
+    pub token: &'static str,
+    state: FmuState,
+    values: Values,
+    model: M,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    outputs_current: bool,
+    discarded: bool,
+}
+
+/// The first two fields of every [`Snapshot`].
+#[repr(C)]
+pub(crate) struct SnapshotHeader {
+    pub magic: u64,
+    pub token: &'static str,
+}
+
+#[repr(C)]
+pub struct Instance<M: Model> {
+    pub(crate) magic: u64,
+    /// The model type, checked with the magic (another FMU's instance pointer is refused).
+    pub(crate) model_type: std::any::TypeId,
+    pub(crate) description: &'static Fmi3Description,
+    pub(crate) logger: Logger,
+    pub(crate) state: FmuState,
+    values: Values,
+    model: M,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    /// Whether the computed values belong to the current inputs and time.
+    outputs_current: bool,
+    /// Set when a step (or a computation) was discarded: the model cannot go on from
+    /// this point, fmi3DoStep answered terminateSimulation = true.
+    discarded: bool,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(description: &'static Fmi3Description, logger: Logger) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            model_type: std::any::TypeId::of::<M>(),
+            description,
+            logger,
+            state: FmuState::Instantiated,
+            values: description.base.start_values.clone(),
+            model: M::new(),
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            outputs_current: false,
+            discarded: false,
+        }
+    }
+
+    pub fn state(&self) -> FmuState {
+        self.state
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn logger(&self) -> &Logger {
+        &self.logger
+    }
+    pub fn logger_mut(&mut self) -> &mut Logger {
+        &mut self.logger
+    }
+
+    /// Logs `message` as an error, enters the error state, returns Error.
+    #[cold]
+    pub fn fail(&mut self, function: &str, message: &str) -> Status {
+        self.logger
+            .log(Category::StatusError, &format!("{function}: {message}"));
+        if self.state != FmuState::Fatal {
+            self.state = FmuState::Error;
+        }
+        Status::Error
+    }
+
+    /// Checks that `function` may be called in the current state.
+    #[inline]
+    pub fn allowed(&mut self, function: &str, mask: u32) -> Result<(), Status> {
+        if self.state as u32 & mask != 0 {
+            self.logger.log(Category::Calls, function);
+            Ok(())
+        } else {
+            Err(self.not_allowed(function))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_allowed(&mut self, function: &str) -> Status {
+        let state = self.state.name();
+        self.fail(
+            function,
+            &format!(
+                "not allowed in state '{state}' (see the FMI 3.0 Co-Simulation state machine)"
+            ),
+        )
+    }
+
+    fn model_failure(&mut self, function: &str, e: ModelError) -> Status {
+        match e.failure {
+            Failure::Discard => {
+                self.logger.log(
+                    Category::StatusDiscard,
+                    &format!("{function}: {}", e.message),
+                );
+                Status::Discard
+            }
+            Failure::Error => self.fail(function, &e.message),
+        }
+    }
+
+    /// fmi3EnterInitializationMode carries FMI 2.0's fmi2SetupExperiment arguments.
+    pub fn enter_initialization_mode(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
+        const F: &str = "fmi3EnterInitializationMode";
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return self.fail(
+                    F,
+                    &format!("tolerance {tol} is not a positive finite number"),
+                );
+            }
+        }
+        if !start_time.is_finite() {
+            return self.fail(F, &format!("startTime {start_time} is not finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return self.fail(
+                    F,
+                    &format!(
+                        "stopTime {stop} is not a finite time at or after startTime {start_time}"
+                    ),
+                );
+            }
+        }
+        self.start_time = start_time;
+        self.time = start_time;
+        self.stop_time = stop_time;
+        self.state = FmuState::InitializationMode;
+        self.outputs_current = false;
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        const F: &str = "fmi3ExitInitializationMode";
+        if let Err(e) = self
+            .model
+            .initialize(self.start_time, &self.values, &self.logger)
+        {
+            return self.fail(F, &e.message);
+        }
+        if let Err(e) = self
+            .model
+            .calculate_outputs(self.time, &mut self.values, &self.logger)
+        {
+            return self.fail(F, &e.message);
+        }
+        self.outputs_current = true;
+        self.state = FmuState::StepMode;
+        Status::Ok
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.state = FmuState::Terminated;
+        Status::Ok
+    }
+
+    pub fn reset(&mut self) -> Status {
+        self.values = self.description.base.start_values.clone();
+        self.model = M::new();
+        self.state = FmuState::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.outputs_current = false;
+        self.discarded = false;
+        Status::Ok
+    }
+
+    /// Brings the computed variables up to date with the inputs where the state
+    /// allows computing; elsewhere the last values stand.
+    fn refresh(&mut self, function: &str) -> Result<(), Status> {
+        if self.outputs_current {
+            return Ok(());
+        }
+        let result = match self.state {
+            FmuState::InitializationMode => self
+                .model
+                .initialize(self.start_time, &self.values, &self.logger)
+                .and_then(|()| {
+                    self.model
+                        .calculate_outputs(self.time, &mut self.values, &self.logger)
+                }),
+            FmuState::StepMode if !self.discarded => {
+                self.model
+                    .calculate_outputs(self.time, &mut self.values, &self.logger)
+            }
+            _ => return Ok(()),
+        };
+        match result {
+            Ok(()) => {
+                self.outputs_current = true;
+                Ok(())
+            }
+            Err(e) => {
+                if e.failure == Failure::Discard && self.state == FmuState::StepMode {
+                    self.discarded = true;
+                }
+                Err(self.model_failure(function, e))
+            }
+        }
+    }
+
+    /// The variable of `vr`, checked to be of type `ty` (a family of get/set calls).
+    #[inline]
+    fn variable(
+        &mut self,
+        function: &str,
+        vr: u32,
+        family: Family,
+    ) -> Result<&'static Fmi3Variable, Status> {
+        match self.description.variable(vr) {
+            Some(v) if family.accepts(v.ty) => Ok(v),
+            other => Err(self.wrong_reference(function, vr, family, other)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn wrong_reference(
+        &mut self,
+        function: &str,
+        vr: u32,
+        family: Family,
+        found: Option<&'static Fmi3Variable>,
+    ) -> Status {
+        let message = match found {
+            Some(v) => format!(
+                "value reference {vr} is {} ({}), not a variable of this function ({})",
+                v.name,
+                type_name(v.ty),
+                family.name()
+            ),
+            None if vr == TIME_VALUE_REFERENCE => {
+                format!("value reference {vr} is the independent variable time (Float64, get only)")
+            }
+            None => format!("no variable has value reference {vr}"),
+        };
+        self.fail(function, &message)
+    }
+
+    /// Checks every value reference and the number of values; refreshes the outputs
+    /// if one of them is computed. Returns the number of values.
+    fn prepare_get(
+        &mut self,
+        function: &str,
+        family: Family,
+        vrs: &[u32],
+        n_values: usize,
+    ) -> Result<(), Status> {
+        let mut computed = false;
+        let mut total = 0usize;
+        for &vr in vrs {
+            if family == Family::Float64 && vr == TIME_VALUE_REFERENCE {
+                total += 1;
+                continue;
+            }
+            let v = self.variable(function, vr, family)?;
+            computed |= v.computed;
+            total += v.len();
+        }
+        if total != n_values {
+            return Err(self.wrong_count(function, vrs.len(), total, n_values));
+        }
+        if computed {
+            self.refresh(function)?;
+        }
+        Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn wrong_count(&mut self, function: &str, nvr: usize, total: usize, n_values: usize) -> Status {
+        self.fail(
+            function,
+            &format!(
+                "nValues = {n_values}, but the {nvr} value references hold {total} values (arrays count all their elements)"
+            ),
+        )
+    }
+
+    pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        if let Err(s) = self.prepare_get("fmi3GetFloat64", Family::Float64, vrs, out.len()) {
+            return s;
+        }
+        let mut k = 0;
+        for &vr in vrs {
+            if vr == TIME_VALUE_REFERENCE {
+                out[k] = self.time;
+                k += 1;
+                continue;
+            }
+            let v = self.description.variable(vr).expect("checked");
+            for &e in &v.elements {
+                out[k] = self.values.reals[e as usize];
+                k += 1;
+            }
+        }
+        Status::Ok
+    }
+
+    /// Int32 (FMI 2.0 Integers) and Int64 (enumerations) share the integer store.
+    pub fn get_integers<T: From<i32>>(
+        &mut self,
+        function: &str,
+        family: Family,
+        vrs: &[u32],
+        out: &mut [T],
+    ) -> Status {
+        if let Err(s) = self.prepare_get(function, family, vrs, out.len()) {
+            return s;
+        }
+        let mut k = 0;
+        for &vr in vrs {
+            let v = self.description.variable(vr).expect("checked");
+            for &e in &v.elements {
+                out[k] = T::from(self.values.integers[e as usize]);
+                k += 1;
+            }
+        }
+        Status::Ok
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [u8]) -> Status {
+        if let Err(s) = self.prepare_get("fmi3GetBoolean", Family::Boolean, vrs, out.len()) {
+            return s;
+        }
+        let mut k = 0;
+        for &vr in vrs {
+            let v = self.description.variable(vr).expect("checked");
+            for &e in &v.elements {
+                out[k] = self.values.booleans[e as usize] as u8;
+                k += 1;
+            }
+        }
+        Status::Ok
+    }
+
+    /// Checks that the variable may be set now.
+    #[inline]
+    fn check_settable(&mut self, function: &str, v: &'static Fmi3Variable) -> Result<(), Status> {
+        let ok = match self.state {
+            FmuState::Instantiated | FmuState::InitializationMode => v.settable_before_init,
+            FmuState::StepMode => v.settable_after_init,
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(self.not_settable(function, v))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_settable(&mut self, function: &str, v: &Fmi3Variable) -> Status {
+        let s = self.description.source(v);
+        let state = self.state.name();
+        self.fail(
+            function,
+            &format!(
+                "{} ({:?} {:?}) cannot be set in state '{state}'",
+                v.name, s.causality, s.variability
+            ),
+        )
+    }
+
+    /// Checks the references, settability and count of a set; `check` then sees each
+    /// value with its variable and element index (1-based) before anything is stored.
+    fn prepare_set<T: Copy>(
+        &mut self,
+        function: &str,
+        family: Family,
+        vrs: &[u32],
+        values: &[T],
+        mut check: impl FnMut(&mut Self, &'static Fmi3Variable, usize, T) -> Result<(), Status>,
+    ) -> Result<(), Status> {
+        let mut total = 0usize;
+        for &vr in vrs {
+            let v = self.variable(function, vr, family)?;
+            self.check_settable(function, v)?;
+            total += v.len();
+        }
+        if total != values.len() {
+            return Err(self.wrong_count(function, vrs.len(), total, values.len()));
+        }
+        let mut k = 0;
+        for &vr in vrs {
+            let v = self.description.variable(vr).expect("checked");
+            for i in 0..v.len() {
+                check(self, v, i + 1, values[k])?;
+                k += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// The name of element `i` of `v` as a user writes it (`q[2]`, or the scalar's name).
+    fn element_name(v: &Fmi3Variable, i: usize) -> String {
+        match v.dimension {
+            Some(_) => format!("{}[{i}]", v.name),
+            None => v.name.clone(),
+        }
+    }
+
+    /// All values are checked before any is stored, so a refused call changes nothing.
+    pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        const F: &str = "fmi3SetFloat64";
+        let checked = self.prepare_set(F, Family::Float64, vrs, values, |inst, v, i, x| {
+            if x.is_finite() && x >= v.min && x <= v.max {
+                Ok(())
+            } else {
+                Err(inst.refuse_real(F, v, i, x))
+            }
+        });
+        if let Err(s) = checked {
+            return s;
+        }
+        let mut k = 0;
+        for &vr in vrs {
+            let v = self.description.variable(vr).expect("checked");
+            for &e in &v.elements {
+                self.values.reals[e as usize] = values[k];
+                k += 1;
+            }
+        }
+        if !vrs.is_empty() {
+            self.outputs_current = false;
+        }
+        Status::Ok
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse_real(&mut self, function: &str, v: &Fmi3Variable, i: usize, x: f64) -> Status {
+        let name = Self::element_name(v, i);
+        if !x.is_finite() {
+            return self.fail(function, &format!("{name} = {x} is not a finite number"));
+        }
+        self.fail(
+            function,
+            &format!(
+                "{name} = {x} is outside its declared range [{}, {}]",
+                v.min, v.max
+            ),
+        )
+    }
+
+    /// Int32 and Int64 (enumerations, whose values must be items of their type).
+    pub fn set_integers<T: Copy + Into<i64>>(
+        &mut self,
+        function: &str,
+        family: Family,
+        vrs: &[u32],
+        values: &[T],
+    ) -> Status {
+        let description = self.description;
+        let checked = self.prepare_set(function, family, vrs, values, |inst, v, i, x| {
+            let x: i64 = x.into();
+            let fits = match v.ty {
+                Fmi3Type::Enumeration(t) => {
+                    let e = description
+                        .base
+                        .enumeration(t)
+                        .expect("enumeration types are checked when the description is built");
+                    i32::try_from(x).is_ok_and(|x| e.contains(x))
+                }
+                _ => i32::try_from(x).is_ok(),
+            };
+            if fits {
+                Ok(())
+            } else {
+                Err(inst.refuse_integer(function, v, i, x))
+            }
+        });
+        if let Err(s) = checked {
+            return s;
+        }
+        let mut k = 0;
+        for &vr in vrs {
+            let v = self.description.variable(vr).expect("checked");
+            for &e in &v.elements {
+                let x: i64 = values[k].into();
+                self.values.integers[e as usize] = x as i32;
+                k += 1;
+            }
+        }
+        if !vrs.is_empty() {
+            self.outputs_current = false;
+        }
+        Status::Ok
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse_integer(&mut self, function: &str, v: &Fmi3Variable, i: usize, x: i64) -> Status {
+        let name = Self::element_name(v, i);
+        let message = match v.ty {
+            Fmi3Type::Enumeration(t) => {
+                let items: Vec<String> = self
+                    .description
+                    .base
+                    .enumeration(t)
+                    .map(|e| {
+                        e.items
+                            .iter()
+                            .enumerate()
+                            .map(|(i, (n, _))| format!("{}={n}", i + 1))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                format!("{name} = {x} is not an item of {t} ({})", items.join(", "))
+            }
+            _ => format!("{name} = {x} does not fit a 32-bit integer"),
+        };
+        self.fail(function, &message)
+    }
+
+    /// Any non-zero byte is true, as in C.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[u8]) -> Status {
+        const F: &str = "fmi3SetBoolean";
+        if let Err(s) = self.prepare_set(F, Family::Boolean, vrs, values, |_, _, _, _| Ok(())) {
+            return s;
+        }
+        let mut k = 0;
+        for &vr in vrs {
+            let v = self.description.variable(vr).expect("checked");
+            for &e in &v.elements {
+                self.values.booleans[e as usize] = values[k] != 0;
+                k += 1;
+            }
+        }
+        if !vrs.is_empty() {
+            self.outputs_current = false;
+        }
+        Status::Ok
+    }
+
+    /// A call of a type family no variable has: only the empty call succeeds.
+    pub fn no_variables(&mut self, function: &str, vrs: &[u32], family: Family) -> Status {
+        match vrs.first() {
+            None => Status::Ok,
+            Some(&vr) => match self.variable(function, vr, family) {
+                Ok(_) => unreachable!("no variable is of this family"),
+                Err(s) => s,
+            },
+        }
+    }
+
+    /// fmi3DoStep: returns the status and (terminateSimulation, lastSuccessfulTime).
+    pub fn do_step(&mut self, point: f64, step: f64) -> (Status, bool, f64) {
+        const F: &str = "fmi3DoStep";
+        if self.discarded {
+            let s = self.fail(
+                F,
+                &format!(
+                    "the step from t = {} s was discarded (terminateSimulation); restore an FMU state, reset or terminate",
+                    self.time
+                ),
+            );
+            return (s, true, self.time);
+        }
+        if !point.is_finite() {
+            let s = self.fail(
+                F,
+                &format!("currentCommunicationPoint {point} is not finite"),
+            );
+            return (s, false, self.time);
+        }
+        if !(step.is_finite() && step > 0.0) {
+            let s = self.fail(
+                F,
+                &format!("communicationStepSize {step} is not a positive finite number"),
+            );
+            return (s, false, self.time);
+        }
+        // The FMI 2.0 layer's tolerance: masters that accumulate t += h drift by ulps.
+        let tolerance = 1e-9 * self.time.abs().max(step).max(1.0);
+        if (point - self.time).abs() > tolerance {
+            let s = self.fail(
+                F,
+                &format!(
+                    "currentCommunicationPoint {point} does not match the FMU's time {}",
+                    self.time
+                ),
+            );
+            return (s, false, self.time);
+        }
+        if let Some(stop) = self.stop_time {
+            if point + step > stop + tolerance {
+                let s = self.fail(
+                    F,
+                    &format!("the step to {} goes past stopTime {stop}", point + step),
+                );
+                return (s, false, self.time);
+            }
+        }
+        if M::STEP_USES_OUTPUTS {
+            if let Err(s) = self.refresh(F) {
+                return (s, self.discarded, self.time);
+            }
+        }
+        match self.model.do_step(point, step, &self.values, &self.logger) {
+            Ok(()) => {
+                self.time = point + step;
+                self.outputs_current = false;
+                (Status::Ok, false, self.time)
+            }
+            Err(e) => {
+                let discard = e.failure == Failure::Discard;
+                if discard {
+                    self.discarded = true;
+                }
+                (self.model_failure(F, e), discard, self.time)
+            }
+        }
+    }
+
+    pub(crate) fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            token: &self.description.instantiation_token,
+            state: self.state,
+            values: self.values.clone(),
+            model: self.model.clone(),
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            outputs_current: self.outputs_current,
+            discarded: self.discarded,
+        }
+    }
+
+    pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
+        self.state = s.state;
+        self.values.clone_from(&s.values);
+        self.model = s.model.clone();
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.outputs_current = s.outputs_current;
+        self.discarded = s.discarded;
+    }
+
+    pub(crate) fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
+        let mut payload = Vec::with_capacity(1024);
+        {
+            let mut w = Writer(&mut payload);
+            w.u32(s.state as u32);
+            w.f64(s.time);
+            w.f64(s.start_time);
+            w.bool(s.stop_time.is_some());
+            w.f64(s.stop_time.unwrap_or(0.0));
+            w.bool(s.outputs_current);
+            w.bool(s.discarded);
+            w.u64(s.values.reals.len() as u64);
+            w.f64s(&s.values.reals);
+            w.u64(s.values.integers.len() as u64);
+            for x in &s.values.integers {
+                w.i32(*x);
+            }
+            w.u64(s.values.booleans.len() as u64);
+            for x in &s.values.booleans {
+                w.bool(*x);
+            }
+            let mut model = Vec::new();
+            s.model.save_state(&mut model);
+            w.bytes(&model);
+        }
+        let token = self.description.instantiation_token.as_bytes();
+        let total = STATE_MAGIC.len() + 4 + 8 + 8 + token.len() + payload.len() + 8;
+        let mut out = Vec::with_capacity(total);
+        out.extend_from_slice(STATE_MAGIC);
+        let mut w = Writer(&mut out);
+        w.u32(STATE_FORMAT_VERSION);
+        w.u64(total as u64);
+        w.bytes(token);
+        out.extend_from_slice(&payload);
+        let sum = checksum(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
+        debug_assert_eq!(out.len(), total);
+        out
+    }
+
+    /// Parses and checks serialized bytes as the FMI 2.0 layer does: header, token,
+    /// sizes, every input and parameter as a set would check it, the model's own
+    /// state, then the checksum.
+    pub(crate) fn deserialize(&self, data: &[u8]) -> Result<Snapshot<M>, String> {
+        if data.len() < STATE_MAGIC.len() || &data[..STATE_MAGIC.len()] != STATE_MAGIC {
+            return Err("not an FMI 3.0 FMU state of this exporter (bad magic bytes)".into());
+        }
+        let mut r = Reader::new(&data[STATE_MAGIC.len()..]);
+        let version = r.u32()?;
+        if version != STATE_FORMAT_VERSION {
+            return Err(format!(
+                "state format version {version}, this FMU reads version {STATE_FORMAT_VERSION}"
+            ));
+        }
+        let total = r.u64()?;
+        if total != data.len() as u64 {
+            return Err(format!(
+                "state header says {total} bytes, {} were given",
+                data.len()
+            ));
+        }
+        let header = STATE_MAGIC.len() + 4 + 8;
+        if data.len() < header + 8 {
+            return Err(format!("truncated: {} bytes hold no checksum", data.len()));
+        }
+        let (body, sum) = data.split_at(data.len() - 8);
+        let mut r = Reader::new(&body[header..]);
+        let token = r.bytes()?;
+        if token != self.description.instantiation_token.as_bytes() {
+            return Err(format!(
+                "state belongs to the FMU with instantiation token {}, not {}",
+                String::from_utf8_lossy(token),
+                self.description.instantiation_token
+            ));
+        }
+        let state = r.u32()?;
+        let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {state}"))?;
+        if state == FmuState::Fatal {
+            return Err("no FMU state is ever taken in state 'Fatal'".into());
+        }
+        let time = r.f64()?;
+        let start_time = r.f64()?;
+        let has_stop = r.bool()?;
+        let stop = r.f64()?;
+        let outputs_current = r.bool()?;
+        let discarded = r.bool()?;
+        let start = &self.description.base.start_values;
+        let mut values = start.clone();
+        let n = r.u64()?;
+        if n != start.reals.len() as u64 {
+            return Err(format!(
+                "state has {n} Float64 values, this FMU {}",
+                start.reals.len()
+            ));
+        }
+        r.f64_into(&mut values.reals)?;
+        let n = r.u64()?;
+        if n != start.integers.len() as u64 {
+            return Err(format!(
+                "state has {n} integer values, this FMU {}",
+                start.integers.len()
+            ));
+        }
+        for x in values.integers.iter_mut() {
+            *x = r.i32()?;
+        }
+        let n = r.u64()?;
+        if n != start.booleans.len() as u64 {
+            return Err(format!(
+                "state has {n} Boolean values, this FMU {}",
+                start.booleans.len()
+            ));
+        }
+        for x in values.booleans.iter_mut() {
+            *x = r.bool()?;
+        }
+        let model_bytes = r.bytes()?;
+        r.finish()?;
+        let base = &self.description.base;
+        for v in &base.definition.variables {
+            let vr = v.value_reference as usize;
+            if v.is_computed() {
+                if matches!(v.ty, VarType::Real { .. }) && !values.reals[vr].is_finite() {
+                    return Err(format!(
+                        "{} = {} is not a valid value",
+                        v.name, values.reals[vr]
+                    ));
+                }
+                continue;
+            }
+            match v.ty {
+                VarType::Real { min, max, .. } => {
+                    let x = values.reals[vr];
+                    if !x.is_finite() || min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                        return Err(format!("{} = {x} is not a valid value", v.name));
+                    }
+                }
+                VarType::Enumeration(t) => {
+                    let x = values.integers[vr];
+                    if !base.enumeration(t).is_some_and(|e| e.contains(x)) {
+                        return Err(format!("{} = {x} is not an item of {t}", v.name));
+                    }
+                }
+                VarType::Integer | VarType::Boolean => {}
+            }
+        }
+        let mut model = M::new();
+        if !matches!(state, FmuState::Instantiated | FmuState::InitializationMode) {
+            model
+                .initialize(start_time, &values, &Logger::silent())
+                .map_err(|e| format!("its parameters are refused: {}", e.message))?;
+        }
+        let mut mr = Reader::new(model_bytes);
+        model.load_state(&mut mr)?;
+        mr.finish()?;
+        if !(time.is_finite() && start_time.is_finite() && (!has_stop || stop.is_finite())) {
+            return Err("state holds a non-finite time".into());
+        }
+        let expected = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
+        if checksum(body) != expected {
+            return Err(
+                "checksum mismatch: the bytes were altered after they were serialized".into(),
+            );
+        }
+        Ok(Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            token: &self.description.instantiation_token,
+            state,
+            values,
+            model,
+            time,
+            start_time,
+            stop_time: has_stop.then_some(stop),
+            outputs_current,
+            discarded,
+        })
+    }
+}
+
+/// The get/set function families of FMI 3.0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    Float32,
+    Float64,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    Int32,
+    UInt32,
+    /// fmi3GetInt64/fmi3SetInt64: Int64 variables and enumerations.
+    Int64,
+    UInt64,
+    Boolean,
+    String,
+    Binary,
+    Clock,
+}
+
+impl Family {
+    fn accepts(self, ty: Fmi3Type) -> bool {
+        matches!(
+            (self, ty),
+            (Family::Float64, Fmi3Type::Float64)
+                | (Family::Int32, Fmi3Type::Int32)
+                | (Family::Int64, Fmi3Type::Enumeration(_))
+                | (Family::Boolean, Fmi3Type::Boolean)
+        )
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Family::Float32 => "Float32",
+            Family::Float64 => "Float64",
+            Family::Int8 => "Int8",
+            Family::UInt8 => "UInt8",
+            Family::Int16 => "Int16",
+            Family::UInt16 => "UInt16",
+            Family::Int32 => "Int32",
+            Family::UInt32 => "UInt32",
+            Family::Int64 => "Int64 and Enumeration",
+            Family::UInt64 => "UInt64",
+            Family::Boolean => "Boolean",
+            Family::String => "String",
+            Family::Binary => "Binary",
+            Family::Clock => "Clock",
+        }
+    }
+}
+
+fn type_name(ty: Fmi3Type) -> &'static str {
+    match ty {
+        Fmi3Type::Float64 => "Float64",
+        Fmi3Type::Int32 => "Int32",
+        Fmi3Type::Boolean => "Boolean",
+        Fmi3Type::Enumeration(_) => "Enumeration, read and written with fmi3GetInt64/fmi3SetInt64",
+    }
+}

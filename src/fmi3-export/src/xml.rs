@@ -1,0 +1,248 @@
+//! modelDescription.xml of FMI 3.0, written from the same model definition as the
+//! FMI 2.0 one.
+
+use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
+use fmi2_export::logger::Category;
+use fmi2_export::xml::{escape, real_text};
+use fmi2_export::{Causality, Initial, Start, VarType, Variability};
+use std::fmt::Write;
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// The log category descriptions, in FMI 3.0's status names.
+pub fn category_description(c: Category) -> String {
+    c.description().replace("fmi2", "fmi3")
+}
+
+fn start_text(s: Start) -> String {
+    match s {
+        Start::Real(x) => real_text(x),
+        Start::Integer(x) => x.to_string(),
+        Start::Boolean(x) => x.to_string(),
+    }
+}
+
+/// Writes the FMI 3.0 modelDescription.xml.
+pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&str>) -> String {
+    let def = d.definition();
+    let mut x = String::with_capacity(64 * 1024);
+    let w = &mut x;
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = write!(
+        w,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{}" description="{}" author="{}" version="{}" copyright="{}" license="{}" generationTool="fmi3-export {}""#,
+        escape(def.model_name),
+        escape(token),
+        escape(def.description),
+        escape(def.author),
+        escape(def.version),
+        escape(def.copyright),
+        escape(def.license),
+        env!("CARGO_PKG_VERSION"),
+    );
+    if let Some(t) = date_time {
+        let _ = write!(w, r#" generationDateAndTime="{}""#, escape(t));
+    }
+    let _ = writeln!(w, r#" variableNamingConvention="structured">"#);
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
+        escape(def.model_identifier)
+    );
+
+    if !def.units.is_empty() {
+        let _ = writeln!(w, "  <UnitDefinitions>");
+        for u in &def.units {
+            let _ = writeln!(w, r#"    <Unit name="{}">"#, escape(u.name));
+            let mut base = String::new();
+            for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
+                if e != 0 {
+                    let _ = write!(base, r#" {name}="{e}""#);
+                }
+            }
+            let _ = writeln!(w, "      <BaseUnit{base}/>");
+            for (name, factor) in &u.display {
+                let _ = writeln!(
+                    w,
+                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
+                    escape(name),
+                    real_text(*factor)
+                );
+            }
+            let _ = writeln!(w, "    </Unit>");
+        }
+        let _ = writeln!(w, "  </UnitDefinitions>");
+    }
+
+    if !def.enumerations.is_empty() {
+        let _ = writeln!(w, "  <TypeDefinitions>");
+        for e in &def.enumerations {
+            let _ = writeln!(
+                w,
+                r#"    <EnumerationType name="{}" description="{}">"#,
+                escape(e.name),
+                escape(e.description)
+            );
+            for (i, (name, desc)) in e.items.iter().enumerate() {
+                let _ = writeln!(
+                    w,
+                    r#"      <Item name="{}" value="{}" description="{}"/>"#,
+                    escape(name),
+                    i + 1,
+                    escape(desc)
+                );
+            }
+            let _ = writeln!(w, "    </EnumerationType>");
+        }
+        let _ = writeln!(w, "  </TypeDefinitions>");
+    }
+
+    let _ = writeln!(w, "  <LogCategories>");
+    for c in Category::ALL {
+        let _ = writeln!(
+            w,
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name(),
+            escape(&category_description(c))
+        );
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+
+    if let Some((start, stop, step)) = def.default_experiment {
+        let _ = writeln!(
+            w,
+            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+            real_text(start),
+            real_text(stop),
+            real_text(step)
+        );
+    }
+
+    let _ = writeln!(w, "  <ModelVariables>");
+    let _ = writeln!(
+        w,
+        r#"    <Float64 name="time" valueReference="{TIME_VALUE_REFERENCE}" causality="independent" variability="continuous" unit="s" description="simulation time"/>"#
+    );
+    for v in &d.variables {
+        let s = d.source(v);
+        let element = match v.ty {
+            Fmi3Type::Float64 => "Float64",
+            Fmi3Type::Int32 => "Int32",
+            Fmi3Type::Boolean => "Boolean",
+            Fmi3Type::Enumeration(_) => "Enumeration",
+        };
+        let _ = write!(
+            w,
+            r#"    <{element} name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+            escape(&v.name),
+            v.value_reference,
+            escape(&v.description),
+            causality(s.causality),
+            variability(s.variability)
+        );
+        if let Some(i) = s.initial {
+            let _ = write!(w, r#" initial="{}""#, initial(i));
+        }
+        match &s.ty {
+            VarType::Real {
+                unit,
+                display_unit,
+                min,
+                max,
+            } => {
+                if let Some(u) = unit {
+                    let _ = write!(w, r#" unit="{}""#, escape(u));
+                }
+                if let Some(u) = display_unit {
+                    let _ = write!(w, r#" displayUnit="{}""#, escape(u));
+                }
+                if let Some(m) = min {
+                    let _ = write!(w, r#" min="{}""#, real_text(*m));
+                }
+                if let Some(m) = max {
+                    let _ = write!(w, r#" max="{}""#, real_text(*m));
+                }
+            }
+            VarType::Enumeration(t) => {
+                let _ = write!(w, r#" declaredType="{}""#, escape(t));
+            }
+            VarType::Integer | VarType::Boolean => {}
+        }
+        let starts = d.starts(v);
+        if !starts.is_empty() {
+            let list: Vec<String> = starts.into_iter().map(start_text).collect();
+            let _ = write!(w, r#" start="{}""#, list.join(" "));
+        }
+        match v.dimension {
+            Some(n) => {
+                let _ = writeln!(w, ">");
+                let _ = writeln!(w, r#"      <Dimension start="{n}"/>"#);
+                let _ = writeln!(w, "    </{element}>");
+            }
+            None => {
+                let _ = writeln!(w, "/>");
+            }
+        }
+    }
+    let _ = writeln!(w, "  </ModelVariables>");
+
+    let _ = writeln!(w, "  <ModelStructure>");
+    let dependencies = |deps: &Option<Vec<u32>>| match deps {
+        Some(list) => {
+            let refs: Vec<String> = list.iter().map(u32::to_string).collect();
+            let kinds = vec!["dependent"; list.len()].join(" ");
+            format!(
+                r#" dependencies="{}" dependenciesKind="{kinds}""#,
+                refs.join(" ")
+            )
+        }
+        None => String::new(),
+    };
+    for v in d.outputs() {
+        let _ = writeln!(
+            w,
+            r#"    <Output valueReference="{}"{}/>"#,
+            v.value_reference,
+            dependencies(&v.dependencies)
+        );
+    }
+    // Initial unknowns: their dependencies are left undeclared, which means "depends
+    // on all knowns" and is always correct.
+    for v in d.initial_unknowns() {
+        let _ = writeln!(
+            w,
+            r#"    <InitialUnknown valueReference="{}"/>"#,
+            v.value_reference
+        );
+    }
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}
