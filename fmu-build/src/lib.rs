@@ -4,12 +4,14 @@
 
 pub mod adversary;
 pub mod closed_loop;
+pub mod closed_loop3;
 pub mod docs;
 pub mod fixtures;
 pub mod fmi3;
 pub mod fuzzing;
 pub mod inprocess;
 pub mod master;
+pub mod master3;
 pub mod reference;
 pub mod ssp;
 pub mod study;

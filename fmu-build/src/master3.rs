@@ -1,0 +1,918 @@
+//! A small FMI 3.0 Co-Simulation master: unzips a `.fmu`, reads the variables of its
+//! modelDescription.xml, dlopens its binary and calls it through the C ABI. The FMI
+//! 3.0 tests and benchmarks use it; all host-side unsafe code of FMI 3.0 is here.
+//!
+//! It reads the model descriptions this project writes (one variable per line), not
+//! arbitrary ones: an importer test of foreign FMUs would need a real XML parser.
+
+use std::collections::HashMap;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+type Inst = *mut c_void;
+type Vr = u32;
+type Status = c_int;
+type LogCallback = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+/// fmi3Status values.
+pub const OK: Status = 0;
+pub const WARNING: Status = 1;
+pub const DISCARD: Status = 2;
+pub const ERROR: Status = 3;
+
+/// The C functions of an FMI 3.0 Co-Simulation binary that this master calls.
+#[allow(non_snake_case)]
+pub struct Functions {
+    pub fmi3GetVersion: unsafe extern "C" fn() -> *const c_char,
+    pub fmi3SetDebugLogging:
+        unsafe extern "C" fn(Inst, bool, usize, *const *const c_char) -> Status,
+    pub fmi3InstantiateCoSimulation: unsafe extern "C" fn(
+        *const c_char,
+        *const c_char,
+        *const c_char,
+        bool,
+        bool,
+        bool,
+        bool,
+        *const Vr,
+        usize,
+        *mut c_void,
+        Option<LogCallback>,
+        *const c_void,
+    ) -> Inst,
+    pub fmi3InstantiateModelExchange: unsafe extern "C" fn(
+        *const c_char,
+        *const c_char,
+        *const c_char,
+        bool,
+        bool,
+        *mut c_void,
+        Option<LogCallback>,
+    ) -> Inst,
+    pub fmi3FreeInstance: unsafe extern "C" fn(Inst),
+    pub fmi3EnterInitializationMode:
+        unsafe extern "C" fn(Inst, bool, f64, f64, bool, f64) -> Status,
+    pub fmi3ExitInitializationMode: unsafe extern "C" fn(Inst) -> Status,
+    pub fmi3EnterEventMode: unsafe extern "C" fn(Inst) -> Status,
+    pub fmi3Terminate: unsafe extern "C" fn(Inst) -> Status,
+    pub fmi3Reset: unsafe extern "C" fn(Inst) -> Status,
+    pub fmi3GetFloat64: unsafe extern "C" fn(Inst, *const Vr, usize, *mut f64, usize) -> Status,
+    pub fmi3SetFloat64: unsafe extern "C" fn(Inst, *const Vr, usize, *const f64, usize) -> Status,
+    pub fmi3GetInt32: unsafe extern "C" fn(Inst, *const Vr, usize, *mut i32, usize) -> Status,
+    pub fmi3GetInt64: unsafe extern "C" fn(Inst, *const Vr, usize, *mut i64, usize) -> Status,
+    pub fmi3SetInt64: unsafe extern "C" fn(Inst, *const Vr, usize, *const i64, usize) -> Status,
+    pub fmi3GetBoolean: unsafe extern "C" fn(Inst, *const Vr, usize, *mut u8, usize) -> Status,
+    pub fmi3SetBoolean: unsafe extern "C" fn(Inst, *const Vr, usize, *const u8, usize) -> Status,
+    pub fmi3GetFloat32: unsafe extern "C" fn(Inst, *const Vr, usize, *mut f32, usize) -> Status,
+    pub fmi3GetFMUState: unsafe extern "C" fn(Inst, *mut *mut c_void) -> Status,
+    pub fmi3SetFMUState: unsafe extern "C" fn(Inst, *mut c_void) -> Status,
+    pub fmi3FreeFMUState: unsafe extern "C" fn(Inst, *mut *mut c_void) -> Status,
+    pub fmi3SerializedFMUStateSize: unsafe extern "C" fn(Inst, *mut c_void, *mut usize) -> Status,
+    pub fmi3SerializeFMUState: unsafe extern "C" fn(Inst, *mut c_void, *mut u8, usize) -> Status,
+    pub fmi3DeserializeFMUState:
+        unsafe extern "C" fn(Inst, *const u8, usize, *mut *mut c_void) -> Status,
+    pub fmi3DoStep: unsafe extern "C" fn(
+        Inst,
+        f64,
+        f64,
+        bool,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut f64,
+    ) -> Status,
+}
+
+/// One variable of the model description.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable3 {
+    pub name: String,
+    pub value_reference: u32,
+    /// `Float64`, `Boolean`, `Enumeration`, ...
+    pub kind: String,
+    pub causality: String,
+    /// Elements (1 for a scalar).
+    pub len: usize,
+    pub declared_type: Option<String>,
+    /// The start attribute, split at spaces.
+    pub start: Vec<String>,
+}
+
+/// What the master reads of modelDescription.xml.
+#[derive(Clone, Debug, Default)]
+pub struct ModelInfo3 {
+    pub model_identifier: String,
+    pub instantiation_token: String,
+    pub variables: Vec<Variable3>,
+    /// Enumeration type -> item name -> value.
+    pub enumerations: HashMap<String, HashMap<String, i64>>,
+}
+
+fn attribute(line: &str, name: &str) -> Option<String> {
+    let key = format!(" {name}=\"");
+    let start = line.find(&key)? + key.len();
+    let end = start + line[start..].find('"')?;
+    Some(
+        line[start..end]
+            .replace("&lt;", "<")
+            .replace("&gt;", ">")
+            .replace("&quot;", "\"")
+            .replace("&apos;", "'")
+            .replace("&amp;", "&"),
+    )
+}
+
+impl ModelInfo3 {
+    pub fn parse(xml: &str) -> Result<Self, String> {
+        let mut info = ModelInfo3::default();
+        let mut enumeration: Option<String> = None;
+        let mut in_variables = false;
+        for line in xml.lines().map(str::trim) {
+            if line.starts_with("<fmiModelDescription") {
+                if attribute(line, "fmiVersion").as_deref() != Some("3.0") {
+                    return Err("not an FMI 3.0 model description".into());
+                }
+                info.instantiation_token =
+                    attribute(line, "instantiationToken").ok_or("no instantiationToken")?;
+            } else if line.starts_with("<CoSimulation") {
+                info.model_identifier =
+                    attribute(line, "modelIdentifier").ok_or("no modelIdentifier")?;
+            } else if line.starts_with("<EnumerationType") {
+                let name = attribute(line, "name").ok_or("EnumerationType without name")?;
+                info.enumerations.insert(name.clone(), HashMap::new());
+                enumeration = Some(name);
+            } else if line.starts_with("<Item") {
+                let t = enumeration.as_ref().ok_or("Item outside EnumerationType")?;
+                let name = attribute(line, "name").ok_or("Item without name")?;
+                let value = attribute(line, "value")
+                    .and_then(|v| v.parse().ok())
+                    .ok_or("Item without value")?;
+                info.enumerations
+                    .get_mut(t)
+                    .expect("inserted")
+                    .insert(name, value);
+            } else if line.starts_with("<ModelVariables") {
+                in_variables = true;
+            } else if line.starts_with("</ModelVariables") {
+                in_variables = false;
+            } else if in_variables && line.starts_with("<Dimension") {
+                let n = attribute(line, "start")
+                    .and_then(|v| v.parse().ok())
+                    .ok_or("Dimension without start")?;
+                info.variables.last_mut().ok_or("Dimension first")?.len = n;
+            } else if in_variables && line.starts_with('<') && !line.starts_with("</") {
+                let kind: String = line[1..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric())
+                    .collect();
+                let name = attribute(line, "name").ok_or("variable without name")?;
+                info.variables.push(Variable3 {
+                    value_reference: attribute(line, "valueReference")
+                        .and_then(|v| v.parse().ok())
+                        .ok_or_else(|| format!("{name}: no valueReference"))?,
+                    name,
+                    kind,
+                    causality: attribute(line, "causality").unwrap_or_else(|| "local".into()),
+                    len: 1,
+                    declared_type: attribute(line, "declaredType"),
+                    start: attribute(line, "start")
+                        .map(|s| s.split(' ').map(String::from).collect())
+                        .unwrap_or_default(),
+                });
+            }
+        }
+        if info.model_identifier.is_empty() {
+            return Err("no CoSimulation element".into());
+        }
+        Ok(info)
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&Variable3, String> {
+        self.variables
+            .iter()
+            .find(|v| v.name == name)
+            .ok_or_else(|| format!("no variable {name}"))
+    }
+
+    pub fn vr(&self, name: &str) -> Result<u32, String> {
+        Ok(self.variable(name)?.value_reference)
+    }
+}
+
+/// A loaded FMI 3.0 FMU: the extracted archive, its description and its binary.
+pub struct Fmu3 {
+    pub info: ModelInfo3,
+    pub dir: PathBuf,
+    pub functions: Functions,
+}
+
+// SAFETY: the library's function pointers may be called from any thread; instances
+// are not shared between threads by this master.
+unsafe impl Send for Fmu3 {}
+unsafe impl Sync for Fmu3 {}
+
+impl Drop for Fmu3 {
+    fn drop(&mut self) {
+        // The library stays loaded (as in the FMI 2.0 master): states may outlive us.
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+impl Fmu3 {
+    /// Unzips `path` into a fresh temporary folder and loads its x86_64-linux binary.
+    pub fn load(path: &Path) -> Result<Fmu3, String> {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static COUNTER: AtomicUsize = AtomicUsize::new(0);
+        let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut archive =
+            zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+        let dir = std::env::temp_dir().join(format!(
+            "fmu3-{}-{}-{}",
+            path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu"),
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        archive
+            .extract(&dir)
+            .map_err(|e| format!("extracting {}: {e}", path.display()))?;
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
+            .map_err(|e| format!("modelDescription.xml: {e}"))?;
+        let info = ModelInfo3::parse(&xml)?;
+        let binary = dir
+            .join("binaries")
+            .join(crate::fmi3::PLATFORM)
+            .join(format!("{}.so", info.model_identifier));
+        let c_path =
+            CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
+        // SAFETY: loading a shared library runs its initializers; ours have none.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            // SAFETY: dlerror returns null or a C string valid until the next dl call.
+            let err = unsafe { libc::dlerror() };
+            let msg = if err.is_null() {
+                "unknown error".to_string()
+            } else {
+                // SAFETY: non-null, NUL-terminated (above).
+                unsafe { CStr::from_ptr(err) }
+                    .to_string_lossy()
+                    .into_owned()
+            };
+            return Err(format!("dlopen {}: {msg}", binary.display()));
+        }
+        // SAFETY: the handle is a loaded library; each symbol is bound to the type of
+        // its FMI 3.0 declaration (fmi3FunctionTypes.h).
+        let functions = unsafe { Self::bind(handle)? };
+        Ok(Fmu3 {
+            info,
+            dir,
+            functions,
+        })
+    }
+
+    #[allow(clippy::missing_transmute_annotations)]
+    unsafe fn bind(handle: *mut c_void) -> Result<Functions, String> {
+        let sym = |name: &str| -> Result<*mut c_void, String> {
+            let c = CString::new(name).expect("no NUL in names");
+            // SAFETY: handle is a loaded library, c a C string.
+            let p = unsafe { libc::dlsym(handle, c.as_ptr()) };
+            if p.is_null() {
+                Err(format!("the binary does not export {name}"))
+            } else {
+                Ok(p)
+            }
+        };
+        macro_rules! bind {
+            ($($name:ident),* $(,)?) => {
+                // SAFETY: the target type of each transmute is the field's, the
+                // function's type in the FMI 3.0 headers.
+                Functions { $($name: unsafe { std::mem::transmute::<*mut c_void, _>(sym(stringify!($name))?) },)* }
+            };
+        }
+        Ok(bind!(
+            fmi3GetVersion,
+            fmi3SetDebugLogging,
+            fmi3InstantiateCoSimulation,
+            fmi3InstantiateModelExchange,
+            fmi3FreeInstance,
+            fmi3EnterInitializationMode,
+            fmi3ExitInitializationMode,
+            fmi3EnterEventMode,
+            fmi3Terminate,
+            fmi3Reset,
+            fmi3GetFloat64,
+            fmi3SetFloat64,
+            fmi3GetInt32,
+            fmi3GetInt64,
+            fmi3SetInt64,
+            fmi3GetBoolean,
+            fmi3SetBoolean,
+            fmi3GetFloat32,
+            fmi3GetFMUState,
+            fmi3SetFMUState,
+            fmi3FreeFMUState,
+            fmi3SerializedFMUStateSize,
+            fmi3SerializeFMUState,
+            fmi3DeserializeFMUState,
+            fmi3DoStep,
+        ))
+    }
+
+    pub fn version(&self) -> String {
+        // SAFETY: fmi3GetVersion returns a static C string.
+        unsafe { CStr::from_ptr((self.functions.fmi3GetVersion)()) }
+            .to_string_lossy()
+            .into_owned()
+    }
+
+    /// Instantiates for Co-Simulation with the FMU's own token.
+    pub fn instantiate(&self, name: &str) -> Result<Instance3<'_>, String> {
+        let token = self.info.instantiation_token.clone();
+        self.instantiate_with(name, &token, false)
+    }
+
+    /// Instantiates with the given token and eventModeUsed (for tests of refusals).
+    pub fn instantiate_with(
+        &self,
+        name: &str,
+        token: &str,
+        event_mode_used: bool,
+    ) -> Result<Instance3<'_>, String> {
+        let log = Box::new(LogSink3::default());
+        let c_name = CString::new(name).map_err(|e| e.to_string())?;
+        let c_token = CString::new(token).map_err(|e| e.to_string())?;
+        let resources = CString::new(self.dir.join("resources").to_string_lossy().as_bytes())
+            .map_err(|e| e.to_string())?;
+        // SAFETY: all strings are NUL-terminated and outlive the call; the log sink is
+        // boxed and lives as long as the instance (it is dropped after fmi3FreeInstance).
+        let inst = unsafe {
+            (self.functions.fmi3InstantiateCoSimulation)(
+                c_name.as_ptr(),
+                c_token.as_ptr(),
+                resources.as_ptr(),
+                false,
+                false,
+                event_mode_used,
+                false,
+                std::ptr::null(),
+                0,
+                &*log as *const LogSink3 as *mut c_void,
+                Some(log_message),
+                std::ptr::null(),
+            )
+        };
+        if inst.is_null() {
+            return Err(format!(
+                "fmi3InstantiateCoSimulation returned NULL: {}",
+                log.messages().join("; ")
+            ));
+        }
+        Ok(Instance3 {
+            fmu: self,
+            instance: inst,
+            log,
+        })
+    }
+
+    /// fmi3InstantiateModelExchange: NULL (with the logged reason) when the FMU does
+    /// not declare Model Exchange.
+    pub fn instantiate_model_exchange(&self, name: &str) -> Result<(), String> {
+        let log = LogSink3::default();
+        let c_name = CString::new(name).map_err(|e| e.to_string())?;
+        let c_token =
+            CString::new(self.info.instantiation_token.as_str()).map_err(|e| e.to_string())?;
+        // SAFETY: as in instantiate_with; the sink outlives the call and the instance.
+        let inst = unsafe {
+            (self.functions.fmi3InstantiateModelExchange)(
+                c_name.as_ptr(),
+                c_token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                &log as *const LogSink3 as *mut c_void,
+                Some(log_message),
+            )
+        };
+        if inst.is_null() {
+            Err(log.messages().join("; "))
+        } else {
+            // SAFETY: inst was returned by the FMU's instantiate function.
+            unsafe { (self.functions.fmi3FreeInstance)(inst) };
+            Ok(())
+        }
+    }
+
+    /// Calls fmi3DoStep with a pointer to `fake` as the instance: a pointer that is
+    /// readable but not an instance of this FMU (another FMU's, freed, or garbage).
+    pub fn do_step_on_foreign_pointer(&self, fake: &mut [u64; 16]) -> Status {
+        let (mut a, mut b, mut c, mut t) = (false, false, false, 0.0);
+        // SAFETY: `fake` is 128 readable bytes, more than the FMU reads to check it.
+        unsafe {
+            (self.functions.fmi3DoStep)(
+                fake.as_mut_ptr() as *mut c_void,
+                0.0,
+                1e-3,
+                false,
+                &mut a,
+                &mut b,
+                &mut c,
+                &mut t,
+            )
+        }
+    }
+}
+
+/// Collects what an instance logs.
+#[derive(Default)]
+pub struct LogSink3 {
+    entries: Mutex<Vec<(c_int, String, String)>>,
+}
+
+impl LogSink3 {
+    pub fn messages(&self) -> Vec<String> {
+        self.entries
+            .lock()
+            .map(|e| e.iter().map(|(_, c, m)| format!("{c}: {m}")).collect())
+            .unwrap_or_default()
+    }
+    pub fn clear(&self) {
+        if let Ok(mut e) = self.entries.lock() {
+            e.clear();
+        }
+    }
+}
+
+/// The fmi3LogMessageCallback of this master.
+///
+/// # Safety
+/// `env` is null or a `LogSink3`; the strings are null or NUL-terminated.
+unsafe extern "C" fn log_message(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: the environment given to instantiate is a live LogSink3.
+    let sink = unsafe { &*(env as *const LogSink3) };
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            "<null>".to_string()
+        } else {
+            // SAFETY: non-null strings from the FMU are NUL-terminated.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    if let Ok(mut e) = sink.entries.lock() {
+        e.push((status, text(category), text(message)));
+    }
+}
+
+/// A non-OK status with what the FMU logged.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CallError3 {
+    pub status: Status,
+    pub function: &'static str,
+    pub log: Vec<String>,
+}
+
+impl std::fmt::Display for CallError3 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} returned {}: {}",
+            self.function,
+            self.status,
+            self.log.join("; ")
+        )
+    }
+}
+
+impl std::error::Error for CallError3 {}
+
+/// The out-arguments of fmi3DoStep.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepResult {
+    pub event_handling_needed: bool,
+    pub terminate_simulation: bool,
+    pub early_return: bool,
+    pub last_successful_time: f64,
+}
+
+/// One instance of a loaded FMI 3.0 FMU.
+pub struct Instance3<'a> {
+    pub fmu: &'a Fmu3,
+    instance: Inst,
+    pub log: Box<LogSink3>,
+}
+
+// SAFETY: an FMI instance may be used from another thread as long as calls are not
+// concurrent, which &mut self guarantees.
+unsafe impl Send for Instance3<'_> {}
+
+impl Drop for Instance3<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the instance came from fmi3InstantiateCoSimulation and is freed once.
+        unsafe { (self.fmu.functions.fmi3FreeInstance)(self.instance) };
+    }
+}
+
+impl Instance3<'_> {
+    fn check(&self, function: &'static str, status: Status) -> Result<(), CallError3> {
+        if status == OK || status == WARNING {
+            Ok(())
+        } else {
+            Err(CallError3 {
+                status,
+                function,
+                log: self.log.messages(),
+            })
+        }
+    }
+
+    fn f(&self) -> &Functions {
+        &self.fmu.functions
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), CallError3> {
+        let owned: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).expect("no NUL"))
+            .collect();
+        let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: ptrs holds ptrs.len() C strings that outlive the call.
+        let s =
+            unsafe { (self.f().fmi3SetDebugLogging)(self.instance, on, ptrs.len(), ptrs.as_ptr()) };
+        self.check("fmi3SetDebugLogging", s)
+    }
+
+    pub fn enter_initialization_mode(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), CallError3> {
+        // SAFETY: a live instance; scalar arguments.
+        let s = unsafe {
+            (self.f().fmi3EnterInitializationMode)(
+                self.instance,
+                false,
+                0.0,
+                start,
+                stop.is_some(),
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.check("fmi3EnterInitializationMode", s)
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<(), CallError3> {
+        // SAFETY: a live instance.
+        let s = unsafe { (self.f().fmi3ExitInitializationMode)(self.instance) };
+        self.check("fmi3ExitInitializationMode", s)
+    }
+
+    pub fn enter_event_mode(&mut self) -> Result<(), CallError3> {
+        // SAFETY: a live instance.
+        let s = unsafe { (self.f().fmi3EnterEventMode)(self.instance) };
+        self.check("fmi3EnterEventMode", s)
+    }
+
+    pub fn terminate(&mut self) -> Result<(), CallError3> {
+        // SAFETY: a live instance.
+        let s = unsafe { (self.f().fmi3Terminate)(self.instance) };
+        self.check("fmi3Terminate", s)
+    }
+
+    pub fn reset(&mut self) -> Result<(), CallError3> {
+        // SAFETY: a live instance.
+        let s = unsafe { (self.f().fmi3Reset)(self.instance) };
+        self.check("fmi3Reset", s)
+    }
+
+    /// fmi3GetFloat64 with nValues = `out.len()`.
+    pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), CallError3> {
+        let n = out.len();
+        self.get_float64_n(vrs, out, n)
+    }
+
+    /// fmi3GetFloat64 with the given nValues (at most `out.len()`, so that a wrong
+    /// count cannot make the FMU write past the buffer even if it did not check it).
+    pub fn get_float64_n(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [f64],
+        n_values: usize,
+    ) -> Result<(), CallError3> {
+        assert!(n_values <= out.len(), "nValues beyond the buffer");
+        // SAFETY: vrs and out hold at least the counts passed.
+        let s = unsafe {
+            (self.f().fmi3GetFloat64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                n_values,
+            )
+        };
+        self.check("fmi3GetFloat64", s)
+    }
+
+    /// fmi3GetFloat64 with a null values pointer and the given nValues.
+    pub fn get_float64_null(&mut self, vrs: &[u32], n_values: usize) -> Result<(), CallError3> {
+        // SAFETY: a null values pointer is refused by a conforming FMU before any write
+        // (this is what the test checks); vrs holds vrs.len() references.
+        let s = unsafe {
+            (self.f().fmi3GetFloat64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                std::ptr::null_mut(),
+                n_values,
+            )
+        };
+        self.check("fmi3GetFloat64", s)
+    }
+
+    pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CallError3> {
+        let n = values.len();
+        self.set_float64_n(vrs, values, n)
+    }
+
+    pub fn set_float64_n(
+        &mut self,
+        vrs: &[u32],
+        values: &[f64],
+        n_values: usize,
+    ) -> Result<(), CallError3> {
+        assert!(n_values <= values.len(), "nValues beyond the buffer");
+        // SAFETY: vrs and values hold at least the counts passed.
+        let s = unsafe {
+            (self.f().fmi3SetFloat64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                n_values,
+            )
+        };
+        self.check("fmi3SetFloat64", s)
+    }
+
+    pub fn get_int32(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), CallError3> {
+        // SAFETY: vrs and out hold the counts passed.
+        let s = unsafe {
+            (self.f().fmi3GetInt32)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        self.check("fmi3GetInt32", s)
+    }
+
+    pub fn get_float32(&mut self, vrs: &[u32], out: &mut [f32]) -> Result<(), CallError3> {
+        // SAFETY: vrs and out hold the counts passed.
+        let s = unsafe {
+            (self.f().fmi3GetFloat32)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        self.check("fmi3GetFloat32", s)
+    }
+
+    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), CallError3> {
+        // SAFETY: vrs and out hold the counts passed.
+        let s = unsafe {
+            (self.f().fmi3GetInt64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        self.check("fmi3GetInt64", s)
+    }
+
+    pub fn set_int64(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), CallError3> {
+        // SAFETY: vrs and values hold the counts passed.
+        let s = unsafe {
+            (self.f().fmi3SetInt64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        };
+        self.check("fmi3SetInt64", s)
+    }
+
+    /// fmi3GetBoolean into `bool`s, through bytes (at most 16 values: no allocation).
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), CallError3> {
+        let mut bytes = [0u8; 16];
+        assert!(out.len() <= bytes.len(), "at most 16 Booleans per call");
+        // SAFETY: vrs holds vrs.len() references, bytes at least out.len() values.
+        let s = unsafe {
+            (self.f().fmi3GetBoolean)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                bytes.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        self.check("fmi3GetBoolean", s)?;
+        for (o, b) in out.iter_mut().zip(bytes) {
+            *o = b != 0;
+        }
+        Ok(())
+    }
+
+    /// fmi3SetBoolean from raw bytes (any non-zero byte is true).
+    pub fn set_boolean_bytes(&mut self, vrs: &[u32], values: &[u8]) -> Result<(), CallError3> {
+        // SAFETY: vrs and values hold the counts passed.
+        let s = unsafe {
+            (self.f().fmi3SetBoolean)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        };
+        self.check("fmi3SetBoolean", s)
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepResult, (CallError3, StepResult)> {
+        let mut r = StepResult::default();
+        // SAFETY: the out pointers are live locals.
+        let s = unsafe {
+            (self.f().fmi3DoStep)(
+                self.instance,
+                t,
+                h,
+                false,
+                &mut r.event_handling_needed,
+                &mut r.terminate_simulation,
+                &mut r.early_return,
+                &mut r.last_successful_time,
+            )
+        };
+        match self.check("fmi3DoStep", s) {
+            Ok(()) => Ok(r),
+            Err(e) => Err((e, r)),
+        }
+    }
+
+    /// fmi3DoStep with null out-arguments (to check that they are refused).
+    pub fn do_step_null_outputs(&mut self, t: f64, h: f64) -> Result<(), CallError3> {
+        // SAFETY: null out pointers are refused by a conforming FMU before any write.
+        let s = unsafe {
+            (self.f().fmi3DoStep)(
+                self.instance,
+                t,
+                h,
+                false,
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+            )
+        };
+        self.check("fmi3DoStep", s)
+    }
+
+    /// Sets a value by its FMI 2.0 or FMI 3.0 name: `q0[2]` is element 2 of the
+    /// array `q0`, `fault[1].kind` element 1 of `fault.kind`; other elements keep
+    /// their start values (call before initialization). Enumerations take item names.
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let (array, element) = match name.find('[') {
+            Some(open) => {
+                let close = open + name[open..].find(']').ok_or("unbalanced [")?;
+                let k: usize = name[open + 1..close]
+                    .parse()
+                    .map_err(|_| format!("{name}: bad index"))?;
+                (format!("{}{}", &name[..open], &name[close + 1..]), Some(k))
+            }
+            None => (name.to_string(), None),
+        };
+        let info = &self.fmu.info;
+        let v = info.variable(&array)?.clone();
+        let mut texts = if v.start.len() == v.len {
+            v.start.clone()
+        } else {
+            vec![String::new(); v.len]
+        };
+        match element {
+            Some(k) if (1..=v.len).contains(&k) => texts[k - 1] = value.to_string(),
+            Some(k) => return Err(format!("{name}: {array} has {} elements, not {k}", v.len)),
+            None => texts = vec![value.to_string(); v.len],
+        }
+        let vr = [v.value_reference];
+        let e = |x: CallError3| x.to_string();
+        match v.kind.as_str() {
+            "Float64" => {
+                let xs = texts
+                    .iter()
+                    .map(|t| {
+                        t.parse::<f64>()
+                            .map_err(|_| format!("{name} = {t}: not a number"))
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                self.set_float64(&vr, &xs).map_err(e)
+            }
+            "Boolean" => {
+                let xs = texts
+                    .iter()
+                    .map(|t| match t.as_str() {
+                        "true" | "1" => Ok(1u8),
+                        "false" | "0" => Ok(0u8),
+                        _ => Err(format!("{name} = {t}: not a Boolean")),
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                self.set_boolean_bytes(&vr, &xs).map_err(e)
+            }
+            "Enumeration" => {
+                let items = v
+                    .declared_type
+                    .as_ref()
+                    .and_then(|t| info.enumerations.get(t))
+                    .ok_or(format!("{name}: no enumeration type"))?;
+                let xs = texts
+                    .iter()
+                    .map(|t| {
+                        items
+                            .get(t)
+                            .copied()
+                            .or_else(|| t.parse().ok())
+                            .ok_or(format!("{name} = {t}: not an item"))
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                self.set_int64(&vr, &xs).map_err(e)
+            }
+            other => Err(format!("{name}: type {other} is not settable here")),
+        }
+    }
+
+    /// An FMU state taken now (freed when dropped).
+    pub fn get_state(&mut self) -> Result<State3, CallError3> {
+        let mut p = std::ptr::null_mut();
+        // SAFETY: p is a live local; a null *p asks for a new state.
+        let s = unsafe { (self.f().fmi3GetFMUState)(self.instance, &mut p) };
+        self.check("fmi3GetFMUState", s)?;
+        Ok(State3 { state: p })
+    }
+
+    /// Restores a state of this instance.
+    pub fn set_state(&mut self, state: &State3) -> Result<(), CallError3> {
+        // SAFETY: the state came from fmi3GetFMUState or fmi3DeserializeFMUState.
+        let s = unsafe { (self.f().fmi3SetFMUState)(self.instance, state.state) };
+        self.check("fmi3SetFMUState", s)
+    }
+
+    pub fn serialize(&mut self, state: &State3) -> Result<Vec<u8>, CallError3> {
+        let mut size = 0usize;
+        // SAFETY: the state is live; size a local.
+        let s =
+            unsafe { (self.f().fmi3SerializedFMUStateSize)(self.instance, state.state, &mut size) };
+        self.check("fmi3SerializedFMUStateSize", s)?;
+        let mut bytes = vec![0u8; size];
+        // SAFETY: bytes holds size bytes.
+        let s = unsafe {
+            (self.f().fmi3SerializeFMUState)(self.instance, state.state, bytes.as_mut_ptr(), size)
+        };
+        self.check("fmi3SerializeFMUState", s)?;
+        Ok(bytes)
+    }
+
+    /// fmi3FreeFMUState.
+    pub fn free_state(&mut self, mut state: State3) -> Result<(), CallError3> {
+        // SAFETY: the state came from this instance and is freed once (it is moved in).
+        let s = unsafe { (self.f().fmi3FreeFMUState)(self.instance, &mut state.state) };
+        self.check("fmi3FreeFMUState", s)
+    }
+
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<State3, CallError3> {
+        let mut p = std::ptr::null_mut();
+        // SAFETY: bytes holds bytes.len() bytes; p a live local.
+        let s = unsafe {
+            (self.f().fmi3DeserializeFMUState)(self.instance, bytes.as_ptr(), bytes.len(), &mut p)
+        };
+        self.check("fmi3DeserializeFMUState", s)?;
+        Ok(State3 { state: p })
+    }
+}
+
+/// An FMU state of an instance; give it back with [`Instance3::free_state`].
+pub struct State3 {
+    state: *mut c_void,
+}
