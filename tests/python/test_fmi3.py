@@ -1,0 +1,167 @@
+"""The FMI 3.0 variants (target/fmu/fmi3/Puma560.fmu and Aftc.fmu) in fmpy: validation, the
+names of the interface page's round-2 section, the closed loop with ``fmpy.fmi3.FMU3Slave``
+against the same loop with ``fmpy.fmi2.FMU2Slave`` on the FMI 2.0 FMUs (the same model code:
+equal to the bit), fmpy's own ``simulate_fmu`` on both versions, and refusals reaching fmpy's
+logger.
+
+Scenario of the closed loop: fault 1 of the paper, the arm starting on the reference, 30 s at
+h = 1 ms, the controller's defaults (as test_closed_loop_fmpy.py).
+"""
+
+import math
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi3 import FMU3Slave
+from fmpy.validation import validate_fmu
+
+from closed_loop_support import (  # noqa: F401  (fixtures)
+    OMEGA,
+    RMSE_BOUND,
+    assert_fault_1_isolated,
+    packaged,
+    rmse,
+)
+from test_closed_loop_fmpy import fmpy_loop
+
+STOP = 30.0
+H = 1e-3
+
+
+@pytest.fixture(scope="module")
+def fmi3(packaged):  # noqa: F811
+    """Paths of the FMI 3.0 FMUs, packaged by the same command as the FMI 2.0 ones."""
+    folder = packaged["Puma560.fmu"].parent / "fmi3"
+    paths = {name: folder / name for name in ("Puma560.fmu", "Aftc.fmu")}
+    for p in paths.values():
+        assert p.is_file(), f"{p} was not built"
+    return paths
+
+
+@pytest.mark.parametrize("name", ["Puma560.fmu", "Aftc.fmu"])
+def test_fmpy_validates_the_fmi3_fmus(fmi3, name):
+    problems = validate_fmu(str(fmi3[name]))
+    assert problems == [], problems
+    md = read_model_description(str(fmi3[name]))
+    assert md.fmiVersion == "3.0"
+    assert md.coSimulation is not None and md.coSimulation.modelIdentifier == name[:-4]
+    assert md.modelExchange is None
+
+
+def test_fmi3_names_are_the_interface_arrays(fmi3):
+    def arrays(path):
+        md = read_model_description(str(path))
+        return {v.name: (v.type, [int(d.start) for d in v.dimensions]) for v in md.modelVariables}
+
+    plant = arrays(fmi3["Puma560.fmu"])
+    for name in ["tau", "q", "qd", "qdd", "tau_actual", "q0", "qd0",
+                 "fault.time", "fault.value", "fault.rate"]:
+        assert plant[name] == ("Float64", [3]), name
+    assert plant["fault.kind"] == ("Enumeration", [3])
+    assert plant["fault_scenario"] == ("Enumeration", [])
+    assert plant["uncertainty"] == ("Boolean", [])
+    ctrl = arrays(fmi3["Aftc.fmu"])
+    for name in ["q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "residual", "fault_estimate",
+                 "error", "sliding", "threshold", "torque_threshold"]:
+        assert ctrl[name] == ("Float64", [3]), name
+    assert ctrl["fault_detected"] == ("Boolean", [3])
+    for name in ["controller", "surface", "reaching", "velocity_source", "reference", "detection"]:
+        assert ctrl[name] == ("Enumeration", []), name
+    # Enumerations keep their items.
+    md = read_model_description(str(fmi3["Aftc.fmu"]))
+    items = {t.name: [i.name for i in t.items] for t in md.typeDefinitions}
+    assert items["Controller"] == ["CTC", "PFTC", "AFTC"]
+    assert not any("[" in n for n in list(plant) + list(ctrl))
+
+
+class Slave3:
+    def __init__(self, path, name, log=None):
+        md = read_model_description(str(path))
+        self.vars = {v.name: v for v in md.modelVariables}
+        self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=extract(str(path)),
+                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu.instantiate(logMessage=log)
+
+    def vr(self, name):
+        return self.vars[name].valueReference
+
+    def enum(self, name, item):
+        return {i.name: int(i.value) for i in self.vars[name].declaredType.items}[item]
+
+
+def fmpy3_loop(plant_path, controller_path, stop=STOP, h=H):
+    """fmpy_loop of test_closed_loop_fmpy.py, call for call, with FMI 3.0 arrays."""
+    plant = Slave3(plant_path, "plant")
+    ctrl = Slave3(controller_path, "controller")
+    plant.fmu.setInt64([plant.vr("fault_scenario")], [plant.enum("fault_scenario", "paper1")])
+    plant.fmu.setFloat64([plant.vr("qd0")], [0.0, -OMEGA, 0.0])
+    for s in (plant, ctrl):
+        s.fmu.enterInitializationMode(startTime=0.0, stopTime=stop)
+        s.fmu.exitInitializationMode()
+    y_vr = [plant.vr("q"), plant.vr("qd")]
+    u_vr = [ctrl.vr("q"), ctrl.vr("qd")]
+    tau_c, tau_p = [ctrl.vr("tau")], [plant.vr("tau")]
+    det_vr = [ctrl.vr("fault_detected")]
+    n = math.ceil(stop / h - 1e-9)
+    time, q, tau, det = np.empty(n), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3), bool)
+    t = 0.0
+    for k in range(n):
+        step = stop - t if k + 1 == n else h
+        y = plant.fmu.getFloat64(y_vr, nValues=6)
+        ctrl.fmu.setFloat64(u_vr, y)
+        u = ctrl.fmu.getFloat64(tau_c, nValues=3)
+        plant.fmu.setFloat64(tau_p, u)
+        time[k], q[k], tau[k] = t, y[:3], u
+        det[k] = ctrl.fmu.getBoolean(det_vr, nValues=3)
+        for s in (plant, ctrl):
+            event, terminate, early, last = s.fmu.doStep(t, step)
+            assert not (event or terminate or early) and last == t + step
+        t = (k + 1) * h
+    for s in (plant, ctrl):
+        s.fmu.terminate()
+        s.fmu.freeInstance()
+    return {"time": time, "q": q, "tau": tau, "detected": det}
+
+
+def test_fmu3slave_loop_gives_the_fmi2_loop_results_to_the_bit(fmi3, packaged):  # noqa: F811
+    run3 = fmpy3_loop(fmi3["Puma560.fmu"], fmi3["Aftc.fmu"])
+    run2 = fmpy_loop(packaged["Puma560.fmu"], packaged["Aftc.fmu"])
+    assert len(run3["time"]) == 30000
+    assert np.array_equal(run3["time"], run2["time"])
+    assert np.array_equal(run3["q"], run2["q"]), np.abs(run3["q"] - run2["q"]).max()
+    assert np.array_equal(run3["tau"], run2["tau"]), np.abs(run3["tau"] - run2["tau"]).max()
+    assert np.array_equal(run3["detected"], run2["detected"])
+    r = rmse(run3["time"], run3["q"])
+    assert (r < RMSE_BOUND).all(), r
+    assert_fault_1_isolated(run3["time"], run3["detected"])
+
+
+def test_simulate_fmu_gives_the_same_plant_run_in_both_versions(fmi3, packaged):  # noqa: F811
+    """fmpy's own master (fixed communication steps) on the plant with a parameter array."""
+    kw = dict(stop_time=2.0, output_interval=1e-3)
+    r3 = simulate_fmu(str(fmi3["Puma560.fmu"]), start_values={"q0": [0.0, 0.0, 0.3]},
+                      output=["q", "qd"], **kw)
+    r2 = simulate_fmu(str(packaged["Puma560.fmu"]), start_values={"q0[3]": 0.3},
+                      output=[f"{n}[{i}]" for n in ("q", "qd") for i in (1, 2, 3)], **kw)
+    q2 = np.column_stack([r2[f"q[{i}]"] for i in (1, 2, 3)])
+    assert len(r3) == len(r2) == 2001
+    assert np.array_equal(r3["q"], q2)
+    # The arm falls from q3 = 0.3 under gravity: it moved.
+    assert abs(r3["q"][-1, 2] - 0.3) > 0.1
+
+
+def test_refusals_reach_the_fmi3_logger(fmi3):
+    messages = []
+
+    def log(env, status, category, message):
+        messages.append((status, category.decode(), message.decode()))
+
+    s = Slave3(fmi3["Puma560.fmu"], "plant", log=log)
+    s.fmu.enterInitializationMode(startTime=0.0)
+    s.fmu.exitInitializationMode()
+    with pytest.raises(Exception):
+        s.fmu.setFloat64([s.vr("tau")], [0.0, float("nan"), 0.0])
+    assert any(st == 3 and c == "logStatusError" and "tau[2] = nan" in m.lower()
+               for st, c, m in messages), messages
+    s.fmu.freeInstance()
