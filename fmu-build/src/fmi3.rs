@@ -4,7 +4,7 @@
 
 use crate::{date_time_now, docs, fmu_dir, target_dir, workspace_root, FmuSpec};
 use fmi2_export::xml::escape;
-use fmi2_export::Model;
+use fmi2_export::{ContinuousModel, Model};
 use fmi3_export::{Fmi3Description, Fmi3Type};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -23,11 +23,22 @@ pub const AFTC: FmuSpec = FmuSpec {
 
 pub const ALL: [FmuSpec; 2] = [PUMA560, AFTC];
 
+/// The continuous states of the models exported for Model Exchange too (the plant),
+/// as the cdylib's `export_fmi3!(.., model_exchange)` declares them.
+fn continuous_states(spec: &FmuSpec) -> Option<Vec<(String, String)>> {
+    (spec.crate_name == PUMA560.crate_name)
+        .then(<fmu_models::Puma560Fmu as ContinuousModel>::continuous_states)
+}
+
 /// The FMI 3.0 platform tuple of the binaries (FMI 3.0, 2.5.1.1).
 pub const PLATFORM: &str = "x86_64-linux";
 
 pub fn description(spec: &FmuSpec) -> Fmi3Description {
-    Fmi3Description::new((spec.definition)()).expect("model definitions are valid")
+    match continuous_states(spec) {
+        Some(states) => Fmi3Description::with_model_exchange((spec.definition)(), states),
+        None => Fmi3Description::new((spec.definition)()),
+    }
+    .expect("model definitions are valid")
 }
 
 /// Where the FMI 3.0 FMUs go.

@@ -96,8 +96,11 @@ fn version_and_instantiation_checks() {
     assert!(err.contains("instanceName is empty"), "{err}");
     let err = p.instantiate_with("x", &token, true).err().unwrap();
     assert!(err.contains("hasEventMode"), "{err}");
-    let err = p.instantiate_model_exchange("x").unwrap_err();
-    assert!(err.contains("Model Exchange"), "{err}");
+    // The plant declares Model Exchange, the controller does not.
+    p.instantiate_model_exchange("x")
+        .expect("the plant's Model Exchange");
+    let err = controller().instantiate_model_exchange("x").unwrap_err();
+    assert!(err.contains("does not declare Model Exchange"), "{err}");
     // The tokens of the two FMUs differ, and neither accepts the other's.
     let other = controller().info.instantiation_token.clone();
     assert_ne!(token, other);
@@ -127,9 +130,16 @@ fn the_state_machine_refuses_calls_out_of_sequence() {
     inst.reset().unwrap();
     assert_refused(inst.terminate(), &["fmi3Terminate"]);
     inst.reset().unwrap();
-    // Event Mode is not declared.
-    assert_refused(inst.enter_event_mode(), &["hasEventMode"]);
+    // Event Mode is not declared for Co-Simulation: refused in every state.
+    assert_refused(
+        inst.enter_event_mode(),
+        &["fmi3EnterEventMode", "Instantiated"],
+    );
     inst.reset().unwrap();
+    let mut stepping_plant = stepping(p, &[]);
+    assert_refused(stepping_plant.enter_event_mode(), &["fmi3EnterEventMode", "Step Mode"]);
+    let mut stepping_controller = stepping(controller(), &[]);
+    assert_refused(stepping_controller.enter_event_mode(), &["hasEventMode"]);
 
     // Parameters before initialization, inputs after, never outputs.
     inst.set_float64(&[q0], &[0.1, 0.2, 0.3]).unwrap();

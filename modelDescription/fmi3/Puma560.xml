@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Puma560" instantiationToken="{ba3a8202-edf6-8d39-7bdf-37afa33f12d5}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Puma560" instantiationToken="{e9676573-4cbd-ce7d-ef16-172d736377b0}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+  <ModelExchange modelIdentifier="Puma560" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="Puma560" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -55,10 +56,10 @@
     <Float64 name="q" valueReference="2" description="element i: angle of joint i (quantized to encoder_resolution when it is &gt; 0)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="qd" valueReference="3" description="element i: velocity of joint i" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s">
+    <Float64 name="qd" valueReference="3" description="element i: velocity of joint i" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s" derivative="2">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="qdd" valueReference="4" description="element i: acceleration of joint i at the current time, state and torque input" causality="output" variability="continuous" initial="calculated" unit="rad/s2">
+    <Float64 name="qdd" valueReference="4" description="element i: acceleration of joint i at the current time, state and torque input" causality="output" variability="continuous" initial="calculated" unit="rad/s2" derivative="3">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="tau_actual" valueReference="5" description="element i: torque actuator i delivers: tau0 + gamma(t) delta tau (faults included)" causality="output" variability="continuous" initial="calculated" unit="N.m">
@@ -88,10 +89,12 @@
     <Float64 name="max_step" valueReference="15" description="largest internal RK4 step; a communication step is split into equal substeps no larger than this" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" start="0.001"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="2" dependencies="" dependenciesKind=""/>
-    <Output valueReference="3" dependencies="" dependenciesKind=""/>
-    <Output valueReference="4" dependencies="1" dependenciesKind="dependent"/>
-    <Output valueReference="5" dependencies="1" dependenciesKind="dependent"/>
+    <Output valueReference="2" dependencies="2 3" dependenciesKind="dependent dependent"/>
+    <Output valueReference="3" dependencies="2 3" dependenciesKind="dependent dependent"/>
+    <Output valueReference="4" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+    <Output valueReference="5" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="3" dependencies="2 3" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="4" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
     <InitialUnknown valueReference="2"/>
     <InitialUnknown valueReference="3"/>
     <InitialUnknown valueReference="4"/>

@@ -46,7 +46,13 @@ def test_fmpy_validates_the_fmi3_fmus(fmi3, name):
     md = read_model_description(str(fmi3[name]))
     assert md.fmiVersion == "3.0"
     assert md.coSimulation is not None and md.coSimulation.modelIdentifier == name[:-4]
-    assert md.modelExchange is None
+    if name == "Puma560.fmu":
+        # The plant also declares Model Exchange, in the same archive and binary.
+        assert md.modelExchange is not None and md.modelExchange.modelIdentifier == "Puma560"
+        states = [d.variable.derivative.name for d in md.derivatives]
+        assert states == ["q", "qd"], states
+    else:
+        assert md.modelExchange is None
 
 
 def test_fmi3_names_are_the_interface_arrays(fmi3):
@@ -165,3 +171,79 @@ def test_refusals_reach_the_fmi3_logger(fmi3):
     assert any(st == 3 and c == "logStatusError" and "tau[2] = nan" in m.lower()
                for st, c, m in messages), messages
     s.fmu.freeInstance()
+
+
+# Model Exchange of the plant: fmpy's CVode integrates the states q, qd (FMI 3.0 arrays).
+
+ME_TOLERANCE = 1e-6  # rad, the issue's bound between Model Exchange and Co-Simulation
+
+
+def me_and_cs(path, start_values, stop, calls=None):
+    """The plant's q from fmpy's CVode (rtol 1e-10) on Model Exchange, and from fmpy's
+    fixed-step master on Co-Simulation with internal RK4 steps of 1e-4 s, both on a 1 ms grid."""
+    logger = None
+    if calls is not None:
+        def logger(message):
+            calls.append(message)
+    me = simulate_fmu(str(path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10,
+                      stop_time=stop, output_interval=1e-3, start_values=start_values,
+                      output=["q", "qd"], fmi_call_logger=logger)
+    cs = simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=stop, output_interval=1e-3,
+                      start_values={**start_values, "max_step": 1e-4}, output=["q", "qd"])
+    return me, cs
+
+
+def test_model_exchange_agrees_with_co_simulation(fmi3):
+    """Zero torque, uncertainty off, q0[2] = 0.3: the arm falls under gravity for 2 s."""
+    me, cs = me_and_cs(fmi3["Puma560.fmu"], {"uncertainty": False, "q0": [0.0, 0.3, 0.0]}, 2.0)
+    assert len(me) == len(cs) == 2001
+    assert np.array_equal(me["time"], cs["time"])
+    dq = np.abs(me["q"] - cs["q"]).max()
+    print(f"max |q_ME - q_CS| = {dq:.3e} rad over 2 s")
+    assert dq <= ME_TOLERANCE
+    assert np.abs(me["q"][-1] - me["q"][0]).max() > 1.0  # it moved: the comparison is not of rest
+
+
+def test_fault_onsets_are_time_events(fmi3):
+    """Two abrupt bias faults (custom, at 0.5 s and 1.2 s) with the uncertainty on: the solver
+    stops at each onset (fmi3UpdateDiscreteStates announces it as nextEventTime), so Model
+    Exchange integrates across the torque jumps accurately. Co-Simulation's RK4 straddles a
+    jump in one substep (its last stage sees the fault one substep early), an error of order
+    max_step: the difference falls tenfold with max_step and is within the bound at 1e-6 s."""
+    start = {"fault_scenario": 4, "fault.kind": [2, 2, 1], "fault.value": [8.0, -15.0, 0.0],
+             "fault.time": [0.5, 1.2, 10.0], "q0": [0.0, 0.3, 0.0]}
+    calls = []
+    me, _ = me_and_cs(fmi3["Puma560.fmu"], start, 2.0, calls=calls)
+    events = [c for c in calls if c.startswith("fmi3EnterEventMode")]
+    print(f"{len(events)} events")
+    assert len(events) == 2, events
+    announced = [c for c in calls if c.startswith("fmi3UpdateDiscreteStates")]
+    assert any("nextEventTime=0.5" in c for c in announced), announced[:3]
+    assert any("nextEventTime=1.2" in c for c in announced), announced[:6]
+    # fmpy records a second row at each event time (before and after it).
+    times, first = np.unique(me["time"], return_index=True)
+    assert len(me) - len(times) == 2
+    q_me = me["q"][first]
+    differences = []
+    for max_step in (1e-4, 1e-5, 1e-6):
+        cs = simulate_fmu(str(fmi3["Puma560.fmu"]), fmi_type="CoSimulation", stop_time=2.0,
+                          output_interval=1e-3, start_values={**start, "max_step": max_step},
+                          output=["q"])
+        assert np.array_equal(times, cs["time"])
+        differences.append(float(np.abs(q_me - cs["q"]).max()))
+    print("max |q_ME - q_CS| for max_step 1e-4, 1e-5, 1e-6:", differences)
+    assert differences[1] < differences[0] / 5 and differences[2] < differences[1] / 5
+    assert differences[2] <= ME_TOLERANCE
+
+
+def test_model_exchange_refuses_the_encoder(fmi3):
+    """The encoder quantization is Co-Simulation only: q is the continuous state in Model Exchange."""
+    messages = []
+
+    def logger(environment, status, category, message):  # an fmi3LogMessageCallback
+        messages.append(message.decode())
+
+    with pytest.raises(Exception):
+        simulate_fmu(str(fmi3["Puma560.fmu"]), fmi_type="ModelExchange", stop_time=0.1,
+                     start_values={"encoder_resolution": 1e-3}, logger=logger)
+    assert any("encoder_resolution = 0.001" in m and "Co-Simulation only" in m for m in messages), messages

@@ -6,6 +6,7 @@
 //! machine, argument checks, logging, the model description and its GUID, FMU
 //! state — lives here and knows nothing of the model's domain.
 
+pub mod continuous;
 pub mod description;
 pub mod ffi;
 pub mod instance;
@@ -14,6 +15,7 @@ pub mod state;
 pub mod variables;
 pub mod xml;
 
+pub use continuous::ContinuousModel;
 pub use description::{Description, ModelDefinition};
 pub use logger::{Category, Logger};
 pub use variables::{

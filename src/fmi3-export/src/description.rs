@@ -42,6 +42,8 @@ pub struct Fmi3Variable {
     pub settable_after_init: bool,
     pub min: f64,
     pub max: f64,
+    /// Model Exchange: the value reference of the state this variable is the derivative of.
+    pub derivative_of: Option<u32>,
 }
 
 impl Fmi3Variable {
@@ -64,6 +66,17 @@ impl Fmi3Variable {
 /// The value reference of the independent variable `time` (get only).
 pub const TIME_VALUE_REFERENCE: u32 = 0;
 
+/// What Model Exchange adds: the continuous states and their derivatives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelExchange {
+    /// FMI 2.0 (Real) value references of the state vector's elements, in order.
+    pub state_elements: Vec<u32>,
+    /// Those of their derivatives, in the same order.
+    pub derivative_elements: Vec<u32>,
+    /// (state, derivative) FMI 3.0 value references, in the order of the state vector.
+    pub pairs: Vec<(u32, u32)>,
+}
+
 /// A checked FMI 2.0 description with its FMI 3.0 variables, XML and token.
 #[derive(Debug)]
 pub struct Fmi3Description {
@@ -75,6 +88,8 @@ pub struct Fmi3Description {
     /// The modelDescription.xml without `generationDateAndTime`.
     pub xml: String,
     pub instantiation_token: String,
+    /// Declared when the model is also exported for Model Exchange.
+    pub model_exchange: Option<ModelExchange>,
 }
 
 /// Splits `a[k]b` into (`a`, k, `b`); `None` for a name without one index.
@@ -158,6 +173,24 @@ impl Fmi3Description {
     /// start value and description (type, unit, range, causality, variability,
     /// initial, dependencies), or whose indices are not 1..n, is refused.
     pub fn new(definition: ModelDefinition) -> Result<Self, String> {
+        Self::build(definition, None)
+    }
+
+    /// [`Fmi3Description::new`] for a model also exported for Model Exchange, with its
+    /// continuous states as (state, derivative) FMI 2.0 names in state-vector order
+    /// ([`fmi2_export::ContinuousModel::continuous_states`]). The states must form whole
+    /// FMI 3.0 arrays, each with one array of derivatives.
+    pub fn with_model_exchange(
+        definition: ModelDefinition,
+        states: Vec<(String, String)>,
+    ) -> Result<Self, String> {
+        Self::build(definition, Some(states))
+    }
+
+    fn build(
+        definition: ModelDefinition,
+        states: Option<Vec<(String, String)>>,
+    ) -> Result<Self, String> {
         let base = Description::new(definition)?;
         let def = &base.definition;
         // Groups in the order of their first element.
@@ -257,6 +290,7 @@ impl Fmi3Description {
                 settable_after_init: first.settable_after_init(),
                 min,
                 max,
+                derivative_of: None,
             });
         }
         if variables.iter().any(|v| v.name == "time") {
@@ -266,12 +300,17 @@ impl Fmi3Description {
         for (i, v) in variables.iter().enumerate() {
             by_value_reference[v.value_reference as usize] = Some(i as u32);
         }
+        let model_exchange = match states {
+            Some(states) => Some(model_exchange(&base, &mut variables, &states)?),
+            None => None,
+        };
         let mut d = Fmi3Description {
             base,
             variables,
             by_value_reference,
             xml: String::new(),
             instantiation_token: String::new(),
+            model_exchange,
         };
         let body = xml::model_description(&d, "TOKEN", None);
         d.instantiation_token = fmi2_export::xml::guid_of(&body);
@@ -335,6 +374,78 @@ impl Fmi3Description {
             .iter()
             .any(|v| self.source(v).variability == Variability::Tunable)
     }
+}
+
+/// Maps the (state, derivative) element names onto the FMI 3.0 arrays, checking that
+/// each state array has one derivative array, element for element, in vector order.
+fn model_exchange(
+    base: &Description,
+    variables: &mut [Fmi3Variable],
+    states: &[(String, String)],
+) -> Result<ModelExchange, String> {
+    let def = &base.definition;
+    // FMI 2.0 name -> (index into variables, element index).
+    let mut at: HashMap<&str, (usize, usize)> = HashMap::new();
+    for (n, v) in variables.iter().enumerate() {
+        for (e, &i) in v.sources.iter().enumerate() {
+            at.insert(def.variables[i].name.as_str(), (n, e));
+        }
+    }
+    let real = |variables: &[Fmi3Variable], name: &str| -> Result<(usize, usize), String> {
+        let &(n, e) = at
+            .get(name)
+            .ok_or_else(|| format!("continuous state or derivative {name} is not a variable"))?;
+        if variables[n].ty != Fmi3Type::Float64 || !variables[n].computed {
+            return Err(format!(
+                "{name}: continuous states and derivatives are Reals the model computes"
+            ));
+        }
+        Ok((n, e))
+    };
+    let mut me = ModelExchange {
+        state_elements: Vec::new(),
+        derivative_elements: Vec::new(),
+        pairs: Vec::new(),
+    };
+    let mut k = 0;
+    while k < states.len() {
+        let (sn, se) = real(variables, &states[k].0)?;
+        let (dn, de) = real(variables, &states[k].1)?;
+        let len = variables[sn].len();
+        if se != 0 || de != 0 || variables[dn].len() != len || k + len > states.len() {
+            return Err(format!(
+                "the states must be whole arrays with whole arrays of derivatives, in order ({} -> {})",
+                states[k].0, states[k].1
+            ));
+        }
+        for j in 0..len {
+            let (s2, e2) = real(variables, &states[k + j].0)?;
+            let (d2, f2) = real(variables, &states[k + j].1)?;
+            if (s2, e2, d2, f2) != (sn, j, dn, j) {
+                return Err(format!(
+                    "{} -> {}: element {} of the arrays {} -> {} expected here",
+                    states[k + j].0,
+                    states[k + j].1,
+                    j + 1,
+                    variables[sn].name,
+                    variables[dn].name
+                ));
+            }
+            me.state_elements.push(variables[sn].elements[j]);
+            me.derivative_elements.push(variables[dn].elements[j]);
+        }
+        if variables[dn].derivative_of.is_some() {
+            return Err(format!(
+                "{} is the derivative of two states",
+                variables[dn].name
+            ));
+        }
+        variables[dn].derivative_of = Some(variables[sn].value_reference);
+        me.pairs
+            .push((variables[sn].value_reference, variables[dn].value_reference));
+        k += len;
+    }
+    Ok(me)
 }
 
 #[cfg(test)]

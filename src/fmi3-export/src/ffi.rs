@@ -606,6 +606,10 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi3Instance, state: *mut c_void) -> Fm
     const F: &str = "fmi3SetFMUState";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
         match state_ref::<M>(state, &inst.description.instantiation_token) {
+            StateRef::Ours(snap) if !inst.same_interface(snap) => inst.fail(
+                F,
+                "the FMU state was taken in the other interface (Model Exchange or Co-Simulation) of this FMU",
+            ),
             StateRef::Ours(snap) => {
                 inst.restore(snap);
                 Status::Ok
@@ -734,6 +738,12 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 #[macro_export]
 macro_rules! export_fmi3 {
     ($model:ty) => {
+        $crate::export_fmi3!(@module $model, __fmi3_cs_only);
+    };
+    ($model:ty, model_exchange) => {
+        $crate::export_fmi3!(@module $model, __fmi3_model_exchange);
+    };
+    (@module $model:ty, $interfaces:ident) => {
         mod __fmi3_exports {
             use super::*;
             use std::ffi::{c_char, c_void};
@@ -744,15 +754,9 @@ macro_rules! export_fmi3 {
             type Vr = u32;
             type Log = Option<$crate::ffi::LogCallback>;
 
-            /// The validated description, built once per process; immutable afterwards.
-            fn description() -> &'static $crate::Fmi3Description {
-                static DESCRIPTION: std::sync::OnceLock<$crate::Fmi3Description> =
-                    std::sync::OnceLock::new();
-                DESCRIPTION.get_or_init(|| {
-                    $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
-                        .expect("the model definition is checked by the model's tests")
-                })
-            }
+            // The description, fmi3ExitInitializationMode and the Model Exchange
+            // functions: implemented, or refused when the model is Co-Simulation only.
+            $crate::$interfaces!();
 
             #[no_mangle]
             pub extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -767,24 +771,7 @@ macro_rules! export_fmi3 {
             ) -> Fmi3Status {
                 f::set_debug_logging::<M>(c, on, n, cats)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-                name: Fmi3String,
-                _token: Fmi3String,
-                _resources: Fmi3String,
-                _visible: bool,
-                _logging_on: bool,
-                env: *mut c_void,
-                log: Log,
-            ) -> Fmi3Instance {
-                f::instantiate_not_declared(
-                    "fmi3InstantiateModelExchange",
-                    "Model Exchange",
-                    name,
-                    env,
-                    log,
-                )
-            }
+
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 name: Fmi3String,
@@ -852,14 +839,8 @@ macro_rules! export_fmi3 {
             ) -> Fmi3Status {
                 f::enter_initialization_mode::<M>(c, tol_defined, tol, start, stop_defined, stop)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
-                f::exit_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3EnterEventMode", "hasEventMode is false")
-            }
+
+
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(c: Fmi3Instance) -> Fmi3Status {
                 f::terminate::<M>(c)
@@ -1203,89 +1184,17 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: Fmi3Instance) -> Fmi3Status {
                 f::unsupported::<M>(c, "fmi3EvaluateDiscreteStates", "providesEvaluateDiscreteStates is false")
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                c: Fmi3Instance,
-                _need_update: *mut bool,
-                _terminate: *mut bool,
-                _nominals_changed: *mut bool,
-                _values_changed: *mut bool,
-                _next_defined: *mut bool,
-                _next: *mut f64,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3UpdateDiscreteStates", "the FMU has no Event Mode")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3EnterContinuousTimeMode", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                c: Fmi3Instance,
-                _no_prior: bool,
-                _enter_event_mode: *mut bool,
-                _terminate: *mut bool,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3CompletedIntegratorStep", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, _t: f64) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3SetTime", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(
-                c: Fmi3Instance,
-                _x: *const f64,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3SetContinuousStates", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-                c: Fmi3Instance,
-                _dx: *mut f64,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3GetContinuousStateDerivatives", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(
-                c: Fmi3Instance,
-                _z: *mut f64,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3GetEventIndicators", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(
-                c: Fmi3Instance,
-                _x: *mut f64,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3GetContinuousStates", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-                c: Fmi3Instance,
-                _x: *mut f64,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3GetNominalsOfContinuousStates", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
-                c: Fmi3Instance,
-                _n: *mut usize,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3GetNumberOfEventIndicators", "Model Exchange is not declared")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
-                c: Fmi3Instance,
-                _n: *mut usize,
-            ) -> Fmi3Status {
-                f::unsupported::<M>(c, "fmi3GetNumberOfContinuousStates", "Model Exchange is not declared")
-            }
+
+
+
+
+
+
+
+
+
+
+
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterStepMode(c: Fmi3Instance) -> Fmi3Status {
                 f::unsupported::<M>(c, "fmi3EnterStepMode", "hasEventMode is false: Initialization Mode leads to Step Mode")
@@ -1335,6 +1244,310 @@ macro_rules! export_fmi3 {
     };
 }
 
+/// The description and the Model Exchange entry points of a Co-Simulation-only model.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_cs_only {
+    () => {
+        /// The validated description, built once per process; immutable afterwards.
+        fn description() -> &'static $crate::Fmi3Description {
+            static DESCRIPTION: std::sync::OnceLock<$crate::Fmi3Description> =
+                std::sync::OnceLock::new();
+            DESCRIPTION.get_or_init(|| {
+                $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
+                    .expect("the model definition is checked by the model's tests")
+            })
+        }
+
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+            name: Fmi3String,
+            _token: Fmi3String,
+            _resources: Fmi3String,
+            _visible: bool,
+            _logging_on: bool,
+            env: *mut c_void,
+            log: Log,
+        ) -> Fmi3Instance {
+            f::instantiate_not_declared(
+                "fmi3InstantiateModelExchange",
+                "Model Exchange",
+                name,
+                env,
+                log,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
+            f::exit_initialization_mode::<M>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status {
+            f::unsupported::<M>(c, "fmi3EnterEventMode", "hasEventMode is false")
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+            c: Fmi3Instance,
+            _need_update: *mut bool,
+            _terminate: *mut bool,
+            _nominals_changed: *mut bool,
+            _values_changed: *mut bool,
+            _next_defined: *mut bool,
+            _next: *mut f64,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(c, "fmi3UpdateDiscreteStates", "the FMU has no Event Mode")
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3EnterContinuousTimeMode",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+            c: Fmi3Instance,
+            _no_prior: bool,
+            _enter_event_mode: *mut bool,
+            _terminate: *mut bool,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3CompletedIntegratorStep",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, _t: f64) -> Fmi3Status {
+            f::unsupported::<M>(c, "fmi3SetTime", "Model Exchange is not declared")
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetContinuousStates(
+            c: Fmi3Instance,
+            _x: *const f64,
+            _n: usize,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3SetContinuousStates",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+            c: Fmi3Instance,
+            _dx: *mut f64,
+            _n: usize,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3GetContinuousStateDerivatives",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetEventIndicators(
+            c: Fmi3Instance,
+            _z: *mut f64,
+            _n: usize,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3GetEventIndicators",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetContinuousStates(
+            c: Fmi3Instance,
+            _x: *mut f64,
+            _n: usize,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3GetContinuousStates",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+            c: Fmi3Instance,
+            _x: *mut f64,
+            _n: usize,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3GetNominalsOfContinuousStates",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+            c: Fmi3Instance,
+            _n: *mut usize,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3GetNumberOfEventIndicators",
+                "Model Exchange is not declared",
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+            c: Fmi3Instance,
+            _n: *mut usize,
+        ) -> Fmi3Status {
+            f::unsupported::<M>(
+                c,
+                "fmi3GetNumberOfContinuousStates",
+                "Model Exchange is not declared",
+            )
+        }
+    };
+}
+
+/// The description and the Model Exchange entry points of a [`fmi2_export::ContinuousModel`].
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_model_exchange {
+    () => {
+        use $crate::me;
+
+        /// The validated description, with Model Exchange, built once per process.
+        fn description() -> &'static $crate::Fmi3Description {
+            static DESCRIPTION: std::sync::OnceLock<$crate::Fmi3Description> =
+                std::sync::OnceLock::new();
+            DESCRIPTION.get_or_init(|| {
+                $crate::Fmi3Description::with_model_exchange(
+                    <M as $crate::fmi2_export::Model>::definition(),
+                    <M as $crate::fmi2_export::ContinuousModel>::continuous_states(),
+                )
+                .expect("the model definition is checked by the model's tests")
+            })
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+            name: Fmi3String,
+            token: Fmi3String,
+            resources: Fmi3String,
+            visible: bool,
+            logging_on: bool,
+            env: *mut c_void,
+            log: Log,
+        ) -> Fmi3Instance {
+            me::instantiate_model_exchange::<M>(
+                description,
+                name,
+                token,
+                resources,
+                visible,
+                logging_on,
+                env,
+                log,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
+            me::exit_initialization_mode::<M>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status {
+            me::enter_event_mode::<M>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+            c: Fmi3Instance,
+            need_update: *mut bool,
+            terminate: *mut bool,
+            nominals_changed: *mut bool,
+            values_changed: *mut bool,
+            next_defined: *mut bool,
+            next: *mut f64,
+        ) -> Fmi3Status {
+            me::update_discrete_states::<M>(
+                c,
+                need_update,
+                terminate,
+                nominals_changed,
+                values_changed,
+                next_defined,
+                next,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status {
+            me::enter_continuous_time_mode::<M>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+            c: Fmi3Instance,
+            _no_prior: bool,
+            enter_event_mode: *mut bool,
+            terminate: *mut bool,
+        ) -> Fmi3Status {
+            me::completed_integrator_step::<M>(c, enter_event_mode, terminate)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, t: f64) -> Fmi3Status {
+            me::set_time::<M>(c, t)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetContinuousStates(
+            c: Fmi3Instance,
+            x: *const f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::set_continuous_states::<M>(c, x, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+            c: Fmi3Instance,
+            dx: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_continuous_state_derivatives::<M>(c, dx, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetEventIndicators(
+            c: Fmi3Instance,
+            z: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_event_indicators::<M>(c, z, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetContinuousStates(
+            c: Fmi3Instance,
+            x: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_continuous_states::<M>(c, x, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+            c: Fmi3Instance,
+            x: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_nominals_of_continuous_states::<M>(c, x, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+            c: Fmi3Instance,
+            n: *mut usize,
+        ) -> Fmi3Status {
+            me::get_number_of_event_indicators::<M>(c, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+            c: Fmi3Instance,
+            n: *mut usize,
+        ) -> Fmi3Status {
+            me::get_number_of_continuous_states::<M>(c, n)
+        }
+    };
+}
 pub type LogCallback = Fmi3LogMessageCallback;
 
 #[doc(hidden)]

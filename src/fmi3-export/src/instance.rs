@@ -7,10 +7,10 @@ use fmi2_export::logger::{Category, Logger};
 use fmi2_export::state::{checksum, Reader, Writer};
 use fmi2_export::{Failure, Model, ModelError, Values, VarType};
 
-/// The states of the FMI 3.0 Co-Simulation state machine (FMI 3.0, 4.3) this FMU
-/// reaches, as bits so that each function's allowed states are one mask. The FMU
-/// declares `hasEventMode="false"` and no structural parameters: the importer never
-/// enters Event Mode or Configuration Mode.
+/// The states of the FMI 3.0 state machines (Co-Simulation, 4.3; Model Exchange, 3.2)
+/// this FMU reaches, as bits so that each function's allowed states are one mask.
+/// Co-Simulation declares `hasEventMode="false"`, and there are no structural
+/// parameters: Event Mode is reached in Model Exchange only, Configuration Mode never.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
 pub enum FmuState {
@@ -20,6 +20,9 @@ pub enum FmuState {
     Terminated = 8,
     Error = 16,
     Fatal = 32,
+    /// Model Exchange only.
+    EventMode = 64,
+    ContinuousTimeMode = 128,
 }
 
 impl FmuState {
@@ -31,6 +34,8 @@ impl FmuState {
             FmuState::Terminated => "Terminated",
             FmuState::Error => "Error",
             FmuState::Fatal => "Fatal",
+            FmuState::EventMode => "Event Mode",
+            FmuState::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
     fn from_bits(b: u32) -> Option<Self> {
@@ -41,6 +46,8 @@ impl FmuState {
             FmuState::Terminated,
             FmuState::Error,
             FmuState::Fatal,
+            FmuState::EventMode,
+            FmuState::ContinuousTimeMode,
         ]
         .into_iter()
         .find(|s| *s as u32 == b)
@@ -64,22 +71,48 @@ pub mod mask {
         Instantiated,
         InitializationMode,
         StepMode,
+        EventMode,
+        ContinuousTimeMode,
         Terminated,
         Error,
     ]);
     pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
     pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
-    pub const TERMINATE: u32 = m(&[StepMode]);
+    pub const TERMINATE: u32 = m(&[StepMode, EventMode, ContinuousTimeMode]);
     pub const RESET: u32 = SET_DEBUG_LOGGING;
-    pub const GET: u32 = m(&[InitializationMode, StepMode, Terminated, Error]);
-    pub const SET: u32 = m(&[Instantiated, InitializationMode, StepMode]);
+    /// In Instantiated, only values that are not computed (parameters, inputs).
+    pub const GET: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ]);
+    pub const SET: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepMode,
+        EventMode,
+        ContinuousTimeMode,
+    ]);
     pub const FMU_STATE: u32 = SET_DEBUG_LOGGING;
     pub const DO_STEP: u32 = m(&[StepMode]);
-    pub const ENTER_STEP_MODE: u32 = 0;
-    /// Functions of modes this FMU does not have (Event, Configuration, Model
-    /// Exchange's continuous time, Scheduled Execution): never allowed.
-    pub const NEVER: u32 = 0;
-    pub const DERIVATIVES: u32 = GET;
+    /// Model Exchange (FMI 3.0, 3.2).
+    pub const ENTER_EVENT_MODE: u32 = m(&[ContinuousTimeMode]);
+    pub const UPDATE_DISCRETE_STATES: u32 = m(&[EventMode]);
+    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = m(&[EventMode]);
+    pub const COMPLETED_INTEGRATOR_STEP: u32 = m(&[ContinuousTimeMode]);
+    pub const SET_TIME: u32 = m(&[EventMode, ContinuousTimeMode]);
+    pub const SET_CONTINUOUS_STATES: u32 = m(&[ContinuousTimeMode]);
+    pub const GET_CONTINUOUS: u32 = m(&[
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+    ]);
+    pub const ANY: u32 = SET_DEBUG_LOGGING;
 }
 
 /// Outcome of a call, mapped to fmi3Status by the C layer.
@@ -116,6 +149,7 @@ pub(crate) struct Snapshot<M> {
     stop_time: Option<f64>,
     outputs_current: bool,
     discarded: bool,
+    model_exchange: bool,
 }
 
 /// The first two fields of every [`Snapshot`].
@@ -133,16 +167,18 @@ pub struct Instance<M: Model> {
     pub(crate) description: &'static Fmi3Description,
     pub(crate) logger: Logger,
     pub(crate) state: FmuState,
-    values: Values,
-    model: M,
-    time: f64,
-    start_time: f64,
+    pub(crate) values: Values,
+    pub(crate) model: M,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
     stop_time: Option<f64>,
     /// Whether the computed values belong to the current inputs and time.
-    outputs_current: bool,
+    pub(crate) outputs_current: bool,
     /// Set when a step (or a computation) was discarded: the model cannot go on from
     /// this point, fmi3DoStep answered terminateSimulation = true.
     discarded: bool,
+    /// Instantiated for Model Exchange (else Co-Simulation).
+    pub(crate) model_exchange: bool,
 }
 
 impl<M: Model> Instance<M> {
@@ -160,7 +196,15 @@ impl<M: Model> Instance<M> {
             stop_time: None,
             outputs_current: false,
             discarded: false,
+            model_exchange: false,
         }
+    }
+
+    /// An instance for Model Exchange: initialization leads to Event Mode.
+    pub fn new_model_exchange(description: &'static Fmi3Description, logger: Logger) -> Self {
+        let mut inst = Instance::new(description, logger);
+        inst.model_exchange = true;
+        inst
     }
 
     pub fn state(&self) -> FmuState {
@@ -204,9 +248,7 @@ impl<M: Model> Instance<M> {
         let state = self.state.name();
         self.fail(
             function,
-            &format!(
-                "not allowed in state '{state}' (see the FMI 3.0 Co-Simulation state machine)"
-            ),
+            &format!("not allowed in state '{state}' (see the FMI 3.0 state machines)"),
         )
     }
 
@@ -275,7 +317,11 @@ impl<M: Model> Instance<M> {
             return self.fail(F, &e.message);
         }
         self.outputs_current = true;
-        self.state = FmuState::StepMode;
+        self.state = if self.model_exchange {
+            FmuState::EventMode
+        } else {
+            FmuState::StepMode
+        };
         Status::Ok
     }
 
@@ -310,7 +356,9 @@ impl<M: Model> Instance<M> {
                     self.model
                         .calculate_outputs(self.time, &mut self.values, &self.logger)
                 }),
-            FmuState::StepMode if !self.discarded => {
+            FmuState::StepMode | FmuState::EventMode | FmuState::ContinuousTimeMode
+                if !self.discarded =>
+            {
                 self.model
                     .calculate_outputs(self.time, &mut self.values, &self.logger)
             }
@@ -392,9 +440,30 @@ impl<M: Model> Instance<M> {
             return Err(self.wrong_count(function, vrs.len(), total, n_values));
         }
         if computed {
+            if self.state == FmuState::Instantiated {
+                return Err(self.not_computed_yet(function, vrs));
+            }
             self.refresh(function)?;
         }
         Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_computed_yet(&mut self, function: &str, vrs: &[u32]) -> Status {
+        let names: Vec<&str> = vrs
+            .iter()
+            .filter_map(|&vr| self.description.variable(vr))
+            .filter(|v| v.computed)
+            .map(|v| v.name.as_str())
+            .collect();
+        self.fail(
+            function,
+            &format!(
+                "{} computed only from Initialization Mode on (state 'Instantiated')",
+                names.join(", ")
+            ),
+        )
     }
 
     #[cold]
@@ -470,7 +539,12 @@ impl<M: Model> Instance<M> {
     fn check_settable(&mut self, function: &str, v: &'static Fmi3Variable) -> Result<(), Status> {
         let ok = match self.state {
             FmuState::Instantiated | FmuState::InitializationMode => v.settable_before_init,
-            FmuState::StepMode => v.settable_after_init,
+            FmuState::StepMode | FmuState::EventMode => v.settable_after_init,
+            // Between events only continuous inputs change (FMI 3.0, 3.2.1).
+            FmuState::ContinuousTimeMode => {
+                v.settable_after_init
+                    && self.description.source(v).causality == fmi2_export::Causality::Input
+            }
             _ => false,
         };
         if ok {
@@ -757,7 +831,14 @@ impl<M: Model> Instance<M> {
             stop_time: self.stop_time,
             outputs_current: self.outputs_current,
             discarded: self.discarded,
+            model_exchange: self.model_exchange,
         }
+    }
+
+    /// Whether a snapshot was taken in this instance's interface (a Model Exchange
+    /// state holds modes a Co-Simulation instance does not have, and vice versa).
+    pub(crate) fn same_interface(&self, s: &Snapshot<M>) -> bool {
+        s.model_exchange == self.model_exchange
     }
 
     pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
@@ -782,6 +863,7 @@ impl<M: Model> Instance<M> {
             w.f64(s.stop_time.unwrap_or(0.0));
             w.bool(s.outputs_current);
             w.bool(s.discarded);
+            w.bool(s.model_exchange);
             w.u64(s.values.reals.len() as u64);
             w.f64s(&s.values.reals);
             w.u64(s.values.integers.len() as u64);
@@ -857,6 +939,26 @@ impl<M: Model> Instance<M> {
         let stop = r.f64()?;
         let outputs_current = r.bool()?;
         let discarded = r.bool()?;
+        let model_exchange = r.bool()?;
+        if model_exchange != self.model_exchange {
+            return Err(format!(
+                "the state was taken in {}, this instance runs {}",
+                interface_name(model_exchange),
+                interface_name(self.model_exchange)
+            ));
+        }
+        let valid_here = if model_exchange {
+            !matches!(state, FmuState::StepMode)
+        } else {
+            !matches!(state, FmuState::EventMode | FmuState::ContinuousTimeMode)
+        };
+        if !valid_here {
+            return Err(format!(
+                "state '{}' does not exist in {}",
+                state.name(),
+                interface_name(model_exchange)
+            ));
+        }
         let start = &self.description.base.start_values;
         let mut values = start.clone();
         let n = r.u64()?;
@@ -946,7 +1048,16 @@ impl<M: Model> Instance<M> {
             stop_time: has_stop.then_some(stop),
             outputs_current,
             discarded,
+            model_exchange,
         })
+    }
+}
+
+fn interface_name(model_exchange: bool) -> &'static str {
+    if model_exchange {
+        "Model Exchange"
+    } else {
+        "Co-Simulation"
     }
 }
 

@@ -17,6 +17,7 @@
 pub mod description;
 pub mod ffi;
 pub mod instance;
+pub mod me;
 pub mod xml;
 
 pub use description::{Fmi3Description, Fmi3Type, Fmi3Variable};

@@ -71,6 +71,13 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
         let _ = write!(w, r#" generationDateAndTime="{}""#, escape(t));
     }
     let _ = writeln!(w, r#" variableNamingConvention="structured">"#);
+    if d.model_exchange.is_some() {
+        let _ = writeln!(
+            w,
+            r#"  <ModelExchange modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>"#,
+            escape(def.model_identifier)
+        );
+    }
     let _ = writeln!(
         w,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
@@ -195,6 +202,9 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
             }
             VarType::Integer | VarType::Boolean => {}
         }
+        if let Some(state) = v.derivative_of {
+            let _ = write!(w, r#" derivative="{state}""#);
+        }
         let starts = d.starts(v);
         if !starts.is_empty() {
             let list: Vec<String> = starts.into_iter().map(start_text).collect();
@@ -214,8 +224,19 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
     let _ = writeln!(w, "  </ModelVariables>");
 
     let _ = writeln!(w, "  <ModelStructure>");
+    // With Model Exchange the continuous states are knowns too: every output and
+    // derivative is declared to depend on them (a superset of the true dependencies,
+    // which is allowed; the inputs stay as the model declares them).
+    let states: Vec<u32> = d
+        .model_exchange
+        .as_ref()
+        .map(|me| me.pairs.iter().map(|(s, _)| *s).collect())
+        .unwrap_or_default();
     let dependencies = |deps: &Option<Vec<u32>>| match deps {
-        Some(list) => {
+        Some(inputs) => {
+            let mut list = inputs.clone();
+            list.extend(states.iter().filter(|s| !inputs.contains(s)));
+            list.sort_unstable();
             let refs: Vec<String> = list.iter().map(u32::to_string).collect();
             let kinds = vec!["dependent"; list.len()].join(" ");
             format!(
@@ -232,6 +253,16 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
             v.value_reference,
             dependencies(&v.dependencies)
         );
+    }
+    if let Some(me) = &d.model_exchange {
+        for (_, derivative) in &me.pairs {
+            let v = d.variable(*derivative).expect("a variable");
+            let _ = writeln!(
+                w,
+                r#"    <ContinuousStateDerivative valueReference="{derivative}"{}/>"#,
+                dependencies(&v.dependencies)
+            );
+        }
     }
     // Initial unknowns: their dependencies are left undeclared, which means "depends
     // on all knowns" and is always correct.

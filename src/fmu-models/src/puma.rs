@@ -3,7 +3,8 @@
 use crate::{element_names, joints, per_joint, real_parameter, set_vec3, units, vec3};
 use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
-    EnumerationType, Logger, Model, ModelDefinition, ModelError, Start, Values, Variable,
+    ContinuousModel, EnumerationType, Logger, Model, ModelDefinition, ModelError, Start, Values,
+    Variable,
 };
 use puma560::{ActuatorFault, FaultKind, FaultScenario, Plant, State, Vec3};
 
@@ -413,6 +414,59 @@ impl Model for Puma560Fmu {
             return Err("the plant state holds a non-finite value".into());
         }
         self.state = State::new(Vec3::new(x[0], x[1], x[2]), Vec3::new(x[3], x[4], x[5]));
+        Ok(())
+    }
+}
+
+/// Model Exchange: the states are q and qd, their derivatives the outputs qd and qdd
+/// (computed by `calculate_outputs`, as a Co-Simulation step's RK4 stages use them);
+/// fault onsets are time events. The encoder quantization is Co-Simulation only: in
+/// Model Exchange q is the continuous state, so `encoder_resolution` must be 0.
+impl ContinuousModel for Puma560Fmu {
+    fn continuous_states() -> Vec<(String, String)> {
+        let pairs = |state: &str, derivative: &str| {
+            element_names(state)
+                .into_iter()
+                .zip(element_names(derivative))
+                .collect::<Vec<_>>()
+        };
+        [pairs("q", "qd"), pairs("qd", "qdd")].concat()
+    }
+
+    fn get_continuous_states(&self, x: &mut [f64]) {
+        x[..3].copy_from_slice(self.state.q.as_slice());
+        x[3..6].copy_from_slice(self.state.qd.as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(ModelError::error(format!(
+                "continuous state {} = {} is not finite",
+                i + 1,
+                x[i]
+            )));
+        }
+        self.state = State::new(Vec3::new(x[0], x[1], x[2]), Vec3::new(x[3], x[4], x[5]));
+        Ok(())
+    }
+
+    fn next_time_event(&self, time: f64) -> Option<f64> {
+        self.plant
+            .faults
+            .onsets()
+            .into_iter()
+            .flatten()
+            .filter(|&t| t > time)
+            .min_by(f64::total_cmp)
+    }
+
+    fn check_model_exchange(&self, _values: &Values) -> Result<(), ModelError> {
+        if self.encoder_resolution > 0.0 {
+            return Err(ModelError::error(format!(
+                "encoder_resolution = {}: the encoder quantizes q in Co-Simulation only; in Model Exchange q is the continuous state (set encoder_resolution = 0)",
+                self.encoder_resolution
+            )));
+        }
         Ok(())
     }
 }

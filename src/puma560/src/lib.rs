@@ -391,6 +391,20 @@ pub enum FaultScenario {
 }
 
 impl FaultScenario {
+    /// The onset time of each actuator's fault (`None`: healthy): where γ(t) δτ starts,
+    /// a jump (abrupt faults) or a kink (incipient ones) of the dynamics in time, which
+    /// a variable-step solver should stop at rather than step over.
+    pub fn onsets(&self) -> [Option<f64>; 3] {
+        match self {
+            FaultScenario::None => [None; 3],
+            FaultScenario::Paper1 => [Some(PAPER_FAULT_TIME_1), None, None],
+            FaultScenario::Paper2 | FaultScenario::Paper2Loss => {
+                [None, Some(PAPER_FAULT_TIME_1), Some(PAPER_FAULT_TIME_2)]
+            }
+            FaultScenario::Custom(f) => f.map(|a| (a.kind != FaultKind::None).then_some(a.time)),
+        }
+    }
+
     /// Fault torque γ(t) δτ per actuator at time `t`, state (q, q̇) and commanded torque τ0.
     /// (No preset depends on q̇; it is in the signature for state-dependent faults.)
     #[inline]

@@ -1,0 +1,89 @@
+//! The FMI 3.0 tax: the paper's 30 s closed loop (h = 1 ms, the default AFTC with the
+//! super-twisting law, fault paper1) run
+//!
+//! - (a) by the models' Rust code with no FMI in between (`run_direct_summary`),
+//! - (b) through the FMI 2.0 FMUs' C ABI (`run_fmus_summary`), and
+//! - (c) through the FMI 3.0 FMUs' C ABI (`run_fmus3_summary`: fmi3GetFloat64 of the
+//!   arrays q and qd, fmi3SetFloat64, fmi3GetBoolean, fmi3DoStep),
+//!
+//! interleaved (a, b, c, a, b, c, ...) in one process, as fmi_tax.rs measures (b)/(a);
+//! prints the medians of (b)/(a) and (c)/(a) over the repetitions (goal <= 1.10) and
+//! (c)/(b). All three give the same summary, checked first.
+//!
+//! ```text
+//! cargo bench -p fmu-build --bench fmi3_tax [-- --reps N]
+//! ```
+
+mod common;
+
+use common::{full_run, machine, median, timed};
+use fmu_build::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
+use fmu_build::closed_loop3::run_fmus3_summary;
+use fmu_build::master3::Fmu3;
+
+fn main() {
+    let full = full_run();
+    let reps = common::arg("--reps").unwrap_or(if full { 15 } else { 1 });
+    let mut scenario = Scenario::paper()
+        .plant("fault_scenario", "paper1")
+        .on_reference();
+    if !full {
+        scenario.stop_time = 1.0;
+    }
+    let (plant, ctrl) = common::fmus();
+    let load3 = |spec| Fmu3::load(&fmu_build::fmi3::fmu3_path(spec)).expect("FMI 3.0 FMU");
+    let (plant3, ctrl3) = (
+        load3(&fmu_build::fmi3::PUMA560),
+        load3(&fmu_build::fmi3::AFTC),
+    );
+    let direct = || run_direct_summary(&scenario).expect("direct loop");
+    let fmi2 = || run_fmus_summary(&plant, &ctrl, &scenario).expect("FMI 2.0 loop");
+    let fmi3 = || run_fmus3_summary(&plant3, &ctrl3, &scenario).expect("FMI 3.0 loop");
+    let (a, b, c) = (direct(), fmi2(), fmi3());
+    assert!(a.stopped.is_none(), "{:?}", a.stopped);
+    assert_eq!(a, b, "the FMI 2.0 loop differs from the direct loop");
+    assert_eq!(a, c, "the FMI 3.0 loop differs from the direct loop");
+
+    let (mut ta, mut tb, mut tc) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..reps {
+        ta.push(timed(direct).1);
+        tb.push(timed(fmi2).1);
+        tc.push(timed(fmi3).1);
+    }
+    let ratio =
+        |x: &[f64], y: &[f64]| -> Vec<f64> { x.iter().zip(y).map(|(x, y)| y / x).collect() };
+    let (rb, rc, rcb) = (ratio(&ta, &tb), ratio(&ta, &tc), ratio(&tb, &tc));
+    let steps = scenario.steps() as f64;
+    println!("{}", machine());
+    println!(
+        "closed loop: {} s at h = {} s ({} steps), AFTC super-twisting defaults, fault paper1; {reps} interleaved repetitions",
+        scenario.stop_time,
+        scenario.step,
+        scenario.steps()
+    );
+    println!("{:<44} {:>10} {:>10}", "run", "median s", "us/step");
+    for (name, t) in [
+        ("(a) run_direct_summary (Rust, no FMI)", &ta),
+        ("(b) run_fmus_summary (FMI 2.0, C ABI)", &tb),
+        ("(c) run_fmus3_summary (FMI 3.0, C ABI)", &tc),
+    ] {
+        let m = median(t);
+        println!("{name:<44} {m:>10.4} {:>10.3}", m / steps * 1e6);
+    }
+    let verdict = |r: f64| if r <= 1.10 { "met" } else { "NOT met" };
+    for (name, r) in [("FMI 2.0 tax (b)/(a)", &rb), ("FMI 3.0 tax (c)/(a)", &rc)] {
+        let m = median(r);
+        println!(
+            "{name}: median {m:.3} (min {:.3}, max {:.3}) over {reps} triples; goal <= 1.10: {}",
+            common::min(r),
+            common::max(r),
+            verdict(m)
+        );
+    }
+    println!(
+        "FMI 3.0 / FMI 2.0 (c)/(b): median {:.3} (min {:.3}, max {:.3})",
+        median(&rcb),
+        common::min(&rcb),
+        common::max(&rcb)
+    );
+}

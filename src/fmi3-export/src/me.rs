@@ -1,0 +1,488 @@
+//! FMI 3.0 Model Exchange (FMI 3.0, section 3) for a [`ContinuousModel`]: the importer's
+//! solver integrates the continuous states; time events come from
+//! [`ContinuousModel::next_time_event`]. The derivatives are the values of the
+//! derivative variables, computed by the model's `calculate_outputs`.
+
+use crate::description::Fmi3Description;
+use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, LogCallback};
+use crate::instance::{mask, FmuState, Instance, Status};
+use fmi2_export::logger::Logger;
+use fmi2_export::{ContinuousModel, Failure};
+use std::ffi::{c_void, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+impl<M: ContinuousModel> Instance<M> {
+    fn me(&self) -> &'static crate::description::ModelExchange {
+        self.description
+            .model_exchange
+            .as_ref()
+            .expect("Model Exchange instances exist only for descriptions that declare it")
+    }
+
+    pub fn number_of_continuous_states(&self) -> usize {
+        self.description
+            .model_exchange
+            .as_ref()
+            .map_or(0, |me| me.state_elements.len())
+    }
+
+    /// fmi3ExitInitializationMode of a Model Exchange instance: the model also checks
+    /// what Model Exchange cannot do.
+    pub fn exit_initialization_mode_me(&mut self) -> Status {
+        const F: &str = "fmi3ExitInitializationMode";
+        if let Err(e) = self
+            .model
+            .initialize(self.start_time, &self.values, &self.logger)
+            .and_then(|()| self.model.check_model_exchange(&self.values))
+        {
+            return self.fail(F, &e.message);
+        }
+        self.exit_initialization_mode()
+    }
+
+    pub fn enter_event_mode(&mut self) -> Status {
+        self.state = FmuState::EventMode;
+        Status::Ok
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        self.state = FmuState::ContinuousTimeMode;
+        Status::Ok
+    }
+
+    /// fmi3UpdateDiscreteStates: no discrete state of the model changes at an event
+    /// (the faults are functions of time); the next time event is announced.
+    pub fn next_time_event(&self) -> Option<f64> {
+        self.model.next_time_event(self.time)
+    }
+
+    pub fn set_time(&mut self, time: f64) -> Status {
+        const F: &str = "fmi3SetTime";
+        if !time.is_finite() || time < self.start_time {
+            return self.fail(
+                F,
+                &format!(
+                    "time {time} is not a finite time at or after startTime {}",
+                    self.start_time
+                ),
+            );
+        }
+        self.time = time;
+        self.outputs_current = false;
+        Status::Ok
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        const F: &str = "fmi3SetContinuousStates";
+        let n = self.number_of_continuous_states();
+        if x.len() != n {
+            return self.fail(
+                F,
+                &format!("nContinuousStates = {}, the model has {n}", x.len()),
+            );
+        }
+        match self.model.set_continuous_states(x) {
+            Ok(()) => {
+                self.outputs_current = false;
+                Status::Ok
+            }
+            Err(e) => self.fail(F, &e.message),
+        }
+    }
+
+    fn check_count(
+        &mut self,
+        function: &str,
+        what: &str,
+        given: usize,
+        n: usize,
+    ) -> Result<(), Status> {
+        if given == n {
+            Ok(())
+        } else {
+            Err(self.fail(function, &format!("{what} = {given}, the model has {n}")))
+        }
+    }
+
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
+        let n = self.number_of_continuous_states();
+        if let Err(s) = self.check_count("fmi3GetContinuousStates", "nContinuousStates", x.len(), n)
+        {
+            return s;
+        }
+        self.model.get_continuous_states(x);
+        Status::Ok
+    }
+
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
+        const F: &str = "fmi3GetContinuousStateDerivatives";
+        let n = self.number_of_continuous_states();
+        if let Err(s) = self.check_count(F, "nContinuousStates", dx.len(), n) {
+            return s;
+        }
+        if let Err(s) = self.refresh_for(F) {
+            return s;
+        }
+        for (d, &vr) in dx.iter_mut().zip(&self.me().derivative_elements) {
+            *d = self.values.reals[vr as usize];
+        }
+        Status::Ok
+    }
+
+    pub fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
+        let n = self.number_of_continuous_states();
+        if let Err(s) = self.check_count(
+            "fmi3GetNominalsOfContinuousStates",
+            "nContinuousStates",
+            nominals.len(),
+            n,
+        ) {
+            return s;
+        }
+        nominals.fill(1.0);
+        Status::Ok
+    }
+
+    /// The model declares no event indicators: only the empty call succeeds.
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
+        match self.check_count("fmi3GetEventIndicators", "nEventIndicators", z.len(), 0) {
+            Ok(()) => Status::Ok,
+            Err(s) => s,
+        }
+    }
+
+    /// The outputs for the current time and states, as a get would compute them;
+    /// a Discard (a non-finite acceleration) is reported, not hidden.
+    fn refresh_for(&mut self, function: &str) -> Result<(), Status> {
+        if self.outputs_current {
+            return Ok(());
+        }
+        match self
+            .model
+            .calculate_outputs(self.time, &mut self.values, &self.logger)
+        {
+            Ok(()) => {
+                self.outputs_current = true;
+                Ok(())
+            }
+            Err(e) => Err(match e.failure {
+                Failure::Discard => {
+                    self.logger.log(
+                        fmi2_export::Category::StatusDiscard,
+                        &format!("{function}: {}", e.message),
+                    );
+                    Status::Discard
+                }
+                Failure::Error => self.fail(function, &e.message),
+            }),
+        }
+    }
+}
+
+unsafe fn c_str<'a>(p: Fmi3String) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        CStr::from_ptr(p).to_str().ok()
+    }
+}
+
+/// fmi3InstantiateModelExchange for model `M`.
+///
+/// # Safety
+/// Pointers as the FMI 3.0 standard defines them.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
+    description: fn() -> &'static Fmi3Description,
+    instance_name: Fmi3String,
+    token: Fmi3String,
+    resource_path: Fmi3String,
+    _visible: bool,
+    logging_on: bool,
+    environment: *mut c_void,
+    log_message: Option<LogCallback>,
+) -> Fmi3Instance {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let name = c_str(instance_name);
+        let logger = Logger::new_fmi3(log_message, environment, name.unwrap_or(""), logging_on);
+        let refuse = |why: String| {
+            logger.error(&format!("fmi3InstantiateModelExchange: {why}"));
+            std::ptr::null_mut()
+        };
+        let description = description();
+        let Some(name) = name else {
+            return refuse("instanceName is null or not UTF-8".into());
+        };
+        if name.is_empty() {
+            return refuse("instanceName is empty".into());
+        }
+        match c_str(token) {
+            Some(t) if t == description.instantiation_token => {}
+            Some(t) => {
+                return refuse(format!(
+                    "instantiationToken {t} does not match this FMU's {}",
+                    description.instantiation_token
+                ))
+            }
+            None => return refuse("instantiationToken is null or not UTF-8".into()),
+        }
+        if !resource_path.is_null() && c_str(resource_path).is_none() {
+            return refuse("resourcePath is not UTF-8".into());
+        }
+        if description.model_exchange.is_none() {
+            return refuse("this FMU does not declare Model Exchange".into());
+        }
+        let inst: Instance<M> = Instance::new_model_exchange(description, logger);
+        Box::into_raw(Box::new(inst)) as Fmi3Instance
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// A Model Exchange function on a Co-Simulation instance: refused by name.
+fn me_only<M: ContinuousModel>(inst: &mut Instance<M>, function: &str) -> Result<(), Status> {
+    if inst.model_exchange {
+        Ok(())
+    } else {
+        Err(inst.fail(
+            function,
+            "a Model Exchange function, and this instance runs Co-Simulation",
+        ))
+    }
+}
+
+/// A slice from a C array, refusing null pointers where elements are expected.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if ptr.is_null()
+        || !ptr.is_aligned()
+        || n > isize::MAX as usize / std::mem::size_of::<T>()
+    {
+        None
+    } else {
+        Some(std::slice::from_raw_parts_mut(ptr, n))
+    }
+}
+
+unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if ptr.is_null()
+        || !ptr.is_aligned()
+        || n > isize::MAX as usize / std::mem::size_of::<T>()
+    {
+        None
+    } else {
+        Some(std::slice::from_raw_parts(ptr, n))
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
+    call::<M>(
+        c,
+        "fmi3ExitInitializationMode",
+        mask::EXIT_INITIALIZATION_MODE,
+        |inst| {
+            if inst.model_exchange {
+                inst.exit_initialization_mode_me()
+            } else {
+                inst.exit_initialization_mode()
+            }
+        },
+    )
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
+    const F: &str = "fmi3EnterEventMode";
+    call::<M>(c, F, mask::ENTER_EVENT_MODE, |inst| {
+        match me_only(inst, F) {
+            Ok(()) => inst.enter_event_mode(),
+            Err(s) => s,
+        }
+    })
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
+    const F: &str = "fmi3EnterContinuousTimeMode";
+    call::<M>(
+        c,
+        F,
+        mask::ENTER_CONTINUOUS_TIME_MODE,
+        |inst| match me_only(inst, F) {
+            Ok(()) => inst.enter_continuous_time_mode(),
+            Err(s) => s,
+        },
+    )
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn update_discrete_states<M: ContinuousModel>(
+    c: Fmi3Instance,
+    discrete_states_need_update: *mut bool,
+    terminate_simulation: *mut bool,
+    nominals_changed: *mut bool,
+    values_changed: *mut bool,
+    next_event_time_defined: *mut bool,
+    next_event_time: *mut f64,
+) -> Fmi3Status {
+    const F: &str = "fmi3UpdateDiscreteStates";
+    call::<M>(c, F, mask::UPDATE_DISCRETE_STATES, |inst| {
+        if let Err(s) = me_only(inst, F) {
+            return s;
+        }
+        if discrete_states_need_update.is_null()
+            || terminate_simulation.is_null()
+            || nominals_changed.is_null()
+            || values_changed.is_null()
+            || next_event_time_defined.is_null()
+            || next_event_time.is_null()
+        {
+            return inst.fail(F, "an output argument is null");
+        }
+        let next = inst.next_time_event();
+        *discrete_states_need_update = false;
+        *terminate_simulation = false;
+        *nominals_changed = false;
+        *values_changed = false;
+        *next_event_time_defined = next.is_some();
+        *next_event_time = next.unwrap_or(0.0);
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn completed_integrator_step<M: ContinuousModel>(
+    c: Fmi3Instance,
+    enter_event_mode: *mut bool,
+    terminate_simulation: *mut bool,
+) -> Fmi3Status {
+    const F: &str = "fmi3CompletedIntegratorStep";
+    call::<M>(c, F, mask::COMPLETED_INTEGRATOR_STEP, |inst| {
+        if let Err(s) = me_only(inst, F) {
+            return s;
+        }
+        if enter_event_mode.is_null() || terminate_simulation.is_null() {
+            return inst.fail(F, "enterEventMode or terminateSimulation is null");
+        }
+        *enter_event_mode = false;
+        *terminate_simulation = false;
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn set_time<M: ContinuousModel>(c: Fmi3Instance, time: f64) -> Fmi3Status {
+    const F: &str = "fmi3SetTime";
+    call::<M>(c, F, mask::SET_TIME, |inst| match me_only(inst, F) {
+        Ok(()) => inst.set_time(time),
+        Err(s) => s,
+    })
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn set_continuous_states<M: ContinuousModel>(
+    c: Fmi3Instance,
+    x: *const f64,
+    n: usize,
+) -> Fmi3Status {
+    const F: &str = "fmi3SetContinuousStates";
+    call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
+        if let Err(s) = me_only(inst, F) {
+            return s;
+        }
+        match slice(x, n) {
+            Some(x) => inst.set_continuous_states(x),
+            None => inst.fail(F, "continuousStates is null but nContinuousStates > 0"),
+        }
+    })
+}
+
+macro_rules! getter {
+    ($name:ident, $fname:literal, $mask:expr, $method:ident) => {
+        /// # Safety
+        /// FMI 3.0 pointer rules.
+        pub unsafe fn $name<M: ContinuousModel>(
+            c: Fmi3Instance,
+            out: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            call::<M>(c, $fname, $mask, |inst| {
+                if let Err(s) = me_only(inst, $fname) {
+                    return s;
+                }
+                match slice_mut(out, n) {
+                    Some(out) => inst.$method(out),
+                    None => inst.fail($fname, "the array is null but its size > 0"),
+                }
+            })
+        }
+    };
+}
+
+getter!(
+    get_continuous_states,
+    "fmi3GetContinuousStates",
+    mask::GET_CONTINUOUS,
+    get_continuous_states
+);
+getter!(
+    get_continuous_state_derivatives,
+    "fmi3GetContinuousStateDerivatives",
+    mask::GET_CONTINUOUS,
+    get_derivatives
+);
+getter!(
+    get_nominals_of_continuous_states,
+    "fmi3GetNominalsOfContinuousStates",
+    mask::GET_CONTINUOUS,
+    get_nominals
+);
+getter!(
+    get_event_indicators,
+    "fmi3GetEventIndicators",
+    mask::GET_CONTINUOUS,
+    get_event_indicators
+);
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn get_number_of_continuous_states<M: ContinuousModel>(
+    c: Fmi3Instance,
+    n: *mut usize,
+) -> Fmi3Status {
+    const F: &str = "fmi3GetNumberOfContinuousStates";
+    call::<M>(c, F, mask::ANY, |inst| {
+        if n.is_null() {
+            return inst.fail(F, "nContinuousStates is null");
+        }
+        *n = inst.number_of_continuous_states();
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// FMI 3.0 pointer rules.
+pub unsafe fn get_number_of_event_indicators<M: ContinuousModel>(
+    c: Fmi3Instance,
+    n: *mut usize,
+) -> Fmi3Status {
+    const F: &str = "fmi3GetNumberOfEventIndicators";
+    call::<M>(c, F, mask::ANY, |inst| {
+        if n.is_null() {
+            return inst.fail(F, "nEventIndicators is null");
+        }
+        *n = 0;
+        Status::Ok
+    })
+}
