@@ -12,6 +12,7 @@
 //!
 //! ```text
 //! cargo bench -p fmu-build --bench fmi3_tax [-- --reps N]
+//! bash scripts/bench_callgrind_fmi3.sh     # the same ratios in instructions (valgrind)
 //! ```
 
 mod common;
@@ -21,7 +22,51 @@ use fmu_build::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
 use fmu_build::closed_loop3::run_fmus3_summary;
 use fmu_build::master3::Fmu3;
 
+/// `--instructions direct|fmi2|fmi3 STOP`: one lean run of (a), (b) or (c) of STOP
+/// seconds on the FMUs packaged already, for counting instructions under callgrind
+/// (scripts/bench_callgrind_fmi3.sh takes differences of two stop times).
+fn instructions(args: &[String]) {
+    let i = args
+        .iter()
+        .position(|a| a == "--instructions")
+        .expect("called with --instructions");
+    let mode = args.get(i + 1).map(String::as_str).unwrap_or("direct");
+    let stop: f64 = args.get(i + 2).and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    let mut scenario = Scenario::paper()
+        .plant("fault_scenario", "paper1")
+        .on_reference();
+    scenario.stop_time = stop;
+    let packaged = "packaged FMU (run `cargo run --release -p fmu-build` first)";
+    let summary = match mode {
+        "direct" => run_direct_summary(&scenario).expect("direct loop"),
+        "fmi2" => {
+            let load =
+                |spec| fmu_build::master::Fmu::load(&fmu_build::fmu_path(spec)).expect(packaged);
+            let (plant, ctrl) = (load(&fmu_build::PUMA560), load(&fmu_build::AFTC));
+            run_fmus_summary(&plant, &ctrl, &scenario).expect("FMI 2.0 loop")
+        }
+        "fmi3" => {
+            let load = |spec| Fmu3::load(&fmu_build::fmi3::fmu3_path(spec)).expect(packaged);
+            let (plant, ctrl) = (
+                load(&fmu_build::fmi3::PUMA560),
+                load(&fmu_build::fmi3::AFTC),
+            );
+            run_fmus3_summary(&plant, &ctrl, &scenario).expect("FMI 3.0 loop")
+        }
+        other => panic!("--instructions {other}: use direct, fmi2 or fmi3"),
+    };
+    println!(
+        "{mode} {stop} s: {} samples, RMSE {:?}",
+        summary.samples,
+        summary.rmse()
+    );
+}
+
 fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--instructions") {
+        return instructions(&args);
+    }
     let full = full_run();
     let reps = common::arg("--reps").unwrap_or(if full { 15 } else { 1 });
     let mut scenario = Scenario::paper()

@@ -153,6 +153,7 @@ fmi3EnterInitializationMode takes fmi2SetupExperiment's arguments; fmi3Error is 
 fmi2Error is; a discarded step returns fmi3Discard with <code>terminateSimulation = true</code> and
 <code>lastSuccessfulTime</code> the time reached (FMI 2.0's fmi2Terminated and
 fmi2LastSuccessfulTime statuses). Event Mode is not declared (<code>hasEventMode="false"</code>).</p>
+{model_exchange}
 <h2>Variables</h2>
 <table><tr><th>name</th><th>value reference</th><th>causality, variability</th><th>type</th><th>dimension</th><th>unit</th><th>start</th><th>FMI 2.0 names</th><th>description</th></tr>
 {rows}</table>
@@ -167,6 +168,40 @@ fmi2LastSuccessfulTime statuses). Event Mode is not declared (<code>hasEventMode
         version = escape(def.version),
         license = escape(def.license),
         doc = def.documentation_html,
+        model_exchange = model_exchange_html(d),
+    )
+}
+
+/// What the documentation says of Model Exchange, when the FMU declares it.
+fn model_exchange_html(d: &Fmi3Description) -> String {
+    let Some(me) = &d.model_exchange else {
+        return "<p>Co-Simulation only.</p>".into();
+    };
+    let pairs: Vec<String> = me
+        .pairs
+        .iter()
+        .map(|(s, der)| {
+            let name = |vr: &u32| d.variable(*vr).map_or("?", |v| v.name.as_str());
+            format!(
+                "<code>{}</code> (derivative <code>{}</code>)",
+                escape(name(s)),
+                escape(name(der))
+            )
+        })
+        .collect();
+    format!(
+        r#"<h2>Model Exchange</h2>
+<p>The same archive and binary also declare Model Exchange (same modelIdentifier): the
+importer's solver integrates the continuous states {states}, {n} values; the derivatives are
+the model's own outputs, the numbers its Co-Simulation RK4 integrates. Event indicators: none.
+The right-hand side is smooth in the velocities (the friction (49) is viscous plus position
+terms and the disturbance (50) is sin q', so there is no Coulomb sign change to locate); the
+fault onsets, where the actuator torque jumps, are time events announced by
+fmi3UpdateDiscreteStates as nextEventTime. The encoder quantization is Co-Simulation only: in
+Model Exchange q is the continuous state, and <code>encoder_resolution</code> &gt; 0 is refused
+when initialization ends; <code>max_step</code> is not used.</p>"#,
+        states = pairs.join(", "),
+        n = me.state_elements.len()
     )
 }
 

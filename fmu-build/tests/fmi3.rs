@@ -137,7 +137,10 @@ fn the_state_machine_refuses_calls_out_of_sequence() {
     );
     inst.reset().unwrap();
     let mut stepping_plant = stepping(p, &[]);
-    assert_refused(stepping_plant.enter_event_mode(), &["fmi3EnterEventMode", "Step Mode"]);
+    assert_refused(
+        stepping_plant.enter_event_mode(),
+        &["fmi3EnterEventMode", "Step Mode"],
+    );
     let mut stepping_controller = stepping(controller(), &[]);
     assert_refused(stepping_controller.enter_event_mode(), &["hasEventMode"]);
 
@@ -422,4 +425,41 @@ fn instances_run_on_eight_threads_with_the_same_results() {
         results.iter().all(|r| *r == alone),
         "{results:?} vs {alone:?}"
     );
+}
+
+/// The README's table of FMI 3.0 arrays lists exactly the arrays of each FMU.
+#[test]
+fn readme_lists_the_fmi3_arrays() {
+    let readme =
+        std::fs::read_to_string(fmu_build::workspace_root().join("README.md")).expect("README.md");
+    for (label, spec) in [
+        ("| Puma560 |", fmu_build::fmi3::PUMA560),
+        ("| Aftc |", fmu_build::fmi3::AFTC),
+    ] {
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(label))
+            .unwrap_or_else(|| panic!("README has no row {label}"));
+        let arrays_cell = row.split('|').nth(2).expect("an arrays column");
+        let mut listed: Vec<&str> = arrays_cell.split('`').skip(1).step_by(2).collect();
+        let d = fmu_build::fmi3::description(&spec);
+        let mut declared: Vec<&str> = d
+            .variables
+            .iter()
+            .filter(|v| v.dimension.is_some())
+            .map(|v| v.name.as_str())
+            .collect();
+        listed.sort_unstable();
+        declared.sort_unstable();
+        assert_eq!(listed, declared, "README row {label}");
+    }
+}
+
+/// modelDescription/fmi3/*.xml are what the code declares (the packager also refuses to
+/// package when they drift).
+#[test]
+fn committed_fmi3_descriptions_are_current() {
+    for spec in fmu_build::fmi3::ALL {
+        fmu_build::fmi3::check_committed_description(&spec).unwrap_or_else(|e| panic!("{e}"));
+    }
 }

@@ -247,3 +247,63 @@ def test_model_exchange_refuses_the_encoder(fmi3):
         simulate_fmu(str(fmi3["Puma560.fmu"]), fmi_type="ModelExchange", stop_time=0.1,
                      start_values={"encoder_resolution": 1e-3}, logger=logger)
     assert any("encoder_resolution = 0.001" in m and "Co-Simulation only" in m for m in messages), messages
+
+
+def test_model_exchange_calls_and_fmu_state(fmi3):
+    """fmpy's FMU3Model by hand: the Model Exchange modes, states and derivatives, the FMU
+    state of a Model Exchange instance (restored in place; refused by a Co-Simulation
+    instance), and Model Exchange calls out of sequence refused with fmi3Error."""
+    import ctypes
+    from fmpy.fmi3 import FMU3Model
+
+    path = fmi3["Puma560.fmu"]
+    md = read_model_description(str(path))
+    folder = extract(str(path))
+    messages = []
+
+    def log(env, status, category, message):
+        messages.append(message.decode())
+
+    m = FMU3Model(guid=md.guid, unzipDirectory=folder, modelIdentifier="Puma560", instanceName="me")
+    m.instantiate(logMessage=log)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    m.setFloat64([vr["q0"]], [0.0, 0.3, 0.0])
+    m.setBoolean([vr["uncertainty"]], [False])
+    m.enterInitializationMode(startTime=0.0)
+    m.exitInitializationMode()
+    need, terminate, _, _, defined, _ = m.updateDiscreteStates()
+    assert not need and not terminate and not defined  # no fault: no time event
+    m.enterContinuousTimeMode()
+    x, dx = (ctypes.c_double * 6)(), (ctypes.c_double * 6)()
+    m.getContinuousStates(x, 6)
+    assert list(x) == [0.0, 0.3, 0.0, 0.0, 0.0, 0.0]
+    m.getContinuousStateDerivatives(dx, 6)
+    assert list(dx[:3]) == [0.0, 0.0, 0.0]  # der(q) = qd = 0 at rest
+    qdd = m.getFloat64([vr["qdd"]], nValues=3)
+    assert list(dx[3:]) == qdd and qdd[1] != 0.0  # der(qd) = qdd: gravity pulls joint 2
+    state = m.getFMUState()
+    moved = (ctypes.c_double * 6)(0.1, 0.2, 0.3, 1.0, 2.0, 3.0)
+    m.setTime(0.5)
+    m.setContinuousStates(moved, 6)
+    assert m.getFloat64([vr["qd"]], nValues=3) == [1.0, 2.0, 3.0]
+    m.setFMUState(state)
+    m.getContinuousStates(x, 6)
+    assert list(x) == [0.0, 0.3, 0.0, 0.0, 0.0, 0.0]
+    assert m.getFloat64([0]) == [0.0]  # time restored too
+    data = m.serializeFMUState(state)
+    cs = FMU3Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier="Puma560", instanceName="cs")
+    cs.instantiate(logMessage=log)
+    with pytest.raises(Exception):
+        cs.deserializeFMUState(data)
+    assert any("Model Exchange" in msg and "Co-Simulation" in msg for msg in messages), messages
+    cs.freeInstance()
+    # A wrong number of states, then a Model Exchange call in the wrong mode.
+    with pytest.raises(Exception):
+        m.setContinuousStates(moved, 5)
+    assert any("nContinuousStates = 5, the model has 6" in msg for msg in messages), messages
+    m.reset()
+    with pytest.raises(Exception):
+        m.enterContinuousTimeMode()
+    assert any("fmi3EnterContinuousTimeMode: not allowed in state 'Instantiated'" in msg
+               for msg in messages), messages
+    m.freeInstance()
