@@ -63,6 +63,41 @@ impl Fmi3Variable {
     }
 }
 
+/// What the hot get and set calls check of one FMI 3.0 value reference, derived once
+/// from its [`Fmi3Variable`]: one small entry per value reference, the elements a
+/// contiguous run of [`Fmi3Description::flat_elements`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Access3 {
+    /// `None`: no variable has this value reference.
+    pub ty: Option<Fmi3Type>,
+    /// The independent variable `time`.
+    pub time: bool,
+    pub computed: bool,
+    pub settable_before_init: bool,
+    pub settable_after_init: bool,
+    /// An input (the only variables set in Continuous-Time Mode).
+    pub input: bool,
+    pub first: u32,
+    pub len: u32,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Access3 {
+    const UNUSED: Access3 = Access3 {
+        ty: None,
+        time: false,
+        computed: false,
+        settable_before_init: false,
+        settable_after_init: false,
+        input: false,
+        first: 0,
+        len: 0,
+        min: f64::NEG_INFINITY,
+        max: f64::INFINITY,
+    };
+}
+
 /// The value reference of the independent variable `time` (get only).
 pub const TIME_VALUE_REFERENCE: u32 = 0;
 
@@ -85,6 +120,10 @@ pub struct Fmi3Description {
     pub variables: Vec<Fmi3Variable>,
     /// FMI 3.0 value reference -> index into `variables` (`None`: unused or `time`).
     by_value_reference: Vec<Option<u32>>,
+    /// Per value reference, what a get or set checks ([`Access3`]).
+    access: Vec<Access3>,
+    /// The FMI 2.0 value references of all elements, variable after variable.
+    pub flat_elements: Vec<u32>,
     /// The modelDescription.xml without `generationDateAndTime`.
     pub xml: String,
     pub instantiation_token: String,
@@ -297,8 +336,29 @@ impl Fmi3Description {
             return Err("the name time is the FMI 3.0 independent variable's".into());
         }
         let mut by_value_reference = vec![None; variables.len() + 1];
+        let mut access = vec![Access3::UNUSED; variables.len() + 1];
+        access[TIME_VALUE_REFERENCE as usize] = Access3 {
+            ty: Some(Fmi3Type::Float64),
+            time: true,
+            len: 1,
+            ..Access3::UNUSED
+        };
+        let mut flat_elements = Vec::new();
         for (i, v) in variables.iter().enumerate() {
             by_value_reference[v.value_reference as usize] = Some(i as u32);
+            access[v.value_reference as usize] = Access3 {
+                ty: Some(v.ty),
+                time: false,
+                computed: v.computed,
+                settable_before_init: v.settable_before_init,
+                settable_after_init: v.settable_after_init,
+                input: base.definition.variables[v.sources[0]].causality == Causality::Input,
+                first: flat_elements.len() as u32,
+                len: v.len() as u32,
+                min: v.min,
+                max: v.max,
+            };
+            flat_elements.extend_from_slice(&v.elements);
         }
         let model_exchange = match states {
             Some(states) => Some(model_exchange(&base, &mut variables, &states)?),
@@ -308,6 +368,8 @@ impl Fmi3Description {
             base,
             variables,
             by_value_reference,
+            access,
+            flat_elements,
             xml: String::new(),
             instantiation_token: String::new(),
             model_exchange,
@@ -334,6 +396,18 @@ impl Fmi3Description {
             Some(Some(i)) => Some(&self.variables[*i as usize]),
             _ => None,
         }
+    }
+
+    /// What a get or set checks of `vr` (an unused entry for an unknown one).
+    #[inline]
+    pub fn access(&self, vr: u32) -> &Access3 {
+        self.access.get(vr as usize).unwrap_or(&Access3::UNUSED)
+    }
+
+    /// The FMI 2.0 value references of the elements behind an access entry.
+    #[inline]
+    pub fn elements_of(&self, a: &Access3) -> &[u32] {
+        &self.flat_elements[a.first as usize..(a.first + a.len) as usize]
     }
 
     pub fn by_name(&self, name: &str) -> Option<&Fmi3Variable> {

@@ -477,22 +477,63 @@ impl<M: Model> Instance<M> {
         )
     }
 
+    /// The hot path of the Float64 and Boolean gets: one [`crate::description::Access3`]
+    /// per value reference, checked first (type, count), then the outputs refreshed if
+    /// one is computed. Other families take [`Instance::prepare_get`].
+    #[inline]
+    fn prepare_fast_get(
+        &mut self,
+        function: &str,
+        ty: Fmi3Type,
+        vrs: &[u32],
+        n_values: usize,
+    ) -> Result<(), Status> {
+        let d = self.description;
+        let mut total = 0usize;
+        let mut computed = false;
+        for &vr in vrs {
+            let a = d.access(vr);
+            if a.ty != Some(ty) {
+                let family = if ty == Fmi3Type::Float64 {
+                    Family::Float64
+                } else {
+                    Family::Boolean
+                };
+                return Err(self.wrong_reference(function, vr, family, d.variable(vr)));
+            }
+            total += a.len as usize;
+            computed |= a.computed;
+        }
+        if total != n_values {
+            return Err(self.wrong_count(function, vrs.len(), total, n_values));
+        }
+        if computed {
+            if self.state == FmuState::Instantiated {
+                return Err(self.not_computed_yet(function, vrs));
+            }
+            self.refresh(function)?;
+        }
+        Ok(())
+    }
+
     pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        if let Err(s) = self.prepare_get("fmi3GetFloat64", Family::Float64, vrs, out.len()) {
+        if let Err(s) = self.prepare_fast_get("fmi3GetFloat64", Fmi3Type::Float64, vrs, out.len()) {
             return s;
         }
+        let d = self.description;
         let mut k = 0;
         for &vr in vrs {
-            if vr == TIME_VALUE_REFERENCE {
+            let a = d.access(vr);
+            if a.time {
                 out[k] = self.time;
                 k += 1;
                 continue;
             }
-            let v = self.description.variable(vr).expect("checked");
-            for &e in &v.elements {
-                out[k] = self.values.reals[e as usize];
-                k += 1;
+            let elements = d.elements_of(a);
+            for (o, &e) in out[k..k + elements.len()].iter_mut().zip(elements) {
+                *o = self.values.reals[e as usize];
             }
+            k += elements.len();
         }
         Status::Ok
     }
@@ -520,16 +561,17 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [u8]) -> Status {
-        if let Err(s) = self.prepare_get("fmi3GetBoolean", Family::Boolean, vrs, out.len()) {
+        if let Err(s) = self.prepare_fast_get("fmi3GetBoolean", Fmi3Type::Boolean, vrs, out.len()) {
             return s;
         }
+        let d = self.description;
         let mut k = 0;
         for &vr in vrs {
-            let v = self.description.variable(vr).expect("checked");
-            for &e in &v.elements {
-                out[k] = self.values.booleans[e as usize] as u8;
-                k += 1;
+            let elements = d.elements_of(d.access(vr));
+            for (o, &e) in out[k..k + elements.len()].iter_mut().zip(elements) {
+                *o = self.values.booleans[e as usize] as u8;
             }
+            k += elements.len();
         }
         Status::Ok
     }
@@ -568,8 +610,10 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// Checks the references, settability and count of a set; `check` then sees each
-    /// value with its variable and element index (1-based) before anything is stored.
+    /// Checks the references, settability and count of a set, and each value with
+    /// `check` (its variable, element index from 1, value), in one pass over the value
+    /// references, before anything is stored.
+    #[inline]
     fn prepare_set<T: Copy>(
         &mut self,
         function: &str,
@@ -578,24 +622,34 @@ impl<M: Model> Instance<M> {
         values: &[T],
         mut check: impl FnMut(&mut Self, &'static Fmi3Variable, usize, T) -> Result<(), Status>,
     ) -> Result<(), Status> {
-        let mut total = 0usize;
+        let mut k = 0usize;
         for &vr in vrs {
             let v = self.variable(function, vr, family)?;
             self.check_settable(function, v)?;
-            total += v.len();
-        }
-        if total != values.len() {
-            return Err(self.wrong_count(function, vrs.len(), total, values.len()));
-        }
-        let mut k = 0;
-        for &vr in vrs {
-            let v = self.description.variable(vr).expect("checked");
-            for i in 0..v.len() {
-                check(self, v, i + 1, values[k])?;
-                k += 1;
+            let Some(xs) = values.get(k..k + v.len()) else {
+                return Err(self.wrong_set_count(function, family, vrs, values.len()));
+            };
+            for (i, &x) in xs.iter().enumerate() {
+                check(self, v, i + 1, x)?;
             }
+            k += v.len();
+        }
+        if k != values.len() {
+            return Err(self.wrong_set_count(function, family, vrs, values.len()));
         }
         Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn wrong_set_count(&mut self, function: &str, family: Family, vrs: &[u32], n: usize) -> Status {
+        let total: usize = vrs
+            .iter()
+            .filter_map(|&vr| self.description.variable(vr))
+            .filter(|v| family.accepts(v.ty))
+            .map(|v| v.len())
+            .sum();
+        self.wrong_count(function, vrs.len(), total, n)
     }
 
     /// The name of element `i` of `v` as a user writes it (`q[2]`, or the scalar's name).
@@ -609,23 +663,45 @@ impl<M: Model> Instance<M> {
     /// All values are checked before any is stored, so a refused call changes nothing.
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi3SetFloat64";
-        let checked = self.prepare_set(F, Family::Float64, vrs, values, |inst, v, i, x| {
-            if x.is_finite() && x >= v.min && x <= v.max {
-                Ok(())
-            } else {
-                Err(inst.refuse_real(F, v, i, x))
+        let d = self.description;
+        let mut k = 0usize;
+        for &vr in vrs {
+            let a = d.access(vr);
+            if a.ty != Some(Fmi3Type::Float64) || a.time {
+                return self.wrong_reference(F, vr, Family::Float64, d.variable(vr));
             }
-        });
-        if let Err(s) = checked {
-            return s;
+            let settable = match self.state {
+                FmuState::Instantiated | FmuState::InitializationMode => a.settable_before_init,
+                FmuState::StepMode | FmuState::EventMode => a.settable_after_init,
+                FmuState::ContinuousTimeMode => a.settable_after_init && a.input,
+                _ => false,
+            };
+            if !settable {
+                let v = d.variable(vr).expect("a variable");
+                return self.not_settable(F, v);
+            }
+            let len = a.len as usize;
+            let Some(xs) = values.get(k..k + len) else {
+                return self.wrong_set_count(F, Family::Float64, vrs, values.len());
+            };
+            for (i, &x) in xs.iter().enumerate() {
+                if !(x.is_finite() && x >= a.min && x <= a.max) {
+                    let v = d.variable(vr).expect("a variable");
+                    return self.refuse_real(F, v, i + 1, x);
+                }
+            }
+            k += len;
+        }
+        if k != values.len() {
+            return self.wrong_set_count(F, Family::Float64, vrs, values.len());
         }
         let mut k = 0;
         for &vr in vrs {
-            let v = self.description.variable(vr).expect("checked");
-            for &e in &v.elements {
-                self.values.reals[e as usize] = values[k];
-                k += 1;
+            let elements = d.elements_of(d.access(vr));
+            for (&e, &x) in elements.iter().zip(&values[k..k + elements.len()]) {
+                self.values.reals[e as usize] = x;
             }
+            k += elements.len();
         }
         if !vrs.is_empty() {
             self.outputs_current = false;
