@@ -3,7 +3,7 @@
 
 use crate::xml;
 use fmi2_export::{
-    Causality, Description, Initial, ModelDefinition, Start, Store, VarType, Variability, Variable,
+    Causality, Description, Initial, ModelDefinition, Start, Store, VarType, Variable,
 };
 use std::collections::HashMap;
 
@@ -441,12 +441,6 @@ impl Fmi3Description {
                 && matches!(s.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
                 || s.causality == Causality::CalculatedParameter
         })
-    }
-    /// Whether any parameter is tunable (FMI 3.0 tunable parameters are set in step mode).
-    pub fn has_tunable(&self) -> bool {
-        self.variables
-            .iter()
-            .any(|v| self.source(v).variability == Variability::Tunable)
     }
 }
 

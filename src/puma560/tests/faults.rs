@@ -202,3 +202,30 @@ fn custom_reproduces_paper1() {
         );
     }
 }
+
+/// The onsets a variable-step solver stops at: those of the faults that act, per actuator.
+#[test]
+fn onsets_are_the_fault_times_of_faulty_actuators() {
+    assert_eq!(FaultScenario::None.onsets(), [None; 3]);
+    assert_eq!(FaultScenario::Paper1.onsets(), [Some(10.0), None, None]);
+    for s in [FaultScenario::Paper2, FaultScenario::Paper2Loss] {
+        assert_eq!(s.onsets(), [None, Some(10.0), Some(20.0)]);
+    }
+    let fault = |kind, time| ActuatorFault {
+        kind,
+        time,
+        value: 1.0,
+        rate: 5.0,
+    };
+    let custom = FaultScenario::Custom([
+        fault(FaultKind::Bias, 0.5),
+        fault(FaultKind::None, 0.7),
+        fault(FaultKind::Gain, 1.2),
+    ]);
+    assert_eq!(custom.onsets(), [Some(0.5), None, Some(1.2)]);
+    // Before its onset a fault adds nothing; right after, it does.
+    let (q, z) = (Vec3::zeros(), Vec3::zeros());
+    let tau0 = Vec3::new(1.0, 1.0, 1.0);
+    assert_eq!(custom.torque(0.5 - 1e-12, &q, &z, &tau0), Vec3::zeros());
+    assert!(custom.torque(0.6, &q, &z, &tau0)[0] > 0.0);
+}
