@@ -216,11 +216,7 @@ fn main() {
         println!(
             "  {id}.fmu {:>10}   binary {:>10}",
             file_size(&fmu.join(format!("{id}.fmu"))),
-            file_size(
-                &fmu_build::target_dir()
-                    .join("release")
-                    .join(spec.library_file)
-            )
+            file_size(&fmu_build::library_path(&spec))
         );
     }
     for spec in fmu_build::fixtures::ALL {

@@ -12,11 +12,11 @@ pub mod master;
 pub mod reference;
 pub mod ssp;
 pub mod study;
+pub mod toolchain;
 
 use fmi2_export::{Description, Model, ModelDefinition};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// One FMU of the project: which crate builds its binary and which model it exports.
 #[derive(Clone, Copy)]
@@ -76,20 +76,29 @@ pub fn fmu_path(spec: &FmuSpec) -> PathBuf {
     fmu_dir().join(format!("{}.fmu", spec.model_identifier()))
 }
 
-/// Builds the cdylibs in release mode.
+/// Builds the cdylibs in release mode, against glibc 2.17 when cargo-zigbuild is
+/// available ([`toolchain`]); warns on stderr when it is not.
 pub fn build_libraries(specs: &[FmuSpec]) -> Result<(), String> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(workspace_root())
-        .args(["build", "--release"]);
-    for s in specs {
-        cmd.args(["-p", s.crate_name]);
+    let toolchain = toolchain::Toolchain::detect();
+    if let Some(warning) = toolchain.warning() {
+        eprintln!("fmu-build: {warning}");
     }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    let packages: Vec<&str> = specs.iter().map(|s| s.crate_name).collect();
+    let mut cmd = toolchain.build_command(&packages);
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
     if !status.success() {
-        return Err(format!("cargo build failed: {status}"));
+        return Err(format!("{:?} failed: {status}", cmd.get_program()));
     }
     Ok(())
+}
+
+/// The built shared library of `spec` (where [`build_libraries`] writes it).
+pub fn library_path(spec: &FmuSpec) -> PathBuf {
+    toolchain::Toolchain::detect()
+        .library_dir(&target_dir())
+        .join(spec.library_file)
 }
 
 /// The current time as xs:dateTime (UTC), or SOURCE_DATE_EPOCH for reproducible builds.
@@ -169,7 +178,7 @@ pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
 pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
     let description = spec.description();
     let id = spec.model_identifier();
-    let library = target_dir().join("release").join(spec.library_file);
+    let library = library_path(spec);
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let xml = description.xml_with_date(&date_time_now());
     let html = docs::index_html(&description);

@@ -47,6 +47,10 @@ fn run() -> Result<(), String> {
                 let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
                 println!("packaged {} ({} kB)", path.display(), size / 1024);
             }
+            // Said again after the build's output, where it cannot scroll away.
+            if let Some(warning) = fmu_build::toolchain::Toolchain::detect().warning() {
+                eprintln!("fmu-build: {warning}");
+            }
             Ok(())
         }
         Some(other) => Err(format!(
