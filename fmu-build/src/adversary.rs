@@ -238,6 +238,8 @@ pub struct Target<'a> {
     /// Puma560: the largest number of RK4 substeps one step may take, and the
     /// start value of `max_step`; a step that needs more is refused (fmi2Error).
     pub substep_limit: Option<(usize, f64)>,
+    /// The model's smallest step (`Model::MIN_STEP`): a shorter one is refused.
+    pub min_step: f64,
 }
 
 // SAFETY: the only pointer, `foreign_state`, is never dereferenced here: it is only
@@ -1562,9 +1564,9 @@ impl<'t, 'f> Driver<'t, 'f> {
             }
         };
         let point = if legal || e.chance(40) {
-            if !self.legal && e.chance(10) {
-                // Within the tolerance of the layer: a master's accumulated t += h.
-                time + 1e-13 * time.abs().max(1.0)
+            if !self.legal && e.chance(10) && time != 0.0 {
+                // Two ulps off: the rounding of a master's own time arithmetic.
+                f64::from_bits(time.abs().to_bits() + 2).copysign(time)
             } else {
                 time
             }
@@ -1581,12 +1583,16 @@ impl<'t, 'f> Driver<'t, 'f> {
             None => Expect::Exactly(Fmi2Status::Error),
             Some(m) if !Group::DoStep.allows(m.state) => Expect::Exactly(Fmi2Status::Error),
             Some(m) => {
-                let tolerance = 1e-9 * m.time.abs().max(h).max(1.0);
+                // fmi2_export::time: a few ulps of the time plus the rounding of h; the
+                // step must advance the time by at least the model's smallest step.
                 let args_ok = point.is_finite()
                     && h.is_finite()
                     && h > 0.0
-                    && (point - m.time).abs() <= tolerance
-                    && !matches!(m.stop_time, Some(stop) if point + h > stop + tolerance);
+                    && (point - m.time).abs()
+                        <= fmi2_export::time::point_tolerance(m.time, point, m.start_time, h)
+                    && point + h != point
+                    && point + h - point >= self.t.min_step
+                    && !matches!(m.stop_time, Some(stop) if fmi2_export::time::ends_after(point, h, stop));
                 let too_many = self
                     .t
                     .substep_limit
@@ -2076,6 +2082,11 @@ impl<'a> Target<'a> {
         let description = spec.description();
         let substep_limit = (spec.model_identifier() == "Puma560")
             .then_some((fmu_models::puma::MAX_SUBSTEPS, 1e-3));
+        let min_step = match spec.model_identifier() {
+            "Puma560" => <fmu_models::Puma560Fmu as fmi2_export::Model>::MIN_STEP,
+            "Aftc" => <fmu_models::AftcFmu as fmi2_export::Model>::MIN_STEP,
+            _ => 0.0,
+        };
         Target {
             functions,
             guid: description.guid.clone(),
@@ -2085,6 +2096,7 @@ impl<'a> Target<'a> {
             foreign_bytes: Vec::new(),
             foreign_guid: "{00000000-0000-0000-0000-000000000000}".into(),
             substep_limit,
+            min_step,
         }
     }
 

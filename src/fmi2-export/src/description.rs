@@ -4,6 +4,7 @@ use crate::variables::{
     Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variable,
 };
 use crate::xml;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// What a model declares about itself.
 #[derive(Clone, Debug)]
@@ -84,6 +85,9 @@ pub struct Description {
     pub guid: String,
     /// Values at the start values of the definition.
     pub start_values: Values,
+    /// Live instances and FMU states made through the C ABI, which point into this
+    /// description: it is not freed while any is alive ([`crate::cache`]).
+    users: AtomicUsize,
 }
 
 impl Description {
@@ -127,7 +131,23 @@ impl Description {
             xml,
             guid,
             start_values,
+            users: AtomicUsize::new(0),
         })
+    }
+
+    /// An instance or FMU state now refers to this description.
+    pub fn add_user(&self) {
+        self.users.fetch_add(1, Ordering::AcqRel);
+    }
+
+    /// An instance or FMU state that referred to this description is gone.
+    pub fn remove_user(&self) {
+        self.users.fetch_sub(1, Ordering::AcqRel);
+    }
+
+    /// How many instances and FMU states refer to this description.
+    pub fn users(&self) -> usize {
+        self.users.load(Ordering::Acquire)
     }
 
     /// The model description with a generation date (xs:dateTime) inserted.

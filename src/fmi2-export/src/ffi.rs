@@ -263,6 +263,7 @@ pub unsafe fn instantiate<M: Model>(
             }
         }
         let inst: Instance<M> = Instance::new(description, logger);
+        description.add_user();
         Box::into_raw(Box::new(inst)) as Fmi2Component
     }));
     result.unwrap_or(std::ptr::null_mut())
@@ -275,7 +276,9 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
         if let Some(inst) = instance::<M>(c) {
             inst.logger.log(Category::Calls, "fmi2FreeInstance");
             inst.magic = 0;
+            let description = inst.description;
             drop(Box::from_raw(c as *mut Instance<M>));
+            description.remove_user();
         }
     }));
 }
@@ -717,7 +720,10 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void)
         match snapshot_ref::<M>(*state, &inst.description.guid) {
             // A state given back to us is overwritten in place (FMI 2.0, 2.1.8).
             Some(existing) => *existing = snap,
-            None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+            None => {
+                inst.description.add_user();
+                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+            }
         }
         Status::Ok
     })
@@ -760,6 +766,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void
                 snap.magic = 0;
                 drop(Box::from_raw(*state as *mut Snapshot<M>));
                 *state = std::ptr::null_mut();
+                inst.description.remove_user();
                 Status::Ok
             }
             None => inst.fail(
@@ -843,7 +850,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             Ok(snap) => {
                 match snapshot_ref::<M>(*state, &inst.description.guid) {
                     Some(existing) => *existing = snap,
-                    None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+                    None => {
+                        inst.description.add_user();
+                        *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+                    }
                 }
                 Status::Ok
             }
@@ -866,15 +876,31 @@ macro_rules! export_fmi2 {
             };
             type M = $model;
 
-            /// The validated description, built once per process; immutable afterwards.
-            fn description() -> &'static $crate::Description {
-                static DESCRIPTION: std::sync::OnceLock<$crate::Description> =
-                    std::sync::OnceLock::new();
-                DESCRIPTION.get_or_init(|| {
-                    $crate::Description::new(<M as $crate::Model>::definition())
-                        .expect("the model definition is checked by the model's tests")
-                })
+            /// The validated description, built on first use; immutable afterwards and
+            /// freed when the binary is unloaded (`fmi2_export::cache`).
+            static DESCRIPTION: $crate::cache::DescriptionCache =
+                $crate::cache::DescriptionCache::new();
+
+            fn build_description() -> $crate::Description {
+                $crate::Description::new(<M as $crate::Model>::definition())
+                    .expect("the model definition is checked by the model's tests")
             }
+
+            fn description() -> &'static $crate::Description {
+                DESCRIPTION.get(build_description)
+            }
+
+            /// The binary's destructor (dlclose, process exit): frees the description
+            /// when no instance or FMU state refers to it.
+            extern "C" fn release_description() {
+                // SAFETY: runs while the binary is unloaded, when no FMI call runs.
+                let _ = std::panic::catch_unwind(|| unsafe { DESCRIPTION.release() });
+            }
+
+            #[cfg(target_os = "linux")]
+            #[used]
+            #[link_section = ".fini_array"]
+            static RELEASE_DESCRIPTION: extern "C" fn() = release_description;
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {

@@ -576,24 +576,20 @@ impl<M: Model> Instance<M> {
                 &format!("communicationStepSize {step} is not a positive finite number"),
             );
         }
-        // Communication points are compared with a relative tolerance: masters that
-        // accumulate t += h drift by a few ulps per step.
-        let tolerance = 1e-9 * self.time.abs().max(step).max(1.0);
-        if (point - self.time).abs() > tolerance {
-            return self.fail(
-                F,
-                &format!(
-                    "currentCommunicationPoint {point} does not match the FMU's time {}",
-                    self.time
-                ),
-            );
+        // The point must be the FMU's time up to what the master's own time arithmetic
+        // can produce (crate::time); the FMU then adopts the master's point.
+        if (point - self.time).abs()
+            > crate::time::point_tolerance(self.time, point, self.start_time, step)
+        {
+            return self.point_refused(point, step);
+        }
+        let end = point + step;
+        if end == point || end - point < M::MIN_STEP {
+            return self.step_too_short(point, step);
         }
         if let Some(stop) = self.stop_time {
-            if point + step > stop + tolerance {
-                return self.fail(
-                    F,
-                    &format!("the step to {} goes past stopTime {stop}", point + step),
-                );
+            if crate::time::ends_after(point, step, stop) {
+                return self.fail(F, &format!("the step to {end} goes past stopTime {stop}"));
             }
         }
         // A step that reads only the state and the inputs needs no outputs: those of
@@ -617,6 +613,42 @@ impl<M: Model> Instance<M> {
                 self.model_failure(F, e)
             }
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn point_refused(&mut self, point: f64, step: f64) -> Status {
+        let tolerance = crate::time::point_tolerance(self.time, point, self.start_time, step);
+        let expected = self.time;
+        self.fail(
+            "fmi2DoStep",
+            &format!(
+                "currentCommunicationPoint {point} is not the FMU's time: expected {expected} \
+                 (the end of the last step, or the start time), given {point}, {:e} s off; \
+                 rounding of the master's time accounts for at most {tolerance:e} s",
+                point - expected
+            ),
+        )
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn step_too_short(&mut self, point: f64, step: f64) -> Status {
+        let end = point + step;
+        let message = if end == point {
+            format!(
+                "communicationStepSize {step} does not advance the time: {point} + {step} \
+                 rounds to {point} in double precision"
+            )
+        } else {
+            format!(
+                "communicationStepSize {step} at {point} advances the time by {:e} s, \
+                 less than this model's smallest step {:e} s",
+                end - point,
+                M::MIN_STEP
+            )
+        };
+        self.fail("fmi2DoStep", &message)
     }
 
     pub fn last_successful_time(&self) -> f64 {

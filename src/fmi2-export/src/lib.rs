@@ -6,11 +6,13 @@
 //! machine, argument checks, logging, the model description and its GUID, FMU
 //! state — lives here and knows nothing of the model's domain.
 
+pub mod cache;
 pub mod description;
 pub mod ffi;
 pub mod instance;
 pub mod logger;
 pub mod state;
+pub mod time;
 pub mod variables;
 pub mod xml;
 
@@ -64,6 +66,14 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// a plant in a closed loop) then costs no output computation nobody reads before
     /// the step; the outputs are computed when next read.
     const STEP_USES_OUTPUTS: bool = true;
+
+    /// The smallest time a step may advance, as the FMU's time sees it
+    /// (`(point + step) - point` in double precision). A sampled model whose update
+    /// divides by the time elapsed since its last sample declares where that
+    /// arithmetic stops being meaningful; a shorter step is refused with fmi2Error and
+    /// a message before the model sees it. A step that does not advance the time at
+    /// all (`point + step == point`) is refused whatever the model.
+    const MIN_STEP: f64 = 0.0;
 
     /// The model's identity and variables; called once per process and cached.
     fn definition() -> ModelDefinition;

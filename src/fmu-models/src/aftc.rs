@@ -601,6 +601,14 @@ impl AftcFmu {
 }
 
 impl Model for AftcFmu {
+    /// A control update divides by the time since the last sample, twice for an
+    /// acceleration (backward differences, the TDE), and raises the results to the
+    /// surface's powers: below a nanosecond (a 1 GHz sampling rate, far beyond any
+    /// robot's) the rounding noise of the positions alone becomes accelerations of
+    /// 1e2 rad/s2 and more, and at 1e-150 s and less the differences overflow, which
+    /// would leave no output computable after an accepted step.
+    const MIN_STEP: f64 = 1e-9;
+
     fn definition() -> ModelDefinition {
         ModelDefinition {
             model_identifier: "Aftc",
