@@ -468,6 +468,36 @@ impl Fmu {
     }
 }
 
+impl Fmu {
+    /// Unloads the binary (`dlclose`) and removes the extracted files, as a master
+    /// that loads the FMU for each run does (fmpy's `simulate_fmu`); every instance
+    /// is gone (they borrow the `Fmu`). Returns whether the library left the process:
+    /// a binary that registered a thread-local destructor with glibc, or that another
+    /// handle still holds, stays mapped.
+    pub fn unload(self) -> Result<bool, String> {
+        let handle = self.handle;
+        let binary = self
+            .dir
+            .join("binaries/linux64")
+            .join(format!("{}.so", self.info.model_identifier));
+        let c_path =
+            CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
+        // SAFETY: the handle came from dlopen and is closed once; no instance of it is
+        // alive, and nothing of the library is called afterwards.
+        if unsafe { libc::dlclose(handle) } != 0 {
+            return Err(format!("dlclose {} failed", binary.display()));
+        }
+        // SAFETY: RTLD_NOLOAD only looks the library up; the handle it may return is
+        // closed again at once.
+        let still = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_NOLOAD) };
+        if !still.is_null() {
+            unsafe { libc::dlclose(still) };
+        }
+        drop(self); // removes the extracted files
+        Ok(still.is_null())
+    }
+}
+
 impl Drop for Fmu {
     fn drop(&mut self) {
         // The library stays loaded: a process may still hold states of it, and

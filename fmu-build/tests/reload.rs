@@ -1,0 +1,38 @@
+//! Load and unload (the reload binary, `fmu-build/src/bin/reload.rs`, natively): 200
+//! cycles of unzip, dlopen, instantiate, 100 steps, FMU state, free, dlclose of each
+//! packaged FMU grow the resident set size by at most 1 MiB per FMU, and every dlclose
+//! takes the library out of the process. The same under valgrind (0 bytes definitely
+//! lost) is in `scripts/memcheck.sh`.
+
+use std::collections::HashMap;
+
+#[test]
+fn two_hundred_load_unload_cycles_grow_the_rss_by_at_most_1_mib_per_fmu() {
+    fmu_build::ensure_packaged();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_reload"))
+        .args(["--cycles", "200", "--max-growth-kib", "1024"])
+        .output()
+        .expect("the reload binary runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "reload failed: {stdout}{stderr}");
+    let rss: HashMap<&str, u64> = stdout
+        .lines()
+        .filter_map(|l| {
+            let (k, v) = l.split_once(' ')?;
+            Some((k, v.parse().ok()?))
+        })
+        .collect();
+    assert_eq!(rss.get("cycles"), Some(&200), "{stdout}");
+    for spec in fmu_build::ALL {
+        let id = spec.model_identifier();
+        let [start, warm, end] = ["start", "warm", "end"].map(|k| {
+            *rss.get(format!("{id}_{k}").as_str())
+                .unwrap_or_else(|| panic!("{id}_{k} missing: {stdout}"))
+        });
+        println!(
+            "{id}: RSS {start} KiB before the first load, {warm} after it, {end} after 200 more load/unload cycles"
+        );
+        assert!(end <= warm + 1024, "{id}: grew by {} KiB", end - warm);
+    }
+}
