@@ -623,9 +623,9 @@ impl<M: Model> Instance<M> {
         self.fail(
             "fmi2DoStep",
             &format!(
-                "currentCommunicationPoint {point} is not the FMU's time: expected {expected} \
-                 (the end of the last step, or the start time), given {point}, {:e} s off; \
-                 rounding of the master's time accounts for at most {tolerance:e} s",
+                "currentCommunicationPoint {point} does not match the FMU's time: expected \
+                 {expected} (the end of the last step, or the start time), given {point}, \
+                 {:e} s off; rounding of the master's time accounts for at most {tolerance:e} s",
                 point - expected
             ),
         )

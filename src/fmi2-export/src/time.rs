@@ -13,13 +13,15 @@
 //!   a double (1 ms).
 //!
 //! So a point is accepted within [`ULPS_OF_TIME`] ulps of `max(|time|, |point|,
-//! |start time|)` plus [`ULPS_OF_STEP`] ulps of the step: at 1.7e9 s that is 1 µs
-//! (one ulp is 0.24 µs there), at 1e3 s 0.5 ps, at 0 the first point must be the start
-//! time itself. Anything else is refused: a point off by more is not the result of
-//! rounding but of a master that lost track of time.
+//! |start time|)` (the worst case above with a margin of about three, for masters that
+//! round more than once, e.g. through an integer clock and a scale) plus
+//! [`ULPS_OF_STEP`] ulps of the step: at 1.7e9 s that is 1.9 µs (one ulp is 0.24 µs
+//! there), at 1e3 s 0.9 ps, at 0 the first point must be the start time itself.
+//! Anything else is refused: a point off by more is not the result of rounding but of
+//! a master that lost track of time.
 
 /// Units in the last place of the time magnitude a point may differ by.
-pub const ULPS_OF_TIME: f64 = 4.0;
+pub const ULPS_OF_TIME: f64 = 8.0;
 /// Units in the last place of the step size a point may differ by in addition.
 pub const ULPS_OF_STEP: f64 = 2.0;
 
@@ -73,7 +75,7 @@ mod tests {
         assert!(point_tolerance(0.0, 0.0, 0.0, 1e-3) < 1e-18);
         assert!(point_tolerance(1e3, 1e3, 0.0, 1e-3) < 1e-12);
         let t = 1.7e9;
-        assert!(point_tolerance(t, t, t, 1e-3) < 1.1e-6);
-        assert!(point_tolerance(t, t, t, 1e-3) >= 4.0 * ulp(t));
+        assert!(point_tolerance(t, t, t, 1e-3) < 2e-6);
+        assert!(point_tolerance(t, t, t, 1e-3) >= 8.0 * ulp(t));
     }
 }
