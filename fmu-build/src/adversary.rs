@@ -1592,7 +1592,7 @@ impl<'t, 'f> Driver<'t, 'f> {
                         <= fmi2_export::time::point_tolerance(m.time, point, m.start_time, h)
                     && point + h != point
                     && point + h - point >= self.t.min_step
-                    && !matches!(m.stop_time, Some(stop) if fmi2_export::time::ends_after(point, h, stop));
+                    && !matches!(m.stop_time, Some(stop) if fmi2_export::time::ends_after(point, h, m.start_time, stop));
                 let too_many = self
                     .t
                     .substep_limit

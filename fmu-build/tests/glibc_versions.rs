@@ -145,3 +145,38 @@ fn the_version_reader_sees_a_newer_glibc() {
         .iter()
         .any(|(_, v)| glibc_version(v) == Some(newest)));
 }
+
+/// Names of all undefined (imported) dynamic symbols, with or without a version.
+fn imported_names(data: &[u8]) -> Vec<String> {
+    let elf = ElfFile64::<Endianness>::parse(data).expect("a 64-bit ELF file");
+    let endian = elf.endian();
+    let symbols = elf
+        .elf_section_table()
+        .symbols(endian, data, object::elf::SHT_DYNSYM)
+        .expect("a dynamic symbol table");
+    symbols
+        .iter()
+        .filter(|s| s.is_undefined(endian) && s.st_name(endian) != 0)
+        .map(|s| String::from_utf8_lossy(s.name(endian, symbols.strings()).expect("name")).into())
+        .collect()
+}
+
+#[test]
+fn the_packaged_binaries_register_no_thread_local_destructor() {
+    // A thread-local destructor registered with glibc (__cxa_thread_atexit_impl) keeps
+    // the library mapped after dlclose until the thread ends; one registered through a
+    // pthread key (Rust's fallback) would run in unmapped code. Neither is imported,
+    // nor named for a run-time lookup (dlsym), so dlclose unloads the binaries
+    // (fmu-build/tests/reload.rs checks that it does).
+    for spec in fmu_build::ALL {
+        let id = spec.model_identifier();
+        let data = packaged_binary(&spec);
+        let imports = imported_names(&data);
+        for name in ["__cxa_thread_atexit_impl", "pthread_key_create"] {
+            assert!(!imports.iter().any(|i| i == name), "{id} imports {name}");
+            let named = data.windows(name.len()).any(|w| w == name.as_bytes());
+            assert!(!named, "{id} names {name} (a run-time lookup)");
+        }
+        assert!(imports.iter().any(|i| i == "malloc"), "{id}: {imports:?}");
+    }
+}

@@ -588,7 +588,7 @@ impl<M: Model> Instance<M> {
             return self.step_too_short(point, step);
         }
         if let Some(stop) = self.stop_time {
-            if crate::time::ends_after(point, step, stop) {
+            if crate::time::ends_after(point, step, self.start_time, stop) {
                 return self.fail(F, &format!("the step to {end} goes past stopTime {stop}"));
             }
         }

@@ -48,11 +48,16 @@ pub fn point_tolerance(time: f64, point: f64, start_time: f64, step: f64) -> f64
     ULPS_OF_TIME * ulp(scale) + ULPS_OF_STEP * ulp(step)
 }
 
-/// Whether a step from `point` to `point + step` may end after `stop`: only by what
-/// the rounding of the master's own arithmetic can explain (its last step is
-/// shortened to `stop - t`).
-pub fn ends_after(point: f64, step: f64, stop: f64) -> bool {
-    point + step > stop + point_tolerance(stop, point, stop, step)
+/// Whether a step from `point` to `point + step` ends after `stop` by more than a
+/// master's time arithmetic explains. Unlike a communication point, which the FMU
+/// compares with its own time (the master's previous point plus h), stopTime is a
+/// fixed number: a master that adds h to its time drifts from it by up to half an ulp
+/// per step, so its last step may end that far past stopTime (30.00000000001 after
+/// 30,000 steps of 1 ms). Allowed: the rounding of one point plus one ulp of stopTime
+/// per step of size `step` between the start time and stopTime.
+pub fn ends_after(point: f64, step: f64, start_time: f64, stop: f64) -> bool {
+    let steps = ((stop - start_time) / step).abs() + 1.0;
+    point + step > stop + point_tolerance(stop, point, start_time, step) + steps * ulp(stop)
 }
 
 #[cfg(test)]
@@ -77,5 +82,30 @@ mod tests {
         let t = 1.7e9;
         assert!(point_tolerance(t, t, t, 1e-3) < 2e-6);
         assert!(point_tolerance(t, t, t, 1e-3) >= 8.0 * ulp(t));
+    }
+
+    #[test]
+    fn a_master_adding_h_ends_within_the_stop_tolerance() {
+        for (start, stop) in [
+            (0.0f64, 30.0f64),
+            (1e3, 1e3 + 30.0),
+            (1.7e9, 1.7e9 + 1000.0),
+        ] {
+            let h = 1e-3;
+            let n = ((stop - start) / h).round() as u64;
+            let mut t = start;
+            for _ in 0..n - 1 {
+                t += h;
+            }
+            assert!(
+                !ends_after(t, h, start, stop),
+                "from {start}: last step from {t}"
+            );
+            // Half a step past stopTime is no rounding, except where a million steps of
+            // such a master drift by more (a tenth of a second at 1.7e9).
+            let drift = n as f64 * ulp(stop) / 2.0;
+            let past = (h / 2.0).max(4.0 * drift);
+            assert!(ends_after(stop - h + past, h, start, stop), "from {start}");
+        }
     }
 }
