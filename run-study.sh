@@ -7,4 +7,4 @@
 # --quick, --params FILE (see `./run-study.sh --help`).
 set -euo pipefail
 cd "$(dirname "$0")"
-bash tests/setup-venv.sh && cargo run --release -p fmu-build --bin study -- "$@"
+bash tests/setup-venv.sh && cargo run --release -p study --bin study -- "$@"

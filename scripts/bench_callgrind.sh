@@ -13,7 +13,7 @@ t1=${1:-5}
 t2=${2:-15}
 command -v valgrind >/dev/null || { echo "valgrind is not installed (apt-get install valgrind)" >&2; exit 1; }
 cargo run --release -q -p fmu-build
-bench=$(cargo bench -p fmu-build --bench fmi_tax --no-run --message-format=json 2>/dev/null |
+bench=$(cargo bench -p study --bench fmi_tax --no-run --message-format=json 2>/dev/null |
   python3 -c 'import json,sys
 for l in sys.stdin:
     m = json.loads(l)

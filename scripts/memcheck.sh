@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Memory checks of the packaged FMUs with the soak binary (fmu-build/src/bin/soak.rs):
+# Memory checks of the packaged FMUs with the soak binary (src/conformance/src/bin/soak.rs):
 # 1. natively, the full soak: CYCLES instance lifecycles of each FMU (instantiate,
 #    initialize, 100 steps, terminate, free) and a closed loop of LOOP_STEPS steps of
 #    1 ms (600000: 10 minutes of simulated time); the resident set size is sampled
@@ -23,7 +23,7 @@ command -v valgrind >/dev/null || { echo "memcheck: valgrind is not installed" >
 
 echo "==> package the FMUs (release) and build the soak binary"
 cargo run --release -q -p fmu-build
-cargo build -q -p fmu-build --bin soak
+cargo build -q -p conformance --bin soak
 soak="${CARGO_TARGET_DIR:-$root/target}/debug/soak"
 
 echo "==> native: $cycles cycles per FMU, closed loop of $loop_steps steps (RSS in KiB)"

@@ -4,7 +4,7 @@
 Usage: plot_study.py OUTDIR
 
 Reads OUTDIR/study.json and OUTDIR/series/*.csv, written by
-`cargo run --release -p fmu-build --bin study` (or ./run-study.sh), and writes
+`cargo run --release -p study --bin study` (or ./run-study.sh), and writes
 OUTDIR/fig02_*.png ... OUTDIR/fig11_*.png. Needs numpy and matplotlib
 (tests/requirements.txt; `bash tests/setup-venv.sh` makes .venv with them).
 """

@@ -1,17 +1,10 @@
 //! Builds the FMUs' shared libraries, writes their model descriptions and
-//! documentation from the model definitions, packages the `.fmu` archives, and
-//! loads them again as an FMI 2.0 master would ([`master`]).
+//! documentation from the model definitions, packages the `.fmu` archives and the
+//! SSP of their closed loop. The importer that loads them again is `fmi2-host`.
 
-pub mod adversary;
-pub mod closed_loop;
 pub mod docs;
 pub mod fixtures;
-pub mod fuzzing;
-pub mod inprocess;
-pub mod master;
-pub mod reference;
 pub mod ssp;
-pub mod study;
 
 use fmi2_export::{Description, Model, ModelDefinition};
 use std::io::Write;
@@ -215,12 +208,12 @@ pub fn ensure_packaged() -> &'static [PathBuf] {
 
 /// For tests: the packaged Puma560.fmu and Aftc.fmu, built, packaged and loaded once per
 /// test process.
-pub fn packaged_fmus() -> &'static (master::Fmu, master::Fmu) {
-    static FMUS: std::sync::OnceLock<(master::Fmu, master::Fmu)> = std::sync::OnceLock::new();
+pub fn packaged_fmus() -> &'static (fmi2_host::Fmu, fmi2_host::Fmu) {
+    static FMUS: std::sync::OnceLock<(fmi2_host::Fmu, fmi2_host::Fmu)> = std::sync::OnceLock::new();
     FMUS.get_or_init(|| {
         ensure_packaged();
         let load = |spec: &FmuSpec| {
-            master::Fmu::load(&fmu_path(spec))
+            fmi2_host::Fmu::load(&fmu_path(spec))
                 .unwrap_or_else(|e| panic!("loading {}.fmu failed: {e}", spec.model_identifier()))
         };
         (load(&PUMA560), load(&AFTC))

@@ -3,9 +3,9 @@
 //! Options:
 //! - `--write-descriptions`: rewrite modelDescription/*.xml from the code (commit them);
 //! - `--check-descriptions`: fail if modelDescription/*.xml differ from the code;
-//! - `reference-plant <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]`: run the
-//!   physics crate directly (no FMI) for a documented input and write its trajectory
-//!   (see [`fmu_build::reference`]).
+//! - `--write-readme`: rewrite the README's parameter table from the Aftc model.
+//!
+//! The reference run of the plant without FMI is `cargo run -p study --bin reference-plant`.
 
 use std::process::ExitCode;
 
@@ -35,10 +35,6 @@ fn run() -> Result<(), String> {
             println!("modelDescription/ is up to date");
             Ok(())
         }
-        Some("reference-plant") => {
-            println!("{}", fmu_build::reference::command(&args[1..])?);
-            Ok(())
-        }
         None => {
             for spec in fmu_build::ALL {
                 fmu_build::check_committed_description(&spec)?;
@@ -50,7 +46,7 @@ fn run() -> Result<(), String> {
             Ok(())
         }
         Some(other) => Err(format!(
-            "unknown option {other}; use no option, --write-descriptions, --check-descriptions or reference-plant <out.csv>"
+            "unknown option {other}; use no option, --write-descriptions, --check-descriptions or --write-readme"
         )),
     }
 }

@@ -84,8 +84,8 @@ def reference(tmp_path_factory):
         if key not in cache:
             out = folder / f"{signal}-{stop}.csv"
             cargo(
-                "run", "--release", "-q", "-p", "fmu-build", "--bin", "fmu-build", "--",
-                "reference-plant", str(out), "--signal", signal, "--stop", repr(stop),
+                "run", "--release", "-q", "-p", "study", "--bin", "reference-plant", "--",
+                str(out), "--signal", signal, "--stop", repr(stop),
             )
             cache[key] = read_csv(out)
         return cache[key]

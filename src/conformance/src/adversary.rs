@@ -22,9 +22,9 @@
 //! The randomness comes from an [`Entropy`]: [`XorShift`] for the generated tests
 //! (fixed seeds), [`ByteSource`] for the fuzzers (the input bytes are the choices).
 
-use crate::master::Functions;
 use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
 use fmi2_export::{Causality, Description, Initial, Store, VarType, Variability, Variable};
+use fmi2_host::Functions;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -407,7 +407,7 @@ pub struct Stats {
     pub calls: u64,
     /// Returned statuses: Ok, Warning, Discard, Error, Fatal, Pending.
     pub statuses: [u64; 6],
-    /// Calls per function, in the order of [`crate::master::FUNCTION_NAMES`].
+    /// Calls per function, in the order of [`fmi2_host::FUNCTION_NAMES`].
     pub per_function: [u64; 34],
     /// Of those, the calls that returned fmi2OK.
     pub ok_per_function: [u64; 34],
@@ -674,7 +674,7 @@ impl<'t, 'f> Driver<'t, 'f> {
         self.stats.per_function[function] += 1;
         self.stats.ok_per_function[function] += (got == Fmi2Status::Ok) as u64;
         CALLS.fetch_add(1, Ordering::Relaxed);
-        let name = crate::master::FUNCTION_NAMES[function];
+        let name = fmi2_host::FUNCTION_NAMES[function];
         let ok = match expect {
             Expect::Exactly(s) => got == s,
             Expect::OneOf(set) => set.contains(&got),
@@ -1144,7 +1144,7 @@ impl<'t, 'f> Driver<'t, 'f> {
             Expect::Exactly(Fmi2Status::Ok)
         };
         let c = self.comp_ptr(comp);
-        let name = crate::master::FUNCTION_NAMES[function];
+        let name = fmi2_host::FUNCTION_NAMES[function];
         self.note(name.to_string());
         let f = self.f();
         let (eb, db) = self.counts(comp);
@@ -1255,7 +1255,7 @@ impl<'t, 'f> Driver<'t, 'f> {
             }
         };
         let c = self.comp_ptr(comp);
-        let name = crate::master::FUNCTION_NAMES[function];
+        let name = fmi2_host::FUNCTION_NAMES[function];
         self.note(format!(
             "{name}(n {n}, vr {:?}{}, value null {null_value})",
             vrs,
@@ -1488,7 +1488,7 @@ impl<'t, 'f> Driver<'t, 'f> {
             status
         };
         let c = self.comp_ptr(comp);
-        let name = crate::master::FUNCTION_NAMES[function];
+        let name = fmi2_host::FUNCTION_NAMES[function];
         self.note(format!(
             "{name}(n {n}, vr {:?}{}, values {:?}{:?}{})",
             vrs,
@@ -1643,7 +1643,7 @@ impl<'t, 'f> Driver<'t, 'f> {
             Fmi2Status::Discard
         };
         let c = self.comp_ptr(comp);
-        let name = crate::master::FUNCTION_NAMES[function];
+        let name = fmi2_host::FUNCTION_NAMES[function];
         self.note(format!("{name}(kind {kind}, value null {null_value})"));
         let f = self.f();
         let mut status = Fmi2Status::Pending;
@@ -1700,7 +1700,7 @@ impl<'t, 'f> Driver<'t, 'f> {
         let mut values = [0.0f64; 3];
         let n = [0, 1, 3][e.below(3)];
         let c = self.comp_ptr(comp);
-        let name = crate::master::FUNCTION_NAMES[function];
+        let name = fmi2_host::FUNCTION_NAMES[function];
         self.note(format!("{name}(n {n})"));
         let f = self.f();
         let (eb, db) = self.counts(comp);
@@ -2072,7 +2072,7 @@ impl Drop for Driver<'_, '_> {
 
 impl<'a> Target<'a> {
     /// The target for `functions` of the FMU `spec`, with nothing foreign yet.
-    pub fn new(functions: &'a Functions, spec: &crate::FmuSpec, resource_uri: String) -> Self {
+    pub fn new(functions: &'a Functions, spec: &fmu_build::FmuSpec, resource_uri: String) -> Self {
         let description = spec.description();
         let substep_limit = (spec.model_identifier() == "Puma560")
             .then_some((fmu_models::puma::MAX_SUBSTEPS, 1e-3));

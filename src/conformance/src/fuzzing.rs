@@ -1,7 +1,7 @@
 //! The two fuzz harnesses, shared by the libFuzzer targets in `fuzz/` (which call
 //! the models in-process, [`crate::inprocess`], so that coverage instrumentation
 //! sees the layer) and by the stable mutation fuzzer `fuzz-fmu`
-//! (`fmu-build/src/bin/fuzz-fmu.rs`, which calls the packaged FMUs):
+//! (`src/conformance/src/bin/fuzz-fmu.rs`, which calls the packaged FMUs):
 //!
 //! - [`deserialize_state`]: the input is a serialized FMU state. It must be refused
 //!   with fmi2Error, or accepted; an accepted state must restore, answer with finite

@@ -5,9 +5,10 @@
 //! The fuzz targets use it, so that the code they exercise is built with their
 //! coverage instrumentation; everything else goes through the packaged FMUs.
 
-use crate::master::Functions;
+use crate::adversary::Target;
 use fmi2_export::ffi::{self as f, Fmi2CallbackFunctions, Fmi2Status};
 use fmi2_export::{Description, Model};
+use fmi2_host::Functions;
 use fmu_models::{AftcFmu, Puma560Fmu};
 use std::ffi::{c_char, c_int, c_void};
 use std::sync::OnceLock;
@@ -298,4 +299,20 @@ pub fn functions<M: Exported>() -> Functions {
         fmi2GetBooleanStatus: get_boolean_status::<M>,
         fmi2GetStringStatus: get_string_status::<M>,
     }
+}
+
+/// Both models, called in-process (so that the fuzzers' instrumentation sees the
+/// layer), as [`Target`]s of the adversarial driver; built once per process.
+pub fn targets() -> &'static [Target<'static>; 2] {
+    static TARGETS: OnceLock<[Target<'static>; 2]> = OnceLock::new();
+    TARGETS.get_or_init(|| {
+        let puma = Box::leak(Box::new(functions::<Puma560Fmu>()));
+        let aftc = Box::leak(Box::new(functions::<AftcFmu>()));
+        // The resource location is only checked for its form.
+        let uri = || "file:///fuzz/resources".to_string();
+        [
+            Target::new(puma, &fmu_build::PUMA560, uri()),
+            Target::new(aftc, &fmu_build::AFTC, uri()),
+        ]
+    })
 }

@@ -1,6 +1,6 @@
 //! Generated adversarial call sequences against both packaged FMUs, through their
 //! C ABI: all 34 FMI 2.0 Co-Simulation functions in legal and illegal orders with
-//! hostile arguments (see `fmu_build::adversary` for what is generated and what is
+//! hostile arguments (see `conformance::adversary` for what is generated and what is
 //! checked after every call). Fixed seeds: a failure names its seed and the calls
 //! that led to it, and reruns identically.
 //!
@@ -8,8 +8,8 @@
 //! reference run on a new instance must give the bits of a clean run: nothing of
 //! one instance leaks into another.
 
-use fmu_build::adversary::{Driver, Stats, Target, XorShift, CALLS};
-use fmu_build::master::{Fmu, FUNCTION_NAMES};
+use conformance::adversary::{Driver, Stats, Target, XorShift, CALLS};
+use fmi2_host::{Fmu, FUNCTION_NAMES};
 use fmu_build::FmuSpec;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};

@@ -18,7 +18,7 @@
 //! rules are implemented here.
 
 use fmi2_export::ffi::Fmi2Status;
-use fmu_build::master::{Fmu, Instance, Kind, FUNCTION_NAMES};
+use fmi2_host::{Fmu, Instance, Kind, FUNCTION_NAMES};
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::collections::BTreeSet;
 use std::ffi::CStr;

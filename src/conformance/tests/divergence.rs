@@ -6,7 +6,7 @@
 //! terminated and freed. A step too large to compute is refused at once.
 
 use fmi2_export::ffi::Fmi2Status;
-use fmu_build::master::{Fmu, Instance};
+use fmi2_host::{Fmu, Instance};
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::ffi::c_int;
 
@@ -44,7 +44,7 @@ fn assert_outputs_finite_or_refused(inst: &mut Instance<'_>, what: &str) {
         .info
         .variables
         .values()
-        .filter(|v| v.causality == "output" && v.kind == fmu_build::master::Kind::Real)
+        .filter(|v| v.causality == "output" && v.kind == fmi2_host::Kind::Real)
         .map(|v| v.value_reference)
         .collect();
     let mut y = vec![0.0; vrs.len()];
@@ -65,7 +65,7 @@ fn assert_outputs_finite(inst: &mut Instance<'_>, what: &str) {
         .info
         .variables
         .values()
-        .filter(|v| v.causality == "output" && v.kind == fmu_build::master::Kind::Real)
+        .filter(|v| v.causality == "output" && v.kind == fmi2_host::Kind::Real)
         .map(|v| v.value_reference)
         .collect();
     let mut y = vec![0.0; vrs.len()];
@@ -165,7 +165,7 @@ fn plant_with_a_huge_torque_discards_mid_run() {
 /// returns which FMU failed, its error, and the instances.
 struct LoopEnd<'a> {
     failed: &'static str,
-    error: fmu_build::master::CallError,
+    error: fmi2_host::CallError,
     time: f64,
     /// The end of the last step both FMUs made.
     reached: f64,

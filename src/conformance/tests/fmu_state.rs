@@ -5,9 +5,9 @@
 //! Runs of the same binary must agree to the bit: a restored state continues
 //! exactly as the original did.
 
+use conformance::adversary::Target;
 use fmi2_export::ffi::Fmi2Status;
-use fmu_build::adversary::Target;
-use fmu_build::master::{Fmu, Instance};
+use fmi2_host::{Fmu, Instance};
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::ffi::{c_char, c_int, c_void};
 use std::ptr::null_mut;
@@ -131,7 +131,7 @@ fn outputs(fmu: &Fmu, inst: &mut Instance<'_>) -> Vec<u64> {
         .info
         .variables
         .values()
-        .filter(|v| v.causality == "output" && v.kind == fmu_build::master::Kind::Real)
+        .filter(|v| v.causality == "output" && v.kind == fmi2_host::Kind::Real)
         .map(|v| v.value_reference)
         .collect::<std::collections::BTreeSet<_>>()
         .into_iter()

@@ -8,12 +8,12 @@
 //! - through the Rust API of the layer, `fmi2_export::instance::Instance<M>`;
 //! - through the C ABI: the generic entry points of `fmi2_export::ffi` that
 //!   `export_fmi2!` stamps into the FMUs' binaries, called through the function
-//!   table of `fmu_build::inprocess` (the same code as the cdylib, minus dlopen).
+//!   table of `conformance::inprocess` (the same code as the cdylib, minus dlopen).
 
+use conformance::inprocess::{functions, Exported};
 use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
 use fmi2_export::instance::{Instance, Status};
 use fmi2_export::{Description, Logger, Model};
-use fmu_build::inprocess::{functions, Exported};
 use fmu_models::{AftcFmu, Puma560Fmu};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -191,7 +191,7 @@ unsafe extern "C" fn ignore(
 
 /// An instance of `M` made by fmi2Instantiate with a logger (logging off), and its functions.
 struct Abi {
-    f: fmu_build::master::Functions,
+    f: fmi2_host::Functions,
     c: *mut c_void,
     _callbacks: Box<Fmi2CallbackFunctions>,
 }
@@ -200,7 +200,7 @@ impl Abi {
     fn new<M: Exported>(name: &str) -> Abi {
         let f = functions::<M>();
         let callbacks = Box::new(Fmi2CallbackFunctions {
-            // SAFETY: as in fmu_build::master, a callee with the fixed arguments of the
+            // SAFETY: as in fmi2_host, a callee with the fixed arguments of the
             // variadic logger type can be called through it on the ABIs we target.
             logger: Some(unsafe {
                 std::mem::transmute::<

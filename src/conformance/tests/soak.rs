@@ -1,4 +1,4 @@
-//! The soak binary (`fmu-build/src/bin/soak.rs`) natively, shortened: 200 instance
+//! The soak binary (`src/conformance/src/bin/soak.rs`) natively, shortened: 200 instance
 //! lifecycles of each FMU and a closed loop of 60,000 steps (one simulated minute),
 //! with the resident set size checked for growth after warm-up. The full run (1,000
 //! cycles, 10 simulated minutes) and the valgrind leak check are in

@@ -3,8 +3,8 @@
 //! exactly the results of the same runs done one after another: no global mutable
 //! state in the layer or the models, nothing shared between instances.
 
-use fmu_build::adversary::Target;
-use fmu_build::master::Fmu;
+use conformance::adversary::Target;
+use fmi2_host::Fmu;
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::sync::Barrier;
 

@@ -6,7 +6,7 @@
 //! the floor of one closed-loop step (outputs + RK4 substep + control update).
 //!
 //! ```text
-//! cargo bench -p fmu-build --bench floor
+//! cargo bench -p study --bench floor
 //! ```
 
 mod common;

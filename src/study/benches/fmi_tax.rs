@@ -11,14 +11,14 @@
 //! runs `run_direct` / `run_fmus`, whose trace costs are shown too.
 //!
 //! ```text
-//! cargo bench -p fmu-build --bench fmi_tax [-- --reps N]
+//! cargo bench -p study --bench fmi_tax [-- --reps N]
 //! bash scripts/bench_callgrind.sh     # the same ratio in instructions (valgrind)
 //! ```
 
 mod common;
 
 use common::{full_run, machine, median, timed};
-use fmu_build::closed_loop::{
+use study::closed_loop::{
     run_direct, run_direct_summary, run_fmus, run_fmus_summary, Scenario, Summary,
 };
 
@@ -41,7 +41,7 @@ fn instructions(args: &[String]) {
         "direct" => run_direct_summary(&scenario).expect("direct loop"),
         "fmus" => {
             let load = |spec| {
-                fmu_build::master::Fmu::load(&fmu_build::fmu_path(spec))
+                fmi2_host::Fmu::load(&fmu_build::fmu_path(spec))
                     .expect("packaged FMU (run `cargo run --release -p fmu-build` first)")
             };
             let (plant, ctrl) = (load(&fmu_build::PUMA560), load(&fmu_build::AFTC));

@@ -9,17 +9,17 @@
 //! - fmi2GetFMUstate, and what fmi2FreeFMUstate with fmi2FreeInstance give back.
 //!
 //! The models run in this process through the same generic C entry points their
-//! FMUs' binaries export (`fmu_build::inprocess`), since a dlopened binary allocates
+//! FMUs' binaries export (`conformance::inprocess`), since a dlopened binary allocates
 //! through its own allocator, which this counter cannot see.
 //!
 //! ```text
-//! cargo bench -p fmu-build --bench memory
+//! cargo bench -p study --bench memory
 //! ```
 
 mod common;
 
+use conformance::inprocess::{functions, Exported};
 use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2Status};
-use fmu_build::inprocess::{functions, Exported};
 use fmu_models::{AftcFmu, Puma560Fmu};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::{c_void, CString};

@@ -1,12 +1,12 @@
 //! Scaling: N copies of the paper's closed loop (30 s at 1 ms, AFTC defaults, fault
 //! paper1) through the packaged FMUs with `run_fmus` (the full trace, as the study
 //! records it), on 1 and on 2 worker threads pulling scenarios from one queue (as
-//! `fmu_build::study::run_cases` does), each scenario with its own instances of the
+//! `study::run_cases` does), each scenario with its own instances of the
 //! two FMUs loaded once. Repetitions alternate 1 and 2 threads; prints the medians:
 //! wall time per scenario and the parallel efficiency T(1) / (2 T(2)).
 //!
 //! ```text
-//! cargo bench -p fmu-build --bench scaling [-- --scenarios N --reps R] [--lean]
+//! cargo bench -p study --bench scaling [-- --scenarios N --reps R] [--lean]
 //! ```
 //!
 //! `--lean` runs `run_fmus_summary` instead (no trace): the difference shows what the
@@ -15,10 +15,10 @@
 mod common;
 
 use common::{full_run, machine, median, timed};
-use fmu_build::closed_loop::{run_fmus, run_fmus_summary, Scenario};
-use fmu_build::master::Fmu;
+use fmi2_host::Fmu;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
+use study::closed_loop::{run_fmus, run_fmus_summary, Scenario};
 
 /// Runs `n` copies of `scenario` on `jobs` threads; returns the wall time and the
 /// mean time of one scenario as its thread saw it.

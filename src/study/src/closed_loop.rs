@@ -4,8 +4,8 @@
 //! and the benchmarks' floor), [`run_fmus`] drives the packaged FMUs through the C
 //! ABI in the master order of the interface page.
 
-use crate::master::Fmu;
 use fmi2_export::{Description, Logger, Model, Values, VarType};
+use fmi2_host::Fmu;
 use fmu_models::{AftcFmu, Puma560Fmu};
 
 /// Parameters by name and value text (numbers, enumeration items, true/false).
@@ -344,7 +344,7 @@ fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
 }
 
 fn set_parameters(
-    inst: &mut crate::master::Instance<'_>,
+    inst: &mut fmi2_host::Instance<'_>,
     parameters: &Parameters,
 ) -> Result<(), String> {
     for (name, value) in parameters {
@@ -372,8 +372,8 @@ pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result
 /// Both FMUs of a scenario, instantiated, parameterized and initialized, with the
 /// value references a closed loop exchanges.
 struct FmuPair<'a> {
-    plant: crate::master::Instance<'a>,
-    ctrl: crate::master::Instance<'a>,
+    plant: fmi2_host::Instance<'a>,
+    ctrl: fmi2_host::Instance<'a>,
     /// The plant's q[1..3], qd[1..3].
     plant_out: [u32; 6],
     plant_tau: [u32; 3],
@@ -386,7 +386,7 @@ struct FmuPair<'a> {
 
 impl<'a> FmuPair<'a> {
     fn open(plant_fmu: &'a Fmu, ctrl_fmu: &'a Fmu, s: &Scenario) -> Result<Self, String> {
-        let e = |x: crate::master::CallError| x.to_string();
+        let e = |x: fmi2_host::CallError| x.to_string();
         let mut plant = plant_fmu.instantiate("plant", false)?;
         let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
         set_parameters(&mut plant, &s.plant)?;
@@ -426,7 +426,7 @@ fn fmu_loop<R: Recorder>(
     s: &Scenario,
     rec: &mut R,
 ) -> Result<(), String> {
-    let e = |x: crate::master::CallError| x.to_string();
+    let e = |x: fmi2_host::CallError| x.to_string();
     let FmuPair {
         mut plant,
         mut ctrl,
@@ -535,7 +535,7 @@ pub fn run_fmus_jacobi(
     master: JacobiMaster,
 ) -> Result<Trace, String> {
     let start = master.start;
-    let e = |x: crate::master::CallError| x.to_string();
+    let e = |x: fmi2_host::CallError| x.to_string();
     let FmuPair {
         mut plant,
         mut ctrl,

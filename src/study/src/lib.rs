@@ -1,7 +1,7 @@
 //! The paper's section V study, run through the packaged FMUs.
 //!
 //! [`run_study`] builds and packages `Puma560.fmu` and `Aftc.fmu` if needed, loads
-//! them with the master of [`crate::master`] (unzip, dlopen, C ABI), runs every
+//! them with the master of [`fmi2_host`] (unzip, dlopen, C ABI), runs every
 //! scenario of section V in parallel through [`crate::closed_loop::run_fmus`] (each
 //! scenario with its own instances), and evaluates the runs: Tables I and II (RMSE of
 //! the tracking error per link against the published values), the fault detection
@@ -19,9 +19,14 @@
 
 // Per-joint arrays are indexed side by side (error, flags, onsets of joint i).
 #![allow(clippy::needless_range_loop)]
+// The study only calls the FMUs through fmi2-host's safe API.
+#![forbid(unsafe_code)]
+
+pub mod closed_loop;
+pub mod reference;
 
 use crate::closed_loop::{run_fmus, Parameters, Scenario, Trace};
-use crate::master::Fmu;
+use fmi2_host::Fmu;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -191,7 +196,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
-            out: crate::target_dir().join("study"),
+            out: fmu_build::target_dir().join("study"),
             omega: None,
             loss: false,
             jobs: None,
@@ -464,7 +469,7 @@ pub fn controller_settings(
     ctrl: &Fmu,
     parameters: &Parameters,
 ) -> Result<ControllerSettings, String> {
-    let e = |x: crate::master::CallError| x.to_string();
+    let e = |x: fmi2_host::CallError| x.to_string();
     let mut inst = ctrl.instantiate("settings", false)?;
     for (n, v) in parameters {
         inst.set_by_name(n, v)?;
@@ -793,9 +798,9 @@ fn is_singularity(message: &str) -> bool {
 /// Builds and packages the FMUs, loads them, runs every case of [`cases`] and
 /// evaluates the study.
 pub fn run_study(o: &Options) -> Result<Study, String> {
-    crate::build_all()?;
-    let plant = Fmu::load(&crate::fmu_path(&crate::PUMA560))?;
-    let ctrl = Fmu::load(&crate::fmu_path(&crate::AFTC))?;
+    fmu_build::build_all()?;
+    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560))?;
+    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC))?;
     run_study_with(&plant, &ctrl, o)
 }
 

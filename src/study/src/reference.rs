@@ -9,7 +9,7 @@
 //! `communicationStepSize`) split into `ceil(h / max_step)` RK4 substeps inside
 //! [`puma560::Plant::step`], as `fmi2DoStep` does.
 //!
-//! `cargo run --release -p fmu-build -- reference-plant <out.csv> [--signal sine|step]
+//! `cargo run --release -p study --bin reference-plant -- <out.csv> [--signal sine|step]
 //! [--stop <s>] [--step <s>]` writes one row per communication point (t = 0 included):
 //! `time,q1,q2,q3,qd1,qd2,qd3`, every number in Rust's shortest round-trip form.
 

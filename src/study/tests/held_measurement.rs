@@ -2,7 +2,7 @@
 //! the Jacobi masters of SSP do (`predict_held_measurement`), through the C ABI of the
 //! packaged FMU.
 
-use fmu_build::master::{Fmu, Instance};
+use fmi2_host::{Fmu, Instance};
 
 const H: f64 = 1e-3;
 

@@ -1,6 +1,6 @@
 //! Puma560.fmu driven through its C ABI, as an importer sees it: the packaged
 //! archive is unzipped, its binary dlopened and every call goes through the
-//! exported `fmi2*` symbols ([`fmu_build::master`]).
+//! exported `fmi2*` symbols ([`fmi2_host`]).
 //!
 //! What the FMU computes is compared with the physics crate's own
 //! `puma560::Plant::step`, which is the same code: the results agree to the bit in
@@ -10,7 +10,7 @@
 //! bit-identical.
 
 use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
-use fmu_build::master::{CallError, Fmu, Instance, FUNCTION_NAMES};
+use fmi2_host::{CallError, Fmu, Instance, FUNCTION_NAMES};
 use puma560::{FaultScenario, Plant, State, Vec3};
 use std::collections::BTreeSet;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -65,7 +65,7 @@ fn initialized<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
 
 /// The torque input of the documented reference experiment.
 fn tau_of(t: f64) -> [f64; 3] {
-    fmu_build::reference::Signal::Sine.tau(t)
+    study::reference::Signal::Sine.tau(t)
 }
 
 fn v3(x: [f64; 3]) -> Vec3 {
@@ -459,7 +459,7 @@ fn variable_step_sizes_and_accumulated_time() {
 fn reference_experiment_matches_the_fmu() {
     // The first 0.5 s of the documented reference (`reference-plant`), through the ABI.
     let fmu = load();
-    let experiment = fmu_build::reference::Experiment {
+    let experiment = study::reference::Experiment {
         stop: 0.5,
         ..Default::default()
     };

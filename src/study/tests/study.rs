@@ -1,13 +1,13 @@
-//! The section V study runner (`fmu_build::study`, the `study` binary) on the
+//! The section V study runner (`study`, the `study` binary) on the
 //! packaged FMUs: a quick study (12 s runs), the full 30 s study with its output
 //! files, the velocity estimate recovered from the FMU outputs, FTSM's discard, and
 //! the command line.
 
-use fmu_build::closed_loop::Scenario;
-use fmu_build::master::Fmu;
-use fmu_build::study::{self, Case, Fault, Options, Purpose, Study, VARIANTS};
+use fmi2_host::Fmu;
 use std::path::PathBuf;
 use std::sync::OnceLock;
+use study::closed_loop::Scenario;
+use study::{self, Case, Fault, Options, Purpose, Study, VARIANTS};
 
 fn fmus() -> &'static (Fmu, Fmu) {
     fmu_build::packaged_fmus()

@@ -1,19 +1,19 @@
 //! Restores a serialized FMU state in a process of its own and continues the run,
 //! for the tests of FMU state serialization across processes
-//! (`fmu-build/tests/fmu_state.rs`).
+//! (`src/conformance/tests/fmu_state.rs`).
 //!
 //! `fmu-state-tool <file.fmu> <state.bin> <steps>`: loads the FMU, instantiates it,
 //! deserializes the bytes of `state.bin` (fmi2DeSerializeFMUstate), restores them
 //! (fmi2SetFMUstate), steps `steps` times by 1 ms from the state's time with the
-//! inputs of `fmu_build::adversary::Target::reference_input`, and prints the bits
+//! inputs of `conformance::adversary::Target::reference_input`, and prints the bits
 //! of every computed output after each step, one hexadecimal word a line.
 //!
 //! Exit status: 0 on success, 2 when the FMU refuses the bytes (its message on
 //! stderr), 1 on any other failure.
 
+use conformance::adversary::Target;
 use fmi2_export::ffi::Fmi2Status;
-use fmu_build::adversary::Target;
-use fmu_build::master::Fmu;
+use fmi2_host::Fmu;
 use std::ffi::c_char;
 use std::process::ExitCode;
 

@@ -1,5 +1,5 @@
 //! A mutation fuzzer of the FMI boundary that runs on the stable toolchain: the two
-//! harnesses of `fmu_build::fuzzing` fed with mutations of the corpus in
+//! harnesses of `conformance::fuzzing` fed with mutations of the corpus in
 //! `fuzz/corpus/<target>/` (the libFuzzer targets in `fuzz/` use the same harnesses
 //! and corpus; see `fuzz/README.md`).
 //!
@@ -23,9 +23,10 @@
 //! models linked into this binary instead. `write-corpus` writes the seed corpus
 //! from real runs of the packaged FMUs.
 
-use fmu_build::adversary::{Entropy, Target, XorShift};
-use fmu_build::master::{Fmu, Functions};
-use fmu_build::{fuzzing, FmuSpec, AFTC, PUMA560};
+use conformance::adversary::{Entropy, Target, XorShift};
+use conformance::fuzzing;
+use fmi2_host::{Fmu, Functions};
+use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -247,13 +248,13 @@ fn load(in_process: bool) -> Result<Loaded, String> {
         let f: Vec<(&'static FmuSpec, *const Functions)> = vec![
             (
                 &SPECS[0],
-                Box::leak(Box::new(fmu_build::inprocess::functions::<
+                Box::leak(Box::new(conformance::inprocess::functions::<
                     fmu_models::Puma560Fmu,
                 >())) as *const _,
             ),
             (
                 &SPECS[1],
-                Box::leak(Box::new(fmu_build::inprocess::functions::<
+                Box::leak(Box::new(conformance::inprocess::functions::<
                     fmu_models::AftcFmu,
                 >())) as *const _,
             ),
@@ -377,7 +378,7 @@ fn write_corpus(dir: &Path) -> Result<(), String> {
         let fmu = Fmu::load(&fmu_build::fmu_path(&spec))?;
         let target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
         let id = spec.model_identifier().to_lowercase();
-        let take = |inst: &fmu_build::master::Instance<'_>| -> Result<Vec<u8>, String> {
+        let take = |inst: &fmi2_host::Instance<'_>| -> Result<Vec<u8>, String> {
             let f = inst.f();
             let mut s = std::ptr::null_mut();
             let mut size = 0usize;
@@ -401,7 +402,7 @@ fn write_corpus(dir: &Path) -> Result<(), String> {
                     .ok_or("serializing failed".into())
             }
         };
-        let e = |e: fmu_build::master::CallError| e.to_string();
+        let e = |e: fmi2_host::CallError| e.to_string();
         let mut inst = fmu.instantiate("corpus", false)?;
         write(states.join(format!("{id}-instantiated.bin")), &take(&inst)?)?;
         inst.setup_experiment(0.0, Some(30.0)).map_err(e)?;

@@ -1,4 +1,4 @@
-//! Long runs for memory checks (`scripts/memcheck.sh`, `fmu-build/tests/soak.rs`):
+//! Long runs for memory checks (`scripts/memcheck.sh`, `src/conformance/tests/soak.rs`):
 //! many instance lifecycles of each packaged FMU, then one long closed loop, with
 //! the resident set size sampled from /proc/self/statm along the way.
 //!
@@ -13,8 +13,8 @@
 //!
 //! Prints `name kib` lines: the RSS at each checkpoint.
 
-use fmu_build::adversary::Target;
-use fmu_build::master::Fmu;
+use conformance::adversary::Target;
+use fmi2_host::Fmu;
 use std::process::ExitCode;
 
 /// The resident set size in KiB.
@@ -62,7 +62,7 @@ fn closed_loop(
     steps: u64,
     checkpoint: &mut dyn FnMut(u64),
 ) -> Result<(), String> {
-    let e = |e: fmu_build::master::CallError| e.to_string();
+    let e = |e: fmi2_host::CallError| e.to_string();
     let mut p = plant.instantiate("plant", false)?;
     let mut c = ctrl.instantiate("controller", false)?;
     let stop = steps as f64 * 1e-3;

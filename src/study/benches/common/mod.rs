@@ -1,7 +1,7 @@
 //! What the benchmarks share: the machine line, the mode, medians, the FMUs.
 #![allow(dead_code)]
 
-use fmu_build::master::Fmu;
+use fmi2_host::Fmu;
 use std::time::{Duration, Instant};
 
 /// `nproc`, the CPU model of /proc/cpuinfo and the date (UTC): printed above every

@@ -3,17 +3,17 @@
 //! importer tests (tests/python) compare fmpy, Ecos and libcosim with.
 //!
 //! ```text
-//! cargo run --release -p fmu-build --bin closed-loop -- --out FILE.csv
+//! cargo run --release -p study --bin closed-loop -- --out FILE.csv
 //!     [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H]
 //!     [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero]
 //!     [--clock product|sum|ns]] [--fmu-dir DIR]
 //! ```
 //!
 //! - default: the master order of the interface page (Gauss-Seidel,
-//!   [`fmu_build::closed_loop::run_fmus`]);
+//!   [`study::closed_loop::run_fmus`]);
 //! - `--jacobi`: both FMUs stepped on the values exchanged after the previous step, as
-//!   the SSP runners do ([`fmu_build::closed_loop::run_fmus_jacobi`]). `--as` takes a
-//!   runner's conventions ([`fmu_build::closed_loop::JacobiMaster`]); `--jacobi-start`
+//!   the SSP runners do ([`study::closed_loop::run_fmus_jacobi`]). `--as` takes a
+//!   runner's conventions ([`study::closed_loop::JacobiMaster`]); `--jacobi-start`
 //!   says what is exchanged before the first step: the FMUs' outputs after
 //!   initialization (`outputs`, the default: Ecos, libcosim) or zeros (`zero`: fmpy's
 //!   `simulate_ssp`); `--clock` how t_k is computed: `product` k h (the default),
@@ -29,13 +29,13 @@
 //! 17 significant digits, the flags as 0/1; tau is the torque the plant gets on
 //! [t_k, t_k + h].
 
-use fmu_build::closed_loop::{
-    run_fmus, run_fmus_jacobi, Clock, JacobiMaster, JacobiStart, Scenario, Trace,
-};
-use fmu_build::master::Fmu;
+use fmi2_host::Fmu;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use study::closed_loop::{
+    run_fmus, run_fmus_jacobi, Clock, JacobiMaster, JacobiStart, Scenario, Trace,
+};
 
 const USAGE: &str = "usage: closed-loop --out FILE.csv [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H] [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero] [--clock product|sum|ns]] [--fmu-dir DIR]";
 

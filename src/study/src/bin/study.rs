@@ -1,7 +1,7 @@
 //! The paper's section V study through the packaged FMUs (the project's main job):
 //!
 //! ```text
-//! cargo run --release -p fmu-build --bin study -- [--out DIR] [--omega X] [--loss] [--jobs N] [--quick] [--params FILE]
+//! cargo run --release -p study --bin study -- [--out DIR] [--omega X] [--loss] [--jobs N] [--quick] [--params FILE]
 //! ```
 //!
 //! Builds and packages Puma560.fmu and Aftc.fmu, runs every scenario in parallel
@@ -11,9 +11,9 @@
 //! draws the figures with scripts/plot_study.py when .venv/bin/python exists.
 //! Exits 0 whether or not the claims hold (they are findings); non-zero on errors.
 
-use fmu_build::study::{self, Options};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
+use study::{self, Options};
 
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
