@@ -1,28 +1,10 @@
 //! The validated, indexed model description shared by all instances of a model.
 
+pub use crate::definition::ModelDefinition;
 use crate::variables::{
-    Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variable,
+    Causality, EnumerationType, Initial, Start, Store, Values, VarType, Variable,
 };
 use crate::xml;
-
-/// What a model declares about itself.
-#[derive(Clone, Debug)]
-pub struct ModelDefinition {
-    pub model_identifier: &'static str,
-    pub model_name: &'static str,
-    pub description: &'static str,
-    pub author: &'static str,
-    pub version: &'static str,
-    pub copyright: &'static str,
-    pub license: &'static str,
-    /// (start, stop, step size) of the default experiment.
-    pub default_experiment: Option<(f64, f64, f64)>,
-    pub units: Vec<Unit>,
-    pub enumerations: Vec<EnumerationType>,
-    pub variables: Vec<Variable>,
-    /// HTML body of the FMU's documentation (model, equations, sources).
-    pub documentation_html: String,
-}
 
 /// What every `fmi2Get*`/`fmi2Set*` checks of one value reference, derived once from
 /// its [`Variable`] when the description is built (instead of from causality,

@@ -6,7 +6,16 @@
 //! machine, argument checks, logging, the model description and its GUID, FMU
 //! state — lives here and knows nothing of the model's domain.
 
+// The panic firewall (`catch_unwind` at every C entry point) needs unwinding panics:
+// with `panic = "abort"` a panic in a model would abort the importer's process.
+#[cfg(not(panic = "unwind"))]
+compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
+
+// Leaf first: variables, definition, xml, description; logger, state; instance;
+// ffi (the generic C entry points); export (the macros that stamp them out).
+pub mod definition;
 pub mod description;
+mod export;
 pub mod ffi;
 pub mod instance;
 pub mod logger;
@@ -14,7 +23,10 @@ pub mod state;
 pub mod variables;
 pub mod xml;
 
-pub use description::{Description, ModelDefinition};
+pub use definition::ModelDefinition;
+pub use description::Description;
+/// The C types and the function list of FMI 2.0 (for the macros and the layer's users).
+pub use fmi2_sys as sys;
 pub use logger::{Category, Logger};
 pub use variables::{
     Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variability, Variable,

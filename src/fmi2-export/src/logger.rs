@@ -1,6 +1,6 @@
 //! The importer's logger callback, with the log categories of the model description.
 
-use crate::ffi::{Fmi2CallbackLogger, Fmi2Status};
+use fmi2_sys::{Fmi2CallbackLogger, Fmi2Status};
 use std::ffi::{c_void, CString};
 
 /// Log categories, declared in `LogCategories` and filtered by `fmi2SetDebugLogging`.

@@ -1,6 +1,6 @@
 //! modelDescription.xml, generated from the model definition, and its GUID.
 
-use crate::description::ModelDefinition;
+use crate::definition::ModelDefinition;
 use crate::logger::Category;
 use crate::variables::{Causality, Initial, Start, VarType, Variability};
 use std::fmt::Write;

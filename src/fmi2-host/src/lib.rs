@@ -2,119 +2,21 @@
 //! modelDescription.xml, dlopens its binary and calls it through the C ABI, as any
 //! importer would. The tests, the study runner and the benchmarks use it.
 
-use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
+// Every unsafe operation of the importer is here, each in a block that says why it
+// is sound.
+#![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
+
+use fmi2_sys::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
 use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-type Component = *mut c_void;
 type Vr = u32;
 
-/// The C functions of an FMI 2.0 Co-Simulation binary.
-#[allow(non_snake_case)]
-pub struct Functions {
-    pub fmi2GetTypesPlatform: unsafe extern "C" fn() -> *const c_char,
-    pub fmi2GetVersion: unsafe extern "C" fn() -> *const c_char,
-    pub fmi2SetDebugLogging:
-        unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Fmi2Status,
-    pub fmi2Instantiate: unsafe extern "C" fn(
-        *const c_char,
-        c_int,
-        *const c_char,
-        *const c_char,
-        *const Fmi2CallbackFunctions,
-        c_int,
-        c_int,
-    ) -> Component,
-    pub fmi2FreeInstance: unsafe extern "C" fn(Component),
-    pub fmi2SetupExperiment:
-        unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Fmi2Status,
-    pub fmi2EnterInitializationMode: unsafe extern "C" fn(Component) -> Fmi2Status,
-    pub fmi2ExitInitializationMode: unsafe extern "C" fn(Component) -> Fmi2Status,
-    pub fmi2Terminate: unsafe extern "C" fn(Component) -> Fmi2Status,
-    pub fmi2Reset: unsafe extern "C" fn(Component) -> Fmi2Status,
-    pub fmi2GetReal: unsafe extern "C" fn(Component, *const Vr, usize, *mut f64) -> Fmi2Status,
-    pub fmi2GetInteger: unsafe extern "C" fn(Component, *const Vr, usize, *mut c_int) -> Fmi2Status,
-    pub fmi2GetBoolean: unsafe extern "C" fn(Component, *const Vr, usize, *mut c_int) -> Fmi2Status,
-    pub fmi2GetString:
-        unsafe extern "C" fn(Component, *const Vr, usize, *mut *const c_char) -> Fmi2Status,
-    pub fmi2SetReal: unsafe extern "C" fn(Component, *const Vr, usize, *const f64) -> Fmi2Status,
-    pub fmi2SetInteger:
-        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int) -> Fmi2Status,
-    pub fmi2SetBoolean:
-        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int) -> Fmi2Status,
-    pub fmi2SetString:
-        unsafe extern "C" fn(Component, *const Vr, usize, *const *const c_char) -> Fmi2Status,
-    pub fmi2GetFMUstate: unsafe extern "C" fn(Component, *mut *mut c_void) -> Fmi2Status,
-    pub fmi2SetFMUstate: unsafe extern "C" fn(Component, *mut c_void) -> Fmi2Status,
-    pub fmi2FreeFMUstate: unsafe extern "C" fn(Component, *mut *mut c_void) -> Fmi2Status,
-    pub fmi2SerializedFMUstateSize:
-        unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> Fmi2Status,
-    pub fmi2SerializeFMUstate:
-        unsafe extern "C" fn(Component, *mut c_void, *mut c_char, usize) -> Fmi2Status,
-    pub fmi2DeSerializeFMUstate:
-        unsafe extern "C" fn(Component, *const c_char, usize, *mut *mut c_void) -> Fmi2Status,
-    pub fmi2GetDirectionalDerivative: unsafe extern "C" fn(
-        Component,
-        *const Vr,
-        usize,
-        *const Vr,
-        usize,
-        *const f64,
-        *mut f64,
-    ) -> Fmi2Status,
-    pub fmi2SetRealInputDerivatives:
-        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *const f64) -> Fmi2Status,
-    pub fmi2GetRealOutputDerivatives:
-        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *mut f64) -> Fmi2Status,
-    pub fmi2DoStep: unsafe extern "C" fn(Component, f64, f64, c_int) -> Fmi2Status,
-    pub fmi2CancelStep: unsafe extern "C" fn(Component) -> Fmi2Status,
-    pub fmi2GetStatus: unsafe extern "C" fn(Component, c_int, *mut Fmi2Status) -> Fmi2Status,
-    pub fmi2GetRealStatus: unsafe extern "C" fn(Component, c_int, *mut f64) -> Fmi2Status,
-    pub fmi2GetIntegerStatus: unsafe extern "C" fn(Component, c_int, *mut c_int) -> Fmi2Status,
-    pub fmi2GetBooleanStatus: unsafe extern "C" fn(Component, c_int, *mut c_int) -> Fmi2Status,
-    pub fmi2GetStringStatus:
-        unsafe extern "C" fn(Component, c_int, *mut *const c_char) -> Fmi2Status,
-}
-
-/// The names of all FMI 2.0 Co-Simulation functions.
-pub const FUNCTION_NAMES: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+/// The C functions of an FMI 2.0 Co-Simulation binary and their names, declared
+/// once in fmi2-sys.
+pub use fmi2_sys::{Functions, FUNCTION_NAMES};
 
 /// The type family of a variable in the model description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -274,6 +176,7 @@ pub struct Fmu {
 // SAFETY: the library handle and function pointers may be used from any thread;
 // instances are not shared between threads by this master.
 unsafe impl Send for Fmu {}
+// SAFETY: as for Send: the handle and the table are never written after loading.
 unsafe impl Sync for Fmu {}
 
 fn unique_dir(stem: &str) -> PathBuf {
@@ -313,12 +216,14 @@ impl Fmu {
             let msg = if err.is_null() {
                 "unknown error".into()
             } else {
+                // SAFETY: not null, so a NUL-terminated string owned by libdl.
                 unsafe { CStr::from_ptr(err) }
                     .to_string_lossy()
                     .into_owned()
             };
             return Err(format!("dlopen {}: {msg}", binary.display()));
         }
+        // SAFETY: `handle` is the library just loaded, and it stays loaded (see Drop).
         let functions = unsafe { Self::bind(handle)? };
         Ok(Fmu {
             info,
@@ -328,12 +233,16 @@ impl Fmu {
         })
     }
 
-    // Each transmute's target type is the type of the `Functions` field it initializes.
-    #[allow(clippy::missing_transmute_annotations)]
+    /// Looks up the 34 functions of the list in fmi2-sys.
+    ///
+    /// # Safety
+    /// `handle` must be a loaded library whose `fmi2*` symbols have the types of the
+    /// FMI 2.0 headers (which is what an FMU promises).
     unsafe fn bind(handle: *mut c_void) -> Result<Functions, String> {
         let sym = |name: &str| -> Result<*mut c_void, String> {
             let c = CString::new(name).expect("no NUL in names");
-            let p = libc::dlsym(handle, c.as_ptr());
+            // SAFETY: a valid handle (the caller's promise) and a NUL-terminated name.
+            let p = unsafe { libc::dlsym(handle, c.as_ptr()) };
             if p.is_null() {
                 Err(format!("the binary does not export {name}"))
             } else {
@@ -341,46 +250,20 @@ impl Fmu {
             }
         };
         macro_rules! bind {
-            ($($name:ident),* $(,)?) => {
-                Functions { $($name: std::mem::transmute::<*mut c_void, _>(sym(stringify!($name))?),)* }
+            ($($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)*) => {
+                Functions {
+                    // SAFETY: a non-null symbol of the FMU, transmuted to the type of
+                    // the `Functions` field it initializes, which is its type in the
+                    // headers (checked by fmi2-sys's test), as the caller promises.
+                    $($name: unsafe {
+                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($ty),*) -> $ret>(
+                            sym(stringify!($name))?,
+                        )
+                    },)*
+                }
             };
         }
-        Ok(bind!(
-            fmi2GetTypesPlatform,
-            fmi2GetVersion,
-            fmi2SetDebugLogging,
-            fmi2Instantiate,
-            fmi2FreeInstance,
-            fmi2SetupExperiment,
-            fmi2EnterInitializationMode,
-            fmi2ExitInitializationMode,
-            fmi2Terminate,
-            fmi2Reset,
-            fmi2GetReal,
-            fmi2GetInteger,
-            fmi2GetBoolean,
-            fmi2GetString,
-            fmi2SetReal,
-            fmi2SetInteger,
-            fmi2SetBoolean,
-            fmi2SetString,
-            fmi2GetFMUstate,
-            fmi2SetFMUstate,
-            fmi2FreeFMUstate,
-            fmi2SerializedFMUstateSize,
-            fmi2SerializeFMUstate,
-            fmi2DeSerializeFMUstate,
-            fmi2GetDirectionalDerivative,
-            fmi2SetRealInputDerivatives,
-            fmi2GetRealOutputDerivatives,
-            fmi2DoStep,
-            fmi2CancelStep,
-            fmi2GetStatus,
-            fmi2GetRealStatus,
-            fmi2GetIntegerStatus,
-            fmi2GetBooleanStatus,
-            fmi2GetStringStatus,
-        ))
+        Ok(fmi2_sys::with_fmi2_functions!(bind))
     }
 
     /// The resource location an importer passes: a percent-encoded file URI.
@@ -442,6 +325,8 @@ impl Fmu {
         let c_name = CString::new(name).map_err(|e| e.to_string())?;
         let c_guid = CString::new(guid).map_err(|e| e.to_string())?;
         let c_uri = resource_uri.map(|u| CString::new(u).expect("no NUL"));
+        // SAFETY: every pointer is valid for the call (the strings and the callbacks
+        // live in this frame or in the returned Instance, which owns the callbacks).
         let c = unsafe {
             (self.functions.fmi2Instantiate)(
                 c_name.as_ptr(),
@@ -478,10 +363,12 @@ impl Drop for Fmu {
 }
 
 unsafe extern "C" fn libc_calloc(n: usize, size: usize) -> *mut c_void {
-    libc::calloc(n, size)
+    // SAFETY: calloc accepts any sizes (null when it cannot allocate).
+    unsafe { libc::calloc(n, size) }
 }
 unsafe extern "C" fn libc_free(p: *mut c_void) {
-    libc::free(p)
+    // SAFETY: the FMU frees only what it got from libc_calloc (or null).
+    unsafe { libc::free(p) }
 }
 
 /// Collects what an instance logs.
@@ -517,12 +404,15 @@ unsafe extern "C" fn log_message(
     if env.is_null() {
         return;
     }
-    let sink = &*(env as *const LogSink);
+    // SAFETY: the environment is the LogSink that the Instance passed at
+    // fmi2Instantiate and owns for as long as the FMU may call back.
+    let sink = unsafe { &*(env as *const LogSink) };
     let text = |p: *const c_char| {
         if p.is_null() {
             "<null>".to_string()
         } else {
-            CStr::from_ptr(p).to_string_lossy().into_owned()
+            // SAFETY: the FMU passes NUL-terminated strings (or null, handled above).
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
     };
     // The message is a printf format string without arguments.
@@ -595,6 +485,7 @@ unsafe impl Send for Instance<'_> {}
 
 macro_rules! check {
     ($self:ident, $name:literal, $call:expr) => {{
+        // SAFETY: a live component of this FMU, and slices whose lengths are the counts.
         let status = unsafe { $call };
         if status == Fmi2Status::Ok || status == Fmi2Status::Warning {
             Ok(())
@@ -744,6 +635,7 @@ impl Instance<'_> {
 
 impl Drop for Instance<'_> {
     fn drop(&mut self) {
+        // SAFETY: the component is live and freed only here, once.
         unsafe { (self.fmu.functions.fmi2FreeInstance)(self.component) };
     }
 }

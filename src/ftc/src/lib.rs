@@ -21,8 +21,13 @@
 //! - the controllers CTC (51), PFTC (16)-(18), AFTC (35)-(37) with TDE (29) and fault
 //!   detection (30): [`Controller`], [`ControllerConfig`].
 
+// Physics-free and FMI-free control laws: nothing here needs unsafe code.
+#![forbid(unsafe_code)]
+
+// Leaf first: math, error, reference, estimator, reaching, surface, config, controller.
 mod config;
 mod controller;
+mod error;
 mod estimator;
 mod math;
 mod reaching;
@@ -31,9 +36,9 @@ mod surface;
 
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
-    ControlError, ControlOutput, Controller, ControllerState, EstimatorState, Measurement,
-    TdeMemory,
+    ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
 };
+pub use error::ControlError;
 pub use estimator::{
     low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState,
 };

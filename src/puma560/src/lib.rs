@@ -11,6 +11,9 @@
 //! Everything works on static 3-vectors and 3x3 matrices so that the right-hand side and the
 //! RK4 step never allocate: they are the inner loop of a co-simulation unit.
 
+// Physics only: nothing here needs unsafe code.
+#![forbid(unsafe_code)]
+
 use std::fmt;
 
 /// Joint-space vector (joints 1..3).
