@@ -365,22 +365,10 @@ unsafe extern "C" fn record(
 }
 
 fn recorder_logger() -> Fmi2CallbackLogger {
-    // SAFETY: as in the master: a callee with the fixed arguments of the variadic
-    // logger type may be called through it on the C ABIs we target.
-    unsafe {
-        std::mem::transmute::<
-            unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
-            Fmi2CallbackLogger,
-        >(record)
-    }
+    fmi2_host::variadic_logger(record)
 }
 
-unsafe extern "C" fn calloc_cb(n: usize, size: usize) -> *mut c_void {
-    libc::calloc(n, size)
-}
-unsafe extern "C" fn free_cb(p: *mut c_void) {
-    libc::free(p)
-}
+use fmi2_host::{calloc_callback as calloc_cb, free_callback as free_cb};
 
 // ---------------------------------------------------------------------------
 // The driver

@@ -11,7 +11,7 @@
 //!   table of `conformance::inprocess` (the same code as the cdylib, minus dlopen).
 
 use conformance::inprocess::{functions, Exported};
-use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
+use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2Status};
 use fmi2_export::instance::{Instance, Status};
 use fmi2_export::{Description, Logger, Model};
 use fmu_models::{AftcFmu, Puma560Fmu};
@@ -200,20 +200,7 @@ impl Abi {
     fn new<M: Exported>(name: &str) -> Abi {
         let f = functions::<M>();
         let callbacks = Box::new(Fmi2CallbackFunctions {
-            // SAFETY: as in fmi2_host, a callee with the fixed arguments of the
-            // variadic logger type can be called through it on the ABIs we target.
-            logger: Some(unsafe {
-                std::mem::transmute::<
-                    unsafe extern "C" fn(
-                        *mut c_void,
-                        *const c_char,
-                        c_int,
-                        *const c_char,
-                        *const c_char,
-                    ),
-                    Fmi2CallbackLogger,
-                >(ignore)
-            }),
+            logger: Some(fmi2_host::variadic_logger(ignore)),
             allocate_memory: None,
             free_memory: None,
             step_finished: None,

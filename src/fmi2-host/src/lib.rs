@@ -302,23 +302,9 @@ impl Fmu {
     ) -> Result<Instance<'_>, String> {
         let log = Box::new(LogSink::default());
         let callbacks = Box::new(Fmi2CallbackFunctions {
-            // SAFETY: on the C ABIs we target, a callee with the fixed arguments of a
-            // variadic signature can be called through it (fmpy's ctypes callback does
-            // the same).
-            logger: Some(unsafe {
-                std::mem::transmute::<
-                    unsafe extern "C" fn(
-                        *mut c_void,
-                        *const c_char,
-                        c_int,
-                        *const c_char,
-                        *const c_char,
-                    ),
-                    Fmi2CallbackLogger,
-                >(log_message)
-            }),
-            allocate_memory: Some(libc_calloc),
-            free_memory: Some(libc_free),
+            logger: Some(variadic_logger(log_message)),
+            allocate_memory: Some(calloc_callback),
+            free_memory: Some(free_callback),
             step_finished: None,
             component_environment: &*log as *const LogSink as *mut c_void,
         });
@@ -362,13 +348,32 @@ impl Drop for Fmu {
     }
 }
 
-unsafe extern "C" fn libc_calloc(n: usize, size: usize) -> *mut c_void {
+/// The allocateMemory callback of an importer: C's calloc.
+pub extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
     // SAFETY: calloc accepts any sizes (null when it cannot allocate).
     unsafe { libc::calloc(n, size) }
 }
-unsafe extern "C" fn libc_free(p: *mut c_void) {
-    // SAFETY: the FMU frees only what it got from libc_calloc (or null).
+/// The freeMemory callback of an importer: C's free.
+///
+/// # Safety
+/// `p` is null or a pointer from [`calloc_callback`] not freed yet.
+pub unsafe extern "C" fn free_callback(p: *mut c_void) {
+    // SAFETY: the FMU frees only what it got from calloc_callback (or null).
     unsafe { libc::free(p) }
+}
+
+/// A logger callback with the fixed arguments of `fmi2CallbackLogger` only (Rust
+/// cannot define a variadic function); the message is then the format string.
+pub type FixedArgsLogger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
+
+/// `f` as the variadic logger type that `fmi2CallbackFunctions` holds.
+pub fn variadic_logger(f: FixedArgsLogger) -> Fmi2CallbackLogger {
+    // SAFETY: on the C ABIs we target (x86-64 and AArch64 System V), a callee with the
+    // fixed arguments of a variadic signature can be called through it, the variadic
+    // part being ignored (fmpy's ctypes callback does the same). Only the pointer's
+    // type changes here; calling it stays unsafe.
+    unsafe { std::mem::transmute::<FixedArgsLogger, Fmi2CallbackLogger>(f) }
 }
 
 /// Collects what an instance logs.
