@@ -8,6 +8,8 @@
 
 use crate::{fmu_dir, workspace_root, FmuSpec, ALL};
 use fmi2_export::{Causality, VarType};
+// The importer's XML reader, shared with the model-description reader.
+use fmi2_host::xml::start_tags;
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -23,81 +25,6 @@ pub fn ssd_path() -> PathBuf {
 /// Where [`package`] writes the archive.
 pub fn ssp_path() -> PathBuf {
     fmu_dir().join(SSP_FILE)
-}
-
-/// An element of the SSD as the checks need it: its tag name and attributes.
-#[derive(Clone, Debug, PartialEq)]
-struct Tag {
-    name: String,
-    attributes: BTreeMap<String, String>,
-    /// Byte offset, for messages.
-    at: usize,
-}
-
-fn unescape(text: &str) -> String {
-    text.replace("&quot;", "\"")
-        .replace("&apos;", "'")
-        .replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&amp;", "&")
-}
-
-/// The start tags of an XML document in order (comments, declarations and end tags
-/// skipped). Enough for the SSD, which is plain elements with quoted attributes.
-fn start_tags(xml: &str) -> Result<Vec<Tag>, String> {
-    let mut tags = Vec::new();
-    let mut rest = xml;
-    let mut offset = 0;
-    while let Some(i) = rest.find('<') {
-        let at = offset + i;
-        let tail = &rest[i..];
-        let skip_to = |end: &str| {
-            tail.find(end)
-                .map(|j| j + end.len())
-                .ok_or_else(|| format!("unterminated markup at byte {at}"))
-        };
-        let consumed = if tail.starts_with("<!--") {
-            skip_to("-->")?
-        } else if tail.starts_with("<?") {
-            skip_to("?>")?
-        } else if tail.starts_with("</") || tail.starts_with("<!") {
-            skip_to(">")?
-        } else {
-            let end = skip_to(">")?;
-            let inner = tail[1..end - 1].trim_end_matches('/');
-            let name_end = inner
-                .find(|c: char| c.is_whitespace())
-                .unwrap_or(inner.len());
-            let mut attributes = BTreeMap::new();
-            let mut a = inner[name_end..].trim_start();
-            while !a.is_empty() {
-                let eq = a
-                    .find('=')
-                    .ok_or_else(|| format!("attribute without value at byte {at}"))?;
-                let key = a[..eq].trim().to_string();
-                let v = a[eq + 1..].trim_start();
-                let quote = v
-                    .chars()
-                    .next()
-                    .filter(|c| *c == '"' || *c == '\'')
-                    .ok_or_else(|| format!("unquoted attribute {key} at byte {at}"))?;
-                let close = v[1..]
-                    .find(quote)
-                    .ok_or_else(|| format!("unterminated attribute {key} at byte {at}"))?;
-                attributes.insert(key, unescape(&v[1..1 + close]));
-                a = v[close + 2..].trim_start();
-            }
-            tags.push(Tag {
-                name: inner[..name_end].to_string(),
-                attributes,
-                at,
-            });
-            end
-        };
-        rest = &tail[consumed..];
-        offset = at + consumed;
-    }
-    Ok(tags)
 }
 
 /// One component of the SSD: its FMU and the connectors and parameters it declares.
@@ -495,18 +422,5 @@ mod tests {
             };
             assert!(err.contains(message), "{to}: {err}");
         }
-    }
-
-    #[test]
-    fn tags_and_attributes() {
-        let tags = start_tags(
-            "<?xml version=\"1.0\"?><!-- <x a=\"1\"> --><a b='1 &amp; 2' c=\"x\"/><d></d>",
-        )
-        .unwrap();
-        let names: Vec<&str> = tags.iter().map(|t| t.name.as_str()).collect();
-        assert_eq!(names, ["a", "d"]);
-        assert_eq!(tags[0].attributes["b"], "1 & 2");
-        assert_eq!(tags[0].attributes["c"], "x");
-        assert!(start_tags("<a b=1>").is_err());
     }
 }

@@ -6,6 +6,8 @@
 // is sound.
 #![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
 
+pub mod xml;
+
 use fmi2_sys::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
 use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -47,81 +49,96 @@ pub struct ModelInfo {
     pub xml: String,
 }
 
-fn attribute(tag: &str, name: &str) -> Option<String> {
-    let key = format!(" {name}=\"");
-    let start = tag.find(&key)? + key.len();
-    let end = tag[start..].find('"')? + start;
-    Some(
-        tag[start..end]
-            .replace("&lt;", "<")
-            .replace("&gt;", ">")
-            .replace("&quot;", "\"")
-            .replace("&apos;", "'")
-            .replace("&#10;", "\n")
-            .replace("&amp;", "&"),
-    )
-}
-
 impl ModelInfo {
-    /// Reads the parts of a model description a master needs (a scanner for the
-    /// attribute-only elements of FMI 2.0, not a general XML parser).
+    /// Reads the parts of a model description a master needs, from its start tags
+    /// ([`xml::start_tags`]).
     pub fn parse(xml: &str) -> Result<ModelInfo, String> {
-        let root = xml
-            .find("<fmiModelDescription")
-            .map(|i| &xml[i..])
+        let tags = xml::start_tags(xml)?;
+        let root = tags
+            .iter()
+            .find(|t| t.name == "fmiModelDescription")
             .ok_or("no fmiModelDescription element")?;
-        let root_tag = &root[..root.find('>').ok_or("unterminated root element")?];
-        let guid = attribute(root_tag, "guid").ok_or("no guid")?;
-        let cs = xml.find("<CoSimulation").ok_or("no CoSimulation element")?;
-        let cs_tag = &xml[cs..cs + xml[cs..].find('>').ok_or("bad CoSimulation")?];
-        let model_identifier = attribute(cs_tag, "modelIdentifier").ok_or("no modelIdentifier")?;
-        let mut enumerations = HashMap::new();
-        for chunk in xml.split("<SimpleType").skip(1) {
-            let tag = &chunk[..chunk.find('>').unwrap_or(chunk.len())];
-            let name = attribute(tag, "name").ok_or("SimpleType without name")?;
-            let body = &chunk[..chunk.find("</SimpleType>").unwrap_or(chunk.len())];
-            let mut items = HashMap::new();
-            for item in body.split("<Item").skip(1) {
-                let t = &item[..item.find('>').unwrap_or(item.len())];
-                let n = attribute(t, "name").ok_or("Item without name")?;
-                let v = attribute(t, "value")
-                    .and_then(|v| v.parse().ok())
-                    .ok_or("Item without value")?;
-                items.insert(n, v);
-            }
-            enumerations.insert(name, items);
-        }
+        let guid = root.attribute("guid").ok_or("no guid")?.to_string();
+        let cs = tags
+            .iter()
+            .find(|t| t.name == "CoSimulation")
+            .ok_or("no CoSimulation element")?;
+        let model_identifier = cs
+            .attribute("modelIdentifier")
+            .ok_or("no modelIdentifier")?
+            .to_string();
+        let mut enumerations: HashMap<String, HashMap<String, i32>> = HashMap::new();
         let mut variables = HashMap::new();
-        for chunk in xml.split("<ScalarVariable").skip(1) {
-            let tag = &chunk[..chunk.find('>').ok_or("unterminated ScalarVariable")?];
-            let name = attribute(tag, "name").ok_or("ScalarVariable without name")?;
-            let value_reference = attribute(tag, "valueReference")
-                .and_then(|v| v.parse().ok())
-                .ok_or("ScalarVariable without valueReference")?;
-            let causality = attribute(tag, "causality").unwrap_or_else(|| "local".into());
-            let body = &chunk[tag.len()..];
-            let element = body.trim_start_matches(['>', '\n', ' ', '\r', '\t', '/']);
-            let (kind, declared_type) = if element.starts_with("<Real") {
-                (Kind::Real, None)
-            } else if element.starts_with("<Integer") {
-                (Kind::Integer, None)
-            } else if element.starts_with("<Boolean") {
-                (Kind::Boolean, None)
-            } else if element.starts_with("<Enumeration") {
-                let t = &element[..element.find('>').unwrap_or(element.len())];
-                (Kind::Enumeration, attribute(t, "declaredType"))
-            } else {
-                return Err(format!("variable {name}: unsupported type element"));
-            };
-            variables.insert(
-                name,
-                VariableInfo {
-                    value_reference,
-                    kind,
-                    causality,
-                    declared_type,
-                },
-            );
+        // The SimpleType whose items come next, and the ScalarVariable whose type
+        // element comes next.
+        let mut simple_type: Option<String> = None;
+        let mut pending: Option<(String, Vr, String)> = None;
+        for tag in &tags {
+            match tag.name.as_str() {
+                "SimpleType" => {
+                    let name = tag.attribute("name").ok_or("SimpleType without name")?;
+                    enumerations.insert(name.to_string(), HashMap::new());
+                    simple_type = Some(name.to_string());
+                }
+                "Item" => {
+                    let t = simple_type.as_ref().ok_or("Item outside a SimpleType")?;
+                    let n = tag.attribute("name").ok_or("Item without name")?;
+                    let v = tag
+                        .attribute("value")
+                        .and_then(|v| v.parse().ok())
+                        .ok_or("Item without value")?;
+                    enumerations
+                        .get_mut(t)
+                        .expect("inserted with its SimpleType")
+                        .insert(n.to_string(), v);
+                }
+                "ScalarVariable" => {
+                    simple_type = None;
+                    let name = tag.attribute("name").ok_or("ScalarVariable without name")?;
+                    if pending.is_some() {
+                        return Err(format!("variable before {name}: no type element"));
+                    }
+                    let value_reference = tag
+                        .attribute("valueReference")
+                        .and_then(|v| v.parse().ok())
+                        .ok_or("ScalarVariable without valueReference")?;
+                    let causality = tag.attribute("causality").unwrap_or("local").to_string();
+                    pending = Some((name.to_string(), value_reference, causality));
+                }
+                element @ ("Real" | "Integer" | "Boolean" | "Enumeration" | "String") => {
+                    let Some((name, value_reference, causality)) = pending.take() else {
+                        // The Enumeration of a SimpleType.
+                        continue;
+                    };
+                    let (kind, declared_type) = match element {
+                        "Real" => (Kind::Real, None),
+                        "Integer" => (Kind::Integer, None),
+                        "Boolean" => (Kind::Boolean, None),
+                        "Enumeration" => (
+                            Kind::Enumeration,
+                            tag.attribute("declaredType").map(str::to_string),
+                        ),
+                        _ => return Err(format!("variable {name}: unsupported type element")),
+                    };
+                    variables.insert(
+                        name,
+                        VariableInfo {
+                            value_reference,
+                            kind,
+                            causality,
+                            declared_type,
+                        },
+                    );
+                }
+                _ => {
+                    if let Some((name, _, _)) = &pending {
+                        return Err(format!("variable {name}: unsupported type element"));
+                    }
+                }
+            }
+        }
+        if let Some((name, _, _)) = pending {
+            return Err(format!("variable {name}: no type element"));
         }
         Ok(ModelInfo {
             model_identifier,

@@ -1,0 +1,83 @@
+//! The one reader of the XML files an importer meets (the model description of an
+//! FMU, the system structure of an SSP): their start tags in document order, with
+//! attributes unescaped. Both formats are elements with attributes, so a flat list of
+//! tags is all their readers need; quick-xml does the parsing (well-formedness,
+//! quoting, entities and character references).
+
+use quick_xml::events::Event;
+use std::collections::BTreeMap;
+
+/// A start (or empty-element) tag: its name and attributes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tag {
+    pub name: String,
+    pub attributes: BTreeMap<String, String>,
+    /// Byte offset of the tag in the document, for messages.
+    pub at: usize,
+}
+
+impl Tag {
+    pub fn attribute(&self, name: &str) -> Option<&str> {
+        self.attributes.get(name).map(String::as_str)
+    }
+}
+
+/// The start tags of `xml` in order (declarations, comments, text and end tags
+/// skipped); an error names the byte where the document is not well-formed.
+pub fn start_tags(xml: &str) -> Result<Vec<Tag>, String> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut tags = Vec::new();
+    loop {
+        let at = reader.buffer_position() as usize;
+        match reader.read_event() {
+            Ok(Event::Start(e)) | Ok(Event::Empty(e)) => {
+                let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+                let mut attributes = BTreeMap::new();
+                for a in e.attributes() {
+                    let a = a.map_err(|err| format!("<{name}> at byte {at}: {err}"))?;
+                    let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
+                    let value = a
+                        .unescape_value()
+                        .map_err(|err| format!("<{name}> at byte {at}, attribute {key}: {err}"))?
+                        .into_owned();
+                    attributes.insert(key, value);
+                }
+                tags.push(Tag {
+                    name,
+                    attributes,
+                    at,
+                });
+            }
+            Ok(Event::Eof) => break,
+            Ok(_) => {}
+            Err(e) => {
+                return Err(format!(
+                    "not well-formed XML at byte {}: {e}",
+                    reader.error_position()
+                ))
+            }
+        }
+    }
+    Ok(tags)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tags_and_attributes() {
+        let tags = start_tags(
+            "<?xml version=\"1.0\"?><!-- <x a=\"1\"> --><a b='1 &amp; 2' c=\"x&#10;y\"/><d></d>",
+        )
+        .unwrap();
+        let names: Vec<&str> = tags.iter().map(|t| t.name.as_str()).collect();
+        assert_eq!(names, ["a", "d"]);
+        assert_eq!(tags[0].attributes["b"], "1 & 2");
+        assert_eq!(tags[0].attributes["c"], "x\ny");
+        assert_eq!(tags[0].at, 39, "the byte of its <");
+        assert!(start_tags("<a b=1>").is_err(), "unquoted attribute");
+        assert!(start_tags("<a b=\"1\"></c>").is_err(), "mismatched end tag");
+        assert!(start_tags("<a b=\"&bogus;\"/>").is_err(), "unknown entity");
+    }
+}
