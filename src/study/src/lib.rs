@@ -1588,109 +1588,77 @@ pub fn claims_text(study: &Study) -> String {
     s
 }
 
-fn json_str(x: &str) -> String {
-    let mut s = String::from("\"");
-    for ch in x.chars() {
-        match ch {
-            '"' => s.push_str("\\\""),
-            '\\' => s.push_str("\\\\"),
-            '\n' => s.push_str("\\n"),
-            c if (c as u32) < 0x20 => {
-                let _ = write!(s, "\\u{:04x}", c as u32);
-            }
-            c => s.push(c),
-        }
-    }
-    s.push('"');
-    s
-}
-
-fn json_num(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:e}")
-    } else {
-        "null".into()
-    }
-}
-
-fn json3(x: [f64; 3]) -> String {
-    format!(
-        "[{}, {}, {}]",
-        json_num(x[0]),
-        json_num(x[1]),
-        json_num(x[2])
-    )
-}
-
-/// The study's metadata for the plotting script.
+/// The study's metadata for the plotting script (non-finite numbers become null).
 pub fn study_json(study: &Study) -> String {
+    use serde_json::json;
     let st = &study.settings;
-    let mut s = String::from("{\n");
-    let _ = writeln!(s, "  \"stop_time\": {},", json_num(study.stop_time));
-    let _ = writeln!(s, "  \"step\": {},", json_num(study.step));
-    let _ = writeln!(s, "  \"decimation\": {},", json_num(DECIMATION));
-    let _ = writeln!(s, "  \"omega\": {},", json_num(st.omega));
-    let _ = writeln!(s, "  \"loss\": {},", study.options.loss);
-    let _ = writeln!(s, "  \"detection\": {},", json_str(&st.detection));
-    let _ = writeln!(s, "  \"threshold\": {},", json3(st.threshold));
-    let _ = writeln!(s, "  \"torque_threshold\": {},", json3(st.torque_threshold));
-    let _ = writeln!(
-        s,
-        "  \"convergence_bound\": {},",
-        json_num(CONVERGENCE_BOUND)
-    );
-    let _ = writeln!(s, "  \"fault_times\": {{\"none\": [], \"paper1\": [10.0], \"paper2\": [10.0, 20.0], \"paper2Loss\": [10.0, 20.0]}},");
-    let _ = writeln!(s, "  \"cases\": [");
-    for (k, r) in study.results.iter().enumerate() {
-        let c = &r.case;
-        let (purpose, variant) = match c.purpose {
-            Purpose::Table(v) => ("table", VARIANTS[v].0),
-            Purpose::Velocity => ("velocity", "AFTC-STW"),
-            Purpose::Surface => ("surface", "AFTC-STW"),
-        };
-        let _ = writeln!(
-            s,
-            "    {{\"id\": {}, \"label\": {}, \"purpose\": {}, \"controller\": {}, \"fault\": {}, \"surface\": {}, \"velocity_source\": {}, \"encoder\": {}, \"q0\": {}, \"stopped\": {}, \"stopped_at\": {}, \"rmse\": {}, \"elapsed\": {}}}{}",
-            json_str(&c.id),
-            json_str(&c.label),
-            json_str(purpose),
-            json_str(variant),
-            json_str(c.fault.item(study.options.loss)),
-            json_str(c.surface),
-            json_str(c.velocity_source),
-            c.encoder.map_or("null".into(), json_num),
-            c.q0.map_or("null".into(), json_num),
-            r.trace.stopped.as_deref().map_or("null".into(), json_str),
-            if r.trace.stopped.is_some() {
-                json_num(r.trace.time.last().copied().unwrap_or(0.0))
-            } else {
-                "null".into()
-            },
-            json3(r.trace.rmse(0.0)),
-            json_num(r.elapsed.as_secs_f64()),
-            if k + 1 < study.results.len() { "," } else { "" }
-        );
-    }
-    let _ = writeln!(s, "  ],");
-    let _ = writeln!(s, "  \"convergence\": [");
-    for (k, c) in study.convergence.iter().enumerate() {
-        let t = |x: Option<f64>| x.map_or("null".into(), json_num);
-        let _ = writeln!(
-            s,
-            "    {{\"surface\": {}, \"q0\": {}, \"id\": {}, \"all\": {}, \"per_link\": [{}, {}, {}], \"stopped_at\": {}}}{}",
-            json_str(c.surface),
-            c.q0.map_or("null".into(), json_num),
-            json_str(&c.case_id),
-            t(c.all),
-            t(c.per_link[0]),
-            t(c.per_link[1]),
-            t(c.per_link[2]),
-            t(c.stopped_at),
-            if k + 1 < study.convergence.len() { "," } else { "" }
-        );
-    }
-    let _ = writeln!(s, "  ]\n}}");
-    s
+    let cases: Vec<serde_json::Value> = study
+        .results
+        .iter()
+        .map(|r| {
+            let c = &r.case;
+            let (purpose, variant) = match c.purpose {
+                Purpose::Table(v) => ("table", VARIANTS[v].0),
+                Purpose::Velocity => ("velocity", "AFTC-STW"),
+                Purpose::Surface => ("surface", "AFTC-STW"),
+            };
+            json!({
+                "id": c.id,
+                "label": c.label,
+                "purpose": purpose,
+                "controller": variant,
+                "fault": c.fault.item(study.options.loss),
+                "surface": c.surface,
+                "velocity_source": c.velocity_source,
+                "encoder": c.encoder,
+                "q0": c.q0,
+                "stopped": r.trace.stopped,
+                "stopped_at": r
+                    .trace
+                    .stopped
+                    .as_ref()
+                    .map(|_| r.trace.time.last().copied().unwrap_or(0.0)),
+                "rmse": r.trace.rmse(0.0),
+                "elapsed": r.elapsed.as_secs_f64(),
+            })
+        })
+        .collect();
+    let convergence: Vec<serde_json::Value> = study
+        .convergence
+        .iter()
+        .map(|c| {
+            json!({
+                "surface": c.surface,
+                "q0": c.q0,
+                "id": c.case_id,
+                "all": c.all,
+                "per_link": c.per_link,
+                "stopped_at": c.stopped_at,
+            })
+        })
+        .collect();
+    let document = json!({
+        "stop_time": study.stop_time,
+        "step": study.step,
+        "decimation": DECIMATION,
+        "omega": st.omega,
+        "loss": study.options.loss,
+        "detection": st.detection,
+        "threshold": st.threshold,
+        "torque_threshold": st.torque_threshold,
+        "convergence_bound": CONVERGENCE_BOUND,
+        "fault_times": {
+            "none": [],
+            "paper1": [10.0],
+            "paper2": [10.0, 20.0],
+            "paper2Loss": [10.0, 20.0],
+        },
+        "cases": cases,
+        "convergence": convergence,
+    });
+    let mut text = serde_json::to_string_pretty(&document).expect("a JSON value serializes");
+    text.push('\n');
+    text
 }
 
 /// One case's time series, every [`DECIMATION`] s (and the last sample): time, q,

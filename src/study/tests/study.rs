@@ -198,7 +198,28 @@ fn full_study_writes_its_files() {
         s.claims.len()
     );
     let json = std::fs::read_to_string(out.join("study.json")).unwrap();
-    assert!(json.contains("\"torque_threshold\"") && json.contains("\"AFTC-STW_paper1\""));
+    let json: serde_json::Value = serde_json::from_str(&json).expect("study.json is JSON");
+    assert_eq!(json["torque_threshold"].as_array().map(Vec::len), Some(3));
+    let cases = json["cases"].as_array().expect("cases");
+    assert_eq!(cases.len(), s.results.len());
+    for (case, r) in cases.iter().zip(&s.results) {
+        assert_eq!(case["id"], r.case.id.as_str());
+        let rmse: Vec<f64> = case["rmse"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap_or(f64::NAN))
+            .collect();
+        // The numbers round-trip to the bit (a diverged run's are null).
+        for (a, b) in rmse.iter().zip(r.trace.rmse(0.0)) {
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && !b.is_finite()),
+                "{}",
+                r.case.id
+            );
+        }
+    }
+    assert!(cases.iter().any(|c| c["id"] == "AFTC-STW_paper1"));
     // One series per case, every 10 ms plus the last sample.
     let series = std::fs::read_to_string(out.join("series/AFTC-STW_paper1.csv")).unwrap();
     let mut lines = series.lines();
