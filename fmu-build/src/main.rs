@@ -7,52 +7,57 @@
 //!
 //! The reference run of the plant without FMI is `cargo run -p study --bin reference-plant`.
 
+use clap::Parser;
 use std::process::ExitCode;
 
-fn run() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        Some("--write-descriptions") => {
-            for spec in fmu_build::ALL {
-                let path = fmu_build::write_committed_description(&spec)?;
-                println!("wrote {}", path.display());
-            }
-            Ok(())
+/// Builds and packages Puma560.fmu, Aftc.fmu and ClosedLoop.ssp into target/fmu/
+/// (after checking that modelDescription/ is up to date), or does one of the chores.
+#[derive(Parser)]
+#[command(name = "fmu-build")]
+struct Cli {
+    /// Rewrite modelDescription/*.xml from the code (commit them)
+    #[arg(long, group = "chore")]
+    write_descriptions: bool,
+    /// Fail if modelDescription/*.xml differ from the code
+    #[arg(long, group = "chore")]
+    check_descriptions: bool,
+    /// Rewrite the parameter table of README.md from the Aftc model
+    #[arg(long, group = "chore")]
+    write_readme: bool,
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    if cli.write_descriptions {
+        for spec in fmu_build::ALL {
+            let path = fmu_build::write_committed_description(&spec)?;
+            println!("wrote {}", path.display());
         }
-        Some("--write-readme") => {
-            let path = fmu_build::workspace_root().join("README.md");
-            let readme = std::fs::read_to_string(&path).map_err(|e| format!("README.md: {e}"))?;
-            let updated =
-                fmu_build::docs::readme_with_parameters(&readme, &fmu_build::AFTC.description())?;
-            std::fs::write(&path, updated).map_err(|e| format!("README.md: {e}"))?;
-            println!("updated the parameter table of README.md");
-            Ok(())
+    } else if cli.write_readme {
+        let path = fmu_build::workspace_root().join("README.md");
+        let readme = std::fs::read_to_string(&path).map_err(|e| format!("README.md: {e}"))?;
+        let updated =
+            fmu_build::docs::readme_with_parameters(&readme, &fmu_build::AFTC.description())?;
+        std::fs::write(&path, updated).map_err(|e| format!("README.md: {e}"))?;
+        println!("updated the parameter table of README.md");
+    } else if cli.check_descriptions {
+        for spec in fmu_build::ALL {
+            fmu_build::check_committed_description(&spec)?;
         }
-        Some("--check-descriptions") => {
-            for spec in fmu_build::ALL {
-                fmu_build::check_committed_description(&spec)?;
-            }
-            println!("modelDescription/ is up to date");
-            Ok(())
+        println!("modelDescription/ is up to date");
+    } else {
+        for spec in fmu_build::ALL {
+            fmu_build::check_committed_description(&spec)?;
         }
-        None => {
-            for spec in fmu_build::ALL {
-                fmu_build::check_committed_description(&spec)?;
-            }
-            for path in fmu_build::build_all()? {
-                let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-                println!("packaged {} ({} kB)", path.display(), size / 1024);
-            }
-            Ok(())
+        for path in fmu_build::build_all()? {
+            let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+            println!("packaged {} ({} kB)", path.display(), size / 1024);
         }
-        Some(other) => Err(format!(
-            "unknown option {other}; use no option, --write-descriptions, --check-descriptions or --write-readme"
-        )),
     }
+    Ok(())
 }
 
 fn main() -> ExitCode {
-    match run() {
+    match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("fmu-build: {e}");

@@ -208,60 +208,87 @@ impl Default for Options {
     }
 }
 
-pub const USAGE: &str =
-    "usage: study [--out DIR] [--omega X] [--loss] [--jobs N] [--quick] [--params FILE]
-  --out DIR      output folder (default: target/study)
-  --omega X      frequency of the reference for every scenario (rad/s; default pi/5)
-  --loss         fault 2 as the 75 % loss of the text (paper2Loss) instead of as printed (paper2)
-  --jobs N       worker threads (default: the available cores)
-  --quick        12 s runs instead of 30 s (for tests)
-  --params FILE  lines controller.NAME=VALUE or plant.NAME=VALUE, applied to every scenario
-                 (a scenario's own selections of controller, reaching, surface,
-                 velocity_source and fault_scenario take precedence; # starts a comment)";
+/// The study's command line, parsed by clap ([`Options::parse`] turns it into
+/// [`Options`]).
+#[derive(clap::Parser, Debug)]
+#[command(
+    name = "study",
+    about = "The paper's section V study through the packaged FMUs (Tables I and II, the claims, series and figures)"
+)]
+struct Cli {
+    /// Output folder (default: target/study)
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Frequency of the reference for every scenario (rad/s; default pi/5)
+    #[arg(long, value_name = "X", value_parser = positive_number)]
+    omega: Option<f64>,
+    /// Fault 2 as the 75 % loss of the text (paper2Loss) instead of as printed (paper2)
+    #[arg(long)]
+    loss: bool,
+    /// Worker threads (default: the available cores)
+    #[arg(long, value_name = "N", value_parser = at_least_one)]
+    jobs: Option<usize>,
+    /// 12 s runs instead of 30 s (for tests)
+    #[arg(long)]
+    quick: bool,
+    /// Lines controller.NAME=VALUE or plant.NAME=VALUE, applied to every scenario (a
+    /// scenario's own selections of controller, reaching, surface, velocity_source and
+    /// fault_scenario take precedence; # starts a comment); may be repeated
+    #[arg(long, value_name = "FILE")]
+    params: Vec<PathBuf>,
+}
+
+fn positive_number(text: &str) -> Result<f64, String> {
+    let x: f64 = text.parse().map_err(|e| format!("{e}"))?;
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err("must be a positive number".into())
+    }
+}
+
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("{e}")),
+    }
+}
+
+/// The help text of the study's command line.
+pub fn usage() -> String {
+    <Cli as clap::CommandFactory>::command()
+        .render_help()
+        .to_string()
+}
 
 impl Options {
     /// Parses the command line (without the program name). `Ok(None)` for `--help`.
     pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
-        let mut o = Options::default();
-        let mut it = args.iter();
-        while let Some(a) = it.next() {
-            let mut value = |flag: &str| {
-                it.next()
-                    .cloned()
-                    .ok_or_else(|| format!("{flag} needs a value\n{USAGE}"))
-            };
-            match a.as_str() {
-                "--out" => o.out = PathBuf::from(value("--out")?),
-                "--omega" => {
-                    let v = value("--omega")?;
-                    let x: f64 = v.parse().map_err(|e| format!("--omega {v}: {e}"))?;
-                    if !(x.is_finite() && x > 0.0) {
-                        return Err(format!("--omega {v}: must be a positive number"));
-                    }
-                    o.omega = Some(x);
-                }
-                "--loss" => o.loss = true,
-                "--quick" => o.quick = true,
-                "--jobs" => {
-                    let v = value("--jobs")?;
-                    let n: usize = v.parse().map_err(|e| format!("--jobs {v}: {e}"))?;
-                    if n == 0 {
-                        return Err("--jobs must be at least 1".into());
-                    }
-                    o.jobs = Some(n);
-                }
-                "--params" => {
-                    let file = value("--params")?;
-                    let text =
-                        std::fs::read_to_string(&file).map_err(|e| format!("{file}: {e}"))?;
-                    let (plant, controller) =
-                        parse_params(&text).map_err(|e| format!("{file}: {e}"))?;
-                    o.plant.extend(plant);
-                    o.controller.extend(controller);
-                }
-                "-h" | "--help" => return Ok(None),
-                other => return Err(format!("unknown argument {other}\n{USAGE}")),
+        use clap::error::ErrorKind;
+        let argv = std::iter::once("study".to_string()).chain(args.iter().cloned());
+        let cli = match <Cli as clap::Parser>::try_parse_from(argv) {
+            Ok(cli) => cli,
+            Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+                return Ok(None)
             }
+            Err(e) => return Err(e.to_string()),
+        };
+        let mut o = Options::default();
+        if let Some(out) = cli.out {
+            o.out = out;
+        }
+        o.omega = cli.omega;
+        o.loss = cli.loss;
+        o.jobs = cli.jobs;
+        o.quick = cli.quick;
+        for file in &cli.params {
+            let text =
+                std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+            let (plant, controller) =
+                parse_params(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+            o.plant.extend(plant);
+            o.controller.extend(controller);
         }
         Ok(Some(o))
     }

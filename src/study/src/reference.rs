@@ -172,37 +172,14 @@ pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), String> {
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// `reference-plant <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]`.
-pub fn command(args: &[String]) -> Result<String, String> {
-    const USAGE: &str =
-        "usage: reference-plant <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]";
-    let mut experiment = Experiment::default();
-    let mut out = None;
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let mut value = |what: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{arg} needs {what}; {USAGE}"))
-        };
-        let number = |text: String| {
-            text.parse::<f64>()
-                .map_err(|e| format!("{arg} {text}: {e}; {USAGE}"))
-        };
-        match arg.as_str() {
-            "--signal" => experiment.signal = Signal::parse(&value("a signal name")?)?,
-            "--stop" => experiment.stop = number(value("a time")?)?,
-            "--step" => experiment.step = number(value("a step size")?)?,
-            a if a.starts_with("--") => return Err(format!("unknown option {a}; {USAGE}")),
-            a if out.is_none() => out = Some(a.to_string()),
-            a => return Err(format!("unexpected argument {a}; {USAGE}")),
-        }
-    }
-    let out = out.ok_or_else(|| USAGE.to_string())?;
+/// Runs `experiment` and writes its trajectory to `out` (the `reference-plant`
+/// binary); returns a line saying what was written.
+pub fn write_reference(experiment: &Experiment, out: &Path) -> Result<String, String> {
     let rows = experiment.run()?;
-    write_csv(&rows, Path::new(&out))?;
+    write_csv(&rows, out)?;
     Ok(format!(
-        "wrote {out}: {} rows, signal {}, h = {} s, stop {} s",
+        "wrote {}: {} rows, signal {}, h = {} s, stop {} s",
+        out.display(),
         rows.len(),
         experiment.signal.name(),
         experiment.step,

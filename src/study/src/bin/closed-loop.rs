@@ -18,7 +18,7 @@
 //!   initialization (`outputs`, the default: Ecos, libcosim) or zeros (`zero`: fmpy's
 //!   `simulate_ssp`); `--clock` how t_k is computed: `product` k h (the default),
 //!   `sum` t + h (fmpy's `simulate_ssp`, Ecos), `ns` whole nanoseconds (libcosim).
-//!   `--as` implies `--jacobi`; options after it override its choices;
+//!   `--as` implies `--jacobi`; `--jacobi-start` and `--clock` override its choices;
 //! - `--fmu-dir`: where Puma560.fmu and Aftc.fmu are (default target/fmu, made by
 //!   `cargo run --release -p fmu-build`).
 //!
@@ -37,7 +37,79 @@ use study::closed_loop::{
     run_fmus, run_fmus_jacobi, Clock, JacobiMaster, JacobiStart, Scenario, Trace,
 };
 
-const USAGE: &str = "usage: closed-loop --out FILE.csv [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H] [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero] [--clock product|sum|ns]] [--fmu-dir DIR]";
+/// The SSP runners whose conventions `--as` takes.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Runner {
+    FmpySsp,
+    Ecos,
+    Libcosim,
+}
+
+/// What a Jacobi master exchanges before the first step.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Start {
+    Outputs,
+    Zero,
+}
+
+/// How a Jacobi master computes t_k.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ClockArg {
+    Product,
+    Sum,
+    Ns,
+}
+
+/// The closed loop of the packaged FMUs through their C ABI, written as CSV.
+#[derive(clap::Parser)]
+#[command(name = "closed-loop")]
+struct Cli {
+    /// The CSV file to write
+    #[arg(long, value_name = "FILE.csv")]
+    out: PathBuf,
+    /// A plant parameter (the FMU's name and value text); may be repeated
+    #[arg(long, value_name = "NAME=VALUE", value_parser = pair)]
+    plant: Vec<(String, String)>,
+    /// A controller parameter; may be repeated
+    #[arg(long, value_name = "NAME=VALUE", value_parser = pair)]
+    controller: Vec<(String, String)>,
+    /// Stop time (s; default 30)
+    #[arg(long, value_name = "T", value_parser = positive)]
+    stop: Option<f64>,
+    /// Communication step size (s; default 1 ms)
+    #[arg(long, value_name = "H", value_parser = positive)]
+    step: Option<f64>,
+    /// Step both FMUs on the values exchanged after the previous step (SSP runners)
+    #[arg(long)]
+    jacobi: bool,
+    /// A runner's Jacobi conventions (implies --jacobi; --jacobi-start and --clock
+    /// override its choices)
+    #[arg(long = "as", value_name = "RUNNER")]
+    runner: Option<Runner>,
+    /// What is exchanged before the first step (default outputs)
+    #[arg(long, value_name = "WHAT")]
+    jacobi_start: Option<Start>,
+    /// How t_k is computed (default product)
+    #[arg(long)]
+    clock: Option<ClockArg>,
+    /// Where Puma560.fmu and Aftc.fmu are (default target/fmu)
+    #[arg(long, value_name = "DIR")]
+    fmu_dir: Option<PathBuf>,
+}
+
+fn pair(text: &str) -> Result<(String, String), String> {
+    text.split_once('=')
+        .map(|(n, v)| (n.to_string(), v.to_string()))
+        .filter(|(n, _)| !n.is_empty())
+        .ok_or_else(|| "expected NAME=VALUE".to_string())
+}
+
+fn positive(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .ok_or_else(|| "expected a positive number".to_string())
+}
 
 struct Options {
     out: PathBuf,
@@ -46,74 +118,42 @@ struct Options {
     fmu_dir: PathBuf,
 }
 
-fn parse(args: &[String]) -> Result<Options, String> {
-    let mut out = None;
+fn options(cli: Cli) -> Options {
     let mut scenario = Scenario::paper();
-    let mut jacobi = false;
-    let mut master = JacobiMaster::PLAIN;
-    let mut fmu_dir = fmu_build::fmu_dir();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let mut value = |what: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{arg} needs {what}"))
-        };
-        let pair = |text: String| -> Result<(String, String), String> {
-            text.split_once('=')
-                .map(|(n, v)| (n.to_string(), v.to_string()))
-                .filter(|(n, _)| !n.is_empty())
-                .ok_or_else(|| format!("{arg} {text}: expected NAME=VALUE"))
-        };
-        let number = |text: String| -> Result<f64, String> {
-            text.parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite() && *x > 0.0)
-                .ok_or_else(|| format!("{arg} {text}: expected a positive number"))
-        };
-        match arg.as_str() {
-            "--out" => out = Some(PathBuf::from(value("a file")?)),
-            "--plant" => scenario.plant.push(pair(value("NAME=VALUE")?)?),
-            "--controller" => scenario.controller.push(pair(value("NAME=VALUE")?)?),
-            "--stop" => scenario.stop_time = number(value("a time")?)?,
-            "--step" => scenario.step = number(value("a step size")?)?,
-            "--jacobi" => jacobi = true,
-            "--as" => {
-                jacobi = true;
-                master = match value("a runner")?.as_str() {
-                    "fmpy-ssp" => JacobiMaster::FMPY_SSP,
-                    "ecos" => JacobiMaster::ECOS,
-                    "libcosim" => JacobiMaster::LIBCOSIM,
-                    other => return Err(format!("--as {other}: use fmpy-ssp, ecos or libcosim")),
-                }
-            }
-            "--jacobi-start" => {
-                master.start = match value("outputs or zero")?.as_str() {
-                    "outputs" => JacobiStart::Outputs,
-                    "zero" => JacobiStart::Zero,
-                    other => return Err(format!("--jacobi-start {other}: use outputs or zero")),
-                }
-            }
-            "--clock" => {
-                master.clock = match value("product, sum or ns")?.as_str() {
-                    "product" => Clock::Product,
-                    "sum" => Clock::Sum,
-                    "ns" => Clock::Nanoseconds,
-                    other => return Err(format!("--clock {other}: use product, sum or ns")),
-                }
-            }
-            "--fmu-dir" => fmu_dir = PathBuf::from(value("a folder")?),
-            "-h" | "--help" => return Err(USAGE.to_string()),
-            other => return Err(format!("unknown argument {other}\n{USAGE}")),
-        }
+    scenario.plant.extend(cli.plant);
+    scenario.controller.extend(cli.controller);
+    if let Some(stop) = cli.stop {
+        scenario.stop_time = stop;
     }
-    let out = out.ok_or_else(|| format!("--out is required\n{USAGE}"))?;
-    Ok(Options {
-        out,
+    if let Some(step) = cli.step {
+        scenario.step = step;
+    }
+    let mut master = match cli.runner {
+        None => JacobiMaster::PLAIN,
+        Some(Runner::FmpySsp) => JacobiMaster::FMPY_SSP,
+        Some(Runner::Ecos) => JacobiMaster::ECOS,
+        Some(Runner::Libcosim) => JacobiMaster::LIBCOSIM,
+    };
+    if let Some(start) = cli.jacobi_start {
+        master.start = match start {
+            Start::Outputs => JacobiStart::Outputs,
+            Start::Zero => JacobiStart::Zero,
+        };
+    }
+    if let Some(clock) = cli.clock {
+        master.clock = match clock {
+            ClockArg::Product => Clock::Product,
+            ClockArg::Sum => Clock::Sum,
+            ClockArg::Ns => Clock::Nanoseconds,
+        };
+    }
+    let jacobi = cli.jacobi || cli.runner.is_some();
+    Options {
+        out: cli.out,
         scenario,
         jacobi: jacobi.then_some(master),
-        fmu_dir,
-    })
+        fmu_dir: cli.fmu_dir.unwrap_or_else(fmu_build::fmu_dir),
+    }
 }
 
 fn write_csv(path: &Path, trace: &Trace) -> Result<(), String> {
@@ -143,8 +183,7 @@ fn write_csv(path: &Path, trace: &Trace) -> Result<(), String> {
 }
 
 fn run() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let o = parse(&args)?;
+    let o = options(<Cli as clap::Parser>::parse());
     let load = |spec: &fmu_build::FmuSpec| {
         let path = o.fmu_dir.join(format!("{}.fmu", spec.model_identifier()));
         if !path.is_file() {

@@ -6,11 +6,42 @@
 //!
 //! See [`study::reference`]; the importer tests compare the FMU against it.
 
+use clap::Parser;
+use std::path::PathBuf;
 use std::process::ExitCode;
+use study::reference::{write_reference, Experiment, Signal};
+
+/// The reference run of the plant's physics without FMI, written as CSV
+/// (time,q1,q2,q3,qd1,qd2,qd3 at every communication point).
+#[derive(Parser)]
+#[command(name = "reference-plant")]
+struct Cli {
+    /// The CSV file to write
+    out: PathBuf,
+    /// The torque input: sine or step
+    #[arg(long, value_parser = Signal::parse, default_value = "sine")]
+    signal: Signal,
+    /// Stop time (s; default that of the documented experiment)
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Communication step size (s; default that of the documented experiment)
+    #[arg(long)]
+    step: Option<f64>,
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match study::reference::command(&args) {
+    let cli = Cli::parse();
+    let mut experiment = Experiment {
+        signal: cli.signal,
+        ..Experiment::default()
+    };
+    if let Some(stop) = cli.stop {
+        experiment.stop = stop;
+    }
+    if let Some(step) = cli.step {
+        experiment.step = step;
+    }
+    match write_reference(&experiment, &cli.out) {
         Ok(text) => {
             println!("{text}");
             ExitCode::SUCCESS

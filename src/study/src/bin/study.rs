@@ -18,7 +18,7 @@ use study::{self, Options};
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(options) = Options::parse(&args)? else {
-        println!("{}", study::USAGE);
+        print!("{}", study::usage());
         return Ok(());
     };
     let start = Instant::now();
