@@ -449,26 +449,13 @@ unsafe extern "C" fn log_message(
 }
 
 /// An error status from a call, with what the FMU logged.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{function} returned {status:?}: {}", log.join("; "))]
 pub struct CallError {
     pub status: Fmi2Status,
     pub function: &'static str,
     pub log: Vec<String>,
 }
-
-impl std::fmt::Display for CallError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} returned {:?}: {}",
-            self.function,
-            self.status,
-            self.log.join("; ")
-        )
-    }
-}
-
-impl std::error::Error for CallError {}
 
 /// fmi2Booleans (C ints) for a get or set of `bool`s: on the stack for the few of a
 /// step, so that a master loop does not allocate per call.
