@@ -30,6 +30,13 @@ impl FmuSpec {
     }
 }
 
+/// The FMU's description (for the tools that take a `Description`).
+impl From<&FmuSpec> for Description {
+    fn from(spec: &FmuSpec) -> Description {
+        spec.description()
+    }
+}
+
 pub const PUMA560: FmuSpec = FmuSpec {
     crate_name: "puma560-fmu",
     library_file: "libpuma560_fmu.so",

@@ -2059,10 +2059,15 @@ impl Drop for Driver<'_, '_> {
 // ---------------------------------------------------------------------------
 
 impl<'a> Target<'a> {
-    /// The target for `functions` of the FMU `spec`, with nothing foreign yet.
-    pub fn new(functions: &'a Functions, spec: &fmu_build::FmuSpec, resource_uri: String) -> Self {
-        let description = spec.description();
-        let substep_limit = (spec.model_identifier() == "Puma560")
+    /// The target for `functions` of the FMU described by `description` (a
+    /// `Description`, or an `fmu_build::FmuSpec`), with nothing foreign yet.
+    pub fn new(
+        functions: &'a Functions,
+        description: impl Into<Description>,
+        resource_uri: String,
+    ) -> Self {
+        let description: Description = description.into();
+        let substep_limit = (description.definition.model_identifier == "Puma560")
             .then_some((fmu_models::puma::MAX_SUBSTEPS, 1e-3));
         Target {
             functions,

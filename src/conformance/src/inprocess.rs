@@ -39,6 +39,11 @@ impl Exported for AftcFmu {
     }
 }
 
+/// A new description of `M` (a [`Target`] owns its own).
+fn described<M: Model>() -> Description {
+    Description::new(M::definition()).expect("the model definitions are valid")
+}
+
 /// The function table of `M` in this process.
 pub fn functions<M: Exported>() -> Functions {
     M::functions()
@@ -54,8 +59,8 @@ pub fn targets() -> &'static [Target<'static>; 2] {
         // The resource location is only checked for its form.
         let uri = || "file:///fuzz/resources".to_string();
         [
-            Target::new(puma, &fmu_build::PUMA560, uri()),
-            Target::new(aftc, &fmu_build::AFTC, uri()),
+            Target::new(puma, described::<Puma560Fmu>(), uri()),
+            Target::new(aftc, described::<AftcFmu>(), uri()),
         ]
     })
 }

@@ -287,7 +287,7 @@ fn fuzz(o: Options) -> Result<bool, String> {
         .iter()
         .map(|(spec, f)| {
             // The resource location is only checked for its form.
-            Target::new(unsafe { &**f }, spec, "file:///fuzz-fmu/resources".into())
+            Target::new(unsafe { &**f }, *spec, "file:///fuzz-fmu/resources".into())
         })
         .collect();
     let mut corpus = read_corpus(&o.corpus)?;
