@@ -143,63 +143,49 @@ fn every_signature_matches_the_header() {
 #[test]
 fn the_base_types_and_status_values_are_the_headers() {
     let text = without_comments(TYPES_PLATFORM);
-    for (c, rust_size, signed) in [
+    // (declaration in the header, size of our type in bytes, expected size)
+    let pointer = size_of::<*const u8>();
+    for (c, rust_size, expected) in [
         (
             "typedef unsigned int fmi2ValueReference",
             size_of::<fmi2_sys::Fmi2ValueReference>(),
-            false,
+            4,
         ),
         (
             "typedef double fmi2Real",
             size_of::<fmi2_sys::Fmi2Real>(),
-            true,
+            8,
         ),
         (
             "typedef int fmi2Integer",
             size_of::<fmi2_sys::Fmi2Integer>(),
-            true,
+            4,
         ),
         (
             "typedef int fmi2Boolean",
             size_of::<fmi2_sys::Fmi2Boolean>(),
-            true,
+            4,
         ),
-        (
-            "typedef char fmi2Char",
-            size_of::<fmi2_sys::Fmi2Char>(),
-            true,
-        ),
-        (
-            "typedef char fmi2Byte",
-            size_of::<fmi2_sys::Fmi2Byte>(),
-            true,
-        ),
+        ("typedef char fmi2Char", size_of::<fmi2_sys::Fmi2Char>(), 1),
+        ("typedef char fmi2Byte", size_of::<fmi2_sys::Fmi2Byte>(), 1),
         (
             "typedef const fmi2Char* fmi2String",
             size_of::<fmi2_sys::Fmi2String>(),
-            true,
+            pointer,
         ),
         (
             "typedef void* fmi2Component",
             size_of::<fmi2_sys::Fmi2Component>(),
-            true,
+            pointer,
         ),
         (
             "typedef void* fmi2FMUstate",
             size_of::<fmi2_sys::Fmi2FMUstate>(),
-            true,
+            pointer,
         ),
     ] {
         assert!(text.contains(c), "{c} is not in fmi2TypesPlatform.h");
-        let expected = if c.contains("double") || c.contains('*') {
-            8
-        } else if c.contains("char") {
-            1
-        } else {
-            4
-        };
         assert_eq!(rust_size, expected, "{c}");
-        let _ = signed;
     }
     assert_eq!(
         fmi2_sys::Fmi2ValueReference::MIN,
