@@ -33,7 +33,7 @@ CONTROLLERS = [
 FAULT_NAMES = {"none": "fault-free", "paper1": "δτ1", "paper2": "δτ2 (as printed)",
                "paper2Loss": "δτ2 (75 % loss)"}
 DPI = 110
-# The offset start of the second Fig. 11 set (fmu_build::study::OFFSET).
+# The offset start of the second Fig. 11 set (study::OFFSET).
 OFFSET_Q0 = 0.3
 
 
