@@ -612,3 +612,35 @@ fn crafted_states_with_valid_checksums_are_refused() {
     assert_eq!(st, Fmi2Status::Ok);
     free_state(&inst, s);
 }
+
+/// The importer's safe FMU-state API (`fmi2_host::FmuState`) on both FMUs: restore and
+/// continue gives the same bits, serialized bytes restore in another instance, a
+/// state is refused by an instance that did not make it, damaged bytes are refused.
+#[test]
+fn the_importers_safe_state_api() {
+    for spec in [PUMA560, AFTC] {
+        let fmu = load(&spec);
+        let mut inst = initialized(&fmu, &spec, "safe-api");
+        drive(&fmu, &spec, &inst, 0.0, 50);
+        let state = inst.get_fmu_state().unwrap();
+        let t = last_time(&inst);
+        let first = drive(&fmu, &spec, &inst, t, 50);
+        inst.set_fmu_state(&state).unwrap();
+        let again = drive(&fmu, &spec, &inst, t, 50);
+        assert_same(&first, &again, "restored");
+        let bytes = inst.serialize_fmu_state(&state).unwrap();
+        let mut other = initialized(&fmu, &spec, "safe-api-other");
+        let copy = other.deserialize_fmu_state(&bytes).unwrap();
+        other.set_fmu_state(&copy).unwrap();
+        let there = drive(&fmu, &spec, &other, t, 50);
+        assert_same(&first, &there, "in another instance");
+        let err = other.set_fmu_state(&state).unwrap_err();
+        assert!(err.log[0].contains("another instance"), "{err}");
+        let err = inst
+            .deserialize_fmu_state(&bytes[..bytes.len() - 1])
+            .unwrap_err();
+        assert_eq!(err.status, Fmi2Status::Error, "{err}");
+        other.free_fmu_state(copy).unwrap();
+        inst.free_fmu_state(state).unwrap();
+    }
+}

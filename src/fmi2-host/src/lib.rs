@@ -480,6 +480,23 @@ impl BoolBuffer {
     }
 }
 
+/// A saved state of an instance (`fmi2FMUstate`), usable with the instance that made
+/// it (the others refuse it before calling the FMU) until
+/// [`Instance::free_fmu_state`].
+#[derive(Debug)]
+pub struct FmuState {
+    pointer: *mut c_void,
+    /// The component it belongs to.
+    owner: *mut c_void,
+}
+
+impl FmuState {
+    /// The pointer, for calls of the raw functions.
+    pub fn as_ptr(&self) -> *mut c_void {
+        self.pointer
+    }
+}
+
 /// One instance of a loaded FMU.
 pub struct Instance<'a> {
     pub fmu: &'a Fmu,
@@ -613,6 +630,99 @@ impl Instance<'_> {
             *o = *i != 0;
         }
         Ok(())
+    }
+
+    /// Saves the instance's state (fmi2GetFMUstate). Free it with
+    /// [`Instance::free_fmu_state`] on this instance.
+    pub fn get_fmu_state(&mut self) -> Result<FmuState, CallError> {
+        let mut state = std::ptr::null_mut();
+        check!(
+            self,
+            "fmi2GetFMUstate",
+            (self.f().fmi2GetFMUstate)(self.component, &mut state)
+        )?;
+        Ok(self.own(state))
+    }
+
+    fn own(&self, pointer: *mut c_void) -> FmuState {
+        FmuState {
+            pointer,
+            owner: self.component,
+        }
+    }
+
+    /// Refuses a state of another instance: an FMU need not check it.
+    fn check_owner(&self, state: &FmuState, function: &'static str) -> Result<(), CallError> {
+        if state.owner == self.component {
+            Ok(())
+        } else {
+            Err(CallError {
+                status: Fmi2Status::Error,
+                function,
+                log: vec!["the FMU state belongs to another instance (not called)".into()],
+            })
+        }
+    }
+
+    /// Restores a state of this instance (fmi2SetFMUstate).
+    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<(), CallError> {
+        self.check_owner(state, "fmi2SetFMUstate")?;
+        check!(
+            self,
+            "fmi2SetFMUstate",
+            (self.f().fmi2SetFMUstate)(self.component, state.pointer)
+        )
+    }
+
+    /// Frees a state of this instance (fmi2FreeFMUstate).
+    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<(), CallError> {
+        self.check_owner(&state, "fmi2FreeFMUstate")?;
+        let mut pointer = state.pointer;
+        check!(
+            self,
+            "fmi2FreeFMUstate",
+            (self.f().fmi2FreeFMUstate)(self.component, &mut pointer)
+        )
+    }
+
+    /// The bytes of a state of this instance (fmi2SerializedFMUstateSize, then
+    /// fmi2SerializeFMUstate).
+    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, CallError> {
+        self.check_owner(state, "fmi2SerializeFMUstate")?;
+        let mut size = 0usize;
+        check!(
+            self,
+            "fmi2SerializedFMUstateSize",
+            (self.f().fmi2SerializedFMUstateSize)(self.component, state.pointer, &mut size)
+        )?;
+        let mut bytes = vec![0u8; size];
+        check!(
+            self,
+            "fmi2SerializeFMUstate",
+            (self.f().fmi2SerializeFMUstate)(
+                self.component,
+                state.pointer,
+                bytes.as_mut_ptr() as *mut c_char,
+                size
+            )
+        )?;
+        Ok(bytes)
+    }
+
+    /// A new state of this instance from serialized bytes (fmi2DeSerializeFMUstate).
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, CallError> {
+        let mut state = std::ptr::null_mut();
+        check!(
+            self,
+            "fmi2DeSerializeFMUstate",
+            (self.f().fmi2DeSerializeFMUstate)(
+                self.component,
+                bytes.as_ptr() as *const c_char,
+                bytes.len(),
+                &mut state
+            )
+        )?;
+        Ok(self.own(state))
     }
 
     /// Sets a parameter by name: a number for Reals and Integers, an item name for
