@@ -61,35 +61,66 @@ fn fuzz_dir() -> PathBuf {
     fmu_build::workspace_root().join("fuzz")
 }
 
-fn parse(args: &[String]) -> Result<Options, String> {
-    let harness = match args.first().map(String::as_str) {
-        Some("deserialize_state") => Harness::Deserialize,
-        Some("call_sequence") => Harness::Calls,
-        _ => return Err("usage: fuzz-fmu deserialize_state|call_sequence [--runs N] [--seconds S] [--seed X] [--corpus DIR] [--artifacts DIR] [--in-process]; fuzz-fmu write-corpus [DIR]".into()),
-    };
-    let value = |name: &str| -> Option<&String> {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-    };
-    let number = |name: &str| -> Result<Option<f64>, String> {
-        value(name)
-            .map(|v| v.parse::<f64>().map_err(|e| format!("{name}: {e}")))
-            .transpose()
-    };
-    Ok(Options {
+/// A mutation fuzzer of the FMI boundary on the stable toolchain.
+#[derive(clap::Parser)]
+#[command(name = "fuzz-fmu")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(clap::Subcommand)]
+enum Command {
+    /// Fuzz fmi2DeSerializeFMUstate with mutated serialized states
+    #[command(name = "deserialize_state")]
+    DeserializeState(FuzzArgs),
+    /// Fuzz call sequences (the adversarial driver's choices)
+    #[command(name = "call_sequence")]
+    CallSequence(FuzzArgs),
+    /// Write the seed corpus from real runs of the packaged FMUs
+    #[command(name = "write-corpus")]
+    WriteCorpus {
+        /// Where (default fuzz/corpus)
+        dir: Option<PathBuf>,
+    },
+}
+
+#[derive(clap::Args)]
+struct FuzzArgs {
+    /// Stop after N executions
+    #[arg(long, value_name = "N")]
+    runs: Option<u64>,
+    /// Stop after S seconds
+    #[arg(long, value_name = "S")]
+    seconds: Option<f64>,
+    /// Seed of the mutations
+    #[arg(long, value_name = "X", default_value_t = 1)]
+    seed: u64,
+    /// The corpus (default fuzz/corpus/<target>)
+    #[arg(long, value_name = "DIR")]
+    corpus: Option<PathBuf>,
+    /// Where failing inputs are saved (default fuzz/artifacts/<target>)
+    #[arg(long, value_name = "DIR")]
+    artifacts: Option<PathBuf>,
+    /// Call the models linked into this binary instead of the packaged FMUs
+    #[arg(long)]
+    in_process: bool,
+}
+
+fn options(harness: Harness, a: FuzzArgs) -> Options {
+    Options {
         harness,
-        runs: number("--runs")?.map(|x| x as u64),
-        seconds: number("--seconds")?,
-        seed: number("--seed")?.map_or(1, |x| x as u64),
-        corpus: value("--corpus")
-            .map(PathBuf::from)
+        runs: a.runs,
+        seconds: a.seconds,
+        seed: a.seed,
+        corpus: a
+            .corpus
             .unwrap_or_else(|| fuzz_dir().join("corpus").join(harness.name())),
-        artifacts: value("--artifacts")
-            .map(PathBuf::from)
+        artifacts: a
+            .artifacts
             .unwrap_or_else(|| fuzz_dir().join("artifacts").join(harness.name())),
-        in_process: args.iter().any(|a| a == "--in-process"),
-    })
+        in_process: a.in_process,
+    }
 }
 
 fn read_corpus(dir: &Path) -> Result<Vec<Vec<u8>>, String> {
@@ -459,15 +490,12 @@ fn write_corpus(dir: &Path) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = if args.first().map(String::as_str) == Some("write-corpus") {
-        let dir = args
-            .get(1)
-            .map(PathBuf::from)
-            .unwrap_or_else(|| fuzz_dir().join("corpus"));
-        write_corpus(&dir).map(|()| true)
-    } else {
-        parse(&args).and_then(fuzz)
+    let result = match <Cli as clap::Parser>::parse().command {
+        Command::WriteCorpus { dir } => {
+            write_corpus(&dir.unwrap_or_else(|| fuzz_dir().join("corpus"))).map(|()| true)
+        }
+        Command::DeserializeState(a) => fuzz(options(Harness::Deserialize, a)),
+        Command::CallSequence(a) => fuzz(options(Harness::Calls, a)),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
