@@ -30,14 +30,19 @@ fn rss_kib() -> u64 {
     pages * page / 1024
 }
 
-fn arg(args: &[String], name: &str, default: u64) -> Result<u64, String> {
-    match args.iter().position(|a| a == name) {
-        None => Ok(default),
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .ok_or_else(|| format!("{name} needs a number")),
-    }
+/// Long runs of the packaged FMUs for memory checks.
+#[derive(clap::Parser)]
+#[command(name = "soak")]
+struct Cli {
+    /// Instance lifecycles of each FMU
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    cycles: u64,
+    /// Steps of 1 ms of the closed loop
+    #[arg(long, value_name = "M", default_value_t = 600_000)]
+    loop_steps: u64,
+    /// Fail if the RSS grew by more than K KiB after the first tenth
+    #[arg(long, value_name = "K", default_value_t = 2048)]
+    max_growth_kib: u64,
 }
 
 fn cycle(fmu: &Fmu, target: &Target<'_>, k: u64) -> Result<(), String> {
@@ -100,10 +105,11 @@ fn closed_loop(
 }
 
 fn run() -> Result<bool, String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let cycles = arg(&args, "--cycles", 1000)?;
-    let loop_steps = arg(&args, "--loop-steps", 600_000)?;
-    let max_growth = arg(&args, "--max-growth-kib", 2048)?;
+    let Cli {
+        cycles,
+        loop_steps,
+        max_growth_kib: max_growth,
+    } = <Cli as clap::Parser>::parse();
     let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560))?;
     let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC))?;
     let targets = [
