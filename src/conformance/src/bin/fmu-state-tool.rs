@@ -15,20 +15,29 @@ use conformance::adversary::Target;
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::Fmu;
 use std::ffi::c_char;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// Restores a serialized FMU state in this process and continues the run.
+#[derive(clap::Parser)]
+#[command(name = "fmu-state-tool")]
+struct Cli {
+    /// The packaged FMU
+    fmu: PathBuf,
+    /// The serialized state
+    state: PathBuf,
+    /// Steps of 1 ms after the restore
+    steps: usize,
+}
+
 fn run() -> Result<Vec<u64>, (u8, String)> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let [fmu_file, state_file, steps] = args.as_slice() else {
-        return Err((
-            1,
-            "usage: fmu-state-tool <file.fmu> <state.bin> <steps>".into(),
-        ));
-    };
     let fail = |e: String| (1, e);
-    let steps: usize = steps.parse().map_err(|e| fail(format!("steps: {e}")))?;
-    let bytes = std::fs::read(state_file).map_err(|e| fail(format!("{state_file}: {e}")))?;
-    let fmu = Fmu::load(std::path::Path::new(fmu_file)).map_err(fail)?;
+    // Exit status 1 for a wrong command line too: 2 means the FMU refused the bytes.
+    let cli = <Cli as clap::Parser>::try_parse().map_err(|e| fail(e.to_string()))?;
+    let steps = cli.steps;
+    let bytes =
+        std::fs::read(&cli.state).map_err(|e| fail(format!("{}: {e}", cli.state.display())))?;
+    let fmu = Fmu::load(&cli.fmu).map_err(fail)?;
     let spec = fmu_build::ALL
         .into_iter()
         .find(|s| s.model_identifier() == fmu.info.model_identifier)
