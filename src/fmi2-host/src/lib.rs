@@ -182,6 +182,19 @@ impl ModelInfo {
     }
 }
 
+/// Why [`Fmu::load`] failed; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    #[error("{0}: {1}")]
+    Open(String, #[source] std::io::Error),
+    #[error("{0}: not a readable FMU archive: {1}")]
+    Archive(String, #[source] zip::result::ZipError),
+    #[error("{0}: modelDescription.xml: {1}")]
+    ModelDescription(String, String),
+    #[error("{0}: {1}")]
+    Binary(String, String),
+}
+
 /// A loaded FMU: the extracted archive, its description and its binary.
 pub struct Fmu {
     pub info: ModelInfo,
@@ -208,23 +221,23 @@ fn unique_dir(stem: &str) -> PathBuf {
 
 impl Fmu {
     /// Unzips `path` into a fresh temporary folder and loads its linux64 binary.
-    pub fn load(path: &Path) -> Result<Fmu, String> {
-        let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut archive =
-            zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn load(path: &Path) -> Result<Fmu, LoadError> {
+        let at = || path.display().to_string();
+        let file = std::fs::File::open(path).map_err(|e| LoadError::Open(at(), e))?;
+        let mut archive = zip::ZipArchive::new(file).map_err(|e| LoadError::Archive(at(), e))?;
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
         let dir = unique_dir(stem);
         archive
             .extract(&dir)
-            .map_err(|e| format!("extracting {}: {e}", path.display()))?;
+            .map_err(|e| LoadError::Archive(at(), e))?;
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-            .map_err(|e| format!("modelDescription.xml: {e}"))?;
-        let info = ModelInfo::parse(&xml)?;
+            .map_err(|e| LoadError::Open(format!("{}: modelDescription.xml", at()), e))?;
+        let info = ModelInfo::parse(&xml).map_err(|e| LoadError::ModelDescription(at(), e))?;
         let binary = dir
             .join("binaries/linux64")
             .join(format!("{}.so", info.model_identifier));
-        let c_path =
-            CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
+        let c_path = CString::new(binary.to_string_lossy().as_bytes())
+            .map_err(|e| LoadError::Binary(binary.display().to_string(), e.to_string()))?;
         // SAFETY: loading a shared library runs its initializers; ours have none.
         let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
         if handle.is_null() {
@@ -238,10 +251,14 @@ impl Fmu {
                     .to_string_lossy()
                     .into_owned()
             };
-            return Err(format!("dlopen {}: {msg}", binary.display()));
+            return Err(LoadError::Binary(
+                binary.display().to_string(),
+                format!("dlopen: {msg}"),
+            ));
         }
         // SAFETY: `handle` is the library just loaded, and it stays loaded (see Drop).
-        let functions = unsafe { Self::bind(handle)? };
+        let functions = unsafe { Self::bind(handle) }
+            .map_err(|e| LoadError::Binary(binary.display().to_string(), e))?;
         Ok(Fmu {
             info,
             dir,

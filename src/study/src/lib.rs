@@ -826,8 +826,9 @@ fn is_singularity(message: &str) -> bool {
 /// evaluates the study.
 pub fn run_study(o: &Options) -> Result<Study, String> {
     fmu_build::build_all()?;
-    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560))?;
-    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC))?;
+    let load = |spec: &fmu_build::FmuSpec| Fmu::load(&fmu_build::fmu_path(spec));
+    let plant = load(&fmu_build::PUMA560).map_err(|e| e.to_string())?;
+    let ctrl = load(&fmu_build::AFTC).map_err(|e| e.to_string())?;
     run_study_with(&plant, &ctrl, o)
 }
 

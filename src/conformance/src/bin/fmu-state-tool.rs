@@ -37,7 +37,7 @@ fn run() -> Result<Vec<u64>, (u8, String)> {
     let steps = cli.steps;
     let bytes =
         std::fs::read(&cli.state).map_err(|e| fail(format!("{}: {e}", cli.state.display())))?;
-    let fmu = Fmu::load(&cli.fmu).map_err(fail)?;
+    let fmu = Fmu::load(&cli.fmu).map_err(|e| fail(e.to_string()))?;
     let spec = fmu_build::ALL
         .into_iter()
         .find(|s| s.model_identifier() == fmu.info.model_identifier)

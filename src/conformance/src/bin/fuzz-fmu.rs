@@ -298,7 +298,8 @@ fn load(in_process: bool) -> Result<Loaded, String> {
     let fmus: Vec<Fmu> = SPECS
         .iter()
         .map(|s| Fmu::load(&fmu_build::fmu_path(s)))
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
     let functions = SPECS
         .iter()
         .zip(&fmus)
@@ -406,7 +407,7 @@ fn write_corpus(dir: &Path) -> Result<(), String> {
         std::fs::write(&path, data).map_err(|e| format!("{}: {e}", path.display()))
     };
     for spec in [PUMA560, AFTC] {
-        let fmu = Fmu::load(&fmu_build::fmu_path(&spec))?;
+        let fmu = Fmu::load(&fmu_build::fmu_path(&spec)).map_err(|e| e.to_string())?;
         let target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
         let id = spec.model_identifier().to_lowercase();
         let take = |inst: &fmi2_host::Instance<'_>| -> Result<Vec<u8>, String> {

@@ -110,8 +110,8 @@ fn run() -> Result<bool, String> {
         loop_steps,
         max_growth_kib: max_growth,
     } = <Cli as clap::Parser>::parse();
-    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560))?;
-    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC))?;
+    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).map_err(|e| e.to_string())?;
+    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).map_err(|e| e.to_string())?;
     let targets = [
         Target::new(&plant.functions, &fmu_build::PUMA560, plant.resource_uri()),
         Target::new(&ctrl.functions, &fmu_build::AFTC, ctrl.resource_uri()),

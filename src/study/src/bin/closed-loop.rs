@@ -192,7 +192,7 @@ fn run() -> Result<(), String> {
                 path.display()
             ));
         }
-        Fmu::load(&path)
+        Fmu::load(&path).map_err(|e| e.to_string())
     };
     let plant = load(&fmu_build::PUMA560)?;
     let ctrl = load(&fmu_build::AFTC)?;
