@@ -4,7 +4,7 @@
 Usage: plot_study.py OUTDIR
 
 Reads OUTDIR/study.json and OUTDIR/series/*.csv, written by
-`cargo run --release -p fmu-build --bin study` (or ./run-study.sh), and writes
+`cargo run --release -p study --bin study` (or ./run-study.sh), and writes
 OUTDIR/fig02_*.png ... OUTDIR/fig11_*.png. Needs numpy and matplotlib
 (tests/requirements.txt; `bash tests/setup-venv.sh` makes .venv with them).
 """
@@ -33,7 +33,7 @@ CONTROLLERS = [
 FAULT_NAMES = {"none": "fault-free", "paper1": "δτ1", "paper2": "δτ2 (as printed)",
                "paper2Loss": "δτ2 (75 % loss)"}
 DPI = 110
-# The offset start of the second Fig. 11 set (fmu_build::study::OFFSET).
+# The offset start of the second Fig. 11 set (study::OFFSET).
 OFFSET_Q0 = 0.3
 
 

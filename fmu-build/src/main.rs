@@ -4,74 +4,76 @@
 //! - `--write-descriptions`: rewrite modelDescription/*.xml and modelDescription/fmi3/*.xml
 //!   from the code (commit them);
 //! - `--check-descriptions`: fail if they differ from the code;
-//! - `reference-plant <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]`: run the
-//!   physics crate directly (no FMI) for a documented input and write its trajectory
-//!   (see [`fmu_build::reference`]).
+//! - `--write-readme`: rewrite the README's parameter table from the Aftc model.
+//!
+//! The reference run of the plant without FMI is `cargo run -p study --bin reference-plant`.
 
+use clap::Parser;
 use std::process::ExitCode;
 
-fn run() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        Some("--write-descriptions") => {
-            for spec in fmu_build::ALL {
-                let path = fmu_build::write_committed_description(&spec)?;
-                println!("wrote {}", path.display());
-            }
-            for spec in fmu_build::fmi3::ALL {
-                let path = fmu_build::fmi3::write_committed_description(&spec)?;
-                println!("wrote {}", path.display());
-            }
-            Ok(())
-        }
-        Some("--write-readme") => {
-            let path = fmu_build::workspace_root().join("README.md");
-            let readme = std::fs::read_to_string(&path).map_err(|e| format!("README.md: {e}"))?;
-            let updated =
-                fmu_build::docs::readme_with_parameters(&readme, &fmu_build::AFTC.description())?;
-            std::fs::write(&path, updated).map_err(|e| format!("README.md: {e}"))?;
-            println!("updated the parameter table of README.md");
-            Ok(())
-        }
-        Some("--check-descriptions") => {
-            for spec in fmu_build::ALL {
-                fmu_build::check_committed_description(&spec)?;
-            }
-            for spec in fmu_build::fmi3::ALL {
-                fmu_build::fmi3::check_committed_description(&spec)?;
-            }
-            println!("modelDescription/ is up to date");
-            Ok(())
-        }
-        Some("reference-plant") => {
-            println!("{}", fmu_build::reference::command(&args[1..])?);
-            Ok(())
-        }
-        None => {
-            for spec in fmu_build::ALL {
-                fmu_build::check_committed_description(&spec)?;
-            }
-            for spec in fmu_build::fmi3::ALL {
-                fmu_build::fmi3::check_committed_description(&spec)?;
-            }
-            for path in fmu_build::build_all()? {
-                let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-                println!("packaged {} ({} kB)", path.display(), size / 1024);
-            }
-            // Said again after the build's output, where it cannot scroll away.
-            if let Some(warning) = fmu_build::toolchain::Toolchain::detect().warning() {
-                eprintln!("fmu-build: {warning}");
-            }
-            Ok(())
-        }
-        Some(other) => Err(format!(
-            "unknown option {other}; use no option, --write-descriptions, --check-descriptions or reference-plant <out.csv>"
-        )),
+/// Builds and packages Puma560.fmu, Aftc.fmu (FMI 2.0 and 3.0) and ClosedLoop.ssp into
+/// target/fmu/ (after checking that modelDescription/ is up to date), or does one of the
+/// chores.
+#[derive(Parser)]
+#[command(name = "fmu-build")]
+struct Cli {
+    /// Rewrite modelDescription/*.xml and modelDescription/fmi3/*.xml from the code (commit them)
+    #[arg(long, group = "chore")]
+    write_descriptions: bool,
+    /// Fail if modelDescription/*.xml or modelDescription/fmi3/*.xml differ from the code
+    #[arg(long, group = "chore")]
+    check_descriptions: bool,
+    /// Rewrite the parameter table of README.md from the Aftc model
+    #[arg(long, group = "chore")]
+    write_readme: bool,
+}
+
+fn check_descriptions() -> Result<(), String> {
+    for spec in fmu_build::ALL {
+        fmu_build::check_committed_description(&spec)?;
     }
+    for spec in fmu_build::fmi3::ALL {
+        fmu_build::fmi3::check_committed_description(&spec)?;
+    }
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    if cli.write_descriptions {
+        for spec in fmu_build::ALL {
+            let path = fmu_build::write_committed_description(&spec)?;
+            println!("wrote {}", path.display());
+        }
+        for spec in fmu_build::fmi3::ALL {
+            let path = fmu_build::fmi3::write_committed_description(&spec)?;
+            println!("wrote {}", path.display());
+        }
+    } else if cli.write_readme {
+        let path = fmu_build::workspace_root().join("README.md");
+        let readme = std::fs::read_to_string(&path).map_err(|e| format!("README.md: {e}"))?;
+        let updated =
+            fmu_build::docs::readme_with_parameters(&readme, &fmu_build::AFTC.description())?;
+        std::fs::write(&path, updated).map_err(|e| format!("README.md: {e}"))?;
+        println!("updated the parameter table of README.md");
+    } else if cli.check_descriptions {
+        check_descriptions()?;
+        println!("modelDescription/ is up to date");
+    } else {
+        check_descriptions()?;
+        for path in fmu_build::build_all()? {
+            let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+            println!("packaged {} ({} kB)", path.display(), size / 1024);
+        }
+        // Said again after the build's output, where it cannot scroll away.
+        if let Some(warning) = fmu_build::toolchain::Toolchain::detect().warning() {
+            eprintln!("fmu-build: {warning}");
+        }
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
-    match run() {
+    match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("fmu-build: {e}");

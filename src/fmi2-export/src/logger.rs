@@ -1,6 +1,6 @@
 //! The importer's logger callback, with the log categories of the model description.
 
-use crate::ffi::{Fmi2CallbackLogger, Fmi2Status};
+use fmi2_sys::{Fmi2CallbackLogger, Fmi2Status};
 use std::ffi::{c_char, c_int, c_void, CString};
 
 /// FMI 3.0's `fmi3LogMessageCallback(instanceEnvironment, status, category, message)`:

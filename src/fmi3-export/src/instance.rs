@@ -310,10 +310,13 @@ impl<M: Model> Instance<M> {
         {
             return self.fail(F, &e.message);
         }
-        if let Err(e) = self
-            .model
-            .calculate_outputs(self.time, &mut self.values, &self.logger)
-        {
+        if let Err(e) = crate::instance::calculate_all(
+            &mut self.model,
+            self.description.base.group_count(),
+            self.time,
+            &mut self.values,
+            &self.logger,
+        ) {
             return self.fail(F, &e.message);
         }
         self.outputs_current = true;
@@ -353,14 +356,24 @@ impl<M: Model> Instance<M> {
                 .model
                 .initialize(self.start_time, &self.values, &self.logger)
                 .and_then(|()| {
-                    self.model
-                        .calculate_outputs(self.time, &mut self.values, &self.logger)
+                    crate::instance::calculate_all(
+                        &mut self.model,
+                        self.description.base.group_count(),
+                        self.time,
+                        &mut self.values,
+                        &self.logger,
+                    )
                 }),
             FmuState::StepMode | FmuState::EventMode | FmuState::ContinuousTimeMode
                 if !self.discarded =>
             {
-                self.model
-                    .calculate_outputs(self.time, &mut self.values, &self.logger)
+                crate::instance::calculate_all(
+                    &mut self.model,
+                    self.description.base.group_count(),
+                    self.time,
+                    &mut self.values,
+                    &self.logger,
+                )
             }
             _ => return Ok(()),
         };
@@ -1194,4 +1207,19 @@ fn type_name(ty: Fmi3Type) -> &'static str {
         Fmi3Type::Boolean => "Boolean",
         Fmi3Type::Enumeration(_) => "Enumeration, read and written with fmi3GetInt64/fmi3SetInt64",
     }
+}
+
+/// Every output group of `model` (until the FMI 3.0 layer computes them lazily, group
+/// by group, as the FMI 2.0 layer does).
+pub(crate) fn calculate_all<M: Model>(
+    model: &mut M,
+    groups: usize,
+    time: f64,
+    values: &mut fmi2_export::Values,
+    logger: &fmi2_export::Logger,
+) -> Result<(), fmi2_export::ModelError> {
+    for group in 0..groups {
+        model.calculate_outputs(group, time, values, logger)?;
+    }
+    Ok(())
 }

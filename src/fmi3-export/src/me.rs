@@ -157,10 +157,13 @@ impl<M: ContinuousModel> Instance<M> {
         if self.outputs_current {
             return Ok(());
         }
-        match self
-            .model
-            .calculate_outputs(self.time, &mut self.values, &self.logger)
-        {
+        match crate::instance::calculate_all(
+            &mut self.model,
+            self.description.base.group_count(),
+            self.time,
+            &mut self.values,
+            &self.logger,
+        ) {
             Ok(()) => {
                 self.outputs_current = true;
                 Ok(())

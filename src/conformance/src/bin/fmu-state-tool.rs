@@ -1,0 +1,106 @@
+//! Restores a serialized FMU state in a process of its own and continues the run,
+//! for the tests of FMU state serialization across processes
+//! (`src/conformance/tests/fmu_state.rs`).
+//!
+//! `fmu-state-tool <file.fmu> <state.bin> <steps>`: loads the FMU, instantiates it,
+//! deserializes the bytes of `state.bin` (fmi2DeSerializeFMUstate), restores them
+//! (fmi2SetFMUstate), steps `steps` times by 1 ms from the state's time with the
+//! inputs of `conformance::adversary::Target::reference_input`, and prints the bits
+//! of every computed output after each step, one hexadecimal word a line.
+//!
+//! Exit status: 0 on success, 2 when the FMU refuses the bytes (its message on
+//! stderr), 1 on any other failure.
+
+use conformance::adversary::Target;
+use fmi2_export::ffi::Fmi2Status;
+use fmi2_host::Fmu;
+use std::ffi::c_char;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Restores a serialized FMU state in this process and continues the run.
+#[derive(clap::Parser)]
+#[command(name = "fmu-state-tool")]
+struct Cli {
+    /// The packaged FMU
+    fmu: PathBuf,
+    /// The serialized state
+    state: PathBuf,
+    /// Steps of 1 ms after the restore
+    steps: usize,
+}
+
+fn run() -> Result<Vec<u64>, (u8, String)> {
+    let fail = |e: String| (1, e);
+    // Exit status 1 for a wrong command line too: 2 means the FMU refused the bytes.
+    let cli = <Cli as clap::Parser>::try_parse().map_err(|e| fail(e.to_string()))?;
+    let steps = cli.steps;
+    let bytes =
+        std::fs::read(&cli.state).map_err(|e| fail(format!("{}: {e}", cli.state.display())))?;
+    let fmu = Fmu::load(&cli.fmu).map_err(|e| fail(e.to_string()))?;
+    let spec = fmu_build::ALL
+        .into_iter()
+        .find(|s| s.model_identifier() == fmu.info.model_identifier)
+        .ok_or_else(|| {
+            fail(format!(
+                "{}: not an FMU of this project",
+                fmu.info.model_identifier
+            ))
+        })?;
+    let target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
+    let inst = fmu.instantiate("fmu-state-tool", false).map_err(fail)?;
+    let f = inst.f();
+    let mut state = std::ptr::null_mut();
+    let st = unsafe {
+        (f.fmi2DeSerializeFMUstate)(
+            inst.component,
+            bytes.as_ptr() as *const c_char,
+            bytes.len(),
+            &mut state,
+        )
+    };
+    if st != Fmi2Status::Ok {
+        return Err((
+            2,
+            format!(
+                "fmi2DeSerializeFMUstate returned {st:?}: {}",
+                inst.log.messages().join("; ")
+            ),
+        ));
+    }
+    let st = unsafe { (f.fmi2SetFMUstate)(inst.component, state) };
+    let _ = unsafe { (f.fmi2FreeFMUstate)(inst.component, &mut state) };
+    if st != Fmi2Status::Ok {
+        return Err((
+            1,
+            format!(
+                "fmi2SetFMUstate returned {st:?}: {}",
+                inst.log.messages().join("; ")
+            ),
+        ));
+    }
+    let mut t = 0.0;
+    let st = unsafe { (f.fmi2GetRealStatus)(inst.component, 2, &mut t) };
+    if st != Fmi2Status::Ok {
+        return Err((1, format!("fmi2GetRealStatus returned {st:?}")));
+    }
+    // SAFETY: a live instance of this FMU.
+    unsafe { target.drive(inst.component, t, steps) }.map_err(fail)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(bits) => {
+            let mut out = String::with_capacity(bits.len() * 17);
+            for b in bits {
+                out.push_str(&format!("{b:016x}\n"));
+            }
+            print!("{out}");
+            ExitCode::SUCCESS
+        }
+        Err((code, e)) => {
+            eprintln!("fmu-state-tool: {e}");
+            ExitCode::from(code)
+        }
+    }
+}

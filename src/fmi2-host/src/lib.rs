@@ -1,0 +1,808 @@
+//! A small FMI 2.0 Co-Simulation master: unzips a `.fmu`, reads its
+//! modelDescription.xml, dlopens its binary and calls it through the C ABI, as any
+//! importer would. The tests, the study runner and the benchmarks use it.
+
+// Every unsafe operation of the importer is here, each in a block that says why it
+// is sound.
+#![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
+
+pub mod xml;
+
+use fmi2_sys::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
+use std::collections::HashMap;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+type Vr = u32;
+
+/// The C functions of an FMI 2.0 Co-Simulation binary and their names, declared
+/// once in fmi2-sys.
+pub use fmi2_sys::{Functions, FUNCTION_NAMES};
+
+/// The type family of a variable in the model description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration,
+}
+
+#[derive(Clone, Debug)]
+pub struct VariableInfo {
+    pub value_reference: Vr,
+    pub kind: Kind,
+    pub causality: String,
+    /// For enumerations: the declared type's name.
+    pub declared_type: Option<String>,
+}
+
+/// What the master reads from modelDescription.xml.
+#[derive(Clone, Debug, Default)]
+pub struct ModelInfo {
+    pub model_identifier: String,
+    pub guid: String,
+    pub variables: HashMap<String, VariableInfo>,
+    /// Enumeration type -> item name -> value.
+    pub enumerations: HashMap<String, HashMap<String, i32>>,
+    pub xml: String,
+}
+
+impl ModelInfo {
+    /// Reads the parts of a model description a master needs, from its start tags
+    /// ([`xml::start_tags`]).
+    pub fn parse(xml: &str) -> Result<ModelInfo, String> {
+        let tags = xml::start_tags(xml)?;
+        let root = tags
+            .iter()
+            .find(|t| t.name == "fmiModelDescription")
+            .ok_or("no fmiModelDescription element")?;
+        let guid = root.attribute("guid").ok_or("no guid")?.to_string();
+        let cs = tags
+            .iter()
+            .find(|t| t.name == "CoSimulation")
+            .ok_or("no CoSimulation element")?;
+        let model_identifier = cs
+            .attribute("modelIdentifier")
+            .ok_or("no modelIdentifier")?
+            .to_string();
+        let mut enumerations: HashMap<String, HashMap<String, i32>> = HashMap::new();
+        let mut variables = HashMap::new();
+        // The SimpleType whose items come next, and the ScalarVariable whose type
+        // element comes next.
+        let mut simple_type: Option<String> = None;
+        let mut pending: Option<(String, Vr, String)> = None;
+        for tag in &tags {
+            match tag.name.as_str() {
+                "SimpleType" => {
+                    let name = tag.attribute("name").ok_or("SimpleType without name")?;
+                    enumerations.insert(name.to_string(), HashMap::new());
+                    simple_type = Some(name.to_string());
+                }
+                "Item" => {
+                    let t = simple_type.as_ref().ok_or("Item outside a SimpleType")?;
+                    let n = tag.attribute("name").ok_or("Item without name")?;
+                    let v = tag
+                        .attribute("value")
+                        .and_then(|v| v.parse().ok())
+                        .ok_or("Item without value")?;
+                    enumerations
+                        .get_mut(t)
+                        .expect("inserted with its SimpleType")
+                        .insert(n.to_string(), v);
+                }
+                "ScalarVariable" => {
+                    simple_type = None;
+                    let name = tag.attribute("name").ok_or("ScalarVariable without name")?;
+                    if pending.is_some() {
+                        return Err(format!("variable before {name}: no type element"));
+                    }
+                    let value_reference = tag
+                        .attribute("valueReference")
+                        .and_then(|v| v.parse().ok())
+                        .ok_or("ScalarVariable without valueReference")?;
+                    let causality = tag.attribute("causality").unwrap_or("local").to_string();
+                    pending = Some((name.to_string(), value_reference, causality));
+                }
+                element @ ("Real" | "Integer" | "Boolean" | "Enumeration" | "String") => {
+                    let Some((name, value_reference, causality)) = pending.take() else {
+                        // The Enumeration of a SimpleType.
+                        continue;
+                    };
+                    let (kind, declared_type) = match element {
+                        "Real" => (Kind::Real, None),
+                        "Integer" => (Kind::Integer, None),
+                        "Boolean" => (Kind::Boolean, None),
+                        "Enumeration" => (
+                            Kind::Enumeration,
+                            tag.attribute("declaredType").map(str::to_string),
+                        ),
+                        _ => return Err(format!("variable {name}: unsupported type element")),
+                    };
+                    variables.insert(
+                        name,
+                        VariableInfo {
+                            value_reference,
+                            kind,
+                            causality,
+                            declared_type,
+                        },
+                    );
+                }
+                _ => {
+                    if let Some((name, _, _)) = &pending {
+                        return Err(format!("variable {name}: unsupported type element"));
+                    }
+                }
+            }
+        }
+        if let Some((name, _, _)) = pending {
+            return Err(format!("variable {name}: no type element"));
+        }
+        Ok(ModelInfo {
+            model_identifier,
+            guid,
+            variables,
+            enumerations,
+            xml: xml.to_string(),
+        })
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&VariableInfo, String> {
+        self.variables
+            .get(name)
+            .ok_or_else(|| format!("{}: no variable named {name}", self.model_identifier))
+    }
+
+    pub fn vr(&self, name: &str) -> Result<Vr, String> {
+        Ok(self.variable(name)?.value_reference)
+    }
+
+    /// Value references of `name[1]`, `name[2]`, `name[3]`.
+    pub fn vr3(&self, name: &str) -> Result<[Vr; 3], String> {
+        Ok([
+            self.vr(&format!("{name}[1]"))?,
+            self.vr(&format!("{name}[2]"))?,
+            self.vr(&format!("{name}[3]"))?,
+        ])
+    }
+
+    /// The value of enumeration item `item` for variable `name`.
+    pub fn enum_value(&self, name: &str, item: &str) -> Result<i32, String> {
+        let v = self.variable(name)?;
+        let t = v
+            .declared_type
+            .as_deref()
+            .ok_or_else(|| format!("{name} is not an enumeration"))?;
+        self.enumerations
+            .get(t)
+            .and_then(|items| items.get(item).copied())
+            .ok_or_else(|| format!("{item} is not an item of {t}"))
+    }
+}
+
+/// Why [`Fmu::load`] failed; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    #[error("{0}: {1}")]
+    Open(String, #[source] std::io::Error),
+    #[error("{0}: not a readable FMU archive: {1}")]
+    Archive(String, #[source] zip::result::ZipError),
+    #[error("{0}: modelDescription.xml: {1}")]
+    ModelDescription(String, String),
+    #[error("{0}: {1}")]
+    Binary(String, String),
+}
+
+/// A loaded FMU: the extracted archive, its description and its binary.
+pub struct Fmu {
+    pub info: ModelInfo,
+    pub dir: PathBuf,
+    handle: *mut c_void,
+    pub functions: Functions,
+}
+
+// SAFETY: the library handle and function pointers may be used from any thread;
+// instances are not shared between threads by this master.
+unsafe impl Send for Fmu {}
+// SAFETY: as for Send: the handle and the table are never written after loading.
+unsafe impl Sync for Fmu {}
+
+fn unique_dir(stem: &str) -> PathBuf {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    std::env::temp_dir().join(format!(
+        "fmu-{stem}-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+impl Fmu {
+    /// Unzips `path` into a fresh temporary folder and loads its linux64 binary.
+    pub fn load(path: &Path) -> Result<Fmu, LoadError> {
+        let at = || path.display().to_string();
+        let file = std::fs::File::open(path).map_err(|e| LoadError::Open(at(), e))?;
+        let mut archive = zip::ZipArchive::new(file).map_err(|e| LoadError::Archive(at(), e))?;
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
+        let dir = unique_dir(stem);
+        archive
+            .extract(&dir)
+            .map_err(|e| LoadError::Archive(at(), e))?;
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
+            .map_err(|e| LoadError::Open(format!("{}: modelDescription.xml", at()), e))?;
+        let info = ModelInfo::parse(&xml).map_err(|e| LoadError::ModelDescription(at(), e))?;
+        let binary = dir
+            .join("binaries/linux64")
+            .join(format!("{}.so", info.model_identifier));
+        let c_path = CString::new(binary.to_string_lossy().as_bytes())
+            .map_err(|e| LoadError::Binary(binary.display().to_string(), e.to_string()))?;
+        // SAFETY: loading a shared library runs its initializers; ours have none.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            // SAFETY: dlerror returns a static C string or null.
+            let err = unsafe { libc::dlerror() };
+            let msg = if err.is_null() {
+                "unknown error".into()
+            } else {
+                // SAFETY: not null, so a NUL-terminated string owned by libdl.
+                unsafe { CStr::from_ptr(err) }
+                    .to_string_lossy()
+                    .into_owned()
+            };
+            return Err(LoadError::Binary(
+                binary.display().to_string(),
+                format!("dlopen: {msg}"),
+            ));
+        }
+        // SAFETY: `handle` is the library just loaded, and it stays loaded (see Drop).
+        let functions = unsafe { Self::bind(handle) }
+            .map_err(|e| LoadError::Binary(binary.display().to_string(), e))?;
+        Ok(Fmu {
+            info,
+            dir,
+            handle,
+            functions,
+        })
+    }
+
+    /// Looks up the 34 functions of the list in fmi2-sys.
+    ///
+    /// # Safety
+    /// `handle` must be a loaded library whose `fmi2*` symbols have the types of the
+    /// FMI 2.0 headers (which is what an FMU promises).
+    unsafe fn bind(handle: *mut c_void) -> Result<Functions, String> {
+        let sym = |name: &str| -> Result<*mut c_void, String> {
+            let c = CString::new(name).expect("no NUL in names");
+            // SAFETY: a valid handle (the caller's promise) and a NUL-terminated name.
+            let p = unsafe { libc::dlsym(handle, c.as_ptr()) };
+            if p.is_null() {
+                Err(format!("the binary does not export {name}"))
+            } else {
+                Ok(p)
+            }
+        };
+        macro_rules! bind {
+            ($($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)*) => {
+                Functions {
+                    // SAFETY: a non-null symbol of the FMU, transmuted to the type of
+                    // the `Functions` field it initializes, which is its type in the
+                    // headers (checked by fmi2-sys's test), as the caller promises.
+                    $($name: unsafe {
+                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($ty),*) -> $ret>(
+                            sym(stringify!($name))?,
+                        )
+                    },)*
+                }
+            };
+        }
+        Ok(fmi2_sys::with_fmi2_functions!(bind))
+    }
+
+    /// The resource location an importer passes: a percent-encoded file URI.
+    pub fn resource_uri(&self) -> String {
+        let path = self.dir.join("resources");
+        let mut uri = String::from("file://");
+        for b in path.to_string_lossy().bytes() {
+            if b.is_ascii_alphanumeric() || b"/-_.~".contains(&b) {
+                uri.push(b as char);
+            } else {
+                uri.push_str(&format!("%{b:02X}"));
+            }
+        }
+        uri
+    }
+
+    /// Instantiates with the FMU's own GUID.
+    pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance<'_>, String> {
+        self.instantiate_with(
+            name,
+            1,
+            &self.info.guid.clone(),
+            Some(&self.resource_uri()),
+            logging_on,
+        )
+    }
+
+    /// Instantiates with the given arguments (for tests of refusals).
+    pub fn instantiate_with(
+        &self,
+        name: &str,
+        fmu_type: c_int,
+        guid: &str,
+        resource_uri: Option<&str>,
+        logging_on: bool,
+    ) -> Result<Instance<'_>, String> {
+        let log = Box::new(LogSink::default());
+        let callbacks = Box::new(Fmi2CallbackFunctions {
+            logger: Some(variadic_logger(log_message)),
+            allocate_memory: Some(calloc_callback),
+            free_memory: Some(free_callback),
+            step_finished: None,
+            component_environment: &*log as *const LogSink as *mut c_void,
+        });
+        let c_name = CString::new(name).map_err(|e| e.to_string())?;
+        let c_guid = CString::new(guid).map_err(|e| e.to_string())?;
+        let c_uri = resource_uri.map(|u| CString::new(u).expect("no NUL"));
+        // SAFETY: every pointer is valid for the call (the strings and the callbacks
+        // live in this frame or in the returned Instance, which owns the callbacks).
+        let c = unsafe {
+            (self.functions.fmi2Instantiate)(
+                c_name.as_ptr(),
+                fmu_type,
+                c_guid.as_ptr(),
+                c_uri.as_ref().map_or(std::ptr::null(), |u| u.as_ptr()),
+                &*callbacks,
+                0,
+                logging_on as c_int,
+            )
+        };
+        if c.is_null() {
+            return Err(format!(
+                "fmi2Instantiate returned NULL: {}",
+                log.messages().join("; ")
+            ));
+        }
+        Ok(Instance {
+            fmu: self,
+            component: c,
+            log,
+            _callbacks: callbacks,
+        })
+    }
+}
+
+impl Fmu {
+    /// Unloads the binary (`dlclose`) and removes the extracted files, as a master
+    /// that loads the FMU for each run does (fmpy's `simulate_fmu`); every instance
+    /// is gone (they borrow the `Fmu`). Returns whether the library left the process:
+    /// a binary that registered a thread-local destructor with glibc, or that another
+    /// handle still holds, stays mapped.
+    pub fn unload(self) -> Result<bool, String> {
+        let handle = self.handle;
+        let binary = self
+            .dir
+            .join("binaries/linux64")
+            .join(format!("{}.so", self.info.model_identifier));
+        let c_path =
+            CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
+        // SAFETY: the handle came from dlopen and is closed once; no instance of it is
+        // alive, and nothing of the library is called afterwards.
+        if unsafe { libc::dlclose(handle) } != 0 {
+            return Err(format!("dlclose {} failed", binary.display()));
+        }
+        // SAFETY: RTLD_NOLOAD only looks the library up; the handle it may return is
+        // closed again at once.
+        let still = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_NOLOAD) };
+        if !still.is_null() {
+            // SAFETY: `still` is the handle the lookup just returned, closed once.
+            unsafe { libc::dlclose(still) };
+        }
+        drop(self); // removes the extracted files
+        Ok(still.is_null())
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // The library stays loaded: a process may still hold states of it, and
+        // unloading Rust libraries with thread-locals is not reliably safe.
+        let _ = self.handle;
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// The allocateMemory callback of an importer: C's calloc.
+pub extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
+    // SAFETY: calloc accepts any sizes (null when it cannot allocate).
+    unsafe { libc::calloc(n, size) }
+}
+/// The freeMemory callback of an importer: C's free.
+///
+/// # Safety
+/// `p` is null or a pointer from [`calloc_callback`] not freed yet.
+pub unsafe extern "C" fn free_callback(p: *mut c_void) {
+    // SAFETY: the FMU frees only what it got from calloc_callback (or null).
+    unsafe { libc::free(p) }
+}
+
+/// A logger callback with the fixed arguments of `fmi2CallbackLogger` only (Rust
+/// cannot define a variadic function); the message is then the format string.
+pub type FixedArgsLogger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
+
+/// `f` as the variadic logger type that `fmi2CallbackFunctions` holds.
+pub fn variadic_logger(f: FixedArgsLogger) -> Fmi2CallbackLogger {
+    // SAFETY: on the C ABIs we target (x86-64 and AArch64 System V), a callee with the
+    // fixed arguments of a variadic signature can be called through it, the variadic
+    // part being ignored (fmpy's ctypes callback does the same). Only the pointer's
+    // type changes here; calling it stays unsafe.
+    unsafe { std::mem::transmute::<FixedArgsLogger, Fmi2CallbackLogger>(f) }
+}
+
+/// Collects what an instance logs.
+#[derive(Default)]
+pub struct LogSink {
+    entries: Mutex<Vec<(i32, String, String)>>,
+    /// Echo to stderr as messages arrive.
+    pub echo: bool,
+}
+
+impl LogSink {
+    /// The messages so far, as "category: message".
+    pub fn messages(&self) -> Vec<String> {
+        self.entries
+            .lock()
+            .map(|e| e.iter().map(|(_, c, m)| format!("{c}: {m}")).collect())
+            .unwrap_or_default()
+    }
+    pub fn clear(&self) {
+        if let Ok(mut e) = self.entries.lock() {
+            e.clear();
+        }
+    }
+}
+
+unsafe extern "C" fn log_message(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: the environment is the LogSink that the Instance passed at
+    // fmi2Instantiate and owns for as long as the FMU may call back.
+    let sink = unsafe { &*(env as *const LogSink) };
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            "<null>".to_string()
+        } else {
+            // SAFETY: the FMU passes NUL-terminated strings (or null, handled above).
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    // The message is a printf format string without arguments.
+    let msg = text(message).replace("%%", "%");
+    let cat = text(category);
+    if sink.echo {
+        eprintln!("[{cat}] {msg}");
+    }
+    if let Ok(mut e) = sink.entries.lock() {
+        e.push((status, cat, msg));
+    }
+}
+
+/// An error status from a call, with what the FMU logged.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{function} returned {status:?}: {}", log.join("; "))]
+pub struct CallError {
+    pub status: Fmi2Status,
+    pub function: &'static str,
+    pub log: Vec<String>,
+}
+
+/// fmi2Booleans (C ints) for a get or set of `bool`s: on the stack for the few of a
+/// step, so that a master loop does not allocate per call.
+enum BoolBuffer {
+    Stack([c_int; 16], usize),
+    Heap(Vec<c_int>),
+}
+
+impl BoolBuffer {
+    fn new(n: usize) -> Self {
+        if n <= 16 {
+            BoolBuffer::Stack([0; 16], n)
+        } else {
+            BoolBuffer::Heap(vec![0; n])
+        }
+    }
+    fn ints(&mut self) -> &mut [c_int] {
+        match self {
+            BoolBuffer::Stack(a, n) => &mut a[..*n],
+            BoolBuffer::Heap(v) => v,
+        }
+    }
+}
+
+/// A saved state of an instance (`fmi2FMUstate`), usable with the instance that made
+/// it (the others refuse it before calling the FMU) until
+/// [`Instance::free_fmu_state`].
+#[derive(Debug)]
+pub struct FmuState {
+    pointer: *mut c_void,
+    /// The component it belongs to.
+    owner: *mut c_void,
+}
+
+impl FmuState {
+    /// The pointer, for calls of the raw functions.
+    pub fn as_ptr(&self) -> *mut c_void {
+        self.pointer
+    }
+}
+
+/// One instance of a loaded FMU.
+pub struct Instance<'a> {
+    pub fmu: &'a Fmu,
+    pub component: *mut c_void,
+    pub log: Box<LogSink>,
+    _callbacks: Box<Fmi2CallbackFunctions>,
+}
+
+// SAFETY: an FMI instance may be used from another thread as long as calls are not
+// concurrent, which &mut self guarantees.
+unsafe impl Send for Instance<'_> {}
+
+macro_rules! check {
+    ($self:ident, $name:literal, $call:expr) => {{
+        // SAFETY: a live component of this FMU, and slices whose lengths are the counts.
+        let status = unsafe { $call };
+        if status == Fmi2Status::Ok || status == Fmi2Status::Warning {
+            Ok(())
+        } else {
+            Err(CallError {
+                status,
+                function: $name,
+                log: $self.log.messages(),
+            })
+        }
+    }};
+}
+
+impl Instance<'_> {
+    pub fn f(&self) -> &Functions {
+        &self.fmu.functions
+    }
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2SetupExperiment",
+            (self.f().fmi2SetupExperiment)(
+                self.component,
+                0,
+                0.0,
+                start,
+                stop.is_some() as c_int,
+                stop.unwrap_or(0.0)
+            )
+        )
+    }
+    pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2EnterInitializationMode",
+            (self.f().fmi2EnterInitializationMode)(self.component)
+        )
+    }
+    pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2ExitInitializationMode",
+            (self.f().fmi2ExitInitializationMode)(self.component)
+        )
+    }
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2DoStep",
+            (self.f().fmi2DoStep)(self.component, t, h, 1)
+        )
+    }
+    pub fn terminate(&mut self) -> Result<(), CallError> {
+        check!(
+            self,
+            "fmi2Terminate",
+            (self.f().fmi2Terminate)(self.component)
+        )
+    }
+    pub fn reset(&mut self) -> Result<(), CallError> {
+        check!(self, "fmi2Reset", (self.f().fmi2Reset)(self.component))
+    }
+    pub fn set_real(&mut self, vr: &[Vr], v: &[f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2SetReal",
+            (self.f().fmi2SetReal)(self.component, vr.as_ptr(), vr.len(), v.as_ptr())
+        )
+    }
+    pub fn get_real(&mut self, vr: &[Vr], v: &mut [f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2GetReal",
+            (self.f().fmi2GetReal)(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
+        )
+    }
+    pub fn set_integer(&mut self, vr: &[Vr], v: &[i32]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2SetInteger",
+            (self.f().fmi2SetInteger)(self.component, vr.as_ptr(), vr.len(), v.as_ptr())
+        )
+    }
+    pub fn get_integer(&mut self, vr: &[Vr], v: &mut [i32]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            "fmi2GetInteger",
+            (self.f().fmi2GetInteger)(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
+        )
+    }
+    pub fn set_boolean(&mut self, vr: &[Vr], v: &[bool]) -> Result<(), CallError> {
+        let mut buffer = BoolBuffer::new(v.len());
+        let ints = buffer.ints();
+        for (o, b) in ints.iter_mut().zip(v) {
+            *o = *b as c_int;
+        }
+        check!(
+            self,
+            "fmi2SetBoolean",
+            (self.f().fmi2SetBoolean)(self.component, vr.as_ptr(), vr.len(), ints.as_ptr())
+        )
+    }
+    pub fn get_boolean(&mut self, vr: &[Vr], v: &mut [bool]) -> Result<(), CallError> {
+        let mut buffer = BoolBuffer::new(vr.len());
+        let ints = buffer.ints();
+        check!(
+            self,
+            "fmi2GetBoolean",
+            (self.f().fmi2GetBoolean)(self.component, vr.as_ptr(), vr.len(), ints.as_mut_ptr())
+        )?;
+        for (o, i) in v.iter_mut().zip(ints.iter()) {
+            *o = *i != 0;
+        }
+        Ok(())
+    }
+
+    /// Saves the instance's state (fmi2GetFMUstate). Free it with
+    /// [`Instance::free_fmu_state`] on this instance.
+    pub fn get_fmu_state(&mut self) -> Result<FmuState, CallError> {
+        let mut state = std::ptr::null_mut();
+        check!(
+            self,
+            "fmi2GetFMUstate",
+            (self.f().fmi2GetFMUstate)(self.component, &mut state)
+        )?;
+        Ok(self.own(state))
+    }
+
+    fn own(&self, pointer: *mut c_void) -> FmuState {
+        FmuState {
+            pointer,
+            owner: self.component,
+        }
+    }
+
+    /// Refuses a state of another instance: an FMU need not check it.
+    fn check_owner(&self, state: &FmuState, function: &'static str) -> Result<(), CallError> {
+        if state.owner == self.component {
+            Ok(())
+        } else {
+            Err(CallError {
+                status: Fmi2Status::Error,
+                function,
+                log: vec!["the FMU state belongs to another instance (not called)".into()],
+            })
+        }
+    }
+
+    /// Restores a state of this instance (fmi2SetFMUstate).
+    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<(), CallError> {
+        self.check_owner(state, "fmi2SetFMUstate")?;
+        check!(
+            self,
+            "fmi2SetFMUstate",
+            (self.f().fmi2SetFMUstate)(self.component, state.pointer)
+        )
+    }
+
+    /// Frees a state of this instance (fmi2FreeFMUstate).
+    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<(), CallError> {
+        self.check_owner(&state, "fmi2FreeFMUstate")?;
+        let mut pointer = state.pointer;
+        check!(
+            self,
+            "fmi2FreeFMUstate",
+            (self.f().fmi2FreeFMUstate)(self.component, &mut pointer)
+        )
+    }
+
+    /// The bytes of a state of this instance (fmi2SerializedFMUstateSize, then
+    /// fmi2SerializeFMUstate).
+    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, CallError> {
+        self.check_owner(state, "fmi2SerializeFMUstate")?;
+        let mut size = 0usize;
+        check!(
+            self,
+            "fmi2SerializedFMUstateSize",
+            (self.f().fmi2SerializedFMUstateSize)(self.component, state.pointer, &mut size)
+        )?;
+        let mut bytes = vec![0u8; size];
+        check!(
+            self,
+            "fmi2SerializeFMUstate",
+            (self.f().fmi2SerializeFMUstate)(
+                self.component,
+                state.pointer,
+                bytes.as_mut_ptr() as *mut c_char,
+                size
+            )
+        )?;
+        Ok(bytes)
+    }
+
+    /// A new state of this instance from serialized bytes (fmi2DeSerializeFMUstate).
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, CallError> {
+        let mut state = std::ptr::null_mut();
+        check!(
+            self,
+            "fmi2DeSerializeFMUstate",
+            (self.f().fmi2DeSerializeFMUstate)(
+                self.component,
+                bytes.as_ptr() as *const c_char,
+                bytes.len(),
+                &mut state
+            )
+        )?;
+        Ok(self.own(state))
+    }
+
+    /// Sets a parameter by name: a number for Reals and Integers, an item name for
+    /// enumerations, "true"/"false" for Booleans.
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let info = self.fmu.info.variable(name)?.clone();
+        let bad = |e: &dyn std::fmt::Display| format!("{name} = {value}: {e}");
+        let r = match info.kind {
+            Kind::Real => self.set_real(
+                &[info.value_reference],
+                &[value.parse::<f64>().map_err(|e| bad(&e))?],
+            ),
+            Kind::Integer => self.set_integer(
+                &[info.value_reference],
+                &[value.parse::<i32>().map_err(|e| bad(&e))?],
+            ),
+            Kind::Boolean => self.set_boolean(
+                &[info.value_reference],
+                &[value.parse::<bool>().map_err(|e| bad(&e))?],
+            ),
+            Kind::Enumeration => {
+                let v = self.fmu.info.enum_value(name, value)?;
+                self.set_integer(&[info.value_reference], &[v])
+            }
+        };
+        r.map_err(|e| e.to_string())
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the component is live and freed only here, once.
+        unsafe { (self.fmu.functions.fmi2FreeInstance)(self.component) };
+    }
+}
