@@ -18,6 +18,10 @@ pub struct Scenario {
     pub controller: Parameters,
     pub stop_time: f64,
     pub step: f64,
+    /// Variable communication steps: when not empty, the master steps these sizes in
+    /// turn (t_{k+1} = t_k + pattern[k mod n], the last step shortened to end on the
+    /// stop time) and `step` is unused; empty: fixed steps of `step`.
+    pub step_pattern: Vec<f64>,
 }
 
 impl Scenario {
@@ -29,7 +33,13 @@ impl Scenario {
             controller: Vec::new(),
             stop_time: 30.0,
             step: 1e-3,
+            step_pattern: Vec::new(),
         }
+    }
+    /// Steps of these sizes in turn (see [`Scenario::step_pattern`]).
+    pub fn steps_of(mut self, pattern: &[f64]) -> Self {
+        self.step_pattern = pattern.to_vec();
+        self
     }
     pub fn plant(mut self, name: &str, value: impl ToString) -> Self {
         self.plant.push((name.to_string(), value.to_string()));
@@ -52,7 +62,33 @@ impl Scenario {
     }
     /// Number of communication steps (the last one shortened as fmpy does).
     pub fn steps(&self) -> usize {
-        (self.stop_time / self.step - 1e-9).ceil() as usize
+        if self.step_pattern.is_empty() {
+            return (self.stop_time / self.step - 1e-9).ceil() as usize;
+        }
+        let (mut t, mut k) = (0.0, 0);
+        while t < self.stop_time - 1e-9 * self.step_pattern[0] {
+            t += self.step_pattern[k % self.step_pattern.len()];
+            k += 1;
+        }
+        k
+    }
+    /// The step from communication point `t` (the `k`-th of `n` = [`Scenario::steps`]) and
+    /// the next communication point.
+    pub fn step_from(&self, k: usize, n: usize, t: f64) -> (f64, f64) {
+        if self.step_pattern.is_empty() {
+            let h = if k + 1 == n {
+                self.stop_time - t
+            } else {
+                self.step
+            };
+            return (h, (k + 1) as f64 * self.step);
+        }
+        let h = self.step_pattern[k % self.step_pattern.len()];
+        if k + 1 == n {
+            (self.stop_time - t, self.stop_time)
+        } else {
+            (h, t + h)
+        }
     }
 }
 
@@ -314,7 +350,7 @@ fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
     let mut t = 0.0;
     let mut model_time = 0.0;
     for k in 0..n {
-        let h = if k + 1 == n { s.stop_time - t } else { s.step };
+        let (h, next) = s.step_from(k, n, t);
         if let Err(e) = plant.calculate_outputs(model_time, &mut pv, &log) {
             rec.stop(e.message);
             break;
@@ -338,7 +374,7 @@ fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
         }
         ctrl.do_step(t, h, &cv, &log).map_err(|e| e.message)?;
         model_time = t + h;
-        t = (k + 1) as f64 * s.step;
+        t = next;
     }
     Ok(())
 }
@@ -442,7 +478,7 @@ fn fmu_loop<R: Recorder>(
     let n = s.steps();
     let mut t = 0.0;
     for k in 0..n {
-        let h = if k + 1 == n { s.stop_time - t } else { s.step };
+        let (h, next) = s.step_from(k, n, t);
         if let Err(err) = plant.get_real(&plant_out, &mut y) {
             rec.stop(err.to_string());
             break;
@@ -460,7 +496,7 @@ fn fmu_loop<R: Recorder>(
             break;
         }
         ctrl.do_step(t, h).map_err(e)?;
-        t = (k + 1) as f64 * s.step;
+        t = next;
     }
     let _ = plant.terminate();
     let _ = ctrl.terminate();

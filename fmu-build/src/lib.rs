@@ -4,6 +4,7 @@
 
 pub mod adversary;
 pub mod closed_loop;
+pub mod conditions;
 pub mod docs;
 pub mod fixtures;
 pub mod fuzzing;

@@ -73,7 +73,7 @@ pub const SOED_C: f64 = 2000.0;
 
 /// The scalar gains with their defaults (section V of the paper, or the documented
 /// choices where it gives none). Their value references follow `vr::FIRST_GAIN`.
-pub const GAINS: [Gain; 28] = [
+pub const GAINS: [Gain; 29] = [
     gain("l", 9.0, "NFTSM exponent numerator l (odd, 1 < l/p < 2); section V: 9"),
     gain("p", 7.0, "NFTSM exponent denominator p (odd); section V: 7"),
     gain("phi", 1.5, "NFTSM exponent phi (> l/p); section V: 1.5"),
@@ -107,6 +107,12 @@ pub const GAINS: [Gain; 28] = [
         description: "time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 10 ms (see documentation)",
     },
     gain("detection_hysteresis", 0.2, "a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault's residual rises through the threshold"),
+    Gain {
+        name: "q_resolution",
+        default: 0.0,
+        unit: Some("rad"),
+        description: "quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles; set it equal to the plant's encoder_resolution: the differentiator's accuracy and the detection thresholds account for it",
+    },
 ];
 
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
@@ -881,6 +887,12 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     for d in s.fault_detected {
         w.bool(d);
     }
+    w.f64(s.dt_prev);
+    write_vec(w, &s.soed_rates.v0);
+    write_vec(w, &s.soed_rates.v1);
+    write_vec(w, &s.soed_rates.w);
+    w.bool(s.soed_rates.taylor);
+    write_vec(w, &s.widening);
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -918,6 +930,19 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     for d in fault_detected.iter_mut() {
         *d = r.bool()?;
     }
+    let dt_prev = r.f64()?;
+    if !(dt_prev.is_finite() && dt_prev >= 0.0) {
+        return Err(format!(
+            "the controller state holds an invalid sampling interval {dt_prev}"
+        ));
+    }
+    let soed_rates = ftc::SoedRates {
+        v0: read_vec(r)?,
+        v1: read_vec(r)?,
+        w: read_vec(r)?,
+        taylor: r.bool()?,
+    };
+    let widening = read_vec(r)?;
     Ok(ControllerState {
         estimator,
         z,
@@ -925,6 +950,9 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         tde: has_tde.then_some(TdeMemory { f, minv_u }),
         hbar,
         fault_detected,
+        dt_prev,
+        soed_rates,
+        widening,
     })
 }
 

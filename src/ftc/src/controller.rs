@@ -1,7 +1,7 @@
 //! The controller: one sampled update of CTC, PFTC or AFTC with TDE-based fault detection.
 
 use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
-use crate::estimator::{low_pass, BackwardDifferenceState, SoedState};
+use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
 use crate::reference::Reference;
 use std::fmt;
@@ -131,6 +131,15 @@ pub struct ControllerState {
     pub hbar: Vec3,
     /// The detection flags of the previous sample (for the hysteresis).
     pub fault_detected: [bool; 3],
+    /// The sampling interval that ended at the previous sample (s); 0 before the
+    /// second sample. The SOED's state is a prediction one such interval ahead
+    /// ([`crate::Soed::step`]); an interval of another length re-times it first.
+    pub dt_prev: f64,
+    /// The rates of the SOED's last step (for [`SoedRates::restep`]).
+    pub soed_rates: SoedRates,
+    /// The detection's widening of each threshold at the previous sample (the
+    /// [`crate::Detection`] bound on the TDE error, in the threshold's unit).
+    pub widening: Vec3,
 }
 
 impl ControllerState {
@@ -156,6 +165,11 @@ impl ControllerState {
     /// differentiator reads as a jerk.
     pub fn predicted_position(&self, last: &Measurement, dt: f64) -> Vec3 {
         match self.estimator {
+            Some(EstimatorState::Soed(st))
+                if self.dt_prev > 0.0 && (dt - self.dt_prev).abs() > 1e-9 * dt =>
+            {
+                self.soed_rates.restep(&st, self.dt_prev, dt).z0
+            }
             Some(EstimatorState::Soed(st)) => st.z0,
             Some(EstimatorState::SoedStart(st)) => st.ahead(dt).z0,
             Some(EstimatorState::BackwardDifference { history, dt_prev }) if dt_prev > 0.0 => {
@@ -265,6 +279,7 @@ impl Controller {
         check(&reference.qdd, "reference")?;
 
         // 1. Velocity and acceleration estimates.
+        let mut soed_rates = SoedRates::default();
         let (estimator, qd, qdd) = match (cfg.velocity, prev.map(|p| p.0)) {
             (VelocitySource::Measured, Some(EstimatorState::Measured { qd_prev })) => (
                 EstimatorState::Measured { qd_prev: meas.qd },
@@ -304,11 +319,25 @@ impl Controller {
                 Vec3::zeros(),
             ),
             (VelocitySource::Soed(soed), Some(EstimatorState::Soed(st))) => {
-                let (st, qd, qdd) = soed.step(&st, &q, dt);
+                // The state predicts the sample one previous interval ahead; a sample
+                // that comes after another interval is compared with the prediction
+                // moved along the state's own quadratic. Without that, alternating
+                // intervals correlate the correction's step with its sign and bias the
+                // velocity estimate (1.0/1.1 ms steps: 6e-3 rad of tracking error).
+                // Intervals that differ by the rounding of a master's clock (t_k - t_(k-1)
+                // of equal steps) are equal steps.
+                let st = if state.dt_prev > 0.0 && (dt - state.dt_prev).abs() > 1e-9 * dt {
+                    state.soed_rates.restep(&st, state.dt_prev, dt)
+                } else {
+                    st
+                };
+                let (st, qd, qdd, rates) = soed.step_with_rates(&st, &q, dt);
+                soed_rates = rates;
                 (EstimatorState::Soed(st), qd, qdd)
             }
             (VelocitySource::Soed(soed), Some(EstimatorState::SoedStart(st))) => {
-                let (st, qd, qdd) = soed.step(&st.ahead(dt), &q, dt);
+                let (st, qd, qdd, rates) = soed.step_with_rates(&st.ahead(dt), &q, dt);
+                soed_rates = rates;
                 (EstimatorState::Soed(st), qd, qdd)
             }
             // Before any motion is seen, the best prior for the derivatives is the
@@ -379,6 +408,7 @@ impl Controller {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
         };
+        let widening = Vec3::zeros();
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
         let keep = 1.0 - cfg.detection_hysteresis;
         let fault_detected: [bool; 3] = std::array::from_fn(|i| {
@@ -400,6 +430,9 @@ impl Controller {
             tde: Some(TdeMemory { f, minv_u }),
             hbar,
             fault_detected,
+            dt_prev: if prev.is_some() { dt } else { 0.0 },
+            soed_rates,
+            widening,
         };
         Ok((
             ControlOutput {

@@ -79,9 +79,15 @@ impl SoedState {
     /// of one sample's motion and kicks `z1` and `v1` (by `λ2 (λ1 (|ẋ| dt)^(2/3))^(1/2)`
     /// rad/s², about 35 rad/s² at 0.63 rad/s with C = 2000 and 1 ms).
     pub fn ahead(&self, dt: f64) -> SoedState {
+        self.retimed(dt)
+    }
+
+    /// The state moved by `delta` (either sign) along its quadratic:
+    /// `z0 + δ z1 + δ²/2 z2`, `z1 + δ z2`, `z2`.
+    pub fn retimed(&self, delta: f64) -> SoedState {
         SoedState {
-            z0: self.z0 + self.z1 * dt + self.z2 * (0.5 * dt * dt),
-            z1: self.z1 + self.z2 * dt,
+            z0: self.z0 + self.z1 * delta + self.z2 * (0.5 * delta * delta),
+            z1: self.z1 + self.z2 * delta,
             z2: self.z2,
         }
     }
@@ -136,8 +142,20 @@ impl Soed {
     /// [`Soed::advance`], also returning the velocity and acceleration estimates of the
     /// new sample: `z1`, and `z2` or `v1` as [`Soed::acceleration`] says.
     pub fn step(&self, st: &SoedState, x: &Vec3, dt: f64) -> (SoedState, Vec3, Vec3) {
+        let (out, qd, qdd, _) = self.step_with_rates(st, x, dt);
+        (out, qd, qdd)
+    }
+
+    /// [`Soed::step`], also returning the rates it stepped with, for [`SoedRates::restep`].
+    pub fn step_with_rates(
+        &self,
+        st: &SoedState,
+        x: &Vec3,
+        dt: f64,
+    ) -> (SoedState, Vec3, Vec3, SoedRates) {
         let mut out = *st;
         let mut rate = Vec3::zeros();
+        let mut rates = SoedRates::default();
         let taylor = match self.discretization {
             SoedDiscretization::Euler => 0.0,
             SoedDiscretization::Taylor => 0.5 * dt * dt,
@@ -151,12 +169,54 @@ impl Soed {
             out.z1[j] = z1 + dt * v1;
             out.z2[j] = z2 + dt * w;
             rate[j] = v1;
+            rates.v0[j] = v0;
+            rates.v1[j] = v1;
+            rates.w[j] = w;
         }
+        rates.taylor = taylor > 0.0;
         let acceleration = match self.acceleration {
             SoedAcceleration::Z2 => out.z2,
             SoedAcceleration::V1 => rate,
         };
-        (out, out.z1, acceleration)
+        (out, out.z1, acceleration, rates)
+    }
+}
+
+/// The right-hand side of (45) that one [`Soed::step`] used (`ż0 = v0`, `ż1 = v1`,
+/// `ż2 = w`, evaluated with its sample), and whether it added the Taylor term.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SoedRates {
+    pub v0: Vec3,
+    pub v1: Vec3,
+    pub w: Vec3,
+    pub taylor: bool,
+}
+
+impl SoedRates {
+    /// The state `stepped` (the result of a step of length `was` with these rates) as a
+    /// step of length `now` would have left it.
+    ///
+    /// Why: the step pairs the state with the newest sample and so predicts the next
+    /// sample one interval ahead, assuming the next interval equals the last. When it
+    /// does not (variable communication steps), the correction of the sample was applied
+    /// over the wrong length: weighted by the interval before it rather than the one after,
+    /// which correlates the weight with the sign of the correction and biases the velocity
+    /// (steps alternating 1/3 ms: 5e-3 rad of tracking error). Re-stepped, the scheme is
+    /// Livne and Levant's discretization over the true intervals; at fixed steps nothing
+    /// changes.
+    pub fn restep(&self, stepped: &SoedState, was: f64, now: f64) -> SoedState {
+        let d = now - was;
+        let z2_before = stepped.z2 - self.w * was;
+        let taylor = if self.taylor {
+            0.5 * (now * now - was * was)
+        } else {
+            0.0
+        };
+        SoedState {
+            z0: stepped.z0 + self.v0 * d + z2_before * taylor,
+            z1: stepped.z1 + self.v1 * d,
+            z2: stepped.z2 + self.w * d,
+        }
     }
 }
 

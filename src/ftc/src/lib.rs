@@ -35,7 +35,8 @@ pub use controller::{
     TdeMemory,
 };
 pub use estimator::{
-    low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState,
+    low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedRates,
+    SoedState,
 };
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};

@@ -1,0 +1,86 @@
+//! Runs the condition matrix of the fault diagnosis through the packaged FMUs
+//! (target/fmu) and prints it as the README's Markdown table: per condition, the
+//! samples with a flag up in the fault-free runs (from rest, on the reference), the
+//! detection delay of paper1, of the start-up bias and of the custom faults per
+//! joint, and paper1's tracking RMSE; then the healthy residual maxima per condition.
+//!
+//! ```text
+//! cargo run --release -p fmu-build && cargo run --release -p fmu-build --bin conditions
+//! ```
+
+use fmu_build::closed_loop::Trace;
+use fmu_build::conditions::{
+    fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
+    Condition, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
+};
+use std::process::ExitCode;
+
+fn ms(iso: &Isolation, window: f64) -> String {
+    let mark = if iso.holds(window) { "" } else { " ✗" };
+    match iso.delay {
+        Some(d) => format!("{:.0}{mark}", d * 1e3),
+        None => "never ✗".into(),
+    }
+}
+
+fn row(c: &Condition) -> Result<(String, [f64; 3]), String> {
+    let (p, f) = fmu_build::packaged_fmus();
+    let run = |s| c.run(p, f, &s);
+    let free = |t: &Trace| {
+        let (n, frac) = flagged_samples(t);
+        format!("{n} ({:.1} %)", 100.0 * frac)
+    };
+    let rest = run(fault_free_from_rest())?;
+    let reference = run(fault_free_on_reference())?;
+    let (torque, _) = rest.max_residuals(0.0, f64::INFINITY);
+    let (t2, _) = reference.max_residuals(0.0, f64::INFINITY);
+    let healthy = std::array::from_fn(|i| torque[i].max(t2[i]));
+    let w = c.detection_window();
+    let p1 = run(paper1())?;
+    let p1_iso = Isolation::of(&p1, 0, 10.0);
+    let rmse = p1.rmse(0.0);
+    let startup = Isolation::of(&run(startup_bias())?, 0, STARTUP_FAULT_TIME);
+    let mut custom = Vec::new();
+    for fault in CUSTOM_FAULTS {
+        let t = run(fault.scenario())?;
+        custom.push(ms(&Isolation::of(&t, fault.joint, fault.time), w));
+    }
+    Ok((
+        format!(
+            "| {} | {} | {} | {} | {} | {} | {:.1e}, {:.1e}, {:.1e} |",
+            c.name,
+            free(&rest),
+            free(&reference),
+            ms(&p1_iso, w),
+            ms(&startup, 0.05),
+            custom.join(" / "),
+            rmse[0],
+            rmse[1],
+            rmse[2]
+        ),
+        healthy,
+    ))
+}
+
+fn main() -> ExitCode {
+    println!("| condition | fault-free from rest: samples flagged | fault-free on the reference: samples flagged | paper1: delay (ms) | 12 N.m bias at 0.1 s from rest: delay (ms) | custom faults: delay (ms), bias j1 / j2 / j3, gain j1 / j2 / j3 | paper1: RMSE (rad) |");
+    println!("|---|---|---|---|---|---|---|");
+    let mut maxima = Vec::new();
+    for c in &CONDITIONS {
+        match row(c) {
+            Ok((line, healthy)) => {
+                println!("{line}");
+                maxima.push((c.name, healthy));
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    println!();
+    for (name, m) in maxima {
+        println!("healthy |fault_estimate| maxima, {name}: {m:.2?} N.m");
+    }
+    ExitCode::SUCCESS
+}
