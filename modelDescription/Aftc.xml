@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{15dcbf34-eaba-9038-d21b-0c35f7105295}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{0d616e9e-f538-06b8-b542-9f28d5c4f2ed}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -76,6 +76,7 @@
       <Enumeration>
         <Item name="torque" value="1" description="compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i]"/>
         <Item name="acceleration" value="2" description="the paper&apos;s (30): compare |residual[i]| with threshold[i]"/>
+        <Item name="adaptive" value="3" description="compare |fault_estimate[i]| with torque_threshold[i] widened by threshold_widening x M_ii x the held change of the command without its TDE term"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -198,204 +199,224 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 28 -->
+    <ScalarVariable name="detection_threshold[1]" valueReference="80" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this of joint 1" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="detection_threshold[2]" valueReference="81" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this of joint 2" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="detection_threshold[3]" valueReference="82" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this of joint 3" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 31 -->
     <ScalarVariable name="error[1]" valueReference="24" description="tracking error e = q - q_ref of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 32 -->
     <ScalarVariable name="error[2]" valueReference="25" description="tracking error e = q - q_ref of joint 2" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 33 -->
     <ScalarVariable name="error[3]" valueReference="26" description="tracking error e = q - q_ref of joint 3" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 34 -->
     <ScalarVariable name="sliding[1]" valueReference="27" description="sliding variable s of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 35 -->
     <ScalarVariable name="sliding[2]" valueReference="28" description="sliding variable s of joint 2" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 36 -->
     <ScalarVariable name="sliding[3]" valueReference="29" description="sliding variable s of joint 3" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 37 -->
     <ScalarVariable name="controller" valueReference="0" description="control law: CTC, PFTC or AFTC" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Controller" start="3"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 38 -->
     <ScalarVariable name="surface" valueReference="1" description="sliding surface: NTSM, FTSM or NFTSM" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Surface" start="3"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 39 -->
     <ScalarVariable name="reaching" valueReference="2" description="reaching law: sign, continuous, sigmoid or superTwisting" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="ReachingLaw" start="4"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 40 -->
     <ScalarVariable name="velocity_source" valueReference="3" description="velocity and acceleration: measured, backwardDifference or SOED" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="VelocitySource" start="3"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 41 -->
     <ScalarVariable name="soed_discretization" valueReference="6" description="SOED step: euler ((45) as written) or taylor (default; see documentation)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="SoedDiscretization" start="2"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 42 -->
     <ScalarVariable name="soed_acceleration" valueReference="7" description="SOED acceleration estimate used by the TDE: z2 ((45) as written) or v1 (default; see documentation)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="SoedAcceleration" start="2"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 43 -->
     <ScalarVariable name="predict_held_measurement" valueReference="3" description="outputs read at a new communication point while q still holds the last sample&apos;s value (a Jacobi master reads before it sets) are computed from the controller&apos;s prediction of q; the step always uses q as set" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 44 -->
     <ScalarVariable name="reference" valueReference="4" description="reference trajectory: paper or external" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Reference" start="1"/>
     </ScalarVariable>
-    <!-- index 42 -->
-    <ScalarVariable name="detection" valueReference="5" description="fault detection test: torque (default) or acceleration (the paper&apos;s (30))" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 45 -->
+    <ScalarVariable name="detection" valueReference="5" description="fault detection test: torque (default, fixed thresholds), adaptive (widened where the command changes fast) or acceleration (the paper&apos;s (30))" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Detection" start="1"/>
     </ScalarVariable>
-    <!-- index 43 -->
+    <!-- index 46 -->
     <ScalarVariable name="omega" valueReference="30" description="frequency of the paper trajectory; pi/5 reads the printed t/5pi as (t/5) pi, 1/(5 pi) is the other reading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="0.6283185307179586"/>
     </ScalarVariable>
-    <!-- index 44 -->
+    <!-- index 47 -->
     <ScalarVariable name="threshold[1]" valueReference="31" description="threshold H_th on |residual[1]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s2" start="2.0"/>
     </ScalarVariable>
-    <!-- index 45 -->
+    <!-- index 48 -->
     <ScalarVariable name="threshold[2]" valueReference="32" description="threshold H_th on |residual[2]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s2" start="2.0"/>
     </ScalarVariable>
-    <!-- index 46 -->
+    <!-- index 49 -->
     <ScalarVariable name="threshold[3]" valueReference="33" description="threshold H_th on |residual[3]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s2" start="5.0"/>
     </ScalarVariable>
-    <!-- index 47 -->
+    <!-- index 50 -->
     <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 51 -->
     <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" start="8.0"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 52 -->
     <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 53 -->
     <ScalarVariable name="l" valueReference="37" description="NFTSM exponent numerator l (odd, 1 &lt; l/p &lt; 2); section V: 9" causality="parameter" variability="fixed" initial="exact">
       <Real start="9.0"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 54 -->
     <ScalarVariable name="p" valueReference="38" description="NFTSM exponent denominator p (odd); section V: 7" causality="parameter" variability="fixed" initial="exact">
       <Real start="7.0"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 55 -->
     <ScalarVariable name="phi" valueReference="39" description="NFTSM exponent phi (&gt; l/p); section V: 1.5" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.5"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 56 -->
     <ScalarVariable name="sigma1" valueReference="40" description="NFTSM gain sigma1 (times identity); section V: 0.8" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.8"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 57 -->
     <ScalarVariable name="sigma2" valueReference="41" description="NFTSM gain sigma2 (times identity); section V: 1" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 58 -->
     <ScalarVariable name="ntsm_k" valueReference="42" description="NTSM gain k of (10b); not in the paper: 1, so that NTSM is NFTSM without its sigma1 term" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 59 -->
     <ScalarVariable name="ntsm_a" valueReference="43" description="NTSM exponent a of (10b), 1 &lt; a &lt; 2; not in the paper: l/p = 9/7" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.2857142857142858"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 60 -->
     <ScalarVariable name="ftsm_k1" valueReference="44" description="FTSM gain k1 of (11); not in the paper: 1" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 61 -->
     <ScalarVariable name="ftsm_a1" valueReference="45" description="FTSM exponent a1 of (11), &gt;= 1; not in the paper: 1" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 62 -->
     <ScalarVariable name="ftsm_k2" valueReference="46" description="FTSM gain k2 of (11); not in the paper: 1" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 63 -->
     <ScalarVariable name="ftsm_a2" valueReference="47" description="FTSM exponent a2 of (11), 0 &lt; a2 &lt; 1; not in the paper: p/l = 7/9" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.7777777777777778"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 64 -->
     <ScalarVariable name="k1" valueReference="48" description="continuous reaching law (39) gain k1; section V: 7" causality="parameter" variability="fixed" initial="exact">
       <Real start="7.0"/>
     </ScalarVariable>
-    <!-- index 62 -->
+    <!-- index 65 -->
     <ScalarVariable name="k2" valueReference="49" description="continuous reaching law (39) gain k2; section V: 7" causality="parameter" variability="fixed" initial="exact">
       <Real start="7.0"/>
     </ScalarVariable>
-    <!-- index 63 -->
+    <!-- index 66 -->
     <ScalarVariable name="nu" valueReference="50" description="continuous reaching law (39) exponent nu, 0 &lt; nu &lt; 1; not in the paper: 0.5" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.5"/>
     </ScalarVariable>
-    <!-- index 64 -->
+    <!-- index 67 -->
     <ScalarVariable name="K1" valueReference="51" description="super-twisting gain K1 of (41); section V: 5" causality="parameter" variability="fixed" initial="exact">
       <Real start="5.0"/>
     </ScalarVariable>
-    <!-- index 65 -->
+    <!-- index 68 -->
     <ScalarVariable name="K2" valueReference="52" description="super-twisting gain K2 of (41); section V: 6" causality="parameter" variability="fixed" initial="exact">
       <Real start="6.0"/>
     </ScalarVariable>
-    <!-- index 66 -->
+    <!-- index 69 -->
     <ScalarVariable name="eta" valueReference="53" description="eta of the AFTC sign law gain eta + epsilon_bar (37); not in the paper: 0.1" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.1"/>
     </ScalarVariable>
-    <!-- index 67 -->
+    <!-- index 70 -->
     <ScalarVariable name="epsilon_bar" valueReference="54" description="bound epsilon_bar of the TDE error; not in the paper: 0.3, so that K1 = 5, K2 = 6 satisfy the gain rule (42)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.3"/>
     </ScalarVariable>
-    <!-- index 68 -->
+    <!-- index 71 -->
     <ScalarVariable name="pftc_gain" valueReference="55" description="PFTC sign law gain delta + eta of (18), a bound of the uncertainty plus fault; not in the paper: 6" causality="parameter" variability="fixed" initial="exact">
       <Real start="6.0"/>
     </ScalarVariable>
-    <!-- index 69 -->
+    <!-- index 72 -->
     <ScalarVariable name="sigmoid_gain" valueReference="56" description="sigmoid reaching law (40) gain; section V: rho + eta = 6" causality="parameter" variability="fixed" initial="exact">
       <Real start="6.0"/>
     </ScalarVariable>
-    <!-- index 70 -->
+    <!-- index 73 -->
     <ScalarVariable name="b" valueReference="57" description="sigmoid reaching law (40) slope b; section V: 1000" causality="parameter" variability="fixed" initial="exact">
       <Real start="1000.0"/>
     </ScalarVariable>
-    <!-- index 71 -->
+    <!-- index 74 -->
     <ScalarVariable name="Kp" valueReference="58" description="CTC position gain Kp (times identity); section V: 15" causality="parameter" variability="fixed" initial="exact">
       <Real start="15.0"/>
     </ScalarVariable>
-    <!-- index 72 -->
+    <!-- index 75 -->
     <ScalarVariable name="Kv" valueReference="59" description="CTC velocity gain Kv (times identity); section V: 10" causality="parameter" variability="fixed" initial="exact">
       <Real start="10.0"/>
     </ScalarVariable>
-    <!-- index 73 -->
+    <!-- index 76 -->
     <ScalarVariable name="lambda1" valueReference="60" description="SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 2000 rad/s3 (see documentation)" causality="parameter" variability="fixed" initial="exact">
       <Real start="37.8"/>
     </ScalarVariable>
-    <!-- index 74 -->
+    <!-- index 77 -->
     <ScalarVariable name="lambda2" valueReference="61" description="SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 2000 rad/s3" causality="parameter" variability="fixed" initial="exact">
       <Real start="67.08"/>
     </ScalarVariable>
-    <!-- index 75 -->
+    <!-- index 78 -->
     <ScalarVariable name="lambda3" valueReference="62" description="SOED (45) gain lambda3; printed 5, default 1.1 C with C = 2000 rad/s3" causality="parameter" variability="fixed" initial="exact">
       <Real start="2200.0"/>
     </ScalarVariable>
-    <!-- index 76 -->
+    <!-- index 79 -->
     <ScalarVariable name="filter_time" valueReference="63" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.01"/>
     </ScalarVariable>
-    <!-- index 77 -->
+    <!-- index 80 -->
     <ScalarVariable name="detection_hysteresis" valueReference="64" description="a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault&apos;s residual rises through the threshold" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.2"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="q_resolution" valueReference="65" description="quantum of the measured angles q (an encoder&apos;s 2 pi / counts), 0 = ideal angles, &gt;= 0; set it equal to the plant&apos;s encoder_resolution; this version checks and records it but its estimators do not use it yet (see documentation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="threshold_widening" valueReference="66" description="detection = adaptive: torque_threshold[i] widens by threshold_widening x M_ii x the largest change between samples of the commanded acceleration without its TDE term, decaying with filter_time; 0 = fixed thresholds; not in the paper (see documentation)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -412,12 +433,15 @@
       <Unknown index="25" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="26" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="27" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="28" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="29" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="1 2 3 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -438,6 +462,9 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -23,9 +23,12 @@ fn ms(iso: &Isolation, window: f64) -> String {
     }
 }
 
-fn row(c: &Condition) -> Result<(String, [f64; 3]), String> {
+fn row(c: &Condition, extra: &[(String, String)]) -> Result<(String, [f64; 3]), String> {
     let (p, f) = fmu_build::packaged_fmus();
-    let run = |s| c.run(p, f, &s);
+    let run = |mut s: fmu_build::closed_loop::Scenario| {
+        s.controller.extend(extra.iter().cloned());
+        c.run(p, f, &s)
+    };
     let free = |t: &Trace| {
         let (n, frac) = flagged_samples(t);
         format!("{n} ({:.1} %)", 100.0 * frac)
@@ -63,11 +66,19 @@ fn row(c: &Condition) -> Result<(String, [f64; 3]), String> {
 }
 
 fn main() -> ExitCode {
+    // Extra controller parameters NAME=VALUE for every run (to explore settings).
+    let extra: Vec<(String, String)> = std::env::args()
+        .skip(1)
+        .filter_map(|a| {
+            a.split_once('=')
+                .map(|(n, v)| (n.to_string(), v.to_string()))
+        })
+        .collect();
     println!("| condition | fault-free from rest: samples flagged | fault-free on the reference: samples flagged | paper1: delay (ms) | 12 N.m bias at 0.1 s from rest: delay (ms) | custom faults: delay (ms), bias j1 / j2 / j3, gain j1 / j2 / j3 | paper1: RMSE (rad) |");
     println!("|---|---|---|---|---|---|---|");
     let mut maxima = Vec::new();
     for c in &CONDITIONS {
-        match row(c) {
+        match row(c, &extra) {
             Ok((line, healthy)) => {
                 println!("{line}");
                 maxima.push((c.name, healthy));

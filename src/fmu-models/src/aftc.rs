@@ -34,6 +34,8 @@ pub mod vr {
     pub const TORQUE_THRESHOLD: [u32; 3] = joints(34);
     /// The scalar gains, in the order of [`super::GAINS`].
     pub const FIRST_GAIN: u32 = 37;
+    /// Reals: outputs after the gains.
+    pub const DETECTION_THRESHOLD: [u32; 3] = joints(80);
     // Integers (enumerations).
     pub const CONTROLLER: u32 = 0;
     pub const SURFACE: u32 = 1;
@@ -73,7 +75,7 @@ pub const SOED_C: f64 = 2000.0;
 
 /// The scalar gains with their defaults (section V of the paper, or the documented
 /// choices where it gives none). Their value references follow `vr::FIRST_GAIN`.
-pub const GAINS: [Gain; 29] = [
+pub const GAINS: [Gain; 30] = [
     gain("l", 9.0, "NFTSM exponent numerator l (odd, 1 < l/p < 2); section V: 9"),
     gain("p", 7.0, "NFTSM exponent denominator p (odd); section V: 7"),
     gain("phi", 1.5, "NFTSM exponent phi (> l/p); section V: 1.5"),
@@ -111,9 +113,13 @@ pub const GAINS: [Gain; 29] = [
         name: "q_resolution",
         default: 0.0,
         unit: Some("rad"),
-        description: "quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles; set it equal to the plant's encoder_resolution: the differentiator's accuracy and the detection thresholds account for it",
+        description: "quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles, >= 0; set it equal to the plant's encoder_resolution; this version checks and records it but its estimators do not use it yet (see documentation)",
     },
+    gain("threshold_widening", DEFAULT_THRESHOLD_WIDENING, "detection = adaptive: torque_threshold[i] widens by threshold_widening x M_ii x the largest change between samples of the commanded acceleration without its TDE term, decaying with filter_time; 0 = fixed thresholds; not in the paper (see documentation)"),
 ];
+
+/// Default of `threshold_widening` (used only with `detection = adaptive`).
+pub const DEFAULT_THRESHOLD_WIDENING: f64 = 1.0;
 
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
 /// closed-loop run (the paper's Fig. 2) with a margin; the test `thresholds` records it.
@@ -168,7 +174,7 @@ pub const REFERENCES: [(&str, &str); 2] = [
     ("paper", "the section V trajectory with frequency omega"),
     ("external", "the q_ref, qd_ref, qdd_ref inputs"),
 ];
-pub const DETECTIONS: [(&str, &str); 2] = [
+pub const DETECTIONS: [(&str, &str); 3] = [
     (
         "torque",
         "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i]",
@@ -176,6 +182,10 @@ pub const DETECTIONS: [(&str, &str); 2] = [
     (
         "acceleration",
         "the paper's (30): compare |residual[i]| with threshold[i]",
+    ),
+    (
+        "adaptive",
+        "compare |fault_estimate[i]| with torque_threshold[i] widened by threshold_widening x M_ii x the held change of the command without its TDE term",
     ),
 ];
 
@@ -317,6 +327,13 @@ fn variables() -> Vec<Variable> {
         },
     ));
     v.extend(output(
+        "detection_threshold",
+        vr::DETECTION_THRESHOLD,
+        None,
+        &measurements,
+        "the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test's unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this",
+    ));
+    v.extend(output(
         "error",
         vr::ERROR,
         Some("rad"),
@@ -395,7 +412,7 @@ fn variables() -> Vec<Variable> {
         vr::DETECTION,
         "Detection",
         value_of(&DETECTIONS, "torque"),
-        "fault detection test: torque (default) or acceleration (the paper's (30))",
+        "fault detection test: torque (default, fixed thresholds), adaptive (widened where the command changes fast) or acceleration (the paper's (30))",
     ));
     v.push(
         real_parameter("omega", vr::OMEGA, std::f64::consts::PI / 5.0, Some("rad/s"),
@@ -433,10 +450,10 @@ fn gain_value(values: &Values, name: &str) -> f64 {
 /// The controller configuration the parameters describe.
 pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
     let g = |name| gain_value(values, name);
-    for name in ["eta", "epsilon_bar", "pftc_gain"] {
-        if g(name) < 0.0 {
+    for name in ["eta", "epsilon_bar", "pftc_gain", "q_resolution"] {
+        if !(g(name) >= 0.0 && g(name).is_finite()) {
             return Err(ModelError::error(format!(
-                "invalid parameter {name}: must be >= 0, got {}",
+                "invalid parameter {name}: must be finite and >= 0, got {}",
                 g(name)
             )));
         }
@@ -512,7 +529,11 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
     };
     let detection = match item(&DETECTIONS, values.integer(vr::DETECTION)) {
         "acceleration" => Detection::Acceleration(values.real3(vr::THRESHOLD)),
-        _ => Detection::Torque(values.real3(vr::TORQUE_THRESHOLD)),
+        "torque" => Detection::Torque(values.real3(vr::TORQUE_THRESHOLD)),
+        _ => Detection::Adaptive {
+            torque: values.real3(vr::TORQUE_THRESHOLD),
+            widening: g("threshold_widening"),
+        },
     };
     let config = ControllerConfig {
         law,
@@ -700,6 +721,7 @@ impl Model for AftcFmu {
         set_vec3(values, vr::FAULT_ESTIMATE, &diagnosis.fault_estimate);
         set_vec3(values, vr::ERROR, &diagnosis.error);
         set_vec3(values, vr::SLIDING, &diagnosis.sliding);
+        set_vec3(values, vr::DETECTION_THRESHOLD, &diagnosis.threshold);
         for (r, d) in vr::FAULT_DETECTED.iter().zip(diagnosis.fault_detected) {
             values.set_boolean(*r, d);
         }
@@ -810,6 +832,7 @@ fn write_output(w: &mut Writer<'_>, o: &ControlOutput) {
         &o.sliding,
         &o.velocity,
         &o.acceleration,
+        &o.threshold,
     ] {
         write_vec(w, v);
     }
@@ -827,6 +850,7 @@ fn read_output(r: &mut Reader<'_>) -> Result<ControlOutput, String> {
         sliding: read_vec(r)?,
         velocity: read_vec(r)?,
         acceleration: read_vec(r)?,
+        threshold: read_vec(r)?,
         ..ControlOutput::default()
     };
     for d in o.fault_detected.iter_mut() {

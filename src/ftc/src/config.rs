@@ -42,6 +42,22 @@ pub enum Detection {
     /// Thresholds (rad/s²) on `|H̄|`, the residual as an acceleration, as in the paper's (30)
     /// (FMU name `threshold`).
     Acceleration([f64; 3]),
+    /// Torque thresholds that widen where the TDE is known to be poor: joint `i` is faulty
+    /// when `|M(q) H̄|_i > torque_i + widening · M_ii · w_i`, where `w` is the largest
+    /// change between consecutive samples of the commanded acceleration without its TDE
+    /// term (`a + H̄`, what the controller itself commands from the error and the
+    /// reference), held and decaying with the residual filter's time constant. Why: the
+    /// TDE pairs the acceleration seen over an interval with the command of the interval
+    /// before, and the differentiator lags; where the command changes fast (a start from
+    /// rest, a coarse step) the residual carries that change. The TDE term is left out so
+    /// that a fault, which the residual compensates, does not widen its own threshold.
+    /// (FMU: `detection = adaptive`, `torque_threshold`, `threshold_widening`.)
+    Adaptive {
+        /// Fixed part (N m), as [`Detection::Torque`].
+        torque: [f64; 3],
+        /// The gain on the command change (dimensionless, ≥ 0).
+        widening: f64,
+    },
 }
 
 /// Everything that configures a [`crate::Controller`].
@@ -216,6 +232,12 @@ impl ControllerConfig {
         match self.detection {
             Detection::Acceleration(th) => th.iter().try_for_each(|&t| positive("threshold", t)),
             Detection::Torque(th) => th.iter().try_for_each(|&t| positive("torque_threshold", t)),
+            Detection::Adaptive { torque, widening } => {
+                non_negative("threshold_widening", widening)?;
+                torque
+                    .iter()
+                    .try_for_each(|&t| positive("torque_threshold", t))
+            }
         }
     }
 }

@@ -56,6 +56,10 @@ pub struct ControlOutput {
     pub fault_estimate: Vec3,
     /// Detection (30) per joint.
     pub fault_detected: [bool; 3],
+    /// The threshold each joint's residual was compared with (the unit of the test:
+    /// N m, or rad/s² for [`Detection::Acceleration`]); for a raised flag the threshold
+    /// to stay raised is `(1 − detection_hysteresis)` times this.
+    pub threshold: Vec3,
     /// Tracking error `e = q − q_ref`.
     pub error: Vec3,
     /// Sliding variable `s`.
@@ -137,8 +141,8 @@ pub struct ControllerState {
     pub dt_prev: f64,
     /// The rates of the SOED's last step (for [`SoedRates::restep`]).
     pub soed_rates: SoedRates,
-    /// The detection's widening of each threshold at the previous sample (the
-    /// [`crate::Detection`] bound on the TDE error, in the threshold's unit).
+    /// The held command change `w` of [`crate::Detection::Adaptive`] at the previous
+    /// sample (rad/s²; kept for every detection).
     pub widening: Vec3,
 }
 
@@ -407,12 +411,32 @@ impl Controller {
         let x = match cfg.detection {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
+            Detection::Adaptive { torque, .. } => (fault_estimate, torque),
         };
-        let widening = Vec3::zeros();
+        // The command change without the TDE term, held with the filter's decay.
+        let widening = match prev.and_then(|p| p.1.tde) {
+            Some(mem) => {
+                let change = (a + hbar - mem.minv_u - mem.f - state.hbar).abs();
+                let w = state.widening * (-dt / cfg.filter_time.max(dt)).exp();
+                w.zip_map(&change, f64::max)
+            }
+            None => Vec3::zeros(),
+        };
+        let threshold: [f64; 3] = match cfg.detection {
+            Detection::Adaptive {
+                torque,
+                widening: k,
+            } => std::array::from_fn(|i| torque[i] + k * m[(i, i)] * widening[i]),
+            _ => x.1,
+        };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
         let keep = 1.0 - cfg.detection_hysteresis;
         let fault_detected: [bool; 3] = std::array::from_fn(|i| {
-            let limit = if was[i] { keep * x.1[i] } else { x.1[i] };
+            let limit = if was[i] {
+                keep * threshold[i]
+            } else {
+                threshold[i]
+            };
             x.0[i].abs() > limit
         });
 
@@ -440,6 +464,7 @@ impl Controller {
                 residual: hbar,
                 fault_estimate,
                 fault_detected,
+                threshold: Vec3::from(threshold),
                 error: e,
                 sliding: s,
                 velocity: qd,

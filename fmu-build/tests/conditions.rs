@@ -1,0 +1,119 @@
+//! The fault diagnosis and the tracking under the host conditions of the condition
+//! matrix (`fmu_build::conditions`), through the packaged FMUs' C ABI with the default
+//! parameters. `conditions_that_hold` asserts what this version achieves;
+//! `every_condition_of_the_matrix` asserts the whole goal and fails today (run it with
+//! `-- --ignored`; the README's condition table is its measurement).
+
+use fmu_build::closed_loop::Trace;
+use fmu_build::conditions::{
+    fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
+    Condition, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
+};
+
+fn run(c: &Condition, s: fmu_build::closed_loop::Scenario) -> Trace {
+    let (p, f) = fmu_build::packaged_fmus();
+    c.run(p, f, &s).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn condition(name: &str) -> Condition {
+    *CONDITIONS
+        .iter()
+        .find(|c| c.name == name)
+        .expect("a condition")
+}
+
+/// Every failure of `c` against the goal, as text (empty when it holds).
+fn failures(c: &Condition, from_rest: bool, custom: bool, startup: bool) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut free = vec![("on the reference", fault_free_on_reference())];
+    if from_rest {
+        free.push(("from rest", fault_free_from_rest()));
+    }
+    for (label, s) in free {
+        let (n, _) = flagged_samples(&run(c, s));
+        if n > 0 {
+            out.push(format!(
+                "{}: fault-free {label}: {n} samples flagged",
+                c.name
+            ));
+        }
+    }
+    let w = c.detection_window();
+    let t = run(c, paper1());
+    let iso = Isolation::of(&t, 0, 10.0);
+    if !iso.holds(w) {
+        out.push(format!("{}: paper1: {iso:?}", c.name));
+    }
+    let rmse = t.rmse(0.0);
+    if rmse.iter().any(|r| *r > c.rmse_bound()) {
+        out.push(format!(
+            "{}: paper1 RMSE {rmse:?} > {:e}",
+            c.name,
+            c.rmse_bound()
+        ));
+    }
+    if custom {
+        for fault in CUSTOM_FAULTS {
+            let iso = Isolation::of(&run(c, fault.scenario()), fault.joint, fault.time);
+            if !iso.holds(w) {
+                out.push(format!("{}: {}: {iso:?}", c.name, fault.label()));
+            }
+        }
+    }
+    if startup {
+        let iso = Isolation::of(&run(c, startup_bias()), 0, STARTUP_FAULT_TIME);
+        if !iso.holds(0.05) {
+            out.push(format!(
+                "{}: 12 N.m bias at 0.1 s from rest: {iso:?}",
+                c.name
+            ));
+        }
+    }
+    out
+}
+
+/// At 0.5 and 1 ms, with steps alternating 1.0/1.1 ms and under a Jacobi master: no flag
+/// in a fault-free run on the reference, paper1 on joint 1 only within 50 ms and
+/// staying up, RMSE <= 1e-3 rad, the custom bias faults isolated on their joint within
+/// 50 ms. At 2 and 5 ms the tracking bound holds (the diagnosis does not).
+#[test]
+fn conditions_that_hold() {
+    let mut all = Vec::new();
+    for name in [
+        "h = 0.5 ms",
+        "h = 1 ms",
+        "steps 1.0 / 1.1 ms",
+        "Jacobi, h = 1 ms",
+    ] {
+        let c = condition(name);
+        all.extend(failures(&c, false, false, false));
+        for fault in CUSTOM_FAULTS.iter().filter(|f| f.kind == "bias") {
+            let iso = Isolation::of(&run(&c, fault.scenario()), fault.joint, fault.time);
+            println!("{name}: {}: {iso:?}", fault.label());
+            if !iso.holds(c.detection_window()) {
+                all.push(format!("{name}: {}: {iso:?}", fault.label()));
+            }
+        }
+    }
+    for name in ["h = 2 ms", "h = 5 ms"] {
+        let c = condition(name);
+        let rmse = run(&c, paper1()).rmse(0.0);
+        println!("{name}: paper1 RMSE {rmse:?}");
+        if rmse.iter().any(|r| *r > c.rmse_bound()) {
+            all.push(format!("{name}: paper1 RMSE {rmse:?}"));
+        }
+    }
+    assert!(all.is_empty(), "{all:#?}");
+}
+
+/// The whole goal: every condition, fault-free from rest and on the reference, paper1,
+/// the custom faults and the start-up bias. Fails today (see the README).
+#[test]
+#[ignore = "the goal of the condition matrix is not reached yet; see the README's condition table"]
+fn every_condition_of_the_matrix() {
+    let mut all = Vec::new();
+    for c in &CONDITIONS {
+        all.extend(failures(c, true, true, true));
+    }
+    assert!(all.is_empty(), "{} failures: {all:#?}", all.len());
+}
