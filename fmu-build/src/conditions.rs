@@ -147,7 +147,7 @@ pub const CUSTOM_FAULTS: [Fault; 6] = [
         joint: 0,
         kind: "bias",
         value: -12.0,
-        time: 3.14159,
+        time: 3.14137,
     },
     Fault {
         joint: 1,
@@ -165,7 +165,7 @@ pub const CUSTOM_FAULTS: [Fault; 6] = [
         joint: 0,
         kind: "gain",
         value: 2.0,
-        time: 2.71828,
+        time: 2.71853,
     },
     Fault {
         joint: 1,

@@ -55,7 +55,9 @@ class Slave:
         return {i.name: int(i.value) for i in self.vars[name].declaredType.items}[item]
 
 
-def fmpy_loop(plant_path, controller_path, stop=STOP, h=H):
+def fmpy_loop(plant_path, controller_path, stop=STOP, h=H, pattern=None):
+    """The loop at fixed steps h (t_k = k h), or, with ``pattern``, at those step sizes in
+    turn (t_(k+1) = t_k + pattern[k mod n], the last step ending on ``stop``)."""
     plant = Slave(plant_path, "plant")
     ctrl = Slave(controller_path, "controller")
     for s in (plant, ctrl):
@@ -69,11 +71,17 @@ def fmpy_loop(plant_path, controller_path, stop=STOP, h=H):
     u_vr = ctrl.vr(names("q") + names("qd"))
     tau_c, tau_p = ctrl.vr(names("tau")), plant.vr(names("tau"))
     det_vr = ctrl.vr(names("fault_detected"))
-    n = math.ceil(stop / h - 1e-9)
+    if pattern:
+        n, t = 0, 0.0
+        while t < stop - 1e-9 * pattern[0]:
+            t += pattern[n % len(pattern)]
+            n += 1
+    else:
+        n = math.ceil(stop / h - 1e-9)
     time, q, tau, det = np.empty(n), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3), bool)
     t = 0.0
     for k in range(n):
-        step = stop - t if k + 1 == n else h
+        step = stop - t if k + 1 == n else (pattern[k % len(pattern)] if pattern else h)
         y = plant.fmu.getReal(y_vr)        # 1. read q, qd from the plant
         ctrl.fmu.setReal(u_vr, y)          # 2. set them on the controller,
         u = ctrl.fmu.getReal(tau_c)        #    read its torque
@@ -82,7 +90,7 @@ def fmpy_loop(plant_path, controller_path, stop=STOP, h=H):
         det[k] = ctrl.fmu.getBoolean(det_vr)
         plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)  # 4. step both
         ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-        t = (k + 1) * h
+        t = t + step if pattern else (k + 1) * h
     for s in (plant, ctrl):
         s.fmu.terminate()
         s.fmu.freeInstance()
@@ -111,6 +119,28 @@ def test_fmpy_master_tracks_and_isolates_fault_1(fmpy_run):
     assert (r < RMSE_BOUND).all(), r
     t1 = assert_fault_1_isolated(fmpy_run["time"], fmpy_run["detected"])
     print(f"fault on actuator 1 detected at {t1:.3f} s")
+
+
+VARIABLE_STEPS = [1.0e-3, 1.1e-3]
+
+
+def test_fmpy_master_with_variable_steps(packaged, rust_run):  # noqa: F811
+    """Steps alternating 1.0 / 1.1 ms (the FMUs declare canHandleVariableCommunicationStepSize):
+    fmpy's loop equals the Rust master's, fault 1 is isolated on joint 1 within 50 ms and
+    the tracking RMSE stays below 1e-3 rad (it was 6.2e-3 before the differentiator re-stepped
+    its correction over the true interval). 12 s: past the fault."""
+    stop = 12.0
+    run = fmpy_loop(packaged["Puma560.fmu"], packaged["Aftc.fmu"], stop=stop, pattern=VARIABLE_STEPS)
+    rust = rust_run("--steps", ",".join(repr(h) for h in VARIABLE_STEPS), stop=stop)
+    assert len(run["time"]) == len(rust["time"])
+    assert np.abs(run["time"] - rust["time"]).max() <= 1e-12
+    assert np.abs(run["q"] - rust["q"]).max() <= TOL
+    assert np.array_equal(run["detected"], rust["detected"])
+    r = rmse(run["time"], run["q"])
+    print(f"variable steps: RMSE (rad) {r}")
+    assert (r < RMSE_BOUND).all(), r
+    t1 = assert_fault_1_isolated(run["time"], run["detected"])
+    print(f"variable steps: fault on actuator 1 detected at {t1:.4f} s")
 
 
 def test_example_script(packaged, rust_run, tmp_path):  # noqa: F811

@@ -5,6 +5,7 @@
 //! ```text
 //! cargo run --release -p fmu-build --bin closed-loop -- --out FILE.csv
 //!     [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H]
+//!     [--steps H1,H2,...]
 //!     [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero]
 //!     [--clock product|sum|ns]] [--fmu-dir DIR]
 //! ```
@@ -19,6 +20,8 @@
 //!   `simulate_ssp`); `--clock` how t_k is computed: `product` k h (the default),
 //!   `sum` t + h (fmpy's `simulate_ssp`, Ecos), `ns` whole nanoseconds (libcosim).
 //!   `--as` implies `--jacobi`; options after it override its choices;
+//! - `--steps`: variable steps, these sizes in turn (t_{k+1} = t_k + H, the last step
+//!   shortened to end on the stop time; Gauss-Seidel only);
 //! - `--fmu-dir`: where Puma560.fmu and Aftc.fmu are (default target/fmu, made by
 //!   `cargo run --release -p fmu-build`).
 //!
@@ -37,7 +40,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: closed-loop --out FILE.csv [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H] [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero] [--clock product|sum|ns]] [--fmu-dir DIR]";
+const USAGE: &str = "usage: closed-loop --out FILE.csv [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H] [--steps H1,H2,...] [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero] [--clock product|sum|ns]] [--fmu-dir DIR]";
 
 struct Options {
     out: PathBuf,
@@ -77,6 +80,12 @@ fn parse(args: &[String]) -> Result<Options, String> {
             "--controller" => scenario.controller.push(pair(value("NAME=VALUE")?)?),
             "--stop" => scenario.stop_time = number(value("a time")?)?,
             "--step" => scenario.step = number(value("a step size")?)?,
+            "--steps" => {
+                scenario.step_pattern = value("step sizes H1,H2,...")?
+                    .split(',')
+                    .map(|h| number(h.to_string()))
+                    .collect::<Result<_, _>>()?
+            }
             "--jacobi" => jacobi = true,
             "--as" => {
                 jacobi = true;
@@ -108,6 +117,9 @@ fn parse(args: &[String]) -> Result<Options, String> {
         }
     }
     let out = out.ok_or_else(|| format!("--out is required\n{USAGE}"))?;
+    if jacobi && !scenario.step_pattern.is_empty() {
+        return Err("--steps: the Jacobi loop steps at a fixed size (--step)".into());
+    }
     Ok(Options {
         out,
         scenario,

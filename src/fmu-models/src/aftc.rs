@@ -533,6 +533,7 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
         _ => Detection::Adaptive {
             torque: values.real3(vr::TORQUE_THRESHOLD),
             widening: g("threshold_widening"),
+            resolution: g("q_resolution"),
         },
     };
     let config = ControllerConfig {
@@ -917,6 +918,7 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &s.soed_rates.w);
     w.bool(s.soed_rates.taylor);
     write_vec(w, &s.widening);
+    write_vec(w, &s.q_prev);
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -967,6 +969,7 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         taylor: r.bool()?,
     };
     let widening = read_vec(r)?;
+    let q_prev = read_vec(r)?;
     Ok(ControllerState {
         estimator,
         z,
@@ -977,6 +980,7 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         dt_prev,
         soed_rates,
         widening,
+        q_prev,
     })
 }
 

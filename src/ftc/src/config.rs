@@ -57,6 +57,8 @@ pub enum Detection {
         torque: [f64; 3],
         /// The gain on the command change (dimensionless, ≥ 0).
         widening: f64,
+        /// The quantum of the measured angles (rad, ≥ 0; FMU `q_resolution`).
+        resolution: f64,
     },
 }
 
@@ -232,8 +234,13 @@ impl ControllerConfig {
         match self.detection {
             Detection::Acceleration(th) => th.iter().try_for_each(|&t| positive("threshold", t)),
             Detection::Torque(th) => th.iter().try_for_each(|&t| positive("torque_threshold", t)),
-            Detection::Adaptive { torque, widening } => {
+            Detection::Adaptive {
+                torque,
+                widening,
+                resolution,
+            } => {
                 non_negative("threshold_widening", widening)?;
+                non_negative("q_resolution", resolution)?;
                 torque
                     .iter()
                     .try_for_each(|&t| positive("torque_threshold", t))

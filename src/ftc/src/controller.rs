@@ -144,6 +144,8 @@ pub struct ControllerState {
     /// The held command change `w` of [`crate::Detection::Adaptive`] at the previous
     /// sample (rad/s²; kept for every detection).
     pub widening: Vec3,
+    /// The position of the previous sample.
+    pub q_prev: Vec3,
 }
 
 impl ControllerState {
@@ -416,7 +418,20 @@ impl Controller {
         // The command change without the TDE term, held with the filter's decay.
         let widening = match prev.and_then(|p| p.1.tde) {
             Some(mem) => {
-                let change = (a + hbar - mem.minv_u - mem.f - state.hbar).abs();
+                let mut change = (a + hbar - mem.minv_u - mem.f - state.hbar).abs();
+                // The differentiator's disagreement with the samples: its velocity,
+                // brought back by the lead of the newest-sample step (about 2 dt of
+                // acceleration), against the chord velocity of the last interval, beyond
+                // what the angles' quantum allows; as an acceleration over the filter's
+                // time, the time its residual takes to forget it.
+                if let (Detection::Adaptive { resolution, .. }, EstimatorState::Soed(_)) =
+                    (cfg.detection, estimator)
+                {
+                    let chord = (q - state.q_prev) / dt;
+                    let tf = cfg.filter_time.max(dt);
+                    let d = (qd - qdd * (2.0 * dt) - chord).abs();
+                    change += d.map(|x| (x - resolution / dt).max(0.0) / tf);
+                }
                 let w = state.widening * (-dt / cfg.filter_time.max(dt)).exp();
                 w.zip_map(&change, f64::max)
             }
@@ -426,6 +441,7 @@ impl Controller {
             Detection::Adaptive {
                 torque,
                 widening: k,
+                ..
             } => std::array::from_fn(|i| torque[i] + k * m[(i, i)] * widening[i]),
             _ => x.1,
         };
@@ -457,6 +473,7 @@ impl Controller {
             dt_prev: if prev.is_some() { dt } else { 0.0 },
             soed_rates,
             widening,
+            q_prev: q,
         };
         Ok((
             ControlOutput {
