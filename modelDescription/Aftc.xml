@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{0d616e9e-f538-06b8-b542-9f28d5c4f2ed}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{d2f1608c-12c3-3abe-a121-49f126f26cc5}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -76,7 +76,7 @@
       <Enumeration>
         <Item name="torque" value="1" description="compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i]"/>
         <Item name="acceleration" value="2" description="the paper&apos;s (30): compare |residual[i]| with threshold[i]"/>
-        <Item name="adaptive" value="3" description="compare |fault_estimate[i]| with torque_threshold[i] widened by threshold_widening x M_ii x the held change of the command without its TDE term"/>
+        <Item name="adaptive" value="3" description="compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant&apos;s accuracy bounds for the step and q_resolution and by the held command change (see documentation)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -411,12 +411,16 @@
       <Real start="0.2"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="q_resolution" valueReference="65" description="quantum of the measured angles q (an encoder&apos;s 2 pi / counts), 0 = ideal angles, &gt;= 0; set it equal to the plant&apos;s encoder_resolution; this version checks and records it but its estimators do not use it yet (see documentation)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q_resolution" valueReference="65" description="quantum of the measured angles q (an encoder&apos;s 2 pi / counts), 0 = ideal angles, &gt;= 0; set it equal to the plant&apos;s encoder_resolution; used by detection = adaptive (the differentiator&apos;s accuracy bound and its disagreement with the samples)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="threshold_widening" valueReference="66" description="detection = adaptive: torque_threshold[i] widens by threshold_widening x M_ii x the largest change between samples of the commanded acceleration without its TDE term, decaying with filter_time; 0 = fixed thresholds; not in the paper (see documentation)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0"/>
+    <ScalarVariable name="threshold_widening" valueReference="66" description="detection = adaptive: gain on the held change of the command without its TDE term plus the differentiator&apos;s disagreement with the chord velocity (see documentation); not in the paper" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="detection_filter_time" valueReference="67" description="detection = adaptive: time constant of the detection&apos;s own low-pass of the TDE residual (filter_time serves the control); at least one sampling interval; not in the paper (see documentation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.05"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

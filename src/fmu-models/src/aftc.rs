@@ -75,7 +75,7 @@ pub const SOED_C: f64 = 2000.0;
 
 /// The scalar gains with their defaults (section V of the paper, or the documented
 /// choices where it gives none). Their value references follow `vr::FIRST_GAIN`.
-pub const GAINS: [Gain; 30] = [
+pub const GAINS: [Gain; 31] = [
     gain("l", 9.0, "NFTSM exponent numerator l (odd, 1 < l/p < 2); section V: 9"),
     gain("p", 7.0, "NFTSM exponent denominator p (odd); section V: 7"),
     gain("phi", 1.5, "NFTSM exponent phi (> l/p); section V: 1.5"),
@@ -113,13 +113,22 @@ pub const GAINS: [Gain; 30] = [
         name: "q_resolution",
         default: 0.0,
         unit: Some("rad"),
-        description: "quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles, >= 0; set it equal to the plant's encoder_resolution; this version checks and records it but its estimators do not use it yet (see documentation)",
+        description: "quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles, >= 0; set it equal to the plant's encoder_resolution; used by detection = adaptive (the differentiator's accuracy bound and its disagreement with the samples)",
     },
-    gain("threshold_widening", DEFAULT_THRESHOLD_WIDENING, "detection = adaptive: torque_threshold[i] widens by threshold_widening x M_ii x the largest change between samples of the commanded acceleration without its TDE term, decaying with filter_time; 0 = fixed thresholds; not in the paper (see documentation)"),
+    gain("threshold_widening", DEFAULT_THRESHOLD_WIDENING, "detection = adaptive: gain on the held change of the command without its TDE term plus the differentiator's disagreement with the chord velocity (see documentation); not in the paper"),
+    Gain {
+        name: "detection_filter_time",
+        default: DEFAULT_DETECTION_FILTER_TIME,
+        unit: Some("s"),
+        description: "detection = adaptive: time constant of the detection's own low-pass of the TDE residual (filter_time serves the control); at least one sampling interval; not in the paper (see documentation)",
+    },
 ];
 
+/// Default of `detection_filter_time` (used only with `detection = adaptive`).
+pub const DEFAULT_DETECTION_FILTER_TIME: f64 = 0.05;
+
 /// Default of `threshold_widening` (used only with `detection = adaptive`).
-pub const DEFAULT_THRESHOLD_WIDENING: f64 = 1.0;
+pub const DEFAULT_THRESHOLD_WIDENING: f64 = 0.3;
 
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
 /// closed-loop run (the paper's Fig. 2) with a margin; the test `thresholds` records it.
@@ -185,7 +194,7 @@ pub const DETECTIONS: [(&str, &str); 3] = [
     ),
     (
         "adaptive",
-        "compare |fault_estimate[i]| with torque_threshold[i] widened by threshold_widening x M_ii x the held change of the command without its TDE term",
+        "compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant's accuracy bounds for the step and q_resolution and by the held command change (see documentation)",
     ),
 ];
 
@@ -534,6 +543,7 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
             torque: values.real3(vr::TORQUE_THRESHOLD),
             widening: g("threshold_widening"),
             resolution: g("q_resolution"),
+            filter_time: g("detection_filter_time"),
         },
     };
     let config = ControllerConfig {
@@ -919,6 +929,7 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     w.bool(s.soed_rates.taylor);
     write_vec(w, &s.widening);
     write_vec(w, &s.q_prev);
+    write_vec(w, &s.detection_residual);
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -970,6 +981,7 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     };
     let widening = read_vec(r)?;
     let q_prev = read_vec(r)?;
+    let detection_residual = read_vec(r)?;
     Ok(ControllerState {
         estimator,
         z,
@@ -981,6 +993,7 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         soed_rates,
         widening,
         q_prev,
+        detection_residual,
     })
 }
 

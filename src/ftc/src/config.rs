@@ -42,23 +42,33 @@ pub enum Detection {
     /// Thresholds (rad/s²) on `|H̄|`, the residual as an acceleration, as in the paper's (30)
     /// (FMU name `threshold`).
     Acceleration([f64; 3]),
-    /// Torque thresholds that widen where the TDE is known to be poor: joint `i` is faulty
-    /// when `|M(q) H̄|_i > torque_i + widening · M_ii · w_i`, where `w` is the largest
-    /// change between consecutive samples of the commanded acceleration without its TDE
-    /// term (`a + H̄`, what the controller itself commands from the error and the
-    /// reference), held and decaying with the residual filter's time constant. Why: the
-    /// TDE pairs the acceleration seen over an interval with the command of the interval
-    /// before, and the differentiator lags; where the command changes fast (a start from
-    /// rest, a coarse step) the residual carries that change. The TDE term is left out so
-    /// that a fault, which the residual compensates, does not widen its own threshold.
-    /// (FMU: `detection = adaptive`, `torque_threshold`, `threshold_widening`.)
+    /// Torque thresholds that widen where the TDE is known to be poor, on a residual
+    /// filtered for the detection alone. `r` is the TDE residual `H` low-passed with
+    /// `filter_time` here (the control keeps its own `H̄`); joint `i` is faulty when
+    /// `|M(q) r|_i > torque_i + M_ii (b + widening · w_i)`, where
+    /// - `b = (μ C τ² + μ C^(1/3) (resolution/2)^(2/3)) / T_d` is Levant's accuracy of the
+    ///   velocity estimate for samples `τ` apart and for quantized angles (`C = λ3 / 1.1`,
+    ///   μ = [`crate::SAMPLING_ACCURACY`], [`crate::NOISE_ACCURACY`]), as it shows in an
+    ///   acceleration filtered over `T_d`;
+    /// - `w` is held and decays with `T_d`: the largest change between samples of the
+    ///   commanded acceleration without its TDE term (what the controller itself
+    ///   commands), plus the differentiator's disagreement with the chord velocity of the
+    ///   last interval beyond the quantum, over `T_d` (large while it converges, e.g. from a
+    ///   wrong prior at a start from rest). The TDE term is left out so that a fault does
+    ///   not widen its own threshold.
+    ///
+    /// (FMU: `detection = adaptive`, `torque_threshold`, `threshold_widening`,
+    /// `detection_filter_time`, `q_resolution`.)
     Adaptive {
         /// Fixed part (N m), as [`Detection::Torque`].
         torque: [f64; 3],
-        /// The gain on the command change (dimensionless, ≥ 0).
+        /// The gain on the held command change and disagreement `w` (dimensionless, ≥ 0).
         widening: f64,
         /// The quantum of the measured angles (rad, ≥ 0; FMU `q_resolution`).
         resolution: f64,
+        /// Time constant (s, > 0) of the detection's own low-pass of the TDE residual
+        /// (FMU `detection_filter_time`); at least one sampling interval.
+        filter_time: f64,
     },
 }
 
@@ -238,7 +248,9 @@ impl ControllerConfig {
                 torque,
                 widening,
                 resolution,
+                filter_time,
             } => {
+                positive("detection_filter_time", filter_time)?;
                 non_negative("threshold_widening", widening)?;
                 non_negative("q_resolution", resolution)?;
                 torque

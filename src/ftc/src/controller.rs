@@ -146,6 +146,9 @@ pub struct ControllerState {
     pub widening: Vec3,
     /// The position of the previous sample.
     pub q_prev: Vec3,
+    /// The residual filtered on the detection's own time constant
+    /// ([`crate::Detection::Adaptive`]; `H̄` for the other tests).
+    pub detection_residual: Vec3,
 }
 
 impl ControllerState {
@@ -195,6 +198,14 @@ pub struct Controller {
     /// [`Controller::new`]); `update` does not re-check it.
     pub config: ControllerConfig,
 }
+
+/// The constants μ of Levant's velocity accuracy bounds `|z1 − ẋ| ≤ μ C τ²` (samples τ
+/// apart) and `≤ μ C^(1/3) ε^(2/3)` (samples known to ±ε), as used by
+/// [`crate::Detection::Adaptive`]; measured on the closed loop's fault-free runs
+/// (fmu-build's condition matrix), with the margin of the fixed thresholds.
+pub const SAMPLING_ACCURACY: f64 = 1.0;
+/// See [`SAMPLING_ACCURACY`].
+pub const NOISE_ACCURACY: f64 = 1.5;
 
 fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
     if all_finite(v) {
@@ -378,11 +389,11 @@ impl Controller {
         check(&f, "model (singular inertia matrix)")?;
 
         // 4. TDE residual and its filtered version.
-        let hbar = match prev.and_then(|p| p.1.tde) {
-            Some(mem) => {
-                let h = qdd - mem.f - mem.minv_u;
-                low_pass(&state.hbar, &h, dt, cfg.filter_time)
-            }
+        let h_raw = prev
+            .and_then(|p| p.1.tde)
+            .map(|mem| qdd - mem.f - mem.minv_u);
+        let hbar = match h_raw {
+            Some(h) => low_pass(&state.hbar, &h, dt, cfg.filter_time),
             None => Vec3::zeros(),
         };
 
@@ -408,8 +419,20 @@ impl Controller {
         let tau = m * a + b;
         check(&tau, "tau")?;
 
-        // 7. Detection (30).
-        let fault_estimate = m * hbar;
+        // 7. Detection (30). The adaptive test filters the residual on its own time
+        // constant (the TDE's filter serves the control loop).
+        let detection_filter = match cfg.detection {
+            Detection::Adaptive { filter_time, .. } => filter_time.max(dt),
+            _ => cfg.filter_time.max(dt),
+        };
+        let detection_residual = match (cfg.detection, h_raw) {
+            (Detection::Adaptive { .. }, Some(h)) => {
+                low_pass(&state.detection_residual, &h, dt, detection_filter)
+            }
+            (Detection::Adaptive { .. }, None) => Vec3::zeros(),
+            _ => hbar,
+        };
+        let fault_estimate = m * detection_residual;
         let x = match cfg.detection {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
@@ -428,11 +451,10 @@ impl Controller {
                     (cfg.detection, estimator)
                 {
                     let chord = (q - state.q_prev) / dt;
-                    let tf = cfg.filter_time.max(dt);
                     let d = (qd - qdd * (2.0 * dt) - chord).abs();
-                    change += d.map(|x| (x - resolution / dt).max(0.0) / tf);
+                    change += d.map(|x| (x - resolution / dt).max(0.0) / detection_filter);
                 }
-                let w = state.widening * (-dt / cfg.filter_time.max(dt)).exp();
+                let w = state.widening * (-dt / detection_filter).exp();
                 w.zip_map(&change, f64::max)
             }
             None => Vec3::zeros(),
@@ -441,8 +463,24 @@ impl Controller {
             Detection::Adaptive {
                 torque,
                 widening: k,
+                resolution,
                 ..
-            } => std::array::from_fn(|i| torque[i] + k * m[(i, i)] * widening[i]),
+            } => {
+                // Levant's accuracy of the velocity estimate, for samples `dt` apart and
+                // for a quantum: μ C dt² and μ C^(1/3) (quantum/2)^(2/3), with C the bound
+                // the gains are made for (λ3 = 1.1 C); a velocity error Δv shows in the
+                // detection's filtered acceleration as about Δv / T_d.
+                let bound = match cfg.velocity {
+                    VelocitySource::Soed(soed) => {
+                        let c = soed.lambda3 / 1.1;
+                        (SAMPLING_ACCURACY * c * dt * dt
+                            + NOISE_ACCURACY * c.cbrt() * (0.5 * resolution).powf(2.0 / 3.0))
+                            / detection_filter
+                    }
+                    _ => 0.0,
+                };
+                std::array::from_fn(|i| torque[i] + m[(i, i)] * (bound + k * widening[i]))
+            }
             _ => x.1,
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
@@ -474,6 +512,7 @@ impl Controller {
             soed_rates,
             widening,
             q_prev: q,
+            detection_residual,
         };
         Ok((
             ControlOutput {

@@ -32,7 +32,7 @@ mod surface;
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlError, ControlOutput, Controller, ControllerState, EstimatorState, Measurement,
-    TdeMemory,
+    TdeMemory, NOISE_ACCURACY, SAMPLING_ACCURACY,
 };
 pub use estimator::{
     low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedRates,

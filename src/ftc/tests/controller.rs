@@ -346,3 +346,47 @@ fn aftc_with_soed_acceleration_diverges_known_limitation() {
         assert!(worst < 1e-3, "PFTC with {soed:?}: {worst}");
     }
 }
+
+/// Steps alternating 1 and 3 ms: the SOED's velocity error on a smooth signal stays within
+/// twice that of fixed 3 ms steps, because the correction of each sample is re-stepped over
+/// the interval that follows it. Measured: mean error 2.6e-3 rad/s at 1 ms, 1.7e-2 at 3 ms,
+/// 2.8e-2 alternating; without the re-step 0.13 (the closed loop then tracked 3e-2 rad off).
+#[test]
+fn soed_velocity_is_unbiased_under_alternating_steps() {
+    let soed = Soed::levant(2000.0).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
+    let ctl = Controller::new(config(Law::Pftc, stw(), VelocitySource::Soed(soed), 0.01)).unwrap();
+    let x = |t: f64| Vec3::new(t.sin(), 0.5 * (2.0 * t).cos(), 0.3 * t);
+    let xd = |t: f64| Vec3::new(t.cos(), -(2.0 * t).sin(), 0.3);
+    let mean_error = |steps: &[f64]| {
+        let mut st = ControllerState::new();
+        let (mut t, mut sum, mut n) = (0.0, 0.0, 0usize);
+        for k in 0..4000 {
+            let dt = steps[k % steps.len()];
+            if k > 0 {
+                t += dt;
+            }
+            let r = Reference {
+                q: x(t),
+                qd: xd(t),
+                qdd: Vec3::zeros(),
+            };
+            let (o, s) = ctl
+                .update(&toy, &st, &Measurement { q: x(t), qd: xd(t) }, &r, dt)
+                .unwrap();
+            st = s;
+            if t > 1.0 {
+                sum += (o.velocity - xd(t)).abs().max();
+                n += 1;
+            }
+        }
+        sum / n as f64
+    };
+    let fixed = mean_error(&[1e-3]);
+    let fixed3 = mean_error(&[3e-3]);
+    let alternating = mean_error(&[1e-3, 3e-3]);
+    println!("mean |qd error|: fixed 1 ms {fixed:.3e}, 3 ms {fixed3:.3e}, alternating 1/3 ms {alternating:.3e}");
+    assert!(
+        alternating < 2.0 * fixed3,
+        "{alternating} vs {fixed3} at 3 ms"
+    );
+}

@@ -63,7 +63,19 @@ fn update_does_not_allocate() {
         },
         ReachingLaw::Sign { gain: 1.0 },
     ];
-    for velocity in velocities {
+    let detections = [
+        Detection::Torque([1.0; 3]),
+        Detection::Adaptive {
+            torque: [1.0; 3],
+            widening: 1.0,
+            resolution: 1e-4,
+            filter_time: 0.05,
+        },
+    ];
+    for (velocity, detection) in velocities
+        .into_iter()
+        .flat_map(|v| detections.map(|d| (v, d)))
+    {
         for reaching in reachings {
             for law in [Law::Aftc, Law::Pftc, Law::Ctc { kp: 15.0, kv: 10.0 }] {
                 let ctl = Controller {
@@ -79,7 +91,7 @@ fn update_does_not_allocate() {
                         reaching,
                         velocity,
                         filter_time: 0.01,
-                        detection: Detection::Torque([1.0; 3]),
+                        detection,
                         detection_hysteresis: 0.0,
                     },
                 };
@@ -90,7 +102,13 @@ fn update_does_not_allocate() {
                     let t = k as f64 * 1e-3;
                     let r = paper_reference(std::f64::consts::PI / 5.0, t);
                     let (o, s2) = ctl
-                        .update(&model, &st, &Measurement { q, qd: r.qd }, &r, 1e-3)
+                        .update(
+                            &model,
+                            &st,
+                            &Measurement { q, qd: r.qd },
+                            &r,
+                            [1e-3, 1.1e-3][k % 2],
+                        )
                         .unwrap();
                     st = s2;
                     q = r.q + Vec3::repeat(1e-4 * (t * 50.0).sin());
