@@ -265,3 +265,64 @@ impl Isolation {
             && self.other_joint.is_none()
     }
 }
+
+/// The largest ratio, per joint, of the torque residual `|fault_estimate[i]|` to the
+/// threshold it is compared with (`detection_threshold[i]`) over a run of `s` under
+/// `c` in the interface page's order: below 1
+/// when no flag is raised; how close to 1 says how much margin the thresholds leave.
+/// (The Jacobi condition runs here in that order too: its controller sees the same
+/// samples.)
+pub fn threshold_ratio(
+    c: &Condition,
+    plant_fmu: &Fmu,
+    ctrl_fmu: &Fmu,
+    s: &Scenario,
+) -> Result<[f64; 3], String> {
+    let s = c.apply(s.clone());
+    let e = |x: crate::master::CallError| x.to_string();
+    let mut plant = plant_fmu.instantiate("plant", false)?;
+    let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
+    for (name, value) in &s.plant {
+        plant.set_by_name(name, value)?;
+    }
+    for (name, value) in &s.controller {
+        ctrl.set_by_name(name, value)?;
+    }
+    for inst in [&mut plant, &mut ctrl] {
+        inst.setup_experiment(0.0, Some(s.stop_time)).map_err(e)?;
+        inst.enter_initialization_mode().map_err(e)?;
+        inst.exit_initialization_mode().map_err(e)?;
+    }
+    let (pi, ci) = (&plant_fmu.info, &ctrl_fmu.info);
+    let mut y_vr = [0u32; 6];
+    y_vr[..3].copy_from_slice(&pi.vr3("q")?);
+    y_vr[3..].copy_from_slice(&pi.vr3("qd")?);
+    let mut u_vr = [0u32; 6];
+    u_vr[..3].copy_from_slice(&ci.vr3("q")?);
+    u_vr[3..].copy_from_slice(&ci.vr3("qd")?);
+    let mut d_vr = [0u32; 6];
+    d_vr[..3].copy_from_slice(&ci.vr3("fault_estimate")?);
+    d_vr[3..].copy_from_slice(&ci.vr3("detection_threshold")?);
+    let (tau_c, tau_p) = (ci.vr3("tau")?, pi.vr3("tau")?);
+    let (mut y, mut tau, mut d) = ([0.0; 6], [0.0; 3], [0.0; 6]);
+    let mut ratio = [0.0f64; 3];
+    let n = s.steps();
+    let mut t = 0.0;
+    for k in 0..n {
+        let (h, next) = s.step_from(k, n, t);
+        plant.get_real(&y_vr, &mut y).map_err(e)?;
+        ctrl.set_real(&u_vr, &y).map_err(e)?;
+        ctrl.get_real(&tau_c, &mut tau).map_err(e)?;
+        ctrl.get_real(&d_vr, &mut d).map_err(e)?;
+        plant.set_real(&tau_p, &tau).map_err(e)?;
+        for i in 0..3 {
+            ratio[i] = ratio[i].max(d[i].abs() / d[3 + i]);
+        }
+        plant.do_step(t, h).map_err(e)?;
+        ctrl.do_step(t, h).map_err(e)?;
+        t = next;
+    }
+    let _ = plant.terminate();
+    let _ = ctrl.terminate();
+    Ok(ratio)
+}

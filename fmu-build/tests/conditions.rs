@@ -117,3 +117,36 @@ fn every_condition_of_the_matrix() {
     }
     assert!(all.is_empty(), "{} failures: {all:#?}", all.len());
 }
+
+/// The adaptive test's thresholds come from the fault-free runs on the reference: over
+/// the eight conditions, the healthy torque residual stays below its threshold on every
+/// joint (no flag), and on every joint some condition comes within a factor 2 of it
+/// (measured: largest ratios 0.640, 0.679, 0.669, margins of about 1.5, that of the fixed
+/// thresholds), so that the defaults of `torque_threshold`,
+/// `threshold_widening`, `ftc::SAMPLING_ACCURACY` and `ftc::NOISE_ACCURACY` fail this
+/// test when they go stale either way.
+#[test]
+fn adaptive_thresholds_come_from_the_fault_free_runs() {
+    let (p, f) = fmu_build::packaged_fmus();
+    let mut worst = [0.0f64; 3];
+    for c in &CONDITIONS {
+        let s = fault_free_on_reference().controller("detection", "adaptive");
+        let r = fmu_build::conditions::threshold_ratio(c, p, f, &s).expect("runs");
+        println!(
+            "{}: largest |fault_estimate| / detection_threshold {r:.3?}",
+            c.name
+        );
+        for i in 0..3 {
+            assert!(r[i] < 1.0, "{}: joint {} flagged: {r:?}", c.name, i + 1);
+            worst[i] = worst[i].max(r[i]);
+        }
+    }
+    println!("largest over the conditions: {worst:.3?}");
+    for (i, w) in worst.iter().enumerate() {
+        assert!(
+            *w >= 0.5,
+            "joint {}: the healthy residual peaks at {w:.3} of its threshold, less than 1/2: the thresholds are stale (too wide)",
+            i + 1
+        );
+    }
+}

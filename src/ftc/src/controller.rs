@@ -439,7 +439,8 @@ impl Controller {
             Detection::Adaptive { torque, .. } => (fault_estimate, torque),
         };
         // The command change without the TDE term, held with the filter's decay.
-        let widening = match prev.and_then(|p| p.1.tde) {
+        let adaptive = matches!(cfg.detection, Detection::Adaptive { .. });
+        let widening = match prev.and_then(|p| p.1.tde).filter(|_| adaptive) {
             Some(mem) => {
                 let mut change = (a + hbar - mem.minv_u - mem.f - state.hbar).abs();
                 // The differentiator's disagreement with the samples: its velocity,
