@@ -34,6 +34,8 @@ pub mod vr {
     pub const TORQUE_THRESHOLD: [u32; 3] = joints(34);
     /// The scalar gains, in the order of [`super::GAINS`].
     pub const FIRST_GAIN: u32 = 37;
+    /// Reals: outputs after the gains.
+    pub const DETECTION_THRESHOLD: [u32; 3] = joints(80);
     // Integers (enumerations).
     pub const CONTROLLER: u32 = 0;
     pub const SURFACE: u32 = 1;
@@ -73,7 +75,7 @@ pub const SOED_C: f64 = 2000.0;
 
 /// The scalar gains with their defaults (section V of the paper, or the documented
 /// choices where it gives none). Their value references follow `vr::FIRST_GAIN`.
-pub const GAINS: [Gain; 28] = [
+pub const GAINS: [Gain; 31] = [
     gain("l", 9.0, "NFTSM exponent numerator l (odd, 1 < l/p < 2); section V: 9"),
     gain("p", 7.0, "NFTSM exponent denominator p (odd); section V: 7"),
     gain("phi", 1.5, "NFTSM exponent phi (> l/p); section V: 1.5"),
@@ -107,7 +109,26 @@ pub const GAINS: [Gain; 28] = [
         description: "time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 10 ms (see documentation)",
     },
     gain("detection_hysteresis", 0.2, "a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault's residual rises through the threshold"),
+    Gain {
+        name: "q_resolution",
+        default: 0.0,
+        unit: Some("rad"),
+        description: "quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles, >= 0; set it equal to the plant's encoder_resolution; used by detection = adaptive (the differentiator's accuracy bound and its disagreement with the samples)",
+    },
+    gain("threshold_widening", DEFAULT_THRESHOLD_WIDENING, "detection = adaptive: gain on the held change of the command without its TDE term plus the differentiator's disagreement with the chord velocity (see documentation); not in the paper"),
+    Gain {
+        name: "detection_filter_time",
+        default: DEFAULT_DETECTION_FILTER_TIME,
+        unit: Some("s"),
+        description: "detection = adaptive: time constant of the detection's own low-pass of the TDE residual (filter_time serves the control); at least one sampling interval; not in the paper (see documentation)",
+    },
 ];
+
+/// Default of `detection_filter_time` (used only with `detection = adaptive`).
+pub const DEFAULT_DETECTION_FILTER_TIME: f64 = 0.05;
+
+/// Default of `threshold_widening` (used only with `detection = adaptive`).
+pub const DEFAULT_THRESHOLD_WIDENING: f64 = 0.3;
 
 /// The gains a master may retune during a run (variability tunable, effective from
 /// the current communication point). The surface exponents (l, p, phi, ntsm_a,
@@ -143,7 +164,13 @@ pub const TUNABLE_GAINS: [&str; 22] = [
 
 /// The parameters that only the detection reads (not the torque, the residual or the
 /// sliding variable).
-const DETECTION_PARAMETERS: [&str; 2] = ["detection", "detection_hysteresis"];
+const DETECTION_PARAMETERS: [&str; 5] = [
+    "detection",
+    "detection_hysteresis",
+    "q_resolution",
+    "threshold_widening",
+    "detection_filter_time",
+];
 
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
 /// closed-loop run (the paper's Fig. 2) with a margin; the test `thresholds` records it.
@@ -198,7 +225,7 @@ pub const REFERENCES: [(&str, &str); 2] = [
     ("paper", "the section V trajectory with frequency omega"),
     ("external", "the q_ref, qd_ref, qdd_ref inputs"),
 ];
-pub const DETECTIONS: [(&str, &str); 2] = [
+pub const DETECTIONS: [(&str, &str); 3] = [
     (
         "torque",
         "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i]",
@@ -206,6 +233,10 @@ pub const DETECTIONS: [(&str, &str); 2] = [
     (
         "acceleration",
         "the paper's (30): compare |residual[i]| with threshold[i]",
+    ),
+    (
+        "adaptive",
+        "compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant's accuracy bounds for the step and q_resolution and by the held command change (see documentation)",
     ),
 ];
 
@@ -363,6 +394,13 @@ fn variables() -> Vec<Variable> {
         },
     ));
     v.extend(output(
+        "detection_threshold",
+        vr::DETECTION_THRESHOLD,
+        None,
+        &|_| measurements.clone(),
+        "the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test's unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this",
+    ));
+    v.extend(output(
         "error",
         vr::ERROR,
         Some("rad"),
@@ -441,7 +479,7 @@ fn variables() -> Vec<Variable> {
         vr::DETECTION,
         "Detection",
         value_of(&DETECTIONS, "torque"),
-        "fault detection test: torque (default) or acceleration (the paper's (30))",
+        "fault detection test: torque (default, fixed thresholds), adaptive (widened where the command changes fast) or acceleration (the paper's (30))",
     ));
     v.push(
         real_parameter("omega", vr::OMEGA, std::f64::consts::PI / 5.0, Some("rad/s"),
@@ -496,7 +534,10 @@ fn with_parameter_dependencies(mut v: Vec<Variable>) -> Vec<Variable> {
         .iter_mut()
         .filter(|x| x.causality == fmi2_export::Causality::Output)
     {
-        let flags = x.name.starts_with("fault_detected[");
+        // The flags and the thresholds they are compared with depend on the detection's
+        // parameters; the torque, residual and sliding variable do not.
+        let flags =
+            x.name.starts_with("fault_detected[") || x.name.starts_with("detection_threshold[");
         let error = x.name.starts_with("error[");
         let deps = x.dependencies.get_or_insert_with(Vec::new);
         for p in &parameters {
@@ -546,10 +587,10 @@ fn checked_configuration(values: &Values, log: &Logger) -> Result<ControllerConf
 /// The controller configuration the parameters describe.
 pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
     let g = |name| gain_value(values, name);
-    for name in ["eta", "epsilon_bar", "pftc_gain"] {
-        if g(name) < 0.0 {
+    for name in ["eta", "epsilon_bar", "pftc_gain", "q_resolution"] {
+        if !(g(name) >= 0.0 && g(name).is_finite()) {
             return Err(ModelError::error(format!(
-                "invalid parameter {name}: must be >= 0, got {}",
+                "invalid parameter {name}: must be finite and >= 0, got {}",
                 g(name)
             )));
         }
@@ -625,7 +666,13 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
     };
     let detection = match item(&DETECTIONS, values.integer(vr::DETECTION)) {
         "acceleration" => Detection::Acceleration(values.real3(vr::THRESHOLD)),
-        _ => Detection::Torque(values.real3(vr::TORQUE_THRESHOLD)),
+        "torque" => Detection::Torque(values.real3(vr::TORQUE_THRESHOLD)),
+        _ => Detection::Adaptive {
+            torque: values.real3(vr::TORQUE_THRESHOLD),
+            widening: g("threshold_widening"),
+            resolution: g("q_resolution"),
+            filter_time: g("detection_filter_time"),
+        },
     };
     let config = ControllerConfig {
         law,
@@ -826,6 +873,7 @@ impl Model for AftcFmu {
         set_vec3(values, vr::FAULT_ESTIMATE, &diagnosis.fault_estimate);
         set_vec3(values, vr::ERROR, &diagnosis.error);
         set_vec3(values, vr::SLIDING, &diagnosis.sliding);
+        set_vec3(values, vr::DETECTION_THRESHOLD, &diagnosis.threshold);
         for (r, d) in vr::FAULT_DETECTED.iter().zip(diagnosis.fault_detected) {
             values.set_boolean(*r, d);
         }
@@ -936,6 +984,7 @@ fn write_output(w: &mut Writer<'_>, o: &ControlOutput) {
         &o.sliding,
         &o.velocity,
         &o.acceleration,
+        &o.threshold,
     ] {
         write_vec(w, v);
     }
@@ -953,6 +1002,7 @@ fn read_output(r: &mut Reader<'_>) -> Result<ControlOutput, String> {
         sliding: read_vec(r)?,
         velocity: read_vec(r)?,
         acceleration: read_vec(r)?,
+        threshold: read_vec(r)?,
         ..ControlOutput::default()
     };
     for d in o.fault_detected.iter_mut() {
@@ -1013,6 +1063,14 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     for d in s.fault_detected {
         w.bool(d);
     }
+    w.f64(s.dt_prev);
+    write_vec(w, &s.soed_rates.v0);
+    write_vec(w, &s.soed_rates.v1);
+    write_vec(w, &s.soed_rates.w);
+    w.bool(s.soed_rates.taylor);
+    write_vec(w, &s.widening);
+    write_vec(w, &s.q_prev);
+    write_vec(w, &s.detection_residual);
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -1050,6 +1108,21 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     for d in fault_detected.iter_mut() {
         *d = r.bool()?;
     }
+    let dt_prev = r.f64()?;
+    if !(dt_prev.is_finite() && dt_prev >= 0.0) {
+        return Err(format!(
+            "the controller state holds an invalid sampling interval {dt_prev}"
+        ));
+    }
+    let soed_rates = ftc::SoedRates {
+        v0: read_vec(r)?,
+        v1: read_vec(r)?,
+        w: read_vec(r)?,
+        taylor: r.bool()?,
+    };
+    let widening = read_vec(r)?;
+    let q_prev = read_vec(r)?;
+    let detection_residual = read_vec(r)?;
     Ok(ControllerState {
         estimator,
         z,
@@ -1057,6 +1130,11 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         tde: has_tde.then_some(TdeMemory { f, minv_u }),
         hbar,
         fault_detected,
+        dt_prev,
+        soed_rates,
+        widening,
+        q_prev,
+        detection_residual,
     })
 }
 

@@ -2,7 +2,7 @@
 
 use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 use crate::error::ControlError;
-use crate::estimator::{low_pass, BackwardDifferenceState, SoedState};
+use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
 use crate::reference::Reference;
 
@@ -26,6 +26,10 @@ pub struct ControlOutput {
     pub fault_estimate: Vec3,
     /// Detection (30) per joint.
     pub fault_detected: [bool; 3],
+    /// The threshold each joint's residual was compared with (the unit of the test:
+    /// N m, or rad/s² for [`Detection::Acceleration`]); for a raised flag the threshold
+    /// to stay raised is `(1 − detection_hysteresis)` times this.
+    pub threshold: Vec3,
     /// Tracking error `e = q − q_ref`.
     pub error: Vec3,
     /// Sliding variable `s`.
@@ -101,6 +105,20 @@ pub struct ControllerState {
     pub hbar: Vec3,
     /// The detection flags of the previous sample (for the hysteresis).
     pub fault_detected: [bool; 3],
+    /// The sampling interval that ended at the previous sample (s); 0 before the
+    /// second sample. The SOED's state is a prediction one such interval ahead
+    /// ([`crate::Soed::step`]); an interval of another length re-times it first.
+    pub dt_prev: f64,
+    /// The rates of the SOED's last step (for [`SoedRates::restep`]).
+    pub soed_rates: SoedRates,
+    /// The held command change `w` of [`crate::Detection::Adaptive`] at the previous
+    /// sample (rad/s²; kept for every detection).
+    pub widening: Vec3,
+    /// The position of the previous sample.
+    pub q_prev: Vec3,
+    /// The residual filtered on the detection's own time constant
+    /// ([`crate::Detection::Adaptive`]; `H̄` for the other tests).
+    pub detection_residual: Vec3,
 }
 
 impl ControllerState {
@@ -126,6 +144,11 @@ impl ControllerState {
     /// differentiator reads as a jerk.
     pub fn predicted_position(&self, last: &Measurement, dt: f64) -> Vec3 {
         match self.estimator {
+            Some(EstimatorState::Soed(st))
+                if self.dt_prev > 0.0 && (dt - self.dt_prev).abs() > 1e-9 * dt =>
+            {
+                self.soed_rates.restep(&st, self.dt_prev, dt).z0
+            }
             Some(EstimatorState::Soed(st)) => st.z0,
             Some(EstimatorState::SoedStart(st)) => st.ahead(dt).z0,
             Some(EstimatorState::BackwardDifference { history, dt_prev }) if dt_prev > 0.0 => {
@@ -145,6 +168,14 @@ pub struct Controller {
     /// [`Controller::new`]); `update` does not re-check it.
     pub config: ControllerConfig,
 }
+
+/// The constants μ of Levant's velocity accuracy bounds `|z1 − ẋ| ≤ μ C τ²` (samples τ
+/// apart) and `≤ μ C^(1/3) ε^(2/3)` (samples known to ±ε), as used by
+/// [`crate::Detection::Adaptive`]; measured on the closed loop's fault-free runs
+/// (fmu-build's condition matrix), with the margin of the fixed thresholds.
+pub const SAMPLING_ACCURACY: f64 = 1.0;
+/// See [`SAMPLING_ACCURACY`].
+pub const NOISE_ACCURACY: f64 = 1.5;
 
 fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
     if all_finite(v) {
@@ -235,6 +266,7 @@ impl Controller {
         check(&reference.qdd, "reference")?;
 
         // 1. Velocity and acceleration estimates.
+        let mut soed_rates = SoedRates::default();
         let (estimator, qd, qdd) = match (cfg.velocity, prev.map(|p| p.0)) {
             (VelocitySource::Measured, Some(EstimatorState::Measured { qd_prev })) => (
                 EstimatorState::Measured { qd_prev: meas.qd },
@@ -274,11 +306,25 @@ impl Controller {
                 Vec3::zeros(),
             ),
             (VelocitySource::Soed(soed), Some(EstimatorState::Soed(st))) => {
-                let (st, qd, qdd) = soed.step(&st, &q, dt);
+                // The state predicts the sample one previous interval ahead; a sample
+                // that comes after another interval is compared with the prediction
+                // moved along the state's own quadratic. Without that, alternating
+                // intervals correlate the correction's step with its sign and bias the
+                // velocity estimate (1.0/1.1 ms steps: 6e-3 rad of tracking error).
+                // Intervals that differ by the rounding of a master's clock (t_k - t_(k-1)
+                // of equal steps) are equal steps.
+                let st = if state.dt_prev > 0.0 && (dt - state.dt_prev).abs() > 1e-9 * dt {
+                    state.soed_rates.restep(&st, state.dt_prev, dt)
+                } else {
+                    st
+                };
+                let (st, qd, qdd, rates) = soed.step_with_rates(&st, &q, dt);
+                soed_rates = rates;
                 (EstimatorState::Soed(st), qd, qdd)
             }
             (VelocitySource::Soed(soed), Some(EstimatorState::SoedStart(st))) => {
-                let (st, qd, qdd) = soed.step(&st.ahead(dt), &q, dt);
+                let (st, qd, qdd, rates) = soed.step_with_rates(&st.ahead(dt), &q, dt);
+                soed_rates = rates;
                 (EstimatorState::Soed(st), qd, qdd)
             }
             // Before any motion is seen, the best prior for the derivatives is the
@@ -313,11 +359,11 @@ impl Controller {
         check(&f, "model (singular inertia matrix)")?;
 
         // 4. TDE residual and its filtered version.
-        let hbar = match prev.and_then(|p| p.1.tde) {
-            Some(mem) => {
-                let h = qdd - mem.f - mem.minv_u;
-                low_pass(&state.hbar, &h, dt, cfg.filter_time)
-            }
+        let h_raw = prev
+            .and_then(|p| p.1.tde)
+            .map(|mem| qdd - mem.f - mem.minv_u);
+        let hbar = match h_raw {
+            Some(h) => low_pass(&state.hbar, &h, dt, cfg.filter_time),
             None => Vec3::zeros(),
         };
 
@@ -343,16 +389,79 @@ impl Controller {
         let tau = m * a + b;
         check(&tau, "tau")?;
 
-        // 7. Detection (30).
-        let fault_estimate = m * hbar;
+        // 7. Detection (30). The adaptive test filters the residual on its own time
+        // constant (the TDE's filter serves the control loop).
+        let detection_filter = match cfg.detection {
+            Detection::Adaptive { filter_time, .. } => filter_time.max(dt),
+            _ => cfg.filter_time.max(dt),
+        };
+        let detection_residual = match (cfg.detection, h_raw) {
+            (Detection::Adaptive { .. }, Some(h)) => {
+                low_pass(&state.detection_residual, &h, dt, detection_filter)
+            }
+            (Detection::Adaptive { .. }, None) => Vec3::zeros(),
+            _ => hbar,
+        };
+        let fault_estimate = m * detection_residual;
         let x = match cfg.detection {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
+            Detection::Adaptive { torque, .. } => (fault_estimate, torque),
+        };
+        // The command change without the TDE term, held with the filter's decay.
+        let adaptive = matches!(cfg.detection, Detection::Adaptive { .. });
+        let widening = match prev.and_then(|p| p.1.tde).filter(|_| adaptive) {
+            Some(mem) => {
+                let mut change = (a + hbar - mem.minv_u - mem.f - state.hbar).abs();
+                // The differentiator's disagreement with the samples: its velocity,
+                // brought back by the lead of the newest-sample step (about 2 dt of
+                // acceleration), against the chord velocity of the last interval, beyond
+                // what the angles' quantum allows; as an acceleration over the filter's
+                // time, the time its residual takes to forget it.
+                if let (Detection::Adaptive { resolution, .. }, EstimatorState::Soed(_)) =
+                    (cfg.detection, estimator)
+                {
+                    let chord = (q - state.q_prev) / dt;
+                    let d = (qd - qdd * (2.0 * dt) - chord).abs();
+                    change += d.map(|x| (x - resolution / dt).max(0.0) / detection_filter);
+                }
+                let w = state.widening * (-dt / detection_filter).exp();
+                w.zip_map(&change, f64::max)
+            }
+            None => Vec3::zeros(),
+        };
+        let threshold: [f64; 3] = match cfg.detection {
+            Detection::Adaptive {
+                torque,
+                widening: k,
+                resolution,
+                ..
+            } => {
+                // Levant's accuracy of the velocity estimate, for samples `dt` apart and
+                // for a quantum: μ C dt² and μ C^(1/3) (quantum/2)^(2/3), with C the bound
+                // the gains are made for (λ3 = 1.1 C); a velocity error Δv shows in the
+                // detection's filtered acceleration as about Δv / T_d.
+                let bound = match cfg.velocity {
+                    VelocitySource::Soed(soed) => {
+                        let c = soed.lambda3 / 1.1;
+                        (SAMPLING_ACCURACY * c * dt * dt
+                            + NOISE_ACCURACY * c.cbrt() * (0.5 * resolution).powf(2.0 / 3.0))
+                            / detection_filter
+                    }
+                    _ => 0.0,
+                };
+                std::array::from_fn(|i| torque[i] + m[(i, i)] * (bound + k * widening[i]))
+            }
+            _ => x.1,
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
         let keep = 1.0 - cfg.detection_hysteresis;
         let fault_detected: [bool; 3] = std::array::from_fn(|i| {
-            let limit = if was[i] { keep * x.1[i] } else { x.1[i] };
+            let limit = if was[i] {
+                keep * threshold[i]
+            } else {
+                threshold[i]
+            };
             x.0[i].abs() > limit
         });
 
@@ -370,6 +479,11 @@ impl Controller {
             tde: Some(TdeMemory { f, minv_u }),
             hbar,
             fault_detected,
+            dt_prev: if prev.is_some() { dt } else { 0.0 },
+            soed_rates,
+            widening,
+            q_prev: q,
+            detection_residual,
         };
         Ok((
             ControlOutput {
@@ -377,6 +491,7 @@ impl Controller {
                 residual: hbar,
                 fault_estimate,
                 fault_detected,
+                threshold: Vec3::from(threshold),
                 error: e,
                 sliding: s,
                 velocity: qd,

@@ -37,10 +37,12 @@ mod surface;
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
+    NOISE_ACCURACY, SAMPLING_ACCURACY,
 };
 pub use error::ControlError;
 pub use estimator::{
-    low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState,
+    low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedRates,
+    SoedState,
 };
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};

@@ -24,6 +24,7 @@
 
 pub mod closed_loop;
 pub mod closed_loop3;
+pub mod conditions;
 pub mod reference;
 
 use crate::closed_loop::{run_fmus, Parameters, Scenario, Trace};

@@ -5,6 +5,7 @@
 //! ```text
 //! cargo run --release -p study --bin closed-loop -- --out FILE.csv
 //!     [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H]
+//!     [--steps H1,H2,...]
 //!     [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero]
 //!     [--clock product|sum|ns]] [--fmu-dir DIR]
 //! ```
@@ -19,6 +20,8 @@
 //!   `simulate_ssp`); `--clock` how t_k is computed: `product` k h (the default),
 //!   `sum` t + h (fmpy's `simulate_ssp`, Ecos), `ns` whole nanoseconds (libcosim).
 //!   `--as` implies `--jacobi`; `--jacobi-start` and `--clock` override its choices;
+//! - `--steps`: variable steps, these sizes in turn (t_{k+1} = t_k + H, the last step
+//!   shortened to end on the stop time; Gauss-Seidel only);
 //! - `--fmu-dir`: where Puma560.fmu and Aftc.fmu are (default target/fmu, made by
 //!   `cargo run --release -p fmu-build`).
 //!
@@ -79,6 +82,11 @@ struct Cli {
     /// Communication step size (s; default 1 ms)
     #[arg(long, value_name = "H", value_parser = positive)]
     step: Option<f64>,
+    /// Variable steps: these sizes in turn, the last step shortened to end on the
+    /// stop time (Gauss-Seidel only)
+    #[arg(long, value_name = "H1,H2,...", value_delimiter = ',', value_parser = positive,
+          conflicts_with_all = ["jacobi", "runner"])]
+    steps: Vec<f64>,
     /// Step both FMUs on the values exchanged after the previous step (SSP runners)
     #[arg(long)]
     jacobi: bool,
@@ -128,6 +136,7 @@ fn options(cli: Cli) -> Options {
     if let Some(step) = cli.step {
         scenario.step = step;
     }
+    scenario.step_pattern = cli.steps;
     let mut master = match cli.runner {
         None => JacobiMaster::PLAIN,
         Some(Runner::FmpySsp) => JacobiMaster::FMPY_SSP,
