@@ -286,6 +286,25 @@ pub fn solve_spd(m: &Mat3, b: &Vec3) -> Option<Vec3> {
     {
         return None;
     }
+    ldlt_solve(a11, a21, a31, a22, a32, a33, b)
+}
+
+/// The LDLᵀ solve of [`solve_spd`] on the lower triangle of a symmetric matrix, with
+/// the pivot and result checks but without [`solve_spd`]'s checks of the inputs: for
+/// callers whose matrix is symmetric by construction. Non-finite inputs still give
+/// `None` (a non-finite entry of the matrix fails a pivot or reaches the solution,
+/// a non-finite right-hand side reaches x3), so the result is that of [`solve_spd`].
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn ldlt_solve(
+    a11: f64,
+    a21: f64,
+    a31: f64,
+    a22: f64,
+    a32: f64,
+    a33: f64,
+    b: &Vec3,
+) -> Option<Vec3> {
     let d1 = a11;
     if !pivot_ok(d1) {
         return None;
@@ -309,7 +328,7 @@ pub fn solve_spd(m: &Mat3, b: &Vec3) -> Option<Vec3> {
     let x2 = y2 / d2 - l32 * x3;
     let x1 = y1 / d1 - l21 * x2 - l31 * x3;
     let x = Vec3::new(x1, x2, x3);
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    (x1.is_finite() && x2.is_finite() && x3.is_finite()).then_some(x)
 }
 
 /// A usable LDLᵀ pivot: positive and finite (NaN and ±inf fail).
@@ -495,6 +514,17 @@ impl Plant {
         state: &State,
         tau0: &Vec3,
     ) -> Result<(Vec3, Vec3), Diverged> {
+        let (qdd, tau) = self.dynamics(t, state, tau0);
+        match qdd {
+            Some(qdd) => Ok((qdd, tau)),
+            None => Err(Diverged { time: t }),
+        }
+    }
+
+    /// [`Plant::acceleration`]'s q̈ (None: M not factorizable or q̈ not finite) and
+    /// actuator torque; inlined into the RK4 stages, which use only q̈.
+    #[inline(always)]
+    fn dynamics(&self, t: f64, state: &State, tau0: &Vec3) -> (Option<Vec3>, Vec3) {
         let (q, qd) = (&state.q, &state.qd);
         let tr = Trig::new(q);
         let m = mass_t(&tr);
@@ -503,10 +533,18 @@ impl Plant {
         if self.uncertainty {
             rhs -= friction_t(q[0], tr.s2, tr.c2, tr.s3, qd) + disturbance(qd);
         }
-        match solve_spd(&m, &rhs) {
-            Some(qdd) => Ok((qdd, tau)),
-            None => Err(Diverged { time: t }),
-        }
+        // M is symmetric by construction (mass_t writes m12, m13, m23 once for both
+        // triangles): the solve skips solve_spd's input checks, same arithmetic.
+        let qdd = ldlt_solve(
+            m[(0, 0)],
+            m[(1, 0)],
+            m[(2, 0)],
+            m[(1, 1)],
+            m[(2, 1)],
+            m[(2, 2)],
+            &rhs,
+        );
+        (qdd, tau)
     }
 
     /// Advance from `t` by `h` with classic RK4 over [`substep_count`]`(h, max_step)` equal
@@ -523,6 +561,17 @@ impl Plant {
         max_step: f64,
     ) -> Result<State, Diverged> {
         debug_assert!(h > 0.0 && max_step > 0.0, "h and max_step must be > 0");
+        if h <= max_step {
+            // One substep (every communication step of the FMU at its default
+            // max_step): what the loop below does for n = 1 (dt = h / 1 = h,
+            // t + 0 dt = t), without its divisions.
+            let s = self.rk4(t, state, tau0, h)?;
+            return if s.is_finite() {
+                Ok(s)
+            } else {
+                Err(Diverged { time: t + h })
+            };
+        }
         let n = substep_count(h, max_step);
         let dt = h / n as f64;
         let mut s = *state;
@@ -540,7 +589,7 @@ impl Plant {
     #[inline]
     fn rk4(&self, t: f64, s: &State, tau0: &Vec3, dt: f64) -> Result<State, Diverged> {
         let half = 0.5 * dt;
-        let acc = |tt: f64, st: &State| self.acceleration(tt, st, tau0).map(|(a, _)| a);
+        let acc = |tt: f64, st: &State| self.dynamics(tt, st, tau0).0.ok_or(Diverged { time: tt });
         let k1v = s.qd;
         let k1a = acc(t, s)?;
         let s2 = State::new(s.q + half * k1v, s.qd + half * k1a);
