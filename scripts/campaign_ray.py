@@ -21,7 +21,22 @@ import sys
 import tempfile
 import time
 
-import ray
+
+def _loopback(argv):
+    """Whether --address names this machine's loopback (a head started for tests)."""
+    for i, a in enumerate(argv):
+        value = argv[i + 1] if a == "--address" and i + 1 < len(argv) else a[len("--address="):] if a.startswith("--address=") else None
+        if value is not None:
+            return value.split(":")[0] in ("127.0.0.1", "localhost")
+    return False
+
+
+# Ray replaces a loopback node address by the machine's outward one unless told not to
+# (the same variable a head on 127.0.0.1 is started with); read when ray is imported.
+if _loopback(sys.argv):
+    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+
+import ray  # noqa: E402
 
 
 def unpack(bundle_key, bundle_refs):
