@@ -7,21 +7,20 @@ project's closed loop) are Rust tests in src/campaign/tests."""
 import csv
 import json
 import os
-import signal
-import socket
 import subprocess
-import tempfile
-import time
+import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+from local_ray_head import LOOPBACK_ENV, local_ray_head  # noqa: E402
+
 EXAMPLE = ROOT / "campaigns" / "example.toml"
 COLUMNS = ("id,kind,joint,value,time,rate,diverged,first_detection_1,first_detection_2,"
            "first_detection_3,delay_ms,detected,isolated,false_alarm,rmse_1,rmse_2,rmse_3").split(",")
-# Ray replaces a loopback address by the machine's outward one unless told not to.
-RAY_ENV = dict(os.environ, RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="0")
+RAY_ENV = dict(os.environ, **LOOPBACK_ENV)
 
 
 def run_campaign(*args, env=None, check=True):
@@ -32,44 +31,11 @@ def run_campaign(*args, env=None, check=True):
     return r
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def ray_head():
-    """A Ray head on 127.0.0.1 in a session of its own, stopped by its pid afterwards."""
-    port = free_port()
-    temp = tempfile.mkdtemp(prefix="rayc-", dir="/tmp")  # short: Ray's socket paths
-    log = open(os.path.join(temp, "head.log"), "w")
-    head = subprocess.Popen(
-        [str(ROOT / ".venv/bin/ray"), "start", "--head", "--block", "--node-ip-address=127.0.0.1",
-         f"--port={port}", "--num-cpus=2", "--include-dashboard=false", "--disable-usage-stats",
-         f"--temp-dir={temp}"],
-        stdout=log, stderr=subprocess.STDOUT, env=RAY_ENV, start_new_session=True)
-    try:
-        deadline = time.monotonic() + 120
-        while "--block" not in open(log.name).read():
-            assert head.poll() is None, f"ray start failed:\n{open(log.name).read()}"
-            assert time.monotonic() < deadline, "the Ray head did not come up in 120 s"
-            time.sleep(0.5)
-        yield f"127.0.0.1:{port}"
-    finally:
-        # `ray stop` would stop every Ray on the machine: signal only the head we started,
-        # which shuts down its own processes, then end what is left of its session.
-        head.send_signal(signal.SIGTERM)
-        try:
-            head.wait(timeout=60)
-        except subprocess.TimeoutExpired:
-            pass
-        try:
-            os.killpg(head.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        log.close()
-        subprocess.run(["rm", "-rf", temp], check=False)
+    """A Ray head on 127.0.0.1, stopped by its own pid afterwards (never `ray stop`)."""
+    with local_ray_head(cpus=2) as address:
+        yield address
 
 
 @pytest.fixture(scope="module")

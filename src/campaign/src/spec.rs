@@ -526,9 +526,10 @@ impl Campaign {
             .collect()
     }
 
-    /// Communication points: t_k for k = 0..n and the step from each, the last one
-    /// shortened to end on the duration. With one step h, t_k = k h (the grid of the
-    /// project's other closed loops, to the bit).
+    /// Communication points: t_k for k = 0..n and the step h_k from each (the pattern's
+    /// size; the last one shortened to end on the duration). t_k is computed, not
+    /// summed: k h for one step (the grid of the project's other closed loops, to the
+    /// bit), whole periods plus the pattern's prefix for a pattern.
     pub fn communication_points(&self) -> Vec<(f64, f64)> {
         let period: f64 = self.steps.iter().sum();
         let mut prefix = Vec::with_capacity(self.steps.len());
@@ -555,7 +556,8 @@ impl Campaign {
                 points.push((t, self.duration - t));
                 break;
             }
-            points.push((t, next - t));
+            // The step as written (not next - t): the master's h, as in run_fmus.
+            points.push((t, self.steps[k % n]));
             k += 1;
         }
         points

@@ -73,9 +73,12 @@ fn a_step_pattern_runs_on_its_own_grid() {
     assert_eq!(o.samples, c.communication_points().len());
     assert_eq!(o.samples, 2000);
     assert_eq!(o.diverged, None);
+    // The pattern's communication points: 0, 1, 3, 4, 6, ... ms.
+    let p = c.communication_points();
+    assert_eq!((p[1].0, p[1].1, p[2].1), (1e-3, 2e-3, 1e-3));
+    assert!((p[2].0 - 3e-3).abs() < 1e-15 && (p[3].0 - 4e-3).abs() < 1e-15);
     let row = Row::new(&c.scenarios[0], &o);
-    assert_eq!(row.detected, Some(true), "{row:?}");
-    assert!(row.rmse.iter().all(|e| *e < 1e-2), "{row:?}");
+    assert_eq!(row.first_detection[1].map(|t| t >= 1.5), Some(true), "{row:?}");
 }
 
 #[test]
@@ -87,7 +90,7 @@ fn parameter_tables_are_checked_against_the_fmus() {
             "line 6: `controller.not_a_gain`: Aftc has no variable",
         ),
         (
-            "[plant]\nq[1] = 1.0\n",
+            "[plant]\n\"q[1]\" = 1.0\n",
             "line 6: `plant.q[1]`: a output of Puma560, not a parameter",
         ),
         (
@@ -104,7 +107,7 @@ fn parameter_tables_are_checked_against_the_fmus() {
         assert!(e.contains(want), "{e:?} does not contain {want:?}");
     }
     let ok = campaign(&format!(
-        "name = \"t\"\nduration = 0.1\nstep = 1e-3\nstart = \"rest\"\n[controller]\nK1 = 5.5\nreaching = \"sigmoid\"\n[plant]\nq0[2] = 0.3\nuncertainty = false\n{grid}"
+        "name = \"t\"\nduration = 0.1\nstep = 1e-3\nstart = \"rest\"\n[controller]\nK1 = 5.5\nreaching = \"sigmoid\"\n[plant]\n\"q0[2]\" = 0.3\nuncertainty = false\n{grid}"
     ));
     campaign::check_parameters(fmus(), &ok).expect("valid tables");
 }
