@@ -50,7 +50,8 @@ fn main() {
         .map(|(id, s)| campaign::spec::Scenario { id, ..*s })
         .collect();
     let n = sub.scenarios.len();
-    let fmus = Fmus::load(&fmu_build::fmu_dir()).expect("run `cargo run --release -p fmu-build` first");
+    let fmus =
+        Fmus::load(&fmu_build::fmu_dir()).expect("run `cargo run --release -p fmu-build` first");
     let cases: Vec<Case> = sub
         .scenarios
         .iter()
@@ -84,7 +85,8 @@ fn main() {
     };
     let study_run = || {
         let start = Instant::now();
-        let results = run_cases(&fmus.plant, &fmus.controller, &cases, 1, false).expect("study runner");
+        let results =
+            run_cases(&fmus.plant, &fmus.controller, &cases, 1, false).expect("study runner");
         assert_eq!(results.len(), n);
         start.elapsed().as_secs_f64() / n as f64
     };
@@ -92,7 +94,8 @@ fn main() {
         "{n} scenarios of {} s at {} s from campaigns/example.toml, {reps} alternating reps",
         sub.duration, sub.steps[0]
     );
-    let (mut study, mut one, mut two, mut ratio, mut eff) = (vec![], vec![], vec![], vec![], vec![]);
+    let (mut study, mut one, mut two, mut ratio, mut eff) =
+        (vec![], vec![], vec![], vec![], vec![]);
     study_run(); // warm-up
     for rep in 0..reps {
         let (s, c1) = if rep % 2 == 0 {
@@ -111,7 +114,10 @@ fn main() {
     }
     println!("| what | per scenario (median) | ratio (median of reps) |");
     println!("|---|---|---|");
-    println!("| (a) study runner (`run_cases`, full trace), 1 thread | {:.1} ms | 1 |", 1e3 * median(study));
+    println!(
+        "| (a) study runner (`run_cases`, full trace), 1 thread | {:.1} ms | 1 |",
+        1e3 * median(study)
+    );
     println!(
         "| (b) local campaign (`run_local`, rows and summary written), 1 thread | {:.1} ms | **{:.3}** × (a) |",
         1e3 * median(one.clone()),

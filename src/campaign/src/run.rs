@@ -123,11 +123,14 @@ pub fn run_scenario_on(
         for i in 0..3 {
             out.error_squares[i] += u[3 + i] * u[3 + i];
         }
-        let after = onset.map_or(true, |o| t >= o - 1e-12);
-        for i in 0..3 {
-            if d[i] {
+        let after = match onset {
+            None => true,
+            Some(o) => t >= o - 1e-12,
+        };
+        for (first, up) in out.first_detection.iter_mut().zip(d) {
+            if up {
                 if after {
-                    out.first_detection[i].get_or_insert(t);
+                    first.get_or_insert(t);
                 } else {
                     out.flag_before_onset = true;
                 }

@@ -78,7 +78,11 @@ fn a_step_pattern_runs_on_its_own_grid() {
     assert_eq!((p[1].0, p[1].1, p[2].1), (1e-3, 2e-3, 1e-3));
     assert!((p[2].0 - 3e-3).abs() < 1e-15 && (p[3].0 - 4e-3).abs() < 1e-15);
     let row = Row::new(&c.scenarios[0], &o);
-    assert_eq!(row.first_detection[1].map(|t| t >= 1.5), Some(true), "{row:?}");
+    assert_eq!(
+        row.first_detection[1].map(|t| t >= 1.5),
+        Some(true),
+        "{row:?}"
+    );
 }
 
 #[test]

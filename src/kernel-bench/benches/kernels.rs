@@ -37,13 +37,13 @@ fn main() {
             let w = omega * t;
             let q = Vec3::new(
                 w.cos() - 1.0 + 1e-4,
-                (w + 1.5707963267948966).cos() - 2e-4,
-                (w + 1.5707963267948966).sin() - 1.0 + 3e-4,
+                (w + std::f64::consts::FRAC_PI_2).cos() - 2e-4,
+                (w + std::f64::consts::FRAC_PI_2).sin() - 1.0 + 3e-4,
             );
             let qd = Vec3::new(
                 -omega * w.sin(),
-                -omega * (w + 1.5707963267948966).sin(),
-                omega * (w + 1.5707963267948966).cos(),
+                -omega * (w + std::f64::consts::FRAC_PI_2).sin(),
+                omega * (w + std::f64::consts::FRAC_PI_2).cos(),
             );
             (t, State::new(q, qd), Vec3::new(12.0, -60.0, 8.0))
         })
