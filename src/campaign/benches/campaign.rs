@@ -1,7 +1,7 @@
 //! A local campaign against the study runner, and on 1 against 2 threads:
 //!
 //! ```text
-//! cargo run --release -p fmu-build && cargo bench -p campaign [-- --scenarios N --reps R]
+//! cargo run --release -p fmu-build && cargo bench -p campaign --bench campaign [-- --scenarios N --reps R]
 //! ```
 //!
 //! Takes N scenarios spread over the example campaign (campaigns/example.toml: 20 s at
