@@ -2,7 +2,7 @@
 //! `fmi3-export` from their own cdylib crates, packaged to `target/fmu/fmi3/`, with
 //! their model descriptions committed under `modelDescription/fmi3/`.
 
-use crate::{date_time_now, docs, fmu_dir, target_dir, workspace_root, FmuSpec};
+use crate::{date_time_now, docs, fmu_dir, workspace_root, FmuSpec};
 use fmi2_export::xml::escape;
 use fmi2_export::{ContinuousModel, Model};
 use fmi3_export::{Fmi3Description, Fmi3Type};
@@ -214,7 +214,7 @@ pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
 pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
     let d = description(spec);
     let id = spec.model_identifier();
-    let library = target_dir().join("release").join(spec.library_file);
+    let library = crate::library_path(spec);
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let xml = d.xml_with_date(&date_time_now());
     let html = index_html(&d);

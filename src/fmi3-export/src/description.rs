@@ -289,7 +289,7 @@ impl Fmi3Description {
                     && v.variability == first.variability
                     && v.initial == first.initial
                     && v.start.is_some() == first.start.is_some()
-                    && deps_of(v) == deps_of(first);
+                    && v.dependencies.is_some() == first.dependencies.is_some();
                 if !same {
                     return Err(format!(
                         "{} differs from {} in more than its start value and description; they cannot form the FMI 3.0 array {key}",
@@ -323,7 +323,16 @@ impl Fmi3Description {
                     .collect(),
                 sources: members.iter().map(|&(_, i)| i).collect(),
                 dimension: (!scalar).then_some(members.len()),
-                dependencies: deps_of(first),
+                // FMI 3.0 declares dependencies per variable: an array depends on
+                // what any of its elements depends on (in FMI 2.0 terms).
+                dependencies: members.iter().try_fold(Vec::new(), |mut all, &(_, i)| {
+                    for vr in deps_of(&def.variables[i])? {
+                        if !all.contains(&vr) {
+                            all.push(vr);
+                        }
+                    }
+                    Some(all)
+                }),
                 computed: first.is_computed(),
                 settable_before_init: first.settable_before_init(),
                 settable_after_init: first.settable_after_init(),
