@@ -414,6 +414,21 @@ fn the_controller_declares_what_its_outputs_depend_on() {
             hold: false,
         },
         Setting {
+            // The thresholds move with the measurements only when they adapt.
+            name: "adaptive detection",
+            start_time: 0.0,
+            parameters: vec![("detection", "adaptive")],
+            inputs: measured.clone(),
+            hold: false,
+        },
+        Setting {
+            name: "adaptive detection, measured velocity",
+            start_time: 0.0,
+            parameters: vec![("detection", "adaptive"), ("velocity_source", "measured")],
+            inputs: measured.clone(),
+            hold: false,
+        },
+        Setting {
             name: "a read before the new measurement is set",
             start_time: 0.0,
             parameters: vec![],
@@ -427,7 +442,10 @@ fn the_controller_declares_what_its_outputs_depend_on() {
         at_initialization(fmu, setting, &init_knowns, &mut m);
     }
     let is_input = |k: &str| fmu.info.variables[k].causality == "input";
-    let is_flag = |o: &str| o.starts_with("fault_detected");
+    // Flags need not flip for a small change; the adaptive thresholds hold the largest
+    // recent command change, which a small change of one input need not exceed. Both
+    // are still checked in the other direction (nothing undeclared moves them).
+    let is_flag = |o: &str| o.starts_with("fault_detected") || o.starts_with("detection_threshold");
     // At initialization no sample was measured before: the diagnosis outputs do not
     // yet depend on the other joints' angles (the held-measurement case) nor on the
     // residual's memory; the command depends on every input it declares.
