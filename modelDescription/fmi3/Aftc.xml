@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{2e2455a4-61c6-ee78-369a-c5e85c8b5c1c}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{d9f26ecb-dbe9-390a-a0eb-1064d9ae3684}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -117,40 +117,40 @@
     <Enumeration name="reference" valueReference="19" description="reference trajectory: paper or external" causality="parameter" variability="fixed" initial="exact" declaredType="Reference" start="1"/>
     <Enumeration name="detection" valueReference="20" description="fault detection test: torque (default) or acceleration (the paper&apos;s (30))" causality="parameter" variability="fixed" initial="exact" declaredType="Detection" start="1"/>
     <Float64 name="omega" valueReference="21" description="frequency of the paper trajectory; pi/5 reads the printed t/5pi as (t/5) pi, 1/(5 pi) is the other reading" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.6283185307179586"/>
-    <Float64 name="threshold" valueReference="22" description="element i: threshold H_th on |residual[i]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact" unit="rad/s2" start="2.0 2.0 5.0">
+    <Float64 name="threshold" valueReference="22" description="element i: threshold H_th on |residual[i]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" unit="rad/s2" start="2.0 2.0 5.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="torque_threshold" valueReference="23" description="element i: threshold on |fault_estimate[i]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="5.0 8.0 5.0">
+    <Float64 name="torque_threshold" valueReference="23" description="element i: threshold on |fault_estimate[i]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" unit="N.m" start="5.0 8.0 5.0">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="l" valueReference="24" description="NFTSM exponent numerator l (odd, 1 &lt; l/p &lt; 2); section V: 9" causality="parameter" variability="fixed" initial="exact" start="9.0"/>
     <Float64 name="p" valueReference="25" description="NFTSM exponent denominator p (odd); section V: 7" causality="parameter" variability="fixed" initial="exact" start="7.0"/>
     <Float64 name="phi" valueReference="26" description="NFTSM exponent phi (&gt; l/p); section V: 1.5" causality="parameter" variability="fixed" initial="exact" start="1.5"/>
-    <Float64 name="sigma1" valueReference="27" description="NFTSM gain sigma1 (times identity); section V: 0.8" causality="parameter" variability="fixed" initial="exact" start="0.8"/>
-    <Float64 name="sigma2" valueReference="28" description="NFTSM gain sigma2 (times identity); section V: 1" causality="parameter" variability="fixed" initial="exact" start="1.0"/>
-    <Float64 name="ntsm_k" valueReference="29" description="NTSM gain k of (10b); not in the paper: 1, so that NTSM is NFTSM without its sigma1 term" causality="parameter" variability="fixed" initial="exact" start="1.0"/>
+    <Float64 name="sigma1" valueReference="27" description="NFTSM gain sigma1 (times identity); section V: 0.8" causality="parameter" variability="tunable" initial="exact" start="0.8"/>
+    <Float64 name="sigma2" valueReference="28" description="NFTSM gain sigma2 (times identity); section V: 1" causality="parameter" variability="tunable" initial="exact" start="1.0"/>
+    <Float64 name="ntsm_k" valueReference="29" description="NTSM gain k of (10b); not in the paper: 1, so that NTSM is NFTSM without its sigma1 term" causality="parameter" variability="tunable" initial="exact" start="1.0"/>
     <Float64 name="ntsm_a" valueReference="30" description="NTSM exponent a of (10b), 1 &lt; a &lt; 2; not in the paper: l/p = 9/7" causality="parameter" variability="fixed" initial="exact" start="1.2857142857142858"/>
-    <Float64 name="ftsm_k1" valueReference="31" description="FTSM gain k1 of (11); not in the paper: 1" causality="parameter" variability="fixed" initial="exact" start="1.0"/>
+    <Float64 name="ftsm_k1" valueReference="31" description="FTSM gain k1 of (11); not in the paper: 1" causality="parameter" variability="tunable" initial="exact" start="1.0"/>
     <Float64 name="ftsm_a1" valueReference="32" description="FTSM exponent a1 of (11), &gt;= 1; not in the paper: 1" causality="parameter" variability="fixed" initial="exact" start="1.0"/>
-    <Float64 name="ftsm_k2" valueReference="33" description="FTSM gain k2 of (11); not in the paper: 1" causality="parameter" variability="fixed" initial="exact" start="1.0"/>
+    <Float64 name="ftsm_k2" valueReference="33" description="FTSM gain k2 of (11); not in the paper: 1" causality="parameter" variability="tunable" initial="exact" start="1.0"/>
     <Float64 name="ftsm_a2" valueReference="34" description="FTSM exponent a2 of (11), 0 &lt; a2 &lt; 1; not in the paper: p/l = 7/9" causality="parameter" variability="fixed" initial="exact" start="0.7777777777777778"/>
-    <Float64 name="k1" valueReference="35" description="continuous reaching law (39) gain k1; section V: 7" causality="parameter" variability="fixed" initial="exact" start="7.0"/>
-    <Float64 name="k2" valueReference="36" description="continuous reaching law (39) gain k2; section V: 7" causality="parameter" variability="fixed" initial="exact" start="7.0"/>
-    <Float64 name="nu" valueReference="37" description="continuous reaching law (39) exponent nu, 0 &lt; nu &lt; 1; not in the paper: 0.5" causality="parameter" variability="fixed" initial="exact" start="0.5"/>
-    <Float64 name="K1" valueReference="38" description="super-twisting gain K1 of (41); section V: 5" causality="parameter" variability="fixed" initial="exact" start="5.0"/>
-    <Float64 name="K2" valueReference="39" description="super-twisting gain K2 of (41); section V: 6" causality="parameter" variability="fixed" initial="exact" start="6.0"/>
-    <Float64 name="eta" valueReference="40" description="eta of the AFTC sign law gain eta + epsilon_bar (37); not in the paper: 0.1" causality="parameter" variability="fixed" initial="exact" start="0.1"/>
-    <Float64 name="epsilon_bar" valueReference="41" description="bound epsilon_bar of the TDE error; not in the paper: 0.3, so that K1 = 5, K2 = 6 satisfy the gain rule (42)" causality="parameter" variability="fixed" initial="exact" start="0.3"/>
-    <Float64 name="pftc_gain" valueReference="42" description="PFTC sign law gain delta + eta of (18), a bound of the uncertainty plus fault; not in the paper: 6" causality="parameter" variability="fixed" initial="exact" start="6.0"/>
-    <Float64 name="sigmoid_gain" valueReference="43" description="sigmoid reaching law (40) gain; section V: rho + eta = 6" causality="parameter" variability="fixed" initial="exact" start="6.0"/>
-    <Float64 name="b" valueReference="44" description="sigmoid reaching law (40) slope b; section V: 1000" causality="parameter" variability="fixed" initial="exact" start="1000.0"/>
-    <Float64 name="Kp" valueReference="45" description="CTC position gain Kp (times identity); section V: 15" causality="parameter" variability="fixed" initial="exact" start="15.0"/>
-    <Float64 name="Kv" valueReference="46" description="CTC velocity gain Kv (times identity); section V: 10" causality="parameter" variability="fixed" initial="exact" start="10.0"/>
-    <Float64 name="lambda1" valueReference="47" description="SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 2000 rad/s3 (see documentation)" causality="parameter" variability="fixed" initial="exact" start="37.8"/>
-    <Float64 name="lambda2" valueReference="48" description="SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 2000 rad/s3" causality="parameter" variability="fixed" initial="exact" start="67.08"/>
-    <Float64 name="lambda3" valueReference="49" description="SOED (45) gain lambda3; printed 5, default 1.1 C with C = 2000 rad/s3" causality="parameter" variability="fixed" initial="exact" start="2200.0"/>
-    <Float64 name="filter_time" valueReference="50" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.01"/>
-    <Float64 name="detection_hysteresis" valueReference="51" description="a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault&apos;s residual rises through the threshold" causality="parameter" variability="fixed" initial="exact" start="0.2"/>
+    <Float64 name="k1" valueReference="35" description="continuous reaching law (39) gain k1; section V: 7" causality="parameter" variability="tunable" initial="exact" start="7.0"/>
+    <Float64 name="k2" valueReference="36" description="continuous reaching law (39) gain k2; section V: 7" causality="parameter" variability="tunable" initial="exact" start="7.0"/>
+    <Float64 name="nu" valueReference="37" description="continuous reaching law (39) exponent nu, 0 &lt; nu &lt; 1; not in the paper: 0.5" causality="parameter" variability="tunable" initial="exact" start="0.5"/>
+    <Float64 name="K1" valueReference="38" description="super-twisting gain K1 of (41); section V: 5" causality="parameter" variability="tunable" initial="exact" start="5.0"/>
+    <Float64 name="K2" valueReference="39" description="super-twisting gain K2 of (41); section V: 6" causality="parameter" variability="tunable" initial="exact" start="6.0"/>
+    <Float64 name="eta" valueReference="40" description="eta of the AFTC sign law gain eta + epsilon_bar (37); not in the paper: 0.1" causality="parameter" variability="tunable" initial="exact" start="0.1"/>
+    <Float64 name="epsilon_bar" valueReference="41" description="bound epsilon_bar of the TDE error; not in the paper: 0.3, so that K1 = 5, K2 = 6 satisfy the gain rule (42)" causality="parameter" variability="tunable" initial="exact" start="0.3"/>
+    <Float64 name="pftc_gain" valueReference="42" description="PFTC sign law gain delta + eta of (18), a bound of the uncertainty plus fault; not in the paper: 6" causality="parameter" variability="tunable" initial="exact" start="6.0"/>
+    <Float64 name="sigmoid_gain" valueReference="43" description="sigmoid reaching law (40) gain; section V: rho + eta = 6" causality="parameter" variability="tunable" initial="exact" start="6.0"/>
+    <Float64 name="b" valueReference="44" description="sigmoid reaching law (40) slope b; section V: 1000" causality="parameter" variability="tunable" initial="exact" start="1000.0"/>
+    <Float64 name="Kp" valueReference="45" description="CTC position gain Kp (times identity); section V: 15" causality="parameter" variability="tunable" initial="exact" start="15.0"/>
+    <Float64 name="Kv" valueReference="46" description="CTC velocity gain Kv (times identity); section V: 10" causality="parameter" variability="tunable" initial="exact" start="10.0"/>
+    <Float64 name="lambda1" valueReference="47" description="SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 2000 rad/s3 (see documentation)" causality="parameter" variability="tunable" initial="exact" start="37.8"/>
+    <Float64 name="lambda2" valueReference="48" description="SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 2000 rad/s3" causality="parameter" variability="tunable" initial="exact" start="67.08"/>
+    <Float64 name="lambda3" valueReference="49" description="SOED (45) gain lambda3; printed 5, default 1.1 C with C = 2000 rad/s3" causality="parameter" variability="tunable" initial="exact" start="2200.0"/>
+    <Float64 name="filter_time" valueReference="50" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="tunable" initial="exact" unit="s" start="0.01"/>
+    <Float64 name="detection_hysteresis" valueReference="51" description="a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault&apos;s residual rises through the threshold" causality="parameter" variability="tunable" initial="exact" start="0.2"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
@@ -159,11 +159,11 @@
     <Output valueReference="9" dependencies="1 2" dependenciesKind="dependent dependent"/>
     <Output valueReference="10" dependencies="1 3" dependenciesKind="dependent dependent"/>
     <Output valueReference="11" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="6"/>
-    <InitialUnknown valueReference="7"/>
-    <InitialUnknown valueReference="8"/>
-    <InitialUnknown valueReference="9"/>
-    <InitialUnknown valueReference="10"/>
-    <InitialUnknown valueReference="11"/>
+    <InitialUnknown valueReference="6" dependencies="1 2 3 4 5 12 13 14 15 16 17 18 19 21 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="7" dependencies="1 2 12 13 14 15 16 17 18 19 21 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="8" dependencies="1 2 12 13 14 15 16 17 18 19 21 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="9" dependencies="1 2 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="10" dependencies="1 3 18 19 21" dependenciesKind="dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="11" dependencies="1 2 3 4 12 13 14 15 16 17 18 19 21 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Puma560" instantiationToken="{e9676573-4cbd-ce7d-ef16-172d736377b0}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Puma560" instantiationToken="{a550564c-a247-6fb1-47a3-cc7d3d7d37cd}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="Puma560" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="Puma560" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -73,16 +73,16 @@
     </Float64>
     <Boolean name="uncertainty" valueReference="8" description="friction F (49) and disturbance tau_d (50) of the paper act on the arm" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Enumeration name="fault_scenario" valueReference="9" description="actuator fault scenario: none, paper1, paper2, custom (fault[i].*), paper2Loss" causality="parameter" variability="fixed" initial="exact" declaredType="FaultScenario" start="1"/>
-    <Enumeration name="fault.kind" valueReference="10" description="element i: kind of the fault of actuator i when fault_scenario = custom" causality="parameter" variability="fixed" initial="exact" declaredType="FaultKind" start="1 1 1">
+    <Enumeration name="fault.kind" valueReference="10" description="element i: kind of the fault of actuator i when fault_scenario = custom (tunable: a master injects a fault during a run)" causality="parameter" variability="tunable" initial="exact" declaredType="FaultKind" start="1 1 1">
       <Dimension start="3"/>
     </Enumeration>
-    <Float64 name="fault.time" valueReference="11" description="element i: occurrence time Tf of the fault of actuator i" causality="parameter" variability="fixed" initial="exact" unit="s" start="10.0 10.0 10.0">
+    <Float64 name="fault.time" valueReference="11" description="element i: occurrence time Tf of the fault of actuator i" causality="parameter" variability="tunable" initial="exact" unit="s" start="10.0 10.0 10.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="fault.value" valueReference="12" description="[1] bias (N.m) or gain (1) of the fault of actuator 1; [2] bias (N.m) or gain (1) of the fault of actuator 2; [3] bias (N.m) or gain (1) of the fault of actuator 3" causality="parameter" variability="fixed" initial="exact" start="0.0 0.0 0.0">
+    <Float64 name="fault.value" valueReference="12" description="[1] bias (N.m) or gain (1) of the fault of actuator 1; [2] bias (N.m) or gain (1) of the fault of actuator 2; [3] bias (N.m) or gain (1) of the fault of actuator 3" causality="parameter" variability="tunable" initial="exact" start="0.0 0.0 0.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="fault.rate" valueReference="13" description="[1] rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 1; large is abrupt, small incipient; [2] rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 2; large is abrupt, small incipient; [3] rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 3; large is abrupt, small incipient" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.0" start="1000000000.0 1000000000.0 1000000000.0">
+    <Float64 name="fault.rate" valueReference="13" description="[1] rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 1; large is abrupt, small incipient; [2] rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 2; large is abrupt, small incipient; [3] rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator 3; large is abrupt, small incipient" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0.0" start="1000000000.0 1000000000.0 1000000000.0">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="encoder_resolution" valueReference="14" description="quantization step of the angle outputs q (0: ideal encoder)" causality="parameter" variability="fixed" initial="exact" unit="rad" min="0.0" start="0.0"/>
@@ -95,9 +95,9 @@
     <Output valueReference="5" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
     <ContinuousStateDerivative valueReference="3" dependencies="2 3" dependenciesKind="dependent dependent"/>
     <ContinuousStateDerivative valueReference="4" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
-    <InitialUnknown valueReference="2"/>
-    <InitialUnknown valueReference="3"/>
-    <InitialUnknown valueReference="4"/>
-    <InitialUnknown valueReference="5"/>
+    <InitialUnknown valueReference="2" dependencies="6 14" dependenciesKind="dependent dependent"/>
+    <InitialUnknown valueReference="3" dependencies="7" dependenciesKind="dependent"/>
+    <InitialUnknown valueReference="4" dependencies="1 6 7 8 9 10 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="5" dependencies="1 6 9 10 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -19,18 +19,30 @@
 use crate::Description;
 use std::sync::atomic::{AtomicPtr, Ordering};
 
-/// A lazily built, explicitly released description (a static of the FMU binary).
-pub struct DescriptionCache {
-    description: AtomicPtr<Description>,
+/// A description that counts the instances and FMU states referring to it (the FMI
+/// 2.0 [`Description`], and the FMI 3.0 layer's, which counts through its own).
+pub trait CountsUsers {
+    fn users(&self) -> usize;
 }
 
-impl Default for DescriptionCache {
+impl CountsUsers for Description {
+    fn users(&self) -> usize {
+        Description::users(self)
+    }
+}
+
+/// A lazily built, explicitly released description (a static of the FMU binary).
+pub struct DescriptionCache<D = Description> {
+    description: AtomicPtr<D>,
+}
+
+impl<D: CountsUsers> Default for DescriptionCache<D> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl DescriptionCache {
+impl<D: CountsUsers> DescriptionCache<D> {
     pub const fn new() -> Self {
         DescriptionCache {
             description: AtomicPtr::new(std::ptr::null_mut()),
@@ -39,7 +51,7 @@ impl DescriptionCache {
 
     /// The description, built by `build` on the first call. Two threads that both
     /// find it missing both build it; one keeps its copy, the other drops its own.
-    pub fn get(&self, build: fn() -> Description) -> &'static Description {
+    pub fn get(&self, build: fn() -> D) -> &'static D {
         let current = self.description.load(Ordering::Acquire);
         if !current.is_null() {
             // SAFETY: set below from a leaked Box, freed only by `release`.

@@ -1,9 +1,10 @@
 //! One FMU instance: the FMI 2.0 Co-Simulation state machine, argument checks and
 //! value storage around a [`Model`].
 
+use crate::core::{Compute, Core, StepFailure};
 use crate::description::{Access, Description};
 use crate::logger::{Category, Logger};
-use crate::state::{checksum, Reader, Writer, FORMAT_VERSION, MAGIC};
+use crate::state::{Writer, FMI2_ENVELOPE};
 use crate::variables::{Store, Values, VarType, Variable};
 use crate::{Failure, Model, ModelError};
 
@@ -139,13 +140,7 @@ pub(crate) struct Snapshot<M> {
     pub magic: u64,
     pub guid: &'static str,
     state: FmuState,
-    values: Values,
-    model: M,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    stale: u64,
-    terminated: bool,
+    core: Core<M>,
 }
 
 pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
@@ -166,16 +161,9 @@ pub struct Instance<M: Model> {
     pub(crate) description: &'static Description,
     pub(crate) logger: Logger,
     pub(crate) state: FmuState,
-    values: Values,
-    model: M,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    /// One bit per output group whose outputs in `values` do not belong to the
-    /// current inputs, parameters and time (see [`Model::calculate_outputs`]).
-    stale: u64,
-    /// Set when a step was discarded: the model cannot go on from this point.
-    terminated: bool,
+    /// Values, model, time and stale output groups (shared with the FMI 3.0 layer);
+    /// `core.halted` is set when a step was discarded.
+    core: Core<M>,
 }
 
 impl<M: Model> Instance<M> {
@@ -186,13 +174,7 @@ impl<M: Model> Instance<M> {
             description,
             logger,
             state: FmuState::Instantiated,
-            values: description.start_values.clone(),
-            model: M::new(),
-            time: 0.0,
-            start_time: 0.0,
-            stop_time: None,
-            stale: description.all_groups,
-            terminated: false,
+            core: Core::new(description),
         }
     }
 
@@ -200,10 +182,10 @@ impl<M: Model> Instance<M> {
         self.state
     }
     pub fn time(&self) -> f64 {
-        self.time
+        self.core.time
     }
     pub fn values(&self) -> &Values {
-        &self.values
+        &self.core.values
     }
     pub fn logger(&self) -> &Logger {
         &self.logger
@@ -267,53 +249,27 @@ impl<M: Model> Instance<M> {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Status {
-        const F: &str = "fmi2SetupExperiment";
-        if let Some(tol) = tolerance {
-            if !(tol.is_finite() && tol > 0.0) {
-                return self.fail(
-                    F,
-                    &format!("tolerance {tol} is not a positive finite number"),
-                );
-            }
+        match self.core.setup(tolerance, start_time, stop_time) {
+            Ok(()) => Status::Ok,
+            Err(message) => self.fail("fmi2SetupExperiment", &message),
         }
-        if !start_time.is_finite() {
-            return self.fail(F, &format!("startTime {start_time} is not finite"));
-        }
-        if let Some(stop) = stop_time {
-            if !(stop.is_finite() && stop >= start_time) {
-                return self.fail(
-                    F,
-                    &format!(
-                        "stopTime {stop} is not a finite time at or after startTime {start_time}"
-                    ),
-                );
-            }
-        }
-        self.start_time = start_time;
-        self.time = start_time;
-        self.stop_time = stop_time;
-        Status::Ok
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
         self.state = FmuState::InitializationMode;
-        self.stale = self.description.all_groups;
+        self.core.stale = self.description.all_groups;
         Status::Ok
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
         const F: &str = "fmi2ExitInitializationMode";
-        if let Err(e) = self
-            .model
-            .initialize(self.start_time, &self.values, &self.logger)
-        {
-            // Invalid parameters cannot be stepped: an error, whatever the model said.
-            return self.fail(F, &e.message);
-        }
         // Initializing again rebuilt the model: what outputs computed during
         // initialization mode prepared is gone. They are computed when read (or
         // before the first step when it uses them).
-        self.stale = self.description.all_groups;
+        if let Err(e) = self.core.initialize(&self.logger) {
+            // Invalid parameters cannot be stepped: an error, whatever the model said.
+            return self.fail(F, &e.message);
+        }
         self.state = FmuState::StepComplete;
         Status::Ok
     }
@@ -327,56 +283,28 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Status {
-        self.values = self.description.start_values.clone();
-        self.model = M::new();
+        self.core.reset(self.description);
         self.state = FmuState::Instantiated;
-        self.time = 0.0;
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.stale = self.description.all_groups;
-        self.terminated = false;
         Status::Ok
     }
 
-    /// Brings the output groups in `needs` up to date with the inputs, parameters
-    /// and time, where the state allows computing; elsewhere the last values stand.
-    /// A group that cannot be computed stays stale and the call answers with the
-    /// model's refusal; the state of the instance does not change (the model's state
-    /// is intact: other inputs may be set, other groups read; a step that needs the
-    /// group fails on its own).
+    /// Brings the output groups in `needs` up to date where the state allows
+    /// computing ([`Core::refresh`]); a group that cannot be computed answers with the
+    /// model's refusal and the state of the instance does not change.
+    #[inline]
     fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
-        let mut todo = needs & self.stale;
-        if todo == 0 {
-            return Ok(());
-        }
-        match self.state {
-            FmuState::InitializationMode => {
-                if let Err(e) = self
-                    .model
-                    .initialize(self.start_time, &self.values, &self.logger)
-                {
-                    return Err(self.model_failure(function, e));
-                }
-            }
-            FmuState::StepComplete => {}
+        let compute = match self.state {
+            FmuState::InitializationMode => Compute::Initialize,
+            FmuState::StepComplete => Compute::Current,
             // Terminated after a successful step: the model is where it ended, and
             // computes the final values. After a failed step nothing is computed.
-            FmuState::Terminated if !self.terminated => {}
-            _ => return Ok(()),
+            FmuState::Terminated if !self.core.halted => Compute::Current,
+            _ => Compute::Nothing,
+        };
+        match self.core.refresh(needs, compute, &self.logger) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(self.model_failure(function, e)),
         }
-        while todo != 0 {
-            let group = todo.trailing_zeros() as usize;
-            if let Err(e) =
-                self.model
-                    .calculate_outputs(group, self.time, &mut self.values, &self.logger)
-            {
-                return Err(self.model_failure(function, e));
-            }
-            let bit = 1u64 << group;
-            self.stale &= !bit;
-            todo &= !bit;
-        }
-        Ok(())
     }
 
     /// What the call checks of `vr` (precomputed in the description).
@@ -416,7 +344,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values.reals[vr as usize];
+            *o = self.core.values.reals[vr as usize];
         }
         Status::Ok
     }
@@ -426,7 +354,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values.integers[vr as usize];
+            *o = self.core.values.integers[vr as usize];
         }
         Status::Ok
     }
@@ -436,7 +364,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values.booleans[vr as usize] as i32;
+            *o = self.core.values.booleans[vr as usize] as i32;
         }
         Status::Ok
     }
@@ -586,28 +514,17 @@ impl<M: Model> Instance<M> {
     ) -> Status {
         let Effect { invalidates, tunes } = effect;
         let tunes = tunes && self.state == FmuState::StepComplete;
-        // Only a tuning keeps the old values (no allocation for the inputs of a step).
-        let old: Vec<T> = if tunes {
-            vrs.iter()
-                .map(|&vr| slot(&mut self.values)[vr as usize])
-                .collect()
-        } else {
-            Vec::new()
-        };
-        for (k, &vr) in vrs.iter().enumerate() {
-            slot(&mut self.values)[vr as usize] = value(k);
+        let writes = vrs
+            .iter()
+            .enumerate()
+            .map(|(k, &vr)| (vr as usize, value(k)));
+        match self
+            .core
+            .commit(tunes, invalidates, writes, slot, &self.logger)
+        {
+            Ok(()) => Status::Ok,
+            Err(e) => self.refuse_tuning(function, &e.message),
         }
-        if tunes {
-            if let Err(e) = self.model.tune(self.time, &self.values, &self.logger) {
-                // In reverse, so that a reference given twice gets its first old value.
-                for (k, &vr) in vrs.iter().enumerate().rev() {
-                    slot(&mut self.values)[vr as usize] = old[k];
-                }
-                return self.refuse_tuning(function, &e.message);
-            }
-        }
-        self.stale |= invalidates;
-        Status::Ok
     }
 
     /// The refusal of an invalid tuning: an error with a message, but the instance
@@ -624,55 +541,12 @@ impl<M: Model> Instance<M> {
 
     pub fn do_step(&mut self, point: f64, step: f64) -> Status {
         const F: &str = "fmi2DoStep";
-        if !point.is_finite() {
-            return self.fail(
-                F,
-                &format!("currentCommunicationPoint {point} is not finite"),
-            );
-        }
-        if !(step.is_finite() && step > 0.0) {
-            return self.fail(
-                F,
-                &format!("communicationStepSize {step} is not a positive finite number"),
-            );
-        }
-        // The point must be the FMU's time up to what the master's own time arithmetic
-        // can produce (crate::time); the FMU then adopts the master's point.
-        if (point - self.time).abs()
-            > crate::time::point_tolerance(self.time, point, self.start_time, step)
-        {
-            return self.point_refused(point, step);
-        }
-        let end = point + step;
-        if end == point || end - point < M::MIN_STEP {
-            return self.step_too_short(point, step);
-        }
-        if let Some(stop) = self.stop_time {
-            if crate::time::ends_after(point, step, self.start_time, stop) {
-                return self.fail(F, &format!("the step to {end} goes past stopTime {stop}"));
-            }
-        }
-        // A step that reads only the state and the inputs needs no outputs: those of
-        // the new inputs are computed when read (the values keep the last ones).
-        if M::STEP_USES_OUTPUTS {
-            if let Err(s) = self.refresh(F, self.description.all_groups) {
-                if s == Status::Discard {
-                    self.state = FmuState::StepFailed;
-                    self.terminated = true;
-                }
-                return s;
-            }
-        }
-        match self.model.do_step(point, step, &self.values, &self.logger) {
-            Ok(()) => {
-                self.time = point + step;
-                self.stale = self.description.all_groups;
-                Status::Ok
-            }
-            Err(e) => {
+        match self.core.step(point, step, &self.logger) {
+            Ok(()) => Status::Ok,
+            Err(StepFailure::Refused(r)) => self.step_refused(&r, point, step),
+            Err(StepFailure::Model(e)) => {
                 if e.failure == Failure::Discard {
                     self.state = FmuState::StepFailed;
-                    self.terminated = true;
                 }
                 self.model_failure(F, e)
             }
@@ -681,45 +555,15 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     #[inline(never)]
-    fn point_refused(&mut self, point: f64, step: f64) -> Status {
-        let tolerance = crate::time::point_tolerance(self.time, point, self.start_time, step);
-        let expected = self.time;
-        self.fail(
-            "fmi2DoStep",
-            &format!(
-                "currentCommunicationPoint {point} does not match the FMU's time: expected \
-                 {expected} (the end of the last step, or the start time), given {point}, \
-                 {:e} s off; rounding of the master's time accounts for at most {tolerance:e} s",
-                point - expected
-            ),
-        )
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn step_too_short(&mut self, point: f64, step: f64) -> Status {
-        let end = point + step;
-        let message = if end == point {
-            format!(
-                "communicationStepSize {step} does not advance the time: {point} + {step} \
-                 rounds to {point} in double precision"
-            )
-        } else {
-            format!(
-                "communicationStepSize {step} at {point} advances the time by {:e} s, \
-                 less than this model's smallest step {:e} s",
-                end - point,
-                M::MIN_STEP
-            )
-        };
-        self.fail("fmi2DoStep", &message)
+    fn step_refused(&mut self, r: &crate::core::StepRefusal, point: f64, step: f64) -> Status {
+        self.fail("fmi2DoStep", &r.message(point, step))
     }
 
     pub fn last_successful_time(&self) -> f64 {
-        self.time
+        self.core.time
     }
     pub fn terminated(&self) -> bool {
-        self.terminated
+        self.core.halted
     }
 
     pub(crate) fn snapshot(&self) -> Snapshot<M> {
@@ -727,101 +571,27 @@ impl<M: Model> Instance<M> {
             magic: SNAPSHOT_MAGIC,
             guid: &self.description.guid,
             state: self.state,
-            values: self.values.clone(),
-            model: self.model.clone(),
-            time: self.time,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            stale: self.stale,
-            terminated: self.terminated,
+            core: self.core.clone(),
         }
     }
 
     pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
         self.state = s.state;
-        self.values.clone_from(&s.values);
-        self.model = s.model.clone();
-        self.time = s.time;
-        self.start_time = s.start_time;
-        self.stop_time = s.stop_time;
-        self.stale = s.stale;
-        self.terminated = s.terminated;
+        self.core.clone_from(&s.core);
     }
 
+    /// Format 3: the state code, then the core's payload ([`Core::write`]).
     pub(crate) fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
         let mut payload = Vec::with_capacity(1024);
-        {
-            let mut w = Writer(&mut payload);
-            w.u32(s.state as u32);
-            w.f64(s.time);
-            w.f64(s.start_time);
-            w.bool(s.stop_time.is_some());
-            w.f64(s.stop_time.unwrap_or(0.0));
-            w.u64(s.stale);
-            w.bool(s.terminated);
-            w.u64(s.values.reals.len() as u64);
-            w.f64s(&s.values.reals);
-            w.u64(s.values.integers.len() as u64);
-            for x in &s.values.integers {
-                w.i32(*x);
-            }
-            w.u64(s.values.booleans.len() as u64);
-            for x in &s.values.booleans {
-                w.bool(*x);
-            }
-            let mut model = Vec::new();
-            s.model.save_state(&mut model);
-            w.bytes(&model);
-        }
-        let guid = self.description.guid.as_bytes();
-        let total = MAGIC.len() + 4 + 8 + 8 + guid.len() + payload.len() + 8;
-        let mut out = Vec::with_capacity(total);
-        out.extend_from_slice(MAGIC);
-        let mut w = Writer(&mut out);
-        w.u32(FORMAT_VERSION);
-        w.u64(total as u64);
-        w.bytes(guid);
-        out.extend_from_slice(&payload);
-        let sum = checksum(&out);
-        out.extend_from_slice(&sum.to_le_bytes());
-        debug_assert_eq!(out.len(), total);
-        out
+        let mut w = Writer(&mut payload);
+        w.u32(s.state as u32);
+        s.core.write(&mut w);
+        FMI2_ENVELOPE.seal(&self.description.guid, &payload)
     }
 
     pub(crate) fn deserialize(&self, data: &[u8]) -> Result<Snapshot<M>, String> {
-        if data.len() < MAGIC.len() || &data[..MAGIC.len()] != MAGIC {
-            return Err("not an FMU state of this exporter (bad magic bytes)".into());
-        }
-        let mut r = Reader::new(&data[MAGIC.len()..]);
-        let version = r.u32()?;
-        if version != FORMAT_VERSION {
-            return Err(format!(
-                "state format version {version}, this FMU reads version {FORMAT_VERSION}"
-            ));
-        }
-        let total = r.u64()?;
-        if total != data.len() as u64 {
-            return Err(format!(
-                "state header says {total} bytes, {} were given",
-                data.len()
-            ));
-        }
-        // The size is right: the last 8 bytes are the checksum, verified once the
-        // contents have been parsed and checked (so that a damaged value is named).
-        let header = MAGIC.len() + 4 + 8;
-        if data.len() < header + 8 {
-            return Err(format!("truncated: {} bytes hold no checksum", data.len()));
-        }
-        let (body, sum) = data.split_at(data.len() - 8);
-        let mut r = Reader::new(&body[header..]);
-        let guid = r.bytes()?;
-        if guid != self.description.guid.as_bytes() {
-            return Err(format!(
-                "state belongs to the FMU with GUID {}, not {}",
-                String::from_utf8_lossy(guid),
-                self.description.guid
-            ));
-        }
+        let mut opened = FMI2_ENVELOPE.open(data, &self.description.guid)?;
+        let r = &mut opened.payload;
         let state = r.u32()?;
         let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {state}"))?;
         // fmi2GetFMUstate is not allowed in the fatal state and no step is ever
@@ -833,117 +603,19 @@ impl<M: Model> Instance<M> {
                 state.name()
             ));
         }
-        let time = r.f64()?;
-        let start_time = r.f64()?;
-        let has_stop = r.bool()?;
-        let stop = r.f64()?;
-        let stale = r.u64()?;
-        if stale & !self.description.all_groups != 0 {
-            return Err(format!(
-                "stale output groups {stale:#x}: this FMU has groups {:#x}",
-                self.description.all_groups
-            ));
-        }
-        let terminated = r.bool()?;
-        let start = &self.description.start_values;
-        let mut values = start.clone();
-        let n = r.u64()?;
-        if n != start.reals.len() as u64 {
-            return Err(format!(
-                "state has {n} Reals, this FMU {}",
-                start.reals.len()
-            ));
-        }
-        r.f64_into(&mut values.reals)?;
-        let n = r.u64()?;
-        if n != start.integers.len() as u64 {
-            return Err(format!(
-                "state has {n} Integers, this FMU {}",
-                start.integers.len()
-            ));
-        }
-        for x in values.integers.iter_mut() {
-            *x = r.i32()?;
-        }
-        let n = r.u64()?;
-        if n != start.booleans.len() as u64 {
-            return Err(format!(
-                "state has {n} Booleans, this FMU {}",
-                start.booleans.len()
-            ));
-        }
-        for x in values.booleans.iter_mut() {
-            *x = r.bool()?;
-        }
-        let model_bytes = r.bytes()?;
-        r.finish()?;
-        // Inputs and parameters are checked as fmi2SetReal/fmi2SetInteger check them,
-        // so that corrupted bytes are refused here and never reach the model.
-        for v in &self.description.definition.variables {
-            let vr = v.value_reference as usize;
-            if v.is_computed() {
-                // Computed values are restored as they were and, when the state says
-                // their group is current, read back without computing: a state made by
-                // fmi2GetFMUstate never holds a non-finite one.
-                if matches!(v.ty, VarType::Real { .. }) && !values.reals[vr].is_finite() {
-                    return Err(format!(
-                        "{} = {} is not a valid value",
-                        v.name, values.reals[vr]
-                    ));
-                }
-                continue;
-            }
-            match v.ty {
-                VarType::Real { min, max, .. } => {
-                    let x = values.reals[vr];
-                    if !x.is_finite() || min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
-                        return Err(format!("{} = {x} is not a valid value", v.name));
-                    }
-                }
-                VarType::Enumeration(t) => {
-                    let x = values.integers[vr];
-                    if !self
-                        .description
-                        .enumeration(t)
-                        .is_some_and(|e| e.contains(x))
-                    {
-                        return Err(format!("{} = {x} is not an item of {t}", v.name));
-                    }
-                }
-                VarType::Integer | VarType::Boolean => {}
-            }
-        }
-        // The model's configuration follows from the parameters, which are among the
-        // values: rebuild it, then load the dynamic state over it.
-        let mut model = M::new();
-        if !matches!(state, FmuState::Instantiated | FmuState::InitializationMode) {
-            model
-                .initialize(start_time, &values, &Logger::silent())
-                .map_err(|e| format!("its parameters are refused: {}", e.message))?;
-        }
-        let mut mr = Reader::new(model_bytes);
-        model.load_state(&mut mr)?;
-        mr.finish()?;
-        if !(time.is_finite() && start_time.is_finite() && (!has_stop || stop.is_finite())) {
-            return Err("state holds a non-finite time".into());
-        }
-        let expected = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
-        if checksum(body) != expected {
-            return Err(
-                "checksum mismatch: the bytes were altered after they were serialized".into(),
-            );
-        }
+        let initialized = !matches!(state, FmuState::Instantiated | FmuState::InitializationMode);
+        let core = Core::read(
+            r,
+            self.description,
+            initialized,
+            ["Reals", "Integers", "Booleans"],
+        )?;
+        opened.verify()?;
         Ok(Snapshot {
             magic: SNAPSHOT_MAGIC,
             guid: &self.description.guid,
             state,
-            values,
-            model,
-            time,
-            start_time,
-            stop_time: has_stop.then_some(stop),
-            stale,
-            terminated,
+            core,
         })
     }
 }

@@ -8,6 +8,7 @@
 
 pub mod cache;
 pub mod continuous;
+pub mod core;
 pub mod description;
 pub mod ffi;
 pub mod instance;

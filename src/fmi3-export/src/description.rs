@@ -77,6 +77,14 @@ pub struct Access3 {
     pub settable_after_init: bool,
     /// An input (the only variables set in Continuous-Time Mode).
     pub input: bool,
+    /// A tunable parameter: a set in Step Mode or Event Mode goes through
+    /// [`fmi2_export::Model::tune`].
+    pub tunable: bool,
+    /// The output groups a read needs current, and those a set makes stale: the
+    /// union over the elements of the FMI 2.0 layer's
+    /// [`fmi2_export::description::Access`].
+    pub needs: u64,
+    pub invalidates: u64,
     pub first: u32,
     pub len: u32,
     pub min: f64,
@@ -91,6 +99,9 @@ impl Access3 {
         settable_before_init: false,
         settable_after_init: false,
         input: false,
+        tunable: false,
+        needs: 0,
+        invalidates: 0,
         first: 0,
         len: 0,
         min: f64::NEG_INFINITY,
@@ -110,6 +121,8 @@ pub struct ModelExchange {
     pub derivative_elements: Vec<u32>,
     /// (state, derivative) FMI 3.0 value references, in the order of the state vector.
     pub pairs: Vec<(u32, u32)>,
+    /// The output groups the derivatives are computed in.
+    pub derivative_needs: u64,
 }
 
 /// A checked FMI 2.0 description with its FMI 3.0 variables, XML and token.
@@ -206,11 +219,18 @@ fn fmi3_type(v: &Variable) -> Fmi3Type {
     }
 }
 
+impl fmi2_export::cache::CountsUsers for Fmi3Description {
+    /// The instances and FMU states are counted in the FMI 2.0 description inside.
+    fn users(&self) -> usize {
+        self.base.users()
+    }
+}
+
 impl Fmi3Description {
     /// Checks the definition as FMI 2.0 does, then groups the elements of every vector
     /// `name[1..n]` into one array. A group whose elements differ in anything but their
-    /// start value and description (type, unit, range, causality, variability,
-    /// initial, dependencies), or whose indices are not 1..n, is refused.
+    /// start value, description and dependencies (type, unit, range, causality,
+    /// variability, initial), or whose indices are not 1..n, is refused.
     pub fn new(definition: ModelDefinition) -> Result<Self, String> {
         Self::build(definition, None)
     }
@@ -288,11 +308,10 @@ impl Fmi3Description {
                     && v.causality == first.causality
                     && v.variability == first.variability
                     && v.initial == first.initial
-                    && v.start.is_some() == first.start.is_some()
-                    && deps_of(v) == deps_of(first);
+                    && v.start.is_some() == first.start.is_some();
                 if !same {
                     return Err(format!(
-                        "{} differs from {} in more than its start value and description; they cannot form the FMI 3.0 array {key}",
+                        "{} differs from {} in more than its start value, description and dependencies; they cannot form the FMI 3.0 array {key}",
                         v.name, first.name
                     ));
                 }
@@ -323,7 +342,18 @@ impl Fmi3Description {
                     .collect(),
                 sources: members.iter().map(|&(_, i)| i).collect(),
                 dimension: (!scalar).then_some(members.len()),
-                dependencies: deps_of(first),
+                // Declared per array (providesPerElementDependencies="false"): the
+                // union of the elements' (tau_actual[2] depends on tau[2] only, the
+                // array tau_actual on the array tau); undeclared if one element is.
+                dependencies: members.iter().try_fold(Vec::new(), |mut all, &(_, i)| {
+                    let deps = deps_of(&def.variables[i])?;
+                    for vr in deps {
+                        if !all.contains(&vr) {
+                            all.push(vr);
+                        }
+                    }
+                    Some(all)
+                }),
                 computed: first.is_computed(),
                 settable_before_init: first.settable_before_init(),
                 settable_after_init: first.settable_after_init(),
@@ -346,6 +376,15 @@ impl Fmi3Description {
         let mut flat_elements = Vec::new();
         for (i, v) in variables.iter().enumerate() {
             by_value_reference[v.value_reference as usize] = Some(i as u32);
+            let (mut needs, mut invalidates, mut tunable) = (0, 0, false);
+            for &e in &v.elements {
+                let a = base
+                    .access(v.store(), e)
+                    .expect("an element of the definition");
+                needs |= a.needs;
+                invalidates |= a.invalidates;
+                tunable |= a.tunable;
+            }
             access[v.value_reference as usize] = Access3 {
                 ty: Some(v.ty),
                 time: false,
@@ -353,6 +392,9 @@ impl Fmi3Description {
                 settable_before_init: v.settable_before_init,
                 settable_after_init: v.settable_after_init,
                 input: base.definition.variables[v.sources[0]].causality == Causality::Input,
+                tunable,
+                needs,
+                invalidates,
                 first: flat_elements.len() as u32,
                 len: v.len() as u32,
                 min: v.min,
@@ -474,6 +516,7 @@ fn model_exchange(
         state_elements: Vec::new(),
         derivative_elements: Vec::new(),
         pairs: Vec::new(),
+        derivative_needs: 0,
     };
     let mut k = 0;
     while k < states.len() {
@@ -501,6 +544,10 @@ fn model_exchange(
             }
             me.state_elements.push(variables[sn].elements[j]);
             me.derivative_elements.push(variables[dn].elements[j]);
+            me.derivative_needs |= base
+                .access(Store::Real, variables[dn].elements[j])
+                .expect("a Real of the definition")
+                .needs;
         }
         if variables[dn].derivative_of.is_some() {
             return Err(format!(

@@ -211,6 +211,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             ));
         }
         let inst: Instance<M> = Instance::new(description, logger);
+        description.base.add_user();
         Box::into_raw(Box::new(inst)) as Fmi3Instance
     }));
     result.unwrap_or(std::ptr::null_mut())
@@ -249,7 +250,9 @@ pub unsafe fn free_instance<M: Model>(c: Fmi3Instance) {
         if let Some(inst) = instance::<M>(c) {
             inst.logger.log(Category::Calls, "fmi3FreeInstance");
             inst.magic = 0;
+            let description = inst.description;
             drop(Box::from_raw(c as *mut Instance<M>));
+            description.base.remove_user();
         }
     }));
 }
@@ -594,7 +597,10 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi3Instance, state: *mut *mut c_void) 
         match snapshot_ref::<M>(*state, &inst.description.instantiation_token) {
             // A state given back to us is overwritten in place.
             Some(existing) => *existing = snap,
-            None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+            None => {
+                inst.description.base.add_user();
+                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+            }
         }
         Status::Ok
     })
@@ -641,6 +647,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi3Instance, state: *mut *mut c_void)
                 snap.magic = 0;
                 drop(Box::from_raw(*state as *mut Snapshot<M>));
                 *state = std::ptr::null_mut();
+                inst.description.base.remove_user();
                 Status::Ok
             }
             None => inst.fail(
@@ -724,7 +731,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             Ok(snap) => {
                 match snapshot_ref::<M>(*state, &inst.description.instantiation_token) {
                     Some(existing) => *existing = snap,
-                    None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+                    None => {
+                        inst.description.base.add_user();
+                        *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+                    }
                 }
                 Status::Ok
             }
@@ -1249,15 +1259,11 @@ macro_rules! export_fmi3 {
 #[macro_export]
 macro_rules! __fmi3_cs_only {
     () => {
-        /// The validated description, built once per process; immutable afterwards.
-        fn description() -> &'static $crate::Fmi3Description {
-            static DESCRIPTION: std::sync::OnceLock<$crate::Fmi3Description> =
-                std::sync::OnceLock::new();
-            DESCRIPTION.get_or_init(|| {
-                $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
-                    .expect("the model definition is checked by the model's tests")
-            })
+        fn build_description() -> $crate::Fmi3Description {
+            $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
+                .expect("the model definition is checked by the model's tests")
         }
+        $crate::__fmi3_description_cache!();
 
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
@@ -1414,18 +1420,15 @@ macro_rules! __fmi3_model_exchange {
     () => {
         use $crate::me;
 
-        /// The validated description, with Model Exchange, built once per process.
-        fn description() -> &'static $crate::Fmi3Description {
-            static DESCRIPTION: std::sync::OnceLock<$crate::Fmi3Description> =
-                std::sync::OnceLock::new();
-            DESCRIPTION.get_or_init(|| {
-                $crate::Fmi3Description::with_model_exchange(
-                    <M as $crate::fmi2_export::Model>::definition(),
-                    <M as $crate::fmi2_export::ContinuousModel>::continuous_states(),
-                )
-                .expect("the model definition is checked by the model's tests")
-            })
+        /// The description with Model Exchange.
+        fn build_description() -> $crate::Fmi3Description {
+            $crate::Fmi3Description::with_model_exchange(
+                <M as $crate::fmi2_export::Model>::definition(),
+                <M as $crate::fmi2_export::ContinuousModel>::continuous_states(),
+            )
+            .expect("the model definition is checked by the model's tests")
         }
+        $crate::__fmi3_description_cache!();
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
             name: Fmi3String,
@@ -1581,3 +1584,30 @@ macro_rules! __fmi3_no_variables {
 
 // The status values are FMI 3.0's; c_int is the C enum's representation.
 const _: () = assert!(std::mem::size_of::<Fmi3Status>() == std::mem::size_of::<c_int>());
+
+/// The description of an FMI 3.0 binary: built on first use, immutable afterwards and
+/// freed when the binary is unloaded, when no instance or FMU state refers to it (the
+/// FMI 2.0 layer's [`fmi2_export::cache`], the same destructor in `.fini_array`).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_description_cache {
+    () => {
+        static DESCRIPTION: $crate::fmi2_export::cache::DescriptionCache<$crate::Fmi3Description> =
+            $crate::fmi2_export::cache::DescriptionCache::new();
+
+        fn description() -> &'static $crate::Fmi3Description {
+            DESCRIPTION.get(build_description)
+        }
+
+        /// The binary's destructor (dlclose, process exit).
+        extern "C" fn release_description() {
+            // SAFETY: runs while the binary is unloaded, when no FMI call runs.
+            let _ = std::panic::catch_unwind(|| unsafe { DESCRIPTION.release() });
+        }
+
+        #[cfg(target_os = "linux")]
+        #[used]
+        #[link_section = ".fini_array"]
+        static RELEASE_DESCRIPTION: extern "C" fn() = release_description;
+    };
+}

@@ -3,9 +3,10 @@
 //! drives (same calls, same arithmetic).
 
 use crate::description::{Fmi3Description, Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
+use fmi2_export::core::{Compute, Core, StepFailure, StepRefusal};
 use fmi2_export::logger::{Category, Logger};
-use fmi2_export::state::{checksum, Reader, Writer};
-use fmi2_export::{Failure, Model, ModelError, Values, VarType};
+use fmi2_export::state::{Envelope, Writer};
+use fmi2_export::{Failure, Model, ModelError, Values};
 
 /// The states of the FMI 3.0 state machines (Co-Simulation, 4.3; Model Exchange, 3.2)
 /// this FMU reaches, as bits so that each function's allowed states are one mask.
@@ -129,9 +130,17 @@ pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4933_494e_5354; // "FMI3INST"
 pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4933_5354_4154; // "FMI3STAT"
 
 /// The serialized state: magic, format version, total size, instantiation token,
-/// payload, FNV-1a checksum; the layout of the FMI 2.0 layer's states.
+/// payload, FNV-1a checksum; the FMI 2.0 layer's envelope
+/// ([`fmi2_export::state::Envelope`]). Version 2: the payload is the state code, the
+/// interface, then the shared core's (stale output groups as in FMI 2.0 format 3).
 pub const STATE_MAGIC: &[u8; 8] = b"FMI3STAT";
-pub const STATE_FORMAT_VERSION: u32 = 1;
+pub const STATE_FORMAT_VERSION: u32 = 2;
+const ENVELOPE: Envelope = Envelope {
+    magic: STATE_MAGIC,
+    version: STATE_FORMAT_VERSION,
+    identity_name: "instantiation token",
+    kind: "FMI 3.0 FMU state",
+};
 
 /// Everything that makes up the state of an instance, for FMU state get/set.
 /// `repr(C)` with `magic` and `token` first, the same offsets for every model, so
@@ -142,13 +151,7 @@ pub(crate) struct Snapshot<M> {
     pub magic: u64,
     pub token: &'static str,
     state: FmuState,
-    values: Values,
-    model: M,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    outputs_current: bool,
-    discarded: bool,
+    core: Core<M>,
     model_exchange: bool,
 }
 
@@ -167,16 +170,10 @@ pub struct Instance<M: Model> {
     pub(crate) description: &'static Fmi3Description,
     pub(crate) logger: Logger,
     pub(crate) state: FmuState,
-    pub(crate) values: Values,
-    pub(crate) model: M,
-    pub(crate) time: f64,
-    pub(crate) start_time: f64,
-    stop_time: Option<f64>,
-    /// Whether the computed values belong to the current inputs and time.
-    pub(crate) outputs_current: bool,
-    /// Set when a step (or a computation) was discarded: the model cannot go on from
-    /// this point, fmi3DoStep answered terminateSimulation = true.
-    discarded: bool,
+    /// Values, model, time and stale output groups, shared with the FMI 2.0 layer
+    /// (`fmi2_export::core`). `core.halted` is set when a step was discarded: the
+    /// model cannot go on from this point, fmi3DoStep answered terminateSimulation.
+    pub(crate) core: Core<M>,
     /// Instantiated for Model Exchange (else Co-Simulation).
     pub(crate) model_exchange: bool,
 }
@@ -189,13 +186,7 @@ impl<M: Model> Instance<M> {
             description,
             logger,
             state: FmuState::Instantiated,
-            values: description.base.start_values.clone(),
-            model: M::new(),
-            time: 0.0,
-            start_time: 0.0,
-            stop_time: None,
-            outputs_current: false,
-            discarded: false,
+            core: Core::new(&description.base),
             model_exchange: false,
         }
     }
@@ -211,7 +202,7 @@ impl<M: Model> Instance<M> {
         self.state
     }
     pub fn time(&self) -> f64 {
-        self.time
+        self.core.time
     }
     pub fn logger(&self) -> &Logger {
         &self.logger
@@ -272,51 +263,20 @@ impl<M: Model> Instance<M> {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Status {
-        const F: &str = "fmi3EnterInitializationMode";
-        if let Some(tol) = tolerance {
-            if !(tol.is_finite() && tol > 0.0) {
-                return self.fail(
-                    F,
-                    &format!("tolerance {tol} is not a positive finite number"),
-                );
-            }
+        if let Err(message) = self.core.setup(tolerance, start_time, stop_time) {
+            return self.fail("fmi3EnterInitializationMode", &message);
         }
-        if !start_time.is_finite() {
-            return self.fail(F, &format!("startTime {start_time} is not finite"));
-        }
-        if let Some(stop) = stop_time {
-            if !(stop.is_finite() && stop >= start_time) {
-                return self.fail(
-                    F,
-                    &format!(
-                        "stopTime {stop} is not a finite time at or after startTime {start_time}"
-                    ),
-                );
-            }
-        }
-        self.start_time = start_time;
-        self.time = start_time;
-        self.stop_time = stop_time;
         self.state = FmuState::InitializationMode;
-        self.outputs_current = false;
         Status::Ok
     }
 
+    /// The outputs are computed when read (or before the first step when it uses
+    /// them), as in the FMI 2.0 layer.
     pub fn exit_initialization_mode(&mut self) -> Status {
         const F: &str = "fmi3ExitInitializationMode";
-        if let Err(e) = self
-            .model
-            .initialize(self.start_time, &self.values, &self.logger)
-        {
+        if let Err(e) = self.core.initialize(&self.logger) {
             return self.fail(F, &e.message);
         }
-        if let Err(e) = self
-            .model
-            .calculate_outputs(self.time, &mut self.values, &self.logger)
-        {
-            return self.fail(F, &e.message);
-        }
-        self.outputs_current = true;
         self.state = if self.model_exchange {
             FmuState::EventMode
         } else {
@@ -325,56 +285,46 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
+    /// The model and its time stay as they were: a read after fmi3Terminate computes
+    /// what a read just before it would have (the final values), also for outputs
+    /// never read during the run.
     pub fn terminate(&mut self) -> Status {
         self.state = FmuState::Terminated;
         Status::Ok
     }
 
     pub fn reset(&mut self) -> Status {
-        self.values = self.description.base.start_values.clone();
-        self.model = M::new();
+        self.core.reset(&self.description.base);
         self.state = FmuState::Instantiated;
-        self.time = 0.0;
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.outputs_current = false;
-        self.discarded = false;
         Status::Ok
     }
 
-    /// Brings the computed variables up to date with the inputs where the state
-    /// allows computing; elsewhere the last values stand.
-    fn refresh(&mut self, function: &str) -> Result<(), Status> {
-        if self.outputs_current {
-            return Ok(());
-        }
-        let result = match self.state {
-            FmuState::InitializationMode => self
-                .model
-                .initialize(self.start_time, &self.values, &self.logger)
-                .and_then(|()| {
-                    self.model
-                        .calculate_outputs(self.time, &mut self.values, &self.logger)
-                }),
-            FmuState::StepMode | FmuState::EventMode | FmuState::ContinuousTimeMode
-                if !self.discarded =>
+    /// What a read may compute in the current state.
+    fn compute(&self) -> Compute {
+        match self.state {
+            FmuState::InitializationMode => Compute::Initialize,
+            FmuState::StepMode
+            | FmuState::EventMode
+            | FmuState::ContinuousTimeMode
+            | FmuState::Terminated
+                if !self.core.halted =>
             {
-                self.model
-                    .calculate_outputs(self.time, &mut self.values, &self.logger)
+                Compute::Current
             }
-            _ => return Ok(()),
-        };
-        match result {
-            Ok(()) => {
-                self.outputs_current = true;
-                Ok(())
-            }
-            Err(e) => {
-                if e.failure == Failure::Discard && self.state == FmuState::StepMode {
-                    self.discarded = true;
-                }
-                Err(self.model_failure(function, e))
-            }
+            _ => Compute::Nothing,
+        }
+    }
+
+    /// Brings the output groups in `needs` up to date where the state allows
+    /// computing ([`Core::refresh`]); a group that cannot be computed answers with the
+    /// model's refusal, the state of the instance unchanged (other groups can still be
+    /// read, a step that needs the group fails on its own).
+    #[inline]
+    pub(crate) fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
+        let compute = self.compute();
+        match self.core.refresh(needs, compute, &self.logger) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(self.model_failure(function, e)),
         }
     }
 
@@ -426,6 +376,7 @@ impl<M: Model> Instance<M> {
         n_values: usize,
     ) -> Result<(), Status> {
         let mut computed = false;
+        let mut needs = 0;
         let mut total = 0usize;
         for &vr in vrs {
             if family == Family::Float64 && vr == TIME_VALUE_REFERENCE {
@@ -434,6 +385,7 @@ impl<M: Model> Instance<M> {
             }
             let v = self.variable(function, vr, family)?;
             computed |= v.computed;
+            needs |= self.description.access(vr).needs;
             total += v.len();
         }
         if total != n_values {
@@ -443,7 +395,7 @@ impl<M: Model> Instance<M> {
             if self.state == FmuState::Instantiated {
                 return Err(self.not_computed_yet(function, vrs));
             }
-            self.refresh(function)?;
+            self.refresh(function, needs)?;
         }
         Ok(())
     }
@@ -491,6 +443,7 @@ impl<M: Model> Instance<M> {
         let d = self.description;
         let mut total = 0usize;
         let mut computed = false;
+        let mut needs = 0;
         for &vr in vrs {
             let a = d.access(vr);
             if a.ty != Some(ty) {
@@ -503,6 +456,7 @@ impl<M: Model> Instance<M> {
             }
             total += a.len as usize;
             computed |= a.computed;
+            needs |= a.needs;
         }
         if total != n_values {
             return Err(self.wrong_count(function, vrs.len(), total, n_values));
@@ -511,7 +465,7 @@ impl<M: Model> Instance<M> {
             if self.state == FmuState::Instantiated {
                 return Err(self.not_computed_yet(function, vrs));
             }
-            self.refresh(function)?;
+            self.refresh(function, needs)?;
         }
         Ok(())
     }
@@ -525,13 +479,13 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             let a = d.access(vr);
             if a.time {
-                out[k] = self.time;
+                out[k] = self.core.time;
                 k += 1;
                 continue;
             }
             let elements = d.elements_of(a);
             for (o, &e) in out[k..k + elements.len()].iter_mut().zip(elements) {
-                *o = self.values.reals[e as usize];
+                *o = self.core.values.reals[e as usize];
             }
             k += elements.len();
         }
@@ -553,7 +507,7 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             let v = self.description.variable(vr).expect("checked");
             for &e in &v.elements {
-                out[k] = T::from(self.values.integers[e as usize]);
+                out[k] = T::from(self.core.values.integers[e as usize]);
                 k += 1;
             }
         }
@@ -569,7 +523,7 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             let elements = d.elements_of(d.access(vr));
             for (o, &e) in out[k..k + elements.len()].iter_mut().zip(elements) {
-                *o = self.values.booleans[e as usize] as u8;
+                *o = self.core.values.booleans[e as usize] as u8;
             }
             k += elements.len();
         }
@@ -695,18 +649,54 @@ impl<M: Model> Instance<M> {
         if k != values.len() {
             return self.wrong_set_count(F, Family::Float64, vrs, values.len());
         }
-        let mut k = 0;
+        let writes = vrs
+            .iter()
+            .flat_map(|&vr| d.elements_of(d.access(vr)))
+            .zip(values)
+            .map(|(&e, &x)| (e as usize, x));
+        self.commit(F, vrs, writes, |v| &mut v.reals)
+    }
+
+    /// Stores checked values and marks the output groups that depend on them stale
+    /// ([`Core::commit`]). Tunable parameters set in Step Mode or Event Mode are handed
+    /// to [`Model::tune`] first; when it refuses them, the old values are put back,
+    /// nothing changed and the call answers fmi3Error with the model's message, the
+    /// instance staying in its mode (the previous values remain in force).
+    #[inline]
+    fn commit<T: Copy>(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        writes: impl Iterator<Item = (usize, T)> + Clone,
+        slot: impl Fn(&mut Values) -> &mut Vec<T>,
+    ) -> Status {
+        let d = self.description;
+        let (mut invalidates, mut tunes) = (0, false);
         for &vr in vrs {
-            let elements = d.elements_of(d.access(vr));
-            for (&e, &x) in elements.iter().zip(&values[k..k + elements.len()]) {
-                self.values.reals[e as usize] = x;
-            }
-            k += elements.len();
+            let a = d.access(vr);
+            invalidates |= a.invalidates;
+            tunes |= a.tunable;
         }
-        if !vrs.is_empty() {
-            self.outputs_current = false;
+        let tunes = tunes && matches!(self.state, FmuState::StepMode | FmuState::EventMode);
+        match self
+            .core
+            .commit(tunes, invalidates, writes, slot, &self.logger)
+        {
+            Ok(()) => Status::Ok,
+            Err(e) => self.refuse_tuning(function, &e.message),
         }
-        Status::Ok
+    }
+
+    /// The refusal of an invalid tuning: an error with a message, but the instance
+    /// stays usable with the values it had (the call changed nothing).
+    #[cold]
+    #[inline(never)]
+    fn refuse_tuning(&mut self, function: &str, message: &str) -> Status {
+        self.logger.log(
+            Category::StatusError,
+            &format!("{function}: {message}; the previous values stay in force"),
+        );
+        Status::Error
     }
 
     #[cold]
@@ -755,19 +745,13 @@ impl<M: Model> Instance<M> {
         if let Err(s) = checked {
             return s;
         }
-        let mut k = 0;
-        for &vr in vrs {
-            let v = self.description.variable(vr).expect("checked");
-            for &e in &v.elements {
-                let x: i64 = values[k].into();
-                self.values.integers[e as usize] = x as i32;
-                k += 1;
-            }
-        }
-        if !vrs.is_empty() {
-            self.outputs_current = false;
-        }
-        Status::Ok
+        let d = self.description;
+        let writes = vrs
+            .iter()
+            .flat_map(|&vr| d.elements_of(d.access(vr)))
+            .zip(values)
+            .map(|(&e, &x)| (e as usize, x.into() as i32));
+        self.commit(function, vrs, writes, |v| &mut v.integers)
     }
 
     #[cold]
@@ -801,18 +785,13 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.prepare_set(F, Family::Boolean, vrs, values, |_, _, _, _| Ok(())) {
             return s;
         }
-        let mut k = 0;
-        for &vr in vrs {
-            let v = self.description.variable(vr).expect("checked");
-            for &e in &v.elements {
-                self.values.booleans[e as usize] = values[k] != 0;
-                k += 1;
-            }
-        }
-        if !vrs.is_empty() {
-            self.outputs_current = false;
-        }
-        Status::Ok
+        let d = self.description;
+        let writes = vrs
+            .iter()
+            .flat_map(|&vr| d.elements_of(d.access(vr)))
+            .zip(values)
+            .map(|(&e, &x)| (e as usize, x != 0));
+        self.commit(F, vrs, writes, |v| &mut v.booleans)
     }
 
     /// A call of a type family no variable has: only the empty call succeeds.
@@ -829,70 +808,28 @@ impl<M: Model> Instance<M> {
     /// fmi3DoStep: returns the status and (terminateSimulation, lastSuccessfulTime).
     pub fn do_step(&mut self, point: f64, step: f64) -> (Status, bool, f64) {
         const F: &str = "fmi3DoStep";
-        if self.discarded {
+        if self.core.halted {
             let s = self.fail(
                 F,
                 &format!(
                     "the step from t = {} s was discarded (terminateSimulation); restore an FMU state, reset or terminate",
-                    self.time
+                    self.core.time
                 ),
             );
-            return (s, true, self.time);
+            return (s, true, self.core.time);
         }
-        if !point.is_finite() {
-            let s = self.fail(
-                F,
-                &format!("currentCommunicationPoint {point} is not finite"),
-            );
-            return (s, false, self.time);
-        }
-        if !(step.is_finite() && step > 0.0) {
-            let s = self.fail(
-                F,
-                &format!("communicationStepSize {step} is not a positive finite number"),
-            );
-            return (s, false, self.time);
-        }
-        // The FMI 2.0 layer's tolerance: masters that accumulate t += h drift by ulps.
-        let tolerance = 1e-9 * self.time.abs().max(step).max(1.0);
-        if (point - self.time).abs() > tolerance {
-            let s = self.fail(
-                F,
-                &format!(
-                    "currentCommunicationPoint {point} does not match the FMU's time {}",
-                    self.time
-                ),
-            );
-            return (s, false, self.time);
-        }
-        if let Some(stop) = self.stop_time {
-            if point + step > stop + tolerance {
-                let s = self.fail(
-                    F,
-                    &format!("the step to {} goes past stopTime {stop}", point + step),
-                );
-                return (s, false, self.time);
-            }
-        }
-        if M::STEP_USES_OUTPUTS {
-            if let Err(s) = self.refresh(F) {
-                return (s, self.discarded, self.time);
-            }
-        }
-        match self.model.do_step(point, step, &self.values, &self.logger) {
-            Ok(()) => {
-                self.time = point + step;
-                self.outputs_current = false;
-                (Status::Ok, false, self.time)
-            }
-            Err(e) => {
-                let discard = e.failure == Failure::Discard;
-                if discard {
-                    self.discarded = true;
-                }
-                (self.model_failure(F, e), discard, self.time)
-            }
-        }
+        let status = match self.core.step(point, step, &self.logger) {
+            Ok(()) => Status::Ok,
+            Err(StepFailure::Refused(r)) => self.step_refused(&r, point, step),
+            Err(StepFailure::Model(e)) => self.model_failure(F, e),
+        };
+        (status, self.core.halted, self.core.time)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn step_refused(&mut self, r: &StepRefusal, point: f64, step: f64) -> Status {
+        self.fail("fmi3DoStep", &r.message(point, step))
     }
 
     pub(crate) fn snapshot(&self) -> Snapshot<M> {
@@ -900,13 +837,7 @@ impl<M: Model> Instance<M> {
             magic: SNAPSHOT_MAGIC,
             token: &self.description.instantiation_token,
             state: self.state,
-            values: self.values.clone(),
-            model: self.model.clone(),
-            time: self.time,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            outputs_current: self.outputs_current,
-            discarded: self.discarded,
+            core: self.core.clone(),
             model_exchange: self.model_exchange,
         }
     }
@@ -919,102 +850,30 @@ impl<M: Model> Instance<M> {
 
     pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
         self.state = s.state;
-        self.values.clone_from(&s.values);
-        self.model = s.model.clone();
-        self.time = s.time;
-        self.start_time = s.start_time;
-        self.stop_time = s.stop_time;
-        self.outputs_current = s.outputs_current;
-        self.discarded = s.discarded;
+        self.core.clone_from(&s.core);
     }
 
+    /// The state code, the interface, then the core's payload ([`Core::write`]).
     pub(crate) fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
         let mut payload = Vec::with_capacity(1024);
-        {
-            let mut w = Writer(&mut payload);
-            w.u32(s.state as u32);
-            w.f64(s.time);
-            w.f64(s.start_time);
-            w.bool(s.stop_time.is_some());
-            w.f64(s.stop_time.unwrap_or(0.0));
-            w.bool(s.outputs_current);
-            w.bool(s.discarded);
-            w.bool(s.model_exchange);
-            w.u64(s.values.reals.len() as u64);
-            w.f64s(&s.values.reals);
-            w.u64(s.values.integers.len() as u64);
-            for x in &s.values.integers {
-                w.i32(*x);
-            }
-            w.u64(s.values.booleans.len() as u64);
-            for x in &s.values.booleans {
-                w.bool(*x);
-            }
-            let mut model = Vec::new();
-            s.model.save_state(&mut model);
-            w.bytes(&model);
-        }
-        let token = self.description.instantiation_token.as_bytes();
-        let total = STATE_MAGIC.len() + 4 + 8 + 8 + token.len() + payload.len() + 8;
-        let mut out = Vec::with_capacity(total);
-        out.extend_from_slice(STATE_MAGIC);
-        let mut w = Writer(&mut out);
-        w.u32(STATE_FORMAT_VERSION);
-        w.u64(total as u64);
-        w.bytes(token);
-        out.extend_from_slice(&payload);
-        let sum = checksum(&out);
-        out.extend_from_slice(&sum.to_le_bytes());
-        debug_assert_eq!(out.len(), total);
-        out
+        let mut w = Writer(&mut payload);
+        w.u32(s.state as u32);
+        w.bool(s.model_exchange);
+        s.core.write(&mut w);
+        ENVELOPE.seal(&self.description.instantiation_token, &payload)
     }
 
     /// Parses and checks serialized bytes as the FMI 2.0 layer does: header, token,
     /// sizes, every input and parameter as a set would check it, the model's own
     /// state, then the checksum.
     pub(crate) fn deserialize(&self, data: &[u8]) -> Result<Snapshot<M>, String> {
-        if data.len() < STATE_MAGIC.len() || &data[..STATE_MAGIC.len()] != STATE_MAGIC {
-            return Err("not an FMI 3.0 FMU state of this exporter (bad magic bytes)".into());
-        }
-        let mut r = Reader::new(&data[STATE_MAGIC.len()..]);
-        let version = r.u32()?;
-        if version != STATE_FORMAT_VERSION {
-            return Err(format!(
-                "state format version {version}, this FMU reads version {STATE_FORMAT_VERSION}"
-            ));
-        }
-        let total = r.u64()?;
-        if total != data.len() as u64 {
-            return Err(format!(
-                "state header says {total} bytes, {} were given",
-                data.len()
-            ));
-        }
-        let header = STATE_MAGIC.len() + 4 + 8;
-        if data.len() < header + 8 {
-            return Err(format!("truncated: {} bytes hold no checksum", data.len()));
-        }
-        let (body, sum) = data.split_at(data.len() - 8);
-        let mut r = Reader::new(&body[header..]);
-        let token = r.bytes()?;
-        if token != self.description.instantiation_token.as_bytes() {
-            return Err(format!(
-                "state belongs to the FMU with instantiation token {}, not {}",
-                String::from_utf8_lossy(token),
-                self.description.instantiation_token
-            ));
-        }
+        let mut opened = ENVELOPE.open(data, &self.description.instantiation_token)?;
+        let r = &mut opened.payload;
         let state = r.u32()?;
         let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {state}"))?;
         if state == FmuState::Fatal {
             return Err("no FMU state is ever taken in state 'Fatal'".into());
         }
-        let time = r.f64()?;
-        let start_time = r.f64()?;
-        let has_stop = r.bool()?;
-        let stop = r.f64()?;
-        let outputs_current = r.bool()?;
-        let discarded = r.bool()?;
         let model_exchange = r.bool()?;
         if model_exchange != self.model_exchange {
             return Err(format!(
@@ -1035,95 +894,19 @@ impl<M: Model> Instance<M> {
                 interface_name(model_exchange)
             ));
         }
-        let start = &self.description.base.start_values;
-        let mut values = start.clone();
-        let n = r.u64()?;
-        if n != start.reals.len() as u64 {
-            return Err(format!(
-                "state has {n} Float64 values, this FMU {}",
-                start.reals.len()
-            ));
-        }
-        r.f64_into(&mut values.reals)?;
-        let n = r.u64()?;
-        if n != start.integers.len() as u64 {
-            return Err(format!(
-                "state has {n} integer values, this FMU {}",
-                start.integers.len()
-            ));
-        }
-        for x in values.integers.iter_mut() {
-            *x = r.i32()?;
-        }
-        let n = r.u64()?;
-        if n != start.booleans.len() as u64 {
-            return Err(format!(
-                "state has {n} Boolean values, this FMU {}",
-                start.booleans.len()
-            ));
-        }
-        for x in values.booleans.iter_mut() {
-            *x = r.bool()?;
-        }
-        let model_bytes = r.bytes()?;
-        r.finish()?;
-        let base = &self.description.base;
-        for v in &base.definition.variables {
-            let vr = v.value_reference as usize;
-            if v.is_computed() {
-                if matches!(v.ty, VarType::Real { .. }) && !values.reals[vr].is_finite() {
-                    return Err(format!(
-                        "{} = {} is not a valid value",
-                        v.name, values.reals[vr]
-                    ));
-                }
-                continue;
-            }
-            match v.ty {
-                VarType::Real { min, max, .. } => {
-                    let x = values.reals[vr];
-                    if !x.is_finite() || min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
-                        return Err(format!("{} = {x} is not a valid value", v.name));
-                    }
-                }
-                VarType::Enumeration(t) => {
-                    let x = values.integers[vr];
-                    if !base.enumeration(t).is_some_and(|e| e.contains(x)) {
-                        return Err(format!("{} = {x} is not an item of {t}", v.name));
-                    }
-                }
-                VarType::Integer | VarType::Boolean => {}
-            }
-        }
-        let mut model = M::new();
-        if !matches!(state, FmuState::Instantiated | FmuState::InitializationMode) {
-            model
-                .initialize(start_time, &values, &Logger::silent())
-                .map_err(|e| format!("its parameters are refused: {}", e.message))?;
-        }
-        let mut mr = Reader::new(model_bytes);
-        model.load_state(&mut mr)?;
-        mr.finish()?;
-        if !(time.is_finite() && start_time.is_finite() && (!has_stop || stop.is_finite())) {
-            return Err("state holds a non-finite time".into());
-        }
-        let expected = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
-        if checksum(body) != expected {
-            return Err(
-                "checksum mismatch: the bytes were altered after they were serialized".into(),
-            );
-        }
+        let initialized = !matches!(state, FmuState::Instantiated | FmuState::InitializationMode);
+        let core = Core::read(
+            r,
+            &self.description.base,
+            initialized,
+            ["Float64 values", "integer values", "Boolean values"],
+        )?;
+        opened.verify()?;
         Ok(Snapshot {
             magic: SNAPSHOT_MAGIC,
             token: &self.description.instantiation_token,
             state,
-            values,
-            model,
-            time,
-            start_time,
-            stop_time: has_stop.then_some(stop),
-            outputs_current,
-            discarded,
+            core,
             model_exchange,
         })
     }

@@ -7,7 +7,7 @@ use crate::description::Fmi3Description;
 use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, LogCallback};
 use crate::instance::{mask, FmuState, Instance, Status};
 use fmi2_export::logger::Logger;
-use fmi2_export::{ContinuousModel, Failure};
+use fmi2_export::ContinuousModel;
 use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -30,10 +30,11 @@ impl<M: ContinuousModel> Instance<M> {
     /// what Model Exchange cannot do.
     pub fn exit_initialization_mode_me(&mut self) -> Status {
         const F: &str = "fmi3ExitInitializationMode";
-        if let Err(e) = self
+        let core = &mut self.core;
+        if let Err(e) = core
             .model
-            .initialize(self.start_time, &self.values, &self.logger)
-            .and_then(|()| self.model.check_model_exchange(&self.values))
+            .initialize(core.start_time, &core.values, &self.logger)
+            .and_then(|()| core.model.check_model_exchange(&core.values))
         {
             return self.fail(F, &e.message);
         }
@@ -53,22 +54,22 @@ impl<M: ContinuousModel> Instance<M> {
     /// fmi3UpdateDiscreteStates: no discrete state of the model changes at an event
     /// (the faults are functions of time); the next time event is announced.
     pub fn next_time_event(&self) -> Option<f64> {
-        self.model.next_time_event(self.time)
+        self.core.model.next_time_event(self.core.time)
     }
 
     pub fn set_time(&mut self, time: f64) -> Status {
         const F: &str = "fmi3SetTime";
-        if !time.is_finite() || time < self.start_time {
+        if !time.is_finite() || time < self.core.start_time {
             return self.fail(
                 F,
                 &format!(
                     "time {time} is not a finite time at or after startTime {}",
-                    self.start_time
+                    self.core.start_time
                 ),
             );
         }
-        self.time = time;
-        self.outputs_current = false;
+        self.core.time = time;
+        self.core.stale = self.core.all_groups;
         Status::Ok
     }
 
@@ -81,9 +82,9 @@ impl<M: ContinuousModel> Instance<M> {
                 &format!("nContinuousStates = {}, the model has {n}", x.len()),
             );
         }
-        match self.model.set_continuous_states(x) {
+        match self.core.model.set_continuous_states(x) {
             Ok(()) => {
-                self.outputs_current = false;
+                self.core.stale = self.core.all_groups;
                 Status::Ok
             }
             Err(e) => self.fail(F, &e.message),
@@ -110,7 +111,7 @@ impl<M: ContinuousModel> Instance<M> {
         {
             return s;
         }
-        self.model.get_continuous_states(x);
+        self.core.model.get_continuous_states(x);
         Status::Ok
     }
 
@@ -120,11 +121,13 @@ impl<M: ContinuousModel> Instance<M> {
         if let Err(s) = self.check_count(F, "nContinuousStates", dx.len(), n) {
             return s;
         }
-        if let Err(s) = self.refresh_for(F) {
+        // The derivatives are computed as a get would compute them; a Discard (a
+        // non-finite acceleration) is reported, not hidden.
+        if let Err(s) = self.refresh(F, self.me().derivative_needs) {
             return s;
         }
         for (d, &vr) in dx.iter_mut().zip(&self.me().derivative_elements) {
-            *d = self.values.reals[vr as usize];
+            *d = self.core.values.reals[vr as usize];
         }
         Status::Ok
     }
@@ -148,33 +151,6 @@ impl<M: ContinuousModel> Instance<M> {
         match self.check_count("fmi3GetEventIndicators", "nEventIndicators", z.len(), 0) {
             Ok(()) => Status::Ok,
             Err(s) => s,
-        }
-    }
-
-    /// The outputs for the current time and states, as a get would compute them;
-    /// a Discard (a non-finite acceleration) is reported, not hidden.
-    fn refresh_for(&mut self, function: &str) -> Result<(), Status> {
-        if self.outputs_current {
-            return Ok(());
-        }
-        match self
-            .model
-            .calculate_outputs(self.time, &mut self.values, &self.logger)
-        {
-            Ok(()) => {
-                self.outputs_current = true;
-                Ok(())
-            }
-            Err(e) => Err(match e.failure {
-                Failure::Discard => {
-                    self.logger.log(
-                        fmi2_export::Category::StatusDiscard,
-                        &format!("{function}: {}", e.message),
-                    );
-                    Status::Discard
-                }
-                Failure::Error => self.fail(function, &e.message),
-            }),
         }
     }
 }
@@ -233,6 +209,7 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
             return refuse("this FMU does not declare Model Exchange".into());
         }
         let inst: Instance<M> = Instance::new_model_exchange(description, logger);
+        description.base.add_user();
         Box::into_raw(Box::new(inst)) as Fmi3Instance
     }));
     result.unwrap_or(std::ptr::null_mut())

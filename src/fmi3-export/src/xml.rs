@@ -232,26 +232,44 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
         .as_ref()
         .map(|me| me.pairs.iter().map(|(s, _)| *s).collect())
         .unwrap_or_default();
-    let dependencies = |deps: &Option<Vec<u32>>| match deps {
-        Some(inputs) => {
-            let mut list = inputs.clone();
-            list.extend(states.iter().filter(|s| !inputs.contains(s)));
-            list.sort_unstable();
-            let refs: Vec<String> = list.iter().map(u32::to_string).collect();
-            let kinds = vec!["dependent"; list.len()].join(" ");
-            format!(
-                r#" dependencies="{}" dependenciesKind="{kinds}""#,
-                refs.join(" ")
-            )
-        }
-        None => String::new(),
+    // One list of dependencies per variable (the model's declarations, mapped onto
+    // the arrays) gives both lists, as in FMI 2.0: at communication points and events
+    // an output depends on the inputs among them (and the states), at initialization
+    // on the knowns among them: inputs and the variables with initial exact.
+    let input = |vr: &u32| {
+        d.variable(*vr)
+            .is_some_and(|v| d.source(v).causality == Causality::Input)
     };
+    let known_at_init = |vr: &u32| {
+        d.variable(*vr)
+            .is_some_and(|v| d.source(v).is_known_at_initialization())
+    };
+    let dependencies =
+        |deps: &Option<Vec<u32>>, keep: &dyn Fn(&u32) -> bool, states: &[u32]| match deps {
+            Some(declared) => {
+                let mut list: Vec<u32> = declared.iter().copied().filter(|vr| keep(vr)).collect();
+                list.extend(
+                    states
+                        .iter()
+                        .filter(|s| !list.contains(s))
+                        .collect::<Vec<_>>(),
+                );
+                list.sort_unstable();
+                let refs: Vec<String> = list.iter().map(u32::to_string).collect();
+                let kinds = vec!["dependent"; list.len()].join(" ");
+                format!(
+                    r#" dependencies="{}" dependenciesKind="{kinds}""#,
+                    refs.join(" ")
+                )
+            }
+            None => String::new(),
+        };
     for v in d.outputs() {
         let _ = writeln!(
             w,
             r#"    <Output valueReference="{}"{}/>"#,
             v.value_reference,
-            dependencies(&v.dependencies)
+            dependencies(&v.dependencies, &input, &states)
         );
     }
     if let Some(me) = &d.model_exchange {
@@ -260,17 +278,16 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
             let _ = writeln!(
                 w,
                 r#"    <ContinuousStateDerivative valueReference="{derivative}"{}/>"#,
-                dependencies(&v.dependencies)
+                dependencies(&v.dependencies, &input, &states)
             );
         }
     }
-    // Initial unknowns: their dependencies are left undeclared, which means "depends
-    // on all knowns" and is always correct.
     for v in d.initial_unknowns() {
         let _ = writeln!(
             w,
-            r#"    <InitialUnknown valueReference="{}"/>"#,
-            v.value_reference
+            r#"    <InitialUnknown valueReference="{}"{}/>"#,
+            v.value_reference,
+            dependencies(&v.dependencies, &known_at_init, &[])
         );
     }
     let _ = writeln!(w, "  </ModelStructure>");
