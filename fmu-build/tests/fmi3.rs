@@ -463,3 +463,217 @@ fn committed_fmi3_descriptions_are_current() {
         fmu_build::fmi3::check_committed_description(&spec).unwrap_or_else(|e| panic!("{e}"));
     }
 }
+
+// The guarantees of the FMI 2.0 layer, through the FMI 3.0 C ABI (the same core):
+// final values after terminate, independent output groups, tunable parameters,
+// exact communication points and steps that do not advance the time.
+
+const H: f64 = 1e-3;
+
+fn vr3(fmu: &Fmu3, name: &str) -> u32 {
+    fmu.info.vr(name).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Every Float64 output of the plant, as bits.
+fn plant_outputs(inst: &mut Instance3<'_>) -> Vec<u64> {
+    let vrs: Vec<u32> = ["q", "qd", "qdd", "tau_actual"]
+        .iter()
+        .map(|n| vr3(plant(), n))
+        .collect();
+    let mut y = [0.0; 12];
+    inst.get_float64(&vrs, &mut y).expect("read the outputs");
+    y.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn the_plant_reports_its_final_values_after_fmi3_terminate() {
+    let tau = vr3(plant(), "tau");
+    let run = |read_before: bool| {
+        let mut inst = stepping(plant(), &[]);
+        inst.set_float64(&[tau], &[10.0, 5.0, -3.0]).unwrap();
+        for k in 0..100 {
+            inst.do_step(k as f64 * H, H).unwrap();
+        }
+        let before = read_before.then(|| plant_outputs(&mut inst));
+        inst.terminate().unwrap();
+        (before, plant_outputs(&mut inst))
+    };
+    let (_, unread) = run(false);
+    let (before, after) = run(true);
+    assert_eq!(
+        Some(after.clone()),
+        before,
+        "a read after terminate repeats the read before"
+    );
+    assert_eq!(
+        unread, after,
+        "the final values do not depend on earlier reads"
+    );
+    let q: Vec<f64> = unread[..3].iter().map(|b| f64::from_bits(*b)).collect();
+    // Pushed by 10 N.m for 0.1 s from rest, joint 1 has moved (not the start value 0).
+    assert!(q[0] > 1e-4, "q after the run: {q:?}");
+}
+
+#[test]
+fn q_is_readable_whatever_the_torque_in_fmi3() {
+    let (tau, q, qd, qdd) = (
+        vr3(plant(), "tau"),
+        vr3(plant(), "q"),
+        vr3(plant(), "qd"),
+        vr3(plant(), "qdd"),
+    );
+    let mut inst = stepping(plant(), &[("q0[2]", "0.3")]);
+    inst.set_float64(&[tau], &[10.0, 5.0, -3.0]).unwrap();
+    for k in 0..20 {
+        inst.do_step(k as f64 * H, H).unwrap();
+    }
+    let mut ok = [0.0; 6];
+    inst.get_float64(&[q, qd], &mut ok).unwrap();
+    inst.set_float64(&[tau], &[f64::MAX; 3]).unwrap();
+    let mut now = [0.0; 6];
+    inst.get_float64(&[q, qd], &mut now)
+        .expect("q and qd do not depend on tau");
+    assert_eq!(now, ok);
+    inst.log.clear();
+    let e = inst
+        .get_float64(&[qdd], &mut [0.0; 3])
+        .expect_err("the dynamics of DBL_MAX N.m");
+    assert_eq!(e.status, DISCARD, "{e}");
+    assert!(
+        e.log.iter().any(|m| m.contains("fmi3GetFloat64")),
+        "a message says why: {:?}",
+        e.log
+    );
+    // The refusal changed nothing: q still reads, and the step with this torque is
+    // the one that fails (terminateSimulation).
+    inst.get_float64(&[q, qd], &mut now).unwrap();
+    assert_eq!(now, ok);
+    let (e, result) = inst
+        .do_step(20.0 * H, H)
+        .expect_err("a step with DBL_MAX N.m");
+    assert_eq!(e.status, DISCARD, "{e}");
+    assert!(result.terminate_simulation);
+}
+
+#[test]
+fn a_tunable_parameter_is_set_in_step_mode_and_an_invalid_one_refused() {
+    // The plant: a bias on actuator 1 injected mid-run acts from that point on.
+    let (tau, tau_actual) = (vr3(plant(), "tau"), vr3(plant(), "tau_actual"));
+    let mut p = stepping(
+        plant(),
+        &[("fault_scenario", "custom"), ("uncertainty", "false")],
+    );
+    p.set_float64(&[tau], &[1.0, 2.0, 3.0]).unwrap();
+    for k in 0..10 {
+        p.do_step(k as f64 * H, H).unwrap();
+    }
+    let mut y = [0.0; 3];
+    p.get_float64(&[tau_actual], &mut y).unwrap();
+    assert_eq!(y, [1.0, 2.0, 3.0]);
+    p.set_by_name("fault.time", "0.0")
+        .expect("tunable in Step Mode");
+    p.set_by_name("fault.value", "7.0").unwrap();
+    p.set_by_name("fault[1].kind", "bias").unwrap();
+    p.get_float64(&[tau_actual], &mut y).unwrap();
+    assert_eq!(
+        y,
+        [8.0, 2.0, 3.0],
+        "the fault acts from the current point on"
+    );
+    p.do_step(10.0 * H, H).expect("the run goes on");
+
+    // The controller: a valid retuning is taken, an invalid one refused with its name,
+    // the previous value kept and the instance still stepping.
+    let mut c = stepping(controller(), &[]);
+    let threshold = vr3(controller(), "torque_threshold");
+    c.do_step(0.0, H).unwrap();
+    c.set_float64(&[threshold], &[9.0, 9.0, 9.0])
+        .expect("a threshold is tunable");
+    let eta = vr3(controller(), "eta");
+    let mut before = [0.0];
+    c.get_float64(&[eta], &mut before).unwrap();
+    c.log.clear();
+    assert_refused(
+        c.set_float64(&[eta], &[-1.0]),
+        &["eta", "previous values stay in force"],
+    );
+    let mut after = [0.0];
+    c.get_float64(&[eta], &mut after).unwrap();
+    assert_eq!(after, before, "the refused value is not kept");
+    let mut t = [0.0; 3];
+    c.get_float64(&[threshold], &mut t).unwrap();
+    assert_eq!(t, [9.0; 3]);
+    c.do_step(H, H).expect("the instance is still in Step Mode");
+    // A fixed parameter stays refused after initialization.
+    let l = vr3(controller(), "l");
+    assert_refused(
+        c.set_float64(&[l], &[11.0]),
+        &["cannot be set", "Step Mode"],
+    );
+}
+
+#[test]
+fn communication_points_are_exact_at_1_7e9() {
+    let t0 = 1.7e9;
+    for fmu in [plant(), controller()] {
+        let mut inst = fmu.instantiate("epoch").unwrap();
+        inst.enter_initialization_mode(t0, None).unwrap();
+        inst.exit_initialization_mode().unwrap();
+        // A master computing t0 + k h (fmpy) is within rounding of the FMU's t += h.
+        for k in 0..1000 {
+            let point = t0 + k as f64 * H;
+            let r = inst.do_step(point, H).unwrap();
+            assert_eq!(r.last_successful_time, point + H);
+        }
+        let now = t0 + 1000.0 * H;
+        // Half a second ahead, or 10 µs behind (42 ulps at 1.7e9): refused.
+        for point in [now + 0.5, now - 1e-5] {
+            let mut inst2 = fmu.instantiate("epoch off").unwrap();
+            inst2.enter_initialization_mode(now, None).unwrap();
+            inst2.exit_initialization_mode().unwrap();
+            let (e, _) = inst2.do_step(point, H).expect_err("not the FMU's time");
+            assert_eq!(e.status, ERROR);
+            assert!(
+                e.log
+                    .iter()
+                    .any(|m| m.contains("does not match") && m.contains("expected")),
+                "{:?}",
+                e.log
+            );
+        }
+    }
+}
+
+#[test]
+fn steps_that_do_not_advance_the_time_are_refused_in_fmi3() {
+    for fmu in [plant(), controller()] {
+        let mut inst = fmu.instantiate("short").unwrap();
+        inst.enter_initialization_mode(1.7e9, None).unwrap();
+        inst.exit_initialization_mode().unwrap();
+        // 1e-8 s is below half an ulp of 1.7e9 s (0.12 µs).
+        let (e, r) = inst.do_step(1.7e9, 1e-8).expect_err("does not advance");
+        assert_eq!(e.status, ERROR);
+        assert!(!r.terminate_simulation);
+        assert!(
+            e.log
+                .iter()
+                .any(|m| m.contains("does not advance the time")),
+            "{:?}",
+            e.log
+        );
+    }
+    // The controller's smallest step (MIN_STEP, 1 ns): a shorter one is refused, that
+    // one is taken.
+    let mut c = stepping(controller(), &[]);
+    let (e, _) = c
+        .do_step(0.0, 1e-12)
+        .expect_err("shorter than the controller samples");
+    assert!(
+        e.log.iter().any(|m| m.contains("smallest step")),
+        "{:?}",
+        e.log
+    );
+    let mut c = stepping(controller(), &[]);
+    c.do_step(0.0, 1e-9).expect("the smallest step");
+    c.do_step(1e-9, H).expect("and on");
+}
