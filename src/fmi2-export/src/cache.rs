@@ -107,6 +107,34 @@ impl<D: CountsUsers> DescriptionCache<D> {
     }
 }
 
+/// The description of an FMU binary, `fn description() -> &'static $ty`: built by
+/// `$build` on first use, immutable afterwards and freed when the binary is unloaded
+/// (a destructor in `.fini_array`, run at `dlclose` and at process exit) when no
+/// instance or FMU state refers to it. Used by `export_fmi2!` and `export_fmi3!`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! description_cache {
+    ($ty:ty, $build:path) => {
+        static DESCRIPTION: $crate::cache::DescriptionCache<$ty> =
+            $crate::cache::DescriptionCache::new();
+
+        fn description() -> &'static $ty {
+            DESCRIPTION.get($build)
+        }
+
+        /// The binary's destructor: frees the description when nothing uses it.
+        extern "C" fn release_description() {
+            // SAFETY: runs while the binary is unloaded, when no FMI call runs.
+            let _ = std::panic::catch_unwind(|| unsafe { DESCRIPTION.release() });
+        }
+
+        #[cfg(target_os = "linux")]
+        #[used]
+        #[link_section = ".fini_array"]
+        static RELEASE_DESCRIPTION: extern "C" fn() = release_description;
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

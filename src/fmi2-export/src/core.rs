@@ -374,34 +374,21 @@ impl<M: Model> Core<M> {
         let halted = r.bool()?;
         let start = &d.start_values;
         let mut values = start.clone();
-        let n = r.u64()?;
-        if n != start.reals.len() as u64 {
-            return Err(format!(
-                "state has {n} {}, this FMU {}",
-                stores[0],
-                start.reals.len()
-            ));
-        }
+        // Each store: its length as this FMU has it, then the values.
+        let count = |r: &mut Reader<'_>, name: &str, n: usize| -> Result<(), String> {
+            let given = r.u64()?;
+            if given != n as u64 {
+                return Err(format!("state has {given} {name}, this FMU {n}"));
+            }
+            Ok(())
+        };
+        count(r, stores[0], start.reals.len())?;
         r.f64_into(&mut values.reals)?;
-        let n = r.u64()?;
-        if n != start.integers.len() as u64 {
-            return Err(format!(
-                "state has {n} {}, this FMU {}",
-                stores[1],
-                start.integers.len()
-            ));
-        }
+        count(r, stores[1], start.integers.len())?;
         for x in values.integers.iter_mut() {
             *x = r.i32()?;
         }
-        let n = r.u64()?;
-        if n != start.booleans.len() as u64 {
-            return Err(format!(
-                "state has {n} {}, this FMU {}",
-                stores[2],
-                start.booleans.len()
-            ));
-        }
+        count(r, stores[2], start.booleans.len())?;
         for x in values.booleans.iter_mut() {
             *x = r.bool()?;
         }

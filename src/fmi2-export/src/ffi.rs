@@ -5,13 +5,14 @@
 //! The functions here are generic over the model; [`crate::export_fmi2!`] stamps
 //! out the `#[no_mangle]` symbols for one model in its cdylib.
 
+use crate::boundary::{c_str, checked_instance, firewall, slice, slice_mut, Guarded};
 use crate::description::Description;
 use crate::instance::{
     mask, Instance, Snapshot, SnapshotHeader, Status, INSTANCE_MAGIC, SNAPSHOT_MAGIC,
 };
 use crate::logger::{Category, Logger};
 use crate::Model;
-use std::ffi::{c_char, c_int, c_void, CStr};
+use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub type Fmi2Component = *mut c_void;
@@ -69,37 +70,13 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: *mut c_void,
 }
 
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
 /// Resolves the component pointer to our instance, checking it is one.
 ///
 /// # Safety
 /// `c` must be null or a pointer returned by our fmi2Instantiate (a freed or
 /// foreign pointer is caught by the magic number only on a best-effort basis).
 unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() || !(c as *const Instance<M>).is_aligned() {
-        return None;
-    }
-    // `Instance` is repr(C) with the magic and the model type first, the same prefix
-    // for every model: read them before taking the memory for an instance of `M`.
-    #[repr(C)]
-    struct Prefix {
-        magic: u64,
-        model_type: std::any::TypeId,
-    }
-    let prefix = std::ptr::read(c as *const Prefix);
-    if prefix.magic != INSTANCE_MAGIC || prefix.model_type != std::any::TypeId::of::<M>() {
-        return None;
-    }
-    Some(&mut *(c as *mut Instance<M>))
+    checked_instance(c, INSTANCE_MAGIC, std::any::TypeId::of::<M>())
 }
 
 /// The firewall around every instance function: resolves the instance, checks the
@@ -117,51 +94,7 @@ pub unsafe fn call<M: Model>(
         // No instance: nothing to log to.
         return Fmi2Status::Error;
     };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        if let Err(s) = inst.allowed(function, allowed) {
-            return s;
-        }
-        body(inst)
-    }));
-    match result {
-        Ok(s) => s.into(),
-        Err(payload) => {
-            let text = panic_text(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.fail(function, &format!("internal error (panic): {text}"))
-            }));
-            Fmi2Status::Error
-        }
-    }
-}
-
-/// A slice from a C array, refusing null pointers where elements are expected.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        None
-    } else {
-        Some(std::slice::from_raw_parts(ptr, n))
-    }
-}
-
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        None
-    } else {
-        Some(std::slice::from_raw_parts_mut(ptr, n))
-    }
-}
-
-unsafe fn c_str<'a>(p: Fmi2String) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
+    firewall(inst, function, allowed, body).into()
 }
 
 /// Decodes a percent-encoded `file:` URI (`file:///a%20b`, `file:/a`,
@@ -876,31 +809,11 @@ macro_rules! export_fmi2 {
             };
             type M = $model;
 
-            /// The validated description, built on first use; immutable afterwards and
-            /// freed when the binary is unloaded (`fmi2_export::cache`).
-            static DESCRIPTION: $crate::cache::DescriptionCache =
-                $crate::cache::DescriptionCache::new();
-
             fn build_description() -> $crate::Description {
                 $crate::Description::new(<M as $crate::Model>::definition())
                     .expect("the model definition is checked by the model's tests")
             }
-
-            fn description() -> &'static $crate::Description {
-                DESCRIPTION.get(build_description)
-            }
-
-            /// The binary's destructor (dlclose, process exit): frees the description
-            /// when no instance or FMU state refers to it.
-            extern "C" fn release_description() {
-                // SAFETY: runs while the binary is unloaded, when no FMI call runs.
-                let _ = std::panic::catch_unwind(|| unsafe { DESCRIPTION.release() });
-            }
-
-            #[cfg(target_os = "linux")]
-            #[used]
-            #[link_section = ".fini_array"]
-            static RELEASE_DESCRIPTION: extern "C" fn() = release_description;
+            $crate::description_cache!($crate::Description, build_description);
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {

@@ -1,12 +1,13 @@
 //! One FMU instance: the FMI 2.0 Co-Simulation state machine, argument checks and
 //! value storage around a [`Model`].
 
+use crate::boundary::Guarded;
 use crate::core::{Compute, Core, StepFailure};
 use crate::description::{Access, Description};
-use crate::logger::{Category, Logger};
+use crate::logger::Logger;
 use crate::state::{Writer, FMI2_ENVELOPE};
 use crate::variables::{Store, Values, VarType, Variable};
-use crate::{Failure, Model, ModelError};
+use crate::{Failure, Model};
 
 /// The states of the FMI 2.0 Co-Simulation state machine (spec 4.2.4), as bits so
 /// that each function's allowed states are one mask.
@@ -115,15 +116,7 @@ impl Effect {
     }
 }
 
-/// Outcome of a call, mapped to fmi2Status by the C layer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
-}
+pub use crate::boundary::Status;
 
 pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
@@ -166,6 +159,24 @@ pub struct Instance<M: Model> {
     core: Core<M>,
 }
 
+impl<M: Model> Guarded for Instance<M> {
+    const SEQUENCE: &'static str = "the FMI 2.0 calling sequence";
+    fn logger(&self) -> &Logger {
+        &self.logger
+    }
+    fn state_bits(&self) -> u32 {
+        self.state as u32
+    }
+    fn state_name(&self) -> &'static str {
+        self.state.name()
+    }
+    fn enter_error(&mut self) {
+        if self.state != FmuState::Fatal {
+            self.state = FmuState::Error;
+        }
+    }
+}
+
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Description, logger: Logger) -> Self {
         Instance {
@@ -192,55 +203,6 @@ impl<M: Model> Instance<M> {
     }
     pub fn logger_mut(&mut self) -> &mut Logger {
         &mut self.logger
-    }
-
-    /// Logs `message` as an error, enters the error state, returns Error.
-    #[cold]
-    pub fn fail(&mut self, function: &str, message: &str) -> Status {
-        self.logger
-            .log(Category::StatusError, &format!("{function}: {message}"));
-        if self.state != FmuState::Fatal {
-            self.state = FmuState::Error;
-        }
-        Status::Error
-    }
-
-    /// Checks that `function` may be called in the current state.
-    ///
-    /// This and the other checks of every get, set and step are inlined into the
-    /// calls, with their refusals (which format messages) out of line and cold: the
-    /// path of a valid call is a few comparisons per value.
-    #[inline]
-    pub fn allowed(&mut self, function: &str, mask: u32) -> Result<(), Status> {
-        if self.state as u32 & mask != 0 {
-            self.logger.log(Category::Calls, function);
-            Ok(())
-        } else {
-            Err(self.not_allowed(function))
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn not_allowed(&mut self, function: &str) -> Status {
-        let state = self.state.name();
-        self.fail(
-            function,
-            &format!("not allowed in state '{state}' (see the FMI 2.0 calling sequence)"),
-        )
-    }
-
-    fn model_failure(&mut self, function: &str, e: ModelError) -> Status {
-        match e.failure {
-            Failure::Discard => {
-                self.logger.log(
-                    Category::StatusDiscard,
-                    &format!("{function}: {}", e.message),
-                );
-                Status::Discard
-            }
-            Failure::Error => self.fail(function, &e.message),
-        }
     }
 
     pub fn setup_experiment(
@@ -525,18 +487,6 @@ impl<M: Model> Instance<M> {
             Ok(()) => Status::Ok,
             Err(e) => self.refuse_tuning(function, &e.message),
         }
-    }
-
-    /// The refusal of an invalid tuning: an error with a message, but the instance
-    /// stays usable with the values it had (the call changed nothing).
-    #[cold]
-    #[inline(never)]
-    fn refuse_tuning(&mut self, function: &str, message: &str) -> Status {
-        self.logger.log(
-            Category::StatusError,
-            &format!("{function}: {message}; the previous values stay in force"),
-        );
-        Status::Error
     }
 
     pub fn do_step(&mut self, point: f64, step: f64) -> Status {

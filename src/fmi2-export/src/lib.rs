@@ -6,6 +6,7 @@
 //! machine, argument checks, logging, the model description and its GUID, FMU
 //! state — lives here and knows nothing of the model's domain.
 
+pub mod boundary;
 pub mod cache;
 pub mod continuous;
 pub mod core;

@@ -9,6 +9,7 @@ use crate::description::Fmi3Description;
 use crate::instance::{
     mask, Family, Instance, Snapshot, SnapshotHeader, Status, INSTANCE_MAGIC, SNAPSHOT_MAGIC,
 };
+use fmi2_export::boundary::{c_str, checked_instance, firewall, slice, slice_mut, Guarded};
 use fmi2_export::logger::{Category, Fmi3LogMessageCallback, Logger};
 use fmi2_export::Model;
 use std::ffi::{c_char, c_int, c_void, CStr};
@@ -46,37 +47,13 @@ impl From<Status> for Fmi3Status {
 /// fmi3GetVersion.
 pub const VERSION: &CStr = c"3.0";
 
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
 /// Resolves the instance pointer to our instance, checking it is one.
 ///
 /// # Safety
 /// `c` must be null or a pointer returned by our fmi3InstantiateCoSimulation (a
 /// freed or foreign pointer is caught by the magic number on a best-effort basis).
 unsafe fn instance<'a, M: Model>(c: Fmi3Instance) -> Option<&'a mut Instance<M>> {
-    if c.is_null() || !(c as *const Instance<M>).is_aligned() {
-        return None;
-    }
-    // `Instance` is repr(C) with the magic and the model type first, the same prefix
-    // for every model: read them before taking the memory for an instance of `M`.
-    #[repr(C)]
-    struct Prefix {
-        magic: u64,
-        model_type: std::any::TypeId,
-    }
-    let prefix = std::ptr::read(c as *const Prefix);
-    if prefix.magic != INSTANCE_MAGIC || prefix.model_type != std::any::TypeId::of::<M>() {
-        return None;
-    }
-    Some(&mut *(c as *mut Instance<M>))
+    checked_instance(c, INSTANCE_MAGIC, std::any::TypeId::of::<M>())
 }
 
 /// The firewall around every instance function: resolves the instance, checks the
@@ -93,57 +70,7 @@ pub unsafe fn call<M: Model>(
     let Some(inst) = instance::<M>(c) else {
         return Fmi3Status::Error;
     };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        if let Err(s) = inst.allowed(function, allowed) {
-            return s;
-        }
-        body(inst)
-    }));
-    match result {
-        Ok(s) => s.into(),
-        Err(payload) => {
-            let text = panic_text(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.fail(function, &format!("internal error (panic): {text}"))
-            }));
-            Fmi3Status::Error
-        }
-    }
-}
-
-/// A slice from a C array, refusing null pointers where elements are expected.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
-    {
-        None
-    } else {
-        Some(std::slice::from_raw_parts(ptr, n))
-    }
-}
-
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
-    {
-        None
-    } else {
-        Some(std::slice::from_raw_parts_mut(ptr, n))
-    }
-}
-
-unsafe fn c_str<'a>(p: Fmi3String) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
+    firewall(inst, function, allowed, body).into()
 }
 
 /// fmi3InstantiateCoSimulation for model `M`.
@@ -1263,7 +1190,7 @@ macro_rules! __fmi3_cs_only {
             $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
                 .expect("the model definition is checked by the model's tests")
         }
-        $crate::__fmi3_description_cache!();
+        $crate::fmi2_export::description_cache!($crate::Fmi3Description, build_description);
 
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
@@ -1428,7 +1355,7 @@ macro_rules! __fmi3_model_exchange {
             )
             .expect("the model definition is checked by the model's tests")
         }
-        $crate::__fmi3_description_cache!();
+        $crate::fmi2_export::description_cache!($crate::Fmi3Description, build_description);
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
             name: Fmi3String,
@@ -1584,30 +1511,3 @@ macro_rules! __fmi3_no_variables {
 
 // The status values are FMI 3.0's; c_int is the C enum's representation.
 const _: () = assert!(std::mem::size_of::<Fmi3Status>() == std::mem::size_of::<c_int>());
-
-/// The description of an FMI 3.0 binary: built on first use, immutable afterwards and
-/// freed when the binary is unloaded, when no instance or FMU state refers to it (the
-/// FMI 2.0 layer's [`fmi2_export::cache`], the same destructor in `.fini_array`).
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi3_description_cache {
-    () => {
-        static DESCRIPTION: $crate::fmi2_export::cache::DescriptionCache<$crate::Fmi3Description> =
-            $crate::fmi2_export::cache::DescriptionCache::new();
-
-        fn description() -> &'static $crate::Fmi3Description {
-            DESCRIPTION.get(build_description)
-        }
-
-        /// The binary's destructor (dlclose, process exit).
-        extern "C" fn release_description() {
-            // SAFETY: runs while the binary is unloaded, when no FMI call runs.
-            let _ = std::panic::catch_unwind(|| unsafe { DESCRIPTION.release() });
-        }
-
-        #[cfg(target_os = "linux")]
-        #[used]
-        #[link_section = ".fini_array"]
-        static RELEASE_DESCRIPTION: extern "C" fn() = release_description;
-    };
-}

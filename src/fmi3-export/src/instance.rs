@@ -3,10 +3,11 @@
 //! drives (same calls, same arithmetic).
 
 use crate::description::{Fmi3Description, Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
+use fmi2_export::boundary::Guarded;
 use fmi2_export::core::{Compute, Core, StepFailure, StepRefusal};
-use fmi2_export::logger::{Category, Logger};
+use fmi2_export::logger::Logger;
 use fmi2_export::state::{Envelope, Writer};
-use fmi2_export::{Failure, Model, ModelError, Values};
+use fmi2_export::{Model, Values};
 
 /// The states of the FMI 3.0 state machines (Co-Simulation, 4.3; Model Exchange, 3.2)
 /// this FMU reaches, as bits so that each function's allowed states are one mask.
@@ -116,15 +117,7 @@ pub mod mask {
     pub const ANY: u32 = SET_DEBUG_LOGGING;
 }
 
-/// Outcome of a call, mapped to fmi3Status by the C layer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
-}
+pub use fmi2_export::boundary::Status;
 
 pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4933_494e_5354; // "FMI3INST"
 pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4933_5354_4154; // "FMI3STAT"
@@ -178,6 +171,24 @@ pub struct Instance<M: Model> {
     pub(crate) model_exchange: bool,
 }
 
+impl<M: Model> Guarded for Instance<M> {
+    const SEQUENCE: &'static str = "the FMI 3.0 state machines";
+    fn logger(&self) -> &Logger {
+        &self.logger
+    }
+    fn state_bits(&self) -> u32 {
+        self.state as u32
+    }
+    fn state_name(&self) -> &'static str {
+        self.state.name()
+    }
+    fn enter_error(&mut self) {
+        if self.state != FmuState::Fatal {
+            self.state = FmuState::Error;
+        }
+    }
+}
+
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Fmi3Description, logger: Logger) -> Self {
         Instance {
@@ -209,51 +220,6 @@ impl<M: Model> Instance<M> {
     }
     pub fn logger_mut(&mut self) -> &mut Logger {
         &mut self.logger
-    }
-
-    /// Logs `message` as an error, enters the error state, returns Error.
-    #[cold]
-    pub fn fail(&mut self, function: &str, message: &str) -> Status {
-        self.logger
-            .log(Category::StatusError, &format!("{function}: {message}"));
-        if self.state != FmuState::Fatal {
-            self.state = FmuState::Error;
-        }
-        Status::Error
-    }
-
-    /// Checks that `function` may be called in the current state.
-    #[inline]
-    pub fn allowed(&mut self, function: &str, mask: u32) -> Result<(), Status> {
-        if self.state as u32 & mask != 0 {
-            self.logger.log(Category::Calls, function);
-            Ok(())
-        } else {
-            Err(self.not_allowed(function))
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn not_allowed(&mut self, function: &str) -> Status {
-        let state = self.state.name();
-        self.fail(
-            function,
-            &format!("not allowed in state '{state}' (see the FMI 3.0 state machines)"),
-        )
-    }
-
-    fn model_failure(&mut self, function: &str, e: ModelError) -> Status {
-        match e.failure {
-            Failure::Discard => {
-                self.logger.log(
-                    Category::StatusDiscard,
-                    &format!("{function}: {}", e.message),
-                );
-                Status::Discard
-            }
-            Failure::Error => self.fail(function, &e.message),
-        }
     }
 
     /// fmi3EnterInitializationMode carries FMI 2.0's fmi2SetupExperiment arguments.
@@ -685,18 +651,6 @@ impl<M: Model> Instance<M> {
             Ok(()) => Status::Ok,
             Err(e) => self.refuse_tuning(function, &e.message),
         }
-    }
-
-    /// The refusal of an invalid tuning: an error with a message, but the instance
-    /// stays usable with the values it had (the call changed nothing).
-    #[cold]
-    #[inline(never)]
-    fn refuse_tuning(&mut self, function: &str, message: &str) -> Status {
-        self.logger.log(
-            Category::StatusError,
-            &format!("{function}: {message}; the previous values stay in force"),
-        );
-        Status::Error
     }
 
     #[cold]

@@ -6,9 +6,10 @@
 use crate::description::Fmi3Description;
 use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, LogCallback};
 use crate::instance::{mask, FmuState, Instance, Status};
+use fmi2_export::boundary::{c_str, slice, slice_mut, Guarded};
 use fmi2_export::logger::Logger;
 use fmi2_export::ContinuousModel;
-use std::ffi::{c_void, CStr};
+use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 impl<M: ContinuousModel> Instance<M> {
@@ -155,14 +156,6 @@ impl<M: ContinuousModel> Instance<M> {
     }
 }
 
-unsafe fn c_str<'a>(p: Fmi3String) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
-}
-
 /// fmi3InstantiateModelExchange for model `M`.
 ///
 /// # Safety
@@ -224,33 +217,6 @@ fn me_only<M: ContinuousModel>(inst: &mut Instance<M>, function: &str) -> Result
             function,
             "a Model Exchange function, and this instance runs Co-Simulation",
         ))
-    }
-}
-
-/// A slice from a C array, refusing null pointers where elements are expected.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>()
-    {
-        None
-    } else {
-        Some(std::slice::from_raw_parts_mut(ptr, n))
-    }
-}
-
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>()
-    {
-        None
-    } else {
-        Some(std::slice::from_raw_parts(ptr, n))
     }
 }
 

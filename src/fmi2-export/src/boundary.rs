@@ -1,0 +1,205 @@
+//! What the FMI 2.0 and FMI 3.0 C boundaries share: the outcome of a call, the
+//! refusals every instance logs (a call out of sequence, a model's failure, an invalid
+//! tuning), the panic firewall, and the checks of the pointers a master hands over.
+//! Each version keeps its own C types, state machine and entry points.
+
+use crate::logger::{Category, Logger};
+use crate::{Failure, ModelError};
+use std::ffi::{c_char, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// Outcome of a call, mapped to fmi2Status or fmi3Status by the C layer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+/// An instance behind a C boundary: its logger and its state machine's state, from
+/// which the refusals below are made the same way in both versions.
+pub trait Guarded {
+    /// How the refusal of a call out of sequence names the rules
+    /// ("the FMI 2.0 calling sequence").
+    const SEQUENCE: &'static str;
+    fn logger(&self) -> &Logger;
+    /// The current state as one bit of the state machine's masks.
+    fn state_bits(&self) -> u32;
+    fn state_name(&self) -> &'static str;
+    /// Enters the error state (unless the instance is already fatal).
+    fn enter_error(&mut self);
+
+    /// Logs `message` as an error, enters the error state, returns Error.
+    #[cold]
+    fn fail(&mut self, function: &str, message: &str) -> Status {
+        self.logger()
+            .log(Category::StatusError, &format!("{function}: {message}"));
+        self.enter_error();
+        Status::Error
+    }
+
+    /// Checks that `function` may be called in the current state (`mask`).
+    ///
+    /// This and the other checks of every get, set and step are inlined into the
+    /// calls, with their refusals (which format messages) out of line and cold: the
+    /// path of a valid call is a few comparisons per value.
+    #[inline]
+    fn allowed(&mut self, function: &str, mask: u32) -> Result<(), Status> {
+        if self.state_bits() & mask != 0 {
+            self.logger().log(Category::Calls, function);
+            Ok(())
+        } else {
+            Err(self.not_allowed(function))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_allowed(&mut self, function: &str) -> Status {
+        let state = self.state_name();
+        self.fail(
+            function,
+            &format!("not allowed in state '{state}' (see {})", Self::SEQUENCE),
+        )
+    }
+
+    /// A model's refusal: a discard is logged and answered (the instance stays usable),
+    /// an error enters the error state.
+    fn model_failure(&mut self, function: &str, e: ModelError) -> Status {
+        match e.failure {
+            Failure::Discard => {
+                self.logger().log(
+                    Category::StatusDiscard,
+                    &format!("{function}: {}", e.message),
+                );
+                Status::Discard
+            }
+            Failure::Error => self.fail(function, &e.message),
+        }
+    }
+
+    /// The refusal of an invalid tuning: an error with a message, but the instance
+    /// stays usable with the values it had (the call changed nothing).
+    #[cold]
+    #[inline(never)]
+    fn refuse_tuning(&mut self, function: &str, message: &str) -> Status {
+        self.logger().log(
+            Category::StatusError,
+            &format!("{function}: {message}; the previous values stay in force"),
+        );
+        Status::Error
+    }
+}
+
+/// The text of a caught panic.
+pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".into()
+    }
+}
+
+/// The firewall around every instance function: checks the calling sequence against
+/// `allowed`, runs `body`, and turns a panic into an error with a message.
+pub fn firewall<I: Guarded>(
+    inst: &mut I,
+    function: &str,
+    allowed: u32,
+    body: impl FnOnce(&mut I) -> Status,
+) -> Status {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        if let Err(s) = inst.allowed(function, allowed) {
+            return s;
+        }
+        body(inst)
+    }));
+    match result {
+        Ok(s) => s,
+        Err(payload) => {
+            let text = panic_text(&*payload);
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                inst.fail(function, &format!("internal error (panic): {text}"))
+            }));
+            Status::Error
+        }
+    }
+}
+
+/// The instance behind a pointer a master hands over, if it is one of ours for the
+/// model type `model_type`: the instance types are `repr(C)` with a magic number and
+/// the model's type id first, the same prefix for every model, read before the memory
+/// is taken for a `T` (a freed or foreign pointer is caught on a best-effort basis).
+///
+/// # Safety
+/// `p` is null or points to readable memory of at least the prefix's size.
+pub unsafe fn checked_instance<'a, T>(
+    p: *mut std::ffi::c_void,
+    magic: u64,
+    model_type: std::any::TypeId,
+) -> Option<&'a mut T> {
+    if p.is_null() || !(p as *const T).is_aligned() {
+        return None;
+    }
+    #[repr(C)]
+    struct Prefix {
+        magic: u64,
+        model_type: std::any::TypeId,
+    }
+    let prefix = std::ptr::read(p as *const Prefix);
+    if prefix.magic != magic || prefix.model_type != model_type {
+        return None;
+    }
+    Some(&mut *(p as *mut T))
+}
+
+/// A slice from a C array, refusing null or misaligned pointers where elements are
+/// expected.
+///
+/// # Safety
+/// A non-null `ptr` points to `n` elements.
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if ptr.is_null()
+        || !ptr.is_aligned()
+        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
+    {
+        None
+    } else {
+        Some(std::slice::from_raw_parts(ptr, n))
+    }
+}
+
+/// [`slice`] for an array the call writes.
+///
+/// # Safety
+/// A non-null `ptr` points to `n` writable elements no one else uses during the call.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if ptr.is_null()
+        || !ptr.is_aligned()
+        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
+    {
+        None
+    } else {
+        Some(std::slice::from_raw_parts_mut(ptr, n))
+    }
+}
+
+/// A C string as UTF-8 (`None` for null or invalid UTF-8).
+///
+/// # Safety
+/// A non-null `p` points to a NUL-terminated string.
+pub unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        CStr::from_ptr(p).to_str().ok()
+    }
+}
