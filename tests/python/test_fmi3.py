@@ -307,3 +307,54 @@ def test_model_exchange_calls_and_fmu_state(fmi3):
     assert any("fmi3EnterContinuousTimeMode: not allowed in state 'Instantiated'" in msg
                for msg in messages), messages
     m.freeInstance()
+
+
+# The FMI 2.0 layer's guarantees through fmpy's FMU3Slave (the same core drives both layers).
+
+def test_fmi3_tuning_final_values_and_exact_time_in_fmpy(fmi3):
+    messages = []
+
+    def log(env, status, category, message):
+        messages.append((status, message.decode()))
+
+    # A bias injected in Step Mode acts from that point on; the run's final values are
+    # read after terminate.
+    p = Slave3(fmi3["Puma560.fmu"], "plant", log=log)
+    p.fmu.setInt64([p.vr("fault_scenario")], [p.enum("fault_scenario", "custom")])
+    p.fmu.setBoolean([p.vr("uncertainty")], [False])
+    p.fmu.enterInitializationMode(startTime=0.0)
+    p.fmu.exitInitializationMode()
+    p.fmu.setFloat64([p.vr("tau")], [1.0, 2.0, 3.0])
+    for k in range(10):
+        p.fmu.doStep(k * H, H)
+    assert p.fmu.getFloat64([p.vr("tau_actual")], nValues=3) == [1.0, 2.0, 3.0]
+    p.fmu.setFloat64([p.vr("fault.time"), p.vr("fault.value")], [0.0] * 3 + [7.0] * 3)
+    p.fmu.setInt64([p.vr("fault.kind")], [p.enum("fault.kind", "bias"), 1, 1])
+    assert p.fmu.getFloat64([p.vr("tau_actual")], nValues=3) == [8.0, 2.0, 3.0]
+    for k in range(10, 100):
+        p.fmu.doStep(k * H, H)
+    before = p.fmu.getFloat64([p.vr("q"), p.vr("qd"), p.vr("qdd")], nValues=9)
+    p.fmu.terminate()
+    after = p.fmu.getFloat64([p.vr("q"), p.vr("qd"), p.vr("qdd")], nValues=9)
+    assert after == before and after[0] > 1e-4
+    p.fmu.freeInstance()
+
+    # An invalid tuning is refused, the previous value stays, the run goes on.
+    c = Slave3(fmi3["Aftc.fmu"], "controller", log=log)
+    c.fmu.enterInitializationMode(startTime=1.7e9)
+    c.fmu.exitInitializationMode()
+    eta = c.fmu.getFloat64([c.vr("eta")])
+    messages.clear()
+    with pytest.raises(Exception):
+        c.fmu.setFloat64([c.vr("eta")], [-1.0])
+    assert any(st == 3 and "eta" in m and "previous values stay in force" in m
+               for st, m in messages), messages
+    assert c.fmu.getFloat64([c.vr("eta")]) == eta
+    # At 1.7e9 s fmpy's t0 + k h is accepted; a point 10 µs off is refused, naming it.
+    for k in range(100):
+        c.fmu.doStep(1.7e9 + k * H, H)
+    messages.clear()
+    with pytest.raises(Exception):
+        c.fmu.doStep(1.7e9 + 100 * H + 1e-5, H)
+    assert any("does not match" in m for _, m in messages), messages
+    c.fmu.freeInstance()

@@ -29,7 +29,8 @@ pub fn real_text(x: f64) -> String {
     s.replace("inf", "INF")
 }
 
-fn causality(c: Causality) -> &'static str {
+/// The attribute values, the same words in FMI 2.0 and FMI 3.0.
+pub fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -40,7 +41,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -50,11 +51,38 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
         Initial::Calculated => "calculated",
+    }
+}
+
+/// The UnitDefinitions element, the same in FMI 2.0 and FMI 3.0.
+pub fn unit_definitions(w: &mut String, def: &ModelDefinition) {
+    if !def.units.is_empty() {
+        let _ = writeln!(w, "  <UnitDefinitions>");
+        for u in &def.units {
+            let _ = writeln!(w, r#"    <Unit name="{}">"#, escape(u.name));
+            let mut base = String::new();
+            for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
+                if e != 0 {
+                    let _ = write!(base, r#" {name}="{e}""#);
+                }
+            }
+            let _ = writeln!(w, "      <BaseUnit{base}/>");
+            for (name, factor) in &u.display {
+                let _ = writeln!(
+                    w,
+                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
+                    escape(name),
+                    real_text(*factor)
+                );
+            }
+            let _ = writeln!(w, "    </Unit>");
+        }
+        let _ = writeln!(w, "  </UnitDefinitions>");
     }
 }
 
@@ -110,29 +138,7 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
         escape(def.model_identifier)
     );
 
-    if !def.units.is_empty() {
-        let _ = writeln!(w, "  <UnitDefinitions>");
-        for u in &def.units {
-            let _ = writeln!(w, r#"    <Unit name="{}">"#, escape(u.name));
-            let mut base = String::new();
-            for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-                if e != 0 {
-                    let _ = write!(base, r#" {name}="{e}""#);
-                }
-            }
-            let _ = writeln!(w, "      <BaseUnit{base}/>");
-            for (name, factor) in &u.display {
-                let _ = writeln!(
-                    w,
-                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
-                    escape(name),
-                    real_text(*factor)
-                );
-            }
-            let _ = writeln!(w, "    </Unit>");
-        }
-        let _ = writeln!(w, "  </UnitDefinitions>");
-    }
+    unit_definitions(w, def);
 
     if !def.enumerations.is_empty() {
         let _ = writeln!(w, "  <TypeDefinitions>");

@@ -3,38 +3,9 @@
 
 use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
 use fmi2_export::logger::Category;
-use fmi2_export::xml::{escape, real_text};
-use fmi2_export::{Causality, Initial, Start, VarType, Variability};
+use fmi2_export::xml::{causality, escape, initial, real_text, unit_definitions, variability};
+use fmi2_export::{Causality, Start, VarType};
 use std::fmt::Write;
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
 
 /// The log category descriptions, in FMI 3.0's status names.
 pub fn category_description(c: Category) -> String {
@@ -84,29 +55,7 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
         escape(def.model_identifier)
     );
 
-    if !def.units.is_empty() {
-        let _ = writeln!(w, "  <UnitDefinitions>");
-        for u in &def.units {
-            let _ = writeln!(w, r#"    <Unit name="{}">"#, escape(u.name));
-            let mut base = String::new();
-            for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-                if e != 0 {
-                    let _ = write!(base, r#" {name}="{e}""#);
-                }
-            }
-            let _ = writeln!(w, "      <BaseUnit{base}/>");
-            for (name, factor) in &u.display {
-                let _ = writeln!(
-                    w,
-                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
-                    escape(name),
-                    real_text(*factor)
-                );
-            }
-            let _ = writeln!(w, "    </Unit>");
-        }
-        let _ = writeln!(w, "  </UnitDefinitions>");
-    }
+    unit_definitions(w, def);
 
     if !def.enumerations.is_empty() {
         let _ = writeln!(w, "  <TypeDefinitions>");
