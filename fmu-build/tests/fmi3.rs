@@ -677,3 +677,52 @@ fn steps_that_do_not_advance_the_time_are_refused_in_fmi3() {
     c.do_step(0.0, 1e-9).expect("the smallest step");
     c.do_step(1e-9, H).expect("and on");
 }
+
+/// The state carries which output groups are stale (format 2, as FMI 2.0's format 3):
+/// a state taken with tau = DBL_MAX set but not computed is restored, serialized or
+/// not, with q readable and qdd still refused, and a state taken after a read of qdd
+/// gives qdd back as it was read.
+#[test]
+fn fmu_states_carry_the_stale_output_groups() {
+    let p = plant();
+    let (tau, q, qdd) = (vr3(p, "tau"), vr3(p, "q"), vr3(p, "qdd"));
+    let mut a = stepping(p, &[("q0[2]", "0.3")]);
+    a.set_float64(&[tau], &[10.0, 5.0, -3.0]).unwrap();
+    for k in 0..5 {
+        a.do_step(k as f64 * H, H).unwrap();
+    }
+    let mut qdd_read = [0.0; 3];
+    a.get_float64(&[qdd], &mut qdd_read).unwrap();
+    let current = a.get_state().unwrap();
+    let current_bytes = a.serialize(&current).unwrap();
+    a.set_float64(&[tau], &[f64::MAX; 3]).unwrap();
+    let stale = a.get_state().unwrap();
+    let stale_bytes = a.serialize(&stale).unwrap();
+    assert_eq!(
+        u32::from_le_bytes(stale_bytes[8..12].try_into().unwrap()),
+        2
+    );
+    for bytes in [None, Some(&stale_bytes)] {
+        let mut b = stepping(p, &[]);
+        let s = match bytes {
+            Some(bytes) => b.deserialize(bytes).unwrap(),
+            None => a.get_state().unwrap(),
+        };
+        b.set_state(&s).unwrap();
+        b.get_float64(&[q], &mut [0.0; 3]).expect("q is current");
+        let e = b
+            .get_float64(&[qdd], &mut [0.0; 3])
+            .expect_err("qdd is stale");
+        assert_eq!(e.status, DISCARD, "{e}");
+        b.free_state(s).unwrap();
+    }
+    let mut b = stepping(p, &[]);
+    let s = b.deserialize(&current_bytes).unwrap();
+    b.set_state(&s).unwrap();
+    let mut y = [0.0; 3];
+    b.get_float64(&[qdd], &mut y).unwrap();
+    assert_eq!(y, qdd_read);
+    b.free_state(s).unwrap();
+    a.free_state(stale).unwrap();
+    a.free_state(current).unwrap();
+}
