@@ -585,8 +585,11 @@ impl<M: Model> Instance<M> {
         const F: &str = "fmi3SetFloat64";
         let d = self.description;
         let mut k = 0usize;
+        let (mut invalidates, mut tunes) = (0, false);
         for &vr in vrs {
             let a = d.access(vr);
+            invalidates |= a.invalidates;
+            tunes |= a.tunable;
             if a.ty != Some(Fmi3Type::Float64) || a.time {
                 return self.wrong_reference(F, vr, Family::Float64, d.variable(vr));
             }
@@ -620,7 +623,15 @@ impl<M: Model> Instance<M> {
             .flat_map(|&vr| d.elements_of(d.access(vr)))
             .zip(values)
             .map(|(&e, &x)| (e as usize, x));
-        self.commit(F, vrs, writes, |v| &mut v.reals)
+        self.commit(F, (invalidates, tunes), writes, |v| &mut v.reals)
+    }
+
+    /// The output groups a set of `vrs` makes stale, and whether it tunes a parameter.
+    fn effect(&self, vrs: &[u32]) -> (u64, bool) {
+        vrs.iter().fold((0, false), |(invalidates, tunes), &vr| {
+            let a = self.description.access(vr);
+            (invalidates | a.invalidates, tunes | a.tunable)
+        })
     }
 
     /// Stores checked values and marks the output groups that depend on them stale
@@ -632,17 +643,10 @@ impl<M: Model> Instance<M> {
     fn commit<T: Copy>(
         &mut self,
         function: &str,
-        vrs: &[u32],
+        (invalidates, tunes): (u64, bool),
         writes: impl Iterator<Item = (usize, T)> + Clone,
         slot: impl Fn(&mut Values) -> &mut Vec<T>,
     ) -> Status {
-        let d = self.description;
-        let (mut invalidates, mut tunes) = (0, false);
-        for &vr in vrs {
-            let a = d.access(vr);
-            invalidates |= a.invalidates;
-            tunes |= a.tunable;
-        }
         let tunes = tunes && matches!(self.state, FmuState::StepMode | FmuState::EventMode);
         match self
             .core
@@ -705,7 +709,7 @@ impl<M: Model> Instance<M> {
             .flat_map(|&vr| d.elements_of(d.access(vr)))
             .zip(values)
             .map(|(&e, &x)| (e as usize, x.into() as i32));
-        self.commit(function, vrs, writes, |v| &mut v.integers)
+        self.commit(function, self.effect(vrs), writes, |v| &mut v.integers)
     }
 
     #[cold]
@@ -745,7 +749,7 @@ impl<M: Model> Instance<M> {
             .flat_map(|&vr| d.elements_of(d.access(vr)))
             .zip(values)
             .map(|(&e, &x)| (e as usize, x != 0));
-        self.commit(F, vrs, writes, |v| &mut v.booleans)
+        self.commit(F, self.effect(vrs), writes, |v| &mut v.booleans)
     }
 
     /// A call of a type family no variable has: only the empty call succeeds.
