@@ -93,6 +93,32 @@ pub trait Guarded {
     }
 }
 
+/// [`Guarded`] for an instance type `$ty<M>` with fields `logger` and `state` (a state
+/// machine enum `$state` with `name()`, `Error` and `Fatal`), in both layers.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! impl_guarded {
+    ($ty:ident, $state:ident, $sequence:expr) => {
+        impl<M: $crate::Model> $crate::boundary::Guarded for $ty<M> {
+            const SEQUENCE: &'static str = $sequence;
+            fn logger(&self) -> &$crate::Logger {
+                &self.logger
+            }
+            fn state_bits(&self) -> u32 {
+                self.state as u32
+            }
+            fn state_name(&self) -> &'static str {
+                self.state.name()
+            }
+            fn enter_error(&mut self) {
+                if self.state != $state::Fatal {
+                    self.state = $state::Error;
+                }
+            }
+        }
+    };
+}
+
 /// The text of a caught panic.
 pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {

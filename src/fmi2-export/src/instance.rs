@@ -159,23 +159,7 @@ pub struct Instance<M: Model> {
     core: Core<M>,
 }
 
-impl<M: Model> Guarded for Instance<M> {
-    const SEQUENCE: &'static str = "the FMI 2.0 calling sequence";
-    fn logger(&self) -> &Logger {
-        &self.logger
-    }
-    fn state_bits(&self) -> u32 {
-        self.state as u32
-    }
-    fn state_name(&self) -> &'static str {
-        self.state.name()
-    }
-    fn enter_error(&mut self) {
-        if self.state != FmuState::Fatal {
-            self.state = FmuState::Error;
-        }
-    }
-}
+crate::impl_guarded!(Instance, FmuState, "the FMI 2.0 calling sequence");
 
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Description, logger: Logger) -> Self {

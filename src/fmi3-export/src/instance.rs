@@ -171,23 +171,7 @@ pub struct Instance<M: Model> {
     pub(crate) model_exchange: bool,
 }
 
-impl<M: Model> Guarded for Instance<M> {
-    const SEQUENCE: &'static str = "the FMI 3.0 state machines";
-    fn logger(&self) -> &Logger {
-        &self.logger
-    }
-    fn state_bits(&self) -> u32 {
-        self.state as u32
-    }
-    fn state_name(&self) -> &'static str {
-        self.state.name()
-    }
-    fn enter_error(&mut self) {
-        if self.state != FmuState::Fatal {
-            self.state = FmuState::Error;
-        }
-    }
-}
+fmi2_export::impl_guarded!(Instance, FmuState, "the FMI 3.0 state machines");
 
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Fmi3Description, logger: Logger) -> Self {
