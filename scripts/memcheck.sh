@@ -7,7 +7,7 @@
 # 2. the same under valgrind memcheck: no invalid access, no definitely, indirectly or
 #    possibly lost block (exit status 1 otherwise). RSS means nothing under valgrind
 #    (its own translation cache grows), so only the native run checks it;
-# 3. load and unload (fmu-build/src/bin/reload.rs): RELOAD_CYCLES cycles of unzip,
+# 3. load and unload (src/conformance/src/bin/reload.rs): RELOAD_CYCLES cycles of unzip,
 #    dlopen, instantiate, 100 steps, FMU state, free, dlclose of each FMU, natively
 #    (RSS growth at most MAX_GROWTH_KIB per FMU) and under valgrind
 #    (VALGRIND_RELOAD_CYCLES): what the FMU allocated must be freed by the time its

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Puma560" instantiationToken="{50d5e1b2-9c40-8549-fc7f-3b3ac91cdfe7}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Puma560" instantiationToken="{a550564c-a247-6fb1-47a3-cc7d3d7d37cd}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="Puma560" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="Puma560" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -89,15 +89,15 @@
     <Float64 name="max_step" valueReference="15" description="largest internal RK4 step; a communication step is split into equal substeps no larger than this" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" start="0.001"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="2" dependencies="2 3 6 14" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="3" dependencies="2 3 7" dependenciesKind="dependent dependent dependent"/>
-    <Output valueReference="4" dependencies="1 2 3 6 7 8 9 10 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="5" dependencies="1 2 3 6 9 10 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <ContinuousStateDerivative valueReference="3" dependencies="2 3 7" dependenciesKind="dependent dependent dependent"/>
-    <ContinuousStateDerivative valueReference="4" dependencies="1 2 3 6 7 8 9 10 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="2"/>
-    <InitialUnknown valueReference="3"/>
-    <InitialUnknown valueReference="4"/>
-    <InitialUnknown valueReference="5"/>
+    <Output valueReference="2" dependencies="2 3" dependenciesKind="dependent dependent"/>
+    <Output valueReference="3" dependencies="2 3" dependenciesKind="dependent dependent"/>
+    <Output valueReference="4" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+    <Output valueReference="5" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="3" dependencies="2 3" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="4" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+    <InitialUnknown valueReference="2" dependencies="6 14" dependenciesKind="dependent dependent"/>
+    <InitialUnknown valueReference="3" dependencies="7" dependenciesKind="dependent"/>
+    <InitialUnknown valueReference="4" dependencies="1 6 7 8 9 10 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="5" dependencies="1 6 9 10 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -19,18 +19,30 @@
 use crate::Description;
 use std::sync::atomic::{AtomicPtr, Ordering};
 
-/// A lazily built, explicitly released description (a static of the FMU binary).
-pub struct DescriptionCache {
-    description: AtomicPtr<Description>,
+/// A description that counts the instances and FMU states referring to it (the FMI
+/// 2.0 [`Description`], and the FMI 3.0 layer's, which counts through its own).
+pub trait CountsUsers {
+    fn users(&self) -> usize;
 }
 
-impl Default for DescriptionCache {
+impl CountsUsers for Description {
+    fn users(&self) -> usize {
+        Description::users(self)
+    }
+}
+
+/// A lazily built, explicitly released description (a static of the FMU binary).
+pub struct DescriptionCache<D = Description> {
+    description: AtomicPtr<D>,
+}
+
+impl<D: CountsUsers> Default for DescriptionCache<D> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl DescriptionCache {
+impl<D: CountsUsers> DescriptionCache<D> {
     pub const fn new() -> Self {
         DescriptionCache {
             description: AtomicPtr::new(std::ptr::null_mut()),
@@ -39,7 +51,7 @@ impl DescriptionCache {
 
     /// The description, built by `build` on the first call. Two threads that both
     /// find it missing both build it; one keeps its copy, the other drops its own.
-    pub fn get(&self, build: fn() -> Description) -> &'static Description {
+    pub fn get(&self, build: fn() -> D) -> &'static D {
         let current = self.description.load(Ordering::Acquire);
         if !current.is_null() {
             // SAFETY: set below from a leaked Box, freed only by `release`.
@@ -93,6 +105,34 @@ impl DescriptionCache {
         }
         true
     }
+}
+
+/// The description of an FMU binary, `fn description() -> &'static $ty`: built by
+/// `$build` on first use, immutable afterwards and freed when the binary is unloaded
+/// (a destructor in `.fini_array`, run at `dlclose` and at process exit) when no
+/// instance or FMU state refers to it. Used by `export_fmi2!` and `export_fmi3!`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! description_cache {
+    ($ty:ty, $build:path) => {
+        static DESCRIPTION: $crate::cache::DescriptionCache<$ty> =
+            $crate::cache::DescriptionCache::new();
+
+        pub fn description() -> &'static $ty {
+            DESCRIPTION.get($build)
+        }
+
+        /// The binary's destructor: frees the description when nothing uses it.
+        extern "C" fn release_description() {
+            // SAFETY: runs while the binary is unloaded, when no FMI call runs.
+            let _ = std::panic::catch_unwind(|| unsafe { DESCRIPTION.release() });
+        }
+
+        #[cfg(target_os = "linux")]
+        #[used]
+        #[link_section = ".fini_array"]
+        static RELEASE_DESCRIPTION: extern "C" fn() = release_description;
+    };
 }
 
 #[cfg(test)]

@@ -38,32 +38,12 @@ macro_rules! __fmi2_entry_points {
     ($model:ty, $mode:ident) => {
         type M = $model;
 
-        /// The validated description, built on first use; immutable afterwards and
-        /// freed when the binary is unloaded (`fmi2_export::cache`).
-        static DESCRIPTION: $crate::cache::DescriptionCache =
-            $crate::cache::DescriptionCache::new();
-
         fn build_description() -> $crate::Description {
             $crate::Description::new(<M as $crate::Model>::definition())
                 .expect("the model definition is checked by the model's tests")
         }
-
-        pub fn description() -> &'static $crate::Description {
-            DESCRIPTION.get(build_description)
-        }
-
-        /// The binary's destructor (dlclose, process exit): frees the description
-        /// when no instance or FMU state refers to it.
-        extern "C" fn release_description() {
-            // SAFETY: runs while the binary is unloaded (or the process exits), when
-            // no FMI call runs.
-            let _ = std::panic::catch_unwind(|| unsafe { DESCRIPTION.release() });
-        }
-
-        #[cfg(target_os = "linux")]
-        #[used]
-        #[link_section = ".fini_array"]
-        static RELEASE_DESCRIPTION: extern "C" fn() = release_description;
+        // `description()`: built on first use, freed when the binary is unloaded.
+        $crate::description_cache!($crate::Description, build_description);
 
         $crate::sys::with_fmi2_functions!($crate::__fmi2_entry_point; $mode);
 

@@ -13,8 +13,10 @@ compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of ever
 
 // Leaf first: variables, definition, xml, description; logger, state; instance;
 // ffi (the generic C entry points); export (the macros that stamp them out).
+pub mod boundary;
 pub mod cache;
 pub mod continuous;
+pub mod core;
 pub mod definition;
 pub mod description;
 mod export;

@@ -9,6 +9,7 @@ use crate::description::Fmi3Description;
 use crate::instance::{
     mask, Family, Instance, Snapshot, SnapshotHeader, Status, INSTANCE_MAGIC, SNAPSHOT_MAGIC,
 };
+use fmi2_export::boundary::{c_str, checked_instance, firewall, slice, slice_mut, Guarded};
 use fmi2_export::logger::{Category, Fmi3LogMessageCallback, Logger};
 use fmi2_export::Model;
 use std::ffi::{c_char, c_int, c_void, CStr};
@@ -46,37 +47,13 @@ impl From<Status> for Fmi3Status {
 /// fmi3GetVersion.
 pub const VERSION: &CStr = c"3.0";
 
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
 /// Resolves the instance pointer to our instance, checking it is one.
 ///
 /// # Safety
 /// `c` must be null or a pointer returned by our fmi3InstantiateCoSimulation (a
 /// freed or foreign pointer is caught by the magic number on a best-effort basis).
 unsafe fn instance<'a, M: Model>(c: Fmi3Instance) -> Option<&'a mut Instance<M>> {
-    if c.is_null() || !(c as *const Instance<M>).is_aligned() {
-        return None;
-    }
-    // `Instance` is repr(C) with the magic and the model type first, the same prefix
-    // for every model: read them before taking the memory for an instance of `M`.
-    #[repr(C)]
-    struct Prefix {
-        magic: u64,
-        model_type: std::any::TypeId,
-    }
-    let prefix = std::ptr::read(c as *const Prefix);
-    if prefix.magic != INSTANCE_MAGIC || prefix.model_type != std::any::TypeId::of::<M>() {
-        return None;
-    }
-    Some(&mut *(c as *mut Instance<M>))
+    checked_instance(c, INSTANCE_MAGIC, std::any::TypeId::of::<M>())
 }
 
 /// The firewall around every instance function: resolves the instance, checks the
@@ -93,57 +70,7 @@ pub unsafe fn call<M: Model>(
     let Some(inst) = instance::<M>(c) else {
         return Fmi3Status::Error;
     };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        if let Err(s) = inst.allowed(function, allowed) {
-            return s;
-        }
-        body(inst)
-    }));
-    match result {
-        Ok(s) => s.into(),
-        Err(payload) => {
-            let text = panic_text(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.fail(function, &format!("internal error (panic): {text}"))
-            }));
-            Fmi3Status::Error
-        }
-    }
-}
-
-/// A slice from a C array, refusing null pointers where elements are expected.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
-    {
-        None
-    } else {
-        Some(std::slice::from_raw_parts(ptr, n))
-    }
-}
-
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
-    {
-        None
-    } else {
-        Some(std::slice::from_raw_parts_mut(ptr, n))
-    }
-}
-
-unsafe fn c_str<'a>(p: Fmi3String) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
+    firewall(inst, function, allowed, body).into()
 }
 
 /// fmi3InstantiateCoSimulation for model `M`.
@@ -211,6 +138,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             ));
         }
         let inst: Instance<M> = Instance::new(description, logger);
+        description.base.add_user();
         Box::into_raw(Box::new(inst)) as Fmi3Instance
     }));
     result.unwrap_or(std::ptr::null_mut())
@@ -249,7 +177,9 @@ pub unsafe fn free_instance<M: Model>(c: Fmi3Instance) {
         if let Some(inst) = instance::<M>(c) {
             inst.logger.log(Category::Calls, "fmi3FreeInstance");
             inst.magic = 0;
+            let description = inst.description;
             drop(Box::from_raw(c as *mut Instance<M>));
+            description.base.remove_user();
         }
     }));
 }
@@ -594,7 +524,10 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi3Instance, state: *mut *mut c_void) 
         match snapshot_ref::<M>(*state, &inst.description.instantiation_token) {
             // A state given back to us is overwritten in place.
             Some(existing) => *existing = snap,
-            None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+            None => {
+                inst.description.base.add_user();
+                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+            }
         }
         Status::Ok
     })
@@ -641,6 +574,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi3Instance, state: *mut *mut c_void)
                 snap.magic = 0;
                 drop(Box::from_raw(*state as *mut Snapshot<M>));
                 *state = std::ptr::null_mut();
+                inst.description.base.remove_user();
                 Status::Ok
             }
             None => inst.fail(
@@ -724,7 +658,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             Ok(snap) => {
                 match snapshot_ref::<M>(*state, &inst.description.instantiation_token) {
                     Some(existing) => *existing = snap,
-                    None => *state = Box::into_raw(Box::new(snap)) as *mut c_void,
+                    None => {
+                        inst.description.base.add_user();
+                        *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+                    }
                 }
                 Status::Ok
             }
@@ -1249,15 +1186,11 @@ macro_rules! export_fmi3 {
 #[macro_export]
 macro_rules! __fmi3_cs_only {
     () => {
-        /// The validated description, built once per process; immutable afterwards.
-        fn description() -> &'static $crate::Fmi3Description {
-            static DESCRIPTION: std::sync::OnceLock<$crate::Fmi3Description> =
-                std::sync::OnceLock::new();
-            DESCRIPTION.get_or_init(|| {
-                $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
-                    .expect("the model definition is checked by the model's tests")
-            })
+        fn build_description() -> $crate::Fmi3Description {
+            $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
+                .expect("the model definition is checked by the model's tests")
         }
+        $crate::fmi2_export::description_cache!($crate::Fmi3Description, build_description);
 
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
@@ -1414,18 +1347,15 @@ macro_rules! __fmi3_model_exchange {
     () => {
         use $crate::me;
 
-        /// The validated description, with Model Exchange, built once per process.
-        fn description() -> &'static $crate::Fmi3Description {
-            static DESCRIPTION: std::sync::OnceLock<$crate::Fmi3Description> =
-                std::sync::OnceLock::new();
-            DESCRIPTION.get_or_init(|| {
-                $crate::Fmi3Description::with_model_exchange(
-                    <M as $crate::fmi2_export::Model>::definition(),
-                    <M as $crate::fmi2_export::ContinuousModel>::continuous_states(),
-                )
-                .expect("the model definition is checked by the model's tests")
-            })
+        /// The description with Model Exchange.
+        fn build_description() -> $crate::Fmi3Description {
+            $crate::Fmi3Description::with_model_exchange(
+                <M as $crate::fmi2_export::Model>::definition(),
+                <M as $crate::fmi2_export::ContinuousModel>::continuous_states(),
+            )
+            .expect("the model definition is checked by the model's tests")
         }
+        $crate::fmi2_export::description_cache!($crate::Fmi3Description, build_description);
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
             name: Fmi3String,

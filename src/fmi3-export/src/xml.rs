@@ -3,38 +3,9 @@
 
 use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
 use fmi2_export::logger::Category;
-use fmi2_export::xml::{escape, real_text};
-use fmi2_export::{Causality, Initial, Start, VarType, Variability};
+use fmi2_export::xml::{causality, escape, initial, real_text, unit_definitions, variability};
+use fmi2_export::{Causality, Start, VarType};
 use std::fmt::Write;
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
 
 /// The log category descriptions, in FMI 3.0's status names.
 pub fn category_description(c: Category) -> String {
@@ -84,29 +55,7 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
         escape(def.model_identifier)
     );
 
-    if !def.units.is_empty() {
-        let _ = writeln!(w, "  <UnitDefinitions>");
-        for u in &def.units {
-            let _ = writeln!(w, r#"    <Unit name="{}">"#, escape(u.name));
-            let mut base = String::new();
-            for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-                if e != 0 {
-                    let _ = write!(base, r#" {name}="{e}""#);
-                }
-            }
-            let _ = writeln!(w, "      <BaseUnit{base}/>");
-            for (name, factor) in &u.display {
-                let _ = writeln!(
-                    w,
-                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
-                    escape(name),
-                    real_text(*factor)
-                );
-            }
-            let _ = writeln!(w, "    </Unit>");
-        }
-        let _ = writeln!(w, "  </UnitDefinitions>");
-    }
+    unit_definitions(w, def);
 
     if !def.enumerations.is_empty() {
         let _ = writeln!(w, "  <TypeDefinitions>");
@@ -232,26 +181,44 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
         .as_ref()
         .map(|me| me.pairs.iter().map(|(s, _)| *s).collect())
         .unwrap_or_default();
-    let dependencies = |deps: &Option<Vec<u32>>| match deps {
-        Some(inputs) => {
-            let mut list = inputs.clone();
-            list.extend(states.iter().filter(|s| !inputs.contains(s)));
-            list.sort_unstable();
-            let refs: Vec<String> = list.iter().map(u32::to_string).collect();
-            let kinds = vec!["dependent"; list.len()].join(" ");
-            format!(
-                r#" dependencies="{}" dependenciesKind="{kinds}""#,
-                refs.join(" ")
-            )
-        }
-        None => String::new(),
+    // One list of dependencies per variable (the model's declarations, mapped onto
+    // the arrays) gives both lists, as in FMI 2.0: at communication points and events
+    // an output depends on the inputs among them (and the states), at initialization
+    // on the knowns among them: inputs and the variables with initial exact.
+    let input = |vr: &u32| {
+        d.variable(*vr)
+            .is_some_and(|v| d.source(v).causality == Causality::Input)
     };
+    let known_at_init = |vr: &u32| {
+        d.variable(*vr)
+            .is_some_and(|v| d.source(v).is_known_at_initialization())
+    };
+    let dependencies =
+        |deps: &Option<Vec<u32>>, keep: &dyn Fn(&u32) -> bool, states: &[u32]| match deps {
+            Some(declared) => {
+                let mut list: Vec<u32> = declared.iter().copied().filter(|vr| keep(vr)).collect();
+                list.extend(
+                    states
+                        .iter()
+                        .filter(|s| !list.contains(s))
+                        .collect::<Vec<_>>(),
+                );
+                list.sort_unstable();
+                let refs: Vec<String> = list.iter().map(u32::to_string).collect();
+                let kinds = vec!["dependent"; list.len()].join(" ");
+                format!(
+                    r#" dependencies="{}" dependenciesKind="{kinds}""#,
+                    refs.join(" ")
+                )
+            }
+            None => String::new(),
+        };
     for v in d.outputs() {
         let _ = writeln!(
             w,
             r#"    <Output valueReference="{}"{}/>"#,
             v.value_reference,
-            dependencies(&v.dependencies)
+            dependencies(&v.dependencies, &input, &states)
         );
     }
     if let Some(me) = &d.model_exchange {
@@ -260,17 +227,16 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
             let _ = writeln!(
                 w,
                 r#"    <ContinuousStateDerivative valueReference="{derivative}"{}/>"#,
-                dependencies(&v.dependencies)
+                dependencies(&v.dependencies, &input, &states)
             );
         }
     }
-    // Initial unknowns: their dependencies are left undeclared, which means "depends
-    // on all knowns" and is always correct.
     for v in d.initial_unknowns() {
         let _ = writeln!(
             w,
-            r#"    <InitialUnknown valueReference="{}"/>"#,
-            v.value_reference
+            r#"    <InitialUnknown valueReference="{}"{}/>"#,
+            v.value_reference,
+            dependencies(&v.dependencies, &known_at_init, &[])
         );
     }
     let _ = writeln!(w, "  </ModelStructure>");
