@@ -413,6 +413,20 @@ fn the_controller_declares_what_its_outputs_depend_on() {
             inputs: measured.clone(),
             hold: false,
         },
+        // The thresholds move with the measurement only where they widen: the adaptive
+        // test widens with the command (so with the measured velocity), the torque test
+        // after a start off the differentiator's prior (with M(q)).
+        Setting {
+            name: "adaptive detection, measured velocity, external reference",
+            start_time: 0.0,
+            parameters: vec![
+                ("detection", "adaptive"),
+                ("velocity_source", "measured"),
+                ("reference", "external"),
+            ],
+            inputs: measured.clone(),
+            hold: false,
+        },
         Setting {
             name: "a read before the new measurement is set",
             start_time: 0.0,

@@ -228,7 +228,7 @@ pub const REFERENCES: [(&str, &str); 2] = [
 pub const DETECTIONS: [(&str, &str); 3] = [
     (
         "torque",
-        "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i]",
+        "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i], widened after the start by the differentiator's prior mismatch (see documentation)",
     ),
     (
         "acceleration",
@@ -236,7 +236,7 @@ pub const DETECTIONS: [(&str, &str); 3] = [
     ),
     (
         "adaptive",
-        "compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant's accuracy bounds for the step and q_resolution and by the held command change (see documentation)",
+        "compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant's accuracy bounds for the step and q_resolution, by the held command change and after the start by the differentiator's prior mismatch (see documentation)",
     ),
 ];
 
@@ -397,7 +397,9 @@ fn variables() -> Vec<Variable> {
         "detection_threshold",
         vr::DETECTION_THRESHOLD,
         None,
-        &|_| measurements.clone(),
+        // Widened by |M(q)| (all angles) and, for the adaptive test, by joint i's
+        // command change (its velocity and reference).
+        &|i| joint(&["qd", "q_ref", "qd_ref", "qdd_ref"], i),
         "the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test's unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this",
     ));
     v.extend(output(
@@ -1071,6 +1073,7 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &s.widening);
     write_vec(w, &s.q_prev);
     write_vec(w, &s.detection_residual);
+    write_vec(w, &s.prior_bound);
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -1123,6 +1126,7 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     let widening = read_vec(r)?;
     let q_prev = read_vec(r)?;
     let detection_residual = read_vec(r)?;
+    let prior_bound = read_vec(r)?;
     Ok(ControllerState {
         estimator,
         z,
@@ -1135,6 +1139,7 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         widening,
         q_prev,
         detection_residual,
+        prior_bound,
     })
 }
 

@@ -37,7 +37,9 @@ pub enum VelocitySource {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Detection {
     /// Thresholds (N m) on `|M(q) H̄|`, the fault estimate as a torque
-    /// (FMU name `torque_threshold`).
+    /// (FMU name `torque_threshold`), widened after the start by `|M| b` for the
+    /// differentiator's prior mismatch (see [`crate::PRIOR_GAIN`]; nothing on a start on
+    /// the reference).
     Torque([f64; 3]),
     /// Thresholds (rad/s²) on `|H̄|`, the residual as an acceleration, as in the paper's (30)
     /// (FMU name `threshold`).
@@ -55,7 +57,9 @@ pub enum Detection {
     ///   commands), plus the differentiator's disagreement with the chord velocity of the
     ///   last interval beyond the quantum, over `T_d` (large while it converges, e.g. from a
     ///   wrong prior at a start from rest). The TDE term is left out so that a fault does
-    ///   not widen its own threshold.
+    ///   not widen its own threshold;
+    /// - plus `|M| b` for the differentiator's prior mismatch after the start, as
+    ///   [`Detection::Torque`].
     ///
     /// (FMU: `detection = adaptive`, `torque_threshold`, `threshold_widening`,
     /// `detection_filter_time`, `q_resolution`.)

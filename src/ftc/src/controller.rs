@@ -119,6 +119,10 @@ pub struct ControllerState {
     /// The residual filtered on the detection's own time constant
     /// ([`crate::Detection::Adaptive`]; `H̄` for the other tests).
     pub detection_residual: Vec3,
+    /// The bound (rad/s², per joint, decaying) on the acceleration error the TDE
+    /// inherits from the differentiator's prior ([`PRIOR_GAIN`]); 0 when the prior agreed
+    /// with the first samples.
+    pub prior_bound: Vec3,
 }
 
 impl ControllerState {
@@ -176,6 +180,22 @@ pub struct Controller {
 pub const SAMPLING_ACCURACY: f64 = 1.0;
 /// See [`SAMPLING_ACCURACY`].
 pub const NOISE_ACCURACY: f64 = 1.5;
+
+/// How the torque thresholds ([`crate::Detection::Torque`], [`crate::Detection::Adaptive`])
+/// account for the differentiator's prior. The differentiator starts from the
+/// reference's velocity; when the arm is elsewhere (a start from rest: 0.63 rad/s off on
+/// joint 2) it works the mismatch `δ` off, its acceleration estimate carries it, and the
+/// TDE turns it into command (up to ~400 N.m) and rings with the residual filter for
+/// tens of milliseconds: a transient the controller caused and knows the size of. At the
+/// first step from the prior, `δ` is measured against the chord velocity of the first
+/// interval; the thresholds widen by `|M| b`, `b = PRIOR_GAIN δ / T_f`, decaying with
+/// `PRIOR_DECAY T_f` (`T_f` = `filter_time`). No inhibition: a fault that comes after
+/// the ringing (a 12 N.m bias on joint 1 at 0.1 s from rest) is flagged as without it,
+/// and a start on the reference (δ ≈ 0) widens nothing. Measured on the fault-free runs
+/// from rest (`study`'s condition matrix), with the margin of the fixed thresholds.
+pub const PRIOR_GAIN: f64 = 2.5;
+/// See [`PRIOR_GAIN`].
+pub const PRIOR_DECAY: f64 = 4.0;
 
 fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
     if all_finite(v) {
@@ -267,6 +287,7 @@ impl Controller {
 
         // 1. Velocity and acceleration estimates.
         let mut soed_rates = SoedRates::default();
+        let mut prior_mismatch = Vec3::zeros();
         let (estimator, qd, qdd) = match (cfg.velocity, prev.map(|p| p.0)) {
             (VelocitySource::Measured, Some(EstimatorState::Measured { qd_prev })) => (
                 EstimatorState::Measured { qd_prev: meas.qd },
@@ -323,6 +344,9 @@ impl Controller {
                 (EstimatorState::Soed(st), qd, qdd)
             }
             (VelocitySource::Soed(soed), Some(EstimatorState::SoedStart(st))) => {
+                // How far the prior velocity was from the chord of the first interval:
+                // the error the differentiator now has to work off, and the TDE with it.
+                prior_mismatch = (st.z1 - (q - state.q_prev) / dt).abs();
                 let (st, qd, qdd, rates) = soed.step_with_rates(&st.ahead(dt), &q, dt);
                 soed_rates = rates;
                 (EstimatorState::Soed(st), qd, qdd)
@@ -430,6 +454,17 @@ impl Controller {
             }
             None => Vec3::zeros(),
         };
+        // The differentiator's prior error as an acceleration error of the TDE: set at
+        // the first step from the prior, then decaying (see [`PRIOR_GAIN`]). As a torque
+        // it is `|M| b` row by row: the inertia couples a joint's error into the others'.
+        let prior_time = cfg.filter_time.max(dt);
+        let prior_bound = if prev.is_some() {
+            state.prior_bound * (-dt / (PRIOR_DECAY * prior_time)).exp()
+                + prior_mismatch * (PRIOR_GAIN / prior_time)
+        } else {
+            Vec3::zeros()
+        };
+        let prior_torque = m.abs() * prior_bound;
         let threshold: [f64; 3] = match cfg.detection {
             Detection::Adaptive {
                 torque,
@@ -450,9 +485,12 @@ impl Controller {
                     }
                     _ => 0.0,
                 };
-                std::array::from_fn(|i| torque[i] + m[(i, i)] * (bound + k * widening[i]))
+                std::array::from_fn(|i| {
+                    torque[i] + m[(i, i)] * (bound + k * widening[i]) + prior_torque[i]
+                })
             }
-            _ => x.1,
+            Detection::Torque(th) => std::array::from_fn(|i| th[i] + prior_torque[i]),
+            Detection::Acceleration(th) => th,
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
         let keep = 1.0 - cfg.detection_hysteresis;
@@ -484,6 +522,7 @@ impl Controller {
             widening,
             q_prev: q,
             detection_residual,
+            prior_bound,
         };
         Ok((
             ControlOutput {

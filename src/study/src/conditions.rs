@@ -278,6 +278,42 @@ pub fn threshold_ratio(
     ctrl_fmu: &Fmu,
     s: &Scenario,
 ) -> Result<[f64; 3], String> {
+    largest_over_run(c, plant_fmu, ctrl_fmu, s, |residual, threshold| {
+        Some(residual / threshold)
+    })
+}
+
+/// The largest share, per joint, of the thresholds' widening `detection_threshold[i] −
+/// fixed[i]` that the healthy torque residual uses beyond the fixed part
+/// `fixed[i]` (`torque_threshold[i]`): `(|fault_estimate[i]| − fixed[i]) / (widening)`
+/// over the samples where the threshold is widened (by more than 1e-9 N.m), in the
+/// interface page's order. Above 1 exactly when such a sample is flagged; how far
+/// below 1 says how much margin the widening leaves. `−∞` when nothing widened.
+pub fn widening_use(
+    c: &Condition,
+    plant_fmu: &Fmu,
+    ctrl_fmu: &Fmu,
+    s: &Scenario,
+    fixed: [f64; 3],
+) -> Result<[f64; 3], String> {
+    let mut i = 0;
+    largest_over_run(c, plant_fmu, ctrl_fmu, s, move |residual, threshold| {
+        let f = fixed[i % 3];
+        i += 1;
+        (threshold - f > 1e-9).then(|| (residual - f) / (threshold - f))
+    })
+}
+
+/// The largest of `ratio(|fault_estimate[i]|, detection_threshold[i])` (joints in turn;
+/// `None` skips a sample) per joint over a run of `s` under `c` in the interface
+/// page's order.
+fn largest_over_run(
+    c: &Condition,
+    plant_fmu: &Fmu,
+    ctrl_fmu: &Fmu,
+    s: &Scenario,
+    mut ratio_of: impl FnMut(f64, f64) -> Option<f64>,
+) -> Result<[f64; 3], String> {
     let s = c.apply(s.clone());
     let e = |x: fmi2_host::CallError| x.to_string();
     let mut plant = plant_fmu.instantiate("plant", false)?;
@@ -305,7 +341,7 @@ pub fn threshold_ratio(
     d_vr[3..].copy_from_slice(&ci.vr3("detection_threshold")?);
     let (tau_c, tau_p) = (ci.vr3("tau")?, pi.vr3("tau")?);
     let (mut y, mut tau, mut d) = ([0.0; 6], [0.0; 3], [0.0; 6]);
-    let mut ratio = [0.0f64; 3];
+    let mut ratio = [f64::NEG_INFINITY; 3];
     let n = s.steps();
     let mut t = 0.0;
     for k in 0..n {
@@ -316,7 +352,9 @@ pub fn threshold_ratio(
         ctrl.get_real(&d_vr, &mut d).map_err(e)?;
         plant.set_real(&tau_p, &tau).map_err(e)?;
         for i in 0..3 {
-            ratio[i] = ratio[i].max(d[i].abs() / d[3 + i]);
+            if let Some(r) = ratio_of(d[i].abs(), d[3 + i]) {
+                ratio[i] = ratio[i].max(r);
+            }
         }
         plant.do_step(t, h).map_err(e)?;
         ctrl.do_step(t, h).map_err(e)?;

@@ -73,9 +73,11 @@ fn failures(c: &Condition, from_rest: bool, custom: bool, startup: bool) -> Vec<
 }
 
 /// At 0.5 and 1 ms, with steps alternating 1.0/1.1 ms and under a Jacobi master: no flag
-/// in a fault-free run on the reference, paper1 on joint 1 only within 50 ms and
-/// staying up, RMSE <= 1e-3 rad, the custom bias faults isolated on their joint within
-/// 50 ms. At 2 and 5 ms the tracking bound holds (the diagnosis does not).
+/// in a fault-free run from rest or on the reference, paper1 on joint 1 only within
+/// 50 ms and staying up, RMSE <= 1e-3 rad, the custom bias faults isolated on their
+/// joint within 50 ms, and the 12 N.m bias on joint 1 from t = 0.1 s from rest flagged
+/// within 50 ms with no flag before it. At 2 and 5 ms the tracking bound holds (the
+/// diagnosis does not).
 #[test]
 fn conditions_that_hold() {
     let mut all = Vec::new();
@@ -86,7 +88,7 @@ fn conditions_that_hold() {
         "Jacobi, h = 1 ms",
     ] {
         let c = condition(name);
-        all.extend(failures(&c, false, false, false));
+        all.extend(failures(&c, true, false, true));
         for fault in CUSTOM_FAULTS.iter().filter(|f| f.kind == "bias") {
             let iso = Isolation::of(&run(&c, fault.scenario()), fault.joint, fault.time);
             println!("{name}: {}: {iso:?}", fault.label());
@@ -104,6 +106,41 @@ fn conditions_that_hold() {
         }
     }
     assert!(all.is_empty(), "{all:#?}");
+}
+
+/// The widening for the differentiator's prior (`ftc::PRIOR_GAIN`, `ftc::PRIOR_DECAY`)
+/// comes from the fault-free starts from rest: under the conditions where the start
+/// holds, the healthy torque residual uses less than all of the widening beyond
+/// `torque_threshold` on every joint (no flag), and on some joint at least half of it
+/// (measured: see the output), so that the constants fail this test when they go
+/// stale either way.
+#[test]
+fn prior_widening_comes_from_the_starts_from_rest() {
+    let (p, f) = fmu_build::packaged_fmus();
+    let fixed = fmu_models::aftc::DEFAULT_TORQUE_THRESHOLD;
+    let mut worst = f64::NEG_INFINITY;
+    for name in [
+        "h = 0.5 ms",
+        "h = 1 ms",
+        "steps 1.0 / 1.1 ms",
+        "Jacobi, h = 1 ms",
+    ] {
+        let c = condition(name);
+        let s = study::closed_loop::Scenario {
+            stop_time: 0.3,
+            ..fault_free_from_rest()
+        };
+        let r = study::conditions::widening_use(&c, p, f, &s, fixed).expect("runs");
+        println!("{name}: largest share of the prior widening used {r:.3?}");
+        for (i, x) in r.iter().enumerate() {
+            assert!(*x < 1.0, "{name}: joint {} flagged: {r:?}", i + 1);
+            worst = worst.max(*x);
+        }
+    }
+    assert!(
+        worst >= 0.5,
+        "the healthy start uses at most {worst:.3} of the prior widening: PRIOR_GAIN / PRIOR_DECAY are stale (too wide)"
+    );
 }
 
 /// The whole goal: every condition, fault-free from rest and on the reference, paper1,
