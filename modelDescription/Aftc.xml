@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{d92c43f7-d6f0-836c-eb59-3f1484211e25}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{9801b6bb-3577-91ac-9fa1-91f526e657cc}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -74,7 +74,7 @@
     </SimpleType>
     <SimpleType name="Detection" description="fault detection test">
       <Enumeration>
-        <Item name="torque" value="1" description="compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i], widened after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
+        <Item name="torque" value="1" description="compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i] (times h / 1 ms at steps h above 1 ms), widened after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
         <Item name="acceleration" value="2" description="the paper&apos;s (30): compare |residual[i]| with threshold[i]"/>
         <Item name="adaptive" value="3" description="compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant&apos;s accuracy bounds for the step and q_resolution, by the held command change and after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
       </Enumeration>
@@ -287,15 +287,15 @@
       <Real unit="rad/s2" start="5.0"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="8.0"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
     <!-- index 53 -->

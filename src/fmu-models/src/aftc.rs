@@ -228,7 +228,7 @@ pub const REFERENCES: [(&str, &str); 2] = [
 pub const DETECTIONS: [(&str, &str); 3] = [
     (
         "torque",
-        "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i], widened after the start by the differentiator's prior mismatch (see documentation)",
+        "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i] (times h / 1 ms at steps h above 1 ms), widened after the start by the differentiator's prior mismatch (see documentation)",
     ),
     (
         "acceleration",
@@ -494,7 +494,7 @@ fn variables() -> Vec<Variable> {
     }));
     v.extend(per_joint("torque_threshold", vr::TORQUE_THRESHOLD, |n, r, i| {
         real_parameter(n, r, DEFAULT_TORQUE_THRESHOLD[i - 1], Some("N.m"),
-            format!("threshold on |fault_estimate[{i}]| (detection = torque); from a fault-free run with a margin"))
+            format!("threshold on |fault_estimate[{i}]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin"))
         .tunable()
     }));
     for (k, g) in GAINS.iter().enumerate() {

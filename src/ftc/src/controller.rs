@@ -181,6 +181,13 @@ pub const SAMPLING_ACCURACY: f64 = 1.0;
 /// See [`SAMPLING_ACCURACY`].
 pub const NOISE_ACCURACY: f64 = 1.5;
 
+/// The sampling interval (s) the fixed torque thresholds of [`crate::Detection::Torque`]
+/// hold for: the paper's 1 ms, at which their defaults are chosen from the healthy
+/// residual. At longer intervals `h` the TDE's delay grows and with it the healthy
+/// residual (fault-free on the reference: largest 4.8 N.m at 1 ms, 11.1 at 2 ms), so
+/// the thresholds scale by `h / THRESHOLD_STEP`; at shorter ones they stay.
+pub const THRESHOLD_STEP: f64 = 1e-3;
+
 /// How the torque thresholds ([`crate::Detection::Torque`], [`crate::Detection::Adaptive`])
 /// account for the differentiator's prior. The differentiator starts from the
 /// reference's velocity; when the arm is elsewhere (a start from rest: 0.63 rad/s off on
@@ -489,7 +496,19 @@ impl Controller {
                     torque[i] + m[(i, i)] * (bound + k * widening[i]) + prior_torque[i]
                 })
             }
-            Detection::Torque(th) => std::array::from_fn(|i| th[i] + prior_torque[i]),
+            Detection::Torque(th) => {
+                // The TDE's delay is the sampling interval: the healthy residual grows
+                // with the change of the uncertainty over it. The thresholds are chosen
+                // at THRESHOLD_STEP; a longer interval (this one, or the one the
+                // command being judged was applied over) scales them with it.
+                let step = dt.max(state.dt_prev).max(THRESHOLD_STEP);
+                let scale = if prev.is_some() {
+                    step / THRESHOLD_STEP
+                } else {
+                    1.0
+                };
+                std::array::from_fn(|i| th[i] * scale + prior_torque[i])
+            }
             Detection::Acceleration(th) => th,
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);

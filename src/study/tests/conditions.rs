@@ -97,6 +97,17 @@ fn conditions_that_hold() {
             }
         }
     }
+    // At 2 ms (thresholds scaled with the step) no flag in the fault-free runs.
+    let c = condition("h = 2 ms");
+    for (label, s) in [
+        ("from rest", fault_free_from_rest()),
+        ("on the reference", fault_free_on_reference()),
+    ] {
+        let (n, _) = flagged_samples(&run(&c, s));
+        if n > 0 {
+            all.push(format!("h = 2 ms: fault-free {label}: {n} samples flagged"));
+        }
+    }
     for name in ["h = 2 ms", "h = 5 ms"] {
         let c = condition(name);
         let rmse = run(&c, paper1()).rmse(0.0);
@@ -153,6 +164,24 @@ fn every_condition_of_the_matrix() {
         all.extend(failures(c, true, true, true));
     }
     assert!(all.is_empty(), "{} failures: {all:#?}", all.len());
+}
+
+/// The step scaling of the torque thresholds (`ftc::THRESHOLD_STEP`) comes from the
+/// fault-free run on the reference at 2 ms: the healthy torque residual stays below
+/// the scaled threshold on every joint and comes within a factor 2 of it on some joint
+/// (measured: 0.69 on joint 2, the margin of the fixed thresholds at 1 ms), so that the
+/// scaling fails this test when it goes stale either way.
+#[test]
+fn step_scaled_thresholds_come_from_the_fault_free_run_at_2_ms() {
+    let (p, f) = fmu_build::packaged_fmus();
+    let c = condition("h = 2 ms");
+    let r = study::conditions::threshold_ratio(&c, p, f, &fault_free_on_reference()).expect("runs");
+    println!("h = 2 ms: largest |fault_estimate| / detection_threshold {r:.3?}");
+    assert!(r.iter().all(|x| *x < 1.0), "flagged: {r:?}");
+    assert!(
+        r.iter().any(|x| *x >= 0.5),
+        "the healthy residual peaks below 1/2 of the scaled thresholds: stale (too wide): {r:?}"
+    );
 }
 
 /// The adaptive test's thresholds come from the fault-free runs on the reference: over
