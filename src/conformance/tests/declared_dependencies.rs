@@ -413,18 +413,17 @@ fn the_controller_declares_what_its_outputs_depend_on() {
             inputs: measured.clone(),
             hold: false,
         },
+        // The thresholds move with the measurement only where they widen: the adaptive
+        // test widens with the command (so with the measured velocity), the torque test
+        // after a start off the differentiator's prior (with M(q)).
         Setting {
-            // The thresholds move with the measurements only when they adapt.
-            name: "adaptive detection",
+            name: "adaptive detection, measured velocity, external reference",
             start_time: 0.0,
-            parameters: vec![("detection", "adaptive")],
-            inputs: measured.clone(),
-            hold: false,
-        },
-        Setting {
-            name: "adaptive detection, measured velocity",
-            start_time: 0.0,
-            parameters: vec![("detection", "adaptive"), ("velocity_source", "measured")],
+            parameters: vec![
+                ("detection", "adaptive"),
+                ("velocity_source", "measured"),
+                ("reference", "external"),
+            ],
             inputs: measured.clone(),
             hold: false,
         },
@@ -442,10 +441,7 @@ fn the_controller_declares_what_its_outputs_depend_on() {
         at_initialization(fmu, setting, &init_knowns, &mut m);
     }
     let is_input = |k: &str| fmu.info.variables[k].causality == "input";
-    // Flags need not flip for a small change; the adaptive thresholds hold the largest
-    // recent command change, which a small change of one input need not exceed. Both
-    // are still checked in the other direction (nothing undeclared moves them).
-    let is_flag = |o: &str| o.starts_with("fault_detected") || o.starts_with("detection_threshold");
+    let is_flag = |o: &str| o.starts_with("fault_detected");
     // At initialization no sample was measured before: the diagnosis outputs do not
     // yet depend on the other joints' angles (the held-measurement case) nor on the
     // residual's memory; the command depends on every input it declares.
