@@ -6,7 +6,6 @@ use crate::{date_time_now, docs, fmu_dir, workspace_root, FmuSpec};
 use fmi2_export::xml::escape;
 use fmi2_export::{ContinuousModel, Model};
 use fmi3_export::{Fmi3Description, Fmi3Type};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub const PUMA560: FmuSpec = FmuSpec {
@@ -218,28 +217,14 @@ pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let xml = d.xml_with_date(&date_time_now());
     let html = index_html(&d);
-    let out = dir.join(format!("{id}.fmu"));
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let partial = out.with_extension(format!("fmu.{}.partial", std::process::id()));
-    let file =
-        std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    let entries: [(String, &[u8], u32); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
-        (format!("binaries/{PLATFORM}/{id}.so"), &binary, 0o755),
-        ("documentation/index.html".into(), html.as_bytes(), 0o644),
-    ];
-    for (name, data, mode) in entries {
-        zip.start_file(name.as_str(), options.unix_permissions(mode))
-            .map_err(|e| format!("{name}: {e}"))?;
-        zip.write_all(data).map_err(|e| format!("{name}: {e}"))?;
-    }
-    zip.finish()
-        .map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))?;
-    Ok(out)
+    crate::write_fmu(
+        &dir.join(format!("{id}.fmu")),
+        [
+            ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+            (format!("binaries/{PLATFORM}/{id}.so"), &binary, 0o755),
+            ("documentation/index.html".into(), html.as_bytes(), 0o644),
+        ],
+    )
 }
 
 #[cfg(test)]

@@ -183,20 +183,32 @@ pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let xml = description.xml_with_date(&date_time_now());
     let html = docs::index_html(&description);
-    let out = dir.join(format!("{id}.fmu"));
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    // Write to a temporary file and rename, so a reader never sees half an archive.
+    write_fmu(
+        &dir.join(format!("{id}.fmu")),
+        [
+            ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+            (format!("binaries/linux64/{id}.so"), &binary, 0o755),
+            ("documentation/index.html".into(), html.as_bytes(), 0o644),
+        ],
+    )
+}
+
+/// Writes an FMU archive `out` of `entries` (name, bytes, Unix mode), deflated; through a
+/// temporary file renamed at the end, so a reader never sees half an archive. Both FMI
+/// versions' packagers use it.
+pub fn write_fmu<const N: usize>(
+    out: &Path,
+    entries: [(String, &[u8], u32); N],
+) -> Result<PathBuf, String> {
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
     let partial = out.with_extension(format!("fmu.{}.partial", std::process::id()));
     let file =
         std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
-    let entries: [(String, &[u8], u32); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
-        (format!("binaries/linux64/{id}.so"), &binary, 0o755),
-        ("documentation/index.html".into(), html.as_bytes(), 0o644),
-    ];
     for (name, data, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode))
             .map_err(|e| format!("{name}: {e}"))?;
@@ -204,8 +216,8 @@ pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
     }
     zip.finish()
         .map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))?;
-    Ok(out)
+    std::fs::rename(&partial, out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out.to_path_buf())
 }
 
 /// Builds and packages every FMU, then the SSP of their closed loop
