@@ -1,6 +1,8 @@
 //! A small FMI 2.0 Co-Simulation master: unzips a `.fmu`, reads its
 //! modelDescription.xml, dlopens its binary and calls it through the C ABI, as any
-//! importer would. The tests, the study runner and the benchmarks use it.
+//! importer would. The tests, the study runner and the benchmarks use it. What does
+//! not depend on the FMI version (unzip, dlopen, dlsym, the log sink) is in
+//! `fmu-loader`, shared with the FMI 3.0 host.
 
 // Every unsafe operation of the importer is here, each in a block that says why it
 // is sound.
@@ -9,10 +11,13 @@
 pub mod xml;
 
 use fmi2_sys::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
+use fmu_loader::{c_text, ExtractError, Library, LibraryError};
 use std::collections::HashMap;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+
+/// Collects what an instance logs (shared with the FMI 3.0 host).
+pub use fmu_loader::LogSink;
 
 type Vr = u32;
 
@@ -199,70 +204,34 @@ pub enum LoadError {
 pub struct Fmu {
     pub info: ModelInfo,
     pub dir: PathBuf,
-    handle: *mut c_void,
+    library: Library,
     pub functions: Functions,
-}
-
-// SAFETY: the library handle and function pointers may be used from any thread;
-// instances are not shared between threads by this master.
-unsafe impl Send for Fmu {}
-// SAFETY: as for Send: the handle and the table are never written after loading.
-unsafe impl Sync for Fmu {}
-
-fn unique_dir(stem: &str) -> PathBuf {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    std::env::temp_dir().join(format!(
-        "fmu-{stem}-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ))
 }
 
 impl Fmu {
     /// Unzips `path` into a fresh temporary folder and loads its linux64 binary.
     pub fn load(path: &Path) -> Result<Fmu, LoadError> {
         let at = || path.display().to_string();
-        let file = std::fs::File::open(path).map_err(|e| LoadError::Open(at(), e))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(|e| LoadError::Archive(at(), e))?;
-        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
-        let dir = unique_dir(stem);
-        archive
-            .extract(&dir)
-            .map_err(|e| LoadError::Archive(at(), e))?;
+        let dir = fmu_loader::extract(path, "fmu").map_err(|e| match e {
+            ExtractError::Open(e) => LoadError::Open(at(), e),
+            ExtractError::Archive(e) | ExtractError::Extract(e) => LoadError::Archive(at(), e),
+        })?;
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
             .map_err(|e| LoadError::Open(format!("{}: modelDescription.xml", at()), e))?;
         let info = ModelInfo::parse(&xml).map_err(|e| LoadError::ModelDescription(at(), e))?;
         let binary = dir
             .join("binaries/linux64")
             .join(format!("{}.so", info.model_identifier));
-        let c_path = CString::new(binary.to_string_lossy().as_bytes())
-            .map_err(|e| LoadError::Binary(binary.display().to_string(), e.to_string()))?;
-        // SAFETY: loading a shared library runs its initializers; ours have none.
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            // SAFETY: dlerror returns a static C string or null.
-            let err = unsafe { libc::dlerror() };
-            let msg = if err.is_null() {
-                "unknown error".into()
-            } else {
-                // SAFETY: not null, so a NUL-terminated string owned by libdl.
-                unsafe { CStr::from_ptr(err) }
-                    .to_string_lossy()
-                    .into_owned()
-            };
-            return Err(LoadError::Binary(
-                binary.display().to_string(),
-                format!("dlopen: {msg}"),
-            ));
-        }
-        // SAFETY: `handle` is the library just loaded, and it stays loaded (see Drop).
-        let functions = unsafe { Self::bind(handle) }
-            .map_err(|e| LoadError::Binary(binary.display().to_string(), e))?;
+        let binary_error =
+            |e: LibraryError| LoadError::Binary(binary.display().to_string(), e.to_string());
+        let library = Library::open(&binary).map_err(binary_error)?;
+        // SAFETY: the library just loaded is an FMI 2.0 binary, whose `fmi2*` symbols
+        // have the types of the headers (what an FMU promises).
+        let functions = unsafe { Self::bind(&library) }.map_err(binary_error)?;
         Ok(Fmu {
             info,
             dir,
-            handle,
+            library,
             functions,
         })
     }
@@ -270,29 +239,15 @@ impl Fmu {
     /// Looks up the 34 functions of the list in fmi2-sys.
     ///
     /// # Safety
-    /// `handle` must be a loaded library whose `fmi2*` symbols have the types of the
-    /// FMI 2.0 headers (which is what an FMU promises).
-    unsafe fn bind(handle: *mut c_void) -> Result<Functions, String> {
-        let sym = |name: &str| -> Result<*mut c_void, String> {
-            let c = CString::new(name).expect("no NUL in names");
-            // SAFETY: a valid handle (the caller's promise) and a NUL-terminated name.
-            let p = unsafe { libc::dlsym(handle, c.as_ptr()) };
-            if p.is_null() {
-                Err(format!("the binary does not export {name}"))
-            } else {
-                Ok(p)
-            }
-        };
+    /// `library`'s `fmi2*` symbols must have the types of the FMI 2.0 headers.
+    unsafe fn bind(library: &Library) -> Result<Functions, LibraryError> {
         macro_rules! bind {
             ($($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)*) => {
                 Functions {
-                    // SAFETY: a non-null symbol of the FMU, transmuted to the type of
-                    // the `Functions` field it initializes, which is its type in the
-                    // headers (checked by fmi2-sys's test), as the caller promises.
+                    // SAFETY: each field's type is the function's type in the headers
+                    // (checked by fmi2-sys's test), as the caller promises.
                     $($name: unsafe {
-                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($ty),*) -> $ret>(
-                            sym(stringify!($name))?,
-                        )
+                        library.function::<unsafe extern "C" fn($($ty),*) -> $ret>(stringify!($name))?
                     },)*
                 }
             };
@@ -380,35 +335,18 @@ impl Fmu {
     /// a binary that registered a thread-local destructor with glibc, or that another
     /// handle still holds, stays mapped.
     pub fn unload(self) -> Result<bool, String> {
-        let handle = self.handle;
-        let binary = self
-            .dir
-            .join("binaries/linux64")
-            .join(format!("{}.so", self.info.model_identifier));
-        let c_path =
-            CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
-        // SAFETY: the handle came from dlopen and is closed once; no instance of it is
-        // alive, and nothing of the library is called afterwards.
-        if unsafe { libc::dlclose(handle) } != 0 {
-            return Err(format!("dlclose {} failed", binary.display()));
-        }
-        // SAFETY: RTLD_NOLOAD only looks the library up; the handle it may return is
-        // closed again at once.
-        let still = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_NOLOAD) };
-        if !still.is_null() {
-            // SAFETY: `still` is the handle the lookup just returned, closed once.
-            unsafe { libc::dlclose(still) };
-        }
+        // SAFETY: `self` is consumed, so no instance of it is alive (they borrow it)
+        // and its function table goes with it: nothing of the library is called
+        // afterwards, and it is closed once.
+        let left = unsafe { self.library.close() }.map_err(|e| e.to_string())?;
         drop(self); // removes the extracted files
-        Ok(still.is_null())
+        Ok(left)
     }
 }
 
 impl Drop for Fmu {
     fn drop(&mut self) {
-        // The library stays loaded: a process may still hold states of it, and
-        // unloading Rust libraries with thread-locals is not reliably safe.
-        let _ = self.handle;
+        // The library stays loaded (see `Library`); the extracted files go.
         let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
@@ -441,29 +379,6 @@ pub fn variadic_logger(f: FixedArgsLogger) -> Fmi2CallbackLogger {
     unsafe { std::mem::transmute::<FixedArgsLogger, Fmi2CallbackLogger>(f) }
 }
 
-/// Collects what an instance logs.
-#[derive(Default)]
-pub struct LogSink {
-    entries: Mutex<Vec<(i32, String, String)>>,
-    /// Echo to stderr as messages arrive.
-    pub echo: bool,
-}
-
-impl LogSink {
-    /// The messages so far, as "category: message".
-    pub fn messages(&self) -> Vec<String> {
-        self.entries
-            .lock()
-            .map(|e| e.iter().map(|(_, c, m)| format!("{c}: {m}")).collect())
-            .unwrap_or_default()
-    }
-    pub fn clear(&self) {
-        if let Ok(mut e) = self.entries.lock() {
-            e.clear();
-        }
-    }
-}
-
 unsafe extern "C" fn log_message(
     env: *mut c_void,
     _name: *const c_char,
@@ -477,23 +392,10 @@ unsafe extern "C" fn log_message(
     // SAFETY: the environment is the LogSink that the Instance passed at
     // fmi2Instantiate and owns for as long as the FMU may call back.
     let sink = unsafe { &*(env as *const LogSink) };
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            "<null>".to_string()
-        } else {
-            // SAFETY: the FMU passes NUL-terminated strings (or null, handled above).
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
+    // SAFETY: the FMU passes NUL-terminated strings or null.
+    let (category, message) = unsafe { (c_text(category), c_text(message)) };
     // The message is a printf format string without arguments.
-    let msg = text(message).replace("%%", "%");
-    let cat = text(category);
-    if sink.echo {
-        eprintln!("[{cat}] {msg}");
-    }
-    if let Ok(mut e) = sink.entries.lock() {
-        e.push((status, cat, msg));
-    }
+    sink.push(status, category, message.replace("%%", "%"));
 }
 
 /// An error status from a call, with what the FMU logged.

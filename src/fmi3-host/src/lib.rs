@@ -1,14 +1,22 @@
 //! A small FMI 3.0 Co-Simulation master: unzips a `.fmu`, reads the variables of its
 //! modelDescription.xml, dlopens its binary and calls it through the C ABI. The FMI
-//! 3.0 tests and benchmarks use it; all host-side unsafe code of FMI 3.0 is here.
-//!
-//! It reads the model descriptions this project writes (one variable per line), not
-//! arbitrary ones: an importer test of foreign FMUs would need a real XML parser.
+//! 3.0 tests and benchmarks use it; all host-side unsafe code of FMI 3.0 is here,
+//! with the part that does not depend on the FMI version (unzip, dlopen, dlsym, the
+//! log sink) in `fmu-loader`, shared with the FMI 2.0 host.
 
-use std::collections::HashMap;
+// Every unsafe operation of the importer is here, each in a block that says why it
+// is sound.
+#![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
+
+use fmu_loader::{c_text, ExtractError, Library, LibraryError};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+
+/// Collects what an instance logs (the FMI 2.0 host's sink).
+pub use fmu_loader::LogSink as LogSink3;
+
+mod description;
+pub use description::{ModelInfo3, Variable3};
 
 /// The binaries folder of this platform in an FMI 3.0 archive.
 pub const PLATFORM: &str = "x86_64-linux";
@@ -87,133 +95,14 @@ pub struct Functions {
     ) -> Status,
 }
 
-/// One variable of the model description.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Variable3 {
-    pub name: String,
-    pub value_reference: u32,
-    /// `Float64`, `Boolean`, `Enumeration`, ...
-    pub kind: String,
-    pub causality: String,
-    /// Elements (1 for a scalar).
-    pub len: usize,
-    pub declared_type: Option<String>,
-    /// The start attribute, split at spaces.
-    pub start: Vec<String>,
-}
-
-/// What the master reads of modelDescription.xml.
-#[derive(Clone, Debug, Default)]
-pub struct ModelInfo3 {
-    pub model_identifier: String,
-    pub instantiation_token: String,
-    pub variables: Vec<Variable3>,
-    /// Enumeration type -> item name -> value.
-    pub enumerations: HashMap<String, HashMap<String, i64>>,
-}
-
-fn attribute(line: &str, name: &str) -> Option<String> {
-    let key = format!(" {name}=\"");
-    let start = line.find(&key)? + key.len();
-    let end = start + line[start..].find('"')?;
-    Some(
-        line[start..end]
-            .replace("&lt;", "<")
-            .replace("&gt;", ">")
-            .replace("&quot;", "\"")
-            .replace("&apos;", "'")
-            .replace("&amp;", "&"),
-    )
-}
-
-impl ModelInfo3 {
-    pub fn parse(xml: &str) -> Result<Self, String> {
-        let mut info = ModelInfo3::default();
-        let mut enumeration: Option<String> = None;
-        let mut in_variables = false;
-        for line in xml.lines().map(str::trim) {
-            if line.starts_with("<fmiModelDescription") {
-                if attribute(line, "fmiVersion").as_deref() != Some("3.0") {
-                    return Err("not an FMI 3.0 model description".into());
-                }
-                info.instantiation_token =
-                    attribute(line, "instantiationToken").ok_or("no instantiationToken")?;
-            } else if line.starts_with("<CoSimulation") {
-                info.model_identifier =
-                    attribute(line, "modelIdentifier").ok_or("no modelIdentifier")?;
-            } else if line.starts_with("<EnumerationType") {
-                let name = attribute(line, "name").ok_or("EnumerationType without name")?;
-                info.enumerations.insert(name.clone(), HashMap::new());
-                enumeration = Some(name);
-            } else if line.starts_with("<Item") {
-                let t = enumeration.as_ref().ok_or("Item outside EnumerationType")?;
-                let name = attribute(line, "name").ok_or("Item without name")?;
-                let value = attribute(line, "value")
-                    .and_then(|v| v.parse().ok())
-                    .ok_or("Item without value")?;
-                info.enumerations
-                    .get_mut(t)
-                    .expect("inserted")
-                    .insert(name, value);
-            } else if line.starts_with("<ModelVariables") {
-                in_variables = true;
-            } else if line.starts_with("</ModelVariables") {
-                in_variables = false;
-            } else if in_variables && line.starts_with("<Dimension") {
-                let n = attribute(line, "start")
-                    .and_then(|v| v.parse().ok())
-                    .ok_or("Dimension without start")?;
-                info.variables.last_mut().ok_or("Dimension first")?.len = n;
-            } else if in_variables && line.starts_with('<') && !line.starts_with("</") {
-                let kind: String = line[1..]
-                    .chars()
-                    .take_while(|c| c.is_ascii_alphanumeric())
-                    .collect();
-                let name = attribute(line, "name").ok_or("variable without name")?;
-                info.variables.push(Variable3 {
-                    value_reference: attribute(line, "valueReference")
-                        .and_then(|v| v.parse().ok())
-                        .ok_or_else(|| format!("{name}: no valueReference"))?,
-                    name,
-                    kind,
-                    causality: attribute(line, "causality").unwrap_or_else(|| "local".into()),
-                    len: 1,
-                    declared_type: attribute(line, "declaredType"),
-                    start: attribute(line, "start")
-                        .map(|s| s.split(' ').map(String::from).collect())
-                        .unwrap_or_default(),
-                });
-            }
-        }
-        if info.model_identifier.is_empty() {
-            return Err("no CoSimulation element".into());
-        }
-        Ok(info)
-    }
-
-    pub fn variable(&self, name: &str) -> Result<&Variable3, String> {
-        self.variables
-            .iter()
-            .find(|v| v.name == name)
-            .ok_or_else(|| format!("no variable {name}"))
-    }
-
-    pub fn vr(&self, name: &str) -> Result<u32, String> {
-        Ok(self.variable(name)?.value_reference)
-    }
-}
-
 /// A loaded FMI 3.0 FMU: the extracted archive, its description and its binary.
 pub struct Fmu3 {
     pub info: ModelInfo3,
     pub dir: PathBuf,
+    /// Kept loaded for as long as the table's functions may be called.
+    _library: Library,
     pub functions: Functions,
 }
-
-// SAFETY: the library's function pointers may be called from any thread; instances
-// are not shared between threads by this master.
-unsafe impl Send for Fmu3 {}
-unsafe impl Sync for Fmu3 {}
 
 impl Drop for Fmu3 {
     fn drop(&mut self) {
@@ -225,20 +114,10 @@ impl Drop for Fmu3 {
 impl Fmu3 {
     /// Unzips `path` into a fresh temporary folder and loads its x86_64-linux binary.
     pub fn load(path: &Path) -> Result<Fmu3, String> {
-        use std::sync::atomic::{AtomicUsize, Ordering};
-        static COUNTER: AtomicUsize = AtomicUsize::new(0);
-        let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut archive =
-            zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
-        let dir = std::env::temp_dir().join(format!(
-            "fmu3-{}-{}-{}",
-            path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu"),
-            std::process::id(),
-            COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
-        archive
-            .extract(&dir)
-            .map_err(|e| format!("extracting {}: {e}", path.display()))?;
+        let dir = fmu_loader::extract(path, "fmu3").map_err(|e| match e {
+            ExtractError::Extract(e) => format!("extracting {}: {e}", path.display()),
+            e => format!("{}: {e}", path.display()),
+        })?;
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
             .map_err(|e| format!("modelDescription.xml: {e}"))?;
         let info = ModelInfo3::parse(&xml)?;
@@ -246,50 +125,28 @@ impl Fmu3 {
             .join("binaries")
             .join(PLATFORM)
             .join(format!("{}.so", info.model_identifier));
-        let c_path =
-            CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
-        // SAFETY: loading a shared library runs its initializers; ours have none.
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            // SAFETY: dlerror returns null or a C string valid until the next dl call.
-            let err = unsafe { libc::dlerror() };
-            let msg = if err.is_null() {
-                "unknown error".to_string()
-            } else {
-                // SAFETY: non-null, NUL-terminated (above).
-                unsafe { CStr::from_ptr(err) }
-                    .to_string_lossy()
-                    .into_owned()
-            };
-            return Err(format!("dlopen {}: {msg}", binary.display()));
-        }
-        // SAFETY: the handle is a loaded library; each symbol is bound to the type of
-        // its FMI 3.0 declaration (fmi3FunctionTypes.h).
-        let functions = unsafe { Self::bind(handle)? };
+        let library = Library::open(&binary).map_err(|e| format!("{}: {e}", binary.display()))?;
+        // SAFETY: the library just loaded is an FMI 3.0 binary; each symbol is bound
+        // to the type of its FMI 3.0 declaration (fmi3FunctionTypes.h).
+        let functions = unsafe { Self::bind(&library) }.map_err(|e| e.to_string())?;
         Ok(Fmu3 {
             info,
             dir,
+            _library: library,
             functions,
         })
     }
 
-    #[allow(clippy::missing_transmute_annotations)]
-    unsafe fn bind(handle: *mut c_void) -> Result<Functions, String> {
-        let sym = |name: &str| -> Result<*mut c_void, String> {
-            let c = CString::new(name).expect("no NUL in names");
-            // SAFETY: handle is a loaded library, c a C string.
-            let p = unsafe { libc::dlsym(handle, c.as_ptr()) };
-            if p.is_null() {
-                Err(format!("the binary does not export {name}"))
-            } else {
-                Ok(p)
-            }
-        };
+    /// Looks up the functions of [`Functions`].
+    ///
+    /// # Safety
+    /// `library`'s `fmi3*` symbols must have the types of the FMI 3.0 headers.
+    unsafe fn bind(library: &Library) -> Result<Functions, LibraryError> {
         macro_rules! bind {
             ($($name:ident),* $(,)?) => {
-                // SAFETY: the target type of each transmute is the field's, the
-                // function's type in the FMI 3.0 headers.
-                Functions { $($name: unsafe { std::mem::transmute::<*mut c_void, _>(sym(stringify!($name))?) },)* }
+                // SAFETY: the type of each field is the function's type in the FMI
+                // 3.0 headers, as the caller promises.
+                Functions { $($name: unsafe { library.function(stringify!($name))? },)* }
             };
         }
         Ok(bind!(
@@ -425,26 +282,6 @@ impl Fmu3 {
     }
 }
 
-/// Collects what an instance logs.
-#[derive(Default)]
-pub struct LogSink3 {
-    entries: Mutex<Vec<(c_int, String, String)>>,
-}
-
-impl LogSink3 {
-    pub fn messages(&self) -> Vec<String> {
-        self.entries
-            .lock()
-            .map(|e| e.iter().map(|(_, c, m)| format!("{c}: {m}")).collect())
-            .unwrap_or_default()
-    }
-    pub fn clear(&self) {
-        if let Ok(mut e) = self.entries.lock() {
-            e.clear();
-        }
-    }
-}
-
 /// The fmi3LogMessageCallback of this master.
 ///
 /// # Safety
@@ -460,17 +297,9 @@ unsafe extern "C" fn log_message(
     }
     // SAFETY: the environment given to instantiate is a live LogSink3.
     let sink = unsafe { &*(env as *const LogSink3) };
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            "<null>".to_string()
-        } else {
-            // SAFETY: non-null strings from the FMU are NUL-terminated.
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
-    if let Ok(mut e) = sink.entries.lock() {
-        e.push((status, text(category), text(message)));
-    }
+    // SAFETY: the FMU passes NUL-terminated strings or null.
+    let (category, message) = unsafe { (c_text(category), c_text(message)) };
+    sink.push(status, category, message);
 }
 
 /// A non-OK status with what the FMU logged.
