@@ -1,6 +1,7 @@
 //! Documentation generated from the model definitions: the FMU's
 //! `documentation/index.html` and the README's parameter tables.
 
+use crate::BuildError;
 use fmi2_export::xml::{escape, real_text};
 use fmi2_export::{Causality, Description, Start, VarType, Variable};
 
@@ -138,13 +139,13 @@ const README_BEGIN: &str =
 const README_END: &str = "<!-- END generated: Aftc parameters -->";
 
 /// The README with its generated parameter table replaced by the current one.
-pub fn readme_with_parameters(readme: &str, aftc: &Description) -> Result<String, String> {
-    let start = readme
-        .find(README_BEGIN)
-        .ok_or("README.md has no generated parameter section marker")?;
-    let end = readme
-        .find(README_END)
-        .ok_or("README.md has no end marker of the parameter section")?;
+pub fn readme_with_parameters(readme: &str, aftc: &Description) -> Result<String, BuildError> {
+    let start = readme.find(README_BEGIN).ok_or(BuildError::ReadmeMarker(
+        "generated parameter section marker",
+    ))?;
+    let end = readme.find(README_END).ok_or(BuildError::ReadmeMarker(
+        "end marker of the parameter section",
+    ))?;
     Ok(format!(
         "{}{README_BEGIN}\n{}{}",
         &readme[..start],

@@ -33,7 +33,7 @@ pub fn fixture_path(spec: &FmuSpec) -> PathBuf {
 }
 
 /// Builds the fixtures' cdylibs (release) and packages them; returns their paths.
-pub fn build_fixtures() -> Result<Vec<PathBuf>, String> {
+pub fn build_fixtures() -> Result<Vec<PathBuf>, crate::BuildError> {
     crate::build_libraries(&ALL)?;
     let dir = fixtures_dir();
     ALL.iter()

@@ -2,7 +2,7 @@
 //! `fmi3-export` from their own cdylib crates, packaged to `target/fmu/fmi3/`, with
 //! their model descriptions committed under `modelDescription/fmi3/`.
 
-use crate::{date_time_now, docs, fmu_dir, workspace_root, FmuSpec};
+use crate::{date_time_now, docs, fmu_dir, workspace_root, BuildError, FmuSpec};
 use fmi2_export::xml::escape;
 use fmi2_export::{ContinuousModel, Model};
 use fmi3_export::{Fmi3Description, Fmi3Type};
@@ -57,30 +57,13 @@ pub fn committed_description_path(spec: &FmuSpec) -> PathBuf {
 }
 
 /// Writes `modelDescription/fmi3/<id>.xml` from the definition (no generation date).
-pub fn write_committed_description(spec: &FmuSpec) -> Result<PathBuf, String> {
-    let path = committed_description_path(spec);
-    std::fs::create_dir_all(path.parent().expect("has a parent"))
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(&path, description(spec).xml).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(path)
+pub fn write_committed_description(spec: &FmuSpec) -> Result<PathBuf, BuildError> {
+    crate::write_description(committed_description_path(spec), &description(spec).xml)
 }
 
 /// Fails when the committed FMI 3.0 model description differs from the code's.
-pub fn check_committed_description(spec: &FmuSpec) -> Result<(), String> {
-    let path = committed_description_path(spec);
-    let committed = std::fs::read_to_string(&path).map_err(|e| {
-        format!(
-            "{}: {e} (run `cargo run -p fmu-build -- --write-descriptions`)",
-            path.display()
-        )
-    })?;
-    if committed != description(spec).xml {
-        return Err(format!(
-            "{} is out of date with the variables declared in the code; run `cargo run -p fmu-build -- --write-descriptions` and commit it",
-            path.display()
-        ));
-    }
-    Ok(())
+pub fn check_committed_description(spec: &FmuSpec) -> Result<(), BuildError> {
+    crate::check_description(committed_description_path(spec), &description(spec).xml)
 }
 
 fn type_text(d: &Fmi3Description, ty: Fmi3Type) -> String {
@@ -206,15 +189,15 @@ when initialization ends; <code>max_step</code> is not used.</p>"#,
 
 /// Packages one FMI 3.0 FMU from its built library: modelDescription.xml,
 /// `binaries/x86_64-linux/<id>.so` and `documentation/index.html`.
-pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
+pub fn package(spec: &FmuSpec) -> Result<PathBuf, BuildError> {
     package_into(spec, &fmu3_dir())
 }
 
-pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
+pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, BuildError> {
     let d = description(spec);
     let id = spec.model_identifier();
     let library = crate::library_path(spec);
-    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+    let binary = std::fs::read(&library).map_err(BuildError::io(&library))?;
     let xml = d.xml_with_date(&date_time_now());
     let html = index_html(&d);
     crate::write_fmu(

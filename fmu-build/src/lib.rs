@@ -3,11 +3,13 @@
 //! SSP of their closed loop. The importer that loads them again is `fmi2-host`.
 
 pub mod docs;
+mod error;
 pub mod fixtures;
 pub mod fmi3;
 pub mod ssp;
 pub mod toolchain;
 
+pub use error::BuildError;
 use fmi2_export::{Description, Model, ModelDefinition};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -79,18 +81,20 @@ pub fn fmu_path(spec: &FmuSpec) -> PathBuf {
 
 /// Builds the cdylibs in release mode, against glibc 2.17 when cargo-zigbuild is
 /// available ([`toolchain`]); warns on stderr when it is not.
-pub fn build_libraries(specs: &[FmuSpec]) -> Result<(), String> {
+pub fn build_libraries(specs: &[FmuSpec]) -> Result<(), BuildError> {
     let toolchain = toolchain::Toolchain::detect();
     if let Some(warning) = toolchain.warning() {
         eprintln!("fmu-build: {warning}");
     }
     let packages: Vec<&str> = specs.iter().map(|s| s.crate_name).collect();
     let mut cmd = toolchain.build_command(&packages);
-    let status = cmd
-        .status()
-        .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
+    let program = cmd.get_program().to_os_string();
+    let status = cmd.status().map_err(|source| BuildError::Spawn {
+        program: program.clone(),
+        source,
+    })?;
     if !status.success() {
-        return Err(format!("{:?} failed: {status}", cmd.get_program()));
+        return Err(BuildError::Command { program, status });
     }
     Ok(())
 }
@@ -141,46 +145,43 @@ pub fn committed_description_path(spec: &FmuSpec) -> PathBuf {
 
 /// Writes `modelDescription/<id>.xml` from the definition (no generation date, so
 /// the file changes only when the interface does).
-pub fn write_committed_description(spec: &FmuSpec) -> Result<PathBuf, String> {
-    let path = committed_description_path(spec);
-    std::fs::create_dir_all(path.parent().expect("has a parent"))
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(&path, spec.description().xml)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn write_committed_description(spec: &FmuSpec) -> Result<PathBuf, BuildError> {
+    write_description(committed_description_path(spec), &spec.description().xml)
+}
+
+/// Writes a committed model description `xml` at `path` (its folder made if needed).
+pub(crate) fn write_description(path: PathBuf, xml: &str) -> Result<PathBuf, BuildError> {
+    std::fs::create_dir_all(path.parent().expect("has a parent")).map_err(BuildError::io(&path))?;
+    std::fs::write(&path, xml).map_err(BuildError::io(&path))?;
     Ok(path)
 }
 
 /// Fails when the committed model description differs from the one the code declares.
-pub fn check_committed_description(spec: &FmuSpec) -> Result<(), String> {
-    let path = committed_description_path(spec);
-    let committed = std::fs::read_to_string(&path).map_err(|e| {
-        format!(
-            "{}: {e} (run `cargo run -p fmu-build -- --write-descriptions`)",
-            path.display()
-        )
-    })?;
-    let generated = spec.description().xml;
-    if committed != generated {
-        return Err(format!(
-            "{} is out of date with the variables declared in the code; run `cargo run -p fmu-build -- --write-descriptions` and commit it",
-            path.display()
-        ));
+pub fn check_committed_description(spec: &FmuSpec) -> Result<(), BuildError> {
+    check_description(committed_description_path(spec), &spec.description().xml)
+}
+
+/// Fails when the file at `path` is not `generated`.
+pub(crate) fn check_description(path: PathBuf, generated: &str) -> Result<(), BuildError> {
+    match std::fs::read_to_string(&path) {
+        Err(source) => Err(BuildError::NoCommittedDescription { path, source }),
+        Ok(committed) if committed != generated => Err(BuildError::StaleDescription(path)),
+        Ok(_) => Ok(()),
     }
-    Ok(())
 }
 
 /// Packages one FMU from the built library: modelDescription.xml at the root,
 /// `binaries/linux64/<id>.so` and `documentation/index.html`.
-pub fn package(spec: &FmuSpec) -> Result<PathBuf, String> {
+pub fn package(spec: &FmuSpec) -> Result<PathBuf, BuildError> {
     package_into(spec, &fmu_dir())
 }
 
 /// [`package`] into the folder `dir` (`<dir>/<id>.fmu`).
-pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
+pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, BuildError> {
     let description = spec.description();
     let id = spec.model_identifier();
     let library = library_path(spec);
-    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+    let binary = std::fs::read(&library).map_err(BuildError::io(&library))?;
     let xml = description.xml_with_date(&date_time_now());
     let html = docs::index_html(&description);
     write_fmu(
@@ -199,31 +200,29 @@ pub fn package_into(spec: &FmuSpec, dir: &Path) -> Result<PathBuf, String> {
 pub fn write_fmu<const N: usize>(
     out: &Path,
     entries: [(String, &[u8], u32); N],
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, BuildError> {
     if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(BuildError::io(dir))?;
     }
     let partial = out.with_extension(format!("fmu.{}.partial", std::process::id()));
-    let file =
-        std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    let file = std::fs::File::create(&partial).map_err(BuildError::io(&partial))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
     for (name, data, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode))
-            .map_err(|e| format!("{name}: {e}"))?;
-        zip.write_all(data).map_err(|e| format!("{name}: {e}"))?;
+            .map_err(BuildError::zip(&name))?;
+        zip.write_all(data).map_err(BuildError::io(&name))?;
     }
-    zip.finish()
-        .map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, out).map_err(|e| format!("{}: {e}", out.display()))?;
+    zip.finish().map_err(BuildError::zip(partial.display()))?;
+    std::fs::rename(&partial, out).map_err(BuildError::io(out))?;
     Ok(out.to_path_buf())
 }
 
 /// Builds and packages every FMU, then the SSP of their closed loop
 /// ([`ssp::package`]), then the FMI 3.0 FMUs ([`fmi3::package`]); returns the paths
 /// of the FMUs, of the SSP, then of the FMI 3.0 FMUs.
-pub fn build_all() -> Result<Vec<PathBuf>, String> {
+pub fn build_all() -> Result<Vec<PathBuf>, BuildError> {
     build_libraries(&[ALL, fmi3::ALL].concat())?;
     let mut paths = ALL.iter().map(package).collect::<Result<Vec<_>, _>>()?;
     paths.push(ssp::package(&paths)?);

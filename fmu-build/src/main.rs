@@ -9,6 +9,7 @@
 //! The reference run of the plant without FMI is `cargo run -p study --bin reference-plant`.
 
 use clap::Parser;
+use fmu_build::BuildError;
 use std::process::ExitCode;
 
 /// Builds and packages Puma560.fmu, Aftc.fmu (FMI 2.0 and 3.0) and ClosedLoop.ssp into
@@ -28,7 +29,7 @@ struct Cli {
     write_readme: bool,
 }
 
-fn check_descriptions() -> Result<(), String> {
+fn check_descriptions() -> Result<(), BuildError> {
     for spec in fmu_build::ALL {
         fmu_build::check_committed_description(&spec)?;
     }
@@ -38,7 +39,7 @@ fn check_descriptions() -> Result<(), String> {
     Ok(())
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), BuildError> {
     if cli.write_descriptions {
         for spec in fmu_build::ALL {
             let path = fmu_build::write_committed_description(&spec)?;
@@ -50,10 +51,10 @@ fn run(cli: Cli) -> Result<(), String> {
         }
     } else if cli.write_readme {
         let path = fmu_build::workspace_root().join("README.md");
-        let readme = std::fs::read_to_string(&path).map_err(|e| format!("README.md: {e}"))?;
+        let readme = std::fs::read_to_string(&path).map_err(BuildError::io("README.md"))?;
         let updated =
             fmu_build::docs::readme_with_parameters(&readme, &fmu_build::AFTC.description())?;
-        std::fs::write(&path, updated).map_err(|e| format!("README.md: {e}"))?;
+        std::fs::write(&path, updated).map_err(BuildError::io("README.md"))?;
         println!("updated the parameter table of README.md");
     } else if cli.check_descriptions {
         check_descriptions()?;

@@ -6,7 +6,7 @@
 //! of the same type), so that the archive never ships a wiring the FMUs do not have.
 //! ssp/README.md says how Ecos, libcosim and fmpy run it.
 
-use crate::{fmu_dir, workspace_root, FmuSpec, ALL};
+use crate::{fmu_dir, workspace_root, BuildError, FmuSpec, ALL};
 use fmi2_export::{Causality, VarType};
 // The importer's XML reader, shared with the model-description reader.
 use fmi2_host::xml::start_tags;
@@ -282,10 +282,13 @@ fn check(xml: &str, specs: &[FmuSpec]) -> Result<BTreeMap<String, FmuSpec>, Stri
 
 /// Writes `target/fmu/ClosedLoop.ssp` from the committed SSD and the packaged FMUs
 /// (`fmus`: the archives [`crate::package`] wrote, found by file name).
-pub fn package(fmus: &[PathBuf]) -> Result<PathBuf, String> {
+pub fn package(fmus: &[PathBuf]) -> Result<PathBuf, BuildError> {
     let source = ssd_path();
-    let xml = std::fs::read_to_string(&source).map_err(|e| format!("{}: {e}", source.display()))?;
-    let components = check(&xml, &ALL).map_err(|e| format!("{}: {e}", source.display()))?;
+    let xml = std::fs::read_to_string(&source).map_err(BuildError::io(&source))?;
+    let components = check(&xml, &ALL).map_err(|message| BuildError::Ssd {
+        path: source.clone(),
+        message,
+    })?;
     let mut resources: Vec<(String, &Path)> = Vec::new();
     for spec in components.values() {
         let file = format!("{}.fmu", spec.model_identifier());
@@ -298,14 +301,13 @@ pub fn package(fmus: &[PathBuf]) -> Result<PathBuf, String> {
         let path = fmus
             .iter()
             .find(|p| p.file_name().and_then(|n| n.to_str()) == Some(file.as_str()))
-            .ok_or_else(|| format!("{file} was not packaged"))?;
+            .ok_or_else(|| BuildError::NotPackaged(file.clone()))?;
         resources.push((format!("resources/{file}"), path.as_path()));
     }
     let out = ssp_path();
-    std::fs::create_dir_all(fmu_dir()).map_err(|e| format!("{}: {e}", fmu_dir().display()))?;
+    std::fs::create_dir_all(fmu_dir()).map_err(BuildError::io(fmu_dir()))?;
     let partial = out.with_extension(format!("ssp.{}.partial", std::process::id()));
-    let file =
-        std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    let file = std::fs::File::create(&partial).map_err(BuildError::io(&partial))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflated = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
@@ -313,18 +315,17 @@ pub fn package(fmus: &[PathBuf]) -> Result<PathBuf, String> {
     // The FMUs are zip archives already: stored as they are.
     let stored = deflated.compression_method(zip::CompressionMethod::Stored);
     zip.start_file("SystemStructure.ssd", deflated)
-        .map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+        .map_err(BuildError::zip("SystemStructure.ssd"))?;
     zip.write_all(xml.as_bytes())
-        .map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+        .map_err(BuildError::io("SystemStructure.ssd"))?;
     for (name, path) in resources {
-        let data = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let data = std::fs::read(path).map_err(BuildError::io(path))?;
         zip.start_file(name.as_str(), stored)
-            .map_err(|e| format!("{name}: {e}"))?;
-        zip.write_all(&data).map_err(|e| format!("{name}: {e}"))?;
+            .map_err(BuildError::zip(&name))?;
+        zip.write_all(&data).map_err(BuildError::io(&name))?;
     }
-    zip.finish()
-        .map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))?;
+    zip.finish().map_err(BuildError::zip(partial.display()))?;
+    std::fs::rename(&partial, &out).map_err(BuildError::io(&out))?;
     Ok(out)
 }
 

@@ -8,6 +8,8 @@ use fmi2_export::{Description, Logger, Model, Values, VarType};
 use fmi2_host::Fmu;
 use fmu_models::{AftcFmu, Puma560Fmu};
 
+use crate::Error;
+
 /// Parameters by name and value text (numbers, enumeration items, true/false).
 pub type Parameters = Vec<(String, String)>;
 
@@ -176,14 +178,14 @@ impl Trace {
 
 /// Start values of a model with `parameters` applied, through the same description
 /// (and so the same names, enumeration items and checks) the FMU uses.
-pub fn values_for<M: Model>(parameters: &Parameters) -> Result<(Description, Values), String> {
-    let d = Description::new(M::definition())?;
+pub fn values_for<M: Model>(parameters: &Parameters) -> Result<(Description, Values), Error> {
+    let d = Description::new(M::definition()).map_err(Error::Parameter)?;
     let mut values = d.start_values.clone();
     for (name, text) in parameters {
         let v = d
             .by_name(name)
-            .ok_or_else(|| format!("no parameter named {name}"))?;
-        let bad = |e: &dyn std::fmt::Display| format!("{name} = {text}: {e}");
+            .ok_or_else(|| Error::Parameter(format!("no parameter named {name}")))?;
+        let bad = |e: &dyn std::fmt::Display| Error::Parameter(format!("{name} = {text}: {e}"));
         let vr = v.value_reference as usize;
         match &v.ty {
             VarType::Real { .. } => values.reals[vr] = text.parse().map_err(|e| bad(&e))?,
@@ -193,7 +195,7 @@ pub fn values_for<M: Model>(parameters: &Parameters) -> Result<(Description, Val
                 values.integers[vr] = d
                     .enumeration(t)
                     .and_then(|e| e.value_of(text))
-                    .ok_or_else(|| format!("{text} is not an item of {t}"))?
+                    .ok_or_else(|| Error::Parameter(format!("{text} is not an item of {t}")))?
             }
         }
     }
@@ -304,14 +306,14 @@ impl Recorder for Summary {
 }
 
 /// The closed loop on the models' Rust code, with no FMI in between.
-pub fn run_direct(s: &Scenario) -> Result<Trace, String> {
+pub fn run_direct(s: &Scenario) -> Result<Trace, Error> {
     let mut trace = Trace::default();
     direct_loop(s, &mut trace)?;
     Ok(trace)
 }
 
 /// [`run_direct`] recording only a [`Summary`] (the benchmarks' floor).
-pub fn run_direct_summary(s: &Scenario) -> Result<Summary, String> {
+pub fn run_direct_summary(s: &Scenario) -> Result<Summary, Error> {
     let mut summary = Summary::default();
     direct_loop(s, &mut summary)?;
     Ok(summary)
@@ -326,14 +328,17 @@ fn vr3_of(d: &Description, name: &str) -> [u32; 3] {
     })
 }
 
-fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
+fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), Error> {
     let (pd, mut pv) = values_for::<Puma560Fmu>(&s.plant)?;
     let (cd, mut cv) = values_for::<AftcFmu>(&s.controller)?;
     let log = Logger::silent();
     let mut plant = Puma560Fmu::new();
     let mut ctrl = AftcFmu::new();
-    plant.initialize(0.0, &pv, &log).map_err(|e| e.message)?;
-    ctrl.initialize(0.0, &cv, &log).map_err(|e| e.message)?;
+    plant
+        .initialize(0.0, &pv, &log)
+        .map_err(|e| Error::Model(e.message))?;
+    ctrl.initialize(0.0, &cv, &log)
+        .map_err(|e| Error::Model(e.message))?;
     let plant_q = vr3_of(&pd, "q");
     let plant_qd = vr3_of(&pd, "qd");
     let plant_tau = vr3_of(&pd, "tau");
@@ -375,7 +380,8 @@ fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
             rec.stop(e.message);
             break;
         }
-        ctrl.do_step(t, h, &cv, &log).map_err(|e| e.message)?;
+        ctrl.do_step(t, h, &cv, &log)
+            .map_err(|e| Error::Model(e.message))?;
         model_time = t + h;
         t = next;
     }
@@ -385,7 +391,7 @@ fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), String> {
 fn set_parameters(
     inst: &mut fmi2_host::Instance<'_>,
     parameters: &Parameters,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     for (name, value) in parameters {
         inst.set_by_name(name, value)?;
     }
@@ -395,14 +401,14 @@ fn set_parameters(
 /// The closed loop through the packaged FMUs' C ABI, in the master order of the
 /// interface page: read q, qd from the plant; set them on the controller; read tau;
 /// set it on the plant; step both.
-pub fn run_fmus(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Trace, String> {
+pub fn run_fmus(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Trace, Error> {
     let mut trace = Trace::default();
     fmu_loop(plant_fmu, ctrl_fmu, s, &mut trace)?;
     Ok(trace)
 }
 
 /// [`run_fmus`] recording only a [`Summary`] (the benchmarks' FMI loop).
-pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Summary, String> {
+pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result<Summary, Error> {
     let mut summary = Summary::default();
     fmu_loop(plant_fmu, ctrl_fmu, s, &mut summary)?;
     Ok(summary)
@@ -424,16 +430,15 @@ struct FmuPair<'a> {
 }
 
 impl<'a> FmuPair<'a> {
-    fn open(plant_fmu: &'a Fmu, ctrl_fmu: &'a Fmu, s: &Scenario) -> Result<Self, String> {
-        let e = |x: fmi2_host::CallError| x.to_string();
+    fn open(plant_fmu: &'a Fmu, ctrl_fmu: &'a Fmu, s: &Scenario) -> Result<Self, Error> {
         let mut plant = plant_fmu.instantiate("plant", false)?;
         let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
         set_parameters(&mut plant, &s.plant)?;
         set_parameters(&mut ctrl, &s.controller)?;
         for inst in [&mut plant, &mut ctrl] {
-            inst.setup_experiment(0.0, Some(s.stop_time)).map_err(e)?;
-            inst.enter_initialization_mode().map_err(e)?;
-            inst.exit_initialization_mode().map_err(e)?;
+            inst.setup_experiment(0.0, Some(s.stop_time))?;
+            inst.enter_initialization_mode()?;
+            inst.exit_initialization_mode()?;
         }
         let pi = &plant_fmu.info;
         let ci = &ctrl_fmu.info;
@@ -464,8 +469,7 @@ fn fmu_loop<R: Recorder>(
     ctrl_fmu: &Fmu,
     s: &Scenario,
     rec: &mut R,
-) -> Result<(), String> {
-    let e = |x: fmi2_host::CallError| x.to_string();
+) -> Result<(), Error> {
     let FmuPair {
         mut plant,
         mut ctrl,
@@ -486,19 +490,19 @@ fn fmu_loop<R: Recorder>(
             rec.stop(err.to_string());
             break;
         }
-        ctrl.set_real(&ctrl_in, &y).map_err(e)?;
+        ctrl.set_real(&ctrl_in, &y)?;
         if let Err(err) = ctrl.get_real(&ctrl_out, &mut u) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
-        plant.set_real(&plant_tau, &u[..3]).map_err(e)?;
+        ctrl.get_boolean(&detected_vr, &mut d)?;
+        plant.set_real(&plant_tau, &u[..3])?;
         rec.record(t, &y, &u, d);
         if let Err(err) = plant.do_step(t, h) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.do_step(t, h).map_err(e)?;
+        ctrl.do_step(t, h)?;
         t = next;
     }
     let _ = plant.terminate();
@@ -572,9 +576,8 @@ pub fn run_fmus_jacobi(
     ctrl_fmu: &Fmu,
     s: &Scenario,
     master: JacobiMaster,
-) -> Result<Trace, String> {
+) -> Result<Trace, Error> {
     let start = master.start;
-    let e = |x: fmi2_host::CallError| x.to_string();
     let FmuPair {
         mut plant,
         mut ctrl,
@@ -590,14 +593,14 @@ pub fn run_fmus_jacobi(
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
-    plant.get_real(&plant_out, &mut y).map_err(e)?;
+    plant.get_real(&plant_out, &mut y)?;
     let mut y_in = match start {
         JacobiStart::Outputs => y,
         JacobiStart::Zero => [0.0; 6],
     };
-    ctrl.set_real(&ctrl_in, &y_in).map_err(e)?;
-    ctrl.get_real(&ctrl_out, &mut u).map_err(e)?;
-    ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
+    ctrl.set_real(&ctrl_in, &y_in)?;
+    ctrl.get_real(&ctrl_out, &mut u)?;
+    ctrl.get_boolean(&detected_vr, &mut d)?;
     if start == JacobiStart::Zero {
         u[..3].fill(0.0);
     }
@@ -613,8 +616,8 @@ pub fn run_fmus_jacobi(
             Clock::Nanoseconds => ns_time(k + 1) - t,
         };
         trace.record(t, &y, &u, d);
-        plant.set_real(&plant_tau, &u[..3]).map_err(e)?;
-        ctrl.set_real(&ctrl_in, &y_in).map_err(e)?;
+        plant.set_real(&plant_tau, &u[..3])?;
+        ctrl.set_real(&ctrl_in, &y_in)?;
         if let Err(err) = plant.do_step(t, h) {
             trace.stopped = Some(err.to_string());
             break;
@@ -632,7 +635,7 @@ pub fn run_fmus_jacobi(
             trace.stopped = Some(err.to_string());
             break;
         }
-        ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
+        ctrl.get_boolean(&detected_vr, &mut d)?;
         y = y_next;
         y_in = y;
         t = match master.clock {

@@ -4,12 +4,13 @@
 //! arrays: one value reference per vector.
 
 use crate::closed_loop::{Recorder, Scenario, Summary, Trace};
-use fmi3_host::{CallError3, Fmu3, Instance3};
+use crate::Error;
+use fmi3_host::{Fmu3, Instance3};
 
 /// The controller's outputs in the order the recorder takes them (as the FMI 2.0 loop).
 const CONTROLLER_OUTPUTS: [&str; 5] = ["tau", "error", "residual", "fault_estimate", "sliding"];
 
-pub fn run_fmus3(plant_fmu: &Fmu3, ctrl_fmu: &Fmu3, s: &Scenario) -> Result<Trace, String> {
+pub fn run_fmus3(plant_fmu: &Fmu3, ctrl_fmu: &Fmu3, s: &Scenario) -> Result<Trace, Error> {
     let mut trace = Trace::default();
     fmu3_loop(plant_fmu, ctrl_fmu, s, &mut trace)?;
     Ok(trace)
@@ -20,7 +21,7 @@ pub fn run_fmus3_summary(
     plant_fmu: &Fmu3,
     ctrl_fmu: &Fmu3,
     s: &Scenario,
-) -> Result<Summary, String> {
+) -> Result<Summary, Error> {
     let mut summary = Summary::default();
     fmu3_loop(plant_fmu, ctrl_fmu, s, &mut summary)?;
     Ok(summary)
@@ -31,14 +32,13 @@ fn open<'a>(
     name: &str,
     parameters: &[(String, String)],
     stop: f64,
-) -> Result<Instance3<'a>, String> {
-    let e = |x: CallError3| x.to_string();
+) -> Result<Instance3<'a>, Error> {
     let mut inst = fmu.instantiate(name)?;
     for (n, v) in parameters {
         inst.set_by_name(n, v)?;
     }
-    inst.enter_initialization_mode(0.0, Some(stop)).map_err(e)?;
-    inst.exit_initialization_mode().map_err(e)?;
+    inst.enter_initialization_mode(0.0, Some(stop))?;
+    inst.exit_initialization_mode()?;
     Ok(inst)
 }
 
@@ -47,8 +47,7 @@ fn fmu3_loop<R: Recorder>(
     ctrl_fmu: &Fmu3,
     s: &Scenario,
     rec: &mut R,
-) -> Result<(), String> {
-    let e = |x: CallError3| x.to_string();
+) -> Result<(), Error> {
     let mut plant = open(plant_fmu, "plant", &s.plant, s.stop_time)?;
     let mut ctrl = open(ctrl_fmu, "controller", &s.controller, s.stop_time)?;
     let (pi, ci) = (&plant_fmu.info, &ctrl_fmu.info);
@@ -71,19 +70,19 @@ fn fmu3_loop<R: Recorder>(
             rec.stop(err.to_string());
             break;
         }
-        ctrl.set_float64(&ctrl_in, &y).map_err(e)?;
+        ctrl.set_float64(&ctrl_in, &y)?;
         if let Err(err) = ctrl.get_float64(&ctrl_out, &mut u) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
-        plant.set_float64(&plant_tau, &u[..3]).map_err(e)?;
+        ctrl.get_boolean(&detected_vr, &mut d)?;
+        plant.set_float64(&plant_tau, &u[..3])?;
         rec.record(t, &y, &u, d);
         if let Err((err, _)) = plant.do_step(t, h) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.do_step(t, h).map_err(|(x, _)| x.to_string())?;
+        ctrl.do_step(t, h).map_err(|(x, _)| x)?;
         t = (k + 1) as f64 * s.step;
     }
     let _ = plant.terminate();

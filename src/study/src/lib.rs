@@ -26,6 +26,7 @@ pub mod claims;
 pub mod closed_loop;
 pub mod closed_loop3;
 pub mod conditions;
+mod error;
 pub mod evaluation;
 mod format;
 pub mod options;
@@ -37,6 +38,7 @@ pub mod settings;
 
 // The study's API at the crate root, as before the split into modules.
 pub use claims::{claims, claims_markdown, claims_text};
+pub use error::Error;
 pub use evaluation::{
     convergence_time, CaseResult, Claim, Convergence, Detection, Row, Study, Table,
     VelocityEstimate,

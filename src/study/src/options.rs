@@ -1,6 +1,7 @@
 //! The study's command line and `--params` files.
 
 use crate::closed_loop::Parameters;
+use crate::Error;
 use std::path::PathBuf;
 
 /// Command-line options of the study (see [`Options::parse`]).
@@ -95,7 +96,7 @@ pub fn usage() -> String {
 
 impl Options {
     /// Parses the command line (without the program name). `Ok(None)` for `--help`.
-    pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
+    pub fn parse(args: &[String]) -> Result<Option<Options>, Error> {
         use clap::error::ErrorKind;
         let argv = std::iter::once("study".to_string()).chain(args.iter().cloned());
         let cli = match <Cli as clap::Parser>::try_parse_from(argv) {
@@ -103,7 +104,7 @@ impl Options {
             Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
                 return Ok(None)
             }
-            Err(e) => return Err(e.to_string()),
+            Err(e) => return Err(Error::Usage(e.to_string())),
         };
         let mut o = Options::default();
         if let Some(out) = cli.out {
@@ -114,10 +115,9 @@ impl Options {
         o.jobs = cli.jobs;
         o.quick = cli.quick;
         for file in &cli.params {
-            let text =
-                std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
-            let (plant, controller) =
-                parse_params(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+            let text = std::fs::read_to_string(file).map_err(Error::io(file))?;
+            let (plant, controller) = parse_params(&text)
+                .map_err(|e| Error::Usage(format!("{}: {e}", file.display())))?;
             o.plant.extend(plant);
             o.controller.extend(controller);
         }

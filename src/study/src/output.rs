@@ -6,6 +6,7 @@ use crate::evaluation::{CaseResult, Study};
 use crate::format::{links, sci};
 use crate::scenarios::{Fault, Purpose, CONVERGENCE_BOUND, VARIANTS};
 use crate::settings::ControllerSettings;
+use crate::Error;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -273,12 +274,12 @@ pub fn series_csv(r: &CaseResult, settings: &ControllerSettings, step: f64) -> S
 }
 
 /// Writes tables.csv, tables.md, claims.md, study.json and series/<id>.csv into `out`.
-pub fn write_outputs(study: &Study, out: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn write_outputs(study: &Study, out: &Path) -> Result<Vec<PathBuf>, Error> {
     let series = out.join("series");
-    std::fs::create_dir_all(&series).map_err(|e| format!("{}: {e}", series.display()))?;
+    std::fs::create_dir_all(&series).map_err(Error::io(&series))?;
     let mut written = Vec::new();
-    let mut write = |path: PathBuf, text: String| -> Result<(), String> {
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut write = |path: PathBuf, text: String| -> Result<(), Error> {
+        std::fs::write(&path, text).map_err(Error::io(&path))?;
         written.push(path);
         Ok(())
     };

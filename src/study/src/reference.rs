@@ -13,6 +13,7 @@
 //! [--stop <s>] [--step <s>]` writes one row per communication point (t = 0 included):
 //! `time,q1,q2,q3,qd1,qd2,qd3`, every number in Rust's shortest round-trip form.
 
+use crate::Error;
 use puma560::{FaultScenario, Plant, State, Vec3};
 use std::io::Write;
 use std::path::Path;
@@ -34,11 +35,13 @@ pub const STEP_BEFORE: [f64; 3] = [10.0, 40.0, -5.0];
 pub const STEP_AFTER: [f64; 3] = [-10.0, 25.0, 5.0];
 
 impl Signal {
-    pub fn parse(name: &str) -> Result<Signal, String> {
+    pub fn parse(name: &str) -> Result<Signal, Error> {
         match name {
             "sine" => Ok(Signal::Sine),
             "step" => Ok(Signal::Step),
-            _ => Err(format!("unknown signal '{name}' (sine or step)")),
+            _ => Err(Error::Usage(format!(
+                "unknown signal '{name}' (sine or step)"
+            ))),
         }
     }
 
@@ -122,12 +125,12 @@ impl Experiment {
     }
 
     /// Runs the experiment; one row per communication point, `t_0` included.
-    pub fn run(&self) -> Result<Vec<Row>, String> {
+    pub fn run(&self) -> Result<Vec<Row>, Error> {
         if !(self.step > 0.0 && self.max_step > 0.0 && self.stop >= self.start) {
-            return Err(format!(
+            return Err(Error::Usage(format!(
                 "invalid experiment: step {} and max_step {} must be > 0, stop {} >= start {}",
                 self.step, self.max_step, self.stop, self.start
-            ));
+            )));
         }
         let plant = Plant::new(self.uncertainty, self.faults);
         let mut state = State::new(Vec3::from(self.q0), Vec3::from(self.qd0));
@@ -144,7 +147,7 @@ impl Experiment {
             let tau = Vec3::from(self.signal.tau(t));
             state = plant
                 .step(t, &state, &tau, next - t, self.max_step)
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| Error::Model(e.to_string()))?;
             rows.push(row(next, &state));
         }
         Ok(rows)
@@ -166,15 +169,15 @@ pub fn csv(rows: &[Row]) -> String {
     out
 }
 
-pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), String> {
-    let mut file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
+    let mut file = std::fs::File::create(path).map_err(Error::io(path))?;
     file.write_all(csv(rows).as_bytes())
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(Error::io(path))
 }
 
 /// Runs `experiment` and writes its trajectory to `out` (the `reference-plant`
 /// binary); returns a line saying what was written.
-pub fn write_reference(experiment: &Experiment, out: &Path) -> Result<String, String> {
+pub fn write_reference(experiment: &Experiment, out: &Path) -> Result<String, Error> {
     let rows = experiment.run()?;
     write_csv(&rows, out)?;
     Ok(format!(

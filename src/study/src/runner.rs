@@ -7,6 +7,7 @@ use crate::evaluation::{evaluate, is_singularity, CaseResult, Study};
 use crate::options::Options;
 use crate::scenarios::{cases, Case};
 use crate::settings::controller_settings;
+use crate::Error;
 use fmi2_host::Fmu;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -20,10 +21,11 @@ pub fn run_cases(
     cases: &[Case],
     jobs: usize,
     progress: bool,
-) -> Result<Vec<CaseResult>, String> {
+) -> Result<Vec<CaseResult>, Error> {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let slots: Mutex<Vec<Option<Result<CaseResult, String>>>> = Mutex::new(vec![None; cases.len()]);
+    let slots: Mutex<Vec<Option<Result<CaseResult, Error>>>> =
+        Mutex::new((0..cases.len()).map(|_| None).collect());
     let n = cases.len();
     std::thread::scope(|scope| {
         for _ in 0..jobs.clamp(1, n.max(1)) {
@@ -39,11 +41,14 @@ pub fn run_cases(
                     // FTSM refuses to initialize where its equivalent control is
                     // singular (e = 0 with de/dt != 0): a finding about the surface,
                     // recorded as a run that stopped at its start, not an error.
-                    Err(e) if is_singularity(&e) => Ok(Trace {
-                        stopped: Some(e),
+                    Err(e) if is_singularity(&e.to_string()) => Ok(Trace {
+                        stopped: Some(e.to_string()),
                         ..Trace::default()
                     }),
-                    Err(e) => Err(format!("{}: {e}", case.id)),
+                    Err(e) => Err(Error::Case {
+                        case: case.id.clone(),
+                        source: Box::new(e),
+                    }),
                 }
                 .map(|trace| CaseResult {
                     case: case.clone(),
@@ -83,22 +88,22 @@ pub fn run_cases(
         .into_inner()
         .expect("no worker panicked holding the lock")
         .into_iter()
-        .map(|r| r.unwrap_or_else(|| Err("a case was not run".into())))
+        .map(|r| r.unwrap_or(Err(Error::NotRun)))
         .collect()
 }
 
 /// Builds and packages the FMUs, loads them, runs every case of [`cases`] and
 /// evaluates the study.
-pub fn run_study(o: &Options) -> Result<Study, String> {
+pub fn run_study(o: &Options) -> Result<Study, Error> {
     fmu_build::build_all()?;
     let load = |spec: &fmu_build::FmuSpec| Fmu::load(&fmu_build::fmu_path(spec));
-    let plant = load(&fmu_build::PUMA560).map_err(|e| e.to_string())?;
-    let ctrl = load(&fmu_build::AFTC).map_err(|e| e.to_string())?;
+    let plant = load(&fmu_build::PUMA560)?;
+    let ctrl = load(&fmu_build::AFTC)?;
     run_study_with(&plant, &ctrl, o)
 }
 
 /// [`run_study`] on FMUs already loaded.
-pub fn run_study_with(plant: &Fmu, ctrl: &Fmu, o: &Options) -> Result<Study, String> {
+pub fn run_study_with(plant: &Fmu, ctrl: &Fmu, o: &Options) -> Result<Study, Error> {
     let settings = controller_settings(ctrl, &o.common_controller())?;
     let cases = cases(o);
     let jobs = o.jobs.unwrap_or_else(|| {

@@ -2,6 +2,7 @@
 //! and the velocity estimate recovered from its outputs.
 
 use crate::closed_loop::Parameters;
+use crate::Error;
 use fmi2_host::Fmu;
 
 /// Controller parameters the evaluation needs, read back from an `Aftc` instance
@@ -33,19 +34,18 @@ pub struct ControllerSettings {
 pub fn controller_settings(
     ctrl: &Fmu,
     parameters: &Parameters,
-) -> Result<ControllerSettings, String> {
-    let e = |x: fmi2_host::CallError| x.to_string();
+) -> Result<ControllerSettings, Error> {
     let mut inst = ctrl.instantiate("settings", false)?;
     for (n, v) in parameters {
         inst.set_by_name(n, v)?;
     }
-    inst.setup_experiment(0.0, None).map_err(e)?;
-    inst.enter_initialization_mode().map_err(e)?;
-    inst.exit_initialization_mode().map_err(e)?;
+    inst.setup_experiment(0.0, None)?;
+    inst.enter_initialization_mode()?;
+    inst.exit_initialization_mode()?;
     let info = &ctrl.info;
-    let mut get = |name: &str| -> Result<f64, String> {
+    let mut get = |name: &str| -> Result<f64, Error> {
         let mut v = [0.0];
-        inst.get_real(&[info.vr(name)?], &mut v).map_err(e)?;
+        inst.get_real(&[info.vr(name)?], &mut v)?;
         Ok(v[0])
     };
     let mut s = ControllerSettings {
@@ -68,8 +68,7 @@ pub fn controller_settings(
         s.torque_threshold[i] = get(&format!("torque_threshold[{}]", i + 1))?;
     }
     let mut d = [0];
-    inst.get_integer(&[info.vr("detection")?], &mut d)
-        .map_err(e)?;
+    inst.get_integer(&[info.vr("detection")?], &mut d)?;
     let ty = info
         .variable("detection")?
         .declared_type

@@ -332,7 +332,8 @@ fn ftsm_singularity_is_a_recorded_stop() {
         ..case
     };
     let e = study::run_cases(p, c, &[bad], 1, false).expect_err("a negative eta is refused");
-    assert!(e.contains("ftsm"), "{e}");
+    assert!(matches!(e, study::Error::Case { .. }), "{e:?}");
+    assert!(e.to_string().contains("ftsm"), "{e}");
 }
 
 #[test]
