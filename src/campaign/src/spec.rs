@@ -30,6 +30,44 @@ use std::collections::BTreeMap;
 use std::ops::Range;
 use toml::Spanned;
 
+/// Why a campaign file was refused: each names the file and, where there is one,
+/// the line and the key.
+#[derive(Debug, thiserror::Error)]
+pub enum SpecError {
+    /// A key whose value is refused.
+    #[error("{origin}: line {line}: `{key}`: {what}")]
+    Key {
+        origin: String,
+        line: usize,
+        key: String,
+        what: String,
+    },
+    /// Not TOML, or not the campaign's tables (the parser's message).
+    #[error("{origin}: {}{message}", line.map_or(String::new(), |l| format!("line {l}: ")))]
+    Syntax {
+        origin: String,
+        line: Option<usize>,
+        message: String,
+    },
+    /// A campaign with no scenario.
+    #[error("{origin}: no [[grid]] table: a campaign needs at least one scenario")]
+    NoGrid { origin: String },
+    /// The file cannot be read.
+    #[error("{origin}: {source}")]
+    Read {
+        origin: String,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// For callers that report errors as text.
+impl From<SpecError> for String {
+    fn from(e: SpecError) -> String {
+        e.to_string()
+    }
+}
+
 /// A number or a list of them (`value = 2.0` or `value = [2.0, 5.0]`).
 #[derive(Deserialize, Debug, Clone)]
 #[serde(untagged)]
@@ -173,12 +211,13 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn err(&self, key: &str, span: Range<usize>, what: impl std::fmt::Display) -> String {
-        format!(
-            "{}: line {}: `{key}`: {what}",
-            self.origin,
-            line_of(self.text, span.start)
-        )
+    fn err(&self, key: &str, span: Range<usize>, what: impl std::fmt::Display) -> SpecError {
+        SpecError::Key {
+            origin: self.origin.to_string(),
+            line: line_of(self.text, span.start),
+            key: key.to_string(),
+            what: what.to_string(),
+        }
     }
 }
 
@@ -193,7 +232,7 @@ fn finite_list(
     v: &Spanned<OneOrMany<Number>>,
     ok: impl Fn(f64) -> bool,
     rule: &str,
-) -> Result<Vec<f64>, String> {
+) -> Result<Vec<f64>, SpecError> {
     let list: Vec<f64> = v.get_ref().to_vec().into_iter().map(Number::get).collect();
     if list.is_empty() {
         return Err(c.err(key, v.span(), "empty list: the grid would have no scenario"));
@@ -210,7 +249,7 @@ fn parameters(
     c: &Ctx,
     table: &str,
     raw: Option<BTreeMap<Spanned<String>, Spanned<toml::Value>>>,
-) -> Result<Vec<Parameter>, String> {
+) -> Result<Vec<Parameter>, SpecError> {
     let mut out = Vec::new();
     for (k, v) in raw.unwrap_or_default() {
         let name = k.get_ref().clone();
@@ -243,15 +282,12 @@ fn parameters(
 
 impl Campaign {
     /// Parses and checks a campaign file's text; `origin` names it in messages.
-    pub fn parse(text: &str, origin: &str) -> Result<Campaign, String> {
+    pub fn parse(text: &str, origin: &str) -> Result<Campaign, SpecError> {
         let c = Ctx { text, origin };
-        let raw: RawCampaign = toml::from_str(text).map_err(|e| {
-            let line = e.span().map(|s| line_of(text, s.start));
-            let msg = e.message().trim_end().to_string();
-            match line {
-                Some(l) => format!("{origin}: line {l}: {msg}"),
-                None => format!("{origin}: {msg}"),
-            }
+        let raw: RawCampaign = toml::from_str(text).map_err(|e| SpecError::Syntax {
+            origin: origin.to_string(),
+            line: e.span().map(|s| line_of(text, s.start)),
+            message: e.message().trim_end().to_string(),
         })?;
         let name = raw.name.get_ref().trim().to_string();
         if name.is_empty() {
@@ -299,7 +335,12 @@ impl Campaign {
         let plant = parameters(&c, "plant", raw.plant)?;
         for p in &plant {
             let key = format!("plant.{}", p.name);
-            let at = |what: &str| format!("{origin}: line {}: `{key}`: {what}", p.line);
+            let at = |what: &str| SpecError::Key {
+                origin: origin.to_string(),
+                line: p.line,
+                key: key.clone(),
+                what: what.to_string(),
+            };
             if owned_by_grid(&p.name) {
                 return Err(at("the grid sets the faults of every scenario"));
             }
@@ -313,9 +354,9 @@ impl Campaign {
         }
         let grids = raw.grid.unwrap_or_default();
         if grids.is_empty() {
-            return Err(format!(
-                "{origin}: no [[grid]] table: a campaign needs at least one scenario"
-            ));
+            return Err(SpecError::NoGrid {
+                origin: origin.to_string(),
+            });
         }
         let mut scenarios = Vec::new();
         for g in &grids {
@@ -477,8 +518,11 @@ impl Campaign {
     }
 
     /// Reads and parses a campaign file.
-    pub fn load(path: &std::path::Path) -> Result<Campaign, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn load(path: &std::path::Path) -> Result<Campaign, SpecError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SpecError::Read {
+            origin: path.display().to_string(),
+            source,
+        })?;
         Campaign::parse(&text, &path.display().to_string())
     }
 
@@ -571,7 +615,7 @@ mod tests {
     const HEAD: &str = "name = \"t\"\nduration = 1.0\nstep = 1e-3\nstart = \"reference\"\n";
 
     fn parse(body: &str) -> Result<Campaign, String> {
-        Campaign::parse(&format!("{HEAD}{body}"), "t.toml")
+        Campaign::parse(&format!("{HEAD}{body}"), "t.toml").map_err(String::from)
     }
 
     #[test]
@@ -658,25 +702,29 @@ mod tests {
             "name = \"t\"\nduration = -1\nstep = 1e-3\nstart = \"rest\"\n",
             "t.toml",
         )
-        .expect_err("negative duration");
+        .expect_err("negative duration")
+        .to_string();
         assert!(e.contains("line 2: `duration`"), "{e}");
         let e = Campaign::parse(
             "name = \"t\"\nduration = 1\nstep = [1e-3, 0]\nstart = \"rest\"\n",
             "t.toml",
         )
-        .expect_err("zero step");
+        .expect_err("zero step")
+        .to_string();
         assert!(e.contains("line 3: `step`: 0 is not a step"), "{e}");
         let e = Campaign::parse(
             "name = \"t\"\nduration = 1\nstep = 1e-3\nstart = \"moving\"\n",
             "t.toml",
         )
-        .expect_err("bad start");
+        .expect_err("bad start")
+        .to_string();
         assert!(e.contains("line 4: `start`"), "{e}");
         let e = Campaign::parse(
             "name = \"t\"\nstep = 1e-3\nstart = \"rest\"\n[[grid]]\nkind=\"none\"\ncount=1\n",
             "t.toml",
         )
-        .expect_err("no duration");
+        .expect_err("no duration")
+        .to_string();
         assert!(e.contains("missing field `duration`"), "{e}");
     }
 

@@ -15,7 +15,7 @@
 
 use campaign::output::{self, Store};
 use campaign::run::{self, Fmus};
-use campaign::spec::Campaign;
+use campaign::spec::{Campaign, SpecError};
 use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -87,12 +87,15 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
     Ok(Some(a))
 }
 
-fn load(file: &str) -> Result<Campaign, String> {
+fn load(file: &str) -> Result<Campaign, SpecError> {
     if file == "-" {
         let mut text = String::new();
         std::io::stdin()
             .read_to_string(&mut text)
-            .map_err(|e| format!("stdin: {e}"))?;
+            .map_err(|source| SpecError::Read {
+                origin: "stdin".into(),
+                source,
+            })?;
         Campaign::parse(&text, "campaign")
     } else {
         Campaign::load(std::path::Path::new(file))
