@@ -1,43 +1,193 @@
-//! The two fuzz harnesses, shared by the libFuzzer targets in `fuzz/` (which call
-//! the models in-process, [`crate::inprocess`], so that coverage instrumentation
-//! sees the layer) and by the stable mutation fuzzer `fuzz-fmu`
-//! (`src/conformance/src/bin/fuzz-fmu.rs`, which calls the packaged FMUs):
+//! The fuzz harnesses, shared by the libFuzzer targets in `fuzz/` (which call the
+//! models in-process, [`crate::inprocess`], so that coverage instrumentation sees the
+//! layer), by the stable mutation fuzzer `fuzz-fmu` (`src/bin/fuzz-fmu.rs`, which
+//! calls the packaged FMUs) and by the FMI 3.0 state fuzzing test:
 //!
-//! - [`deserialize_state`]: the input is a serialized FMU state. It must be refused
-//!   with fmi2Error, or accepted; an accepted state must restore, answer with finite
-//!   outputs, step or refuse to as the FMI 2.0 state machine says, and serialize
-//!   back to exactly the input bytes (the format is canonical).
+//! - [`deserialize_state`] (FMI 2.0) and [`deserialize_state3`] (FMI 3.0): the input
+//!   is a serialized FMU state. It must be refused with Error and a message, or
+//!   accepted; an accepted state must restore, answer with finite outputs, step or
+//!   refuse to as the state machine says, and serialize to bytes that deserialize and
+//!   serialize to themselves (the format is canonical).
 //! - [`call_sequence`]: the input bytes are the choices of an
 //!   [`crate::adversary::Driver`]: which function, which arguments. Every status is
 //!   checked against the driver's model of the FMU.
 //!
-//! Both panic on a violation (what a fuzzer reports as a crash).
+//! All panic on a violation (what a fuzzer reports as a crash).
 
-use crate::adversary::{ByteSource, Driver, Recorder, Target};
-use fmi2_export::ffi::Fmi2Status;
-use std::ffi::{c_char, c_int, c_void, CString};
+use crate::adversary::fmi2::Fmi2;
+use crate::adversary::fmi3::{Fmi3, Target3};
+use crate::adversary::recorder::{record3, Recorder};
+use crate::adversary::session::Version;
+use crate::adversary::{ByteSource, Driver, Status, Target};
+use fmi3_export::Fmi3Type;
+use std::ffi::{c_int, c_void, CString};
 use std::ptr::{null, null_mut};
 
 /// fmi2StatusKind fmi2LastSuccessfulTime.
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 
+/// What the deserialization harness needs of an FMU besides its FMU-state functions.
+trait StateTarget {
+    type V: Version;
+    /// The message prefix of a refused deserialization.
+    const REFUSED: &'static str;
+    fn functions(&self) -> &<Self::V as Version>::Functions;
+    /// A new Co-Simulation instance logging into `log` (null if refused).
+    fn instantiate(&self, log: &Recorder) -> *mut c_void;
+    /// The computed Float64 (Real) outputs.
+    unsafe fn outputs(&self, c: *mut c_void) -> (Status, Vec<f64>);
+    /// The time the instance is at, if it can say.
+    unsafe fn time(&self, c: *mut c_void) -> Option<f64>;
+    unsafe fn step(&self, c: *mut c_void, t: f64, h: f64) -> Status;
+}
+
+impl StateTarget for Target<'_> {
+    type V = Fmi2;
+    const REFUSED: &'static str = "fmi2DeSerializeFMUstate: refused";
+    fn functions(&self) -> &fmi2_host::Functions {
+        self.functions
+    }
+    fn instantiate(&self, log: &Recorder) -> *mut c_void {
+        let callbacks = log.callbacks();
+        let guid = CString::new(self.guid.as_str()).expect("no NUL");
+        // SAFETY: valid arguments; the callbacks are copied by the layer, the recorder
+        // outlives the instance.
+        unsafe {
+            (self.functions.fmi2Instantiate)(
+                c"fuzz".as_ptr(),
+                1,
+                guid.as_ptr(),
+                null(),
+                &callbacks,
+                0,
+                0,
+            )
+        }
+    }
+    unsafe fn outputs(&self, c: *mut c_void) -> (Status, Vec<f64>) {
+        let vrs: Vec<u32> = self
+            .description
+            .definition
+            .variables
+            .iter()
+            .filter(|v| v.is_computed() && v.ty.store() == fmi2_export::Store::Real)
+            .map(|v| v.value_reference)
+            .collect();
+        let mut y = vec![0.0; vrs.len()];
+        let st = (self.functions.fmi2GetReal)(c, vrs.as_ptr(), vrs.len(), y.as_mut_ptr());
+        (st.into(), y)
+    }
+    unsafe fn time(&self, c: *mut c_void) -> Option<f64> {
+        let mut t = 0.0;
+        let st = (self.functions.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut t);
+        (Status::from(st) == Status::Ok).then_some(t)
+    }
+    unsafe fn step(&self, c: *mut c_void, t: f64, h: f64) -> Status {
+        (self.functions.fmi2DoStep)(c, t, h, 1).into()
+    }
+}
+
+impl StateTarget for Target3<'_> {
+    type V = Fmi3;
+    const REFUSED: &'static str = "fmi3DeserializeFMUState: refused";
+    fn functions(&self) -> &fmi3_host::RawFunctions {
+        self.functions
+    }
+    fn instantiate(&self, log: &Recorder) -> *mut c_void {
+        let token = CString::new(self.token.as_str()).expect("no NUL");
+        // SAFETY: valid arguments; the recorder outlives the instance.
+        unsafe {
+            (self.functions.fmi3InstantiateCoSimulation)(
+                c"fuzz".as_ptr(),
+                token.as_ptr(),
+                null(),
+                false,
+                false,
+                false,
+                false,
+                null(),
+                0,
+                log.environment(),
+                Some(record3),
+                null(),
+            )
+        }
+    }
+    unsafe fn outputs(&self, c: *mut c_void) -> (Status, Vec<f64>) {
+        let outputs: Vec<_> = self
+            .description
+            .variables
+            .iter()
+            .filter(|v| v.computed && v.ty == Fmi3Type::Float64)
+            .collect();
+        let vrs: Vec<u32> = outputs.iter().map(|v| v.value_reference).collect();
+        let mut y = vec![0.0; outputs.iter().map(|v| v.len()).sum()];
+        let st =
+            (self.functions.fmi3GetFloat64)(c, vrs.as_ptr(), vrs.len(), y.as_mut_ptr(), y.len());
+        (Status::from_fmi3(st), y)
+    }
+    unsafe fn time(&self, c: *mut c_void) -> Option<f64> {
+        let mut t = 0.0;
+        let time = fmi3_export::description::TIME_VALUE_REFERENCE;
+        let st = (self.functions.fmi3GetFloat64)(c, &time, 1, &mut t, 1);
+        (st == 0).then_some(t)
+    }
+    unsafe fn step(&self, c: *mut c_void, t: f64, h: f64) -> Status {
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+        let st = (self.functions.fmi3DoStep)(
+            c,
+            t,
+            h,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        );
+        Status::from_fmi3(st)
+    }
+}
+
 /// Feeds `data` to fmi2DeSerializeFMUstate of `target` and checks what follows.
 /// Returns the FMU's message when it refuses the bytes, None when it accepts them.
 pub fn deserialize_state(target: &Target<'_>, data: &[u8]) -> Option<String> {
-    let f = target.functions;
+    deserialize(target, data)
+}
+
+/// [`deserialize_state`] for an FMI 3.0 FMU (fmi3DeserializeFMUState).
+pub fn deserialize_state3(target: &Target3<'_>, data: &[u8]) -> Option<String> {
+    deserialize(target, data)
+}
+
+/// Frees a state of the FMI 3.0 FMU of `target` (a sample state given to another
+/// FMU's driver as foreign) through a new instance.
+pub fn free_state3(target: &Target3<'_>, mut state: *mut c_void) {
     let log = Recorder::default();
-    let callbacks = log.callbacks();
-    let guid = CString::new(target.guid.as_str()).expect("no NUL");
-    let c = unsafe {
-        (f.fmi2Instantiate)(c"fuzz".as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0)
-    };
-    assert!(!c.is_null(), "fmi2Instantiate refused a valid call");
+    let c = target.instantiate(&log);
+    assert!(
+        !c.is_null(),
+        "fmi3InstantiateCoSimulation refused a valid call"
+    );
+    // SAFETY: a state of this FMU, freed once, through a live instance freed after.
+    unsafe {
+        assert_eq!(
+            Fmi3::free_fmu_state(target.functions, c, &mut state),
+            Status::Ok
+        );
+        Fmi3::free_instance(target.functions, c);
+    }
+}
+
+fn deserialize<T: StateTarget>(target: &T, data: &[u8]) -> Option<String> {
+    let f = target.functions();
+    let log = Recorder::default();
+    let c = target.instantiate(&log);
+    assert!(!c.is_null(), "instantiation refused a valid call");
     let mut state = null_mut();
-    let st = unsafe {
-        (f.fmi2DeSerializeFMUstate)(c, data.as_ptr() as *const c_char, data.len(), &mut state)
-    };
+    // SAFETY: `data` holds data.len() bytes; `state` a live local.
+    let st = unsafe { T::V::deserialize(f, c, data.as_ptr(), data.len(), &mut state) };
     let refusal = match st {
-        Fmi2Status::Error => {
+        Status::Error => {
             assert!(state.is_null(), "a refused state was made");
             let message = log.last_message();
             assert!(
@@ -45,111 +195,98 @@ pub fn deserialize_state(target: &Target<'_>, data: &[u8]) -> Option<String> {
                 "the FMU panicked inside: {message}"
             );
             assert!(
-                message.contains("fmi2DeSerializeFMUstate: refused"),
+                message.contains(T::REFUSED),
                 "refused without a message: {message:?}"
             );
             Some(message)
         }
-        Fmi2Status::Ok => {
+        Status::Ok => {
+            // SAFETY: an accepted state of this live instance.
             unsafe { accepted(target, c, state, data, &log) };
             None
         }
-        other => panic!("fmi2DeSerializeFMUstate returned {other:?}"),
+        other => panic!("deserialization returned {other:?}"),
     };
-    unsafe { (f.fmi2FreeInstance)(c) };
+    // SAFETY: freed once.
+    unsafe { T::V::free_instance(f, c) };
     refusal
 }
 
 /// An accepted state: restore it and use it.
-unsafe fn accepted(
-    target: &Target<'_>,
+unsafe fn accepted<T: StateTarget>(
+    target: &T,
     c: *mut c_void,
     mut state: *mut c_void,
     data: &[u8],
     log: &Recorder,
 ) {
-    let f = target.functions;
-    assert!(!state.is_null(), "fmi2OK without a state");
+    let f = target.functions();
+    assert!(!state.is_null(), "OK without a state");
     // It serializes to bytes that deserialize and serialize to themselves (the
     // input itself may differ where it holds a value that means nothing, such as
     // the stop time of a state without one).
-    let again = serialize(target, c, state);
+    let again = serialize::<T::V>(f, c, state);
     assert_eq!(
         again.len(),
         data.len(),
         "serialized size of an accepted state"
     );
     let mut copy = null_mut();
-    let st =
-        (f.fmi2DeSerializeFMUstate)(c, again.as_ptr() as *const c_char, again.len(), &mut copy);
-    assert_eq!(st, Fmi2Status::Ok, "the FMU's own serialization is refused");
+    let st = T::V::deserialize(f, c, again.as_ptr(), again.len(), &mut copy);
+    assert_eq!(st, Status::Ok, "the FMU's own serialization is refused");
     assert!(
-        serialize(target, c, copy) == again,
+        serialize::<T::V>(f, c, copy) == again,
         "serialization is not a fixed point"
     );
-    assert_eq!((f.fmi2FreeFMUstate)(c, &mut copy), Fmi2Status::Ok);
+    assert_eq!(T::V::free_fmu_state(f, c, &mut copy), Status::Ok);
     assert_eq!(
-        (f.fmi2SetFMUstate)(c, state),
-        Fmi2Status::Ok,
+        T::V::set_fmu_state(f, c, state),
+        Status::Ok,
         "restoring an accepted state"
     );
-    // Outputs: fmi2OK with finite values, or a refusal the standard allows here.
-    let outputs: Vec<u32> = target
-        .description
-        .definition
-        .variables
-        .iter()
-        .filter(|v| v.is_computed() && v.ty.store() == fmi2_export::Store::Real)
-        .map(|v| v.value_reference)
-        .collect();
-    let mut y = vec![0.0; outputs.len()];
-    let st = (f.fmi2GetReal)(c, outputs.as_ptr(), outputs.len(), y.as_mut_ptr());
+    // Outputs: OK with finite values, or a refusal the standard allows here.
+    let (st, y) = target.outputs(c);
     match st {
-        Fmi2Status::Ok => assert!(y.iter().all(|x| x.is_finite()), "non-finite outputs {y:?}"),
-        Fmi2Status::Discard | Fmi2Status::Error => {}
-        other => panic!("fmi2GetReal returned {other:?}"),
+        Status::Ok => assert!(y.iter().all(|x| x.is_finite()), "non-finite outputs {y:?}"),
+        Status::Discard | Status::Error => {}
+        other => panic!("reading the outputs returned {other:?}"),
     }
     // A step from the state's time: any outcome but a crash, a hang or Fatal.
-    let mut t = 0.0;
-    if (f.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut t) == Fmi2Status::Ok {
+    if let Some(t) = target.time(c) {
         assert!(t.is_finite());
-        let st = (f.fmi2DoStep)(c, t, 1e-3, 1);
+        let st = target.step(c, t, 1e-3);
         assert!(
-            matches!(st, Fmi2Status::Ok | Fmi2Status::Discard | Fmi2Status::Error),
-            "fmi2DoStep returned {st:?}"
+            matches!(st, Status::Ok | Status::Discard | Status::Error),
+            "the step returned {st:?}"
         );
-        if st == Fmi2Status::Ok {
-            let st = (f.fmi2GetReal)(c, outputs.as_ptr(), outputs.len(), y.as_mut_ptr());
-            if st == Fmi2Status::Ok {
+        if st == Status::Ok {
+            let (st, y) = target.outputs(c);
+            if st == Status::Ok {
                 assert!(y.iter().all(|x| x.is_finite()), "non-finite outputs {y:?}");
             }
         }
     }
     // Deserializing again into the existing state overwrites it in place.
     let before = state;
-    let st = (f.fmi2DeSerializeFMUstate)(c, data.as_ptr() as *const c_char, data.len(), &mut state);
+    let st = T::V::deserialize(f, c, data.as_ptr(), data.len(), &mut state);
     assert_eq!(
         st,
-        Fmi2Status::Ok,
+        Status::Ok,
         "the same bytes a second time: {}",
         log.last_message()
     );
     assert_eq!(state, before, "deserialized in place");
-    assert_eq!((f.fmi2FreeFMUstate)(c, &mut state), Fmi2Status::Ok);
+    assert_eq!(T::V::free_fmu_state(f, c, &mut state), Status::Ok);
     assert!(state.is_null());
 }
 
-unsafe fn serialize(target: &Target<'_>, c: *mut c_void, state: *mut c_void) -> Vec<u8> {
-    let f = target.functions;
+unsafe fn serialize<V: Version>(f: &V::Functions, c: *mut c_void, state: *mut c_void) -> Vec<u8> {
     let mut size = 0usize;
-    assert_eq!(
-        (f.fmi2SerializedFMUstateSize)(c, state, &mut size),
-        Fmi2Status::Ok
-    );
+    assert_eq!(V::serialized_size(f, c, state, &mut size), Status::Ok);
     let mut bytes = vec![0u8; size];
     assert_eq!(
-        (f.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr() as *mut c_char, size),
-        Fmi2Status::Ok
+        V::serialize(f, c, state, bytes.as_mut_ptr(), size),
+        Status::Ok
     );
     bytes
 }

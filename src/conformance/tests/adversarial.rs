@@ -70,7 +70,7 @@ fn run(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
         if let Err(v) = driver.run_sequence(&mut rng, MAX_CALLS) {
             panic!("{id}, seed {seed}: {v}");
         }
-        stats.add(&driver.stats);
+        stats.add(driver.stats());
         drop(driver);
         let after = target.reference_run(REFERENCE_STEPS).unwrap();
         assert!(
@@ -81,12 +81,7 @@ fn run(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
     // The foreign state goes back to its own FMU.
     free_states(&other_fmu, &[foreign_state]);
 
-    let never: Vec<&str> = FUNCTION_NAMES
-        .iter()
-        .zip(stats.per_function)
-        .filter(|(_, n)| *n == 0)
-        .map(|(name, _)| *name)
-        .collect();
+    let never = stats.never_called(&FUNCTION_NAMES);
     println!(
         "adversarial {id}: {SEQUENCES} sequences, {} calls ({} fmi2OK, {} fmi2Discard, {} fmi2Error) of all {} functions, in {:.1} s",
         stats.calls,

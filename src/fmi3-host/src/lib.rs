@@ -5,6 +5,9 @@
 //! It reads the model descriptions this project writes (one variable per line), not
 //! arbitrary ones: an importer test of foreign FMUs would need a real XML parser.
 
+mod raw;
+pub use raw::{RawFunction, RawFunctions, RAW_FUNCTION_NAMES};
+
 use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};

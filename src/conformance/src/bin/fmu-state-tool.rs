@@ -85,7 +85,7 @@ fn run() -> Result<Vec<u64>, (u8, String)> {
         return Err((1, format!("fmi2GetRealStatus returned {st:?}")));
     }
     // SAFETY: a live instance of this FMU.
-    unsafe { target.drive(inst.component, t, steps) }.map_err(fail)
+    unsafe { target.drive(inst.component, t, steps) }.map_err(|e| fail(e.to_string()))
 }
 
 fn main() -> ExitCode {

@@ -445,7 +445,7 @@ fn write_corpus(dir: &Path) -> Result<(), String> {
         )?;
         inst.exit_initialization_mode().map_err(e)?;
         // SAFETY: a live instance of this FMU.
-        unsafe { target.drive(inst.component, 0.0, 150) }?;
+        unsafe { target.drive(inst.component, 0.0, 150) }.map_err(|e| e.to_string())?;
         let stepping = take(&inst)?;
         write(states.join(format!("{id}-step-complete.bin")), &stepping)?;
         inst.terminate().map_err(e)?;

@@ -52,7 +52,7 @@ fn cycle(spec: &FmuSpec, k: u64) -> Result<(), String> {
         inst.enter_initialization_mode().map_err(e)?;
         inst.exit_initialization_mode().map_err(e)?;
         // SAFETY: a live instance of this FMU.
-        let bits = unsafe { target.drive(inst.component, 0.0, 100) }?;
+        let bits = unsafe { target.drive(inst.component, 0.0, 100) }.map_err(|e| e.to_string())?;
         if bits.is_empty() {
             return Err("no outputs".into());
         }

@@ -53,7 +53,7 @@ fn cycle(fmu: &Fmu, target: &Target<'_>, k: u64) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     inst.exit_initialization_mode().map_err(|e| e.to_string())?;
     // SAFETY: a live instance of this FMU.
-    let bits = unsafe { target.drive(inst.component, 0.0, 100) }?;
+    let bits = unsafe { target.drive(inst.component, 0.0, 100) }.map_err(|e| e.to_string())?;
     if bits.is_empty() {
         return Err("no outputs".into());
     }

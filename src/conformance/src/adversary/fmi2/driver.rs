@@ -1,0 +1,636 @@
+//! The FMI 2.0 driver: which function comes next, and the calls of the state
+//! machine (instantiation, set-up, initialization, steps, status queries); the gets
+//! and sets are in `values.rs`, the FMU-state calls are shared (`../fmu_state.rs`).
+
+use super::{Fmi2, Group, Mirror, State, Target};
+use crate::adversary::arguments::{instance_name, Categories};
+use crate::adversary::entropy::{communication_point, step_size, wild_real};
+use crate::adversary::recorder::Recorder;
+use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
+use crate::adversary::session::{Comp, Live, Session};
+use crate::adversary::values::Family;
+use crate::adversary::Entropy;
+use fmi2_export::{Description, Store, Variable};
+use fmi2_host::Functions;
+use std::ffi::{c_char, c_int, CStr, CString};
+use std::ptr::null;
+
+/// The variables of each store (Real, Integer, Boolean).
+pub(super) struct VarSets {
+    pub by_store: [Vec<Variable>; 3],
+    pub families: [Family; 3],
+}
+
+pub(super) fn store_index(s: Store) -> usize {
+    match s {
+        Store::Real => 0,
+        Store::Integer => 1,
+        Store::Boolean => 2,
+    }
+}
+
+impl VarSets {
+    fn new(d: &Description) -> Self {
+        let mut by_store: [Vec<Variable>; 3] = Default::default();
+        for v in &d.definition.variables {
+            by_store[store_index(v.ty.store())].push(v.clone());
+        }
+        let families =
+            [0, 1, 2].map(|i| Family::new(by_store[i].iter().map(|v| v.value_reference).collect()));
+        VarSets { by_store, families }
+    }
+    pub fn find(&self, store: Store, vr: u32) -> Option<&Variable> {
+        self.by_store[store_index(store)]
+            .iter()
+            .find(|v| v.value_reference == vr)
+    }
+}
+
+/// Drives one FMI 2.0 FMU through random call sequences: all 34 functions, in legal
+/// and illegal orders, with random and hostile arguments, every status checked
+/// against [`Mirror`].
+pub struct Driver<'t, 'f> {
+    pub(super) t: &'t Target<'f>,
+    pub(super) vars: VarSets,
+    pub(super) s: Session<'t, Fmi2>,
+}
+
+impl<'t, 'f> Driver<'t, 'f> {
+    pub fn new(t: &'t Target<'f>) -> Self {
+        Driver {
+            vars: VarSets::new(&t.description),
+            s: Session::new(t.functions, t.foreign_state, &t.foreign_bytes),
+            t,
+        }
+    }
+
+    /// The counters of the calls made so far.
+    pub fn stats(&self) -> &Stats {
+        &self.s.stats
+    }
+
+    pub(super) fn f(&self) -> &'f Functions {
+        self.t.functions
+    }
+
+    /// Runs one random sequence of about `max_calls` calls (fewer if the entropy
+    /// runs out), then frees every instance and state it made.
+    pub fn run_sequence(
+        &mut self,
+        e: &mut impl Entropy,
+        max_calls: usize,
+    ) -> Result<(), Violation> {
+        let n = 5 + e.below(max_calls.max(6) - 5);
+        let mut result = Ok(());
+        for _ in 0..n {
+            if e.exhausted() {
+                break;
+            }
+            if let Err(v) = self.one_call(e) {
+                result = Err(v);
+                break;
+            }
+        }
+        let cleanup = self.cleanup();
+        result.and(cleanup)
+    }
+
+    /// Frees all states (through a live or a fresh instance) and all instances.
+    pub fn cleanup(&mut self) -> Result<(), Violation> {
+        if !self.s.states.is_empty() && self.s.live.is_empty() {
+            self.instantiate_valid()?;
+        }
+        self.s.free_everything()
+    }
+
+    fn instantiate_valid(&mut self) -> Result<(), Violation> {
+        let log = Box::new(Recorder::default());
+        let callbacks = Box::new(log.callbacks());
+        let guid = CString::new(self.t.guid.as_str()).expect("no NUL");
+        // SAFETY: valid arguments; the callbacks outlive the instance (kept in Live).
+        let c = unsafe {
+            (self.f().fmi2Instantiate)(
+                c"cleanup".as_ptr(),
+                1,
+                guid.as_ptr(),
+                null(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
+        if c.is_null() {
+            return Err(self.s.violation("a valid fmi2Instantiate returned NULL"));
+        }
+        self.s.live.push(Live {
+            c,
+            log,
+            _keep: Some(callbacks),
+            has_logger: true,
+            enabled: [true, true, true, true, false, false],
+            m: Mirror::new(),
+        });
+        Ok(())
+    }
+
+    /// Error for a call without an instance, or one not allowed in its state.
+    pub(super) fn refused(&self, comp: Comp, group: Group) -> bool {
+        self.s.refused_unless(comp, |m| group.allows(m.state))
+    }
+
+    fn hostile(&self, comp: Comp) -> bool {
+        self.s.mirror(comp).is_some_and(|m| m.hostile)
+    }
+
+    /// One random call.
+    pub fn one_call(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        if self.s.live.is_empty() && !e.chance(10) {
+            self.s.legal = e.chance(70);
+            return self.call_instantiate(e);
+        }
+        // Most calls follow the calling sequence, so that runs get deep into
+        // stepping; the others are any function with any arguments.
+        self.s.legal = e.chance(70);
+        self.s.chosen = None;
+        let function = if self.s.legal {
+            self.legal_next(e)
+        } else {
+            e.below(34)
+        };
+        match function {
+            0 => self.call_types_platform(),
+            1 => self.call_version(),
+            2 => self.call_set_debug_logging(e),
+            3 => self.call_instantiate(e),
+            4 => self.call_free_instance(e),
+            5 => self.call_setup_experiment(e),
+            6 => self.call_simple(e, 6, Group::InstantiatedOnly),
+            7 => self.call_simple(e, 7, Group::ExitInitialization),
+            8 => self.call_simple(e, 8, Group::Terminate),
+            9 => self.call_simple(e, 9, Group::AnyButFatal),
+            10..=13 => self.call_get(e, function),
+            14..=17 => self.call_set(e, function),
+            18 => self.s.call_get_fmu_state(e),
+            19 => self.s.call_set_fmu_state(e),
+            20 => self.s.call_free_fmu_state(e),
+            21 => self.s.call_serialized_size(e),
+            22 => self.s.call_serialize(e),
+            23 => self.s.call_deserialize(e),
+            24..=26 => self.call_unsupported(e, function),
+            27 => self.call_do_step(e),
+            28 => self.call_simple(e, 28, Group::CancelStep),
+            _ => self.call_status(e, function),
+        }
+    }
+
+    /// A function that the calling sequence allows next, for a random instance.
+    fn legal_next(&mut self, e: &mut impl Entropy) -> usize {
+        if self.s.live.is_empty() {
+            return 3;
+        }
+        let i = e.below(self.s.live.len());
+        self.s.chosen = Some(i);
+        let states = !self.s.states.is_empty();
+        let bytes = !self.s.serialized.is_empty();
+        match self.s.live[i].m.state {
+            State::Instantiated => e.pick(&[5, 6, 6, 14, 15, 16]),
+            State::InitializationMode => e.pick(&[7, 7, 7, 14, 15, 10, 11, 12]),
+            State::StepComplete => match e.below(20) {
+                0..=7 => 27,
+                8 | 9 => 14,
+                10 => 10,
+                11 => 12,
+                12 => 18,
+                13 if states => 21,
+                14 if states => 22,
+                15 if bytes => 23,
+                16 if states => 19,
+                17 => 30,
+                18 => 32,
+                _ => e.pick(&[8, 27, 9]),
+            },
+            State::StepFailed | State::StepCanceled => match e.below(6) {
+                0 => 32,
+                1 => 30,
+                2 => 8,
+                3 if states => 19,
+                4 => 10,
+                _ => 9,
+            },
+            State::Terminated | State::Error | State::Fatal => match e.below(6) {
+                0 | 1 => 9,
+                2 => 4,
+                3 => 10,
+                4 if states => 19,
+                _ => 20,
+            },
+        }
+    }
+
+    /// fmi2GetTypesPlatform and fmi2GetVersion: a static string.
+    fn call_static_string(&mut self, function: usize, expected: &str) -> Result<(), Violation> {
+        let f = self.f();
+        // SAFETY: no arguments; the FMU returns a static C string.
+        let p = unsafe {
+            if function == 0 {
+                (f.fmi2GetTypesPlatform)()
+            } else {
+                (f.fmi2GetVersion)()
+            }
+        };
+        // SAFETY: as above.
+        let s = unsafe { CStr::from_ptr(p) }.to_str().unwrap_or("");
+        let name = fmi2_host::FUNCTION_NAMES[function];
+        self.s.note(format!("{name}()"));
+        self.s.check(
+            function,
+            Comp::Null,
+            Status::Ok,
+            OK,
+            self.s.before(Comp::Null),
+        )?;
+        if s != expected {
+            return Err(self.s.violation(format!("{name} returned {s:?}")));
+        }
+        Ok(())
+    }
+
+    fn call_types_platform(&mut self) -> Result<(), Violation> {
+        self.call_static_string(0, "default")
+    }
+
+    fn call_version(&mut self) -> Result<(), Violation> {
+        self.call_static_string(1, "2.0")
+    }
+
+    fn call_set_debug_logging(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        let comp = self.s.pick_comp(e);
+        let on = [0, 1, 2, -1][e.below(4)];
+        let cats = Categories::pick(e);
+        let (n, ptr) = cats.arguments(e);
+        let valid = cats.valid(n, ptr);
+        let expect = Expect::error_if(self.refused(comp, Group::AnyButFatal) || !valid, OK);
+        let c = self.s.comp_ptr(comp);
+        self.s.note(format!(
+            "fmi2SetDebugLogging(on {on}, n {n}, {:?})",
+            cats.names
+        ));
+        let before = self.s.before(comp);
+        // SAFETY: `n` category pointers at `ptr` unless it is null or n is huge.
+        let got = unsafe { (self.f().fmi2SetDebugLogging)(c, on, n, ptr) };
+        // The categories change after the check: an error is logged under the
+        // settings in force when it is raised, which are the old ones.
+        self.s.check(2, comp, got.into(), expect, before)?;
+        if let (Comp::Live(i), fmi2_export::ffi::Fmi2Status::Ok) = (comp, got) {
+            cats.apply(&mut self.s.live[i].enabled, n, on != 0);
+        }
+        Ok(())
+    }
+
+    fn call_instantiate(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        if self.s.live.len() >= 2 {
+            return self.call_free_instance(e);
+        }
+        let mut valid = true;
+        let legal = self.s.legal;
+        let pick = |e: &mut dyn FnMut() -> usize| if legal { 99 } else { e() };
+        let name = instance_name(pick(&mut || e.below(12)), &mut valid);
+        let fmu_type = match pick(&mut || e.below(12)) {
+            0 => 0,
+            1 => 2,
+            2 => -1,
+            _ => 1,
+        };
+        valid &= fmu_type == 1;
+        let guid: Option<String> = match pick(&mut || e.below(14)) {
+            0 => None,
+            1 => Some(self.t.foreign_guid.clone()),
+            2 => Some(format!("{} ", self.t.guid)),
+            3 => Some(String::new()),
+            _ => Some(self.t.guid.clone()),
+        };
+        valid &= guid.as_deref() == Some(self.t.guid.as_str());
+        let resource: Option<Vec<u8>> = match pick(&mut || e.below(14)) {
+            0 => None,
+            k @ 1..=4 => {
+                valid = false;
+                Some(
+                    [
+                        &b"http://example.invalid/resources"[..],
+                        b"file://remotehost/resources",
+                        b"file:///adversary/a%zz",
+                        b"file:///adversary/\xff",
+                    ][k - 1]
+                        .to_vec(),
+                )
+            }
+            5 => Some(b"file:///adversary/with%20space/%E2%82%AC".to_vec()),
+            6 => Some(b"file:/adversary/resources".to_vec()),
+            _ => Some(self.t.resource_uri.as_bytes().to_vec()),
+        };
+        let with_functions = legal || !e.chance(6);
+        valid &= with_functions;
+        let has_logger = legal || !e.chance(8);
+        let logging_on = [0, 1, 7][e.below(3)];
+        let log = Box::new(Recorder::default());
+        let mut callbacks = Box::new(log.callbacks());
+        if !has_logger {
+            callbacks.logger = None;
+        }
+        let c_name = name.map(|n| CString::new(n).expect("no NUL"));
+        let c_guid = guid.map(|g| CString::new(g).expect("no NUL"));
+        let c_res = resource.map(|r| CString::new(r).expect("no NUL"));
+        self.s.note(format!(
+            "fmi2Instantiate(name {c_name:?}, type {fmu_type}, guid {c_guid:?}, resource {c_res:?}, functions {with_functions}, logger {has_logger}, loggingOn {logging_on})"
+        ));
+        let opt = |s: &Option<CString>| s.as_ref().map_or(null(), |c| c.as_ptr());
+        // SAFETY: C strings or null; the callbacks outlive the instance.
+        let c = unsafe {
+            (self.f().fmi2Instantiate)(
+                opt(&c_name),
+                fmu_type,
+                opt(&c_guid),
+                opt(&c_res),
+                if with_functions { &*callbacks } else { null() },
+                e.below(2) as c_int,
+                logging_on,
+            )
+        };
+        let got = if c.is_null() {
+            Status::Error
+        } else {
+            Status::Ok
+        };
+        let expect = Expect::error_if(!valid, OK);
+        self.s
+            .check(3, Comp::Null, got, expect, self.s.before(Comp::Null))?;
+        if !valid && with_functions && has_logger && log.errors() == 0 {
+            return Err(self
+                .s
+                .violation("fmi2Instantiate refused without a message"));
+        }
+        if !c.is_null() {
+            let on = logging_on != 0;
+            self.s.live.push(Live {
+                c,
+                log,
+                _keep: Some(callbacks),
+                has_logger,
+                enabled: [true, true, true, true, on, on],
+                m: Mirror::new(),
+            });
+        }
+        Ok(())
+    }
+
+    fn call_free_instance(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        let comp = self.s.pick_comp(e);
+        let c = self.s.comp_ptr(comp);
+        self.s.note("fmi2FreeInstance".into());
+        // SAFETY: a live instance (forgotten below), null or the zeroed buffer.
+        unsafe { (self.f().fmi2FreeInstance)(c) };
+        self.s
+            .check(4, Comp::Null, Status::Ok, OK, self.s.before(Comp::Null))?;
+        if let Comp::Live(i) = comp {
+            self.s.forget(i)?;
+        }
+        Ok(())
+    }
+
+    fn call_setup_experiment(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        let comp = self.s.pick_comp(e);
+        let legal = self.s.legal || e.chance(60);
+        let tol_defined = e.below(2) as c_int;
+        let tol = if legal { 1e-6 } else { wild_real(e) };
+        let start = if legal {
+            e.pick(&[0.0, 0.0, 1.5, -2.0, 9.99])
+        } else {
+            wild_real(e)
+        };
+        let stop_defined = e.below(2) as c_int;
+        let stop = if self.s.legal {
+            start + 30.0
+        } else if legal {
+            start + e.pick(&[0.05, 1.0, 0.0, 30.0])
+        } else {
+            wild_real(e)
+        };
+        let args_ok = (tol_defined == 0 || tol.is_finite() && tol > 0.0)
+            && start.is_finite()
+            && (stop_defined == 0 || stop.is_finite() && stop >= start);
+        let expect = Expect::error_if(self.refused(comp, Group::InstantiatedOnly) || !args_ok, OK);
+        let c = self.s.comp_ptr(comp);
+        self.s.note(format!(
+            "fmi2SetupExperiment(tol {tol_defined}/{tol:e}, start {start:e}, stop {stop_defined}/{stop:e})"
+        ));
+        let before = self.s.before(comp);
+        // SAFETY: scalar arguments.
+        let got = unsafe {
+            (self.f().fmi2SetupExperiment)(c, tol_defined, tol, start, stop_defined, stop)
+        };
+        let got = Status::from(got);
+        self.s.check(5, comp, got, expect, before)?;
+        if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
+            m.start_time = start;
+            m.time = start;
+            m.stop_time = (stop_defined != 0).then_some(stop);
+        }
+        Ok(())
+    }
+
+    /// fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2Terminate,
+    /// fmi2Reset, fmi2CancelStep: the component is their only argument.
+    fn call_simple(
+        &mut self,
+        e: &mut impl Entropy,
+        function: usize,
+        group: Group,
+    ) -> Result<(), Violation> {
+        let comp = self.s.pick_comp(e);
+        let expect = if self.refused(comp, group) {
+            ERROR
+        } else if function == 7 && self.hostile(comp) {
+            Expect::OneOf(OK_OR_ERROR)
+        } else {
+            OK
+        };
+        let c = self.s.comp_ptr(comp);
+        self.s.note(fmi2_host::FUNCTION_NAMES[function].to_string());
+        let f = self.f();
+        let before = self.s.before(comp);
+        // SAFETY: the component is the only argument.
+        let got = unsafe {
+            match function {
+                6 => (f.fmi2EnterInitializationMode)(c),
+                7 => (f.fmi2ExitInitializationMode)(c),
+                8 => (f.fmi2Terminate)(c),
+                9 => (f.fmi2Reset)(c),
+                _ => (f.fmi2CancelStep)(c),
+            }
+        };
+        let got = Status::from(got);
+        self.s.check(function, comp, got, expect, before)?;
+        if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
+            match function {
+                6 => m.state = State::InitializationMode,
+                7 => m.state = State::StepComplete,
+                8 => m.state = State::Terminated,
+                9 => *m = Mirror::new(),
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn call_do_step(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        let comp = self.s.pick_comp(e);
+        let time = self.s.mirror(comp).map_or(0.0, |m| m.time);
+        let legal = self.s.legal || e.chance(50);
+        let h = step_size(e, legal);
+        let point = communication_point(e, time, legal, !self.s.legal);
+        let expect = match self.s.mirror(comp) {
+            Some(m) if Group::DoStep.allows(m.state) => self.t.rules.step(
+                point,
+                h,
+                (m.time, m.start_time, m.stop_time),
+                m.hostile,
+                m.extreme(),
+            ),
+            _ => ERROR,
+        };
+        let c = self.s.comp_ptr(comp);
+        self.s.note(format!(
+            "fmi2DoStep(t {point:e}, h {h:e}) at model time {time:e}"
+        ));
+        let before = self.s.before(comp);
+        // SAFETY: scalar arguments.
+        let got = unsafe { (self.f().fmi2DoStep)(c, point, h, e.below(2) as c_int) };
+        let got = Status::from(got);
+        self.s.check(27, comp, got, expect, before)?;
+        if let Some(m) = self.s.mirror_mut(comp) {
+            match got {
+                Status::Ok => {
+                    m.time = point + h;
+                    // After a step far out of the model's range its numbers are
+                    // out of range too.
+                    m.hostile |= !(1e-9..=1.0).contains(&h);
+                }
+                Status::Discard => {
+                    m.state = State::StepFailed;
+                    m.terminated = true;
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn call_status(&mut self, e: &mut impl Entropy, function: usize) -> Result<(), Violation> {
+        let comp = self.s.pick_comp(e);
+        let kind: c_int = e.pick(&[0, 1, 2, 3, 3, 2, -1, 99]);
+        let null_value = !self.s.legal && e.chance(8);
+        // The kinds with an answer: fmi2LastSuccessfulTime (Real), fmi2Terminated
+        // (Boolean); every other combination has none (fmi2Discard).
+        let answers = (function == 30 && kind == 2) || (function == 32 && kind == 3);
+        let expect = if self.refused(comp, Group::GetStatus) || null_value {
+            ERROR
+        } else if answers {
+            OK
+        } else {
+            Expect::Exactly(Status::Discard)
+        };
+        let c = self.s.comp_ptr(comp);
+        let name = fmi2_host::FUNCTION_NAMES[function];
+        self.s
+            .note(format!("{name}(kind {kind}, value null {null_value})"));
+        let f = self.f();
+        let mut status = fmi2_export::ffi::Fmi2Status::Pending;
+        let mut real = f64::NAN;
+        let mut int: c_int = -7;
+        let mut string: *const c_char = null();
+        let before = self.s.before(comp);
+        fn out<T>(p: &mut T, null: bool) -> *mut T {
+            if null {
+                std::ptr::null_mut()
+            } else {
+                p
+            }
+        }
+        // SAFETY: the out-argument is a live local or null.
+        let got = unsafe {
+            match function {
+                29 => (f.fmi2GetStatus)(c, kind, out(&mut status, null_value)),
+                30 => (f.fmi2GetRealStatus)(c, kind, out(&mut real, null_value)),
+                31 => (f.fmi2GetIntegerStatus)(c, kind, out(&mut int, null_value)),
+                32 => (f.fmi2GetBooleanStatus)(c, kind, out(&mut int, null_value)),
+                _ => (f.fmi2GetStringStatus)(c, kind, out(&mut string, null_value)),
+            }
+        };
+        let got = Status::from(got);
+        self.s.check(function, comp, got, expect, before)?;
+        if let (Some(m), Status::Ok) = (self.s.mirror(comp), got) {
+            if function == 30 && real.to_bits() != m.time.to_bits() {
+                return Err(self.s.violation(format!(
+                    "fmi2LastSuccessfulTime is {real:e}, the model's time {:e}",
+                    m.time
+                )));
+            }
+            if function == 32 && int != m.terminated as c_int {
+                return Err(self.s.violation(format!(
+                    "fmi2Terminated is {int}, expected {}",
+                    m.terminated
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn call_unsupported(&mut self, e: &mut impl Entropy, function: usize) -> Result<(), Violation> {
+        let comp = self.s.pick_comp(e);
+        let vr = [0u32; 3];
+        let order = [1 as c_int; 3];
+        let mut values = [0.0f64; 3];
+        let n = e.pick(&[0, 1, 3]);
+        let c = self.s.comp_ptr(comp);
+        let name = fmi2_host::FUNCTION_NAMES[function];
+        self.s.note(format!("{name}(n {n})"));
+        let f = self.f();
+        let before = self.s.before(comp);
+        // SAFETY: arrays of 3 values, n at most 3.
+        let got = unsafe {
+            match function {
+                24 => (f.fmi2GetDirectionalDerivative)(
+                    c,
+                    vr.as_ptr(),
+                    n,
+                    vr.as_ptr(),
+                    n,
+                    values.as_ptr(),
+                    values.as_mut_ptr(),
+                ),
+                25 => (f.fmi2SetRealInputDerivatives)(
+                    c,
+                    vr.as_ptr(),
+                    n,
+                    order.as_ptr(),
+                    values.as_ptr(),
+                ),
+                _ => (f.fmi2GetRealOutputDerivatives)(
+                    c,
+                    vr.as_ptr(),
+                    n,
+                    order.as_ptr(),
+                    values.as_mut_ptr(),
+                ),
+            }
+        };
+        // Declared unsupported in the model description: always an error.
+        self.s.check(function, comp, got.into(), ERROR, before)
+    }
+}
+
+impl Drop for Driver<'_, '_> {
+    fn drop(&mut self) {
+        let _ = self.cleanup();
+    }
+}

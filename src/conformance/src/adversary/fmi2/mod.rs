@@ -1,0 +1,192 @@
+//! The FMI 2.0 Co-Simulation driver: its model of the state machine (section 4.2.4
+//! of the standard), its calls of all 34 functions, and the reference runs.
+
+mod driver;
+mod target;
+mod values;
+
+pub use driver::Driver;
+pub use target::Target;
+
+use super::report::Status;
+use super::session::Version;
+use fmi2_export::{Causality, Initial, Variability, Variable};
+use fmi2_host::Functions;
+use std::ffi::{c_char, c_void};
+
+/// The FMI 2.0 Co-Simulation states (section 4.2.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+/// The functions of the standard's calling-sequence table, by the set of states
+/// they are allowed in (FMI 2.0, table of section 4.2.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// fmi2SetDebugLogging, fmi2Reset, the FMU state functions.
+    AnyButFatal,
+    /// fmi2SetupExperiment, fmi2EnterInitializationMode.
+    InstantiatedOnly,
+    ExitInitialization,
+    Terminate,
+    /// fmi2Get{Real,Integer,Boolean,String}, fmi2GetDirectionalDerivative.
+    Get,
+    /// fmi2Set{Real,Integer,Boolean,String}, fmi2SetRealInputDerivatives.
+    Set,
+    GetOutputDerivatives,
+    DoStep,
+    /// Only while an asynchronous step is pending, which never happens.
+    CancelStep,
+    /// fmi2Get*Status.
+    GetStatus,
+}
+
+impl Group {
+    pub fn allows(self, s: State) -> bool {
+        use State::*;
+        match self {
+            Group::AnyButFatal => s != Fatal,
+            Group::InstantiatedOnly => s == Instantiated,
+            Group::ExitInitialization => s == InitializationMode,
+            Group::Terminate => matches!(s, StepComplete | StepFailed | StepCanceled),
+            Group::Get => !matches!(s, Instantiated | Fatal),
+            Group::Set => matches!(s, Instantiated | InitializationMode | StepComplete),
+            Group::GetOutputDerivatives => {
+                matches!(
+                    s,
+                    StepComplete | StepFailed | StepCanceled | Terminated | Error
+                )
+            }
+            Group::DoStep => s == StepComplete,
+            Group::CancelStep => false,
+            Group::GetStatus => matches!(s, StepComplete | StepFailed | StepCanceled | Terminated),
+        }
+    }
+}
+
+/// What the driver knows of one instance (or of the instance an FMU state was
+/// taken from).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mirror {
+    pub state: State,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// fmi2Terminated: set by a discarded step.
+    pub terminated: bool,
+    /// A parameter was changed or an input was given a large value: the model's
+    /// numbers may then refuse (fmi2Error) or diverge (fmi2Discard), so the calls
+    /// that compute are allowed those outcomes. Otherwise they must succeed.
+    pub hostile: bool,
+}
+
+impl Mirror {
+    pub(crate) fn new() -> Self {
+        Mirror {
+            state: State::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            terminated: false,
+            hostile: false,
+        }
+    }
+    /// Times far from any experiment of the models (a wild start time): the model's
+    /// numbers may give out there.
+    pub(crate) fn extreme(&self) -> bool {
+        self.time.abs() > 1e6 || self.start_time.abs() > 1e6
+    }
+}
+
+/// What the standard says about setting a variable, from its attributes.
+pub(crate) fn settable(v: &Variable, s: State) -> bool {
+    match s {
+        State::Instantiated | State::InitializationMode => {
+            v.variability != Variability::Constant
+                && (v.causality == Causality::Input
+                    || matches!(v.initial, Some(Initial::Exact | Initial::Approx)))
+        }
+        State::StepComplete => {
+            v.causality == Causality::Input
+                || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        }
+        _ => false,
+    }
+}
+
+pub(crate) fn computed(v: &Variable) -> bool {
+    matches!(
+        v.causality,
+        Causality::Output | Causality::Local | Causality::CalculatedParameter
+    )
+}
+
+/// FMI 2.0 for the shared machinery.
+pub struct Fmi2;
+
+impl Version for Fmi2 {
+    type Functions = Functions;
+    type Mirror = Mirror;
+    const PREFIX: &'static str = "fmi2";
+    const NAMES: &'static [&'static str] = &fmi2_host::FUNCTION_NAMES;
+    const FMU_STATE_FUNCTIONS: [usize; 6] = [18, 19, 20, 21, 22, 23];
+
+    fn enter_error(m: &mut Mirror) {
+        m.state = State::Error;
+    }
+    fn fmu_state_allowed(m: &Mirror) -> bool {
+        Group::AnyButFatal.allows(m.state)
+    }
+    fn fits(_instance: &Mirror, _state: &Mirror) -> bool {
+        true
+    }
+    fn restore_may_refuse(m: &Mirror) -> bool {
+        m.hostile && !matches!(m.state, State::Instantiated | State::InitializationMode)
+    }
+    unsafe fn get_fmu_state(f: &Functions, c: *mut c_void, s: *mut *mut c_void) -> Status {
+        (f.fmi2GetFMUstate)(c, s).into()
+    }
+    unsafe fn set_fmu_state(f: &Functions, c: *mut c_void, s: *mut c_void) -> Status {
+        (f.fmi2SetFMUstate)(c, s).into()
+    }
+    unsafe fn free_fmu_state(f: &Functions, c: *mut c_void, s: *mut *mut c_void) -> Status {
+        (f.fmi2FreeFMUstate)(c, s).into()
+    }
+    unsafe fn serialized_size(
+        f: &Functions,
+        c: *mut c_void,
+        s: *mut c_void,
+        size: *mut usize,
+    ) -> Status {
+        (f.fmi2SerializedFMUstateSize)(c, s, size).into()
+    }
+    unsafe fn serialize(
+        f: &Functions,
+        c: *mut c_void,
+        s: *mut c_void,
+        bytes: *mut u8,
+        size: usize,
+    ) -> Status {
+        (f.fmi2SerializeFMUstate)(c, s, bytes as *mut c_char, size).into()
+    }
+    unsafe fn deserialize(
+        f: &Functions,
+        c: *mut c_void,
+        bytes: *const u8,
+        size: usize,
+        s: *mut *mut c_void,
+    ) -> Status {
+        (f.fmi2DeSerializeFMUstate)(c, bytes as *const c_char, size, s).into()
+    }
+    unsafe fn free_instance(f: &Functions, c: *mut c_void) {
+        (f.fmi2FreeInstance)(c)
+    }
+}

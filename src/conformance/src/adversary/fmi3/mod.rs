@@ -1,0 +1,205 @@
+//! The FMI 3.0 driver, for Co-Simulation and (where the FMU declares it) Model
+//! Exchange: its model of the FMI 3.0 state machines, its calls of every FMI 3.0
+//! function, and the reference runs.
+//!
+//! The oracle follows the standard (Co-Simulation, section 4.3; Model Exchange,
+//! section 3.2; the common states of section 2.3) for what the FMUs declare:
+//! `hasEventMode="false"` in Co-Simulation (initialization leads to Step Mode, Event
+//! Mode is refused), no structural parameters (no Configuration Mode), no clocks, no
+//! Scheduled Execution, no directional or adjoint derivatives. Where the standard
+//! lets an FMU choose, it expects what the layer documents: getters of values that
+//! are not computed work from Instantiated on, getters and the FMU-state functions
+//! keep working in the error state (for diagnosis), a discarded step leaves the
+//! instance in Step Mode with terminateSimulation set, after which only a restore,
+//! reset or terminate helps.
+
+mod driver;
+mod me;
+mod target;
+mod values;
+
+pub use driver::Driver3;
+pub use target::Target3;
+
+use super::report::Status;
+use super::session::Version;
+use fmi3_host::{RawFunction as F, RawFunctions, RAW_FUNCTION_NAMES};
+use std::ffi::c_void;
+
+/// The FMI 3.0 states the FMUs reach.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State3 {
+    Instantiated,
+    InitializationMode,
+    /// Co-Simulation.
+    StepMode,
+    /// Model Exchange.
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+/// The functions by the set of states they are allowed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group3 {
+    /// fmi3SetDebugLogging, fmi3Reset, the FMU-state functions, fmi3GetNumberOf*.
+    AnyButFatal,
+    EnterInitialization,
+    ExitInitialization,
+    Terminate,
+    /// fmi3Get{VariableType} (values that are computed: not in Instantiated).
+    Get,
+    Set,
+    DoStep,
+    /// fmi3EnterEventMode (Model Exchange; Co-Simulation has no Event Mode).
+    EnterEventMode,
+    /// fmi3UpdateDiscreteStates, fmi3EnterContinuousTimeMode.
+    EventModeOnly,
+    /// fmi3CompletedIntegratorStep, fmi3SetContinuousStates.
+    ContinuousTimeModeOnly,
+    SetTime,
+    /// fmi3GetContinuousStates, fmi3GetContinuousStateDerivatives,
+    /// fmi3GetEventIndicators, fmi3GetNominalsOfContinuousStates.
+    GetContinuous,
+}
+
+impl Group3 {
+    pub fn allows(self, s: State3) -> bool {
+        use State3::*;
+        match self {
+            Group3::AnyButFatal => s != Fatal,
+            Group3::EnterInitialization => s == Instantiated,
+            Group3::ExitInitialization => s == InitializationMode,
+            Group3::Terminate => matches!(s, StepMode | EventMode | ContinuousTimeMode),
+            Group3::Get => s != Fatal,
+            Group3::Set => matches!(
+                s,
+                Instantiated | InitializationMode | StepMode | EventMode | ContinuousTimeMode
+            ),
+            Group3::DoStep => s == StepMode,
+            Group3::EnterEventMode => s == ContinuousTimeMode,
+            Group3::EventModeOnly => s == EventMode,
+            Group3::ContinuousTimeModeOnly => s == ContinuousTimeMode,
+            Group3::SetTime => matches!(s, EventMode | ContinuousTimeMode),
+            Group3::GetContinuous => matches!(
+                s,
+                InitializationMode | EventMode | ContinuousTimeMode | Terminated
+            ),
+        }
+    }
+}
+
+/// What the driver knows of one instance (or of the instance an FMU state was
+/// taken from).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mirror3 {
+    pub state: State3,
+    /// Instantiated for Model Exchange.
+    pub me: bool,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// A step was discarded (terminateSimulation): no further step.
+    pub halted: bool,
+    /// A parameter was changed, an input or a continuous state given a large value:
+    /// the calls that compute may refuse or diverge.
+    pub hostile: bool,
+}
+
+impl Mirror3 {
+    pub(crate) fn new(me: bool) -> Self {
+        Mirror3 {
+            state: State3::Instantiated,
+            me,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            halted: false,
+            hostile: false,
+        }
+    }
+    pub(crate) fn extreme(&self) -> bool {
+        self.time.abs() > 1e6 || self.start_time.abs() > 1e6
+    }
+    /// A read of a computed value computes in this state.
+    pub(crate) fn computes(&self) -> bool {
+        use State3::*;
+        matches!(
+            self.state,
+            InitializationMode | StepMode | EventMode | ContinuousTimeMode | Terminated
+        ) && !self.halted
+    }
+}
+
+/// FMI 3.0 for the shared machinery.
+pub struct Fmi3;
+
+impl Version for Fmi3 {
+    type Functions = RawFunctions;
+    type Mirror = Mirror3;
+    const PREFIX: &'static str = "fmi3";
+    const NAMES: &'static [&'static str] = RAW_FUNCTION_NAMES;
+    const FMU_STATE_FUNCTIONS: [usize; 6] = [
+        F::fmi3GetFMUState as usize,
+        F::fmi3SetFMUState as usize,
+        F::fmi3FreeFMUState as usize,
+        F::fmi3SerializedFMUStateSize as usize,
+        F::fmi3SerializeFMUState as usize,
+        F::fmi3DeserializeFMUState as usize,
+    ];
+
+    fn enter_error(m: &mut Mirror3) {
+        m.state = State3::Error;
+    }
+    fn fmu_state_allowed(m: &Mirror3) -> bool {
+        Group3::AnyButFatal.allows(m.state)
+    }
+    /// A state holds the modes of its interface: Model Exchange states go to Model
+    /// Exchange instances only, Co-Simulation ones to Co-Simulation instances.
+    fn fits(instance: &Mirror3, state: &Mirror3) -> bool {
+        instance.me == state.me
+    }
+    fn restore_may_refuse(m: &Mirror3) -> bool {
+        m.hostile && !matches!(m.state, State3::Instantiated | State3::InitializationMode)
+    }
+    unsafe fn get_fmu_state(f: &RawFunctions, c: *mut c_void, s: *mut *mut c_void) -> Status {
+        Status::from_fmi3((f.fmi3GetFMUState)(c, s))
+    }
+    unsafe fn set_fmu_state(f: &RawFunctions, c: *mut c_void, s: *mut c_void) -> Status {
+        Status::from_fmi3((f.fmi3SetFMUState)(c, s))
+    }
+    unsafe fn free_fmu_state(f: &RawFunctions, c: *mut c_void, s: *mut *mut c_void) -> Status {
+        Status::from_fmi3((f.fmi3FreeFMUState)(c, s))
+    }
+    unsafe fn serialized_size(
+        f: &RawFunctions,
+        c: *mut c_void,
+        s: *mut c_void,
+        size: *mut usize,
+    ) -> Status {
+        Status::from_fmi3((f.fmi3SerializedFMUStateSize)(c, s, size))
+    }
+    unsafe fn serialize(
+        f: &RawFunctions,
+        c: *mut c_void,
+        s: *mut c_void,
+        bytes: *mut u8,
+        size: usize,
+    ) -> Status {
+        Status::from_fmi3((f.fmi3SerializeFMUState)(c, s, bytes, size))
+    }
+    unsafe fn deserialize(
+        f: &RawFunctions,
+        c: *mut c_void,
+        bytes: *const u8,
+        size: usize,
+        s: *mut *mut c_void,
+    ) -> Status {
+        Status::from_fmi3((f.fmi3DeserializeFMUState)(c, bytes, size, s))
+    }
+    unsafe fn free_instance(f: &RawFunctions, c: *mut c_void) {
+        (f.fmi3FreeInstance)(c)
+    }
+}

@@ -1,0 +1,64 @@
+//! What the models add to the standard's rules for a step, the same through both
+//! versions' C ABI (they share the layer's time checks): the smallest step of each
+//! model, and the plant's limit of RK4 substeps per step.
+
+use super::report::{Expect, COMPUTE, ERROR, OK};
+
+#[derive(Clone, Copy, Debug)]
+pub struct StepRules {
+    /// Puma560: the largest number of RK4 substeps one step may take, and the
+    /// start value of `max_step`; a step that needs more is refused (Error).
+    pub substep_limit: Option<(usize, f64)>,
+    /// The model's smallest step (`Model::MIN_STEP`): a shorter one is refused.
+    pub min_step: f64,
+}
+
+impl StepRules {
+    /// The rules of the model `model_identifier` (none for a model of another name).
+    pub fn of(model_identifier: &str) -> Self {
+        use fmi2_export::Model;
+        StepRules {
+            substep_limit: (model_identifier == "Puma560")
+                .then_some((fmu_models::puma::MAX_SUBSTEPS, 1e-3)),
+            min_step: match model_identifier {
+                "Puma560" => fmu_models::Puma560Fmu::MIN_STEP,
+                "Aftc" => fmu_models::AftcFmu::MIN_STEP,
+                _ => 0.0,
+            },
+        }
+    }
+
+    /// What a step from `point` by `h` must return in a state that allows steps,
+    /// the model at `(time, start time, stop time)`: refused (bad arguments, or more
+    /// substeps than the plant takes, unless its parameters are hostile), computed
+    /// (hostile numbers, a step far outside the models' range, extreme times), or OK.
+    pub fn step(
+        &self,
+        point: f64,
+        h: f64,
+        (time, start, stop): (f64, f64, Option<f64>),
+        hostile: bool,
+        extreme: bool,
+    ) -> Expect {
+        use fmi2_export::time::{ends_after, point_tolerance};
+        // The layer's time rules: a few ulps of the time plus the rounding of h; the
+        // step must advance the time by at least the model's smallest step.
+        let args_ok = point.is_finite()
+            && h.is_finite()
+            && h > 0.0
+            && (point - time).abs() <= point_tolerance(time, point, start, h)
+            && point + h != point
+            && point + h - point >= self.min_step
+            && !matches!(stop, Some(stop) if ends_after(point, h, start, stop));
+        let too_many = self
+            .substep_limit
+            .is_some_and(|(limit, max_step)| puma560::substep_count(h, max_step) > limit);
+        if !args_ok || too_many && !hostile {
+            ERROR
+        } else if hostile || !(1e-9..=1.0).contains(&h) || extreme {
+            Expect::OneOf(COMPUTE)
+        } else {
+            OK
+        }
+    }
+}

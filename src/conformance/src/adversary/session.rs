@@ -1,0 +1,320 @@
+//! The machinery both versions' drivers share: the instances and FMU states a run
+//! made, with the model of each ([`Version::Mirror`]), the choice of which component
+//! a call goes to, and the check of every returned status against what the model
+//! expects (the state it implies, the logged message it needs, no panic inside, no
+//! write into a buffer the FMU was not given).
+
+use super::recorder::Recorder;
+use super::report::{Expect, Stats, Status, Trace, Violation, CALLS};
+use super::Entropy;
+use std::ffi::c_void;
+use std::fmt::Debug;
+use std::ptr::null_mut;
+use std::sync::atomic::Ordering;
+
+/// What differs between FMI 2.0 and FMI 3.0 in the machinery of [`Session`] and the
+/// FMU-state calls (`fmu_state.rs`), which are the same in both versions.
+pub trait Version {
+    type Functions;
+    /// The model of one instance, or of the instance a state was taken from.
+    type Mirror: Clone + Debug;
+    /// "fmi2" or "fmi3".
+    const PREFIX: &'static str;
+    /// The functions the driver calls, by number (for [`Stats`]).
+    const NAMES: &'static [&'static str];
+    /// The numbers of fmi*GetFMUstate, SetFMUstate, FreeFMUstate,
+    /// SerializedFMUstateSize, SerializeFMUstate, DeSerializeFMUstate.
+    const FMU_STATE_FUNCTIONS: [usize; 6];
+
+    /// The instance enters the error state (a call returned Error).
+    fn enter_error(m: &mut Self::Mirror);
+    /// The FMU-state functions (and the others allowed in any state but fatal).
+    fn fmu_state_allowed(m: &Self::Mirror) -> bool;
+    /// A state taken from `state` may be restored into an instance like `instance`.
+    fn fits(instance: &Self::Mirror, state: &Self::Mirror) -> bool;
+    /// Restoring `state` from bytes may be refused by the model (hostile parameters
+    /// past initialization are checked again).
+    fn restore_may_refuse(state: &Self::Mirror) -> bool;
+
+    /// # Safety
+    /// The FMI function of that name with these arguments.
+    unsafe fn get_fmu_state(f: &Self::Functions, c: *mut c_void, s: *mut *mut c_void) -> Status;
+    /// # Safety
+    /// As above.
+    unsafe fn set_fmu_state(f: &Self::Functions, c: *mut c_void, s: *mut c_void) -> Status;
+    /// # Safety
+    /// As above.
+    unsafe fn free_fmu_state(f: &Self::Functions, c: *mut c_void, s: *mut *mut c_void) -> Status;
+    /// # Safety
+    /// As above.
+    unsafe fn serialized_size(
+        f: &Self::Functions,
+        c: *mut c_void,
+        s: *mut c_void,
+        size: *mut usize,
+    ) -> Status;
+    /// # Safety
+    /// As above.
+    unsafe fn serialize(
+        f: &Self::Functions,
+        c: *mut c_void,
+        s: *mut c_void,
+        bytes: *mut u8,
+        size: usize,
+    ) -> Status;
+    /// # Safety
+    /// As above.
+    unsafe fn deserialize(
+        f: &Self::Functions,
+        c: *mut c_void,
+        bytes: *const u8,
+        size: usize,
+        s: *mut *mut c_void,
+    ) -> Status;
+    /// # Safety
+    /// `c` is an instance of this FMU, freed once.
+    unsafe fn free_instance(f: &Self::Functions, c: *mut c_void);
+}
+
+/// One live instance.
+pub(crate) struct Live<M> {
+    pub c: *mut c_void,
+    pub log: Box<Recorder>,
+    /// What the instance was given that must outlive it (FMI 2.0's callbacks).
+    pub _keep: Option<Box<dyn std::any::Any>>,
+    pub has_logger: bool,
+    /// Which log categories are on (mirrors fmi*SetDebugLogging).
+    pub enabled: [bool; 6],
+    pub m: M,
+}
+
+/// One FMU state the run made.
+pub(crate) struct Slot<M> {
+    pub ptr: *mut c_void,
+    pub m: M,
+}
+
+/// Which component a call goes to.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Comp {
+    Live(usize),
+    Null,
+    Zero,
+}
+
+/// The error and discard messages an instance had logged before a call.
+#[derive(Clone, Copy)]
+pub(crate) struct Before {
+    errors: u64,
+    discards: u64,
+}
+
+/// The instances and states of a run, and the check of every call.
+pub(crate) struct Session<'f, V: Version> {
+    pub f: &'f V::Functions,
+    /// A state made by another FMU, and a state of another FMU serialized: both must
+    /// be refused.
+    pub foreign_state: *mut c_void,
+    pub foreign_bytes: &'f [u8],
+    pub live: Vec<Live<V::Mirror>>,
+    pub states: Vec<Slot<V::Mirror>>,
+    /// Serialized states of this FMU, with the model of what they hold.
+    pub serialized: Vec<(Vec<u8>, V::Mirror)>,
+    /// A zeroed, aligned buffer passed where a component or an FMU state is expected.
+    zero: Box<[u64; 512]>,
+    pub stats: Stats,
+    trace: Trace,
+    /// This call follows the calling sequence with valid arguments.
+    pub legal: bool,
+    /// The instance the driver's `legal_next` chose for this call.
+    pub chosen: Option<usize>,
+}
+
+impl<'f, V: Version> Session<'f, V> {
+    pub fn new(f: &'f V::Functions, foreign_state: *mut c_void, foreign_bytes: &'f [u8]) -> Self {
+        Session {
+            f,
+            foreign_state,
+            foreign_bytes,
+            live: Vec::new(),
+            states: Vec::new(),
+            serialized: Vec::new(),
+            zero: Box::new([0u64; 512]),
+            stats: Stats::new(V::NAMES.len()),
+            trace: Trace::default(),
+            legal: false,
+            chosen: None,
+        }
+    }
+
+    pub fn zero_ptr(&mut self) -> *mut c_void {
+        self.zero.as_mut_ptr() as *mut c_void
+    }
+
+    pub fn note(&mut self, text: String) {
+        self.trace.note(text);
+    }
+
+    pub fn violation(&self, what: impl Into<String>) -> Violation {
+        self.trace.violation(what)
+    }
+
+    /// The component of a call: the instance `legal_next` chose, a random live one,
+    /// or (sometimes, in illegal calls) null or the zeroed buffer.
+    pub fn pick_comp(&mut self, e: &mut impl Entropy) -> Comp {
+        if let Some(i) = self.chosen.take() {
+            if i < self.live.len() {
+                return Comp::Live(i);
+            }
+        }
+        if self.live.is_empty() || !self.legal && e.chance(4) {
+            if e.chance(50) {
+                Comp::Null
+            } else {
+                Comp::Zero
+            }
+        } else {
+            Comp::Live(e.below(self.live.len()))
+        }
+    }
+
+    pub fn comp_ptr(&mut self, c: Comp) -> *mut c_void {
+        match c {
+            Comp::Live(i) => self.live[i].c,
+            Comp::Null => null_mut(),
+            Comp::Zero => self.zero_ptr(),
+        }
+    }
+
+    /// The model of the instance, when the call reaches one.
+    pub fn mirror(&self, comp: Comp) -> Option<&V::Mirror> {
+        match comp {
+            Comp::Live(i) => Some(&self.live[i].m),
+            _ => None,
+        }
+    }
+
+    pub fn mirror_mut(&mut self, comp: Comp) -> Option<&mut V::Mirror> {
+        match comp {
+            Comp::Live(i) => Some(&mut self.live[i].m),
+            _ => None,
+        }
+    }
+
+    /// The call is refused (Error): no instance, or not allowed in its state.
+    pub fn refused_unless(&self, comp: Comp, allowed: impl Fn(&V::Mirror) -> bool) -> bool {
+        self.mirror(comp).map_or(true, |m| !allowed(m))
+    }
+
+    pub fn before(&self, comp: Comp) -> Before {
+        match comp {
+            Comp::Live(i) => Before {
+                errors: self.live[i].log.errors(),
+                discards: self.live[i].log.discards(),
+            },
+            _ => Before {
+                errors: 0,
+                discards: 0,
+            },
+        }
+    }
+
+    /// Checks a status against the expectation and updates the model of instance
+    /// `comp` (Error: the error state; with a message if the category is on).
+    pub fn check(
+        &mut self,
+        function: usize,
+        comp: Comp,
+        got: Status,
+        expect: Expect,
+        before: Before,
+    ) -> Result<(), Violation> {
+        self.stats.count(function, got);
+        CALLS.fetch_add(1, Ordering::Relaxed);
+        let name = V::NAMES[function];
+        if !expect.allows(got) {
+            let (state, last) = match comp {
+                Comp::Live(i) => (
+                    format!("{:?}", self.live[i].m),
+                    self.live[i].log.last_message(),
+                ),
+                _ => ("no instance".into(), String::new()),
+            };
+            return Err(self.violation(format!(
+                "{name} returned {} where {} was expected (model: {state}; last message: {last})",
+                got.name(V::PREFIX),
+                expect.describe(V::PREFIX)
+            )));
+        }
+        if let Comp::Live(i) = comp {
+            let l = &mut self.live[i];
+            let last = l.log.last_message();
+            if last.contains("internal error (panic)") {
+                return Err(self.violation(format!("{name}: the FMU panicked inside: {last}")));
+            }
+            let errors = l.log.errors() - before.errors;
+            let discards = l.log.discards() - before.discards;
+            if got == Status::Error {
+                V::enter_error(&mut l.m);
+                if l.has_logger && l.enabled[2] && errors == 0 {
+                    return Err(self.violation(format!(
+                        "{name} returned {} without a message",
+                        got.name(V::PREFIX)
+                    )));
+                }
+            }
+            if got == Status::Discard && l.has_logger && l.enabled[1] && discards == 0 {
+                return Err(self.violation(format!(
+                    "{name} returned {} without a message",
+                    got.name(V::PREFIX)
+                )));
+            }
+            if l.has_logger && !l.enabled[2] && errors > 0 {
+                return Err(self.violation(format!(
+                    "{name} logged an error with logStatusError switched off"
+                )));
+            }
+        }
+        if self.zero.iter().any(|w| *w != 0) {
+            return Err(self.violation(format!("{name} wrote into the zeroed buffer it was given")));
+        }
+        Ok(())
+    }
+
+    /// Removes instance `i` (freed by the caller) and checks what it logged.
+    pub fn forget(&mut self, i: usize) -> Result<(), Violation> {
+        let l = self.live.remove(i);
+        if l.log.logged_null() {
+            return Err(self.violation("the FMU logged a NULL category or message"));
+        }
+        Ok(())
+    }
+
+    /// Frees all states through the first live instance (which the caller made sure
+    /// exists when there are states), then all instances.
+    pub fn free_everything(&mut self) -> Result<(), Violation> {
+        let f = self.f;
+        if let Some(c) = self.live.first().map(|l| l.c) {
+            for slot in std::mem::take(&mut self.states) {
+                let mut p = slot.ptr;
+                // SAFETY: a state of this FMU, freed once, through a live instance.
+                let st = unsafe { V::free_fmu_state(f, c, &mut p) };
+                if st != Status::Ok || !p.is_null() {
+                    return Err(self.violation(format!(
+                        "cleanup: {}FreeFMUstate returned {} (pointer {p:?})",
+                        V::PREFIX,
+                        st.name(V::PREFIX)
+                    )));
+                }
+            }
+        }
+        while !self.live.is_empty() {
+            // SAFETY: a live instance of this FMU, freed once.
+            unsafe { V::free_instance(f, self.live[0].c) };
+            self.forget(0)?;
+        }
+        self.serialized.clear();
+        self.trace.clear();
+        Ok(())
+    }
+}
