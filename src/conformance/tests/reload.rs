@@ -1,6 +1,6 @@
-//! Load and unload (the reload binary, `fmu-build/src/bin/reload.rs`, natively): 200
-//! cycles of unzip, dlopen, instantiate, 100 steps, FMU state, free, dlclose of each
-//! packaged FMU grow the resident set size by at most 1 MiB per FMU, and every dlclose
+//! Load and unload (the reload binary, `src/conformance/src/bin/reload.rs`, natively):
+//! 200 cycles of unzip, dlopen, instantiate, 100 steps, FMU state, free, dlclose of each
+//! packaged FMU, FMI 2.0 and FMI 3.0, grow the resident set size by at most 1 MiB per FMU, and every dlclose
 //! takes the library out of the process. The same under valgrind (0 bytes definitely
 //! lost) is in `scripts/memcheck.sh`.
 
@@ -24,8 +24,15 @@ fn two_hundred_load_unload_cycles_grow_the_rss_by_at_most_1_mib_per_fmu() {
         })
         .collect();
     assert_eq!(rss.get("cycles"), Some(&200), "{stdout}");
-    for spec in fmu_build::ALL {
-        let id = spec.model_identifier();
+    let ids = fmu_build::ALL
+        .iter()
+        .map(|s| s.model_identifier().to_string())
+        .chain(
+            fmu_build::fmi3::ALL
+                .iter()
+                .map(|s| format!("fmi3_{}", s.model_identifier())),
+        );
+    for id in ids {
         let [start, warm, end] = ["start", "warm", "end"].map(|k| {
             *rss.get(format!("{id}_{k}").as_str())
                 .unwrap_or_else(|| panic!("{id}_{k} missing: {stdout}"))

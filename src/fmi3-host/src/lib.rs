@@ -542,6 +542,11 @@ impl Instance3<'_> {
         &self.fmu.functions
     }
 
+    /// The fmi3Instance, for calls through [`RawFunctions`] (it stays owned here).
+    pub fn raw_instance(&self) -> *mut c_void {
+        self.instance
+    }
+
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), CallError3> {
         let owned: Vec<CString> = categories
             .iter()

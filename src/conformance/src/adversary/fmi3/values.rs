@@ -362,6 +362,11 @@ impl Driver3<'_, '_> {
                                 s * e.uniform(0.5, 1.5)
                             }
                         }
+                        // A valid but huge input now and then: the plant diverges
+                        // (Discard), as a master's runaway controller would make it.
+                        (Some(_), _) if input && e.chance(4) => {
+                            e.pick(&[1e300, -1e300, f64::MAX, 1e6])
+                        }
                         (Some(_), _) if legal || e.chance(60) => e.uniform(-20.0, 20.0),
                         _ => wild_real(e),
                     }),
