@@ -96,7 +96,10 @@ fn instance<'a>(fmu: &'a Fmu, s: &Setting) -> Instance<'a> {
 }
 
 /// The outputs by name, as bits (Booleans as 0/1).
-fn read_outputs(fmu: &Fmu, c: &mut Instance<'_>) -> Result<BTreeMap<String, u64>, String> {
+fn read_outputs(
+    fmu: &Fmu,
+    c: &mut Instance<'_>,
+) -> Result<BTreeMap<String, u64>, fmi2_host::CallError> {
     let mut out = BTreeMap::new();
     for (name, v) in fmu
         .info
@@ -107,11 +110,11 @@ fn read_outputs(fmu: &Fmu, c: &mut Instance<'_>) -> Result<BTreeMap<String, u64>
         let vr = [v.value_reference];
         let bits = if v.kind == Kind::Boolean {
             let mut b = [false];
-            c.get_boolean(&vr, &mut b).map_err(|e| e.to_string())?;
+            c.get_boolean(&vr, &mut b)?;
             b[0] as u64
         } else {
             let mut y = [0.0];
-            c.get_real(&vr, &mut y).map_err(|e| e.to_string())?;
+            c.get_real(&vr, &mut y)?;
             y[0].to_bits()
         };
         out.insert(name.clone(), bits);

@@ -20,7 +20,7 @@ fn start(fmu: &Fmu, t0: f64) -> Instance<'_> {
 }
 
 /// Every Real output, read now.
-fn outputs(inst: &mut Instance<'_>) -> Result<Vec<f64>, String> {
+fn outputs(inst: &mut Instance<'_>) -> Result<Vec<f64>, fmi2_host::CallError> {
     let mut vrs: Vec<u32> = inst
         .fmu
         .info
@@ -31,7 +31,7 @@ fn outputs(inst: &mut Instance<'_>) -> Result<Vec<f64>, String> {
         .collect();
     vrs.sort_unstable();
     let mut y = vec![0.0; vrs.len()];
-    inst.get_real(&vrs, &mut y).map_err(|e| e.to_string())?;
+    inst.get_real(&vrs, &mut y)?;
     Ok(y)
 }
 

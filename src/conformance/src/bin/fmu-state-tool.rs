@@ -12,6 +12,7 @@
 //! stderr), 1 on any other failure.
 
 use conformance::adversary::Target;
+use conformance::tools::ToolError;
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::Fmu;
 use std::ffi::c_char;
@@ -30,27 +31,38 @@ struct Cli {
     steps: usize,
 }
 
-fn run() -> Result<Vec<u64>, (u8, String)> {
-    let fail = |e: String| (1, e);
+/// Why the tool failed: the FMU refused the bytes (exit status 2), or anything else
+/// (exit status 1).
+#[derive(Debug, thiserror::Error)]
+enum Failure {
+    #[error("fmi2DeSerializeFMUstate returned {status:?}: {log}")]
+    Refused { status: Fmi2Status, log: String },
+    #[error(transparent)]
+    Tool(#[from] ToolError),
+}
+
+fn run() -> Result<Vec<u64>, Failure> {
     // Exit status 1 for a wrong command line too: 2 means the FMU refused the bytes.
-    let cli = <Cli as clap::Parser>::try_parse().map_err(|e| fail(e.to_string()))?;
+    let cli = <Cli as clap::Parser>::try_parse().map_err(|e| ToolError::Usage(e.to_string()))?;
     let steps = cli.steps;
-    let bytes =
-        std::fs::read(&cli.state).map_err(|e| fail(format!("{}: {e}", cli.state.display())))?;
-    let fmu = Fmu::load(&cli.fmu).map_err(|e| fail(e.to_string()))?;
+    let bytes = std::fs::read(&cli.state).map_err(ToolError::io(&cli.state))?;
+    let fmu = Fmu::load(&cli.fmu).map_err(ToolError::from)?;
     let spec = fmu_build::ALL
         .into_iter()
         .find(|s| s.model_identifier() == fmu.info.model_identifier)
         .ok_or_else(|| {
-            fail(format!(
+            ToolError::Usage(format!(
                 "{}: not an FMU of this project",
                 fmu.info.model_identifier
             ))
         })?;
     let target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
-    let inst = fmu.instantiate("fmu-state-tool", false).map_err(fail)?;
+    let inst = fmu
+        .instantiate("fmu-state-tool", false)
+        .map_err(ToolError::host)?;
     let f = inst.f();
     let mut state = std::ptr::null_mut();
+    // SAFETY: `bytes` holds bytes.len() bytes; `state` a live local.
     let st = unsafe {
         (f.fmi2DeSerializeFMUstate)(
             inst.component,
@@ -60,32 +72,28 @@ fn run() -> Result<Vec<u64>, (u8, String)> {
         )
     };
     if st != Fmi2Status::Ok {
-        return Err((
-            2,
-            format!(
-                "fmi2DeSerializeFMUstate returned {st:?}: {}",
-                inst.log.messages().join("; ")
-            ),
-        ));
+        let log = inst.log.messages().join("; ");
+        return Err(Failure::Refused { status: st, log });
     }
+    // SAFETY: the state just made, restored and freed once.
     let st = unsafe { (f.fmi2SetFMUstate)(inst.component, state) };
+    // SAFETY: as above.
     let _ = unsafe { (f.fmi2FreeFMUstate)(inst.component, &mut state) };
     if st != Fmi2Status::Ok {
-        return Err((
-            1,
-            format!(
-                "fmi2SetFMUstate returned {st:?}: {}",
-                inst.log.messages().join("; ")
-            ),
-        ));
+        let log = inst.log.messages().join("; ");
+        let what = format!("fmi2SetFMUstate returned {st:?}: {log}");
+        return Err(ToolError::Failed(what).into());
     }
     let mut t = 0.0;
+    // SAFETY: a live local out-argument.
     let st = unsafe { (f.fmi2GetRealStatus)(inst.component, 2, &mut t) };
     if st != Fmi2Status::Ok {
-        return Err((1, format!("fmi2GetRealStatus returned {st:?}")));
+        let what = format!("fmi2GetRealStatus returned {st:?}");
+        return Err(ToolError::Failed(what).into());
     }
     // SAFETY: a live instance of this FMU.
-    unsafe { target.drive(inst.component, t, steps) }.map_err(|e| fail(e.to_string()))
+    let bits = unsafe { target.drive(inst.component, t, steps) }.map_err(ToolError::from)?;
+    Ok(bits)
 }
 
 fn main() -> ExitCode {
@@ -98,9 +106,12 @@ fn main() -> ExitCode {
             print!("{out}");
             ExitCode::SUCCESS
         }
-        Err((code, e)) => {
+        Err(e) => {
             eprintln!("fmu-state-tool: {e}");
-            ExitCode::from(code)
+            ExitCode::from(match e {
+                Failure::Refused { .. } => 2,
+                Failure::Tool(_) => 1,
+            })
         }
     }
 }

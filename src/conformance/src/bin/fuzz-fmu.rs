@@ -25,6 +25,7 @@
 
 use conformance::adversary::{Entropy, Target, XorShift};
 use conformance::fuzzing;
+use conformance::tools::ToolError;
 use fmi2_host::{Fmu, Functions};
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::collections::HashSet;
@@ -123,16 +124,16 @@ fn options(harness: Harness, a: FuzzArgs) -> Options {
     }
 }
 
-fn read_corpus(dir: &Path) -> Result<Vec<Vec<u8>>, String> {
+fn read_corpus(dir: &Path) -> Result<Vec<Vec<u8>>, ToolError> {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .map_err(ToolError::io(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.is_file())
         .collect();
     entries.sort();
     entries
         .iter()
-        .map(|p| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display())))
+        .map(|p| std::fs::read(p).map_err(ToolError::io(p)))
         .collect()
 }
 
@@ -273,7 +274,7 @@ struct Loaded {
     functions: Vec<(&'static FmuSpec, *const Functions)>,
 }
 
-fn load(in_process: bool) -> Result<Loaded, String> {
+fn load(in_process: bool) -> Result<Loaded, ToolError> {
     static SPECS: [FmuSpec; 2] = [PUMA560, AFTC];
     if in_process {
         let f: Vec<(&'static FmuSpec, *const Functions)> = vec![
@@ -298,8 +299,7 @@ fn load(in_process: bool) -> Result<Loaded, String> {
     let fmus: Vec<Fmu> = SPECS
         .iter()
         .map(|s| Fmu::load(&fmu_build::fmu_path(s)))
-        .collect::<Result<_, _>>()
-        .map_err(|e| e.to_string())?;
+        .collect::<Result<_, _>>()?;
     let functions = SPECS
         .iter()
         .zip(&fmus)
@@ -311,7 +311,7 @@ fn load(in_process: bool) -> Result<Loaded, String> {
     })
 }
 
-fn fuzz(o: Options) -> Result<bool, String> {
+fn fuzz(o: Options) -> Result<bool, ToolError> {
     let loaded = load(o.in_process)?;
     // SAFETY: the tables live in `loaded` (or are leaked) for the whole run.
     let targets: Vec<Target<'_>> = loaded
@@ -393,24 +393,24 @@ fn fuzz(o: Options) -> Result<bool, String> {
 
 /// The seed corpus: serialized states of real runs in every phase, a few damaged
 /// copies, and byte strings for the call-sequence driver.
-fn write_corpus(dir: &Path) -> Result<(), String> {
+fn write_corpus(dir: &Path) -> Result<(), ToolError> {
     use fmi2_export::ffi::Fmi2Status;
     use std::ffi::c_char;
     let states = dir.join("deserialize_state");
     let calls = dir.join("call_sequence");
     for d in [&states, &calls] {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+        std::fs::create_dir_all(d).map_err(ToolError::io(d))?;
     }
     let mut written = 0;
-    let mut write = |path: PathBuf, data: &[u8]| -> Result<(), String> {
+    let mut write = |path: PathBuf, data: &[u8]| -> Result<(), ToolError> {
         written += 1;
-        std::fs::write(&path, data).map_err(|e| format!("{}: {e}", path.display()))
+        std::fs::write(&path, data).map_err(ToolError::io(&path))
     };
     for spec in [PUMA560, AFTC] {
-        let fmu = Fmu::load(&fmu_build::fmu_path(&spec)).map_err(|e| e.to_string())?;
+        let fmu = Fmu::load(&fmu_build::fmu_path(&spec))?;
         let target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
         let id = spec.model_identifier().to_lowercase();
-        let take = |inst: &fmi2_host::Instance<'_>| -> Result<Vec<u8>, String> {
+        let take = |inst: &fmi2_host::Instance<'_>| -> Result<Vec<u8>, ToolError> {
             let f = inst.f();
             let mut s = std::ptr::null_mut();
             let mut size = 0usize;
@@ -419,7 +419,7 @@ fn write_corpus(dir: &Path) -> Result<(), String> {
                     || (f.fmi2SerializedFMUstateSize)(inst.component, s, &mut size)
                         != Fmi2Status::Ok
                 {
-                    return Err("taking a state failed".into());
+                    return Err(ToolError::Failed("taking a state failed".into()));
                 }
                 let mut b = vec![0u8; size];
                 let st = (f.fmi2SerializeFMUstate)(
@@ -431,34 +431,33 @@ fn write_corpus(dir: &Path) -> Result<(), String> {
                 (f.fmi2FreeFMUstate)(inst.component, &mut s);
                 (st == Fmi2Status::Ok)
                     .then_some(b)
-                    .ok_or("serializing failed".into())
+                    .ok_or(ToolError::Failed("serializing failed".into()))
             }
         };
-        let e = |e: fmi2_host::CallError| e.to_string();
-        let mut inst = fmu.instantiate("corpus", false)?;
+        let mut inst = fmu.instantiate("corpus", false).map_err(ToolError::host)?;
         write(states.join(format!("{id}-instantiated.bin")), &take(&inst)?)?;
-        inst.setup_experiment(0.0, Some(30.0)).map_err(e)?;
-        inst.enter_initialization_mode().map_err(e)?;
+        inst.setup_experiment(0.0, Some(30.0))?;
+        inst.enter_initialization_mode()?;
         write(
             states.join(format!("{id}-initialization.bin")),
             &take(&inst)?,
         )?;
-        inst.exit_initialization_mode().map_err(e)?;
+        inst.exit_initialization_mode()?;
         // SAFETY: a live instance of this FMU.
-        unsafe { target.drive(inst.component, 0.0, 150) }.map_err(|e| e.to_string())?;
+        unsafe { target.drive(inst.component, 0.0, 150) }?;
         let stepping = take(&inst)?;
         write(states.join(format!("{id}-step-complete.bin")), &stepping)?;
-        inst.terminate().map_err(e)?;
+        inst.terminate()?;
         write(states.join(format!("{id}-terminated.bin")), &take(&inst)?)?;
         let _ = inst.enter_initialization_mode(); // not allowed: the error state
         write(states.join(format!("{id}-error.bin")), &take(&inst)?)?;
         // A failed step (Puma560: a torque that overflows the state).
         if spec.model_identifier() == "Puma560" {
-            let mut inst = fmu.instantiate("corpus", false)?;
-            inst.enter_initialization_mode().map_err(e)?;
-            inst.exit_initialization_mode().map_err(e)?;
-            let tau = fmu.info.vr3("tau")?;
-            inst.set_real(&tau, &[1e300; 3]).map_err(e)?;
+            let mut inst = fmu.instantiate("corpus", false).map_err(ToolError::host)?;
+            inst.enter_initialization_mode()?;
+            inst.exit_initialization_mode()?;
+            let tau = fmu.info.vr3("tau").map_err(ToolError::host)?;
+            inst.set_real(&tau, &[1e300; 3])?;
             let _ = inst.do_step(0.0, 0.1);
             write(states.join(format!("{id}-step-failed.bin")), &take(&inst)?)?;
         }

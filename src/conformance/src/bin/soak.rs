@@ -14,21 +14,9 @@
 //! Prints `name kib` lines: the RSS at each checkpoint.
 
 use conformance::adversary::Target;
+use conformance::tools::{rss_kib, ToolError};
 use fmi2_host::Fmu;
 use std::process::ExitCode;
-
-/// The resident set size in KiB.
-fn rss_kib() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: u64 = statm
-        .split_whitespace()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0);
-    // SAFETY: sysconf has no preconditions.
-    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(1) as u64;
-    pages * page / 1024
-}
 
 /// Long runs of the packaged FMUs for memory checks.
 #[derive(clap::Parser)]
@@ -45,19 +33,19 @@ struct Cli {
     max_growth_kib: u64,
 }
 
-fn cycle(fmu: &Fmu, target: &Target<'_>, k: u64) -> Result<(), String> {
-    let mut inst = fmu.instantiate(&format!("cycle {k}"), false)?;
-    inst.setup_experiment(0.0, Some(1.0))
-        .map_err(|e| e.to_string())?;
-    inst.enter_initialization_mode()
-        .map_err(|e| e.to_string())?;
-    inst.exit_initialization_mode().map_err(|e| e.to_string())?;
+fn cycle(fmu: &Fmu, target: &Target<'_>, k: u64) -> Result<(), ToolError> {
+    let mut inst = fmu
+        .instantiate(&format!("cycle {k}"), false)
+        .map_err(ToolError::host)?;
+    inst.setup_experiment(0.0, Some(1.0))?;
+    inst.enter_initialization_mode()?;
+    inst.exit_initialization_mode()?;
     // SAFETY: a live instance of this FMU.
-    let bits = unsafe { target.drive(inst.component, 0.0, 100) }.map_err(|e| e.to_string())?;
+    let bits = unsafe { target.drive(inst.component, 0.0, 100) }?;
     if bits.is_empty() {
-        return Err("no outputs".into());
+        return Err(ToolError::Failed("no outputs".into()));
     }
-    inst.terminate().map_err(|e| e.to_string())?;
+    inst.terminate()?;
     Ok(()) // dropped: fmi2FreeInstance
 }
 
@@ -66,52 +54,56 @@ fn closed_loop(
     ctrl: &Fmu,
     steps: u64,
     checkpoint: &mut dyn FnMut(u64),
-) -> Result<(), String> {
-    let e = |e: fmi2_host::CallError| e.to_string();
-    let mut p = plant.instantiate("plant", false)?;
-    let mut c = ctrl.instantiate("controller", false)?;
+) -> Result<(), ToolError> {
+    let mut p = plant.instantiate("plant", false).map_err(ToolError::host)?;
+    let mut c = ctrl
+        .instantiate("controller", false)
+        .map_err(ToolError::host)?;
     let stop = steps as f64 * 1e-3;
     for inst in [&mut p, &mut c] {
-        inst.setup_experiment(0.0, Some(stop)).map_err(e)?;
-        inst.enter_initialization_mode().map_err(e)?;
+        inst.setup_experiment(0.0, Some(stop))?;
+        inst.enter_initialization_mode()?;
     }
     // On the reference at t = 0: qd0 = qd_ref(0) = (0, -omega, 0).
-    p.set_by_name("qd0[2]", &(-std::f64::consts::PI / 5.0).to_string())?;
+    p.set_by_name("qd0[2]", &(-std::f64::consts::PI / 5.0).to_string())
+        .map_err(ToolError::host)?;
     for inst in [&mut p, &mut c] {
-        inst.exit_initialization_mode().map_err(e)?;
+        inst.exit_initialization_mode()?;
     }
-    let vr3 = |f: &Fmu, n: &str| f.info.vr3(n);
+    let vr3 = |f: &Fmu, n: &str| f.info.vr3(n).map_err(ToolError::host);
     let (p_q, p_qd, p_tau) = (vr3(plant, "q")?, vr3(plant, "qd")?, vr3(plant, "tau")?);
     let (c_q, c_qd, c_tau) = (vr3(ctrl, "q")?, vr3(ctrl, "qd")?, vr3(ctrl, "tau")?);
     let (mut q, mut qd, mut tau) = ([0.0f64; 3], [0.0f64; 3], [0.0f64; 3]);
     for k in 0..steps {
         let t = k as f64 * 1e-3;
-        p.get_real(&p_q, &mut q).map_err(e)?;
-        p.get_real(&p_qd, &mut qd).map_err(e)?;
-        c.set_real(&c_q, &q).map_err(e)?;
-        c.set_real(&c_qd, &qd).map_err(e)?;
-        c.get_real(&c_tau, &mut tau).map_err(e)?;
-        p.set_real(&p_tau, &tau).map_err(e)?;
-        c.do_step(t, 1e-3).map_err(e)?;
-        p.do_step(t, 1e-3).map_err(e)?;
+        p.get_real(&p_q, &mut q)?;
+        p.get_real(&p_qd, &mut qd)?;
+        c.set_real(&c_q, &q)?;
+        c.set_real(&c_qd, &qd)?;
+        c.get_real(&c_tau, &mut tau)?;
+        p.set_real(&p_tau, &tau)?;
+        c.do_step(t, 1e-3)?;
+        p.do_step(t, 1e-3)?;
         checkpoint(k + 1);
     }
     if !q.iter().all(|x| x.is_finite() && x.abs() < 10.0) {
-        return Err(format!("the loop left the reference: q = {q:?}"));
+        return Err(ToolError::Failed(format!(
+            "the loop left the reference: q = {q:?}"
+        )));
     }
-    p.terminate().map_err(e)?;
-    c.terminate().map_err(e)?;
+    p.terminate()?;
+    c.terminate()?;
     Ok(())
 }
 
-fn run() -> Result<bool, String> {
+fn run() -> Result<bool, ToolError> {
     let Cli {
         cycles,
         loop_steps,
         max_growth_kib: max_growth,
     } = <Cli as clap::Parser>::parse();
-    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).map_err(|e| e.to_string())?;
-    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).map_err(|e| e.to_string())?;
+    let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560))?;
+    let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC))?;
     let targets = [
         Target::new(&plant.functions, &fmu_build::PUMA560, plant.resource_uri()),
         Target::new(&ctrl.functions, &fmu_build::AFTC, ctrl.resource_uri()),
