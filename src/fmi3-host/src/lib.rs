@@ -9,6 +9,10 @@
 #![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
 
 use fmu_loader::{c_text, ExtractError, Library, LibraryError};
+
+mod raw;
+pub use raw::{RawFunction, RawFunctions, RAW_FUNCTION_NAMES};
+
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 
@@ -366,6 +370,11 @@ impl Instance3<'_> {
 
     fn f(&self) -> &Functions {
         &self.fmu.functions
+    }
+
+    /// The fmi3Instance, for calls through [`RawFunctions`] (it stays owned here).
+    pub fn raw_instance(&self) -> *mut c_void {
+        self.instance
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), CallError3> {
