@@ -48,13 +48,7 @@ impl Access {
         max: f64::INFINITY,
     };
     fn of(index: usize, v: &Variable, def: &ModelDefinition, all_groups: u64) -> Access {
-        let (min, max) = match v.ty {
-            VarType::Real { min, max, .. } => (
-                min.unwrap_or(f64::NEG_INFINITY),
-                max.unwrap_or(f64::INFINITY),
-            ),
-            _ => (f64::NEG_INFINITY, f64::INFINITY),
-        };
+        let (min, max) = v.ty.bounds();
         let needs = match v.causality {
             Causality::Output => 1u64 << v.group,
             _ if v.is_computed() => all_groups,

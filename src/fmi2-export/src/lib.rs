@@ -11,7 +11,7 @@
 #[cfg(not(panic = "unwind"))]
 compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
-// Leaf first: variables, definition, xml, description; logger, state; instance;
+// Leaf first: variables, handles, definition, xml, description; logger, state; instance;
 // ffi (the generic C entry points); export (the macros that stamp them out).
 pub mod boundary;
 pub mod cache;
@@ -21,6 +21,7 @@ pub mod definition;
 pub mod description;
 mod export;
 pub mod ffi;
+pub mod handles;
 pub mod instance;
 pub mod logger;
 pub mod state;
@@ -33,6 +34,7 @@ pub use definition::ModelDefinition;
 pub use description::Description;
 /// The C types and the function list of FMI 2.0 (for the macros and the layer's users).
 pub use fmi2_sys as sys;
+pub use handles::{AnyVar, Boolean, Enumeration, Integer, Real, Var};
 pub use logger::{Category, Logger};
 pub use variables::{
     Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variability, Variable,
@@ -67,6 +69,12 @@ impl ModelError {
             failure: Failure::Discard,
             message: message.into(),
         }
+    }
+}
+
+impl From<handles::InvalidItem> for ModelError {
+    fn from(e: handles::InvalidItem) -> Self {
+        ModelError::error(e.to_string())
     }
 }
 

@@ -56,6 +56,16 @@ pub enum VarType {
 }
 
 impl VarType {
+    /// The declared range of a Real (infinite where not declared, and for the others).
+    pub fn bounds(&self) -> (f64, f64) {
+        match self {
+            VarType::Real { min, max, .. } => (
+                min.unwrap_or(f64::NEG_INFINITY),
+                max.unwrap_or(f64::INFINITY),
+            ),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        }
+    }
     pub fn store(&self) -> Store {
         match self {
             VarType::Real { .. } => Store::Real,
@@ -96,7 +106,7 @@ pub struct Variable {
 }
 
 impl Variable {
-    fn new(name: impl Into<String>, value_reference: u32, ty: VarType) -> Self {
+    pub(crate) fn new(name: impl Into<String>, value_reference: u32, ty: VarType) -> Self {
         Variable {
             name: name.into(),
             value_reference,

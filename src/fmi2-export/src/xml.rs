@@ -2,7 +2,7 @@
 
 use crate::definition::ModelDefinition;
 use crate::logger::Category;
-use crate::variables::{Causality, Initial, Start, VarType, Variability};
+use crate::variables::{Causality, EnumerationType, Initial, Start, VarType, Variability};
 use std::fmt::Write;
 
 /// Escapes text for an XML attribute value.
@@ -27,6 +27,15 @@ pub fn real_text(x: f64) -> String {
     // Rust's shortest round-trip formatting; xs:double accepts "1e-5" and "0.5".
     let s = format!("{x:?}");
     s.replace("inf", "INF")
+}
+
+/// A start value as attribute text (FMI 2.0 and 3.0 alike).
+pub fn start_text(s: Start) -> String {
+    match s {
+        Start::Real(x) => real_text(x),
+        Start::Integer(x) => x.to_string(),
+        Start::Boolean(x) => x.to_string(),
+    }
 }
 
 /// The attribute values, the same words in FMI 2.0 and FMI 3.0.
@@ -86,6 +95,113 @@ pub fn unit_definitions(w: &mut String, def: &ModelDefinition) {
     }
 }
 
+/// The XML declaration and the root element's attributes up to the date (the
+/// caller closes the start tag with its version's own attributes); `token` is the
+/// GUID or instantiation token with its attribute name.
+pub fn root_start(
+    w: &mut String,
+    fmi_version: &str,
+    def: &ModelDefinition,
+    token: (&str, &str),
+    generation_tool: &str,
+    date_time: Option<&str>,
+) {
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = write!(
+        w,
+        r#"<fmiModelDescription fmiVersion="{fmi_version}" modelName="{}" {}="{}" description="{}" author="{}" version="{}" copyright="{}" license="{}" generationTool="{}""#,
+        escape(def.model_name),
+        token.0,
+        escape(token.1),
+        escape(def.description),
+        escape(def.author),
+        escape(def.version),
+        escape(def.copyright),
+        escape(def.license),
+        escape(generation_tool),
+    );
+    if let Some(d) = date_time {
+        let _ = write!(w, r#" generationDateAndTime="{}""#, escape(d));
+    }
+}
+
+/// The items of an enumeration type, values 1, 2, ... (FMI 2.0 and 3.0 alike).
+pub fn enumeration_items(w: &mut String, e: &EnumerationType, indent: &str) {
+    for (i, (name, desc)) in e.items.iter().enumerate() {
+        let _ = writeln!(
+            w,
+            r#"{indent}<Item name="{}" value="{}" description="{}"/>"#,
+            escape(name),
+            i + 1,
+            escape(desc)
+        );
+    }
+}
+
+/// The LogCategories element, with the descriptions in the version's words.
+pub fn log_categories(w: &mut String, description: impl Fn(Category) -> String) {
+    let _ = writeln!(w, "  <LogCategories>");
+    for c in Category::ALL {
+        let _ = writeln!(
+            w,
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name(),
+            escape(&description(c))
+        );
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+}
+
+/// The DefaultExperiment element, if the model declares one.
+pub fn default_experiment(w: &mut String, def: &ModelDefinition) {
+    if let Some((start, stop, step)) = def.default_experiment {
+        let _ = writeln!(
+            w,
+            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+            real_text(start),
+            real_text(stop),
+            real_text(step)
+        );
+    }
+}
+
+/// The unit, displayUnit, min and max attributes of a Real (Float64 in FMI 3.0).
+pub fn real_attributes(ty: &VarType) -> String {
+    let mut attrs = String::new();
+    if let VarType::Real {
+        unit,
+        display_unit,
+        min,
+        max,
+    } = ty
+    {
+        if let Some(u) = unit {
+            let _ = write!(attrs, r#" unit="{}""#, escape(u));
+        }
+        if let Some(d) = display_unit {
+            let _ = write!(attrs, r#" displayUnit="{}""#, escape(d));
+        }
+        if let Some(m) = min {
+            let _ = write!(attrs, r#" min="{}""#, real_text(*m));
+        }
+        if let Some(m) = max {
+            let _ = write!(attrs, r#" max="{}""#, real_text(*m));
+        }
+    }
+    attrs
+}
+
+/// ` dependencies="a b" dependenciesKind="dependent dependent"` for the listed
+/// indices (FMI 2.0) or value references (FMI 3.0), in the order given.
+pub fn dependency_attributes<T: std::fmt::Display>(list: &[T]) -> String {
+    let refs: Vec<String> = list.iter().map(T::to_string).collect();
+    let kinds = vec!["dependent"; list.len()].join(" ");
+    format!(
+        r#" dependencies="{}" dependenciesKind="{kinds}""#,
+        refs.join(" ")
+    )
+}
+
 /// The GUID: a 128-bit FNV-1a hash of the model description written with a
 /// placeholder GUID and no date, so it changes when, and only when, the
 /// interface does.
@@ -112,22 +228,14 @@ pub fn guid_of(body: &str) -> String {
 pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&str>) -> String {
     let mut x = String::with_capacity(64 * 1024);
     let w = &mut x;
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = write!(
+    root_start(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="{}" version="{}" copyright="{}" license="{}" generationTool="fmi2-export {}""#,
-        escape(def.model_name),
-        escape(guid),
-        escape(def.description),
-        escape(def.author),
-        escape(def.version),
-        escape(def.copyright),
-        escape(def.license),
-        env!("CARGO_PKG_VERSION"),
+        "2.0",
+        def,
+        ("guid", guid),
+        concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        date_time,
     );
-    if let Some(d) = date_time {
-        let _ = write!(w, r#" generationDateAndTime="{}""#, escape(d));
-    }
     let _ = writeln!(
         w,
         r#" variableNamingConvention="structured" numberOfEventIndicators="0">"#
@@ -150,41 +258,15 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
                 escape(e.description)
             );
             let _ = writeln!(w, "      <Enumeration>");
-            for (i, (name, desc)) in e.items.iter().enumerate() {
-                let _ = writeln!(
-                    w,
-                    r#"        <Item name="{}" value="{}" description="{}"/>"#,
-                    escape(name),
-                    i + 1,
-                    escape(desc)
-                );
-            }
+            enumeration_items(w, e, "        ");
             let _ = writeln!(w, "      </Enumeration>");
             let _ = writeln!(w, "    </SimpleType>");
         }
         let _ = writeln!(w, "  </TypeDefinitions>");
     }
 
-    let _ = writeln!(w, "  <LogCategories>");
-    for c in Category::ALL {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{}" description="{}"/>"#,
-            c.name(),
-            escape(c.description())
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-
-    if let Some((start, stop, step)) = def.default_experiment {
-        let _ = writeln!(
-            w,
-            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-            real_text(start),
-            real_text(stop),
-            real_text(step)
-        );
-    }
+    log_categories(w, |c| c.description().to_string());
+    default_experiment(w, def);
 
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in def.variables.iter().enumerate() {
@@ -203,32 +285,12 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
         }
         let _ = writeln!(w, ">");
         let start = match v.start {
-            Some(Start::Real(s)) => format!(r#" start="{}""#, real_text(s)),
-            Some(Start::Integer(s)) => format!(r#" start="{s}""#),
-            Some(Start::Boolean(s)) => format!(r#" start="{s}""#),
+            Some(s) => format!(r#" start="{}""#, start_text(s)),
             None => String::new(),
         };
         match &v.ty {
-            VarType::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-            } => {
-                let mut attrs = String::new();
-                if let Some(u) = unit {
-                    let _ = write!(attrs, r#" unit="{}""#, escape(u));
-                }
-                if let Some(d) = display_unit {
-                    let _ = write!(attrs, r#" displayUnit="{}""#, escape(d));
-                }
-                if let Some(m) = min {
-                    let _ = write!(attrs, r#" min="{}""#, real_text(*m));
-                }
-                if let Some(m) = max {
-                    let _ = write!(attrs, r#" max="{}""#, real_text(*m));
-                }
-                let _ = writeln!(w, "      <Real{attrs}{start}/>");
+            VarType::Real { .. } => {
+                let _ = writeln!(w, "      <Real{}{start}/>", real_attributes(&v.ty));
             }
             VarType::Integer => {
                 let _ = writeln!(w, "      <Integer{start}/>");
@@ -267,14 +329,11 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
                     .map(|(k, _)| k + 1)
                     .collect();
                 list.sort_unstable();
-                let text: Vec<String> = list.iter().map(|k| k.to_string()).collect();
-                let kinds = vec!["dependent"; list.len()].join(" ");
                 let _ = writeln!(
                     w,
-                    r#"      <Unknown index="{}" dependencies="{}" dependenciesKind="{}"/>"#,
+                    r#"      <Unknown index="{}"{}/>"#,
                     i + 1,
-                    text.join(" "),
-                    kinds
+                    dependency_attributes(&list)
                 );
             }
             None => {

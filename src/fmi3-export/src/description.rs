@@ -320,13 +320,7 @@ impl Fmi3Description {
                 .iter()
                 .map(|&(_, i)| def.variables[i].description.as_str())
                 .collect();
-            let (min, max) = match first.ty {
-                VarType::Real { min, max, .. } => (
-                    min.unwrap_or(f64::NEG_INFINITY),
-                    max.unwrap_or(f64::INFINITY),
-                ),
-                _ => (f64::NEG_INFINITY, f64::INFINITY),
-            };
+            let (min, max) = first.ty.bounds();
             variables.push(Fmi3Variable {
                 name: key.clone(),
                 value_reference: n as u32 + 1,

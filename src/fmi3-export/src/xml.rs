@@ -3,8 +3,11 @@
 
 use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
 use fmi2_export::logger::Category;
-use fmi2_export::xml::{causality, escape, initial, real_text, unit_definitions, variability};
-use fmi2_export::{Causality, Start, VarType};
+use fmi2_export::xml::{
+    causality, default_experiment, dependency_attributes, enumeration_items, escape, initial,
+    log_categories, real_attributes, root_start, start_text, unit_definitions, variability,
+};
+use fmi2_export::{Causality, VarType};
 use std::fmt::Write;
 
 /// The log category descriptions, in FMI 3.0's status names.
@@ -12,35 +15,19 @@ pub fn category_description(c: Category) -> String {
     c.description().replace("fmi2", "fmi3")
 }
 
-fn start_text(s: Start) -> String {
-    match s {
-        Start::Real(x) => real_text(x),
-        Start::Integer(x) => x.to_string(),
-        Start::Boolean(x) => x.to_string(),
-    }
-}
-
 /// Writes the FMI 3.0 modelDescription.xml.
 pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&str>) -> String {
     let def = d.definition();
     let mut x = String::with_capacity(64 * 1024);
     let w = &mut x;
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = write!(
+    root_start(
         w,
-        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{}" description="{}" author="{}" version="{}" copyright="{}" license="{}" generationTool="fmi3-export {}""#,
-        escape(def.model_name),
-        escape(token),
-        escape(def.description),
-        escape(def.author),
-        escape(def.version),
-        escape(def.copyright),
-        escape(def.license),
-        env!("CARGO_PKG_VERSION"),
+        "3.0",
+        def,
+        ("instantiationToken", token),
+        concat!("fmi3-export ", env!("CARGO_PKG_VERSION")),
+        date_time,
     );
-    if let Some(t) = date_time {
-        let _ = write!(w, r#" generationDateAndTime="{}""#, escape(t));
-    }
     let _ = writeln!(w, r#" variableNamingConvention="structured">"#);
     if d.model_exchange.is_some() {
         let _ = writeln!(
@@ -66,40 +53,14 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
                 escape(e.name),
                 escape(e.description)
             );
-            for (i, (name, desc)) in e.items.iter().enumerate() {
-                let _ = writeln!(
-                    w,
-                    r#"      <Item name="{}" value="{}" description="{}"/>"#,
-                    escape(name),
-                    i + 1,
-                    escape(desc)
-                );
-            }
+            enumeration_items(w, e, "      ");
             let _ = writeln!(w, "    </EnumerationType>");
         }
         let _ = writeln!(w, "  </TypeDefinitions>");
     }
 
-    let _ = writeln!(w, "  <LogCategories>");
-    for c in Category::ALL {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{}" description="{}"/>"#,
-            c.name(),
-            escape(&category_description(c))
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-
-    if let Some((start, stop, step)) = def.default_experiment {
-        let _ = writeln!(
-            w,
-            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-            real_text(start),
-            real_text(stop),
-            real_text(step)
-        );
-    }
+    log_categories(w, category_description);
+    default_experiment(w, def);
 
     let _ = writeln!(w, "  <ModelVariables>");
     let _ = writeln!(
@@ -127,24 +88,8 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
             let _ = write!(w, r#" initial="{}""#, initial(i));
         }
         match &s.ty {
-            VarType::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-            } => {
-                if let Some(u) = unit {
-                    let _ = write!(w, r#" unit="{}""#, escape(u));
-                }
-                if let Some(u) = display_unit {
-                    let _ = write!(w, r#" displayUnit="{}""#, escape(u));
-                }
-                if let Some(m) = min {
-                    let _ = write!(w, r#" min="{}""#, real_text(*m));
-                }
-                if let Some(m) = max {
-                    let _ = write!(w, r#" max="{}""#, real_text(*m));
-                }
+            VarType::Real { .. } => {
+                let _ = write!(w, "{}", real_attributes(&s.ty));
             }
             VarType::Enumeration(t) => {
                 let _ = write!(w, r#" declaredType="{}""#, escape(t));
@@ -204,12 +149,7 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
                         .collect::<Vec<_>>(),
                 );
                 list.sort_unstable();
-                let refs: Vec<String> = list.iter().map(u32::to_string).collect();
-                let kinds = vec!["dependent"; list.len()].join(" ");
-                format!(
-                    r#" dependencies="{}" dependenciesKind="{kinds}""#,
-                    refs.join(" ")
-                )
+                dependency_attributes(&list)
             }
             None => String::new(),
         };

@@ -8,7 +8,7 @@ pub mod puma;
 pub use aftc::AftcFmu;
 pub use puma::Puma560Fmu;
 
-use fmi2_export::{Start, Unit, Variable};
+use fmi2_export::{Real, Unit, Values, Var};
 
 pub const AUTHOR: &str = "puma560-ftc-fmu contributors";
 pub const LICENSE: &str = "MIT OR Apache-2.0";
@@ -36,51 +36,19 @@ pub fn units() -> Vec<Unit> {
     ]
 }
 
-/// Value references of a per-joint vector `name[1..3]`.
-pub const fn joints(first: u32) -> [u32; 3] {
-    [first, first + 1, first + 2]
-}
-
-/// The three scalar variables `name[1]`, `name[2]`, `name[3]` of a per-joint vector;
-/// `make` gets the element's name, value reference and joint number.
-pub fn per_joint(
-    name: &str,
-    vr: [u32; 3],
-    make: impl Fn(String, u32, usize) -> Variable,
-) -> Vec<Variable> {
-    (0..3)
-        .map(|i| make(format!("{name}[{}]", i + 1), vr[i], i + 1))
-        .collect()
-}
-
 /// The element names `name[1]`, `name[2]`, `name[3]`.
 pub fn element_names(name: &str) -> Vec<String> {
     (1..=3).map(|i| format!("{name}[{i}]")).collect()
 }
 
-/// A fixed Real parameter.
-pub fn real_parameter(
-    name: impl Into<String>,
-    vr: u32,
-    start: f64,
-    unit: Option<&'static str>,
-    description: impl Into<String>,
-) -> Variable {
-    let v = Variable::real(name, vr)
-        .parameter(Start::Real(start))
-        .describe(description);
-    match unit {
-        Some(u) => v.unit(u),
-        None => v,
-    }
-}
-
 /// Reads a per-joint vector from the values.
-pub fn vec3(values: &fmi2_export::Values, vr: [u32; 3]) -> nalgebra::Vector3<f64> {
-    nalgebra::Vector3::from(values.real3(vr))
+#[inline]
+pub fn vec3(values: &Values, handles: [Var<Real>; 3]) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::from(values.get(handles))
 }
 
 /// Writes a per-joint vector to the values.
-pub fn set_vec3(values: &mut fmi2_export::Values, vr: [u32; 3], x: &nalgebra::Vector3<f64>) {
-    values.set_real3(vr, [x[0], x[1], x[2]]);
+#[inline]
+pub fn set_vec3(values: &mut Values, handles: [Var<Real>; 3], x: &nalgebra::Vector3<f64>) {
+    values.set(handles, [x[0], x[1], x[2]]);
 }

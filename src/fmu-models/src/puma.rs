@@ -1,58 +1,102 @@
 //! Puma560.fmu: the 3-DOF PUMA560 with the paper's uncertainties and actuator faults.
 
-use crate::{element_names, joints, per_joint, real_parameter, set_vec3, units, vec3};
+use crate::{element_names, set_vec3, units, vec3};
 use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
-    ContinuousModel, EnumerationType, Logger, Model, ModelDefinition, ModelError, Start, Values,
-    Variable,
+    vars, AnyVar, Boolean, ContinuousModel, Logger, Model, ModelDefinition, ModelError, Real,
+    Values,
 };
-use puma560::{ActuatorFault, FaultKind, FaultScenario, Plant, State, Vec3};
+use puma560::{ActuatorFault, FaultScenario, Plant, State, Vec3};
 
-/// Value references: Reals.
-pub mod vr {
-    use crate::joints;
-    pub const TAU: [u32; 3] = joints(0);
-    pub const Q: [u32; 3] = joints(3);
-    pub const QD: [u32; 3] = joints(6);
-    pub const QDD: [u32; 3] = joints(9);
-    pub const TAU_ACTUAL: [u32; 3] = joints(12);
-    pub const Q0: [u32; 3] = joints(15);
-    pub const QD0: [u32; 3] = joints(18);
-    pub const FAULT_TIME: [u32; 3] = joints(21);
-    pub const FAULT_VALUE: [u32; 3] = joints(24);
-    pub const FAULT_RATE: [u32; 3] = joints(27);
-    pub const ENCODER_RESOLUTION: u32 = 30;
-    pub const MAX_STEP: u32 = 31;
-    /// Integers (enumerations).
-    pub const FAULT_SCENARIO: u32 = 0;
-    pub const FAULT_KIND: [u32; 3] = super::joints(1);
-    /// Booleans.
-    pub const UNCERTAINTY: u32 = 0;
+/// The FMI enumerations of the plant's parameters (the physics crate has its own
+/// types, with data; [`Puma560Fmu::faults`] maps one onto the other).
+pub mod items {
+    fmi2_export::enumeration! {
+        /// `fault_scenario`.
+        pub enum FaultScenario: "FaultScenario", "actuator fault scenario" {
+            None = "none", "no actuator fault";
+            Paper1 = "paper1", "fault 1 of the paper: a 12 N.m bias on actuator 1 from t = 10 s";
+            Paper2 = "paper2", "fault 2 of the paper as printed: 20 q1^2 + 15 q2^2 + 25 cos q1 on actuator 2 from t = 10 s, +0.75 tau0_3 on actuator 3 from t = 20 s";
+            Custom = "custom", "the per-actuator faults fault[i].kind/time/value/rate";
+            Paper2Loss = "paper2Loss", "fault 2 of the paper read as the 75 % loss the text describes: actuator 3 gets -0.75 tau0_3 from t = 20 s";
+        }
+    }
+    fmi2_export::enumeration! {
+        /// `fault[i].kind`.
+        pub enum FaultKind: "FaultKind", "kind of a custom actuator fault" {
+            None = "none", "healthy actuator";
+            Bias = "bias", "additive fault: delta tau = value (N.m)";
+            Gain = "gain", "multiplicative fault: delta tau = value * tau0 (-0.75 is a 75 % loss)";
+        }
+    }
+}
+use items::FaultKind;
+
+/// The output groups: what one computation produces ([`Model::calculate_outputs`]).
+pub mod group {
+    /// `q`, `qd`: read from the state (and the encoder), no dynamics.
+    pub const STATE: u8 = 0;
+    /// `qdd`, `tau_actual`: one forward dynamics solve for the torque input.
+    pub const DYNAMICS: u8 = 1;
 }
 
-/// `fault_scenario` items, in the order of the interface (values 1, 2, ...).
-pub const SCENARIOS: [(&str, &str); 5] = [
-    ("none", "no actuator fault"),
-    ("paper1", "fault 1 of the paper: a 12 N.m bias on actuator 1 from t = 10 s"),
-    (
-        "paper2",
-        "fault 2 of the paper as printed: 20 q1^2 + 15 q2^2 + 25 cos q1 on actuator 2 from t = 10 s, +0.75 tau0_3 on actuator 3 from t = 20 s",
-    ),
-    ("custom", "the per-actuator faults fault[i].kind/time/value/rate"),
-    (
-        "paper2Loss",
-        "fault 2 of the paper read as the 75 % loss the text describes: actuator 3 gets -0.75 tau0_3 from t = 20 s",
-    ),
-];
+fmi2_export::model_variables! {
+    /// The variables of Puma560.fmu, in the order of its model description. What
+    /// each output depends on directly, at initialization and at a communication
+    /// point, for some setting of the others, is the one source of the model
+    /// description's dependencies and of which groups a set makes stale.
+    pub struct PumaVariables {
+        tau[3]: Real = input(0.0).unit("N.m").describe("commanded torque tau0 of actuator {i}"),
+        // The state: the initial state (quantized by the encoder), nothing of the torque.
+        q[3]: Real = output(group::STATE).depends_on(|i| vars![V.q0[i - 1], V.encoder_resolution])
+            .unit("rad").display_unit("deg")
+            .describe("angle of joint {i} (quantized to encoder_resolution when it is > 0)"),
+        qd[3]: Real = output(group::STATE).depends_on(|i| vars![V.qd0[i - 1]])
+            .unit("rad/s").display_unit("deg/s").describe("velocity of joint {i}"),
+        // M(q)^-1 (tau_actual - V - G - F - tau_d): every torque, the whole state, the
+        // uncertainty and every actuator's fault.
+        qdd[3]: Real = output(group::DYNAMICS)
+            .depends_on(|_| vars![V.tau, V.q0, V.qd0, V.uncertainty, V.fault_scenario, V.fault])
+            .unit("rad/s2")
+            .describe("acceleration of joint {i} at the current time, state and torque input"),
+        tau_actual[3]: Real = output(group::DYNAMICS).depends_on(delivered_torque_dependencies)
+            .unit("N.m")
+            .describe("torque actuator {i} delivers: tau0 + gamma(t) delta tau (faults included)"),
+        q0[3]: Real = parameter(0.0).unit("rad").display_unit("deg").describe("initial angle of joint {i}"),
+        qd0[3]: Real = parameter(0.0).unit("rad/s").display_unit("deg/s").describe("initial velocity of joint {i}"),
+        uncertainty: Boolean = parameter(true)
+            .describe("friction F (49) and disturbance tau_d (50) of the paper act on the arm"),
+        fault_scenario: items::FaultScenario = parameter(items::FaultScenario::None)
+            .describe("actuator fault scenario: none, paper1, paper2, custom (fault[i].*), paper2Loss"),
+        fault[3]: FaultParameters {
+            kind: FaultKind = parameter(FaultKind::None).tunable()
+                .describe("kind of the fault of actuator {i} when fault_scenario = custom (tunable: a master injects a fault during a run)"),
+            time: Real = parameter(10.0).tunable().unit("s")
+                .describe("occurrence time Tf of the fault of actuator {i}"),
+            value: Real = parameter(0.0).tunable()
+                .describe("bias (N.m) or gain (1) of the fault of actuator {i}"),
+            rate: Real = parameter(ABRUPT_RATE).tunable().unit("1/s").min(0.0)
+                .describe("rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator {i}; large is abrupt, small incipient"),
+        },
+        encoder_resolution: Real = parameter(0.0).unit("rad").min(0.0)
+            .describe("quantization step of the angle outputs q (0: ideal encoder)"),
+        max_step: Real = parameter(1e-3).unit("s").min(0.0)
+            .describe("largest internal RK4 step; a communication step is split into equal substeps no larger than this"),
+    }
+}
 
-pub const FAULT_KINDS: [(&str, &str); 3] = [
-    ("none", "healthy actuator"),
-    ("bias", "additive fault: delta tau = value (N.m)"),
-    (
-        "gain",
-        "multiplicative fault: delta tau = value * tau0 (-0.75 is a 75 % loss)",
-    ),
-];
+/// The plant's handles.
+pub const V: PumaVariables = PumaVariables::HANDLES;
+
+/// tau0_i + gamma_i delta tau_i: its own torque and fault; delta tau_2 of paper2 is
+/// 20 q1^2 + 15 q2^2 + 25 cos q1.
+fn delivered_torque_dependencies(i: usize) -> Vec<AnyVar> {
+    let mut d = vars![V.tau[i - 1], V.fault_scenario, V.fault[i - 1]];
+    if i == 2 {
+        d.extend(vars![V.q0[0], V.q0[1]]);
+    }
+    d
+}
 
 /// The most RK4 substeps one fmi2DoStep may take (seconds of computing): a
 /// step that needs more is refused with fmi2Error instead of hanging the importer.
@@ -67,208 +111,6 @@ pub struct Puma560Fmu {
     state: State,
     max_step: f64,
     encoder_resolution: f64,
-}
-
-fn enum_value(items: &[(&str, &str)], name: &str) -> i32 {
-    1 + items
-        .iter()
-        .position(|(n, _)| *n == name)
-        .expect("item names are constants of this file") as i32
-}
-
-/// The output groups: what one computation produces ([`Model::calculate_outputs`]).
-pub mod group {
-    /// `q`, `qd`: read from the state (and the encoder), no dynamics.
-    pub const STATE: u8 = 0;
-    /// `qdd`, `tau_actual`: one forward dynamics solve for the torque input.
-    pub const DYNAMICS: u8 = 1;
-}
-
-/// The names of the per-actuator fault parameters `fault[i].kind/time/value/rate`.
-fn fault_parameters(i: usize) -> [String; 4] {
-    ["kind", "time", "value", "rate"].map(|p| format!("fault[{i}].{p}"))
-}
-
-/// What each output depends on directly, at initialization and at a communication
-/// point, for some setting of the others (the one source of the model description's
-/// dependencies and of which groups a set makes stale).
-fn dependencies(output: &str, i: usize) -> Vec<String> {
-    let joint = |name: &str| format!("{name}[{i}]");
-    let mut deps = match output {
-        // The state: the initial state (quantized by the encoder), nothing of the torque.
-        "q" => vec![joint("q0"), "encoder_resolution".to_string()],
-        "qd" => vec![joint("qd0")],
-        // M(q)^-1 (tau_actual - V - G - F - tau_d): every torque, the whole state, the
-        // uncertainty and every actuator's fault.
-        "qdd" => {
-            let mut d = [
-                element_names("tau"),
-                element_names("q0"),
-                element_names("qd0"),
-            ]
-            .concat();
-            d.extend(["uncertainty".to_string(), "fault_scenario".to_string()]);
-            for j in 1..=3 {
-                d.extend(fault_parameters(j));
-            }
-            d
-        }
-        // tau0_i + gamma_i delta tau_i: its own torque and fault; delta tau_2 of
-        // paper2 is 20 q1^2 + 15 q2^2 + 25 cos q1.
-        _ => {
-            let mut d = vec![joint("tau"), "fault_scenario".to_string()];
-            d.extend(fault_parameters(i));
-            if i == 2 {
-                d.extend(["q0[1]".to_string(), "q0[2]".to_string()]);
-            }
-            d
-        }
-    };
-    deps.sort();
-    deps
-}
-
-fn variables() -> Vec<Variable> {
-    let mut v = Vec::new();
-    v.extend(per_joint("tau", vr::TAU, |n, r, i| {
-        Variable::real(n, r)
-            .input(Start::Real(0.0))
-            .unit("N.m")
-            .describe(format!("commanded torque tau0 of actuator {i}"))
-    }));
-    v.extend(per_joint("q", vr::Q, |n, r, i| {
-        Variable::real(n, r)
-            .output(dependencies("q", i))
-            .in_group(group::STATE)
-            .unit("rad")
-            .display_unit("deg")
-            .describe(format!(
-                "angle of joint {i} (quantized to encoder_resolution when it is > 0)"
-            ))
-    }));
-    v.extend(per_joint("qd", vr::QD, |n, r, i| {
-        Variable::real(n, r)
-            .output(dependencies("qd", i))
-            .in_group(group::STATE)
-            .unit("rad/s")
-            .display_unit("deg/s")
-            .describe(format!("velocity of joint {i}"))
-    }));
-    v.extend(per_joint("qdd", vr::QDD, |n, r, i| {
-        Variable::real(n, r)
-            .output(dependencies("qdd", i))
-            .in_group(group::DYNAMICS)
-            .unit("rad/s2")
-            .describe(format!(
-                "acceleration of joint {i} at the current time, state and torque input"
-            ))
-    }));
-    v.extend(per_joint("tau_actual", vr::TAU_ACTUAL, |n, r, i| {
-        Variable::real(n, r)
-            .output(dependencies("tau_actual", i))
-            .in_group(group::DYNAMICS)
-            .unit("N.m")
-            .describe(format!(
-                "torque actuator {i} delivers: tau0 + gamma(t) delta tau (faults included)"
-            ))
-    }));
-    v.extend(per_joint("q0", vr::Q0, |n, r, i| {
-        real_parameter(
-            n,
-            r,
-            0.0,
-            Some("rad"),
-            format!("initial angle of joint {i}"),
-        )
-        .display_unit("deg")
-    }));
-    v.extend(per_joint("qd0", vr::QD0, |n, r, i| {
-        real_parameter(
-            n,
-            r,
-            0.0,
-            Some("rad/s"),
-            format!("initial velocity of joint {i}"),
-        )
-        .display_unit("deg/s")
-    }));
-    v.push(
-        Variable::boolean("uncertainty", vr::UNCERTAINTY)
-            .parameter(Start::Boolean(true))
-            .describe("friction F (49) and disturbance tau_d (50) of the paper act on the arm"),
-    );
-    v.push(
-        Variable::enumeration("fault_scenario", vr::FAULT_SCENARIO, "FaultScenario")
-            .parameter(Start::Integer(enum_value(&SCENARIOS, "none")))
-            .describe(
-                "actuator fault scenario: none, paper1, paper2, custom (fault[i].*), paper2Loss",
-            ),
-    );
-    for i in 0..3 {
-        let j = i + 1;
-        v.push(
-            Variable::enumeration(format!("fault[{j}].kind"), vr::FAULT_KIND[i], "FaultKind")
-                .parameter(Start::Integer(enum_value(&FAULT_KINDS, "none")))
-                .tunable()
-                .describe(format!(
-                    "kind of the fault of actuator {j} when fault_scenario = custom (tunable: a master injects a fault during a run)"
-                )),
-        );
-        v.push(
-            real_parameter(
-                format!("fault[{j}].time"),
-                vr::FAULT_TIME[i],
-                10.0,
-                Some("s"),
-                format!("occurrence time Tf of the fault of actuator {j}"),
-            )
-            .tunable(),
-        );
-        v.push(
-            real_parameter(
-                format!("fault[{j}].value"),
-                vr::FAULT_VALUE[i],
-                0.0,
-                None,
-                format!("bias (N.m) or gain (1) of the fault of actuator {j}"),
-            )
-            .tunable(),
-        );
-        v.push(
-            real_parameter(
-                format!("fault[{j}].rate"),
-                vr::FAULT_RATE[i],
-                ABRUPT_RATE,
-                Some("1/s"),
-                format!(
-                    "rate psi of the profile 1 - exp(-psi (t - Tf)) of the fault of actuator {j}; large is abrupt, small incipient"
-                ),
-            )
-            .range(Some(0.0), None)
-            .tunable(),
-        );
-    }
-    v.push(
-        real_parameter(
-            "encoder_resolution",
-            vr::ENCODER_RESOLUTION,
-            0.0,
-            Some("rad"),
-            "quantization step of the angle outputs q (0: ideal encoder)",
-        )
-        .range(Some(0.0), None),
-    );
-    v.push(
-        real_parameter(
-            "max_step",
-            vr::MAX_STEP,
-            1e-3,
-            Some("s"),
-            "largest internal RK4 step; a communication step is split into equal substeps no larger than this",
-        )
-        .range(Some(0.0), None),
-    );
-    v
 }
 
 const DOCUMENTATION: &str = r#"
@@ -308,24 +150,21 @@ then answers true and fmi2GetRealStatus(fmi2LastSuccessfulTime) the time reached
 
 impl Puma560Fmu {
     fn faults(values: &Values) -> Result<FaultScenario, ModelError> {
-        let scenario = values.integer(vr::FAULT_SCENARIO);
-        let name = SCENARIOS[(scenario - 1) as usize].0;
-        Ok(match name {
-            "none" => FaultScenario::None,
-            "paper1" => FaultScenario::Paper1,
-            "paper2" => FaultScenario::Paper2,
-            "paper2Loss" => FaultScenario::Paper2Loss,
-            _ => {
+        Ok(match values.item(V.fault_scenario)? {
+            items::FaultScenario::None => FaultScenario::None,
+            items::FaultScenario::Paper1 => FaultScenario::Paper1,
+            items::FaultScenario::Paper2 => FaultScenario::Paper2,
+            items::FaultScenario::Paper2Loss => FaultScenario::Paper2Loss,
+            items::FaultScenario::Custom => {
                 let mut faults = [ActuatorFault::NONE; 3];
-                for (i, f) in faults.iter_mut().enumerate() {
-                    let kind = match FAULT_KINDS[(values.integer(vr::FAULT_KIND[i]) - 1) as usize].0
-                    {
-                        "bias" => FaultKind::Bias,
-                        "gain" => FaultKind::Gain,
-                        _ => FaultKind::None,
+                for (i, (f, p)) in faults.iter_mut().zip(V.fault).enumerate() {
+                    let kind = match values.item(p.kind)? {
+                        FaultKind::None => puma560::FaultKind::None,
+                        FaultKind::Bias => puma560::FaultKind::Bias,
+                        FaultKind::Gain => puma560::FaultKind::Gain,
                     };
-                    let rate = values.real(vr::FAULT_RATE[i]);
-                    if kind != FaultKind::None && rate <= 0.0 {
+                    let rate = values.get(p.rate);
+                    if kind != puma560::FaultKind::None && rate <= 0.0 {
                         return Err(ModelError::error(format!(
                             "fault[{}].rate = {rate}: the rate of a fault must be > 0",
                             i + 1
@@ -333,8 +172,8 @@ impl Puma560Fmu {
                     }
                     *f = ActuatorFault {
                         kind,
-                        time: values.real(vr::FAULT_TIME[i]),
-                        value: values.real(vr::FAULT_VALUE[i]),
+                        time: values.get(p.time),
+                        value: values.get(p.value),
                         rate,
                     };
                 }
@@ -348,13 +187,13 @@ impl Puma560Fmu {
     /// optimizer may otherwise evaluate the pure trigonometry ahead of the branch).
     #[inline(never)]
     fn dynamics(&self, time: f64, values: &mut Values) -> Result<(), ModelError> {
-        let tau = vec3(values, vr::TAU);
+        let tau = vec3(values, V.tau);
         let (qdd, tau_actual) = self
             .plant
             .acceleration(time, &self.state, &tau)
             .map_err(|e| ModelError::discard(format!("{e} (torque input {tau:?})")))?;
-        set_vec3(values, vr::QDD, &qdd);
-        set_vec3(values, vr::TAU_ACTUAL, &tau_actual);
+        set_vec3(values, V.qdd, &qdd);
+        set_vec3(values, V.tau_actual, &tau_actual);
         Ok(())
     }
 
@@ -380,6 +219,7 @@ impl Model for Puma560Fmu {
     const STEP_USES_OUTPUTS: bool = false;
 
     fn definition() -> ModelDefinition {
+        let (variables, enumerations) = PumaVariables::declarations();
         ModelDefinition {
             model_identifier: "Puma560",
             model_name: "Puma560",
@@ -390,19 +230,8 @@ impl Model for Puma560Fmu {
             license: crate::LICENSE,
             default_experiment: Some((0.0, 30.0, 1e-3)),
             units: units(),
-            enumerations: vec![
-                EnumerationType {
-                    name: "FaultScenario",
-                    description: "actuator fault scenario",
-                    items: SCENARIOS.to_vec(),
-                },
-                EnumerationType {
-                    name: "FaultKind",
-                    description: "kind of a custom actuator fault",
-                    items: FAULT_KINDS.to_vec(),
-                },
-            ],
-            variables: variables(),
+            enumerations,
+            variables,
             documentation_html: DOCUMENTATION.to_string(),
         }
     }
@@ -417,16 +246,16 @@ impl Model for Puma560Fmu {
     }
 
     fn initialize(&mut self, _start: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
-        let max_step = values.real(vr::MAX_STEP);
+        let max_step = values.get(V.max_step);
         if max_step <= 0.0 {
             return Err(ModelError::error(format!(
                 "max_step = {max_step}: must be > 0"
             )));
         }
         self.max_step = max_step;
-        self.encoder_resolution = values.real(vr::ENCODER_RESOLUTION);
-        self.plant = Plant::new(values.boolean(vr::UNCERTAINTY), Self::faults(values)?);
-        self.state = State::new(vec3(values, vr::Q0), vec3(values, vr::QD0));
+        self.encoder_resolution = values.get(V.encoder_resolution);
+        self.plant = Plant::new(values.get(V.uncertainty), Self::faults(values)?);
+        self.state = State::new(vec3(values, V.q0), vec3(values, V.qd0));
         if log.is_enabled(fmi2_export::Category::Events) {
             log.event(&format!(
                 "initialized: uncertainty {}, faults {:?}, max_step {max_step} s",
@@ -449,8 +278,8 @@ impl Model for Puma560Fmu {
                 self.quantize(self.state.q[1]),
                 self.quantize(self.state.q[2]),
             );
-            set_vec3(values, vr::Q, &q);
-            set_vec3(values, vr::QD, &self.state.qd);
+            set_vec3(values, V.q, &q);
+            set_vec3(values, V.qd, &self.state.qd);
             return Ok(());
         }
         self.dynamics(time, values)
@@ -483,7 +312,7 @@ impl Model for Puma560Fmu {
                 self.max_step
             )));
         }
-        let tau = vec3(values, vr::TAU);
+        let tau = vec3(values, V.tau);
         self.state = self
             .plant
             .step(time, &self.state, &tau, step, self.max_step)
