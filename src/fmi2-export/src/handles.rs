@@ -776,4 +776,3 @@ macro_rules! model_variables {
     (@advance [] $($step:tt)*) => { $($step)* };
     (@advance [$vr:literal] $($step:tt)*) => { () };
 }
-

@@ -106,7 +106,13 @@ fn the_table_has_the_declared_names_attributes_and_order() {
     assert_eq!(u2.description, "input 2");
     assert_eq!(u2.causality, Causality::Input);
     assert_eq!(u2.start, Some(Start::Real(1.5)));
-    assert!(matches!(u2.ty, VarType::Real { unit: Some("s"), .. }));
+    assert!(matches!(
+        u2.ty,
+        VarType::Real {
+            unit: Some("s"),
+            ..
+        }
+    ));
     let y2 = d.by_name("y[2]").unwrap();
     assert_eq!(
         y2.dependencies.as_deref(),
@@ -128,7 +134,10 @@ fn the_table_has_the_declared_names_attributes_and_order() {
         Variability::Tunable
     );
     assert_eq!(d.definition.enumerations, vec![Mode::enumeration_type()]);
-    assert_eq!(TestVariables::name_of(V.part[1].level.any()), "part[2].level");
+    assert_eq!(
+        TestVariables::name_of(V.part[1].level.any()),
+        "part[2].level"
+    );
 }
 
 #[test]
@@ -158,5 +167,8 @@ fn enumerations_give_their_fmi_items() {
     assert_eq!(Mode::Fast.fmi_name(), "fast");
     let t = Mode::enumeration_type();
     assert_eq!(t.name, "Mode");
-    assert_eq!(t.items, vec![("slow", "the first item"), ("fast", "the second item")]);
+    assert_eq!(
+        t.items,
+        vec![("slow", "the first item"), ("fast", "the second item")]
+    );
 }
