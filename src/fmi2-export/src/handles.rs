@@ -35,42 +35,26 @@ pub trait Kind: 'static {
     }
 }
 
-impl Kind for Real {
-    type Value = f64;
-    const STORE: Store = Store::Real;
-    fn var_type() -> VarType {
-        VarType::Real {
-            unit: None,
-            display_unit: None,
-            min: None,
-            max: None,
+/// The scalar kinds: their value type, store, type element and start value.
+macro_rules! scalar_kind {
+    ($($kind:ident: $value:ty, $var_type:expr, $start:path;)*) => {$(
+        impl Kind for $kind {
+            type Value = $value;
+            const STORE: Store = Store::$kind;
+            fn var_type() -> VarType {
+                $var_type
+            }
+            fn start(value: $value) -> Start {
+                $start(value)
+            }
         }
-    }
-    fn start(value: f64) -> Start {
-        Start::Real(value)
-    }
+    )*};
 }
 
-impl Kind for Integer {
-    type Value = i32;
-    const STORE: Store = Store::Integer;
-    fn var_type() -> VarType {
-        VarType::Integer
-    }
-    fn start(value: i32) -> Start {
-        Start::Integer(value)
-    }
-}
-
-impl Kind for Boolean {
-    type Value = bool;
-    const STORE: Store = Store::Boolean;
-    fn var_type() -> VarType {
-        VarType::Boolean
-    }
-    fn start(value: bool) -> Start {
-        Start::Boolean(value)
-    }
+scalar_kind! {
+    Real: f64, VarType::Real { unit: None, display_unit: None, min: None, max: None }, Start::Real;
+    Integer: i32, VarType::Integer, Start::Integer;
+    Boolean: bool, VarType::Boolean, Start::Boolean;
 }
 
 /// An FMI enumeration type as a Rust enum: its name, description and items (values

@@ -52,3 +52,17 @@ pub fn vec3(values: &Values, handles: [Var<Real>; 3]) -> nalgebra::Vector3<f64> 
 pub fn set_vec3(values: &mut Values, handles: [Var<Real>; 3], x: &nalgebra::Vector3<f64>) {
     values.set(handles, [x[0], x[1], x[2]]);
 }
+
+/// Checks that a model's definition is valid and declares the named variables (the
+/// public names of the interface, a contract the importers' tests rely on).
+#[cfg(test)]
+fn assert_declares(
+    definition: fmi2_export::ModelDefinition,
+    names: &[&str],
+) -> fmi2_export::Description {
+    let d = fmi2_export::Description::new(definition).expect("valid definition");
+    for name in names {
+        assert!(d.by_name(name).is_some(), "{name} missing");
+    }
+    d
+}

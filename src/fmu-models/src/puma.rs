@@ -395,30 +395,30 @@ impl ContinuousModel for Puma560Fmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_export::{Description, Variability};
+    use fmi2_export::Variability;
 
     #[test]
     fn definition_is_valid_and_follows_the_interface() {
-        let d = Description::new(Puma560Fmu::definition()).expect("valid definition");
-        for name in [
-            "tau[1]",
-            "q[3]",
-            "qd[2]",
-            "qdd[1]",
-            "tau_actual[3]",
-            "q0[1]",
-            "qd0[3]",
-            "uncertainty",
-            "fault_scenario",
-            "fault[2].kind",
-            "fault[3].time",
-            "fault[1].value",
-            "fault[1].rate",
-            "encoder_resolution",
-            "max_step",
-        ] {
-            assert!(d.by_name(name).is_some(), "{name} missing");
-        }
+        let d = crate::assert_declares(
+            Puma560Fmu::definition(),
+            &[
+                "tau[1]",
+                "q[3]",
+                "qd[2]",
+                "qdd[1]",
+                "tau_actual[3]",
+                "q0[1]",
+                "qd0[3]",
+                "uncertainty",
+                "fault_scenario",
+                "fault[2].kind",
+                "fault[3].time",
+                "fault[1].value",
+                "fault[1].rate",
+                "encoder_resolution",
+                "max_step",
+            ],
+        );
         assert_eq!(
             d.by_name("fault_scenario").map(|v| v.variability),
             Some(Variability::Fixed)

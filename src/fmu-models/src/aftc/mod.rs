@@ -288,39 +288,39 @@ mod tests {
 
     #[test]
     fn definition_is_valid_and_follows_the_interface() {
-        let d = Description::new(AftcFmu::definition()).expect("valid definition");
-        for name in [
-            "q[1]",
-            "qd[3]",
-            "q_ref[2]",
-            "qd_ref[1]",
-            "qdd_ref[3]",
-            "tau[1]",
-            "residual[2]",
-            "fault_estimate[3]",
-            "fault_detected[1]",
-            "error[2]",
-            "sliding[3]",
-            "controller",
-            "surface",
-            "reaching",
-            "velocity_source",
-            "reference",
-            "omega",
-            "detection",
-            "threshold[1]",
-            "torque_threshold[3]",
-            "sigma1",
-            "K1",
-            "lambda1",
-            "filter_time",
-            "Kp",
-            "Kv",
-            "eta",
-            "epsilon_bar",
-        ] {
-            assert!(d.by_name(name).is_some(), "{name} missing");
-        }
+        crate::assert_declares(
+            AftcFmu::definition(),
+            &[
+                "q[1]",
+                "qd[3]",
+                "q_ref[2]",
+                "qd_ref[1]",
+                "qdd_ref[3]",
+                "tau[1]",
+                "residual[2]",
+                "fault_estimate[3]",
+                "fault_detected[1]",
+                "error[2]",
+                "sliding[3]",
+                "controller",
+                "surface",
+                "reaching",
+                "velocity_source",
+                "reference",
+                "omega",
+                "detection",
+                "threshold[1]",
+                "torque_threshold[3]",
+                "sigma1",
+                "K1",
+                "lambda1",
+                "filter_time",
+                "Kp",
+                "Kv",
+                "eta",
+                "epsilon_bar",
+            ],
+        );
     }
 
     #[test]
