@@ -17,6 +17,7 @@ pub mod boundary;
 pub mod cache;
 pub mod continuous;
 pub mod core;
+mod declare;
 pub mod definition;
 pub mod description;
 mod export;
