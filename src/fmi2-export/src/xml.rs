@@ -2,7 +2,7 @@
 
 use crate::definition::ModelDefinition;
 use crate::logger::Category;
-use crate::variables::{Causality, EnumerationType, Initial, Start, VarType, Variability};
+use crate::variables::{Causality, Initial, Start, VarType, Variability};
 use std::fmt::Write;
 
 /// Escapes text for an XML attribute value.
@@ -125,17 +125,49 @@ pub fn root_start(
     }
 }
 
-/// The items of an enumeration type, values 1, 2, ... (FMI 2.0 and 3.0 alike).
-pub fn enumeration_items(w: &mut String, e: &EnumerationType, indent: &str) {
-    for (i, (name, desc)) in e.items.iter().enumerate() {
+/// The TypeDefinitions element with the enumeration types: each an `element`
+/// (`SimpleType` holding an `Enumeration` in FMI 2.0, `EnumerationType` in FMI 3.0)
+/// with its items, values 1, 2, ...
+pub fn type_definitions(
+    w: &mut String,
+    def: &ModelDefinition,
+    element: &str,
+    wrapper: Option<&str>,
+) {
+    if def.enumerations.is_empty() {
+        return;
+    }
+    let _ = writeln!(w, "  <TypeDefinitions>");
+    for e in &def.enumerations {
         let _ = writeln!(
             w,
-            r#"{indent}<Item name="{}" value="{}" description="{}"/>"#,
-            escape(name),
-            i + 1,
-            escape(desc)
+            r#"    <{element} name="{}" description="{}">"#,
+            escape(e.name),
+            escape(e.description)
         );
+        if let Some(x) = wrapper {
+            let _ = writeln!(w, "      <{x}>");
+        }
+        let indent = if wrapper.is_some() {
+            "        "
+        } else {
+            "      "
+        };
+        for (i, (name, desc)) in e.items.iter().enumerate() {
+            let _ = writeln!(
+                w,
+                r#"{indent}<Item name="{}" value="{}" description="{}"/>"#,
+                escape(name),
+                i + 1,
+                escape(desc)
+            );
+        }
+        if let Some(x) = wrapper {
+            let _ = writeln!(w, "      </{x}>");
+        }
+        let _ = writeln!(w, "    </{element}>");
     }
+    let _ = writeln!(w, "  </TypeDefinitions>");
 }
 
 /// The LogCategories element, with the descriptions in the version's words.
@@ -248,23 +280,7 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
 
     unit_definitions(w, def);
 
-    if !def.enumerations.is_empty() {
-        let _ = writeln!(w, "  <TypeDefinitions>");
-        for e in &def.enumerations {
-            let _ = writeln!(
-                w,
-                r#"    <SimpleType name="{}" description="{}">"#,
-                escape(e.name),
-                escape(e.description)
-            );
-            let _ = writeln!(w, "      <Enumeration>");
-            enumeration_items(w, e, "        ");
-            let _ = writeln!(w, "      </Enumeration>");
-            let _ = writeln!(w, "    </SimpleType>");
-        }
-        let _ = writeln!(w, "  </TypeDefinitions>");
-    }
-
+    type_definitions(w, def, "SimpleType", Some("Enumeration"));
     log_categories(w, |c| c.description().to_string());
     default_experiment(w, def);
 

@@ -4,8 +4,8 @@
 use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
 use fmi2_export::logger::Category;
 use fmi2_export::xml::{
-    causality, default_experiment, dependency_attributes, enumeration_items, escape, initial,
-    log_categories, real_attributes, root_start, start_text, unit_definitions, variability,
+    causality, default_experiment, dependency_attributes, escape, initial, log_categories,
+    real_attributes, root_start, start_text, type_definitions, unit_definitions, variability,
 };
 use fmi2_export::{Causality, VarType};
 use std::fmt::Write;
@@ -44,20 +44,7 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
 
     unit_definitions(w, def);
 
-    if !def.enumerations.is_empty() {
-        let _ = writeln!(w, "  <TypeDefinitions>");
-        for e in &def.enumerations {
-            let _ = writeln!(
-                w,
-                r#"    <EnumerationType name="{}" description="{}">"#,
-                escape(e.name),
-                escape(e.description)
-            );
-            enumeration_items(w, e, "      ");
-            let _ = writeln!(w, "    </EnumerationType>");
-        }
-        let _ = writeln!(w, "  </TypeDefinitions>");
-    }
+    type_definitions(w, def, "EnumerationType", None);
 
     log_categories(w, category_description);
     default_experiment(w, def);

@@ -8,13 +8,38 @@ pub mod puma;
 pub use aftc::AftcFmu;
 pub use puma::Puma560Fmu;
 
-use fmi2_export::{Real, Unit, Values, Var};
+use fmi2_export::{EnumerationType, ModelDefinition, Real, Unit, Values, Var, Variable};
 
 pub const AUTHOR: &str = "puma560-ftc-fmu contributors";
 pub const LICENSE: &str = "MIT OR Apache-2.0";
 pub const COPYRIGHT: &str = "Copyright the puma560-ftc-fmu contributors";
 
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+
+/// A model's definition: its identity, the project's authorship and license, the
+/// default experiment of the study (0 to 30 s at 1 ms), the units, and its declared
+/// variables with the enumeration types they use.
+pub fn definition(
+    model_identifier: &'static str,
+    description: &'static str,
+    (variables, enumerations): (Vec<Variable>, Vec<EnumerationType>),
+    documentation_html: &str,
+) -> ModelDefinition {
+    ModelDefinition {
+        model_identifier,
+        model_name: model_identifier,
+        description,
+        author: AUTHOR,
+        version: env!("CARGO_PKG_VERSION"),
+        copyright: COPYRIGHT,
+        license: LICENSE,
+        default_experiment: Some((0.0, 30.0, 1e-3)),
+        units: units(),
+        enumerations,
+        variables,
+        documentation_html: documentation_html.to_string(),
+    }
+}
 
 /// The units both FMUs use, with degrees as display units for angles.
 pub fn units() -> Vec<Unit> {

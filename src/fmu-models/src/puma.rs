@@ -1,6 +1,6 @@
 //! Puma560.fmu: the 3-DOF PUMA560 with the paper's uncertainties and actuator faults.
 
-use crate::{element_names, set_vec3, units, vec3};
+use crate::{element_names, set_vec3, vec3};
 use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
     vars, AnyVar, Boolean, ContinuousModel, Logger, Model, ModelDefinition, ModelError, Real,
@@ -219,21 +219,12 @@ impl Model for Puma560Fmu {
     const STEP_USES_OUTPUTS: bool = false;
 
     fn definition() -> ModelDefinition {
-        let (variables, enumerations) = PumaVariables::declarations();
-        ModelDefinition {
-            model_identifier: "Puma560",
-            model_name: "Puma560",
-            description: "3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)",
-            author: crate::AUTHOR,
-            version: env!("CARGO_PKG_VERSION"),
-            copyright: crate::COPYRIGHT,
-            license: crate::LICENSE,
-            default_experiment: Some((0.0, 30.0, 1e-3)),
-            units: units(),
-            enumerations,
-            variables,
-            documentation_html: DOCUMENTATION.to_string(),
-        }
+        crate::definition(
+            "Puma560",
+            "3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)",
+            PumaVariables::declarations(),
+            DOCUMENTATION,
+        )
     }
 
     fn new() -> Self {

@@ -15,7 +15,7 @@ pub use variables::{
     DEFAULT_THRESHOLD_WIDENING, DEFAULT_TORQUE_THRESHOLD, SOED_C, V,
 };
 
-use crate::{set_vec3, units, vec3};
+use crate::{set_vec3, vec3};
 use config::checked_configuration;
 use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{Logger, Model, ModelDefinition, ModelError, Values};
@@ -113,20 +113,12 @@ impl Model for AftcFmu {
 
     fn definition() -> ModelDefinition {
         let (variables, enumerations) = AftcVariables::declarations();
-        ModelDefinition {
-            model_identifier: "Aftc",
-            model_name: "Aftc",
-            description: "NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)",
-            author: crate::AUTHOR,
-            version: env!("CARGO_PKG_VERSION"),
-            copyright: crate::COPYRIGHT,
-            license: crate::LICENSE,
-            default_experiment: Some((0.0, 30.0, 1e-3)),
-            units: units(),
-            enumerations,
-            variables: variables::with_parameter_dependencies(variables),
-            documentation_html: DOCUMENTATION.to_string(),
-        }
+        crate::definition(
+            "Aftc",
+            "NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)",
+            (variables::with_parameter_dependencies(variables), enumerations),
+            DOCUMENTATION,
+        )
     }
 
     fn new() -> Self {
