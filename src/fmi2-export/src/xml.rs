@@ -29,6 +29,15 @@ pub fn real_text(x: f64) -> String {
     s.replace("inf", "INF")
 }
 
+/// A start value as attribute text (FMI 2.0 and 3.0 alike).
+pub fn start_text(s: Start) -> String {
+    match s {
+        Start::Real(x) => real_text(x),
+        Start::Integer(x) => x.to_string(),
+        Start::Boolean(x) => x.to_string(),
+    }
+}
+
 /// The attribute values, the same words in FMI 2.0 and FMI 3.0.
 pub fn causality(c: Causality) -> &'static str {
     match c {
@@ -86,6 +95,145 @@ pub fn unit_definitions(w: &mut String, def: &ModelDefinition) {
     }
 }
 
+/// The XML declaration and the root element's attributes up to the date (the
+/// caller closes the start tag with its version's own attributes); `token` is the
+/// GUID or instantiation token with its attribute name.
+pub fn root_start(
+    w: &mut String,
+    fmi_version: &str,
+    def: &ModelDefinition,
+    token: (&str, &str),
+    generation_tool: &str,
+    date_time: Option<&str>,
+) {
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = write!(
+        w,
+        r#"<fmiModelDescription fmiVersion="{fmi_version}" modelName="{}" {}="{}" description="{}" author="{}" version="{}" copyright="{}" license="{}" generationTool="{}""#,
+        escape(def.model_name),
+        token.0,
+        escape(token.1),
+        escape(def.description),
+        escape(def.author),
+        escape(def.version),
+        escape(def.copyright),
+        escape(def.license),
+        escape(generation_tool),
+    );
+    if let Some(d) = date_time {
+        let _ = write!(w, r#" generationDateAndTime="{}""#, escape(d));
+    }
+}
+
+/// The TypeDefinitions element with the enumeration types: each an `element`
+/// (`SimpleType` holding an `Enumeration` in FMI 2.0, `EnumerationType` in FMI 3.0)
+/// with its items, values 1, 2, ...
+pub fn type_definitions(
+    w: &mut String,
+    def: &ModelDefinition,
+    element: &str,
+    wrapper: Option<&str>,
+) {
+    if def.enumerations.is_empty() {
+        return;
+    }
+    let _ = writeln!(w, "  <TypeDefinitions>");
+    for e in &def.enumerations {
+        let _ = writeln!(
+            w,
+            r#"    <{element} name="{}" description="{}">"#,
+            escape(e.name),
+            escape(e.description)
+        );
+        if let Some(x) = wrapper {
+            let _ = writeln!(w, "      <{x}>");
+        }
+        let indent = if wrapper.is_some() {
+            "        "
+        } else {
+            "      "
+        };
+        for (i, (name, desc)) in e.items.iter().enumerate() {
+            let _ = writeln!(
+                w,
+                r#"{indent}<Item name="{}" value="{}" description="{}"/>"#,
+                escape(name),
+                i + 1,
+                escape(desc)
+            );
+        }
+        if let Some(x) = wrapper {
+            let _ = writeln!(w, "      </{x}>");
+        }
+        let _ = writeln!(w, "    </{element}>");
+    }
+    let _ = writeln!(w, "  </TypeDefinitions>");
+}
+
+/// The LogCategories element, with the descriptions in the version's words.
+pub fn log_categories(w: &mut String, description: impl Fn(Category) -> String) {
+    let _ = writeln!(w, "  <LogCategories>");
+    for c in Category::ALL {
+        let _ = writeln!(
+            w,
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name(),
+            escape(&description(c))
+        );
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+}
+
+/// The DefaultExperiment element, if the model declares one.
+pub fn default_experiment(w: &mut String, def: &ModelDefinition) {
+    if let Some((start, stop, step)) = def.default_experiment {
+        let _ = writeln!(
+            w,
+            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+            real_text(start),
+            real_text(stop),
+            real_text(step)
+        );
+    }
+}
+
+/// The unit, displayUnit, min and max attributes of a Real (Float64 in FMI 3.0).
+pub fn real_attributes(ty: &VarType) -> String {
+    let mut attrs = String::new();
+    if let VarType::Real {
+        unit,
+        display_unit,
+        min,
+        max,
+    } = ty
+    {
+        if let Some(u) = unit {
+            let _ = write!(attrs, r#" unit="{}""#, escape(u));
+        }
+        if let Some(d) = display_unit {
+            let _ = write!(attrs, r#" displayUnit="{}""#, escape(d));
+        }
+        if let Some(m) = min {
+            let _ = write!(attrs, r#" min="{}""#, real_text(*m));
+        }
+        if let Some(m) = max {
+            let _ = write!(attrs, r#" max="{}""#, real_text(*m));
+        }
+    }
+    attrs
+}
+
+/// ` dependencies="a b" dependenciesKind="dependent dependent"` for the listed
+/// indices (FMI 2.0) or value references (FMI 3.0), in the order given.
+pub fn dependency_attributes<T: std::fmt::Display>(list: &[T]) -> String {
+    let refs: Vec<String> = list.iter().map(T::to_string).collect();
+    let kinds = vec!["dependent"; list.len()].join(" ");
+    format!(
+        r#" dependencies="{}" dependenciesKind="{kinds}""#,
+        refs.join(" ")
+    )
+}
+
 /// The GUID: a 128-bit FNV-1a hash of the model description written with a
 /// placeholder GUID and no date, so it changes when, and only when, the
 /// interface does.
@@ -112,22 +260,14 @@ pub fn guid_of(body: &str) -> String {
 pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&str>) -> String {
     let mut x = String::with_capacity(64 * 1024);
     let w = &mut x;
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = write!(
+    root_start(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="{}" version="{}" copyright="{}" license="{}" generationTool="fmi2-export {}""#,
-        escape(def.model_name),
-        escape(guid),
-        escape(def.description),
-        escape(def.author),
-        escape(def.version),
-        escape(def.copyright),
-        escape(def.license),
-        env!("CARGO_PKG_VERSION"),
+        "2.0",
+        def,
+        ("guid", guid),
+        concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        date_time,
     );
-    if let Some(d) = date_time {
-        let _ = write!(w, r#" generationDateAndTime="{}""#, escape(d));
-    }
     let _ = writeln!(
         w,
         r#" variableNamingConvention="structured" numberOfEventIndicators="0">"#
@@ -140,51 +280,9 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
 
     unit_definitions(w, def);
 
-    if !def.enumerations.is_empty() {
-        let _ = writeln!(w, "  <TypeDefinitions>");
-        for e in &def.enumerations {
-            let _ = writeln!(
-                w,
-                r#"    <SimpleType name="{}" description="{}">"#,
-                escape(e.name),
-                escape(e.description)
-            );
-            let _ = writeln!(w, "      <Enumeration>");
-            for (i, (name, desc)) in e.items.iter().enumerate() {
-                let _ = writeln!(
-                    w,
-                    r#"        <Item name="{}" value="{}" description="{}"/>"#,
-                    escape(name),
-                    i + 1,
-                    escape(desc)
-                );
-            }
-            let _ = writeln!(w, "      </Enumeration>");
-            let _ = writeln!(w, "    </SimpleType>");
-        }
-        let _ = writeln!(w, "  </TypeDefinitions>");
-    }
-
-    let _ = writeln!(w, "  <LogCategories>");
-    for c in Category::ALL {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{}" description="{}"/>"#,
-            c.name(),
-            escape(c.description())
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-
-    if let Some((start, stop, step)) = def.default_experiment {
-        let _ = writeln!(
-            w,
-            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-            real_text(start),
-            real_text(stop),
-            real_text(step)
-        );
-    }
+    type_definitions(w, def, "SimpleType", Some("Enumeration"));
+    log_categories(w, |c| c.description().to_string());
+    default_experiment(w, def);
 
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in def.variables.iter().enumerate() {
@@ -203,32 +301,12 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
         }
         let _ = writeln!(w, ">");
         let start = match v.start {
-            Some(Start::Real(s)) => format!(r#" start="{}""#, real_text(s)),
-            Some(Start::Integer(s)) => format!(r#" start="{s}""#),
-            Some(Start::Boolean(s)) => format!(r#" start="{s}""#),
+            Some(s) => format!(r#" start="{}""#, start_text(s)),
             None => String::new(),
         };
         match &v.ty {
-            VarType::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-            } => {
-                let mut attrs = String::new();
-                if let Some(u) = unit {
-                    let _ = write!(attrs, r#" unit="{}""#, escape(u));
-                }
-                if let Some(d) = display_unit {
-                    let _ = write!(attrs, r#" displayUnit="{}""#, escape(d));
-                }
-                if let Some(m) = min {
-                    let _ = write!(attrs, r#" min="{}""#, real_text(*m));
-                }
-                if let Some(m) = max {
-                    let _ = write!(attrs, r#" max="{}""#, real_text(*m));
-                }
-                let _ = writeln!(w, "      <Real{attrs}{start}/>");
+            VarType::Real { .. } => {
+                let _ = writeln!(w, "      <Real{}{start}/>", real_attributes(&v.ty));
             }
             VarType::Integer => {
                 let _ = writeln!(w, "      <Integer{start}/>");
@@ -267,14 +345,11 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
                     .map(|(k, _)| k + 1)
                     .collect();
                 list.sort_unstable();
-                let text: Vec<String> = list.iter().map(|k| k.to_string()).collect();
-                let kinds = vec!["dependent"; list.len()].join(" ");
                 let _ = writeln!(
                     w,
-                    r#"      <Unknown index="{}" dependencies="{}" dependenciesKind="{}"/>"#,
+                    r#"      <Unknown index="{}"{}/>"#,
                     i + 1,
-                    text.join(" "),
-                    kinds
+                    dependency_attributes(&list)
                 );
             }
             None => {

@@ -8,13 +8,38 @@ pub mod puma;
 pub use aftc::AftcFmu;
 pub use puma::Puma560Fmu;
 
-use fmi2_export::{Start, Unit, Variable};
+use fmi2_export::{EnumerationType, ModelDefinition, Real, Unit, Values, Var, Variable};
 
 pub const AUTHOR: &str = "puma560-ftc-fmu contributors";
 pub const LICENSE: &str = "MIT OR Apache-2.0";
 pub const COPYRIGHT: &str = "Copyright the puma560-ftc-fmu contributors";
 
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+
+/// A model's definition: its identity, the project's authorship and license, the
+/// default experiment of the study (0 to 30 s at 1 ms), the units, and its declared
+/// variables with the enumeration types they use.
+pub fn definition(
+    model_identifier: &'static str,
+    description: &'static str,
+    (variables, enumerations): (Vec<Variable>, Vec<EnumerationType>),
+    documentation_html: &str,
+) -> ModelDefinition {
+    ModelDefinition {
+        model_identifier,
+        model_name: model_identifier,
+        description,
+        author: AUTHOR,
+        version: env!("CARGO_PKG_VERSION"),
+        copyright: COPYRIGHT,
+        license: LICENSE,
+        default_experiment: Some((0.0, 30.0, 1e-3)),
+        units: units(),
+        enumerations,
+        variables,
+        documentation_html: documentation_html.to_string(),
+    }
+}
 
 /// The units both FMUs use, with degrees as display units for angles.
 pub fn units() -> Vec<Unit> {
@@ -36,51 +61,33 @@ pub fn units() -> Vec<Unit> {
     ]
 }
 
-/// Value references of a per-joint vector `name[1..3]`.
-pub const fn joints(first: u32) -> [u32; 3] {
-    [first, first + 1, first + 2]
-}
-
-/// The three scalar variables `name[1]`, `name[2]`, `name[3]` of a per-joint vector;
-/// `make` gets the element's name, value reference and joint number.
-pub fn per_joint(
-    name: &str,
-    vr: [u32; 3],
-    make: impl Fn(String, u32, usize) -> Variable,
-) -> Vec<Variable> {
-    (0..3)
-        .map(|i| make(format!("{name}[{}]", i + 1), vr[i], i + 1))
-        .collect()
-}
-
 /// The element names `name[1]`, `name[2]`, `name[3]`.
 pub fn element_names(name: &str) -> Vec<String> {
     (1..=3).map(|i| format!("{name}[{i}]")).collect()
 }
 
-/// A fixed Real parameter.
-pub fn real_parameter(
-    name: impl Into<String>,
-    vr: u32,
-    start: f64,
-    unit: Option<&'static str>,
-    description: impl Into<String>,
-) -> Variable {
-    let v = Variable::real(name, vr)
-        .parameter(Start::Real(start))
-        .describe(description);
-    match unit {
-        Some(u) => v.unit(u),
-        None => v,
-    }
-}
-
 /// Reads a per-joint vector from the values.
-pub fn vec3(values: &fmi2_export::Values, vr: [u32; 3]) -> nalgebra::Vector3<f64> {
-    nalgebra::Vector3::from(values.real3(vr))
+#[inline]
+pub fn vec3(values: &Values, handles: [Var<Real>; 3]) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::from(values.get(handles))
 }
 
 /// Writes a per-joint vector to the values.
-pub fn set_vec3(values: &mut fmi2_export::Values, vr: [u32; 3], x: &nalgebra::Vector3<f64>) {
-    values.set_real3(vr, [x[0], x[1], x[2]]);
+#[inline]
+pub fn set_vec3(values: &mut Values, handles: [Var<Real>; 3], x: &nalgebra::Vector3<f64>) {
+    values.set(handles, [x[0], x[1], x[2]]);
+}
+
+/// Checks that a model's definition is valid and declares the named variables (the
+/// public names of the interface, a contract the importers' tests rely on).
+#[cfg(test)]
+fn assert_declares(
+    definition: fmi2_export::ModelDefinition,
+    names: &[&str],
+) -> fmi2_export::Description {
+    let d = fmi2_export::Description::new(definition).expect("valid definition");
+    for name in names {
+        assert!(d.by_name(name).is_some(), "{name} missing");
+    }
+    d
 }
