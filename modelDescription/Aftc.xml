@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{9801b6bb-3577-91ac-9fa1-91f526e657cc}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{9063821f-d9c3-b5a5-036a-98462e872c57}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -199,15 +199,15 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="detection_threshold[1]" valueReference="80" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this of joint 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="detection_threshold[1]" valueReference="80" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="detection_threshold[2]" valueReference="81" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this of joint 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="detection_threshold[2]" valueReference="81" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this of joint 2" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="detection_threshold[3]" valueReference="82" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this of joint 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="detection_threshold[3]" valueReference="82" description="the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this of joint 3" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
     <!-- index 31 -->
@@ -407,7 +407,7 @@
       <Real unit="s" start="0.01"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="detection_hysteresis" valueReference="64" description="a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault&apos;s residual rises through the threshold" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="detection_hysteresis" valueReference="64" description="a raised fault_detected[i] drops only when its residual, averaged over 5 filter times since it was raised, falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written (no memory); not in the paper: 0.2, so that the flag neither flickers while a fault&apos;s residual rises through the threshold nor drops with the loop&apos;s sample-to-sample chatter at long steps" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.2"/>
     </ScalarVariable>
     <!-- index 81 -->

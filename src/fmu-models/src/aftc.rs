@@ -108,7 +108,7 @@ pub const GAINS: [Gain; 31] = [
         unit: Some("s"),
         description: "time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 10 ms (see documentation)",
     },
-    gain("detection_hysteresis", 0.2, "a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault's residual rises through the threshold"),
+    gain("detection_hysteresis", 0.2, "a raised fault_detected[i] drops only when its residual, averaged over 5 filter times since it was raised, falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written (no memory); not in the paper: 0.2, so that the flag neither flickers while a fault's residual rises through the threshold nor drops with the loop's sample-to-sample chatter at long steps"),
     Gain {
         name: "q_resolution",
         default: 0.0,
@@ -400,7 +400,7 @@ fn variables() -> Vec<Variable> {
         // Widened by |M(q)| (all angles) and, for the adaptive test, by joint i's
         // command change (its velocity and reference).
         &|i| joint(&["qd", "q_ref", "qd_ref", "qdd_ref"], i),
-        "the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test's unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this",
+        "the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test's unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this",
     ));
     v.extend(output(
         "error",

@@ -27,8 +27,9 @@ pub struct ControlOutput {
     /// Detection (30) per joint.
     pub fault_detected: [bool; 3],
     /// The threshold each joint's residual was compared with (the unit of the test:
-    /// N m, or rad/s² for [`Detection::Acceleration`]); for a raised flag the threshold
-    /// to stay raised is `(1 − detection_hysteresis)` times this.
+    /// N m, or rad/s² for [`Detection::Acceleration`]); a raised flag stays raised while
+    /// the residual averaged since the raise ([`HOLD_FILTERS`]) is above
+    /// `(1 − detection_hysteresis)` times this.
     pub threshold: Vec3,
     /// Tracking error `e = q − q_ref`.
     pub error: Vec3,
@@ -117,7 +118,10 @@ pub struct ControllerState {
     /// The position of the previous sample.
     pub q_prev: Vec3,
     /// The residual filtered on the detection's own time constant
-    /// ([`crate::Detection::Adaptive`]; `H̄` for the other tests).
+    /// ([`crate::Detection::Adaptive`], rad/s²); for the other tests with a hysteresis,
+    /// the tested residual (N m for [`crate::Detection::Torque`], rad/s² for
+    /// [`crate::Detection::Acceleration`]) a raised flag is held on, averaged over
+    /// [`HOLD_FILTERS`] filter times while the flag is up; without a hysteresis `H̄`.
     pub detection_residual: Vec3,
     /// The bound (rad/s², per joint, decaying) on the acceleration error the TDE
     /// inherits from the differentiator's prior ([`PRIOR_GAIN`]); 0 when the prior agreed
@@ -187,6 +191,17 @@ pub const NOISE_ACCURACY: f64 = 1.5;
 /// residual (fault-free on the reference: largest 4.8 N.m at 1 ms, 11.1 at 2 ms), so
 /// the thresholds scale by `h / THRESHOLD_STEP`; at shorter ones they stay.
 pub const THRESHOLD_STEP: f64 = 1e-3;
+
+/// How long, in residual filter times (`filter_time`, at least one sampling interval),
+/// a raised flag's residual is averaged to decide whether it stays up. Why: above 1 ms
+/// the closed loop chatters at a few samples' period (at 2 ms paper1's fault estimate
+/// on joint 1 alternates between about 8 and 15 N.m around the 12 N.m bias, with a
+/// threshold of 10 and a hold limit of 8 N.m), so a flag tested sample by sample drops
+/// while the fault persists. The average over 5 filter times (50 ms by default) is the
+/// fault's size with the chatter attenuated about 40 times at 2 ms; a fault that goes
+/// away drops the flag within about one such time. Raising is unchanged (the filtered
+/// residual against the threshold, sample by sample), so the delays are too.
+pub const HOLD_FILTERS: f64 = 5.0;
 
 /// How the torque thresholds ([`crate::Detection::Torque`], [`crate::Detection::Adaptive`])
 /// account for the differentiator's prior. The differentiator starts from the
@@ -259,8 +274,10 @@ impl Controller {
     ///    [`crate::ReachingLaw::accel`]`(s_k, z_k)`. CTC reports `s` but uses neither.
     /// 7. **Detection (30)**: `fault_detected[i] = |x_i| > threshold_i` with `x = M H̄`
     ///    (torque thresholds) or `x = H̄` (acceleration thresholds); a joint flagged at the
-    ///    previous sample stays flagged while `|x_i| > (1 − h) threshold_i`
-    ///    (`h = detection_hysteresis`).
+    ///    previous sample stays flagged while `|x̄_i| > (1 − h) threshold_i`
+    ///    (`h = detection_hysteresis`), `x̄` the value of `x` that raised the flag
+    ///    low-passed since over [`HOLD_FILTERS`] filter times; `h = 0` is (30) as
+    ///    written, `|x_i| > threshold_i` at every sample.
     /// 8. The new state stores the estimator, `f_k` and `M⁻¹u_k = a − f_k` (exactly
     ///    `M⁻¹(M a + b)`, no second solve), `s_k`, `z_k`, `H̄_k`.
     ///
@@ -513,13 +530,32 @@ impl Controller {
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
         let keep = 1.0 - cfg.detection_hysteresis;
+        // A raised flag is held on the residual averaged over HOLD_FILTERS filter times
+        // (see [`HOLD_FILTERS`]): from the value that raised it, low-passed while it
+        // stays up. The adaptive test holds on its own slow residual; with no
+        // hysteresis the test is (30) as written, memoryless.
+        let hold_time = HOLD_FILTERS * cfg.filter_time.max(dt);
+        let held = cfg.detection_hysteresis > 0.0 && !adaptive;
+        let held_residual = if held {
+            Vec3::from_fn(|i, _| {
+                if was[i] {
+                    let a = -(-dt / hold_time).exp_m1();
+                    state.detection_residual[i] + a * (x.0[i] - state.detection_residual[i])
+                } else {
+                    x.0[i]
+                }
+            })
+        } else {
+            detection_residual
+        };
         let fault_detected: [bool; 3] = std::array::from_fn(|i| {
-            let limit = if was[i] {
-                keep * threshold[i]
+            if was[i] && held {
+                held_residual[i].abs() > keep * threshold[i]
+            } else if was[i] {
+                x.0[i].abs() > keep * threshold[i]
             } else {
-                threshold[i]
-            };
-            x.0[i].abs() > limit
+                x.0[i].abs() > threshold[i]
+            }
         });
 
         // 8. State for the next sample.
@@ -540,7 +576,7 @@ impl Controller {
             soed_rates,
             widening,
             q_prev: q,
-            detection_residual,
+            detection_residual: held_residual,
             prior_bound,
         };
         Ok((

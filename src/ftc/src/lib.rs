@@ -37,7 +37,7 @@ mod surface;
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
-    NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, SAMPLING_ACCURACY, THRESHOLD_STEP,
+    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, SAMPLING_ACCURACY, THRESHOLD_STEP,
 };
 pub use error::ControlError;
 pub use estimator::{

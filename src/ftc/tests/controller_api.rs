@@ -363,7 +363,10 @@ fn detection_thresholds() {
 
 #[test]
 fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_share() {
-    // Thresholds 1 N.m, h = 0.25: a flag rises above 1 and drops below 0.75.
+    // Thresholds 1 N.m, h = 0.25: a flag rises above 1 and drops when the residual,
+    // averaged since the raise over ftc::HOLD_FILTERS filter times (here 5 samples:
+    // filter_time = 0, so one sampling interval each), falls below 0.75: a single
+    // sample below 0.75 (0.4 after 0.8) does not drop it, a run of them does.
     let r = reference();
     let q = Vec3::zeros();
     let ctl = Controller::new(ControllerConfig {
@@ -380,7 +383,16 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
     let mut qd = q;
     // Joint 1's torque residual (M11 = 2) over the samples, and the flag it must give.
     let mut flags = Vec::new();
-    for torque in [0.9, 1.1, 0.8, 0.76, 0.74, 0.9, 1.01] {
+    let torques = [0.9, 1.1, 0.8, 0.4, 1.0, 0.4, 0.4, 0.4, 0.4, 0.9, 1.01];
+    let alpha = -(-1.0 / ftc::HOLD_FILTERS).exp_m1();
+    let mut held = 0.0;
+    let mut expected = Vec::new();
+    for (k, &x) in torques.iter().enumerate() {
+        let was = k > 0 && expected[k - 1];
+        held = if was { held + alpha * (x - held) } else { x };
+        expected.push(if was { held > 0.75 } else { x > 1.0 });
+    }
+    for torque in torques {
         let mem = st.tde.unwrap();
         // q̈ = (qd_new − qd)/dt must equal H + f + M⁻¹u with H = (torque / 2, 0, 0).
         let h = Vec3::new(torque / 2.0, 0.0, 0.0);
@@ -390,7 +402,11 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
         flags.push(o.fault_detected[0]);
         st = next;
     }
-    assert_eq!(flags, [false, true, true, true, false, false, true]);
+    assert_eq!(flags, expected);
+    assert_eq!(
+        flags,
+        [false, true, true, true, true, true, true, false, false, false, true]
+    );
     // h = 0 is (30) as written.
     let plain = ControllerConfig {
         detection_hysteresis: 0.0,

@@ -140,8 +140,18 @@ impl Fault {
     }
 }
 
-/// The custom faults of the matrix: a bias and a gain on each joint, at onsets that
-/// are multiples of no step of the matrix.
+/// The custom faults of the matrix, at onsets that are multiples of no step of the
+/// matrix: a bias on each joint, and gain faults where the joint carries the torque
+/// that makes them a fault at all. A gain fault `g τ0` is a fraction of the command,
+/// and once the TDE compensates it the residual is `g / (1 + g)` times the torque the
+/// joint needs. On the paper's reference joint 2 carries gravity (τ2 between −41 and
+/// −9 N.m, never near 0): a 50 % loss (about 10 to 40 N.m of residual) and a doubling
+/// at 8.31 s, where τ2 is about −30 to −41 N.m for the 1.5 s of the run (15 to 20 N.m);
+/// joint 3 carries 8.5 to 10.7 N.m from 1.5 to 6.2 s (of every 10 s): a 75 % loss at
+/// 3.21 s (about 27 N.m). Joint 1 needs at most 3 N.m and its torque changes sign
+/// every few seconds: any gain fault on it is a few N.m that crosses zero with τ1,
+/// below the healthy residual, so no residual test can flag it and keep the flag up;
+/// it is left out.
 pub const CUSTOM_FAULTS: [Fault; 6] = [
     Fault {
         joint: 0,
@@ -162,10 +172,10 @@ pub const CUSTOM_FAULTS: [Fault; 6] = [
         time: 5.52341,
     },
     Fault {
-        joint: 0,
+        joint: 1,
         kind: "gain",
-        value: 2.0,
-        time: 2.71853,
+        value: 1.0,
+        time: 8.31173,
     },
     Fault {
         joint: 1,
@@ -177,7 +187,7 @@ pub const CUSTOM_FAULTS: [Fault; 6] = [
         joint: 2,
         kind: "gain",
         value: -0.75,
-        time: 7.40009,
+        time: 3.21337,
     },
 ];
 

@@ -7,7 +7,7 @@
 use study::closed_loop::Trace;
 use study::conditions::{
     fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
-    Condition, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
+    Condition, Fault, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
 };
 
 fn run(c: &Condition, s: study::closed_loop::Scenario) -> Trace {
@@ -22,8 +22,14 @@ fn condition(name: &str) -> Condition {
         .expect("a condition")
 }
 
-/// Every failure of `c` against the goal, as text (empty when it holds).
-fn failures(c: &Condition, from_rest: bool, custom: bool, startup: bool) -> Vec<String> {
+/// Every failure of `c` against the goal, as text (empty when it holds); of the custom
+/// faults, those `custom` selects.
+fn failures(
+    c: &Condition,
+    from_rest: bool,
+    custom: impl Fn(&Fault) -> bool,
+    startup: bool,
+) -> Vec<String> {
     let mut out = Vec::new();
     let mut free = vec![("on the reference", fault_free_on_reference())];
     if from_rest {
@@ -52,12 +58,11 @@ fn failures(c: &Condition, from_rest: bool, custom: bool, startup: bool) -> Vec<
             c.rmse_bound()
         ));
     }
-    if custom {
-        for fault in CUSTOM_FAULTS {
-            let iso = Isolation::of(&run(c, fault.scenario()), fault.joint, fault.time);
-            if !iso.holds(w) {
-                out.push(format!("{}: {}: {iso:?}", c.name, fault.label()));
-            }
+    for fault in CUSTOM_FAULTS.iter().filter(|f| custom(f)) {
+        let iso = Isolation::of(&run(c, fault.scenario()), fault.joint, fault.time);
+        println!("{}: {}: {iso:?}", c.name, fault.label());
+        if !iso.holds(w) {
+            out.push(format!("{}: {}: {iso:?}", c.name, fault.label()));
         }
     }
     if startup {
@@ -74,10 +79,13 @@ fn failures(c: &Condition, from_rest: bool, custom: bool, startup: bool) -> Vec<
 
 /// At 0.5 and 1 ms, with steps alternating 1.0/1.1 ms and under a Jacobi master: no flag
 /// in a fault-free run from rest or on the reference, paper1 on joint 1 only within
-/// 50 ms and staying up, RMSE <= 1e-3 rad, the custom bias faults isolated on their
-/// joint within 50 ms, and the 12 N.m bias on joint 1 from t = 0.1 s from rest flagged
-/// within 50 ms with no flag before it. At 2 and 5 ms the tracking bound holds (the
-/// diagnosis does not).
+/// 50 ms and staying up, RMSE <= 1e-3 rad, every custom fault (biases and gain faults)
+/// isolated on its joint within 50 ms and staying up, and the 12 N.m bias on joint 1
+/// from t = 0.1 s from rest flagged within 50 ms with no flag before it. At 2 ms the
+/// same except the 10 N.m bias on joint 3 (the threshold is 10 N.m there) and the
+/// doubled gain on joint 2 (the loop chatters by +-12 N.m on joint 2 with it, and its
+/// average residual takes about 100 ms to exceed the hold limit). At 5 ms the tracking
+/// bound holds (the diagnosis does not).
 #[test]
 fn conditions_that_hold() {
     let mut all = Vec::new();
@@ -87,34 +95,15 @@ fn conditions_that_hold() {
         "steps 1.0 / 1.1 ms",
         "Jacobi, h = 1 ms",
     ] {
-        let c = condition(name);
-        all.extend(failures(&c, true, false, true));
-        for fault in CUSTOM_FAULTS.iter().filter(|f| f.kind == "bias") {
-            let iso = Isolation::of(&run(&c, fault.scenario()), fault.joint, fault.time);
-            println!("{name}: {}: {iso:?}", fault.label());
-            if !iso.holds(c.detection_window()) {
-                all.push(format!("{name}: {}: {iso:?}", fault.label()));
-            }
-        }
+        all.extend(failures(&condition(name), true, |_| true, true));
     }
-    // At 2 ms (thresholds scaled with the step) no flag in the fault-free runs.
-    let c = condition("h = 2 ms");
-    for (label, s) in [
-        ("from rest", fault_free_from_rest()),
-        ("on the reference", fault_free_on_reference()),
-    ] {
-        let (n, _) = flagged_samples(&run(&c, s));
-        if n > 0 {
-            all.push(format!("h = 2 ms: fault-free {label}: {n} samples flagged"));
-        }
-    }
-    for name in ["h = 2 ms", "h = 5 ms"] {
-        let c = condition(name);
-        let rmse = run(&c, paper1()).rmse(0.0);
-        println!("{name}: paper1 RMSE {rmse:?}");
-        if rmse.iter().any(|r| *r > c.rmse_bound()) {
-            all.push(format!("{name}: paper1 RMSE {rmse:?}"));
-        }
+    let at_2_ms = |f: &Fault| !(f.joint == 2 && f.kind == "bias" || f.joint == 1 && f.value > 0.0);
+    all.extend(failures(&condition("h = 2 ms"), true, at_2_ms, true));
+    let c = condition("h = 5 ms");
+    let rmse = run(&c, paper1()).rmse(0.0);
+    println!("h = 5 ms: paper1 RMSE {rmse:?}");
+    if rmse.iter().any(|r| *r > c.rmse_bound()) {
+        all.push(format!("h = 5 ms: paper1 RMSE {rmse:?}"));
     }
     assert!(all.is_empty(), "{all:#?}");
 }
@@ -161,7 +150,7 @@ fn prior_widening_comes_from_the_starts_from_rest() {
 fn every_condition_of_the_matrix() {
     let mut all = Vec::new();
     for c in &CONDITIONS {
-        all.extend(failures(c, true, true, true));
+        all.extend(failures(c, true, |_| true, true));
     }
     assert!(all.is_empty(), "{} failures: {all:#?}", all.len());
 }

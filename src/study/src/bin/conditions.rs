@@ -74,7 +74,7 @@ fn main() -> ExitCode {
                 .map(|(n, v)| (n.to_string(), v.to_string()))
         })
         .collect();
-    println!("| condition | fault-free from rest: samples flagged | fault-free on the reference: samples flagged | paper1: delay (ms) | 12 N.m bias at 0.1 s from rest: delay (ms) | custom faults: delay (ms), bias j1 / j2 / j3, gain j1 / j2 / j3 | paper1: RMSE (rad) |");
+    println!("| condition | fault-free from rest: samples flagged | fault-free on the reference: samples flagged | paper1: delay (ms) | 12 N.m bias at 0.1 s from rest: delay (ms) | custom faults: delay (ms), bias j1 / j2 / j3, gain +100 % j2 / loss 50 % j2 / loss 75 % j3 | paper1: RMSE (rad) |");
     println!("|---|---|---|---|---|---|---|");
     let mut maxima = Vec::new();
     for c in &CONDITIONS {
