@@ -127,7 +127,7 @@ fmi2_export::model_variables! {
         // command change (its velocity and reference).
         detection_threshold[3] @ 80: Real = output(0)
             .depends_on(|i| vars![V.q, V.qd[i - 1], V.q_ref[i - 1], V.qd_ref[i - 1], V.qdd_ref[i - 1]])
-            .describe("the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test's unit (N.m or rad/s2); a raised flag stays while it is above (1 - detection_hysteresis) x this of joint {i}"),
+            .describe("the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test's unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this of joint {i}"),
         error[3]: Real = output(0).depends_on(|i| vars![V.q, V.q_ref[i - 1]]).unit("rad")
             .describe("tracking error e = q - q_ref of joint {i}"),
         sliding[3]: Real = output(0).depends_on(|i| vars![V.q, V.qd[i - 1], V.q_ref[i - 1], V.qd_ref[i - 1]])
@@ -196,7 +196,7 @@ fmi2_export::model_variables! {
         filter_time: Real = parameter(0.01).tunable().unit("s")
             .describe("time constant T_f of the residual low-pass filter (48), also the TDE's compensation; not in the paper: 10 ms (see documentation)"),
         detection_hysteresis: Real = parameter(0.2).tunable()
-            .describe("a raised fault_detected[i] drops only when the residual falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written; not in the paper: 0.2, so that the flag does not flicker while a fault's residual rises through the threshold"),
+            .describe("a raised fault_detected[i] drops only when its residual, averaged over 5 filter times since it was raised, falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written (no memory); not in the paper: 0.2, so that the flag neither flickers while a fault's residual rises through the threshold nor drops with the loop's sample-to-sample chatter at long steps"),
         q_resolution: Real = parameter(0.0).unit("rad")
             .describe("quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles, >= 0; set it equal to the plant's encoder_resolution; used by detection = adaptive (the differentiator's accuracy bound and its disagreement with the samples)"),
         threshold_widening: Real = parameter(DEFAULT_THRESHOLD_WIDENING)
