@@ -10,7 +10,6 @@ runner's first exchange and clock reproduced to the bit.
 
 import io
 import math
-import os
 import re
 import subprocess
 import zipfile
@@ -19,7 +18,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+import build_support
+from build_support import cargo, target_dir
+
+ROOT = build_support.ROOT
 OMEGA = math.pi / 5
 # The scenario of the SSP's parameter set "paper1" and of the tests: fault 1 of the paper,
 # the arm starting on the reference.
@@ -40,26 +42,9 @@ SOURCES = [
 PACKAGED = ["Puma560.fmu", "Aftc.fmu", "ClosedLoop.ssp"]
 
 
-def target_dir() -> Path:
-    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-
-
 def newest_source_mtime() -> float:
-    newest = 0.0
-    for entry in SOURCES:
-        path = ROOT / entry
-        files = [path] if path.is_file() else path.rglob("*")
-        for f in files:
-            if f.is_file():
-                newest = max(newest, f.stat().st_mtime)
-    return newest
+    return build_support.newest_source_mtime(SOURCES)
 
-
-def cargo(*args: str) -> str:
-    result = subprocess.run(["cargo", *args], cwd=ROOT, capture_output=True, text=True)
-    if result.returncode != 0:
-        pytest.fail(f"cargo {' '.join(args)} failed ({result.returncode}):\n{result.stderr[-4000:]}")
-    return result.stdout
 
 
 @pytest.fixture(scope="session")

@@ -7,12 +7,14 @@ sources it is built from. Set ``PUMA560_FMU`` to test another copy without build
 """
 
 import os
-import subprocess
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+import build_support
+from build_support import cargo, target_dir
+
+ROOT = build_support.ROOT
 
 # What Puma560.fmu is built from: a newer file here means the archive is stale.
 SOURCES = [
@@ -27,29 +29,9 @@ SOURCES = [
 ]
 
 
-def target_dir() -> Path:
-    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-
-
 def newest_source_mtime() -> float:
-    newest = 0.0
-    for entry in SOURCES:
-        path = ROOT / entry
-        files = [path] if path.is_file() else path.rglob("*")
-        for f in files:
-            if f.is_file():
-                newest = max(newest, f.stat().st_mtime)
-    return newest
+    return build_support.newest_source_mtime(SOURCES)
 
-
-def cargo(*args: str) -> None:
-    result = subprocess.run(
-        ["cargo", *args], cwd=ROOT, capture_output=True, text=True
-    )
-    if result.returncode != 0:
-        pytest.fail(
-            f"cargo {' '.join(args)} failed ({result.returncode}):\n{result.stderr[-4000:]}"
-        )
 
 
 @pytest.fixture(scope="session")
