@@ -5,10 +5,12 @@
 //! results and their summary in a folder that an interrupted campaign resumes from
 //! ([`output`]).
 
+mod error;
 pub mod output;
 pub mod run;
 pub mod spec;
 
+pub use error::Error;
 use output::{Row, Store};
 use run::Fmus;
 use spec::Campaign;
@@ -122,7 +124,7 @@ pub fn run_local(
     jobs: usize,
     resume: bool,
     progress: bool,
-) -> Result<LocalRun, String> {
+) -> Result<LocalRun, Error> {
     let (mut store, pending) = Store::open(out, campaign, resume)?;
     let total = campaign.scenarios.len();
     let mut bar = Progress::new(total, total - pending.len());
@@ -156,7 +158,7 @@ pub fn run_local(
 }
 
 /// Parses a list of ids: `3,5,7-12`.
-pub fn parse_ids(text: &str, n: usize) -> Result<Vec<usize>, String> {
+pub fn parse_ids(text: &str, n: usize) -> Result<Vec<usize>, Error> {
     let mut ids = Vec::new();
     for part in text.split(',').filter(|p| !p.is_empty()) {
         let (a, b) = match part.split_once('-') {
@@ -164,16 +166,20 @@ pub fn parse_ids(text: &str, n: usize) -> Result<Vec<usize>, String> {
             None => (part, part),
         };
         let parse = |x: &str| {
-            x.trim()
-                .parse::<usize>()
-                .map_err(|e| format!("--ids {part}: {e}"))
+            x.trim().parse::<usize>().map_err(|e| Error::Ids {
+                part: part.to_string(),
+                what: e.to_string(),
+            })
         };
         let (a, b) = (parse(a)?, parse(b)?);
         if a > b || b >= n {
-            return Err(format!(
-                "--ids {part}: not a range of scenario ids (the campaign has 0..{})",
-                n.saturating_sub(1)
-            ));
+            return Err(Error::Ids {
+                part: part.to_string(),
+                what: format!(
+                    "not a range of scenario ids (the campaign has 0..{})",
+                    n.saturating_sub(1)
+                ),
+            });
         }
         ids.extend(a..=b);
     }
@@ -181,7 +187,7 @@ pub fn parse_ids(text: &str, n: usize) -> Result<Vec<usize>, String> {
 }
 
 /// Runs `ids` one after another (a cluster task's batch) and returns their CSV lines.
-pub fn run_batch(fmus: &Fmus, campaign: &Campaign, ids: &[usize]) -> Result<String, String> {
+pub fn run_batch(fmus: &Fmus, campaign: &Campaign, ids: &[usize]) -> Result<String, Error> {
     let points = campaign.communication_points();
     let mut text = String::new();
     for &id in ids {
@@ -195,17 +201,19 @@ pub fn run_batch(fmus: &Fmus, campaign: &Campaign, ids: &[usize]) -> Result<Stri
 /// Checks the campaign's `[controller]` and `[plant]` tables against the FMUs: every
 /// name is a parameter of that model and its value is accepted, so that a campaign
 /// with a wrong table stops before its first scenario, naming the key and line.
-pub fn check_parameters(fmus: &Fmus, campaign: &Campaign) -> Result<(), String> {
+pub fn check_parameters(fmus: &Fmus, campaign: &Campaign) -> Result<(), Error> {
     for (table, fmu, params) in [
         ("controller", &fmus.controller, &campaign.controller),
         ("plant", &fmus.plant, &campaign.plant),
     ] {
         for p in params {
             let at = |what: String| {
-                format!(
-                    "{}: line {}: `{table}.{}`: {what}",
-                    campaign.origin, p.line, p.name
-                )
+                Error::Spec(spec::SpecError::Key {
+                    origin: campaign.origin.clone(),
+                    line: p.line,
+                    key: format!("{table}.{}", p.name),
+                    what,
+                })
             };
             let info = fmu.info.variable(&p.name).map_err(|_| {
                 at(format!(
@@ -227,11 +235,9 @@ pub fn check_parameters(fmus: &Fmus, campaign: &Campaign) -> Result<(), String> 
     if let Some(s) = campaign.scenarios.first() {
         let mut one = campaign.clone();
         one.duration = one.steps[0];
-        run::run_scenario(fmus, &one, s).map_err(|e| {
-            format!(
-                "{}: the [controller]/[plant] tables are refused: {e}",
-                campaign.origin
-            )
+        run::run_scenario(fmus, &one, s).map_err(|e| Error::Tables {
+            origin: campaign.origin.clone(),
+            source: Box::new(e),
         })?;
     }
     Ok(())

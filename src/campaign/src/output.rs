@@ -9,6 +9,7 @@
 
 use crate::run::Outcome;
 use crate::spec::{Campaign, Scenario};
+use crate::Error;
 use serde_json::{json, Map, Value};
 use std::fs::{File, OpenOptions};
 use std::io::Write;
@@ -204,13 +205,13 @@ fn header() -> String {
 
 /// Writes `path` through a temporary file and a rename: a reader (or a crash) sees
 /// the old file or the new one, never half of one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     let tmp = path.with_extension(format!("partial.{}", std::process::id()));
-    let mut f = File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let mut f = File::create(&tmp).map_err(Error::io(&tmp))?;
     f.write_all(bytes)
         .and_then(|_| f.sync_all())
-        .map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(Error::io(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(Error::io(&path))
 }
 
 /// A campaign's folder, open for appending rows.
@@ -220,29 +221,31 @@ pub struct Store {
 }
 
 /// The rows a folder's `scenarios.csv` holds, with the length of its complete lines.
-fn read_rows(path: &Path, n: usize) -> Result<(Vec<Row>, u64), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+fn read_rows(path: &Path, n: usize) -> Result<(Vec<Row>, u64), Error> {
+    let text = std::fs::read_to_string(path).map_err(Error::io(&path))?;
     // Only whole lines count: an interrupted append leaves at most a torn last line.
     let complete = text.rfind('\n').map_or(0, |i| i + 1);
     let mut lines = text[..complete].lines();
     if lines.next() != Some(header().trim_end()) {
-        return Err(format!(
+        return Err(Error::Folder(format!(
             "{}: not a campaign's scenarios.csv (its first line is not the header)",
             path.display()
-        ));
+        )));
     }
     let mut seen = vec![false; n];
     let mut rows = Vec::new();
     for (k, line) in lines.enumerate() {
-        let row =
-            Row::parse(line).map_err(|e| format!("{}: line {}: {e}", path.display(), k + 2))?;
+        let at = |what: String| Error::Csv {
+            path: path.to_path_buf(),
+            line: k + 2,
+            what,
+        };
+        let row = Row::parse(line).map_err(at)?;
         if row.id >= n || seen[row.id] {
-            return Err(format!(
-                "{}: line {}: scenario {} is not in the campaign or appears twice",
-                path.display(),
-                k + 2,
+            return Err(at(format!(
+                "scenario {} is not in the campaign or appears twice",
                 row.id
-            ));
+            )));
         }
         seen[row.id] = true;
         rows.push(row);
@@ -258,25 +261,25 @@ impl Store {
         dir: &Path,
         campaign: &Campaign,
         resume: bool,
-    ) -> Result<(Store, Vec<usize>), String> {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    ) -> Result<(Store, Vec<usize>), Error> {
+        std::fs::create_dir_all(dir).map_err(Error::io(&dir))?;
         let toml_path = dir.join("campaign.toml");
         let csv_path = dir.join("scenarios.csv");
         let n = campaign.scenarios.len();
         let existing = std::fs::read_to_string(&toml_path).ok();
         match (&existing, resume) {
             (Some(_), false) => {
-                return Err(format!(
+                return Err(Error::Folder(format!(
                     "{} already holds a campaign: pass --resume to continue it, or choose another --out",
                     dir.display()
-                ))
+                )))
             }
             (Some(text), true) if *text != campaign.source => {
-                return Err(format!(
+                return Err(Error::Folder(format!(
                     "{} holds another campaign (its campaign.toml differs from {}): cannot resume it with this file",
                     dir.display(),
                     campaign.origin
-                ))
+                )))
             }
             _ => {}
         }
@@ -296,15 +299,14 @@ impl Store {
         let csv = OpenOptions::new()
             .write(true)
             .open(&csv_path)
-            .map_err(|e| format!("{}: {e}", csv_path.display()))?;
+            .map_err(Error::io(&csv_path))?;
         // Drop a torn last line, then append after the complete ones.
-        csv.set_len(complete)
-            .map_err(|e| format!("{}: {e}", csv_path.display()))?;
+        csv.set_len(complete).map_err(Error::io(&csv_path))?;
         drop(csv);
         let csv = OpenOptions::new()
             .append(true)
             .open(&csv_path)
-            .map_err(|e| format!("{}: {e}", csv_path.display()))?;
+            .map_err(Error::io(&csv_path))?;
         let mut done = vec![false; n];
         for r in &rows {
             done[r.id] = true;
@@ -320,31 +322,31 @@ impl Store {
     }
 
     /// Appends rows, each line whole, in one write.
-    pub fn append(&mut self, rows: &[Row]) -> Result<(), String> {
+    pub fn append(&mut self, rows: &[Row]) -> Result<(), Error> {
         let text: String = rows.iter().map(Row::csv_line).collect();
         self.append_lines(&text)
     }
 
     /// Appends CSV lines (each ending with a newline) in one write.
-    pub fn append_lines(&mut self, text: &str) -> Result<(), String> {
+    pub fn append_lines(&mut self, text: &str) -> Result<(), Error> {
         self.csv
             .write_all(text.as_bytes())
-            .map_err(|e| format!("{}: {e}", self.dir.join("scenarios.csv").display()))
+            .map_err(Error::io(self.dir.join("scenarios.csv")))
     }
 }
 
 /// When every scenario has its row: sorts `scenarios.csv` by id and writes
 /// `summary.json`. Returns the summary.
-pub fn finish(dir: &Path, campaign: &Campaign) -> Result<Value, String> {
+pub fn finish(dir: &Path, campaign: &Campaign) -> Result<Value, Error> {
     let csv_path = dir.join("scenarios.csv");
     let n = campaign.scenarios.len();
     let (mut rows, _) = read_rows(&csv_path, n)?;
     if rows.len() != n {
-        return Err(format!(
+        return Err(Error::Folder(format!(
             "{}: {} of {n} scenarios done; run again with --resume",
             csv_path.display(),
             rows.len()
-        ));
+        )));
     }
     rows.sort_by_key(|r| r.id);
     let mut text = header();

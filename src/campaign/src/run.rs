@@ -8,7 +8,8 @@
 
 use crate::output::Row;
 use crate::spec::{Campaign, Scenario};
-use fmi2_host::{Fmu, Instance};
+use crate::Error;
+use fmi2_host::Fmu;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
@@ -20,10 +21,10 @@ pub struct Fmus {
 
 impl Fmus {
     /// Loads `Puma560.fmu` and `Aftc.fmu` from `dir`.
-    pub fn load(dir: &std::path::Path) -> Result<Fmus, String> {
+    pub fn load(dir: &std::path::Path) -> Result<Fmus, Error> {
         Ok(Fmus {
-            plant: Fmu::load(&dir.join("Puma560.fmu")).map_err(|e| e.to_string())?,
-            controller: Fmu::load(&dir.join("Aftc.fmu")).map_err(|e| e.to_string())?,
+            plant: Fmu::load(&dir.join("Puma560.fmu"))?,
+            controller: Fmu::load(&dir.join("Aftc.fmu"))?,
         })
     }
 }
@@ -43,16 +44,9 @@ pub struct Outcome {
     pub error_squares: [f64; 3],
 }
 
-fn set_all(inst: &mut Instance<'_>, parameters: &[(String, String)]) -> Result<(), String> {
-    for (name, value) in parameters {
-        inst.set_by_name(name, value)?;
-    }
-    Ok(())
-}
-
 /// Runs one scenario of `campaign`. `Err` only for what is not a finding: a parameter
 /// or an initialization the FMUs refuse (the campaign is wrong, not the scenario).
-pub fn run_scenario(fmus: &Fmus, campaign: &Campaign, s: &Scenario) -> Result<Outcome, String> {
+pub fn run_scenario(fmus: &Fmus, campaign: &Campaign, s: &Scenario) -> Result<Outcome, Error> {
     let points = campaign.communication_points();
     run_scenario_on(fmus, campaign, s, &points)
 }
@@ -63,23 +57,17 @@ pub fn run_scenario_on(
     campaign: &Campaign,
     s: &Scenario,
     points: &[(f64, f64)],
-) -> Result<Outcome, String> {
-    let e = |x: fmi2_host::CallError| x.to_string();
-    let context = |what: String| format!("scenario {}: {what}", s.id);
-    let mut plant = fmus.plant.instantiate("plant", false).map_err(context)?;
-    let mut ctrl = fmus
-        .controller
-        .instantiate("controller", false)
-        .map_err(context)?;
-    set_all(&mut plant, &campaign.plant_parameters(s)).map_err(context)?;
-    set_all(&mut ctrl, &campaign.controller_parameters()).map_err(context)?;
-    for inst in [&mut plant, &mut ctrl] {
-        inst.setup_experiment(0.0, Some(campaign.duration))
-            .map_err(|x| context(e(x)))?;
-        inst.enter_initialization_mode()
-            .map_err(|x| context(e(x)))?;
-        inst.exit_initialization_mode().map_err(|x| context(e(x)))?;
-    }
+) -> Result<Outcome, Error> {
+    let context = |source: study::Error| Error::Scenario { id: s.id, source };
+    let (mut plant, mut ctrl) = study::closed_loop::initialized_pair(
+        &fmus.plant,
+        &fmus.controller,
+        &campaign.plant_parameters(s),
+        &campaign.controller_parameters(),
+        campaign.duration,
+    )
+    .map_err(context)?;
+    let e = |x: fmi2_host::CallError| context(x.into());
     let pi = &fmus.plant.info;
     let ci = &fmus.controller.info;
     let mut plant_out = [0u32; 6];
@@ -108,16 +96,13 @@ pub fn run_scenario_on(
             stop(&mut out, t, err.to_string());
             break;
         }
-        ctrl.set_real(&ctrl_in, &y).map_err(|x| context(e(x)))?;
+        ctrl.set_real(&ctrl_in, &y).map_err(e)?;
         if let Err(err) = ctrl.get_real(&ctrl_out, &mut u) {
             stop(&mut out, t, err.to_string());
             break;
         }
-        ctrl.get_boolean(&detected_vr, &mut d)
-            .map_err(|x| context(e(x)))?;
-        plant
-            .set_real(&plant_tau, &u[..3])
-            .map_err(|x| context(e(x)))?;
+        ctrl.get_boolean(&detected_vr, &mut d).map_err(e)?;
+        plant.set_real(&plant_tau, &u[..3]).map_err(e)?;
         // Record t_k.
         out.samples += 1;
         for i in 0..3 {
@@ -181,12 +166,12 @@ pub fn run_parallel(
     campaign: &Campaign,
     ids: &[usize],
     jobs: usize,
-    mut sink: impl FnMut(Option<Row>) -> Result<(), String>,
-) -> Result<usize, String> {
+    mut sink: impl FnMut(Option<Row>) -> Result<(), Error>,
+) -> Result<usize, Error> {
     let points = campaign.communication_points();
     let next = AtomicUsize::new(0);
     let failed = AtomicBool::new(false);
-    let (tx, rx) = mpsc::channel::<Result<Row, String>>();
+    let (tx, rx) = mpsc::channel::<Result<Row, Error>>();
     let mut delivered = 0;
     let mut first_error = None;
     std::thread::scope(|scope| {

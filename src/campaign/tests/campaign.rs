@@ -107,7 +107,9 @@ fn parameter_tables_are_checked_against_the_fmus() {
         let text =
             format!("name = \"t\"\nduration = 0.1\nstep = 1e-3\nstart = \"rest\"\n{tables}{grid}");
         let c = campaign(&text);
-        let e = campaign::check_parameters(fmus(), &c).expect_err(tables);
+        let e = campaign::check_parameters(fmus(), &c)
+            .expect_err(tables)
+            .to_string();
         assert!(e.contains(want), "{e:?} does not contain {want:?}");
     }
     let ok = campaign(&format!(
@@ -156,7 +158,8 @@ fn threads_do_not_change_rows_and_a_divergence_is_recorded() {
     );
     // A folder holding a campaign is not overwritten without --resume.
     let e = campaign::run_local(fmus(), &c, &one, 1, false, false).expect_err("refused");
-    assert!(e.contains("--resume"), "{e}");
+    assert!(matches!(e, campaign::Error::Folder(_)), "{e:?}");
+    assert!(e.to_string().contains("--resume"), "{e}");
 }
 
 fn rows_in(path: &Path) -> usize {

@@ -388,14 +388,32 @@ fn direct_loop<R: Recorder>(s: &Scenario, rec: &mut R) -> Result<(), Error> {
     Ok(())
 }
 
-fn set_parameters(
-    inst: &mut fmi2_host::Instance<'_>,
-    parameters: &Parameters,
-) -> Result<(), Error> {
-    for (name, value) in parameters {
-        inst.set_by_name(name, value)?;
+/// Both FMUs of a run instantiated ("plant", "controller"), `plant` and `controller`
+/// parameters set, and initialized for a run from 0 to `stop_time`: the start of
+/// every closed loop through the C ABI.
+pub fn initialized_pair<'a>(
+    plant_fmu: &'a Fmu,
+    ctrl_fmu: &'a Fmu,
+    plant_parameters: &[(String, String)],
+    controller_parameters: &[(String, String)],
+    stop_time: f64,
+) -> Result<(fmi2_host::Instance<'a>, fmi2_host::Instance<'a>), Error> {
+    let mut plant = plant_fmu.instantiate("plant", false)?;
+    let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
+    for (inst, parameters) in [
+        (&mut plant, plant_parameters),
+        (&mut ctrl, controller_parameters),
+    ] {
+        for (name, value) in parameters {
+            inst.set_by_name(name, value)?;
+        }
     }
-    Ok(())
+    for inst in [&mut plant, &mut ctrl] {
+        inst.setup_experiment(0.0, Some(stop_time))?;
+        inst.enter_initialization_mode()?;
+        inst.exit_initialization_mode()?;
+    }
+    Ok((plant, ctrl))
 }
 
 /// The closed loop through the packaged FMUs' C ABI, in the master order of the
@@ -431,15 +449,8 @@ struct FmuPair<'a> {
 
 impl<'a> FmuPair<'a> {
     fn open(plant_fmu: &'a Fmu, ctrl_fmu: &'a Fmu, s: &Scenario) -> Result<Self, Error> {
-        let mut plant = plant_fmu.instantiate("plant", false)?;
-        let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
-        set_parameters(&mut plant, &s.plant)?;
-        set_parameters(&mut ctrl, &s.controller)?;
-        for inst in [&mut plant, &mut ctrl] {
-            inst.setup_experiment(0.0, Some(s.stop_time))?;
-            inst.enter_initialization_mode()?;
-            inst.exit_initialization_mode()?;
-        }
+        let (plant, ctrl) =
+            initialized_pair(plant_fmu, ctrl_fmu, &s.plant, &s.controller, s.stop_time)?;
         let pi = &plant_fmu.info;
         let ci = &ctrl_fmu.info;
         let mut plant_out = [0u32; 6];

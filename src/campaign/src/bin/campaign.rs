@@ -125,7 +125,7 @@ fn load_fmus(a: &Args) -> Result<Fmus, String> {
     })
 }
 
-fn run() -> Result<ExitCode, String> {
+fn run() -> Result<ExitCode, Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(a) = parse_args(&args)? else {
         println!("{USAGE}");
@@ -210,7 +210,7 @@ fn run() -> Result<ExitCode, String> {
             let s = output::finish(&out, &c)?;
             print!("{}", output::summary_markdown(&s));
         }
-        other => return Err(format!("unknown command {other}\n{USAGE}")),
+        other => return Err(format!("unknown command {other}\n{USAGE}").into()),
     }
     Ok(ExitCode::SUCCESS)
 }
