@@ -57,6 +57,21 @@ impl Error {
     }
 }
 
+/// The exit of one of the study's tools: success, or `<tool>: <error>` on stderr
+/// and failure.
+pub fn exit_with<E: std::fmt::Display>(
+    tool: &str,
+    result: Result<(), E>,
+) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{tool}: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
 /// The hosts' by-name API reports refusals as text.
 impl From<String> for Error {
     fn from(message: String) -> Error {

@@ -38,7 +38,7 @@ pub mod settings;
 
 // The study's API at the crate root, as before the split into modules.
 pub use claims::{claims, claims_markdown, claims_text};
-pub use error::Error;
+pub use error::{exit_with, Error};
 pub use evaluation::{
     convergence_time, CaseResult, Claim, Convergence, Detection, Row, Study, Table,
     VelocityEstimate,

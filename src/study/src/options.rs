@@ -145,7 +145,7 @@ impl Options {
 
 /// Parses a `--params` file: `controller.NAME=VALUE` and `plant.NAME=VALUE` lines;
 /// blank lines and `#` comments are skipped. Returns (plant, controller).
-pub fn parse_params(text: &str) -> Result<(Parameters, Parameters), String> {
+pub fn parse_params(text: &str) -> Result<(Parameters, Parameters), Error> {
     let mut plant = Vec::new();
     let mut controller = Vec::new();
     for (n, raw) in text.lines().enumerate() {
@@ -154,10 +154,10 @@ pub fn parse_params(text: &str) -> Result<(Parameters, Parameters), String> {
             continue;
         }
         let bad = || {
-            format!(
+            Error::Usage(format!(
                 "line {}: expected controller.NAME=VALUE or plant.NAME=VALUE, got {raw:?}",
                 n + 1
-            )
+            ))
         };
         let (key, value) = line.split_once('=').ok_or_else(bad)?;
         let (which, name) = key.trim().split_once('.').ok_or_else(bad)?;

@@ -165,8 +165,8 @@ fn options(cli: Cli) -> Options {
     }
 }
 
-fn write_csv(path: &Path, trace: &Trace) -> Result<(), String> {
-    let err = |e: std::io::Error| format!("{}: {e}", path.display());
+fn write_csv(path: &Path, trace: &Trace) -> Result<(), study::Error> {
+    let err = |e: std::io::Error| study::Error::io(path)(e);
     let file = std::fs::File::create(path).map_err(err)?;
     let mut w = std::io::BufWriter::new(file);
     writeln!(
@@ -191,7 +191,7 @@ fn write_csv(path: &Path, trace: &Trace) -> Result<(), String> {
     w.flush().map_err(err)
 }
 
-fn run() -> Result<(), String> {
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let o = options(<Cli as clap::Parser>::parse());
     let load = |spec: &fmu_build::FmuSpec| {
         let path = o.fmu_dir.join(format!("{}.fmu", spec.model_identifier()));
@@ -222,17 +222,11 @@ fn run() -> Result<(), String> {
         first
     );
     if let Some(msg) = &trace.stopped {
-        return Err(format!("the run stopped early: {msg}"));
+        return Err(format!("the run stopped early: {msg}").into());
     }
     Ok(())
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("closed-loop: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    study::exit_with("closed-loop", run())
 }

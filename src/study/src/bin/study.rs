@@ -15,7 +15,7 @@ use std::process::{Command, ExitCode};
 use std::time::Instant;
 use study::{self, Options};
 
-fn run() -> Result<(), String> {
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(options) = Options::parse(&args)? else {
         print!("{}", study::usage());
@@ -52,7 +52,7 @@ fn run() -> Result<(), String> {
             .status()
             .map_err(|e| format!("cannot run {}: {e}", python.display()))?;
         if !status.success() {
-            return Err(format!("scripts/plot_study.py failed: {status}"));
+            return Err(format!("scripts/plot_study.py failed: {status}").into());
         }
     } else {
         println!(
@@ -64,11 +64,5 @@ fn run() -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("study: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    study::exit_with("study", run())
 }
