@@ -63,12 +63,7 @@ fn main() {
     }
     let full = full_run();
     let reps = common::arg("--reps").unwrap_or(if full { 15 } else { 1 });
-    let mut scenario = Scenario::paper()
-        .plant("fault_scenario", "paper1")
-        .on_reference();
-    if !full {
-        scenario.stop_time = 1.0;
-    }
+    let scenario = common::paper1_scenario(full);
     let (plant, ctrl) = common::fmus();
     let direct = || run_direct_summary(&scenario).expect("direct loop");
     let fmus = || run_fmus_summary(&plant, &ctrl, &scenario).expect("FMU loop");

@@ -65,12 +65,7 @@ fn main() {
     let lean = std::env::args().any(|a| a == "--lean");
     let n = common::arg("--scenarios").unwrap_or(if full { 8 } else { 2 });
     let reps = common::arg("--reps").unwrap_or(if full { 5 } else { 1 });
-    let mut scenario = Scenario::paper()
-        .plant("fault_scenario", "paper1")
-        .on_reference();
-    if !full {
-        scenario.stop_time = 1.0;
-    }
+    let scenario = common::paper1_scenario(full);
     let (plant, ctrl) = common::fmus();
     run(&plant, &ctrl, &scenario, 2, 2, lean); // warm-up
     let (mut w1, mut w2, mut s1, mut s2) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());

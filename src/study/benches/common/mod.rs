@@ -81,6 +81,18 @@ pub fn fmus() -> (Fmu, Fmu) {
     (plant, ctrl)
 }
 
+/// The benchmarks' scenario: fault 1 of the paper from the reference, 30 s for a full
+/// run (`cargo bench`), 1 s otherwise.
+pub fn paper1_scenario(full: bool) -> study::closed_loop::Scenario {
+    let mut scenario = study::closed_loop::Scenario::paper()
+        .plant("fault_scenario", "paper1")
+        .on_reference();
+    if !full {
+        scenario.stop_time = 1.0;
+    }
+    scenario
+}
+
 /// The median point estimate (ns) criterion stored for `group/id` under `dir`
 /// (`<dir>/<group>/<id>/new/estimates.json`), if it ran.
 pub fn criterion_median_ns(dir: &std::path::Path, group: &str, id: &str) -> Option<f64> {
