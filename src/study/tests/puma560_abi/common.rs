@@ -216,7 +216,15 @@ pub fn serialize(inst: &Instance<'_>, s: *mut c_void) -> Vec<u8> {
 }
 
 pub fn deserialize(inst: &Instance<'_>, bytes: &[u8]) -> (Fmi2Status, *mut c_void) {
-    let mut s = null_mut();
+    deserialize_into(inst, bytes, null_mut())
+}
+
+/// fmi2DeSerializeFMUstate into `s` (null: a new state).
+pub fn deserialize_into(
+    inst: &Instance<'_>,
+    bytes: &[u8],
+    mut s: *mut c_void,
+) -> (Fmi2Status, *mut c_void) {
     let st = unsafe {
         (inst.f().fmi2DeSerializeFMUstate)(
             inst.component,

@@ -169,15 +169,7 @@ fn serialized_state_continues_in_a_fresh_instance() {
     // Deserializing into an existing state overwrites it.
     let fresh = fmu.instantiate("deserialize in place", false).unwrap();
     let existing = get_state(&fresh);
-    let mut s = existing;
-    let st = unsafe {
-        (fresh.f().fmi2DeSerializeFMUstate)(
-            fresh.component,
-            bytes.as_ptr() as *const c_char,
-            bytes.len(),
-            &mut s,
-        )
-    };
+    let (st, s) = deserialize_into(&fresh, &bytes, existing);
     assert_eq!(st, Fmi2Status::Ok);
     assert_eq!(s, existing);
     assert_eq!(
