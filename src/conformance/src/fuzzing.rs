@@ -16,8 +16,8 @@
 
 use crate::adversary::fmi2::Fmi2;
 use crate::adversary::fmi3::{Fmi3, Target3};
-use crate::adversary::recorder::{record3, Recorder};
-use crate::adversary::session::Version;
+use crate::adversary::recorder::Recorder;
+use crate::adversary::session::{Sequence, Version};
 use crate::adversary::{ByteSource, Driver, Status, Target};
 use fmi3_export::Fmi3Type;
 use std::ffi::{c_int, c_void, CString};
@@ -94,24 +94,7 @@ impl StateTarget for Target3<'_> {
         self.functions
     }
     fn instantiate(&self, log: &Recorder) -> *mut c_void {
-        let token = CString::new(self.token.as_str()).expect("no NUL");
-        // SAFETY: valid arguments; the recorder outlives the instance.
-        unsafe {
-            (self.functions.fmi3InstantiateCoSimulation)(
-                c"fuzz".as_ptr(),
-                token.as_ptr(),
-                null(),
-                false,
-                false,
-                false,
-                false,
-                null(),
-                0,
-                log.environment(),
-                Some(record3),
-                null(),
-            )
-        }
+        self.instantiate_cs(c"fuzz", log)
     }
     unsafe fn outputs(&self, c: *mut c_void) -> (Status, Vec<f64>) {
         let outputs: Vec<_> = self

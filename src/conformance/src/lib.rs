@@ -8,11 +8,13 @@
 //! - [`inprocess`]: the models' FMI functions linked into this process, for the
 //!   fuzzers' coverage instrumentation and the allocation counts.
 //!
+//! - [`allocations`]: the allocation counter of the no-allocation tests;
 //! - [`tools`]: what the binaries share (their error type, the resident set size).
 //!
 //! The binaries: `fuzz-fmu`, `soak`, `reload` and `fmu-state-tool`.
 
 pub mod adversary;
+pub mod allocations;
 pub mod fuzzing;
 pub mod inprocess;
 pub mod tools;

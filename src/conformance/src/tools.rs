@@ -1,7 +1,10 @@
-//! What the binaries share: why a tool failed ([`ToolError`]), and the resident set
-//! size they watch (soak, reload).
+//! What the binaries share: why a tool failed ([`ToolError`]), the resident set size
+//! they watch (soak, reload) and how their tests read it, and the lifecycle of an
+//! instance they repeat.
 
-use crate::adversary::{RunError, Violation};
+use crate::adversary::{RunError, Target, Violation};
+use fmi2_host::{Fmu, Instance};
+use std::collections::HashMap;
 use std::path::PathBuf;
 
 /// Why a tool (`fuzz-fmu`, `soak`, `reload`, `fmu-state-tool`) failed.
@@ -56,4 +59,46 @@ pub fn rss_kib() -> u64 {
     // SAFETY: sysconf has no preconditions.
     let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(1) as u64;
     pages * page / 1024
+}
+
+/// Runs a tool binary with `args`, fails the calling test if it fails, and returns
+/// its `name number` lines (the RSS readings) with its standard output.
+pub fn readings(binary: &str, args: &[&str]) -> (HashMap<String, u64>, String) {
+    let out = std::process::Command::new(binary)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("{binary} runs: {e}"));
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{binary} failed: {stdout}{stderr}");
+    let values = stdout
+        .lines()
+        .filter_map(|l| {
+            let (k, v) = l.split_once(' ')?;
+            Some((k.to_string(), v.parse().ok()?))
+        })
+        .collect();
+    (values, stdout)
+}
+
+/// A new instance of `fmu` set up for 1 s, initialized, stepped 100 times by 1 ms
+/// with the reference inputs, handed to `then`, terminated and freed.
+pub fn lifecycle(
+    fmu: &Fmu,
+    target: &Target<'_>,
+    name: &str,
+    then: impl FnOnce(&Instance<'_>) -> Result<(), ToolError>,
+) -> Result<(), ToolError> {
+    let mut inst = fmu.instantiate(name, false).map_err(ToolError::host)?;
+    inst.setup_experiment(0.0, Some(1.0))?;
+    inst.enter_initialization_mode()?;
+    inst.exit_initialization_mode()?;
+    // SAFETY: a live instance of this FMU.
+    let bits = unsafe { target.drive(inst.component, 0.0, 100) }?;
+    if bits.is_empty() {
+        return Err(ToolError::Failed("no outputs".into()));
+    }
+    then(&inst)?;
+    inst.terminate()?;
+    Ok(()) // dropped: fmi2FreeInstance
 }

@@ -8,7 +8,7 @@
 //! restored as the FMI 3.0 state machine says (state fuzzing).
 
 use conformance::adversary::fmi3::{Driver3, Target3};
-use conformance::adversary::{Stats, Status, XorShift};
+use conformance::adversary::{Sequence, Stats, Status, XorShift};
 use conformance::fuzzing;
 use fmi3_host::{Fmu3, RawFunctions, RAW_FUNCTION_NAMES};
 use fmu_build::FmuSpec;
@@ -160,20 +160,7 @@ fn random_fmi3_call_sequences_aftc_on_eight_threads() {
 
 /// Parameters of run `k`: different for every thread.
 fn parameters(spec: &FmuSpec, k: usize) -> Vec<(&'static str, f64)> {
-    let x = k as f64;
-    if spec.model_identifier() == "Puma560" {
-        vec![
-            ("q0[1]", 0.1 * x),
-            ("qd0[2]", -0.05 * x),
-            ("max_step", 1e-3 / (1.0 + (k % 3) as f64)),
-        ]
-    } else {
-        vec![
-            ("K1", 5.0 + x),
-            ("filter_time", 0.01 + 0.005 * x),
-            ("omega", 0.5 + 0.1 * x),
-        ]
-    }
+    conformance::adversary::Target::run_parameters(spec.model_identifier(), k)
 }
 
 #[test]

@@ -4,25 +4,13 @@
 //! takes the library out of the process. The same under valgrind (0 bytes definitely
 //! lost) is in `scripts/memcheck.sh`.
 
-use std::collections::HashMap;
-
 #[test]
 fn two_hundred_load_unload_cycles_grow_the_rss_by_at_most_1_mib_per_fmu() {
     fmu_build::ensure_packaged();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_reload"))
-        .args(["--cycles", "200", "--max-growth-kib", "1024"])
-        .output()
-        .expect("the reload binary runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "reload failed: {stdout}{stderr}");
-    let rss: HashMap<&str, u64> = stdout
-        .lines()
-        .filter_map(|l| {
-            let (k, v) = l.split_once(' ')?;
-            Some((k, v.parse().ok()?))
-        })
-        .collect();
+    let (rss, stdout) = conformance::tools::readings(
+        env!("CARGO_BIN_EXE_reload"),
+        &["--cycles", "200", "--max-growth-kib", "1024"],
+    );
     assert_eq!(rss.get("cycles"), Some(&200), "{stdout}");
     let ids = fmu_build::ALL
         .iter()

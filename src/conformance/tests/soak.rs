@@ -4,32 +4,20 @@
 //! cycles, 10 simulated minutes) and the valgrind leak check are in
 //! `scripts/memcheck.sh`.
 
-use std::collections::HashMap;
-
 #[test]
 fn instance_lifecycles_and_a_long_loop_do_not_grow_the_rss() {
     fmu_build::ensure_packaged();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_soak"))
-        .args([
+    let (rss, stdout) = conformance::tools::readings(
+        env!("CARGO_BIN_EXE_soak"),
+        &[
             "--cycles",
             "200",
             "--loop-steps",
             "60000",
             "--max-growth-kib",
             "512",
-        ])
-        .output()
-        .expect("the soak binary runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "soak failed: {stdout}{stderr}");
-    let rss: HashMap<&str, u64> = stdout
-        .lines()
-        .filter_map(|l| {
-            let (k, v) = l.split_once(' ')?;
-            Some((k, v.parse().ok()?))
-        })
-        .collect();
+        ],
+    );
     for key in [
         "start",
         "cycles_warm",

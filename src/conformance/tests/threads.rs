@@ -13,20 +13,7 @@ const STEPS: usize = 1_500;
 
 /// Parameters of run `k`: different for every thread.
 fn parameters(spec: &FmuSpec, k: usize) -> Vec<(&'static str, f64)> {
-    let x = k as f64;
-    if spec.model_identifier() == "Puma560" {
-        vec![
-            ("q0[1]", 0.1 * x),
-            ("qd0[2]", -0.05 * x),
-            ("max_step", 1e-3 / (1.0 + (k % 3) as f64)),
-        ]
-    } else {
-        vec![
-            ("K1", 5.0 + x),
-            ("filter_time", 0.01 + 0.005 * x),
-            ("omega", 0.5 + 0.1 * x),
-        ]
-    }
+    conformance::adversary::Target::run_parameters(spec.model_identifier(), k)
 }
 
 fn load(spec: &FmuSpec) -> Fmu {

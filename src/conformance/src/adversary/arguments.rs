@@ -1,7 +1,8 @@
-//! Arguments both versions' drivers pass the same way: instance names and the
-//! categories of SetDebugLogging.
+//! Arguments both versions' drivers pass the same way: instance names, the
+//! categories of SetDebugLogging, the experiment (FMI 2.0's fmi2SetupExperiment,
+//! FMI 3.0's fmi3EnterInitializationMode).
 
-use super::entropy::HUGE_COUNTS;
+use super::entropy::{wild_real, HUGE_COUNTS};
 use super::recorder::CATEGORIES;
 use super::Entropy;
 use std::ffi::{c_char, CString};
@@ -87,5 +88,63 @@ impl Categories {
                 }
             }
         }
+    }
+}
+
+/// The tolerance, start and stop time of an experiment.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Experiment {
+    pub tol_defined: bool,
+    pub tol: f64,
+    pub start: f64,
+    pub stop_defined: bool,
+    pub stop: f64,
+}
+
+impl Experiment {
+    /// Times of the models' experiments in legal calls (`sequence`: 30 s from the
+    /// start), wild ones otherwise.
+    pub fn pick(e: &mut impl Entropy, sequence: bool) -> Self {
+        let legal = sequence || e.chance(60);
+        let tol_defined = e.chance(50);
+        let tol = if legal { 1e-6 } else { wild_real(e) };
+        let start = if legal {
+            e.pick(&[0.0, 0.0, 1.5, -2.0, 9.99])
+        } else {
+            wild_real(e)
+        };
+        let stop_defined = e.chance(50);
+        let stop = if sequence {
+            start + 30.0
+        } else if legal {
+            start + e.pick(&[0.05, 1.0, 0.0, 30.0])
+        } else {
+            wild_real(e)
+        };
+        Experiment {
+            tol_defined,
+            tol,
+            start,
+            stop_defined,
+            stop,
+        }
+    }
+
+    /// A positive finite tolerance, a finite start, a stop not before it.
+    pub fn valid(&self) -> bool {
+        (!self.tol_defined || self.tol.is_finite() && self.tol > 0.0)
+            && self.start.is_finite()
+            && (!self.stop_defined || self.stop.is_finite() && self.stop >= self.start)
+    }
+
+    pub fn stop_time(&self) -> Option<f64> {
+        self.stop_defined.then_some(self.stop)
+    }
+
+    pub fn describe(&self) -> String {
+        format!(
+            "tol {}/{:e}, start {:e}, stop {}/{:e}",
+            self.tol_defined, self.tol, self.start, self.stop_defined, self.stop
+        )
     }
 }

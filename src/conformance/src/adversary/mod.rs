@@ -45,3 +45,4 @@ pub use fmi2::{Driver, Group, Mirror, State, Target};
 pub use recorder::{record3, Recorder, CATEGORIES};
 pub use report::{RunError, Stats, Status, Violation, CALLS};
 pub use rules::StepRules;
+pub use session::Sequence;

@@ -2,7 +2,33 @@
 //! versions' C ABI (they share the layer's time checks): the smallest step of each
 //! model, and the plant's limit of RK4 substeps per step.
 
+use super::entropy::{communication_point, step_size};
 use super::report::{Expect, COMPUTE, ERROR, OK};
+use super::Entropy;
+
+/// The arguments of a step: the communication point and the step size.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Step {
+    pub point: f64,
+    pub h: f64,
+}
+
+impl Step {
+    /// A step from model time `time`: legal in a `sequence` call (and half the
+    /// others), hostile otherwise.
+    pub fn pick(e: &mut impl Entropy, time: f64, sequence: bool) -> Step {
+        let legal = sequence || e.chance(50);
+        let h = step_size(e, legal);
+        let point = communication_point(e, time, legal, !sequence);
+        Step { point, h }
+    }
+
+    /// After the step was taken: the time reached, and whether the model's numbers
+    /// are out of range now (after a step far outside the models' range).
+    pub fn taken(&self) -> (f64, bool) {
+        (self.point + self.h, !(1e-9..=1.0).contains(&self.h))
+    }
+}
 
 #[derive(Clone, Copy, Debug)]
 pub struct StepRules {
@@ -32,10 +58,9 @@ impl StepRules {
     /// the model at `(time, start time, stop time)`: refused (bad arguments, or more
     /// substeps than the plant takes, unless its parameters are hostile), computed
     /// (hostile numbers, a step far outside the models' range, extreme times), or OK.
-    pub fn step(
+    pub(crate) fn step(
         &self,
-        point: f64,
-        h: f64,
+        Step { point, h }: Step,
         (time, start, stop): (f64, f64, Option<f64>),
         hostile: bool,
         extreme: bool,

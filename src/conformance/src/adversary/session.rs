@@ -4,10 +4,12 @@
 //! expects (the state it implies, the logged message it needs, no panic inside, no
 //! write into a buffer the FMU was not given).
 
+use super::arguments::Categories;
 use super::recorder::Recorder;
+use super::report::OK;
 use super::report::{Expect, Stats, Status, Trace, Violation, CALLS};
 use super::Entropy;
-use std::ffi::c_void;
+use std::ffi::{c_char, c_int, c_void};
 use std::fmt::Debug;
 use std::ptr::null_mut;
 use std::sync::atomic::Ordering;
@@ -74,6 +76,46 @@ pub trait Version {
     /// # Safety
     /// `c` is an instance of this FMU, freed once.
     unsafe fn free_instance(f: &Self::Functions, c: *mut c_void);
+    /// The loggingOn values a driver passes (FMI 2.0: any int is a Boolean).
+    const LOGGING_ON: &'static [c_int];
+    /// The number of fmi*SetDebugLogging.
+    const SET_DEBUG_LOGGING: usize;
+    /// The number of fmi*FreeInstance.
+    const FREE_INSTANCE: usize;
+    /// # Safety
+    /// `n` category pointers at `categories` unless it is null.
+    unsafe fn set_debug_logging(
+        f: &Self::Functions,
+        c: *mut c_void,
+        on: c_int,
+        n: usize,
+        categories: *const *const c_char,
+    ) -> Status;
+}
+
+/// A driver of one FMI version: one random call, and freeing what a run made.
+pub trait Sequence {
+    fn one_call<E: Entropy>(&mut self, e: &mut E) -> Result<(), Violation>;
+    /// Frees all states (through a live or a fresh instance) and all instances.
+    fn cleanup(&mut self) -> Result<(), Violation>;
+
+    /// Runs one random sequence of about `max_calls` calls (fewer if the entropy
+    /// runs out), then frees every instance and state it made.
+    fn run_sequence<E: Entropy>(&mut self, e: &mut E, max_calls: usize) -> Result<(), Violation> {
+        let n = 5 + e.below(max_calls.max(6) - 5);
+        let mut result = Ok(());
+        for _ in 0..n {
+            if e.exhausted() {
+                break;
+            }
+            if let Err(v) = self.one_call(e) {
+                result = Err(v);
+                break;
+            }
+        }
+        let cleanup = self.cleanup();
+        result.and(cleanup)
+    }
 }
 
 /// One live instance.
@@ -315,6 +357,54 @@ impl<'f, V: Version> Session<'f, V> {
         }
         self.serialized.clear();
         self.trace.clear();
+        Ok(())
+    }
+
+    /// fmi*FreeInstance of a live instance, null or the zeroed buffer.
+    pub fn call_free_instance(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        let comp = self.pick_comp(e);
+        let c = self.comp_ptr(comp);
+        self.note(V::NAMES[V::FREE_INSTANCE].to_string());
+        // SAFETY: a live instance (forgotten below), null or the zeroed buffer.
+        unsafe { V::free_instance(self.f, c) };
+        self.check(
+            V::FREE_INSTANCE,
+            Comp::Null,
+            Status::Ok,
+            OK,
+            self.before(Comp::Null),
+        )?;
+        if let Comp::Live(i) = comp {
+            self.forget(i)?;
+        }
+        Ok(())
+    }
+
+    /// fmi*SetDebugLogging with known, unknown and NULL categories, null arrays and
+    /// huge counts; allowed in every state but fatal.
+    pub fn call_set_debug_logging(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
+        let function = V::SET_DEBUG_LOGGING;
+        let comp = self.pick_comp(e);
+        let on = e.pick(V::LOGGING_ON);
+        let cats = Categories::pick(e);
+        let (n, ptr) = cats.arguments(e);
+        let valid = cats.valid(n, ptr);
+        let refused = self.refused_unless(comp, V::fmu_state_allowed) || !valid;
+        let c = self.comp_ptr(comp);
+        self.note(format!(
+            "{}(on {on}, n {n}, {:?})",
+            V::NAMES[function],
+            cats.names
+        ));
+        let before = self.before(comp);
+        // SAFETY: `n` category pointers at `ptr` unless it is null or n is huge.
+        let got = unsafe { V::set_debug_logging(self.f, c, on, n, ptr) };
+        // The categories change after the check: an error is logged under the
+        // settings in force when it is raised, which are the old ones.
+        self.check(function, comp, got, Expect::error_if(refused, OK), before)?;
+        if let (Comp::Live(i), Status::Ok) = (comp, got) {
+            cats.apply(&mut self.live[i].enabled, n, on != 0);
+        }
         Ok(())
     }
 }

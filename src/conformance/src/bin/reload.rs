@@ -17,7 +17,7 @@
 
 use conformance::adversary::fmi3::Target3;
 use conformance::adversary::Target;
-use conformance::tools::{rss_kib, ToolError};
+use conformance::tools::{lifecycle, rss_kib, ToolError};
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::Fmu;
 use fmi3_host::Fmu3;
@@ -47,19 +47,8 @@ fn still_loaded(id: &str, unloaded: bool) -> Result<(), ToolError> {
 /// One load, run and unload of `spec`'s packaged FMI 2.0 FMU.
 fn cycle(spec: &FmuSpec, k: u64) -> Result<(), ToolError> {
     let fmu = Fmu::load(&fmu_build::fmu_path(spec))?;
-    {
-        let target = Target::new(&fmu.functions, spec, fmu.resource_uri());
-        let mut inst = fmu
-            .instantiate(&format!("reload {k}"), false)
-            .map_err(ToolError::host)?;
-        inst.setup_experiment(0.0, Some(1.0))?;
-        inst.enter_initialization_mode()?;
-        inst.exit_initialization_mode()?;
-        // SAFETY: a live instance of this FMU.
-        let bits = unsafe { target.drive(inst.component, 0.0, 100) }?;
-        if bits.is_empty() {
-            return Err(ToolError::Failed("no outputs".into()));
-        }
+    let target = Target::new(&fmu.functions, spec, fmu.resource_uri());
+    lifecycle(&fmu, &target, &format!("reload {k}"), |inst| {
         let f = &fmu.functions;
         let mut state = std::ptr::null_mut();
         let mut size = 0usize;
@@ -80,8 +69,9 @@ fn cycle(spec: &FmuSpec, k: u64) -> Result<(), ToolError> {
                 ));
             }
         }
-        inst.terminate()?;
-    } // fmi2FreeInstance
+        Ok(())
+    })?;
+    drop(target);
     still_loaded(
         spec.model_identifier(),
         fmu.unload().map_err(ToolError::host)?,

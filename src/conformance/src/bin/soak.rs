@@ -14,7 +14,7 @@
 //! Prints `name kib` lines: the RSS at each checkpoint.
 
 use conformance::adversary::Target;
-use conformance::tools::{rss_kib, ToolError};
+use conformance::tools::{lifecycle, rss_kib, ToolError};
 use fmi2_host::Fmu;
 use std::process::ExitCode;
 
@@ -31,22 +31,6 @@ struct Cli {
     /// Fail if the RSS grew by more than K KiB after the first tenth
     #[arg(long, value_name = "K", default_value_t = 2048)]
     max_growth_kib: u64,
-}
-
-fn cycle(fmu: &Fmu, target: &Target<'_>, k: u64) -> Result<(), ToolError> {
-    let mut inst = fmu
-        .instantiate(&format!("cycle {k}"), false)
-        .map_err(ToolError::host)?;
-    inst.setup_experiment(0.0, Some(1.0))?;
-    inst.enter_initialization_mode()?;
-    inst.exit_initialization_mode()?;
-    // SAFETY: a live instance of this FMU.
-    let bits = unsafe { target.drive(inst.component, 0.0, 100) }?;
-    if bits.is_empty() {
-        return Err(ToolError::Failed("no outputs".into()));
-    }
-    inst.terminate()?;
-    Ok(()) // dropped: fmi2FreeInstance
 }
 
 fn closed_loop(
@@ -115,7 +99,7 @@ fn run() -> Result<bool, ToolError> {
     let mut after_warmup = 0;
     for k in 0..cycles {
         for (fmu, target) in fmus.iter().zip(&targets) {
-            cycle(fmu, target, k)?;
+            lifecycle(fmu, target, &format!("cycle {k}"), |_| Ok(()))?;
         }
         if k + 1 == warm {
             after_warmup = rss_kib();

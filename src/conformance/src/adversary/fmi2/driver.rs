@@ -3,11 +3,11 @@
 //! and sets are in `values.rs`, the FMU-state calls are shared (`../fmu_state.rs`).
 
 use super::{Fmi2, Group, Mirror, State, Target};
-use crate::adversary::arguments::{instance_name, Categories};
-use crate::adversary::entropy::{communication_point, step_size, wild_real};
+use crate::adversary::arguments::{instance_name, Experiment};
 use crate::adversary::recorder::Recorder;
 use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
-use crate::adversary::session::{Comp, Live, Session};
+use crate::adversary::rules::Step;
+use crate::adversary::session::{Comp, Live, Sequence, Session};
 use crate::adversary::values::Family;
 use crate::adversary::Entropy;
 use fmi2_export::{Description, Store, Variable};
@@ -71,28 +71,6 @@ impl<'t, 'f> Driver<'t, 'f> {
 
     pub(super) fn f(&self) -> &'f Functions {
         self.t.functions
-    }
-
-    /// Runs one random sequence of about `max_calls` calls (fewer if the entropy
-    /// runs out), then frees every instance and state it made.
-    pub fn run_sequence(
-        &mut self,
-        e: &mut impl Entropy,
-        max_calls: usize,
-    ) -> Result<(), Violation> {
-        let n = 5 + e.below(max_calls.max(6) - 5);
-        let mut result = Ok(());
-        for _ in 0..n {
-            if e.exhausted() {
-                break;
-            }
-            if let Err(v) = self.one_call(e) {
-                result = Err(v);
-                break;
-            }
-        }
-        let cleanup = self.cleanup();
-        result.and(cleanup)
     }
 
     /// Frees all states (through a live or a fresh instance) and all instances.
@@ -160,9 +138,9 @@ impl<'t, 'f> Driver<'t, 'f> {
         match function {
             0 => self.call_types_platform(),
             1 => self.call_version(),
-            2 => self.call_set_debug_logging(e),
+            2 => self.s.call_set_debug_logging(e),
             3 => self.call_instantiate(e),
-            4 => self.call_free_instance(e),
+            4 => self.s.call_free_instance(e),
             5 => self.call_setup_experiment(e),
             6 => self.call_simple(e, 6, Group::InstantiatedOnly),
             7 => self.call_simple(e, 7, Group::ExitInitialization),
@@ -263,33 +241,9 @@ impl<'t, 'f> Driver<'t, 'f> {
         self.call_static_string(1, "2.0")
     }
 
-    fn call_set_debug_logging(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let on = [0, 1, 2, -1][e.below(4)];
-        let cats = Categories::pick(e);
-        let (n, ptr) = cats.arguments(e);
-        let valid = cats.valid(n, ptr);
-        let expect = Expect::error_if(self.refused(comp, Group::AnyButFatal) || !valid, OK);
-        let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "fmi2SetDebugLogging(on {on}, n {n}, {:?})",
-            cats.names
-        ));
-        let before = self.s.before(comp);
-        // SAFETY: `n` category pointers at `ptr` unless it is null or n is huge.
-        let got = unsafe { (self.f().fmi2SetDebugLogging)(c, on, n, ptr) };
-        // The categories change after the check: an error is logged under the
-        // settings in force when it is raised, which are the old ones.
-        self.s.check(2, comp, got.into(), expect, before)?;
-        if let (Comp::Live(i), fmi2_export::ffi::Fmi2Status::Ok) = (comp, got) {
-            cats.apply(&mut self.s.live[i].enabled, n, on != 0);
-        }
-        Ok(())
-    }
-
     fn call_instantiate(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
         if self.s.live.len() >= 2 {
-            return self.call_free_instance(e);
+            return self.s.call_free_instance(e);
         }
         let mut valid = true;
         let legal = self.s.legal;
@@ -383,57 +337,26 @@ impl<'t, 'f> Driver<'t, 'f> {
         Ok(())
     }
 
-    fn call_free_instance(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let c = self.s.comp_ptr(comp);
-        self.s.note("fmi2FreeInstance".into());
-        // SAFETY: a live instance (forgotten below), null or the zeroed buffer.
-        unsafe { (self.f().fmi2FreeInstance)(c) };
-        self.s
-            .check(4, Comp::Null, Status::Ok, OK, self.s.before(Comp::Null))?;
-        if let Comp::Live(i) = comp {
-            self.s.forget(i)?;
-        }
-        Ok(())
-    }
-
     fn call_setup_experiment(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
         let comp = self.s.pick_comp(e);
-        let legal = self.s.legal || e.chance(60);
-        let tol_defined = e.below(2) as c_int;
-        let tol = if legal { 1e-6 } else { wild_real(e) };
-        let start = if legal {
-            e.pick(&[0.0, 0.0, 1.5, -2.0, 9.99])
-        } else {
-            wild_real(e)
-        };
-        let stop_defined = e.below(2) as c_int;
-        let stop = if self.s.legal {
-            start + 30.0
-        } else if legal {
-            start + e.pick(&[0.05, 1.0, 0.0, 30.0])
-        } else {
-            wild_real(e)
-        };
-        let args_ok = (tol_defined == 0 || tol.is_finite() && tol > 0.0)
-            && start.is_finite()
-            && (stop_defined == 0 || stop.is_finite() && stop >= start);
-        let expect = Expect::error_if(self.refused(comp, Group::InstantiatedOnly) || !args_ok, OK);
+        let x = Experiment::pick(e, self.s.legal);
+        let refused = self.refused(comp, Group::InstantiatedOnly) || !x.valid();
         let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "fmi2SetupExperiment(tol {tol_defined}/{tol:e}, start {start:e}, stop {stop_defined}/{stop:e})"
-        ));
+        self.s
+            .note(format!("fmi2SetupExperiment({})", x.describe()));
         let before = self.s.before(comp);
+        let (tol_defined, stop_defined) = (x.tol_defined as c_int, x.stop_defined as c_int);
         // SAFETY: scalar arguments.
         let got = unsafe {
-            (self.f().fmi2SetupExperiment)(c, tol_defined, tol, start, stop_defined, stop)
+            (self.f().fmi2SetupExperiment)(c, tol_defined, x.tol, x.start, stop_defined, x.stop)
         };
         let got = Status::from(got);
-        self.s.check(5, comp, got, expect, before)?;
+        self.s
+            .check(5, comp, got, Expect::error_if(refused, OK), before)?;
         if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
-            m.start_time = start;
-            m.time = start;
-            m.stop_time = (stop_defined != 0).then_some(stop);
+            m.start_time = x.start;
+            m.time = x.start;
+            m.stop_time = x.stop_time();
         }
         Ok(())
     }
@@ -485,17 +408,12 @@ impl<'t, 'f> Driver<'t, 'f> {
     fn call_do_step(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
         let comp = self.s.pick_comp(e);
         let time = self.s.mirror(comp).map_or(0.0, |m| m.time);
-        let legal = self.s.legal || e.chance(50);
-        let h = step_size(e, legal);
-        let point = communication_point(e, time, legal, !self.s.legal);
+        let step = Step::pick(e, time, self.s.legal);
+        let Step { point, h } = step;
         let expect = match self.s.mirror(comp) {
-            Some(m) if Group::DoStep.allows(m.state) => self.t.rules.step(
-                point,
-                h,
-                (m.time, m.start_time, m.stop_time),
-                m.hostile,
-                m.extreme(),
-            ),
+            Some(m) if Group::DoStep.allows(m.state) => {
+                self.t.rules.step(step, m.times(), m.hostile, m.extreme())
+            }
             _ => ERROR,
         };
         let c = self.s.comp_ptr(comp);
@@ -510,10 +428,9 @@ impl<'t, 'f> Driver<'t, 'f> {
         if let Some(m) = self.s.mirror_mut(comp) {
             match got {
                 Status::Ok => {
-                    m.time = point + h;
-                    // After a step far out of the model's range its numbers are
-                    // out of range too.
-                    m.hostile |= !(1e-9..=1.0).contains(&h);
+                    let (time, out_of_range) = step.taken();
+                    m.time = time;
+                    m.hostile |= out_of_range;
                 }
                 Status::Discard => {
                     m.state = State::StepFailed;
@@ -626,6 +543,15 @@ impl<'t, 'f> Driver<'t, 'f> {
         };
         // Declared unsupported in the model description: always an error.
         self.s.check(function, comp, got.into(), ERROR, before)
+    }
+}
+
+impl Sequence for Driver<'_, '_> {
+    fn one_call<E: Entropy>(&mut self, e: &mut E) -> Result<(), Violation> {
+        Driver::one_call(self, e)
+    }
+    fn cleanup(&mut self) -> Result<(), Violation> {
+        Driver::cleanup(self)
     }
 }
 

@@ -12,7 +12,7 @@ use super::report::Status;
 use super::session::Version;
 use fmi2_export::{Causality, Initial, Variability, Variable};
 use fmi2_host::Functions;
-use std::ffi::{c_char, c_void};
+use std::ffi::{c_char, c_int, c_void};
 
 /// The FMI 2.0 Co-Simulation states (section 4.2.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,6 +104,10 @@ impl Mirror {
     pub(crate) fn extreme(&self) -> bool {
         self.time.abs() > 1e6 || self.start_time.abs() > 1e6
     }
+    /// Time, start time and stop time, for [`crate::adversary::StepRules`].
+    pub(crate) fn times(&self) -> (f64, f64, Option<f64>) {
+        (self.time, self.start_time, self.stop_time)
+    }
 }
 
 /// What the standard says about setting a variable, from its attributes.
@@ -188,5 +192,17 @@ impl Version for Fmi2 {
     }
     unsafe fn free_instance(f: &Functions, c: *mut c_void) {
         (f.fmi2FreeInstance)(c)
+    }
+    const LOGGING_ON: &'static [c_int] = &[0, 1, 2, -1];
+    const SET_DEBUG_LOGGING: usize = 2;
+    const FREE_INSTANCE: usize = 4;
+    unsafe fn set_debug_logging(
+        f: &Functions,
+        c: *mut c_void,
+        on: c_int,
+        n: usize,
+        categories: *const *const c_char,
+    ) -> Status {
+        (f.fmi2SetDebugLogging)(c, on, n, categories).into()
     }
 }

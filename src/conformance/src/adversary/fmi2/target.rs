@@ -74,6 +74,26 @@ impl<'a> Target<'a> {
         }
     }
 
+    /// Parameters of run `k` of the thread tests (FMI 2.0 names, which
+    /// [`crate::adversary::fmi3::Target3::element`] takes too): different for every
+    /// `k`, each a change the model's results show.
+    pub fn run_parameters(model_identifier: &str, k: usize) -> Vec<(&'static str, f64)> {
+        let x = k as f64;
+        if model_identifier == "Puma560" {
+            vec![
+                ("q0[1]", 0.1 * x),
+                ("qd0[2]", -0.05 * x),
+                ("max_step", 1e-3 / (1.0 + (k % 3) as f64)),
+            ]
+        } else {
+            vec![
+                ("K1", 5.0 + x),
+                ("filter_time", 0.01 + 0.005 * x),
+                ("omega", 0.5 + 0.1 * x),
+            ]
+        }
+    }
+
     /// The input every reference run gives Real input `j` at time `t`.
     pub fn reference_input(j: usize, t: f64) -> f64 {
         (1.0 + j as f64) * (0.7 * t + j as f64).sin()

@@ -4,14 +4,14 @@
 //! gets and sets in `values.rs`, the FMU-state calls are shared (`../fmu_state.rs`).
 
 use super::{Fmi3, Group3, Mirror3, State3, Target3};
-use crate::adversary::arguments::{instance_name, Categories};
-use crate::adversary::entropy::{communication_point, step_size, wild_real};
+use crate::adversary::arguments::{instance_name, Experiment};
 use crate::adversary::recorder::{record3, Recorder};
 use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
-use crate::adversary::session::{Comp, Live, Session};
+use crate::adversary::rules::Step;
+use crate::adversary::session::{Comp, Live, Sequence, Session};
 use crate::adversary::Entropy;
 use fmi3_host::{RawFunction as F, RawFunctions};
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
 
 /// Drives one FMI 3.0 FMU through random call sequences: every FMI 3.0 function, in
@@ -43,33 +43,11 @@ impl<'t, 'f> Driver3<'t, 'f> {
         self.t.functions
     }
 
-    /// Runs one random sequence of about `max_calls` calls (fewer if the entropy
-    /// runs out), then frees every instance and state it made.
-    pub fn run_sequence(
-        &mut self,
-        e: &mut impl Entropy,
-        max_calls: usize,
-    ) -> Result<(), Violation> {
-        let n = 5 + e.below(max_calls.max(6) - 5);
-        let mut result = Ok(());
-        for _ in 0..n {
-            if e.exhausted() {
-                break;
-            }
-            if let Err(v) = self.one_call(e) {
-                result = Err(v);
-                break;
-            }
-        }
-        let cleanup = self.cleanup();
-        result.and(cleanup)
-    }
-
     /// Frees all states (through a live or a fresh instance) and all instances.
     pub fn cleanup(&mut self) -> Result<(), Violation> {
         if !self.s.states.is_empty() && self.s.live.is_empty() {
             let log = Box::new(Recorder::default());
-            let c = self.instantiate_cs(c"cleanup", &self.t.token, &log);
+            let c = self.t.instantiate_cs(c"cleanup", &log);
             if c.is_null() {
                 return Err(self
                     .s
@@ -85,27 +63,6 @@ impl<'t, 'f> Driver3<'t, 'f> {
             });
         }
         self.s.free_everything()
-    }
-
-    fn instantiate_cs(&self, name: &CStr, token: &str, log: &Recorder) -> *mut c_void {
-        let token = CString::new(token).expect("no NUL");
-        // SAFETY: valid arguments; the recorder outlives the instance.
-        unsafe {
-            (self.f().fmi3InstantiateCoSimulation)(
-                name.as_ptr(),
-                token.as_ptr(),
-                null(),
-                false,
-                false,
-                false,
-                false,
-                null(),
-                0,
-                log.environment(),
-                Some(record3),
-                null(),
-            )
-        }
     }
 
     /// Error for a call without an instance, or one not allowed in its state.
@@ -157,11 +114,11 @@ impl<'t, 'f> Driver3<'t, 'f> {
     fn dispatch(&mut self, e: &mut impl Entropy, function: F) -> Result<(), Violation> {
         match function {
             F::fmi3GetVersion => self.call_version(),
-            F::fmi3SetDebugLogging => self.call_set_debug_logging(e),
+            F::fmi3SetDebugLogging => self.s.call_set_debug_logging(e),
             F::fmi3InstantiateModelExchange
             | F::fmi3InstantiateCoSimulation
             | F::fmi3InstantiateScheduledExecution => self.call_instantiate_as(e, function),
-            F::fmi3FreeInstance => self.call_free_instance(e),
+            F::fmi3FreeInstance => self.s.call_free_instance(e),
             F::fmi3EnterInitializationMode => self.call_enter_initialization_mode(e),
             F::fmi3ExitInitializationMode | F::fmi3Terminate | F::fmi3Reset => {
                 self.call_simple(e, function)
@@ -332,28 +289,6 @@ impl<'t, 'f> Driver3<'t, 'f> {
         Ok(())
     }
 
-    fn call_set_debug_logging(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let on = e.chance(50);
-        let cats = Categories::pick(e);
-        let (n, ptr) = cats.arguments(e);
-        let valid = cats.valid(n, ptr);
-        let expect = Expect::error_if(self.refused(comp, Group3::AnyButFatal) || !valid, OK);
-        let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "fmi3SetDebugLogging(on {on}, n {n}, {:?})",
-            cats.names
-        ));
-        let before = self.s.before(comp);
-        // SAFETY: `n` category pointers at `ptr` unless it is null or n is huge.
-        let got = unsafe { (self.f().fmi3SetDebugLogging)(c, on, n, ptr) };
-        let got = self.checked(F::fmi3SetDebugLogging, comp, got, expect, before)?;
-        if let (Comp::Live(i), Status::Ok) = (comp, got) {
-            cats.apply(&mut self.s.live[i].enabled, n, on);
-        }
-        Ok(())
-    }
-
     fn call_instantiate(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
         let function = if self.t.model_exchange() && e.chance(40) {
             F::fmi3InstantiateModelExchange
@@ -365,7 +300,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
 
     fn call_instantiate_as(&mut self, e: &mut impl Entropy, function: F) -> Result<(), Violation> {
         if self.s.live.len() >= 2 {
-            return self.call_free_instance(e);
+            return self.s.call_free_instance(e);
         }
         let legal = self.s.legal;
         let mut valid = true;
@@ -487,64 +422,32 @@ impl<'t, 'f> Driver3<'t, 'f> {
         Ok(())
     }
 
-    fn call_free_instance(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let c = self.s.comp_ptr(comp);
-        self.s.note("fmi3FreeInstance".into());
-        // SAFETY: a live instance (forgotten below), null or the zeroed buffer.
-        unsafe { (self.f().fmi3FreeInstance)(c) };
-        let function = F::fmi3FreeInstance as usize;
-        self.s.check(
-            function,
-            Comp::Null,
-            Status::Ok,
-            OK,
-            self.s.before(Comp::Null),
-        )?;
-        if let Comp::Live(i) = comp {
-            self.s.forget(i)?;
-        }
-        Ok(())
-    }
-
     fn call_enter_initialization_mode(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
         let comp = self.s.pick_comp(e);
-        let legal = self.s.legal || e.chance(60);
-        let tol_defined = e.chance(50);
-        let tol = if legal { 1e-6 } else { wild_real(e) };
-        let start = if legal {
-            e.pick(&[0.0, 0.0, 1.5, -2.0, 9.99])
-        } else {
-            wild_real(e)
-        };
-        let stop_defined = e.chance(50);
-        let stop = if self.s.legal {
-            start + 30.0
-        } else if legal {
-            start + e.pick(&[0.05, 1.0, 0.0, 30.0])
-        } else {
-            wild_real(e)
-        };
-        let args_ok = (!tol_defined || tol.is_finite() && tol > 0.0)
-            && start.is_finite()
-            && (!stop_defined || stop.is_finite() && stop >= start);
-        let refused = self.refused(comp, Group3::EnterInitialization) || !args_ok;
+        let x = Experiment::pick(e, self.s.legal);
+        let refused = self.refused(comp, Group3::EnterInitialization) || !x.valid();
         let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "fmi3EnterInitializationMode(tol {tol_defined}/{tol:e}, start {start:e}, stop {stop_defined}/{stop:e})"
-        ));
+        self.s
+            .note(format!("fmi3EnterInitializationMode({})", x.describe()));
         let before = self.s.before(comp);
         // SAFETY: scalar arguments.
         let got = unsafe {
-            (self.f().fmi3EnterInitializationMode)(c, tol_defined, tol, start, stop_defined, stop)
+            (self.f().fmi3EnterInitializationMode)(
+                c,
+                x.tol_defined,
+                x.tol,
+                x.start,
+                x.stop_defined,
+                x.stop,
+            )
         };
         let function = F::fmi3EnterInitializationMode;
         let got = self.checked(function, comp, got, Expect::error_if(refused, OK), before)?;
         if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
             m.state = State3::InitializationMode;
-            m.start_time = start;
-            m.time = start;
-            m.stop_time = stop_defined.then_some(stop);
+            m.start_time = x.start;
+            m.time = x.start;
+            m.stop_time = x.stop_time();
         }
         Ok(())
     }
@@ -592,21 +495,16 @@ impl<'t, 'f> Driver3<'t, 'f> {
     fn call_do_step(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
         let comp = self.s.pick_comp(e);
         let time = self.s.mirror(comp).map_or(0.0, |m| m.time);
-        let legal = self.s.legal || e.chance(50);
-        let h = step_size(e, legal);
-        let point = communication_point(e, time, legal, !self.s.legal);
+        let step = Step::pick(e, time, self.s.legal);
+        let Step { point, h } = step;
         let null_out = !self.s.legal && e.chance(5);
         // Whether the call gets past the state machine and the pointer checks (and
         // so writes its out-arguments).
         let reaches = !self.refused(comp, Group3::DoStep) && !null_out;
         let expect = match self.s.mirror(comp) {
-            Some(m) if reaches && !m.halted => self.t.rules.step(
-                point,
-                h,
-                (m.time, m.start_time, m.stop_time),
-                m.hostile,
-                m.extreme(),
-            ),
+            Some(m) if reaches && !m.halted => {
+                self.t.rules.step(step, m.times(), m.hostile, m.extreme())
+            }
             _ => ERROR,
         };
         let c = self.s.comp_ptr(comp);
@@ -641,8 +539,9 @@ impl<'t, 'f> Driver3<'t, 'f> {
         };
         match got {
             Status::Ok => {
-                m.time = point + h;
-                m.hostile |= !(1e-9..=1.0).contains(&h);
+                let (time, out_of_range) = step.taken();
+                m.time = time;
+                m.hostile |= out_of_range;
             }
             Status::Discard => m.halted = true,
             _ => {}
@@ -729,6 +628,15 @@ impl<'t, 'f> Driver3<'t, 'f> {
         };
         self.checked(function, comp, got, ERROR, before)?;
         Ok(())
+    }
+}
+
+impl Sequence for Driver3<'_, '_> {
+    fn one_call<E: Entropy>(&mut self, e: &mut E) -> Result<(), Violation> {
+        Driver3::one_call(self, e)
+    }
+    fn cleanup(&mut self) -> Result<(), Violation> {
+        Driver3::cleanup(self)
     }
 }
 

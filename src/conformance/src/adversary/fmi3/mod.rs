@@ -24,7 +24,7 @@ pub use target::Target3;
 use super::report::Status;
 use super::session::Version;
 use fmi3_host::{RawFunction as F, RawFunctions, RAW_FUNCTION_NAMES};
-use std::ffi::c_void;
+use std::ffi::{c_char, c_int, c_void};
 
 /// The FMI 3.0 states the FMUs reach.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -123,6 +123,10 @@ impl Mirror3 {
     pub(crate) fn extreme(&self) -> bool {
         self.time.abs() > 1e6 || self.start_time.abs() > 1e6
     }
+    /// Time, start time and stop time, for [`crate::adversary::StepRules`].
+    pub(crate) fn times(&self) -> (f64, f64, Option<f64>) {
+        (self.time, self.start_time, self.stop_time)
+    }
     /// A read of a computed value computes in this state.
     pub(crate) fn computes(&self) -> bool {
         use State3::*;
@@ -201,5 +205,17 @@ impl Version for Fmi3 {
     }
     unsafe fn free_instance(f: &RawFunctions, c: *mut c_void) {
         (f.fmi3FreeInstance)(c)
+    }
+    const LOGGING_ON: &'static [c_int] = &[0, 1];
+    const SET_DEBUG_LOGGING: usize = F::fmi3SetDebugLogging as usize;
+    const FREE_INSTANCE: usize = F::fmi3FreeInstance as usize;
+    unsafe fn set_debug_logging(
+        f: &RawFunctions,
+        c: *mut c_void,
+        on: c_int,
+        n: usize,
+        categories: *const *const c_char,
+    ) -> Status {
+        Status::from_fmi3((f.fmi3SetDebugLogging)(c, on != 0, n, categories))
     }
 }

@@ -106,12 +106,12 @@ impl<'a> Target3<'a> {
         (1..=v.len()).contains(&k).then_some((v, k))
     }
 
-    /// Instantiates for Co-Simulation with the FMU's own token (null on failure).
-    fn instantiate(&self, name: &std::ffi::CStr, log: &Recorder) -> Result<*mut c_void, RunError> {
-        let token =
-            CString::new(self.token.as_str()).map_err(|_| RunError::Nul(self.token.clone()))?;
+    /// A new Co-Simulation instance with the FMU's own token, logging into `log`
+    /// (which must outlive it); null if refused.
+    pub fn instantiate_cs(&self, name: &std::ffi::CStr, log: &Recorder) -> *mut c_void {
+        let token = CString::new(self.token.as_str()).expect("no NUL in tokens");
         // SAFETY: valid arguments; the recorder outlives the instance.
-        let c = unsafe {
+        unsafe {
             (self.functions.fmi3InstantiateCoSimulation)(
                 name.as_ptr(),
                 token.as_ptr(),
@@ -126,7 +126,11 @@ impl<'a> Target3<'a> {
                 Some(record3),
                 null(),
             )
-        };
+        }
+    }
+
+    fn instantiate(&self, name: &std::ffi::CStr, log: &Recorder) -> Result<*mut c_void, RunError> {
+        let c = self.instantiate_cs(name, log);
         if c.is_null() {
             Err(RunError::Instantiate {
                 function: "fmi3InstantiateCoSimulation",
