@@ -102,3 +102,17 @@ pub fn lifecycle(
     inst.terminate()?;
     Ok(()) // dropped: fmi2FreeInstance
 }
+
+/// The exit status of a tool: success, 1 when a property it checks does not hold
+/// (`Ok(false)`), 2 with the error on standard error when it could not run.
+pub fn exit_code(tool: &str, result: Result<bool, ToolError>) -> std::process::ExitCode {
+    use std::process::ExitCode;
+    match result {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("{tool}: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -8,7 +8,7 @@
 //! reference run on a new instance must give the bits of a clean run: nothing of
 //! one instance leaks into another.
 
-use conformance::adversary::{Driver, Sequence, Stats, Target, XorShift, CALLS};
+use conformance::adversary::{Driver, Foreign, Sequence, Stats, Target, XorShift, CALLS};
 use fmi2_host::{Fmu, FUNCTION_NAMES};
 use fmu_build::FmuSpec;
 use std::sync::atomic::Ordering;
@@ -57,9 +57,11 @@ fn run(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
     let (foreign_state, foreign_bytes) = other_target.sample_state().unwrap();
     let mut target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
     assert_eq!(target.guid, fmu.info.guid, "the description is the FMU's");
-    target.foreign_state = foreign_state;
-    target.foreign_bytes = foreign_bytes;
-    target.foreign_guid = other_target.guid.clone();
+    target.foreign = Foreign {
+        state: foreign_state,
+        bytes: foreign_bytes,
+        identity: other_target.guid.clone(),
+    };
 
     let clean = target.reference_run(REFERENCE_STEPS).unwrap();
     let mut stats = Stats::default();

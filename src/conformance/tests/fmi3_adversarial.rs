@@ -8,7 +8,7 @@
 //! restored as the FMI 3.0 state machine says (state fuzzing).
 
 use conformance::adversary::fmi3::{Driver3, Target3};
-use conformance::adversary::{Sequence, Stats, Status, XorShift};
+use conformance::adversary::{Foreign, Sequence, Stats, Status, XorShift};
 use conformance::fuzzing;
 use fmi3_host::{Fmu3, RawFunctions, RAW_FUNCTION_NAMES};
 use fmu_build::FmuSpec;
@@ -62,9 +62,11 @@ fn sequences(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
     let other_target = that.target();
     let (foreign_state, foreign_bytes) = other_target.sample_state().unwrap();
     let mut target = this.target();
-    target.foreign_state = foreign_state;
-    target.foreign_bytes = foreign_bytes;
-    target.foreign_token = other_target.token.clone();
+    target.foreign = Foreign {
+        state: foreign_state,
+        bytes: foreign_bytes,
+        identity: other_target.token.clone(),
+    };
     let id = spec.model_identifier();
     let clean = target.reference_run(REFERENCE_STEPS).unwrap();
     let per_thread = SEQUENCES / THREADS;

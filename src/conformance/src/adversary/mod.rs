@@ -44,5 +44,5 @@ pub use entropy::{ByteSource, Entropy, XorShift};
 pub use fmi2::{Driver, Group, Mirror, State, Target};
 pub use recorder::{record3, Recorder, CATEGORIES};
 pub use report::{RunError, Stats, Status, Violation, CALLS};
-pub use rules::StepRules;
+pub use rules::{Foreign, StepRules};
 pub use session::Sequence;

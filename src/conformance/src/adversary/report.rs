@@ -217,3 +217,23 @@ pub enum RunError {
     #[error("{0} contains a NUL byte")]
     Nul(String),
 }
+
+/// OK, or the [`RunError`] of `function` (at time `t`, where given) with the last
+/// message `log` recorded.
+pub(crate) fn run_ok(
+    s: Status,
+    prefix: &str,
+    function: &'static str,
+    t: Option<f64>,
+    log: &super::recorder::Recorder,
+) -> Result<(), RunError> {
+    if s == Status::Ok {
+        return Ok(());
+    }
+    Err(RunError::Call {
+        function,
+        at: t.map(|t| format!(" at t = {t}")).unwrap_or_default(),
+        status: s.name(prefix),
+        message: log.last_message(),
+    })
+}

@@ -1,6 +1,7 @@
 //! What the models add to the standard's rules for a step, the same through both
 //! versions' C ABI (they share the layer's time checks): the smallest step of each
-//! model, and the plant's limit of RK4 substeps per step.
+//! model, and the plant's limit of RK4 substeps per step; and what another FMU gives
+//! a target to pass where its own is expected ([`Foreign`]).
 
 use super::entropy::{communication_point, step_size};
 use super::report::{Expect, COMPUTE, ERROR, OK};
@@ -84,6 +85,34 @@ impl StepRules {
             Expect::OneOf(COMPUTE)
         } else {
             OK
+        }
+    }
+}
+
+/// What another FMU gives the driver to pass where this FMU's own is expected: a
+/// state it made, one of its states serialized, its GUID or instantiation token.
+/// The FMU must refuse all three.
+#[derive(Clone, Debug)]
+pub struct Foreign {
+    pub state: *mut std::ffi::c_void,
+    pub bytes: Vec<u8>,
+    pub identity: String,
+}
+
+// SAFETY: the pointer is never dereferenced here: it is only handed to the FMU's
+// functions (which must refuse it). Runs from several threads each make their own
+// instances.
+unsafe impl Send for Foreign {}
+// SAFETY: as above.
+unsafe impl Sync for Foreign {}
+
+impl Default for Foreign {
+    /// Nothing foreign yet: a null state, no bytes, a GUID no FMU has.
+    fn default() -> Self {
+        Foreign {
+            state: std::ptr::null_mut(),
+            bytes: Vec::new(),
+            identity: "{00000000-0000-0000-0000-000000000000}".into(),
         }
     }
 }

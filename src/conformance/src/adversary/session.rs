@@ -93,6 +93,31 @@ pub trait Version {
     ) -> Status;
 }
 
+/// [`Sequence`] for a driver type `$ty<'t, 'f>` from its inherent `one_call` and
+/// `cleanup`, and a `Drop` that frees what a run left.
+macro_rules! sequence_of_driver {
+    ($ty:ident) => {
+        impl $crate::adversary::Sequence for $ty<'_, '_> {
+            fn one_call<E: $crate::adversary::Entropy>(
+                &mut self,
+                e: &mut E,
+            ) -> Result<(), $crate::adversary::Violation> {
+                $ty::one_call(self, e)
+            }
+            fn cleanup(&mut self) -> Result<(), $crate::adversary::Violation> {
+                $ty::cleanup(self)
+            }
+        }
+
+        impl Drop for $ty<'_, '_> {
+            fn drop(&mut self) {
+                let _ = $ty::cleanup(self);
+            }
+        }
+    };
+}
+pub(crate) use sequence_of_driver;
+
 /// A driver of one FMI version: one random call, and freeing what a run made.
 pub trait Sequence {
     fn one_call<E: Entropy>(&mut self, e: &mut E) -> Result<(), Violation>;

@@ -497,12 +497,5 @@ fn main() -> ExitCode {
         Command::DeserializeState(a) => fuzz(options(Harness::Deserialize, a)),
         Command::CallSequence(a) => fuzz(options(Harness::Calls, a)),
     };
-    match result {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::FAILURE,
-        Err(e) => {
-            eprintln!("fuzz-fmu: {e}");
-            ExitCode::from(2)
-        }
-    }
+    conformance::tools::exit_code("fuzz-fmu", result)
 }

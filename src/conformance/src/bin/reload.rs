@@ -152,12 +152,5 @@ fn run() -> Result<bool, ToolError> {
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::FAILURE,
-        Err(e) => {
-            eprintln!("reload: {e}");
-            ExitCode::from(2)
-        }
-    }
+    conformance::tools::exit_code("reload", run())
 }

@@ -139,12 +139,5 @@ fn run() -> Result<bool, ToolError> {
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::FAILURE,
-        Err(e) => {
-            eprintln!("soak: {e}");
-            ExitCode::from(2)
-        }
-    }
+    conformance::tools::exit_code("soak", run())
 }

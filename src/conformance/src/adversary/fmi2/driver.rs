@@ -7,7 +7,7 @@ use crate::adversary::arguments::{instance_name, Experiment};
 use crate::adversary::recorder::Recorder;
 use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
 use crate::adversary::rules::Step;
-use crate::adversary::session::{Comp, Live, Sequence, Session};
+use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
 use crate::adversary::values::Family;
 use crate::adversary::Entropy;
 use fmi2_export::{Description, Store, Variable};
@@ -59,7 +59,7 @@ impl<'t, 'f> Driver<'t, 'f> {
     pub fn new(t: &'t Target<'f>) -> Self {
         Driver {
             vars: VarSets::new(&t.description),
-            s: Session::new(t.functions, t.foreign_state, &t.foreign_bytes),
+            s: Session::new(t.functions, t.foreign.state, &t.foreign.bytes),
             t,
         }
     }
@@ -258,7 +258,7 @@ impl<'t, 'f> Driver<'t, 'f> {
         valid &= fmu_type == 1;
         let guid: Option<String> = match pick(&mut || e.below(14)) {
             0 => None,
-            1 => Some(self.t.foreign_guid.clone()),
+            1 => Some(self.t.foreign.identity.clone()),
             2 => Some(format!("{} ", self.t.guid)),
             3 => Some(String::new()),
             _ => Some(self.t.guid.clone()),
@@ -546,17 +546,4 @@ impl<'t, 'f> Driver<'t, 'f> {
     }
 }
 
-impl Sequence for Driver<'_, '_> {
-    fn one_call<E: Entropy>(&mut self, e: &mut E) -> Result<(), Violation> {
-        Driver::one_call(self, e)
-    }
-    fn cleanup(&mut self) -> Result<(), Violation> {
-        Driver::cleanup(self)
-    }
-}
-
-impl Drop for Driver<'_, '_> {
-    fn drop(&mut self) {
-        let _ = self.cleanup();
-    }
-}
+sequence_of_driver!(Driver);

@@ -3,9 +3,9 @@
 
 use super::computed;
 use crate::adversary::recorder::Recorder;
-use crate::adversary::report::{RunError, Status};
-use crate::adversary::rules::StepRules;
-use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::adversary::report::{run_ok, RunError, Status};
+use crate::adversary::rules::{Foreign, StepRules};
+use fmi2_export::ffi::Fmi2CallbackFunctions;
 use fmi2_export::{Causality, Description, Store, Variable};
 use fmi2_host::{calloc_callback, free_callback, Functions};
 use std::ffi::{c_char, c_int, c_void, CString};
@@ -18,39 +18,18 @@ pub struct Target<'a> {
     /// The model's variables (the source of its modelDescription.xml).
     pub description: Description,
     pub resource_uri: String,
-    /// A state made by another FMU, and a state of another FMU serialized: both
-    /// must be refused.
-    pub foreign_state: *mut c_void,
-    pub foreign_bytes: Vec<u8>,
-    /// The GUID of another FMU (fmi2Instantiate must refuse it).
-    pub foreign_guid: String,
+    /// Another FMU's state, serialized state and GUID.
+    pub foreign: Foreign,
     /// The model's own rules for a step.
     pub rules: StepRules,
 }
 
-// SAFETY: the only pointer, `foreign_state`, is never dereferenced here: it is only
-// handed to the FMU's functions (which must refuse it). Runs from several threads
-// each make their own instances.
-unsafe impl Send for Target<'_> {}
-// SAFETY: as above.
-unsafe impl Sync for Target<'_> {}
-
-/// OK, or the error of `function` (at time `t`, where given).
-fn ok(
-    s: Fmi2Status,
-    function: &'static str,
-    t: Option<f64>,
-    log: &Recorder,
-) -> Result<(), RunError> {
-    if s == Fmi2Status::Ok {
-        return Ok(());
-    }
-    Err(RunError::Call {
-        function,
-        at: t.map(|t| format!(" at t = {t}")).unwrap_or_default(),
-        status: Status::from(s).name("fmi2"),
-        message: log.last_message(),
-    })
+/// Calls `f.name(args)` and turns a status other than OK into a [`RunError`]
+/// naming the function (at time `at`) with the last message of `log`.
+macro_rules! call {
+    ($log:expr, $at:expr, $f:ident.$name:ident($($arg:expr),* $(,)?)) => {
+        run_ok(Status::from(($f.$name)($($arg),*)), "fmi2", stringify!($name), $at, $log)
+    };
 }
 
 impl<'a> Target<'a> {
@@ -68,9 +47,7 @@ impl<'a> Target<'a> {
             rules: StepRules::of(description.definition.model_identifier),
             description,
             resource_uri,
-            foreign_state: null_mut(),
-            foreign_bytes: Vec::new(),
-            foreign_guid: "{00000000-0000-0000-0000-000000000000}".into(),
+            foreign: Foreign::default(),
         }
     }
 
@@ -141,33 +118,13 @@ impl<'a> Target<'a> {
                     .description
                     .by_name(name)
                     .ok_or_else(|| RunError::NoVariable(name.to_string()))?;
-                ok(
-                    (f.fmi2SetReal)(c, &v.value_reference, 1, x),
-                    "fmi2SetReal",
-                    None,
-                    &log,
-                )?;
+                call!(&log, None, f.fmi2SetReal(c, &v.value_reference, 1, x))?;
             }
-            ok(
-                (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0),
-                "fmi2SetupExperiment",
-                None,
-                &log,
-            )?;
-            ok(
-                (f.fmi2EnterInitializationMode)(c),
-                "fmi2EnterInitializationMode",
-                None,
-                &log,
-            )?;
-            ok(
-                (f.fmi2ExitInitializationMode)(c),
-                "fmi2ExitInitializationMode",
-                None,
-                &log,
-            )?;
+            call!(&log, None, f.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0))?;
+            call!(&log, None, f.fmi2EnterInitializationMode(c))?;
+            call!(&log, None, f.fmi2ExitInitializationMode(c))?;
             let out = self.drive_logged(c, 0.0, steps, &log)?;
-            ok((f.fmi2Terminate)(c), "fmi2Terminate", None, &log)?;
+            call!(&log, None, f.fmi2Terminate(c))?;
             Ok(out)
         })();
         // SAFETY: freed once.
@@ -218,24 +175,21 @@ impl<'a> Target<'a> {
                 .map(|j| Self::reference_input(j, t))
                 .collect();
             let at = Some(t);
-            ok(
-                (f.fmi2SetReal)(c, inputs.as_ptr(), inputs.len(), u.as_ptr()),
-                "fmi2SetReal",
-                at,
+            call!(
                 log,
+                at,
+                f.fmi2SetReal(c, inputs.as_ptr(), inputs.len(), u.as_ptr())
             )?;
-            ok((f.fmi2DoStep)(c, t, h, 1), "fmi2DoStep", at, log)?;
-            ok(
-                (f.fmi2GetReal)(c, reals.as_ptr(), reals.len(), y.as_mut_ptr()),
-                "fmi2GetReal",
-                at,
+            call!(log, at, f.fmi2DoStep(c, t, h, 1))?;
+            call!(
                 log,
+                at,
+                f.fmi2GetReal(c, reals.as_ptr(), reals.len(), y.as_mut_ptr())
             )?;
-            ok(
-                (f.fmi2GetBoolean)(c, bools.as_ptr(), bools.len(), b.as_mut_ptr()),
-                "fmi2GetBoolean",
-                at,
+            call!(
                 log,
+                at,
+                f.fmi2GetBoolean(c, bools.as_ptr(), bools.len(), b.as_mut_ptr())
             )?;
             out.extend(y.iter().map(|x| x.to_bits()));
             out.extend(b.iter().map(|x| *x as u64));
@@ -275,34 +229,14 @@ impl<'a> Target<'a> {
             let result = (|| {
                 let mut s = null_mut();
                 let mut size = 0usize;
-                ok(
-                    (f.fmi2EnterInitializationMode)(c),
-                    "fmi2EnterInitializationMode",
-                    None,
-                    &log,
-                )?;
-                ok(
-                    (f.fmi2ExitInitializationMode)(c),
-                    "fmi2ExitInitializationMode",
-                    None,
-                    &log,
-                )?;
-                ok((f.fmi2DoStep)(c, 0.0, 1e-3, 1), "fmi2DoStep", None, &log)?;
-                ok(
-                    (f.fmi2GetFMUstate)(c, &mut s),
-                    "fmi2GetFMUstate",
-                    None,
-                    &log,
-                )?;
-                ok(
-                    (f.fmi2SerializedFMUstateSize)(c, s, &mut size),
-                    "fmi2SerializedFMUstateSize",
-                    None,
-                    &log,
-                )?;
+                call!(&log, None, f.fmi2EnterInitializationMode(c))?;
+                call!(&log, None, f.fmi2ExitInitializationMode(c))?;
+                call!(&log, None, f.fmi2DoStep(c, 0.0, 1e-3, 1))?;
+                call!(&log, None, f.fmi2GetFMUstate(c, &mut s))?;
+                call!(&log, None, f.fmi2SerializedFMUstateSize(c, s, &mut size))?;
                 let mut bytes = vec![0u8; size];
-                let st = (f.fmi2SerializeFMUstate)(c, s, bytes.as_mut_ptr() as *mut c_char, size);
-                ok(st, "fmi2SerializeFMUstate", None, &log)?;
+                let b = bytes.as_mut_ptr() as *mut c_char;
+                call!(&log, None, f.fmi2SerializeFMUstate(c, s, b, size))?;
                 Ok((s, bytes))
             })();
             (f.fmi2FreeInstance)(c);

@@ -8,7 +8,7 @@ use crate::adversary::arguments::{instance_name, Experiment};
 use crate::adversary::recorder::{record3, Recorder};
 use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
 use crate::adversary::rules::Step;
-use crate::adversary::session::{Comp, Live, Sequence, Session};
+use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
 use crate::adversary::Entropy;
 use fmi3_host::{RawFunction as F, RawFunctions};
 use std::ffi::{CStr, CString};
@@ -29,7 +29,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
     pub fn new(t: &'t Target3<'f>) -> Self {
         Driver3 {
             families: super::values::Families::new(&t.description),
-            s: Session::new(t.functions, t.foreign_state, &t.foreign_bytes),
+            s: Session::new(t.functions, t.foreign.state, &t.foreign.bytes),
             t,
         }
     }
@@ -309,7 +309,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
         let name = instance_name(pick(&mut below, 12), &mut valid);
         let token: Option<String> = match pick(&mut below, 14) {
             0 => None,
-            1 => Some(self.t.foreign_token.clone()),
+            1 => Some(self.t.foreign.identity.clone()),
             2 => Some(format!("{} ", self.t.token)),
             3 => Some(String::new()),
             _ => Some(self.t.token.clone()),
@@ -631,17 +631,4 @@ impl<'t, 'f> Driver3<'t, 'f> {
     }
 }
 
-impl Sequence for Driver3<'_, '_> {
-    fn one_call<E: Entropy>(&mut self, e: &mut E) -> Result<(), Violation> {
-        Driver3::one_call(self, e)
-    }
-    fn cleanup(&mut self) -> Result<(), Violation> {
-        Driver3::cleanup(self)
-    }
-}
-
-impl Drop for Driver3<'_, '_> {
-    fn drop(&mut self) {
-        let _ = self.cleanup();
-    }
-}
+sequence_of_driver!(Driver3);

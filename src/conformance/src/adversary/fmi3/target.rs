@@ -2,13 +2,13 @@
 //! clean run before and after the adversarial sequences, runs in threads).
 
 use crate::adversary::recorder::{record3, Recorder};
-use crate::adversary::report::{RunError, Status};
-use crate::adversary::rules::StepRules;
+use crate::adversary::report::{run_ok, RunError, Status};
+use crate::adversary::rules::{Foreign, StepRules};
 use crate::adversary::Target;
 use fmi2_export::{Causality, Start};
 use fmi3_export::{Fmi3Description, Fmi3Type, Fmi3Variable};
 use fmi3_host::RawFunctions;
-use std::ffi::{c_int, c_void, CString};
+use std::ffi::{c_void, CString};
 use std::ptr::{null, null_mut};
 
 /// What the FMI 3.0 driver needs of one FMU.
@@ -18,32 +18,17 @@ pub struct Target3<'a> {
     pub description: Fmi3Description,
     pub token: String,
     pub resource_path: String,
-    /// A state made by another FMU, and a state of another FMU serialized: both
-    /// must be refused.
-    pub foreign_state: *mut c_void,
-    pub foreign_bytes: Vec<u8>,
-    /// The instantiation token of another FMU (instantiation must refuse it).
-    pub foreign_token: String,
+    /// Another FMU's state, serialized state and instantiation token.
+    pub foreign: Foreign,
     pub rules: StepRules,
 }
 
-// SAFETY: the only pointer, `foreign_state`, is never dereferenced here: it is only
-// handed to the FMU's functions (which must refuse it). Runs from several threads
-// each make their own instances.
-unsafe impl Send for Target3<'_> {}
-// SAFETY: as above.
-unsafe impl Sync for Target3<'_> {}
-
-fn ok(s: c_int, function: &'static str, t: Option<f64>, log: &Recorder) -> Result<(), RunError> {
-    if s == 0 {
-        return Ok(());
-    }
-    Err(RunError::Call {
-        function,
-        at: t.map(|t| format!(" at t = {t}")).unwrap_or_default(),
-        status: Status::from_fmi3(s).name("fmi3"),
-        message: log.last_message(),
-    })
+/// Calls `f.name(args)` and turns a status other than OK into a [`RunError`]
+/// naming the function (at time `at`) with the last message of `log`.
+macro_rules! call {
+    ($log:expr, $at:expr, $f:ident.$name:ident($($arg:expr),* $(,)?)) => {
+        run_ok(Status::from_fmi3(($f.$name)($($arg),*)), "fmi3", stringify!($name), $at, $log)
+    };
 }
 
 impl<'a> Target3<'a> {
@@ -60,9 +45,7 @@ impl<'a> Target3<'a> {
             rules: StepRules::of(description.definition().model_identifier),
             description,
             resource_path,
-            foreign_state: null_mut(),
-            foreign_bytes: Vec::new(),
-            foreign_token: "{00000000-0000-0000-0000-000000000000}".into(),
+            foreign: Foreign::default(),
         }
     }
 
@@ -168,27 +151,20 @@ impl<'a> Target3<'a> {
                 values.resize(v.len(), 0.0);
                 values[k - 1] = *x;
                 let vr = v.value_reference;
-                ok(
-                    (f.fmi3SetFloat64)(c, &vr, 1, values.as_ptr(), values.len()),
-                    "fmi3SetFloat64",
-                    None,
+                call!(
                     &log,
+                    None,
+                    f.fmi3SetFloat64(c, &vr, 1, values.as_ptr(), values.len())
                 )?;
             }
-            ok(
-                (f.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, false, 0.0),
-                "fmi3EnterInitializationMode",
-                None,
+            call!(
                 &log,
-            )?;
-            ok(
-                (f.fmi3ExitInitializationMode)(c),
-                "fmi3ExitInitializationMode",
                 None,
-                &log,
+                f.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0)
             )?;
+            call!(&log, None, f.fmi3ExitInitializationMode(c))?;
             let out = self.drive_logged(c, 0.0, steps, &log)?;
-            ok((f.fmi3Terminate)(c), "fmi3Terminate", None, &log)?;
+            call!(&log, None, f.fmi3Terminate(c))?;
             Ok(out)
         })();
         // SAFETY: freed once.
@@ -232,34 +208,26 @@ impl<'a> Target3<'a> {
             let t = t0 + k as f64 * h;
             let u: Vec<f64> = (0..n_in).map(|j| Target::reference_input(j, t)).collect();
             let at = Some(t);
-            ok(
-                (f.fmi3SetFloat64)(c, inputs.as_ptr(), inputs.len(), u.as_ptr(), n_in),
-                "fmi3SetFloat64",
-                at,
+            call!(
                 log,
+                at,
+                f.fmi3SetFloat64(c, inputs.as_ptr(), inputs.len(), u.as_ptr(), n_in)
             )?;
-            let st = (f.fmi3DoStep)(
-                c,
-                t,
-                h,
-                true,
-                &mut event,
-                &mut terminate,
-                &mut early,
-                &mut last,
-            );
-            ok(st, "fmi3DoStep", at, log)?;
-            ok(
-                (f.fmi3GetFloat64)(c, reals.as_ptr(), reals.len(), y.as_mut_ptr(), n_reals),
-                "fmi3GetFloat64",
-                at,
+            let flags = (&mut event, &mut terminate, &mut early, &mut last);
+            call!(
                 log,
+                at,
+                f.fmi3DoStep(c, t, h, true, flags.0, flags.1, flags.2, flags.3)
             )?;
-            ok(
-                (f.fmi3GetBoolean)(c, bools.as_ptr(), bools.len(), b.as_mut_ptr(), n_bools),
-                "fmi3GetBoolean",
-                at,
+            call!(
                 log,
+                at,
+                f.fmi3GetFloat64(c, reals.as_ptr(), reals.len(), y.as_mut_ptr(), n_reals)
+            )?;
+            call!(
+                log,
+                at,
+                f.fmi3GetBoolean(c, bools.as_ptr(), bools.len(), b.as_mut_ptr(), n_bools)
             )?;
             out.extend(y.iter().map(|x| x.to_bits()));
             out.extend(b.iter().map(|x| *x as u64));
@@ -277,33 +245,20 @@ impl<'a> Target3<'a> {
         let result = (|| unsafe {
             let mut s = null_mut();
             let mut size = 0usize;
-            let st = (f.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, false, 0.0);
-            ok(st, "fmi3EnterInitializationMode", None, &log)?;
-            ok(
-                (f.fmi3ExitInitializationMode)(c),
-                "fmi3ExitInitializationMode",
-                None,
+            call!(
                 &log,
+                None,
+                f.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0)
             )?;
+            call!(&log, None, f.fmi3ExitInitializationMode(c))?;
             self.drive_logged(c, 0.0, 1, &log)?;
-            ok(
-                (f.fmi3GetFMUState)(c, &mut s),
-                "fmi3GetFMUState",
-                None,
-                &log,
-            )?;
-            ok(
-                (f.fmi3SerializedFMUStateSize)(c, s, &mut size),
-                "fmi3SerializedFMUStateSize",
-                None,
-                &log,
-            )?;
+            call!(&log, None, f.fmi3GetFMUState(c, &mut s))?;
+            call!(&log, None, f.fmi3SerializedFMUStateSize(c, s, &mut size))?;
             let mut bytes = vec![0u8; size];
-            ok(
-                (f.fmi3SerializeFMUState)(c, s, bytes.as_mut_ptr(), size),
-                "fmi3SerializeFMUState",
-                None,
+            call!(
                 &log,
+                None,
+                f.fmi3SerializeFMUState(c, s, bytes.as_mut_ptr(), size)
             )?;
             Ok((s, bytes))
         })();
