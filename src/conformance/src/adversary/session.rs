@@ -270,7 +270,10 @@ impl<'f, V: Version> Session<'f, V> {
 
     /// The call is refused (Error): no instance, or not allowed in its state.
     pub fn refused_unless(&self, comp: Comp, allowed: impl Fn(&V::Mirror) -> bool) -> bool {
-        self.mirror(comp).map_or(true, |m| !allowed(m))
+        match self.mirror(comp) {
+            Some(m) => !allowed(m),
+            None => true,
+        }
     }
 
     pub fn before(&self, comp: Comp) -> Before {

@@ -176,15 +176,17 @@ impl Driver3<'_, '_> {
             F::fmi3EnterContinuousTimeMode => m.state = State3::ContinuousTimeMode,
             F::fmi3SetTime => m.time = t,
             F::fmi3SetContinuousStates => m.hostile |= x.iter().any(|v| v.abs() > 100.0),
-            F::fmi3UpdateDiscreteStates => {
-                // No discrete state changes, nothing asks for another update; the next
-                // time event, if any, lies ahead.
-                if flags[..4].iter().any(|b| *b) || flags[4] && !(next > m.time) {
-                    wrong = Some(format!(
-                        "flags {flags:?}, nextEventTime {next:e} at {:e}",
-                        m.time
-                    ));
-                }
+            // No discrete state changes, nothing asks for another update; the next
+            // time event, if any, lies ahead.
+            F::fmi3UpdateDiscreteStates
+                if flags[..4].iter().any(|b| *b)
+                    || flags[4]
+                        && next.partial_cmp(&m.time) != Some(std::cmp::Ordering::Greater) =>
+            {
+                wrong = Some(format!(
+                    "flags {flags:?}, nextEventTime {next:e} at {:e}",
+                    m.time
+                ));
             }
             F::fmi3CompletedIntegratorStep if flags[0] || flags[1] => {
                 wrong = Some(format!(
