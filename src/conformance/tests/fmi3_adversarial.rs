@@ -8,7 +8,7 @@
 //! restored as the FMI 3.0 state machine says (state fuzzing).
 
 use conformance::adversary::fmi3::{Driver3, Target3};
-use conformance::adversary::{Stats, Status, XorShift};
+use conformance::adversary::{Foreign, Sequence, Stats, Status, XorShift};
 use conformance::fuzzing;
 use fmi3_host::{Fmu3, RawFunctions, RAW_FUNCTION_NAMES};
 use fmu_build::FmuSpec;
@@ -62,9 +62,11 @@ fn sequences(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
     let other_target = that.target();
     let (foreign_state, foreign_bytes) = other_target.sample_state().unwrap();
     let mut target = this.target();
-    target.foreign_state = foreign_state;
-    target.foreign_bytes = foreign_bytes;
-    target.foreign_token = other_target.token.clone();
+    target.foreign = Foreign {
+        state: foreign_state,
+        bytes: foreign_bytes,
+        identity: other_target.token.clone(),
+    };
     let id = spec.model_identifier();
     let clean = target.reference_run(REFERENCE_STEPS).unwrap();
     let per_thread = SEQUENCES / THREADS;
@@ -160,20 +162,7 @@ fn random_fmi3_call_sequences_aftc_on_eight_threads() {
 
 /// Parameters of run `k`: different for every thread.
 fn parameters(spec: &FmuSpec, k: usize) -> Vec<(&'static str, f64)> {
-    let x = k as f64;
-    if spec.model_identifier() == "Puma560" {
-        vec![
-            ("q0[1]", 0.1 * x),
-            ("qd0[2]", -0.05 * x),
-            ("max_step", 1e-3 / (1.0 + (k % 3) as f64)),
-        ]
-    } else {
-        vec![
-            ("K1", 5.0 + x),
-            ("filter_time", 0.01 + 0.005 * x),
-            ("omega", 0.5 + 0.1 * x),
-        ]
-    }
+    conformance::adversary::Target::run_parameters(spec.model_identifier(), k)
 }
 
 #[test]
