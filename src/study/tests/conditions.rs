@@ -97,7 +97,10 @@ fn conditions_that_hold() {
     ] {
         all.extend(failures(&condition(name), true, |_| true, true));
     }
-    let at_2_ms = |f: &Fault| !(f.joint == 2 && f.kind == "bias" || f.joint == 1 && f.value > 0.0);
+    // Joints are 0-based: the bias on joint 3 and the gain (not the loss) on joint 2.
+    let at_2_ms = |f: &Fault| {
+        !(f.joint == 2 && f.kind == "bias" || f.joint == 1 && f.kind == "gain" && f.value > 0.0)
+    };
     all.extend(failures(&condition("h = 2 ms"), true, at_2_ms, true));
     let c = condition("h = 5 ms");
     let rmse = run(&c, paper1()).rmse(0.0);
