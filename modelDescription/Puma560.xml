@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Puma560" guid="{2874075e-579a-5478-6bf2-0b622af0bfd2}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Puma560" guid="{5db25fec-ad30-cea3-ee7c-2f51ca216cf7}" description="3-DOF PUMA560 arm with friction, disturbance and actuator faults (Van, Ge, Ren, section V)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="Puma560" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="Puma560" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -78,27 +79,27 @@
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="qd[1]" valueReference="6" description="velocity of joint 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" derivative="4"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="qd[2]" valueReference="7" description="velocity of joint 2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" derivative="5"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="qd[3]" valueReference="8" description="velocity of joint 3" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" derivative="6"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="qdd[1]" valueReference="9" description="acceleration of joint 1 at the current time, state and torque input" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s2"/>
+      <Real unit="rad/s2" derivative="7"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="qdd[2]" valueReference="10" description="acceleration of joint 2 at the current time, state and torque input" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s2"/>
+      <Real unit="rad/s2" derivative="8"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="qdd[3]" valueReference="11" description="acceleration of joint 3 at the current time, state and torque input" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s2"/>
+      <Real unit="rad/s2" derivative="9"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="tau_actual[1]" valueReference="12" description="torque actuator 1 delivers: tau0 + gamma(t) delta tau (faults included)" causality="output" variability="continuous" initial="calculated">
@@ -203,19 +204,27 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="4" dependencies="" dependenciesKind=""/>
-      <Unknown index="5" dependencies="" dependenciesKind=""/>
-      <Unknown index="6" dependencies="" dependenciesKind=""/>
-      <Unknown index="7" dependencies="" dependenciesKind=""/>
-      <Unknown index="8" dependencies="" dependenciesKind=""/>
-      <Unknown index="9" dependencies="" dependenciesKind=""/>
-      <Unknown index="10" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="11" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="14" dependencies="2" dependenciesKind="dependent"/>
-      <Unknown index="15" dependencies="3" dependenciesKind="dependent"/>
+      <Unknown index="4" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="5" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="6" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="7" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="8" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="9" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="2 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="3 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="7" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="8" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="9" dependencies="4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="4" dependencies="16 36" dependenciesKind="dependent dependent"/>
       <Unknown index="5" dependencies="17 36" dependenciesKind="dependent dependent"/>

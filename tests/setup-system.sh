@@ -2,11 +2,14 @@
 # Installs the Debian packages the test suite needs beyond the Rust toolchain and Python:
 # - libtbb12: the Ecos co-simulation engine (PyPI's ecospy) links its binaries against
 #   Intel TBB and does not ship it.
+# - libclang-dev: the second Rust importer of the tests (the `fmi` crate, in
+#   src/fmi-crate-check) generates its FMI bindings with bindgen (`fmi-sys`), which
+#   loads libclang at build time. Nothing that builds the FMUs needs it.
 # Idempotent: installs only what is missing; runs `apt-get update` only when an install
 # fails (a fresh machine's package lists may be empty or old). Needs root (CI runs as root).
 set -euo pipefail
 
-packages=(libtbb12)
+packages=(libtbb12 libclang-dev)
 
 missing=()
 for p in "${packages[@]}"; do

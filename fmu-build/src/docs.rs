@@ -85,7 +85,8 @@ pub fn index_html(d: &Description) -> String {
 </head><body>
 <h1>{name}</h1>
 <p>{description}</p>
-<p>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>, version {version}, license {license}.</p>
+<p>FMI 2.0 {interfaces}, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>, version {version}, license {license}.</p>
+{model_exchange}
 <h2>Model</h2>
 {doc}
 <h2>Variables</h2>
@@ -102,6 +103,55 @@ pub fn index_html(d: &Description) -> String {
         version = escape(def.version),
         license = escape(def.license),
         doc = def.documentation_html,
+        interfaces = if d.model_exchange.is_some() {
+            "Model Exchange and Co-Simulation"
+        } else {
+            "Co-Simulation"
+        },
+        model_exchange = match &d.model_exchange {
+            Some(me) => {
+                let name = |vr: &u32| {
+                    d.variable(fmi2_export::Store::Real, *vr)
+                        .map_or("?".to_string(), |v| v.name.clone())
+                };
+                let pairs: Vec<(String, String)> = me
+                    .states
+                    .iter()
+                    .zip(&me.derivatives)
+                    .map(|(s, der)| (name(s), name(der)))
+                    .collect();
+                model_exchange_html(&pairs, "fmi2NewDiscreteStates")
+            }
+            None => String::new(),
+        },
+    )
+}
+
+/// What the documentation says of the plant's Model Exchange, in both FMI versions:
+/// the (state, derivative) names and the function that announces time events.
+pub fn model_exchange_html(pairs: &[(String, String)], announces: &str) -> String {
+    let states: Vec<String> = pairs
+        .iter()
+        .map(|(s, der)| {
+            format!(
+                "<code>{}</code> (derivative <code>{}</code>)",
+                escape(s),
+                escape(der)
+            )
+        })
+        .collect();
+    format!(
+        r#"<h2>Model Exchange</h2>
+<p>The same archive and binary also declare Model Exchange (same modelIdentifier): the
+importer's solver integrates the continuous states {states}; the derivatives are the model's
+own outputs, the numbers its Co-Simulation RK4 integrates. Event indicators: none. The
+right-hand side is smooth in the velocities (the friction (49) is viscous plus position terms
+and the disturbance (50) is sin q', so there is no Coulomb sign change to locate); the fault
+onsets, where the actuator torque jumps, are time events announced by {announces} as
+nextEventTime. The encoder quantization is Co-Simulation only: in Model Exchange q is the
+continuous state, and <code>encoder_resolution</code> &gt; 0 is refused when initialization
+ends; <code>max_step</code> is not used.</p>"#,
+        states = states.join(", "),
     )
 }
 

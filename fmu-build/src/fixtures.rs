@@ -12,12 +12,14 @@ pub const TRIVIAL_PLANT: FmuSpec = FmuSpec {
     crate_name: "bench-fixture-plant-fmu",
     library_file: "libbench_fixture_plant_fmu.so",
     definition: <bench_fixtures::TrivialPlant as Model>::definition,
+    continuous_states: None,
 };
 
 pub const TRIVIAL_CONTROLLER: FmuSpec = FmuSpec {
     crate_name: "bench-fixture-controller-fmu",
     library_file: "libbench_fixture_controller_fmu.so",
     definition: <bench_fixtures::TrivialController as Model>::definition,
+    continuous_states: None,
 };
 
 pub const ALL: [FmuSpec; 2] = [TRIVIAL_PLANT, TRIVIAL_CONTROLLER];

@@ -12,29 +12,24 @@ pub const PUMA560: FmuSpec = FmuSpec {
     crate_name: "puma560-fmu3",
     library_file: "libpuma560_fmu3.so",
     definition: <fmu_models::Puma560Fmu as Model>::definition,
+    continuous_states: Some(<fmu_models::Puma560Fmu as ContinuousModel>::continuous_states),
 };
 
 pub const AFTC: FmuSpec = FmuSpec {
     crate_name: "aftc-fmu3",
     library_file: "libaftc_fmu3.so",
     definition: <fmu_models::AftcFmu as Model>::definition,
+    continuous_states: None,
 };
 
 pub const ALL: [FmuSpec; 2] = [PUMA560, AFTC];
-
-/// The continuous states of the models exported for Model Exchange too (the plant),
-/// as the cdylib's `export_fmi3!(.., model_exchange)` declares them.
-fn continuous_states(spec: &FmuSpec) -> Option<Vec<(String, String)>> {
-    (spec.crate_name == PUMA560.crate_name)
-        .then(<fmu_models::Puma560Fmu as ContinuousModel>::continuous_states)
-}
 
 /// The FMI 3.0 platform tuple of the binaries (FMI 3.0, 2.5.1.1).
 pub const PLATFORM: &str = "x86_64-linux";
 
 pub fn description(spec: &FmuSpec) -> Fmi3Description {
-    match continuous_states(spec) {
-        Some(states) => Fmi3Description::with_model_exchange((spec.definition)(), states),
+    match spec.continuous_states {
+        Some(states) => Fmi3Description::with_model_exchange((spec.definition)(), states()),
         None => Fmi3Description::new((spec.definition)()),
     }
     .expect("model definitions are valid")
@@ -176,32 +171,13 @@ fn model_exchange_html(d: &Fmi3Description) -> String {
     let Some(me) = &d.model_exchange else {
         return "<p>Co-Simulation only.</p>".into();
     };
-    let pairs: Vec<String> = me
+    let name = |vr: &u32| d.variable(*vr).map_or("?".to_string(), |v| v.name.clone());
+    let pairs: Vec<(String, String)> = me
         .pairs
         .iter()
-        .map(|(s, der)| {
-            let name = |vr: &u32| d.variable(*vr).map_or("?", |v| v.name.as_str());
-            format!(
-                "<code>{}</code> (derivative <code>{}</code>)",
-                escape(name(s)),
-                escape(name(der))
-            )
-        })
+        .map(|(s, der)| (name(s), name(der)))
         .collect();
-    format!(
-        r#"<h2>Model Exchange</h2>
-<p>The same archive and binary also declare Model Exchange (same modelIdentifier): the
-importer's solver integrates the continuous states {states}, {n} values; the derivatives are
-the model's own outputs, the numbers its Co-Simulation RK4 integrates. Event indicators: none.
-The right-hand side is smooth in the velocities (the friction (49) is viscous plus position
-terms and the disturbance (50) is sin q', so there is no Coulomb sign change to locate); the
-fault onsets, where the actuator torque jumps, are time events announced by
-fmi3UpdateDiscreteStates as nextEventTime. The encoder quantization is Co-Simulation only: in
-Model Exchange q is the continuous state, and <code>encoder_resolution</code> &gt; 0 is refused
-when initialization ends; <code>max_step</code> is not used.</p>"#,
-        states = pairs.join(", "),
-        n = me.state_elements.len()
-    )
+    docs::model_exchange_html(&pairs, "fmi3UpdateDiscreteStates")
 }
 
 /// Packages one FMI 3.0 FMU from its built library: modelDescription.xml,

@@ -8,7 +8,7 @@ pub mod fmi3;
 pub mod ssp;
 pub mod toolchain;
 
-use fmi2_export::{Description, Model, ModelDefinition};
+use fmi2_export::{ContinuousModel, Description, Model, ModelDefinition};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -20,11 +20,23 @@ pub struct FmuSpec {
     /// The file cargo writes for it (`lib<crate>.so`).
     pub library_file: &'static str,
     pub definition: fn() -> ModelDefinition,
+    /// For a model also exported for Model Exchange (its cdylib's `export_fmi2!(..,
+    /// model_exchange)` or `export_fmi3!(.., model_exchange)`): its continuous states
+    /// ([`ContinuousModel::continuous_states`]), which the description declares.
+    pub continuous_states: Option<fn() -> Vec<(String, String)>>,
 }
 
 impl FmuSpec {
     pub fn description(&self) -> Description {
-        Description::new((self.definition)()).expect("model definitions are valid")
+        match self.continuous_states {
+            Some(states) => Description::with_model_exchange((self.definition)(), states()),
+            None => Description::new((self.definition)()),
+        }
+        .expect("model definitions are valid")
+    }
+    /// Whether the FMU declares Model Exchange (besides Co-Simulation).
+    pub fn model_exchange(&self) -> bool {
+        self.continuous_states.is_some()
     }
     pub fn model_identifier(&self) -> &'static str {
         (self.definition)().model_identifier
@@ -42,12 +54,14 @@ pub const PUMA560: FmuSpec = FmuSpec {
     crate_name: "puma560-fmu",
     library_file: "libpuma560_fmu.so",
     definition: <fmu_models::Puma560Fmu as Model>::definition,
+    continuous_states: Some(<fmu_models::Puma560Fmu as ContinuousModel>::continuous_states),
 };
 
 pub const AFTC: FmuSpec = FmuSpec {
     crate_name: "aftc-fmu",
     library_file: "libaftc_fmu.so",
     definition: <fmu_models::AftcFmu as Model>::definition,
+    continuous_states: None,
 };
 
 pub const ALL: [FmuSpec; 2] = [PUMA560, AFTC];

@@ -22,8 +22,12 @@ def graph(descriptions, which):
     edges = {}
     for fmu, md in descriptions.items():
         inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+        # A dependency on a continuous state (the plant declares Model Exchange too) is no
+        # algebraic one: the state is known at every communication point and event.
+        states = {d.variable.derivative.name for d in md.derivatives}
         for u in getattr(md, which):
             deps = inputs if u.dependencies is None else [d.name for d in u.dependencies]
+            deps = [d for d in deps if d not in states]
             for d in deps:
                 edges.setdefault((fmu, d), set()).add((fmu, u.variable.name))
     for src, dst in CONNECTIONS:

@@ -130,7 +130,8 @@ INTERFACE["max_step"] = ("parameter", "fixed", "Real", "s", 1e-3)
 def test_variables_follow_the_interface(md, variables):
     assert md.fmiVersion == "2.0"
     assert md.coSimulation.modelIdentifier == "Puma560"
-    assert md.modelExchange is None
+    # The same archive declares Model Exchange (test_me2.py); same binary, same identifier.
+    assert md.modelExchange.modelIdentifier == "Puma560"
     assert set(variables) == set(INTERFACE), "exactly the variables of the interface page"
     for name, (causality, variability, type_, unit, start) in INTERFACE.items():
         v = variables[name]
@@ -168,9 +169,14 @@ def test_model_structure_and_capabilities(md, variables):
     outputs = [u.variable.name for u in md.outputs]
     assert outputs == [v.name for v in md.modelVariables if v.causality == "output"]
     tau = set(names("tau"))
+    # With Model Exchange the continuous states are knowns too: every output is declared to
+    # depend on all of them (a superset of the true dependencies); the inputs are exact.
+    states = set(names("q")) | set(names("qd"))
     for u in md.outputs:
-        deps = {d.name for d in (u.dependencies or [])}
         assert u.dependencies is not None, f"{u.variable.name}: dependencies must be declared"
+        declared = {d.name for d in u.dependencies}
+        assert states <= declared, (u.variable.name, declared)
+        deps = declared - states
         name = u.variable.name
         if name.startswith("qdd"):
             assert deps == tau, (name, deps)

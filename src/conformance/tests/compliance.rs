@@ -1,7 +1,9 @@
 //! Rules of the FMU Compliance Checker (fmuCheck, modelica-tools) that fmpy's and
 //! the FMU Manipulation Toolbox's validators do not cover, for both packaged FMUs:
 //!
-//! - the binary exports exactly the 34 fmi2 functions and nothing else;
+//! - the binary exports exactly the 34 common and Co-Simulation fmi2 functions, and
+//!   the 10 Model Exchange ones when the description declares Model Exchange (the
+//!   plant), and nothing else (Model Exchange's own rules: `compliance_me.rs`);
 //! - fmi2GetVersion is "2.0" and fmi2GetTypesPlatform "default", as the model
 //!   description's fmiVersion says;
 //! - the checker's calling sequence (instantiate, setup, enter, exit, steps of the
@@ -18,7 +20,7 @@
 //! rules are implemented here.
 
 use fmi2_export::ffi::Fmi2Status;
-use fmi2_host::{Fmu, Instance, Kind, FUNCTION_NAMES};
+use fmi2_host::{Fmu, Instance, Kind, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::collections::BTreeSet;
 use std::ffi::CStr;
@@ -38,7 +40,7 @@ fn attribute<'a>(text: &'a str, name: &str) -> Option<&'a str> {
 }
 
 #[test]
-fn exports_exactly_the_34_fmi2_functions() {
+fn exports_exactly_the_fmi2_functions_of_the_declared_interfaces() {
     for spec in [PUMA560, AFTC] {
         let fmu = load(&spec);
         let so = fmu
@@ -61,8 +63,13 @@ fn exports_exactly_the_34_fmi2_functions() {
                 (!matches!(kind, "A" | "a")).then_some(name)
             })
             .collect();
-        let expected: BTreeSet<&str> = FUNCTION_NAMES.into_iter().collect();
+        let mut expected: BTreeSet<&str> = FUNCTION_NAMES.into_iter().collect();
         assert_eq!(expected.len(), 34);
+        let declares_me = fmu.info.xml.contains("<ModelExchange ");
+        assert_eq!(declares_me, spec.model_exchange());
+        if declares_me {
+            expected.extend(MODEL_EXCHANGE_FUNCTION_NAMES);
+        }
         let missing: Vec<_> = expected.difference(&exported).collect();
         let extra: Vec<_> = exported.difference(&expected).collect();
         assert!(

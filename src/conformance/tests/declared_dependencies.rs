@@ -359,9 +359,16 @@ fn the_plant_declares_what_its_outputs_depend_on() {
         at_communication_point(fmu, setting, 20, &inputs, &mut m);
     }
     check("Puma560 Outputs", &outputs, &m, &inputs, |_, _| true);
+    // q, qd depend on no input: only on the continuous states (knowns of Model
+    // Exchange, which the same description declares).
+    let states: BTreeSet<String> = ["q", "qd"]
+        .iter()
+        .flat_map(|s| (1..=3).map(move |i| format!("{s}[{i}]")))
+        .collect();
     for i in 1..=3 {
-        assert!(outputs[&format!("q[{i}]")].as_ref().unwrap().is_empty());
-        assert!(outputs[&format!("qd[{i}]")].as_ref().unwrap().is_empty());
+        for output in [format!("q[{i}]"), format!("qd[{i}]")] {
+            assert_eq!(outputs[&output].as_ref().unwrap(), &states, "{output}");
+        }
     }
 }
 

@@ -1,5 +1,6 @@
 //! The validated, indexed model description shared by all instances of a model.
 
+use crate::continuous::ModelExchange;
 pub use crate::definition::ModelDefinition;
 use crate::variables::{
     Causality, EnumerationType, Initial, Start, Store, Values, VarType, Variable,
@@ -103,6 +104,8 @@ pub struct Description {
     pub start_values: Values,
     /// One bit per output group (bit g for group g).
     pub all_groups: u64,
+    /// Declared when the FMU implements Model Exchange too (the same archive and binary).
+    pub model_exchange: Option<ModelExchange>,
     /// Live instances and FMU states made through the C ABI, which point into this
     /// description: it is not freed while any is alive ([`crate::cache`]).
     users: AtomicUsize,
@@ -113,6 +116,23 @@ impl Description {
     /// causality/variability/initial combinations, start values where required,
     /// units and types defined, dependencies naming inputs) and indexes it.
     pub fn new(definition: ModelDefinition) -> Result<Self, String> {
+        Self::build(definition, None)
+    }
+
+    /// [`Description::new`] for a model also exported for Model Exchange, with its
+    /// continuous states as (state, derivative) names in state-vector order
+    /// ([`crate::ContinuousModel::continuous_states`]).
+    pub fn with_model_exchange(
+        definition: ModelDefinition,
+        states: Vec<(String, String)>,
+    ) -> Result<Self, String> {
+        Self::build(definition, Some(states))
+    }
+
+    fn build(
+        definition: ModelDefinition,
+        states: Option<Vec<(String, String)>>,
+    ) -> Result<Self, String> {
         check(&definition)?;
         let groups = group_count(&definition);
         let all_groups = if groups == 64 {
@@ -144,9 +164,13 @@ impl Description {
                 None => {}
             }
         }
-        let body = xml::model_description(&definition, "GUID", None);
+        let model_exchange = states
+            .map(|s| ModelExchange::resolve(&definition, &s, all_groups))
+            .transpose()?;
+        let me = model_exchange.as_ref();
+        let body = xml::model_description_of(&definition, me, "GUID", None);
         let guid = xml::guid_of(&body);
-        let xml = xml::model_description(&definition, &guid, None);
+        let xml = xml::model_description_of(&definition, me, &guid, None);
         Ok(Description {
             definition,
             real_access,
@@ -156,6 +180,7 @@ impl Description {
             guid,
             start_values,
             all_groups,
+            model_exchange,
             users: AtomicUsize::new(0),
         })
     }
@@ -182,7 +207,12 @@ impl Description {
 
     /// The model description with a generation date (xs:dateTime) inserted.
     pub fn xml_with_date(&self, date_time: &str) -> String {
-        xml::model_description(&self.definition, &self.guid, Some(date_time))
+        xml::model_description_of(
+            &self.definition,
+            self.model_exchange.as_ref(),
+            &self.guid,
+            Some(date_time),
+        )
     }
 
     /// What a get or set checks of this value reference in this store; `None` when

@@ -19,7 +19,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 pub use fmi2_sys::{
     Fmi2Boolean, Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Component, Fmi2Status, Fmi2String,
     Fmi2ValueReference, FMI2_CO_SIMULATION, FMI2_DO_STEP_STATUS, FMI2_LAST_SUCCESSFUL_TIME,
-    FMI2_PENDING_STATUS, FMI2_TERMINATED,
+    FMI2_MODEL_EXCHANGE, FMI2_PENDING_STATUS, FMI2_TERMINATED,
 };
 
 impl From<Status> for Fmi2Status {
@@ -136,11 +136,20 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse("instanceName is empty".into());
         }
-        if fmu_type != FMI2_CO_SIMULATION {
-            return refuse(format!(
-                "fmuType {fmu_type} requested; this FMU implements Co-Simulation (1) only"
-            ));
-        }
+        let model_exchange = match fmu_type {
+            FMI2_CO_SIMULATION => false,
+            FMI2_MODEL_EXCHANGE if description.model_exchange.is_some() => true,
+            _ if description.model_exchange.is_some() => {
+                return refuse(format!(
+                    "fmuType {fmu_type} requested; this FMU implements Model Exchange (0) and Co-Simulation (1)"
+                ))
+            }
+            _ => {
+                return refuse(format!(
+                    "fmuType {fmu_type} requested; this FMU implements Co-Simulation (1) only"
+                ))
+            }
+        };
         match c_str(guid) {
             Some(g) if g == description.guid => {}
             Some(g) => {
@@ -159,7 +168,11 @@ pub unsafe fn instantiate<M: Model>(
                 return refuse(e);
             }
         }
-        let inst: Instance<M> = Instance::new(description, logger);
+        let inst: Instance<M> = if model_exchange {
+            Instance::new_model_exchange(description, logger)
+        } else {
+            Instance::new(description, logger)
+        };
         description.add_user();
         Box::into_raw(Box::new(inst)) as Fmi2Component
     }));
@@ -632,10 +645,10 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: *mut c_void) -> F
     const F: &str = "fmi2SetFMUstate";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
         match state_ref::<M>(state, &inst.description.guid) {
-            StateRef::Ours(snap) => {
-                inst.restore(snap);
-                Status::Ok
-            }
+            StateRef::Ours(snap) => match inst.restore(snap) {
+                Ok(()) => Status::Ok,
+                Err(e) => inst.fail(F, &e),
+            },
             StateRef::Foreign(guid) => inst.fail(
                 F,
                 &format!("the FMU state belongs to another FMU (GUID {guid})"),

@@ -1,5 +1,5 @@
-//! One FMU instance: the FMI 2.0 Co-Simulation state machine, argument checks and
-//! value storage around a [`Model`].
+//! One FMU instance: the FMI 2.0 state machines (Co-Simulation; Model Exchange, whose
+//! own calls are in [`crate::me`]), argument checks and value storage around a [`Model`].
 
 use crate::boundary::Guarded;
 use crate::core::{Compute, Core, StepFailure};
@@ -9,8 +9,10 @@ use crate::state::{Writer, FMI2_ENVELOPE};
 use crate::variables::{Store, Values, VarType, Variable};
 use crate::{Failure, Model};
 
-/// The states of the FMI 2.0 Co-Simulation state machine (spec 4.2.4), as bits so
-/// that each function's allowed states are one mask.
+/// The states of the FMI 2.0 state machines (Co-Simulation, 4.2.4; Model Exchange,
+/// 3.2.3), as bits so that each function's allowed states are one mask. A
+/// Co-Simulation instance never reaches event or continuous-time mode, a Model
+/// Exchange instance never a step state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
 pub enum FmuState {
@@ -22,6 +24,9 @@ pub enum FmuState {
     Terminated = 32,
     Error = 64,
     Fatal = 128,
+    /// Model Exchange only.
+    EventMode = 256,
+    ContinuousTimeMode = 512,
 }
 
 impl FmuState {
@@ -35,6 +40,8 @@ impl FmuState {
             FmuState::Terminated => "terminated",
             FmuState::Error => "error",
             FmuState::Fatal => "fatal",
+            FmuState::EventMode => "event mode",
+            FmuState::ContinuousTimeMode => "continuous-time mode",
         }
     }
     fn from_bits(b: u32) -> Option<Self> {
@@ -47,13 +54,16 @@ impl FmuState {
             FmuState::Terminated,
             FmuState::Error,
             FmuState::Fatal,
+            FmuState::EventMode,
+            FmuState::ContinuousTimeMode,
         ]
         .into_iter()
         .find(|s| *s as u32 == b)
     }
 }
 
-/// Allowed states per function (FMI 2.0 Co-Simulation, table of section 4.2.4).
+/// Allowed states per function (FMI 2.0, the tables of sections 4.2.4 for
+/// Co-Simulation and 3.2.3 for Model Exchange).
 pub mod mask {
     use super::FmuState::*;
     const fn m(states: &[super::FmuState]) -> u32 {
@@ -71,26 +81,43 @@ pub mod mask {
         StepComplete,
         StepFailed,
         StepCanceled,
+        EventMode,
+        ContinuousTimeMode,
         Terminated,
         Error,
     ]);
     pub const SETUP_EXPERIMENT: u32 = m(&[Instantiated]);
     pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
     pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
-    pub const TERMINATE: u32 = m(&[StepComplete, StepFailed, StepCanceled]);
+    pub const TERMINATE: u32 = m(&[
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        EventMode,
+        ContinuousTimeMode,
+    ]);
     pub const RESET: u32 = SET_DEBUG_LOGGING;
     pub const GET: u32 = m(&[
         InitializationMode,
         StepComplete,
         StepFailed,
         StepCanceled,
+        EventMode,
+        ContinuousTimeMode,
         Terminated,
         Error,
     ]);
-    pub const SET: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
+    /// In continuous-time mode only continuous inputs (checked per variable).
+    pub const SET: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        EventMode,
+        ContinuousTimeMode,
+    ]);
     pub const FMU_STATE: u32 = SET_DEBUG_LOGGING;
     pub const DIRECTIONAL_DERIVATIVE: u32 = GET;
-    pub const SET_INPUT_DERIVATIVES: u32 = SET;
+    pub const SET_INPUT_DERIVATIVES: u32 = m(&[Instantiated, InitializationMode, StepComplete]);
     pub const GET_OUTPUT_DERIVATIVES: u32 =
         m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
     pub const DO_STEP: u32 = m(&[StepComplete]);
@@ -98,6 +125,29 @@ pub mod mask {
     /// never happens here.
     pub const CANCEL_STEP: u32 = 0;
     pub const GET_STATUS: u32 = m(&[StepComplete, StepFailed, StepCanceled, Terminated]);
+    // Model Exchange (section 3.2.3).
+    pub const ENTER_EVENT_MODE: u32 = m(&[EventMode, ContinuousTimeMode]);
+    pub const NEW_DISCRETE_STATES: u32 = m(&[EventMode]);
+    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = m(&[EventMode]);
+    pub const COMPLETED_INTEGRATOR_STEP: u32 = m(&[ContinuousTimeMode]);
+    pub const SET_TIME: u32 = m(&[EventMode, ContinuousTimeMode]);
+    pub const SET_CONTINUOUS_STATES: u32 = m(&[ContinuousTimeMode]);
+    pub const GET_EVENT_INDICATORS: u32 = m(&[
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ]);
+    pub const GET_CONTINUOUS_STATES: u32 = GET_EVENT_INDICATORS;
+    pub const GET_DERIVATIVES: u32 = m(&[EventMode, ContinuousTimeMode, Terminated, Error]);
+    pub const GET_NOMINALS: u32 = m(&[
+        Instantiated,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ]);
 }
 
 /// What a set of checked values does besides storing them: the output groups it
@@ -134,6 +184,8 @@ pub(crate) struct Snapshot<M> {
     pub guid: &'static str,
     state: FmuState,
     core: Core<M>,
+    /// Taken from a Model Exchange instance: restored only into one.
+    model_exchange: bool,
 }
 
 pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
@@ -156,7 +208,9 @@ pub struct Instance<M: Model> {
     pub(crate) state: FmuState,
     /// Values, model, time and stale output groups (shared with the FMI 3.0 layer);
     /// `core.halted` is set when a step was discarded.
-    core: Core<M>,
+    pub(crate) core: Core<M>,
+    /// Instantiated for Model Exchange (fmuType fmi2ModelExchange), else Co-Simulation.
+    pub(crate) model_exchange: bool,
 }
 
 crate::impl_guarded!(Instance, FmuState, "the FMI 2.0 calling sequence");
@@ -170,7 +224,19 @@ impl<M: Model> Instance<M> {
             logger,
             state: FmuState::Instantiated,
             core: Core::new(description),
+            model_exchange: false,
         }
+    }
+
+    /// An instance for Model Exchange: initialization leads to event mode.
+    pub fn new_model_exchange(description: &'static Description, logger: Logger) -> Self {
+        let mut inst = Instance::new(description, logger);
+        inst.model_exchange = true;
+        inst
+    }
+
+    pub fn is_model_exchange(&self) -> bool {
+        self.model_exchange
     }
 
     pub fn state(&self) -> FmuState {
@@ -216,7 +282,11 @@ impl<M: Model> Instance<M> {
             // Invalid parameters cannot be stepped: an error, whatever the model said.
             return self.fail(F, &e.message);
         }
-        self.state = FmuState::StepComplete;
+        self.state = if self.model_exchange {
+            FmuState::EventMode
+        } else {
+            FmuState::StepComplete
+        };
         Status::Ok
     }
 
@@ -238,10 +308,12 @@ impl<M: Model> Instance<M> {
     /// computing ([`Core::refresh`]); a group that cannot be computed answers with the
     /// model's refusal and the state of the instance does not change.
     #[inline]
-    fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
+    pub(crate) fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
         let compute = match self.state {
             FmuState::InitializationMode => Compute::Initialize,
-            FmuState::StepComplete => Compute::Current,
+            FmuState::StepComplete | FmuState::EventMode | FmuState::ContinuousTimeMode => {
+                Compute::Current
+            }
             // Terminated after a successful step: the model is where it ended, and
             // computes the final values. After a failed step nothing is computed.
             FmuState::Terminated if !self.core.halted => Compute::Current,
@@ -320,7 +392,13 @@ impl<M: Model> Instance<M> {
     fn check_settable(&mut self, function: &str, a: &Access) -> Result<(), Status> {
         let ok = match self.state {
             FmuState::Instantiated | FmuState::InitializationMode => a.settable_before_init,
-            FmuState::StepComplete => a.settable_after_init,
+            FmuState::StepComplete | FmuState::EventMode => a.settable_after_init,
+            // Between events only continuous inputs change (FMI 2.0, 3.2.3).
+            FmuState::ContinuousTimeMode => {
+                let v = self.variable_of(a);
+                v.causality == crate::Causality::Input
+                    && v.variability == crate::Variability::Continuous
+            }
             _ => false,
         };
         if ok {
@@ -459,7 +537,7 @@ impl<M: Model> Instance<M> {
         slot: impl Fn(&mut Values) -> &mut Vec<T>,
     ) -> Status {
         let Effect { invalidates, tunes } = effect;
-        let tunes = tunes && self.state == FmuState::StepComplete;
+        let tunes = tunes && matches!(self.state, FmuState::StepComplete | FmuState::EventMode);
         let writes = vrs
             .iter()
             .enumerate()
@@ -506,19 +584,35 @@ impl<M: Model> Instance<M> {
             guid: &self.description.guid,
             state: self.state,
             core: self.core.clone(),
+            model_exchange: self.model_exchange,
         }
     }
 
-    pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
+    /// Restores a state of this FMU; one taken from an instance of the other interface
+    /// (Model Exchange, Co-Simulation) is refused with the message.
+    pub(crate) fn restore(&mut self, s: &Snapshot<M>) -> Result<(), String> {
+        if s.model_exchange != self.model_exchange {
+            return Err(interface_mismatch(s.model_exchange, self.model_exchange));
+        }
         self.state = s.state;
         self.core.clone_from(&s.core);
+        Ok(())
     }
 
-    /// Format 3: the state code, then the core's payload ([`Core::write`]).
+    /// Format 3: the state code (with [`MODEL_EXCHANGE_BIT`] for a Model Exchange
+    /// instance, so a Co-Simulation state is what it always was), then the core's
+    /// payload ([`Core::write`]).
     pub(crate) fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
         let mut payload = Vec::with_capacity(1024);
         let mut w = Writer(&mut payload);
-        w.u32(s.state as u32);
+        w.u32(
+            s.state as u32
+                | if s.model_exchange {
+                    MODEL_EXCHANGE_BIT
+                } else {
+                    0
+                },
+        );
         s.core.write(&mut w);
         FMI2_ENVELOPE.seal(&self.description.guid, &payload)
     }
@@ -526,8 +620,25 @@ impl<M: Model> Instance<M> {
     pub(crate) fn deserialize(&self, data: &[u8]) -> Result<Snapshot<M>, String> {
         let mut opened = FMI2_ENVELOPE.open(data, &self.description.guid)?;
         let r = &mut opened.payload;
-        let state = r.u32()?;
-        let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {state}"))?;
+        let code = r.u32()?;
+        let model_exchange = code & MODEL_EXCHANGE_BIT != 0;
+        if model_exchange != self.model_exchange {
+            return Err(interface_mismatch(model_exchange, self.model_exchange));
+        }
+        let state = code & !MODEL_EXCHANGE_BIT;
+        let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {code}"))?;
+        let me_only = matches!(state, FmuState::EventMode | FmuState::ContinuousTimeMode);
+        let cs_only = matches!(
+            state,
+            FmuState::StepComplete | FmuState::StepFailed | FmuState::StepCanceled
+        );
+        if (me_only && !model_exchange) || (cs_only && model_exchange) {
+            return Err(format!(
+                "state '{}' is not a state of {}",
+                state.name(),
+                interface_name(model_exchange)
+            ));
+        }
         // fmi2GetFMUstate is not allowed in the fatal state and no step is ever
         // pending: a state claiming either was not made by us (and a restored
         // 'fatal' would leave the instance good for nothing but fmi2FreeInstance).
@@ -550,6 +661,27 @@ impl<M: Model> Instance<M> {
             guid: &self.description.guid,
             state,
             core,
+            model_exchange,
         })
     }
+}
+
+/// Set in a serialized state's code when it was taken from a Model Exchange instance.
+pub const MODEL_EXCHANGE_BIT: u32 = 1 << 16;
+
+fn interface_name(model_exchange: bool) -> &'static str {
+    if model_exchange {
+        "Model Exchange"
+    } else {
+        "Co-Simulation"
+    }
+}
+
+#[cold]
+fn interface_mismatch(state_is_me: bool, instance_is_me: bool) -> String {
+    format!(
+        "the FMU state was taken from a {} instance; this instance runs {}",
+        interface_name(state_is_me),
+        interface_name(instance_is_me)
+    )
 }

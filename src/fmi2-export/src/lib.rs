@@ -1,4 +1,5 @@
-//! A generic FMI 2.0 Co-Simulation export layer.
+//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for a model
+//! that also implements [`ContinuousModel`].
 //!
 //! Exporting a model means implementing [`Model`] (its variables, how it
 //! initializes, computes its outputs and steps) and invoking [`export_fmi2!`]
@@ -12,7 +13,8 @@
 compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
 // Leaf first: variables, definition, xml, description; logger, state; instance;
-// ffi (the generic C entry points); export (the macros that stamp them out).
+// ffi (the generic C entry points), me (those of Model Exchange); export (the
+// macros that stamp them out).
 pub mod boundary;
 pub mod cache;
 pub mod continuous;
@@ -23,12 +25,13 @@ mod export;
 pub mod ffi;
 pub mod instance;
 pub mod logger;
+pub mod me;
 pub mod state;
 pub mod time;
 pub mod variables;
 pub mod xml;
 
-pub use continuous::ContinuousModel;
+pub use continuous::{ContinuousModel, ModelExchange};
 pub use definition::ModelDefinition;
 pub use description::Description;
 /// The C types and the function list of FMI 2.0 (for the macros and the layer's users).

@@ -1,5 +1,6 @@
 //! modelDescription.xml, generated from the model definition, and its GUID.
 
+use crate::continuous::ModelExchange;
 use crate::definition::ModelDefinition;
 use crate::logger::Category;
 use crate::variables::{Causality, Initial, Start, VarType, Variability};
@@ -108,8 +109,33 @@ pub fn guid_of(body: &str) -> String {
     )
 }
 
-/// Writes modelDescription.xml.
+/// Writes modelDescription.xml of a Co-Simulation FMU.
 pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&str>) -> String {
+    model_description_of(def, None, guid, date_time)
+}
+
+/// Writes modelDescription.xml, with the Model Exchange interface when `me` is given:
+/// its element, the `derivative` attribute of each state's derivative, and the
+/// Derivatives of the model structure. The continuous states are then knowns of the
+/// outputs and derivatives too: each is declared to depend on all of them (a superset
+/// of the true dependencies, which the standard allows; as the FMI 3.0 description).
+pub fn model_description_of(
+    def: &ModelDefinition,
+    me: Option<&ModelExchange>,
+    guid: &str,
+    date_time: Option<&str>,
+) -> String {
+    // 1-based index of the variable with Real value reference vr.
+    let index_of_real = |vr: u32| {
+        def.variables
+            .iter()
+            .position(|v| matches!(v.ty, VarType::Real { .. }) && v.value_reference == vr)
+            .map(|i| i + 1)
+            .expect("continuous states are Reals of the definition")
+    };
+    let state_indices: Vec<usize> = me
+        .map(|me| me.states.iter().map(|&vr| index_of_real(vr)).collect())
+        .unwrap_or_default();
     let mut x = String::with_capacity(64 * 1024);
     let w = &mut x;
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -132,6 +158,13 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
         w,
         r#" variableNamingConvention="structured" numberOfEventIndicators="0">"#
     );
+    if me.is_some() {
+        let _ = writeln!(
+            w,
+            r#"  <ModelExchange modelIdentifier="{}" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+            escape(def.model_identifier)
+        );
+    }
     let _ = writeln!(
         w,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
@@ -228,6 +261,9 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
                 if let Some(m) = max {
                     let _ = write!(attrs, r#" max="{}""#, real_text(*m));
                 }
+                if let Some(state) = me.and_then(|me| me.state_of_derivative(v.value_reference)) {
+                    let _ = write!(attrs, r#" derivative="{}""#, index_of_real(state));
+                }
                 let _ = writeln!(w, "      <Real{attrs}{start}/>");
             }
             VarType::Integer => {
@@ -256,7 +292,8 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
     let unknown = |w: &mut String,
                    i: usize,
                    v: &crate::variables::Variable,
-                   keep: &dyn Fn(&crate::variables::Variable) -> bool| {
+                   keep: &dyn Fn(&crate::variables::Variable) -> bool,
+                   states: &[usize]| {
         match &v.dependencies {
             Some(deps) => {
                 let mut list: Vec<usize> = def
@@ -266,6 +303,11 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
                     .filter(|(_, x)| keep(x) && deps.contains(&x.name))
                     .map(|(k, _)| k + 1)
                     .collect();
+                for &s in states {
+                    if !list.contains(&s) {
+                        list.push(s);
+                    }
+                }
                 list.sort_unstable();
                 let text: Vec<String> = list.iter().map(|k| k.to_string()).collect();
                 let kinds = vec!["dependent"; list.len()].join(" ");
@@ -291,9 +333,29 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
     if !outputs.is_empty() {
         let _ = writeln!(w, "    <Outputs>");
         for (i, v) in &outputs {
-            unknown(w, *i, v, &|x| x.causality == Causality::Input);
+            unknown(
+                w,
+                *i,
+                v,
+                &|x| x.causality == Causality::Input,
+                &state_indices,
+            );
         }
         let _ = writeln!(w, "    </Outputs>");
+    }
+    if let Some(me) = me {
+        let _ = writeln!(w, "    <Derivatives>");
+        for &vr in &me.derivatives {
+            let i = index_of_real(vr) - 1;
+            unknown(
+                w,
+                i,
+                &def.variables[i],
+                &|x| x.causality == Causality::Input,
+                &state_indices,
+            );
+        }
+        let _ = writeln!(w, "    </Derivatives>");
     }
     // InitialUnknowns: outputs with initial approx or calculated, and calculated
     // parameters (FMI 2.0, 2.2.8), in index order.
@@ -310,7 +372,7 @@ pub fn model_description(def: &ModelDefinition, guid: &str, date_time: Option<&s
     if !initial_unknowns.is_empty() {
         let _ = writeln!(w, "    <InitialUnknowns>");
         for (i, v) in initial_unknowns {
-            unknown(w, i, v, &|x| x.is_known_at_initialization());
+            unknown(w, i, v, &|x| x.is_known_at_initialization(), &[]);
         }
         let _ = writeln!(w, "    </InitialUnknowns>");
     }

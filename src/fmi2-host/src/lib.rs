@@ -18,7 +18,9 @@ type Vr = u32;
 
 /// The C functions of an FMI 2.0 Co-Simulation binary and their names, declared
 /// once in fmi2-sys.
-pub use fmi2_sys::{Functions, FUNCTION_NAMES};
+pub use fmi2_sys::{
+    Functions, ModelExchangeFunctions, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES,
+};
 
 /// The type family of a variable in the model description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -201,6 +203,9 @@ pub struct Fmu {
     pub dir: PathBuf,
     handle: *mut c_void,
     pub functions: Functions,
+    /// The Model Exchange functions, when the binary exports them (the description of
+    /// such an FMU declares Model Exchange).
+    pub model_exchange: Option<ModelExchangeFunctions>,
 }
 
 // SAFETY: the library handle and function pointers may be used from any thread;
@@ -259,15 +264,19 @@ impl Fmu {
         // SAFETY: `handle` is the library just loaded, and it stays loaded (see Drop).
         let functions = unsafe { Self::bind(handle) }
             .map_err(|e| LoadError::Binary(binary.display().to_string(), e))?;
+        // SAFETY: as for `bind`.
+        let model_exchange = unsafe { Self::bind_model_exchange(handle) }
+            .map_err(|e| LoadError::Binary(binary.display().to_string(), e))?;
         Ok(Fmu {
             info,
             dir,
             handle,
             functions,
+            model_exchange,
         })
     }
 
-    /// Looks up the 34 functions of the list in fmi2-sys.
+    /// Looks up the 34 common and Co-Simulation functions of the list in fmi2-sys.
     ///
     /// # Safety
     /// `handle` must be a loaded library whose `fmi2*` symbols have the types of the
@@ -284,20 +293,76 @@ impl Fmu {
             }
         };
         macro_rules! bind {
-            ($($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)*) => {
+            (
+                common { $($c:ident as $cr:ident ($($ca:ident : $ct:ty),*) -> $cret:ty;)* }
+                model_exchange { $($m:ident as $mr:ident ($($ma:ident : $mt:ty),*) -> $mret:ty;)* }
+                co_simulation { $($s:ident as $sr:ident ($($sa:ident : $st:ty),*) -> $sret:ty;)* }
+            ) => {
                 Functions {
                     // SAFETY: a non-null symbol of the FMU, transmuted to the type of
                     // the `Functions` field it initializes, which is its type in the
                     // headers (checked by fmi2-sys's test), as the caller promises.
-                    $($name: unsafe {
-                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($ty),*) -> $ret>(
-                            sym(stringify!($name))?,
+                    $($c: unsafe {
+                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($ct),*) -> $cret>(
+                            sym(stringify!($c))?,
+                        )
+                    },)*
+                    // SAFETY: as for the common functions.
+                    $($s: unsafe {
+                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($st),*) -> $sret>(
+                            sym(stringify!($s))?,
                         )
                     },)*
                 }
             };
         }
         Ok(fmi2_sys::with_fmi2_functions!(bind))
+    }
+
+    /// Looks up the 10 Model Exchange functions of the list: all of them, or none (a
+    /// Co-Simulation-only binary); some but not all is an error.
+    ///
+    /// # Safety
+    /// As for [`Fmu::bind`].
+    unsafe fn bind_model_exchange(
+        handle: *mut c_void,
+    ) -> Result<Option<ModelExchangeFunctions>, String> {
+        let sym = |name: &str| -> *mut c_void {
+            let c = CString::new(name).expect("no NUL in names");
+            // SAFETY: a valid handle (the caller's promise) and a NUL-terminated name.
+            unsafe { libc::dlsym(handle, c.as_ptr()) }
+        };
+        let found: Vec<bool> = MODEL_EXCHANGE_FUNCTION_NAMES
+            .iter()
+            .map(|n| !sym(n).is_null())
+            .collect();
+        if found.iter().all(|f| !f) {
+            return Ok(None);
+        }
+        if let Some(k) = found.iter().position(|f| !f) {
+            return Err(format!(
+                "the binary exports Model Exchange functions but not {}",
+                MODEL_EXCHANGE_FUNCTION_NAMES[k]
+            ));
+        }
+        macro_rules! bind {
+            (
+                common { $($c:ident as $cr:ident ($($ca:ident : $ct:ty),*) -> $cret:ty;)* }
+                model_exchange { $($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)* }
+                co_simulation { $($s:ident as $sr:ident ($($sa:ident : $st:ty),*) -> $sret:ty;)* }
+            ) => {
+                ModelExchangeFunctions {
+                    // SAFETY: a non-null symbol of the FMU (all were found above),
+                    // transmuted to its type in the headers (checked by fmi2-sys's test).
+                    $($name: unsafe {
+                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($ty),*) -> $ret>(
+                            sym(stringify!($name)),
+                        )
+                    },)*
+                }
+            };
+        }
+        Ok(Some(fmi2_sys::with_fmi2_functions!(bind)))
     }
 
     /// The resource location an importer passes: a percent-encoded file URI.

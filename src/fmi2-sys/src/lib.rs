@@ -1,11 +1,14 @@
-//! The C types of FMI 2.0 Co-Simulation (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`),
-//! written once for both sides of the C ABI: the export layer (`fmi2-export`) defines
-//! the functions, the importer (`fmi2-host`) calls them.
+//! The C types of FMI 2.0 (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), written once
+//! for both sides of the C ABI: the export layer (`fmi2-export`) defines the functions,
+//! the importer (`fmi2-host`) calls them.
 //!
-//! The 34 functions of the common and Co-Simulation parts are one list,
-//! [`with_fmi2_functions!`], from which the [`Functions`] table, [`FUNCTION_NAMES`] and
-//! [`SIGNATURES`] are generated here, the `#[no_mangle]` symbols and the in-process
-//! table in `fmi2-export`, and the dlsym binding in `fmi2-host`. A test
+//! The 44 functions of the standard are one list, [`with_fmi2_functions!`], in three
+//! groups as the header has them: the 25 common functions, the 10 of Model Exchange and
+//! the 9 of Co-Simulation. From it come the [`Functions`] table (common and
+//! Co-Simulation, what every FMU of the project exports), the
+//! [`ModelExchangeFunctions`] table, [`FUNCTION_NAMES`], [`MODEL_EXCHANGE_FUNCTION_NAMES`]
+//! and [`SIGNATURES`] here, the `#[no_mangle]` symbols and the in-process tables in
+//! `fmi2-export`, and the dlsym binding in `fmi2-host`. A test
 //! (`tests/headers.rs`) checks every declaration against the official headers
 //! (vendored in `headers/` under their BSD license); a signature that differs fails it.
 //!
@@ -35,6 +38,18 @@ pub type Fmi2Byte = c_char;
 pub type Fmi2Type = c_int;
 /// `fmi2StatusKind` (an enum in C, passed as an int).
 pub type Fmi2StatusKind = c_int;
+
+/// `fmi2EventInfo`: what fmi2NewDiscreteStates reports (Model Exchange).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Fmi2EventInfo {
+    pub new_discrete_states_needed: Fmi2Boolean,
+    pub terminate_simulation: Fmi2Boolean,
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    pub next_event_time_defined: Fmi2Boolean,
+    pub next_event_time: Fmi2Real,
+}
 
 pub const FMI2_TRUE: Fmi2Boolean = 1;
 pub const FMI2_FALSE: Fmi2Boolean = 0;
@@ -79,21 +94,27 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: Fmi2ComponentEnvironment,
 }
 
-/// The one list of the FMI 2.0 common and Co-Simulation functions: calls the macro
-/// named by its arguments (a path, optionally followed by `; tokens` passed in
-/// front of the list) with one entry per function, in the order of the standard:
+/// The one list of the FMI 2.0 functions: calls the macro named by its arguments (a
+/// path, optionally followed by `; tokens` passed in front of the list) with the
+/// functions in three groups, each in the order of the standard's header:
 ///
 /// ```text
-/// callback! { tokens fmi2GetReal as get_real(c: Fmi2Component, ...) -> Fmi2Status; ... }
+/// callback! {
+///     tokens
+///     common { fmi2GetReal as get_real(c: Fmi2Component, ...) -> Fmi2Status; ... }
+///     model_exchange { fmi2SetTime as set_time(...) -> Fmi2Status; ... }
+///     co_simulation { fmi2DoStep as do_step(...) -> Fmi2Status; ... }
+/// }
 /// ```
 ///
-/// `as` names the export layer's generic implementation (`fmi2_export::ffi`); a
-/// function without a result returns `()`.
+/// `as` names the export layer's generic implementation (`fmi2_export::ffi`, and
+/// `fmi2_export::me` for Model Exchange); a function without a result returns `()`.
 #[macro_export]
 macro_rules! with_fmi2_functions {
     ($($callback:ident)::+ $(; $($prefix:tt)*)?) => {
         $($callback)::+! {
             $($($prefix)*)?
+            common {
             fmi2GetTypesPlatform as get_types_platform() -> *const ::core::ffi::c_char;
             fmi2GetVersion as get_version() -> *const ::core::ffi::c_char;
             fmi2SetDebugLogging as set_debug_logging(
@@ -214,6 +235,50 @@ macro_rules! with_fmi2_functions {
                 dv_known: *const $crate::Fmi2Real,
                 dv_unknown: *mut $crate::Fmi2Real
             ) -> $crate::Fmi2Status;
+            }
+            model_exchange {
+            fmi2EnterEventMode as enter_event_mode(c: $crate::Fmi2Component) -> $crate::Fmi2Status;
+            fmi2NewDiscreteStates as new_discrete_states(
+                c: $crate::Fmi2Component,
+                event_info: *mut $crate::Fmi2EventInfo
+            ) -> $crate::Fmi2Status;
+            fmi2EnterContinuousTimeMode as enter_continuous_time_mode(
+                c: $crate::Fmi2Component
+            ) -> $crate::Fmi2Status;
+            fmi2CompletedIntegratorStep as completed_integrator_step(
+                c: $crate::Fmi2Component,
+                no_set_fmu_state_prior_to_current_point: $crate::Fmi2Boolean,
+                enter_event_mode: *mut $crate::Fmi2Boolean,
+                terminate_simulation: *mut $crate::Fmi2Boolean
+            ) -> $crate::Fmi2Status;
+            fmi2SetTime as set_time(c: $crate::Fmi2Component, time: $crate::Fmi2Real) -> $crate::Fmi2Status;
+            fmi2SetContinuousStates as set_continuous_states(
+                c: $crate::Fmi2Component,
+                x: *const $crate::Fmi2Real,
+                nx: usize
+            ) -> $crate::Fmi2Status;
+            fmi2GetDerivatives as get_derivatives(
+                c: $crate::Fmi2Component,
+                derivatives: *mut $crate::Fmi2Real,
+                nx: usize
+            ) -> $crate::Fmi2Status;
+            fmi2GetEventIndicators as get_event_indicators(
+                c: $crate::Fmi2Component,
+                event_indicators: *mut $crate::Fmi2Real,
+                ni: usize
+            ) -> $crate::Fmi2Status;
+            fmi2GetContinuousStates as get_continuous_states(
+                c: $crate::Fmi2Component,
+                x: *mut $crate::Fmi2Real,
+                nx: usize
+            ) -> $crate::Fmi2Status;
+            fmi2GetNominalsOfContinuousStates as get_nominals_of_continuous_states(
+                c: $crate::Fmi2Component,
+                x_nominal: *mut $crate::Fmi2Real,
+                nx: usize
+            ) -> $crate::Fmi2Status;
+            }
+            co_simulation {
             fmi2SetRealInputDerivatives as set_real_input_derivatives(
                 c: $crate::Fmi2Component,
                 vr: *const $crate::Fmi2ValueReference,
@@ -260,30 +325,58 @@ macro_rules! with_fmi2_functions {
                 s: $crate::Fmi2StatusKind,
                 value: *mut $crate::Fmi2String
             ) -> $crate::Fmi2Status;
+            }
         }
     };
 }
 
-/// How many functions [`with_fmi2_functions!`] lists.
+/// How many common and Co-Simulation functions [`with_fmi2_functions!`] lists: what a
+/// Co-Simulation FMU exports.
 pub const FUNCTION_COUNT: usize = 34;
+/// How many Model Exchange functions it lists.
+pub const MODEL_EXCHANGE_FUNCTION_COUNT: usize = 10;
 
 macro_rules! declarations {
-    ($($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)*) => {
-        /// The C functions of an FMI 2.0 Co-Simulation binary, one field per function
-        /// of [`with_fmi2_functions!`].
+    (
+        common { $($c:ident as $cr:ident ($($ca:ident : $ct:ty),*) -> $cret:ty;)* }
+        model_exchange { $($m:ident as $mr:ident ($($ma:ident : $mt:ty),*) -> $mret:ty;)* }
+        co_simulation { $($s:ident as $sr:ident ($($sa:ident : $st:ty),*) -> $sret:ty;)* }
+    ) => {
+        /// The common and Co-Simulation functions of an FMI 2.0 binary, one field per
+        /// function of [`with_fmi2_functions!`].
         #[allow(non_snake_case)]
         #[derive(Clone, Copy)]
         pub struct Functions {
-            $(pub $name: unsafe extern "C" fn($($ty),*) -> $ret,)*
+            $(pub $c: unsafe extern "C" fn($($ct),*) -> $cret,)*
+            $(pub $s: unsafe extern "C" fn($($st),*) -> $sret,)*
         }
 
-        /// The names of the functions, in the order of [`with_fmi2_functions!`].
-        pub const FUNCTION_NAMES: [&str; FUNCTION_COUNT] = [$(stringify!($name)),*];
+        /// The Model Exchange functions of an FMI 2.0 binary that declares Model
+        /// Exchange (a Co-Simulation-only binary need not export them).
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct ModelExchangeFunctions {
+            $(pub $m: unsafe extern "C" fn($($mt),*) -> $mret,)*
+        }
+
+        /// The names of the common and Co-Simulation functions, in the order of
+        /// [`with_fmi2_functions!`] (the fields of [`Functions`]).
+        pub const FUNCTION_NAMES: [&str; FUNCTION_COUNT] =
+            [$(stringify!($c),)* $(stringify!($s)),*];
+
+        /// The names of the Model Exchange functions (the fields of
+        /// [`ModelExchangeFunctions`]).
+        pub const MODEL_EXCHANGE_FUNCTION_NAMES: [&str; MODEL_EXCHANGE_FUNCTION_COUNT] =
+            [$(stringify!($m)),*];
 
         /// Each function's name, parameter types and result type as written in
-        /// [`with_fmi2_functions!`] (for the test against the headers).
-        pub const SIGNATURES: [(&str, &[&str], &str); FUNCTION_COUNT] =
-            [$((stringify!($name), &[$(stringify!($ty)),*], stringify!($ret))),*];
+        /// [`with_fmi2_functions!`], all 44 in the header's order (for the test
+        /// against the headers).
+        pub const SIGNATURES: [(&str, &[&str], &str); FUNCTION_COUNT + MODEL_EXCHANGE_FUNCTION_COUNT] = [
+            $((stringify!($c), &[$(stringify!($ct)),*], stringify!($cret)),)*
+            $((stringify!($m), &[$(stringify!($mt)),*], stringify!($mret)),)*
+            $((stringify!($s), &[$(stringify!($st)),*], stringify!($sret))),*
+        ];
     };
 }
 

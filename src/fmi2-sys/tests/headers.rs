@@ -1,14 +1,15 @@
 //! The Rust declarations of `fmi2-sys` against the official FMI 2.0.5 headers
-//! (`headers/`): the same functions of the common and Co-Simulation parts, each with
-//! the same parameter and result types; the same base types and status values.
+//! (`headers/`): the same functions, common, Model Exchange and Co-Simulation, each
+//! with the same parameter and result types; the same base types, status values and
+//! event info.
 
-use fmi2_sys::{Fmi2Status, FUNCTION_NAMES, SIGNATURES};
+use fmi2_sys::{Fmi2Status, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES, SIGNATURES};
 
 const FUNCTION_TYPES: &str = include_str!("../headers/fmi2FunctionTypes.h");
 const TYPES_PLATFORM: &str = include_str!("../headers/fmi2TypesPlatform.h");
 
 /// The Model Exchange functions of the header, which a Co-Simulation-only FMU does
-/// not export.
+/// not export (written out here, independently of the list under test).
 const MODEL_EXCHANGE: [&str; 10] = [
     "fmi2EnterEventMode",
     "fmi2NewDiscreteStates",
@@ -113,14 +114,19 @@ fn header_functions() -> Vec<(String, Vec<String>, String)> {
 }
 
 #[test]
-fn the_function_list_is_the_headers_common_and_co_simulation_functions() {
-    let header: Vec<String> = header_functions()
-        .into_iter()
-        .map(|(n, _, _)| n)
-        .filter(|n| !MODEL_EXCHANGE.contains(&n.as_str()))
-        .collect();
-    assert_eq!(header.len(), 34, "{header:?}");
-    assert_eq!(header, FUNCTION_NAMES.to_vec());
+fn the_function_list_is_the_headers_functions_in_their_groups() {
+    let header: Vec<String> = header_functions().into_iter().map(|(n, _, _)| n).collect();
+    assert_eq!(header.len(), 44, "{header:?}");
+    let (me, rest): (Vec<String>, Vec<String>) = header
+        .iter()
+        .cloned()
+        .partition(|n| MODEL_EXCHANGE.contains(&n.as_str()));
+    assert_eq!(rest.len(), 34, "{rest:?}");
+    assert_eq!(rest, FUNCTION_NAMES.to_vec());
+    assert_eq!(me, MODEL_EXCHANGE_FUNCTION_NAMES.to_vec());
+    // SIGNATURES: all of them, in the header's order.
+    let listed: Vec<&str> = SIGNATURES.iter().map(|(n, _, _)| *n).collect();
+    assert_eq!(header, listed);
 }
 
 #[test]
@@ -137,7 +143,39 @@ fn every_signature_matches_the_header() {
         assert_eq!(&rust_type(result), c_result, "result of {name}");
         checked += 1;
     }
-    assert_eq!(checked, 34);
+    assert_eq!(checked, 44);
+}
+
+#[test]
+fn the_event_info_is_the_headers() {
+    let text = without_comments(FUNCTION_TYPES);
+    let body = text
+        .split("typedef struct {")
+        .find(|s| s.contains("fmi2EventInfo"))
+        .and_then(|s| s.split('}').next())
+        .expect("the fmi2EventInfo struct");
+    let fields: Vec<&str> = body
+        .split(';')
+        .map(str::trim)
+        .filter(|f| !f.is_empty())
+        .collect();
+    assert_eq!(
+        fields,
+        [
+            "fmi2Boolean newDiscreteStatesNeeded",
+            "fmi2Boolean terminateSimulation",
+            "fmi2Boolean nominalsOfContinuousStatesChanged",
+            "fmi2Boolean valuesOfContinuousStatesChanged",
+            "fmi2Boolean nextEventTimeDefined",
+            "fmi2Real nextEventTime"
+        ]
+    );
+    // Five ints, then a double at offset 24 (after 4 bytes of padding), as C lays it out.
+    assert_eq!(size_of::<fmi2_sys::Fmi2EventInfo>(), 32);
+    assert_eq!(
+        std::mem::offset_of!(fmi2_sys::Fmi2EventInfo, next_event_time),
+        24
+    );
 }
 
 #[test]

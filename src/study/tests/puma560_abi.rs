@@ -1506,7 +1506,11 @@ fn binary_dependencies_and_exports() {
             (!matches!(kind, "A" | "a")).then_some(name)
         })
         .collect();
-    let expected: BTreeSet<&str> = FUNCTION_NAMES.into_iter().collect();
+    // The plant declares Model Exchange too: its 10 functions besides the 34.
+    let expected: BTreeSet<&str> = FUNCTION_NAMES
+        .into_iter()
+        .chain(fmi2_host::MODEL_EXCHANGE_FUNCTION_NAMES)
+        .collect();
     assert_eq!(exported, expected, "exported symbols");
     assert_eq!(FUNCTION_NAMES.len(), 34);
 }

@@ -1,0 +1,358 @@
+//! FMI 2.0 Model Exchange (FMI 2.0, chapter 3) for a [`ContinuousModel`]: the
+//! importer's solver integrates the continuous states, and asks for their derivatives,
+//! which are the values of the model's own derivative variables (computed by its
+//! `calculate_outputs`, the numbers a Co-Simulation step integrates). Time events come
+//! from [`ContinuousModel::next_time_event`]; the model declares no event indicators.
+//!
+//! The entry points here check the calling sequence against the Model Exchange masks
+//! ([`crate::instance::mask`]), their arguments (array sizes, null pointers, finite
+//! values) and run behind the same panic firewall as the Co-Simulation ones
+//! ([`crate::ffi::call`]). The functions common to both interfaces are those of
+//! [`crate::ffi`], which follow the instance's interface.
+
+use crate::boundary::{slice, slice_mut, Guarded};
+use crate::continuous::ModelExchange;
+use crate::ffi::call;
+use crate::instance::{mask, FmuState, Instance, Status};
+use crate::ContinuousModel;
+use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE, FMI2_TRUE};
+
+impl<M: ContinuousModel> Instance<M> {
+    fn me(&self) -> &'static ModelExchange {
+        self.description
+            .model_exchange
+            .as_ref()
+            .expect("Model Exchange instances exist only for descriptions that declare it")
+    }
+
+    fn state_count(&self) -> usize {
+        self.description
+            .model_exchange
+            .as_ref()
+            .map_or(0, |me| me.states.len())
+    }
+
+    /// A Model Exchange function on a Co-Simulation instance: refused by name.
+    fn model_exchange_only(&mut self, function: &str) -> Result<(), Status> {
+        if self.model_exchange {
+            Ok(())
+        } else {
+            Err(self.fail(
+                function,
+                "a Model Exchange function, and this instance runs Co-Simulation",
+            ))
+        }
+    }
+
+    fn check_count(&mut self, function: &str, what: &str, given: usize) -> Result<(), Status> {
+        let n = self.state_count();
+        if given == n {
+            Ok(())
+        } else {
+            Err(self.fail(function, &format!("{what} = {given}, the model has {n}")))
+        }
+    }
+
+    /// fmi2ExitInitializationMode of a Model Exchange instance: the model also refuses
+    /// what only Co-Simulation supports; then event mode.
+    fn exit_initialization_mode_me(&mut self) -> Status {
+        const F: &str = "fmi2ExitInitializationMode";
+        let core = &mut self.core;
+        if let Err(e) = core
+            .model
+            .initialize(core.start_time, &core.values, &self.logger)
+            .and_then(|()| core.model.check_model_exchange(&core.values))
+        {
+            return self.fail(F, &e.message);
+        }
+        self.exit_initialization_mode()
+    }
+
+    /// fmi2SetTime: any finite time from the start time on (a solver may go back within
+    /// a step it retries); every output is computed anew.
+    fn set_time(&mut self, time: f64) -> Status {
+        if !time.is_finite() || time < self.core.start_time {
+            let start = self.core.start_time;
+            return self.fail(
+                "fmi2SetTime",
+                &format!("time {time} is not a finite time at or after startTime {start}"),
+            );
+        }
+        self.core.time = time;
+        self.core.stale = self.core.all_groups;
+        Status::Ok
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        const F: &str = "fmi2SetContinuousStates";
+        if let Err(s) = self.check_count(F, "nx", x.len()) {
+            return s;
+        }
+        match self.core.model.set_continuous_states(x) {
+            Ok(()) => {
+                self.core.stale = self.core.all_groups;
+                Status::Ok
+            }
+            Err(e) => self.model_failure(F, e),
+        }
+    }
+
+    fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetContinuousStates";
+        if let Err(s) = self.check_count(F, "nx", x.len()) {
+            return s;
+        }
+        // In initialization mode the states follow the parameters set so far (q0, qd0).
+        if self.state == FmuState::InitializationMode {
+            let core = &mut self.core;
+            if let Err(e) = core
+                .model
+                .initialize(core.start_time, &core.values, &self.logger)
+            {
+                return self.model_failure(F, e);
+            }
+        }
+        self.core.model.get_continuous_states(x);
+        Status::Ok
+    }
+
+    fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetDerivatives";
+        if let Err(s) = self.check_count(F, "nx", dx.len()) {
+            return s;
+        }
+        // Computed as a get of the derivative variables computes them: a discard (an
+        // acceleration the dynamics cannot give) is reported, not hidden.
+        if let Err(s) = self.refresh(F, self.me().derivative_needs) {
+            return s;
+        }
+        for (d, &vr) in dx.iter_mut().zip(&self.me().derivatives) {
+            *d = self.core.values.reals[vr as usize];
+        }
+        Status::Ok
+    }
+
+    fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
+        if let Err(s) = self.check_count("fmi2GetNominalsOfContinuousStates", "nx", nominals.len())
+        {
+            return s;
+        }
+        nominals.fill(1.0);
+        Status::Ok
+    }
+
+    /// The model declares no event indicators (numberOfEventIndicators = 0): only the
+    /// empty call succeeds.
+    fn get_event_indicators(&mut self, z: &[f64]) -> Status {
+        if z.is_empty() {
+            Status::Ok
+        } else {
+            let n = z.len();
+            self.fail(
+                "fmi2GetEventIndicators",
+                &format!("ni = {n}, the model has 0 event indicators"),
+            )
+        }
+    }
+
+    /// fmi2NewDiscreteStates: no discrete state of the model changes at an event (the
+    /// faults are functions of time); the next time event is announced.
+    fn new_discrete_states(&mut self, info: &mut Fmi2EventInfo) -> Status {
+        let next = self.core.model.next_time_event(self.core.time);
+        *info = Fmi2EventInfo {
+            new_discrete_states_needed: FMI2_FALSE,
+            terminate_simulation: FMI2_FALSE,
+            nominals_of_continuous_states_changed: FMI2_FALSE,
+            values_of_continuous_states_changed: FMI2_FALSE,
+            next_event_time_defined: if next.is_some() {
+                FMI2_TRUE
+            } else {
+                FMI2_FALSE
+            },
+            next_event_time: next.unwrap_or(0.0),
+        };
+        if let Some(t) = next {
+            if self.logger.is_enabled(crate::Category::Events) {
+                self.logger
+                    .event(&format!("fmi2NewDiscreteStates: next time event at {t} s"));
+            }
+        }
+        Status::Ok
+    }
+}
+
+/// A Model Exchange call: the firewall and sequence check of [`call`], then the check
+/// that the instance runs Model Exchange, then `body`.
+///
+/// # Safety
+/// As for [`call`].
+unsafe fn me_call<M: ContinuousModel>(
+    c: Fmi2Component,
+    function: &str,
+    allowed: u32,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Fmi2Status {
+    call::<M>(c, function, allowed, |inst| {
+        match inst.model_exchange_only(function) {
+            Ok(()) => body(inst),
+            Err(s) => s,
+        }
+    })
+}
+
+/// fmi2ExitInitializationMode of a model exported for both interfaces.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
+    call::<M>(
+        c,
+        "fmi2ExitInitializationMode",
+        mask::EXIT_INITIALIZATION_MODE,
+        |inst| {
+            if inst.model_exchange {
+                inst.exit_initialization_mode_me()
+            } else {
+                inst.exit_initialization_mode()
+            }
+        },
+    )
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
+    me_call::<M>(c, "fmi2EnterEventMode", mask::ENTER_EVENT_MODE, |inst| {
+        inst.state = FmuState::EventMode;
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn new_discrete_states<M: ContinuousModel>(
+    c: Fmi2Component,
+    event_info: *mut Fmi2EventInfo,
+) -> Fmi2Status {
+    const F: &str = "fmi2NewDiscreteStates";
+    me_call::<M>(c, F, mask::NEW_DISCRETE_STATES, |inst| {
+        match event_info.as_mut() {
+            Some(info) if event_info.is_aligned() => inst.new_discrete_states(info),
+            _ => inst.fail(F, "fmi2eventInfo is null or misaligned"),
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
+    me_call::<M>(
+        c,
+        "fmi2EnterContinuousTimeMode",
+        mask::ENTER_CONTINUOUS_TIME_MODE,
+        |inst| {
+            inst.state = FmuState::ContinuousTimeMode;
+            Status::Ok
+        },
+    )
+}
+
+/// The model has no state events and no step-dependent discrete states: an event is
+/// never requested (completedIntegratorStepNotNeeded is declared, but the call is
+/// answered for importers that make it).
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn completed_integrator_step<M: ContinuousModel>(
+    c: Fmi2Component,
+    _no_set_fmu_state_prior: Fmi2Boolean,
+    enter_event_mode: *mut Fmi2Boolean,
+    terminate_simulation: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    const F: &str = "fmi2CompletedIntegratorStep";
+    me_call::<M>(c, F, mask::COMPLETED_INTEGRATOR_STEP, |inst| {
+        match (
+            slice_mut(enter_event_mode, 1),
+            slice_mut(terminate_simulation, 1),
+        ) {
+            (Some([enter]), Some([terminate])) => {
+                *enter = FMI2_FALSE;
+                *terminate = FMI2_FALSE;
+                Status::Ok
+            }
+            _ => inst.fail(F, "enterEventMode or terminateSimulation is null"),
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_time<M: ContinuousModel>(c: Fmi2Component, time: f64) -> Fmi2Status {
+    me_call::<M>(c, "fmi2SetTime", mask::SET_TIME, |inst| inst.set_time(time))
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_continuous_states<M: ContinuousModel>(
+    c: Fmi2Component,
+    x: *const f64,
+    nx: usize,
+) -> Fmi2Status {
+    const F: &str = "fmi2SetContinuousStates";
+    me_call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
+        match slice(x, nx) {
+            Some(x) => inst.set_continuous_states(x),
+            None => inst.fail(F, "x is null but nx > 0"),
+        }
+    })
+}
+
+macro_rules! getter {
+    ($name:ident, $fname:literal, $mask:expr, $method:ident, $array:literal, $count:literal) => {
+        /// # Safety
+        /// FMI 2.0 pointer rules.
+        pub unsafe fn $name<M: ContinuousModel>(
+            c: Fmi2Component,
+            out: *mut f64,
+            n: usize,
+        ) -> Fmi2Status {
+            me_call::<M>(c, $fname, $mask, |inst| match slice_mut(out, n) {
+                Some(out) => inst.$method(out),
+                None => inst.fail($fname, concat!($array, " is null but ", $count, " > 0")),
+            })
+        }
+    };
+}
+
+getter!(
+    get_derivatives,
+    "fmi2GetDerivatives",
+    mask::GET_DERIVATIVES,
+    get_derivatives,
+    "derivatives",
+    "nx"
+);
+getter!(
+    get_event_indicators,
+    "fmi2GetEventIndicators",
+    mask::GET_EVENT_INDICATORS,
+    get_event_indicators,
+    "eventIndicators",
+    "ni"
+);
+getter!(
+    get_continuous_states,
+    "fmi2GetContinuousStates",
+    mask::GET_CONTINUOUS_STATES,
+    get_continuous_states,
+    "x",
+    "nx"
+);
+getter!(
+    get_nominals_of_continuous_states,
+    "fmi2GetNominalsOfContinuousStates",
+    mask::GET_NOMINALS,
+    get_nominals,
+    "x_nominal",
+    "nx"
+);
