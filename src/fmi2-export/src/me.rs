@@ -57,12 +57,7 @@ impl<M: ContinuousModel> Instance<M> {
     /// what only Co-Simulation supports; then event mode.
     fn exit_initialization_mode_me(&mut self) -> Status {
         const F: &str = "fmi2ExitInitializationMode";
-        let core = &mut self.core;
-        if let Err(e) = core
-            .model
-            .initialize(core.start_time, &core.values, &self.logger)
-            .and_then(|()| core.model.check_model_exchange(&core.values))
-        {
+        if let Err(e) = initialize_model_exchange(&mut self.core, &self.logger) {
             return self.fail(F, &e.message);
         }
         self.exit_initialization_mode()
@@ -179,6 +174,18 @@ impl<M: ContinuousModel> Instance<M> {
         }
         Status::Ok
     }
+}
+
+/// What leaving initialization mode checks of a Model Exchange instance, in both FMI
+/// versions: the model initializes from the parameters, then refuses what only
+/// Co-Simulation supports (the layer then initializes as for Co-Simulation; the
+/// model's initialization is idempotent).
+pub fn initialize_model_exchange<M: ContinuousModel>(
+    core: &mut crate::core::Core<M>,
+    log: &crate::Logger,
+) -> Result<(), crate::ModelError> {
+    core.model.initialize(core.start_time, &core.values, log)?;
+    core.model.check_model_exchange(&core.values)
 }
 
 /// A Model Exchange call: the firewall and sequence check of [`call`], then the check

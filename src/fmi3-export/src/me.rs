@@ -31,12 +31,7 @@ impl<M: ContinuousModel> Instance<M> {
     /// what Model Exchange cannot do.
     pub fn exit_initialization_mode_me(&mut self) -> Status {
         const F: &str = "fmi3ExitInitializationMode";
-        let core = &mut self.core;
-        if let Err(e) = core
-            .model
-            .initialize(core.start_time, &core.values, &self.logger)
-            .and_then(|()| core.model.check_model_exchange(&core.values))
-        {
+        if let Err(e) = fmi2_export::me::initialize_model_exchange(&mut self.core, &self.logger) {
             return self.fail(F, &e.message);
         }
         self.exit_initialization_mode()
