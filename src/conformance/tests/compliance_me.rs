@@ -16,7 +16,7 @@
 
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance, ModelExchangeFunctions};
-use fmi2_sys::{Fmi2EventInfo, FMI2_MODEL_EXCHANGE};
+use fmi2_export::sys::{Fmi2EventInfo, FMI2_MODEL_EXCHANGE};
 use fmu_build::{AFTC, PUMA560};
 use std::ptr::null_mut;
 
@@ -118,7 +118,7 @@ fn the_checkers_model_exchange_sequence_runs_to_the_stop_time() {
     let f = me(fmu);
     let mut inst = me_instance(fmu);
     // The default experiment: 0 to 30 s; explicit Euler at its step size, as the checker.
-    let (stop, h) = (30.0, 1e-3);
+    let (stop, h) = (30.0f64, 1e-3f64);
     inst.setup_experiment(0.0, Some(stop)).unwrap();
     inst.set_by_name("fault_scenario", "paper1").unwrap();
     inst.set_by_name("q0[2]", "0.3").unwrap();

@@ -243,8 +243,8 @@ pub unsafe fn new_discrete_states<M: ContinuousModel>(
 ) -> Fmi2Status {
     const F: &str = "fmi2NewDiscreteStates";
     me_call::<M>(c, F, mask::NEW_DISCRETE_STATES, |inst| {
-        match event_info.as_mut() {
-            Some(info) if event_info.is_aligned() => inst.new_discrete_states(info),
+        match slice_mut(event_info, 1) {
+            Some([info]) => inst.new_discrete_states(info),
             _ => inst.fail(F, "fmi2eventInfo is null or misaligned"),
         }
     })
