@@ -23,7 +23,9 @@ type Vr = u32;
 
 /// The C functions of an FMI 2.0 Co-Simulation binary and their names, declared
 /// once in fmi2-sys.
-pub use fmi2_sys::{Functions, FUNCTION_NAMES};
+pub use fmi2_sys::{
+    Functions, ModelExchangeFunctions, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES,
+};
 
 /// The type family of a variable in the model description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -206,6 +208,9 @@ pub struct Fmu {
     pub dir: PathBuf,
     library: Library,
     pub functions: Functions,
+    /// The Model Exchange functions, when the binary exports them (the description of
+    /// such an FMU declares Model Exchange).
+    pub model_exchange: Option<ModelExchangeFunctions>,
 }
 
 impl Fmu {
@@ -228,31 +233,84 @@ impl Fmu {
         // SAFETY: the library just loaded is an FMI 2.0 binary, whose `fmi2*` symbols
         // have the types of the headers (what an FMU promises).
         let functions = unsafe { Self::bind(&library) }.map_err(binary_error)?;
+        // SAFETY: as for `bind`.
+        let model_exchange = unsafe { Self::bind_model_exchange(&library) }
+            .map_err(|e| LoadError::Binary(binary.display().to_string(), e))?;
         Ok(Fmu {
             info,
             dir,
             library,
             functions,
+            model_exchange,
         })
     }
 
-    /// Looks up the 34 functions of the list in fmi2-sys.
+    /// Looks up the 34 common and Co-Simulation functions of the list in fmi2-sys.
     ///
     /// # Safety
     /// `library`'s `fmi2*` symbols must have the types of the FMI 2.0 headers.
     unsafe fn bind(library: &Library) -> Result<Functions, LibraryError> {
         macro_rules! bind {
-            ($($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)*) => {
+            (
+                common { $($c:ident as $cr:ident ($($ca:ident : $ct:ty),*) -> $cret:ty;)* }
+                model_exchange { $($m:ident as $mr:ident ($($ma:ident : $mt:ty),*) -> $mret:ty;)* }
+                co_simulation { $($s:ident as $sr:ident ($($sa:ident : $st:ty),*) -> $sret:ty;)* }
+            ) => {
                 Functions {
                     // SAFETY: each field's type is the function's type in the headers
                     // (checked by fmi2-sys's test), as the caller promises.
-                    $($name: unsafe {
-                        library.function::<unsafe extern "C" fn($($ty),*) -> $ret>(stringify!($name))?
+                    $($c: unsafe {
+                        library.function::<unsafe extern "C" fn($($ct),*) -> $cret>(stringify!($c))?
+                    },)*
+                    // SAFETY: as for the common functions.
+                    $($s: unsafe {
+                        library.function::<unsafe extern "C" fn($($st),*) -> $sret>(stringify!($s))?
                     },)*
                 }
             };
         }
         Ok(fmi2_sys::with_fmi2_functions!(bind))
+    }
+
+    /// Looks up the 10 Model Exchange functions of the list: all of them, or none (a
+    /// Co-Simulation-only binary); some but not all is an error.
+    ///
+    /// # Safety
+    /// As for [`Fmu::bind`].
+    unsafe fn bind_model_exchange(
+        library: &Library,
+    ) -> Result<Option<ModelExchangeFunctions>, String> {
+        let found: Vec<bool> = MODEL_EXCHANGE_FUNCTION_NAMES
+            .iter()
+            .map(|n| library.symbol(n).is_ok())
+            .collect();
+        if found.iter().all(|f| !f) {
+            return Ok(None);
+        }
+        if let Some(k) = found.iter().position(|f| !f) {
+            return Err(format!(
+                "the binary exports Model Exchange functions but not {}",
+                MODEL_EXCHANGE_FUNCTION_NAMES[k]
+            ));
+        }
+        macro_rules! bind {
+            (
+                common { $($c:ident as $cr:ident ($($ca:ident : $ct:ty),*) -> $cret:ty;)* }
+                model_exchange { $($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)* }
+                co_simulation { $($s:ident as $sr:ident ($($sa:ident : $st:ty),*) -> $sret:ty;)* }
+            ) => {
+                ModelExchangeFunctions {
+                    // SAFETY: each field's type is the function's type in the headers
+                    // (checked by fmi2-sys's test), as the caller promises.
+                    $($name: unsafe {
+                        library
+                            .function::<unsafe extern "C" fn($($ty),*) -> $ret>(stringify!($name))
+                            .map_err(|e| e.to_string())?
+                    },)*
+                }
+            };
+        }
+        Ok(Some(fmi2_sys::with_fmi2_functions!(bind)))
     }
 
     /// The resource location an importer passes: a percent-encoded file URI.
