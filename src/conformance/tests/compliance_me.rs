@@ -15,8 +15,8 @@
 //!   fmi2Error and a message naming what was wrong.
 
 use fmi2_export::ffi::Fmi2Status;
-use fmi2_host::{Fmu, Instance, ModelExchangeFunctions};
 use fmi2_export::sys::{Fmi2EventInfo, FMI2_MODEL_EXCHANGE};
+use fmi2_host::{Fmu, Instance, ModelExchangeFunctions};
 use fmu_build::{AFTC, PUMA560};
 use std::ptr::null_mut;
 
@@ -392,8 +392,18 @@ fn the_model_exchange_state_machine_follows_the_standards_table() {
         let mut saved: *mut std::ffi::c_void = null_mut();
         let mut saved_state: Option<S> = None;
         for step in 0..300 {
-            // Bias towards the calls that move forward, so that every state is visited.
-            let k = rng.below(CALLS.len());
+            // Seven calls in eight are among those the oracle allows in the current
+            // state (a reset only out of the error state), so that the walk reaches every
+            // mode instead of falling into the error state at once.
+            let allowed: Vec<usize> = (0..CALLS.len())
+                .filter(|&k| oracle(CALLS[k], state).is_some())
+                .filter(|&k| state == S::Error || !matches!(CALLS[k], Call::Reset))
+                .collect();
+            let k = if rng.below(8) != 0 && !allowed.is_empty() {
+                allowed[rng.below(allowed.len())]
+            } else {
+                rng.below(CALLS.len())
+            };
             let call = CALLS[k];
             // Restoring needs a state taken first.
             if matches!(call, Call::SetFmuState) && saved_state.is_none() {
@@ -435,7 +445,7 @@ fn the_model_exchange_state_machine_follows_the_standards_table() {
         let everywhere = matches!(call, Call::Reset | Call::GetFmuState | Call::SetFmuState);
         assert!(
             *allowed > 0 || matches!(call, Call::DoStep),
-            "{call:?} never allowed"
+            "{call:?} never allowed: {seen:?}"
         );
         assert!(*refused > 0 || everywhere, "{call:?} never refused");
     }
