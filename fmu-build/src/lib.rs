@@ -23,8 +23,11 @@ pub struct FmuSpec {
     /// For a model also exported for Model Exchange (its cdylib's `export_fmi2!(..,
     /// model_exchange)` or `export_fmi3!(.., model_exchange)`): its continuous states
     /// ([`ContinuousModel::continuous_states`]), which the description declares.
-    pub continuous_states: Option<fn() -> Vec<(String, String)>>,
+    pub continuous_states: Option<ContinuousStates>,
 }
+
+/// [`ContinuousModel::continuous_states`] of a model: (state, derivative) names.
+pub type ContinuousStates = fn() -> Vec<(String, String)>;
 
 impl FmuSpec {
     pub fn description(&self) -> Description {
