@@ -118,6 +118,14 @@ def test_model_exchange_refuses_the_encoder(plant):
     assert any("encoder_resolution = 0.001" in m and "Co-Simulation only" in m for m in messages), messages
 
 
+def restart_in_continuous_time_mode(m):
+    m.reset()
+    m.setupExperiment(startTime=0.0)
+    m.enterInitializationMode()
+    m.exitInitializationMode()
+    m.enterContinuousTimeMode()
+
+
 def test_model_exchange_calls_and_fmu_state(plant):
     """fmpy's FMU2Model by hand: the modes, states and derivatives, the FMU state of a Model
     Exchange instance (restored; refused by a Co-Simulation instance), and calls out of sequence
@@ -173,19 +181,11 @@ def test_model_exchange_calls_and_fmu_state(plant):
         (lambda: m.setContinuousStates((ctypes.c_double * 6)(), 5), "nx = 5, the model has 6"),
         (lambda: m.getEventIndicators((ctypes.c_double * 1)(), 1), "ni = 1, the model has 0"),
     ]:
-        m.reset()
-        m.setupExperiment(startTime=0.0)
-        m.enterInitializationMode()
-        m.exitInitializationMode()
-        m.enterContinuousTimeMode()
+        restart_in_continuous_time_mode(m)
         with pytest.raises(Exception):
             call()
         assert any(text in msg for msg in messages), (text, messages[-3:])
-    m.reset()
-    m.setupExperiment(startTime=0.0)
-    m.enterInitializationMode()
-    m.exitInitializationMode()
-    m.enterContinuousTimeMode()
+    restart_in_continuous_time_mode(m)
     with pytest.raises(Exception):
         m.setContinuousStates((ctypes.c_double * 6)(0.0, float("nan"), 0.0, 0.0, 0.0, 0.0), 6)
     assert any("continuous state 2 = NaN" in msg or "continuous state 2 = nan" in msg.lower()
