@@ -133,3 +133,61 @@ fn every_non_finite_input_is_refused() {
         }
     }
 }
+
+/// RK4 checked stage by stage, as the step was written before its checks moved to the
+/// end of the step: `Err(time)` at the first stage `acceleration` refuses, or at the
+/// end when the new state is not finite.
+fn stage_checked_rk4(p: &Plant, t: f64, s: &State, tau: &Vec3, h: f64) -> Result<State, f64> {
+    let acc = |tt: f64, st: &State| p.acceleration(tt, st, tau).map(|(a, _)| a).map_err(|_| tt);
+    let half = 0.5 * h;
+    let k1a = acc(t, s)?;
+    let s2 = State::new(s.q + half * s.qd, s.qd + half * k1a);
+    let k2a = acc(t + half, &s2)?;
+    let s3 = State::new(s.q + half * s2.qd, s.qd + half * k2a);
+    let k3a = acc(t + half, &s3)?;
+    let s4 = State::new(s.q + h * s3.qd, s.qd + h * k3a);
+    let k4a = acc(t + h, &s4)?;
+    let w = h / 6.0;
+    let next = State::new(
+        s.q + w * (s.qd + 2.0 * (s2.qd + s3.qd) + s4.qd),
+        s.qd + w * (k1a + 2.0 * (k2a + k3a) + k4a),
+    );
+    if next.is_finite() {
+        Ok(next)
+    } else {
+        Err(t + h)
+    }
+}
+
+#[test]
+fn checking_once_per_step_refuses_what_every_stage_check_refuses() {
+    // States and torques from ordinary to overflowing (velocities whose squares, and
+    // torques whose accelerations, leave the doubles at some stage), and non-finite.
+    let mut rng = Rng::new(0xd1ce);
+    let (mut refused, mut accepted) = (0, 0);
+    for p in plants() {
+        for k in 0..3000 {
+            let (t, mut s, mut tau) = random_case(&mut rng);
+            let scale = 10f64.powf(rng.uniform(0.0, 310.0));
+            match k % 4 {
+                0 => tau *= scale,
+                1 => s.qd *= scale.sqrt(),
+                2 => s.qd *= scale,
+                _ => s.q[k % 3] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][k % 3],
+            }
+            let want = stage_checked_rk4(&p, t, &s, &tau, 1e-3);
+            match p.step(t, &s, &tau, 1e-3, 1e-3) {
+                Ok(got) => {
+                    assert_eq!(want, Ok(got), "case {k}: {s:?} {tau:?}");
+                    accepted += 1;
+                }
+                Err(e) => {
+                    assert_eq!(want, Err(e.time), "case {k}: {s:?} {tau:?}");
+                    refused += 1;
+                }
+            }
+        }
+    }
+    // Both outcomes are exercised.
+    assert!(refused > 1000 && accepted > 1000, "{refused} refused, {accepted} accepted");
+}
