@@ -7,9 +7,8 @@
 
 use crate::boundary::{c_str, checked_instance, firewall, slice, slice_mut, Guarded};
 use crate::description::Description;
-use crate::instance::{
-    mask, Instance, Snapshot, SnapshotHeader, Status, INSTANCE_MAGIC, SNAPSHOT_MAGIC,
-};
+use crate::fmu_state;
+use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
 use crate::logger::{Category, Logger};
 use crate::Model;
 use std::ffi::{c_char, c_int, c_void};
@@ -569,82 +568,21 @@ pub unsafe fn get_string_status<M: Model>(
     })
 }
 
-/// What an FMUstate pointer points to.
-enum StateRef<'a, M: Model> {
-    /// A state made by [`get_fmu_state`] or [`deserialize_fmu_state`] of this FMU.
-    Ours(&'a mut Snapshot<M>),
-    /// A state of another FMU (another GUID, so another model and layout): never
-    /// to be read, serialized or freed as ours.
-    Foreign(&'static str),
-    /// Null, misaligned or not a state.
-    NotAState,
-}
-
-/// Resolves an FMU state pointer for the FMU with `guid`. The header (magic, then
-/// GUID, at the same offsets for every model) is checked before the memory is
-/// taken for a `Snapshot<M>`.
-unsafe fn state_ref<'a, M: Model>(s: *mut c_void, guid: &str) -> StateRef<'a, M> {
-    if s.is_null() || !(s as *const Snapshot<M>).is_aligned() {
-        return StateRef::NotAState;
-    }
-    if std::ptr::read(s as *const u64) != SNAPSHOT_MAGIC {
-        return StateRef::NotAState;
-    }
-    let header = &*(s as *const SnapshotHeader);
-    if header.guid != guid {
-        return StateRef::Foreign(header.guid);
-    }
-    StateRef::Ours(&mut *(s as *mut Snapshot<M>))
-}
-
-/// A state of this FMU; None for null, not a state, or another FMU's state.
-unsafe fn snapshot_ref<'a, M: Model>(s: *mut c_void, guid: &str) -> Option<&'a mut Snapshot<M>> {
-    match state_ref::<M>(s, guid) {
-        StateRef::Ours(snap) => Some(snap),
-        _ => None,
-    }
-}
+// FMU state: the calls shared with the FMI 3.0 layer (`crate::fmu_state`), on what
+// `Instance` saves (its `SavesState`).
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
     const F: &str = "fmi2GetFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        if state.is_null() {
-            return inst.fail(F, "FMUstate is null");
-        }
-        let snap = inst.snapshot();
-        match snapshot_ref::<M>(*state, &inst.description.guid) {
-            // A state given back to us is overwritten in place (FMI 2.0, 2.1.8).
-            Some(existing) => *existing = snap,
-            None => {
-                inst.description.add_user();
-                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-            }
-        }
-        Status::Ok
-    })
+    call::<M>(c, F, mask::FMU_STATE, |inst| fmu_state::get(inst, F, state))
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: *mut c_void) -> Fmi2Status {
     const F: &str = "fmi2SetFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        match state_ref::<M>(state, &inst.description.guid) {
-            StateRef::Ours(snap) => {
-                inst.restore(snap);
-                Status::Ok
-            }
-            StateRef::Foreign(guid) => inst.fail(
-                F,
-                &format!("the FMU state belongs to another FMU (GUID {guid})"),
-            ),
-            StateRef::NotAState => {
-                inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate")
-            }
-        }
-    })
+    call::<M>(c, F, mask::FMU_STATE, |inst| fmu_state::set(inst, F, state))
 }
 
 /// # Safety
@@ -652,25 +590,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: *mut c_void) -> F
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
-        if state.is_null() {
-            return inst.fail(F, "FMUstate pointer is null");
-        }
-        if (*state).is_null() {
-            return Status::Ok;
-        }
-        match snapshot_ref::<M>(*state, &inst.description.guid) {
-            Some(snap) => {
-                snap.magic = 0;
-                drop(Box::from_raw(*state as *mut Snapshot<M>));
-                *state = std::ptr::null_mut();
-                inst.description.remove_user();
-                Status::Ok
-            }
-            None => inst.fail(
-                F,
-                "FMUstate is not a state made by this FMU's fmi2GetFMUstate",
-            ),
-        }
+        fmu_state::free(inst, F, state)
     })
 }
 
@@ -683,16 +603,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
-        if size.is_null() {
-            return inst.fail(F, "size is null");
-        }
-        match snapshot_ref::<M>(state, &inst.description.guid) {
-            Some(snap) => {
-                *size = inst.serialize(snap).len();
-                Status::Ok
-            }
-            None => inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate"),
-        }
+        fmu_state::serialized_size(inst, F, state, size)
     })
 }
 
@@ -706,24 +617,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
-        let Some(snap) = snapshot_ref::<M>(state, &inst.description.guid) else {
-            return inst.fail(F, "FMUstate is null or not a state made by fmi2GetFMUstate");
-        };
-        let data = inst.serialize(snap);
-        if data.len() != size {
-            return inst.fail(
-                F,
-                &format!(
-                    "size {size} given, the serialized state has {} bytes",
-                    data.len()
-                ),
-            );
-        }
-        let Some(out) = slice_mut(bytes as *mut u8, size) else {
-            return inst.fail(F, "serializedState is null");
-        };
-        out.copy_from_slice(&data);
-        Status::Ok
+        fmu_state::serialize(inst, F, state, bytes as *mut u8, size)
     })
 }
 
@@ -737,24 +631,6 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
     call::<M>(c, F, mask::FMU_STATE, |inst| {
-        if state.is_null() {
-            return inst.fail(F, "FMUstate is null");
-        }
-        let Some(data) = slice(bytes as *const u8, size) else {
-            return inst.fail(F, "serializedState is null");
-        };
-        match inst.deserialize(data) {
-            Ok(snap) => {
-                match snapshot_ref::<M>(*state, &inst.description.guid) {
-                    Some(existing) => *existing = snap,
-                    None => {
-                        inst.description.add_user();
-                        *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                    }
-                }
-                Status::Ok
-            }
-            Err(e) => inst.fail(F, &format!("refused: {e}")),
-        }
+        fmu_state::deserialize(inst, F, bytes as *const u8, size, state)
     })
 }

@@ -4,6 +4,7 @@
 use crate::boundary::Guarded;
 use crate::core::{Compute, Core, StepFailure};
 use crate::description::{Access, Description};
+use crate::fmu_state::{SavesState, StateNames};
 use crate::logger::Logger;
 use crate::state::{Writer, FMI2_ENVELOPE};
 use crate::variables::{Store, Values, VarType, Variable};
@@ -120,30 +121,15 @@ pub use crate::boundary::Status;
 
 pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
-/// Everything that makes up the state of an instance, for FMU state get/set.
-///
-/// `repr(C)` with `magic` and `guid` first, as in [`SnapshotHeader`]: an FMUstate
-/// pointer is checked through the header before it is taken for a `Snapshot<M>`,
-/// and the header lies at the same offsets whatever the model, so a state of
-/// another FMU (another `M`, another layout) is recognized as foreign instead of
-/// being read, serialized or freed as ours.
+/// What an FMU state of an instance holds (behind the header of
+/// [`crate::fmu_state::Saved`], shared with the FMI 3.0 layer).
 #[derive(Clone)]
-#[repr(C)]
-pub(crate) struct Snapshot<M> {
-    pub magic: u64,
-    pub guid: &'static str,
+pub struct Saved<M> {
     state: FmuState,
     core: Core<M>,
 }
 
-pub(crate) const SNAPSHOT_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
-
-/// The first two fields of every [`Snapshot`], whatever its model.
-#[repr(C)]
-pub(crate) struct SnapshotHeader {
-    pub magic: u64,
-    pub guid: &'static str,
-}
+const SAVED_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
 
 #[repr(C)]
 pub struct Instance<M: Model> {
@@ -499,23 +485,44 @@ impl<M: Model> Instance<M> {
     pub fn terminated(&self) -> bool {
         self.core.halted
     }
+}
 
-    pub(crate) fn snapshot(&self) -> Snapshot<M> {
-        Snapshot {
-            magic: SNAPSHOT_MAGIC,
-            guid: &self.description.guid,
+/// FMU state get/set/serialize ([`crate::fmu_state`], shared with the FMI 3.0 layer):
+/// what a state holds and its serialized form (format 3).
+impl<M: Model> SavesState for Instance<M> {
+    type State = Saved<M>;
+    const MAGIC: u64 = SAVED_MAGIC;
+    const NAMES: StateNames = StateNames {
+        pointer: "FMUstate",
+        get: "fmi2GetFMUstate",
+        identity: "GUID",
+    };
+
+    fn identity(&self) -> &'static str {
+        &self.description.guid
+    }
+    fn add_user(&self) {
+        self.description.add_user();
+    }
+    fn remove_user(&self) {
+        self.description.remove_user();
+    }
+
+    fn save(&self) -> Saved<M> {
+        Saved {
             state: self.state,
             core: self.core.clone(),
         }
     }
 
-    pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
+    fn restore(&mut self, s: &Saved<M>) -> Result<(), String> {
         self.state = s.state;
         self.core.clone_from(&s.core);
+        Ok(())
     }
 
     /// Format 3: the state code, then the core's payload ([`Core::write`]).
-    pub(crate) fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
+    fn serialize(&self, s: &Saved<M>) -> Vec<u8> {
         let mut payload = Vec::with_capacity(1024);
         let mut w = Writer(&mut payload);
         w.u32(s.state as u32);
@@ -523,7 +530,7 @@ impl<M: Model> Instance<M> {
         FMI2_ENVELOPE.seal(&self.description.guid, &payload)
     }
 
-    pub(crate) fn deserialize(&self, data: &[u8]) -> Result<Snapshot<M>, String> {
+    fn deserialize(&self, data: &[u8]) -> Result<Saved<M>, String> {
         let mut opened = FMI2_ENVELOPE.open(data, &self.description.guid)?;
         let r = &mut opened.payload;
         let state = r.u32()?;
@@ -545,11 +552,6 @@ impl<M: Model> Instance<M> {
             ["Reals", "Integers", "Booleans"],
         )?;
         opened.verify()?;
-        Ok(Snapshot {
-            magic: SNAPSHOT_MAGIC,
-            guid: &self.description.guid,
-            state,
-            core,
-        })
+        Ok(Saved { state, core })
     }
 }

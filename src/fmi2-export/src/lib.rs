@@ -11,8 +11,9 @@
 #[cfg(not(panic = "unwind"))]
 compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
-// Leaf first: variables, definition, xml, description; logger, state; instance;
-// ffi (the generic C entry points); export (the macros that stamp them out).
+// Leaf first: variables, definition, xml, description; logger, state; boundary,
+// fmu_state (the FMU-state calls of both versions); instance; ffi (the generic C
+// entry points); export (the macros that stamp them out).
 pub mod boundary;
 pub mod cache;
 pub mod continuous;
@@ -21,6 +22,7 @@ pub mod definition;
 pub mod description;
 mod export;
 pub mod ffi;
+pub mod fmu_state;
 pub mod instance;
 pub mod logger;
 pub mod state;

@@ -14,10 +14,15 @@
 //! names. The values stay where the model reads them: an FMI 3.0 value reference is
 //! a list of FMI 2.0 value references into the same [`fmi2_export::Values`].
 
+// Leaf first: description, xml; instance (state machine, steps, FMU state), values
+// (get and set); ffi (the generic C entry points), me (Model Exchange); export (the
+// macro that stamps them out).
 pub mod description;
+mod export;
 pub mod ffi;
 pub mod instance;
 pub mod me;
+pub mod values;
 pub mod xml;
 
 pub use description::{Fmi3Description, Fmi3Type, Fmi3Variable};

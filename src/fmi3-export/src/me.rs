@@ -4,10 +4,9 @@
 //! derivative variables, computed by the model's `calculate_outputs`.
 
 use crate::description::Fmi3Description;
-use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, LogCallback};
+use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, Instantiation, LogCallback};
 use crate::instance::{mask, FmuState, Instance, Status};
-use fmi2_export::boundary::{c_str, slice, slice_mut, Guarded};
-use fmi2_export::logger::Logger;
+use fmi2_export::boundary::{slice, slice_mut, Guarded};
 use fmi2_export::ContinuousModel;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -172,40 +171,22 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
     log_message: Option<LogCallback>,
 ) -> Fmi3Instance {
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let name = c_str(instance_name);
-        let logger = Logger::new_fmi3(log_message, environment, name.unwrap_or(""), logging_on);
-        let refuse = |why: String| {
-            logger.error(&format!("fmi3InstantiateModelExchange: {why}"));
-            std::ptr::null_mut()
-        };
-        let description = description();
-        let Some(name) = name else {
-            return refuse("instanceName is null or not UTF-8".into());
-        };
-        if name.is_empty() {
-            return refuse("instanceName is empty".into());
+        let this = Instantiation::begin(
+            "fmi3InstantiateModelExchange",
+            description,
+            instance_name,
+            token,
+            resource_path,
+            logging_on,
+            environment,
+            log_message,
+        )?;
+        if this.description.model_exchange.is_none() {
+            return this.refuse("this FMU does not declare Model Exchange");
         }
-        match c_str(token) {
-            Some(t) if t == description.instantiation_token => {}
-            Some(t) => {
-                return refuse(format!(
-                    "instantiationToken {t} does not match this FMU's {}",
-                    description.instantiation_token
-                ))
-            }
-            None => return refuse("instantiationToken is null or not UTF-8".into()),
-        }
-        if !resource_path.is_null() && c_str(resource_path).is_none() {
-            return refuse("resourcePath is not UTF-8".into());
-        }
-        if description.model_exchange.is_none() {
-            return refuse("this FMU does not declare Model Exchange".into());
-        }
-        let inst: Instance<M> = Instance::new_model_exchange(description, logger);
-        description.base.add_user();
-        Box::into_raw(Box::new(inst)) as Fmi3Instance
+        Some(this.create::<M>(true))
     }));
-    result.unwrap_or(std::ptr::null_mut())
+    result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
 
 /// A Model Exchange function on a Co-Simulation instance: refused by name.
@@ -428,4 +409,143 @@ pub unsafe fn get_number_of_event_indicators<M: ContinuousModel>(
         *n = 0;
         Status::Ok
     })
+}
+
+/// The description and the Model Exchange entry points of a [`fmi2_export::ContinuousModel`].
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_model_exchange {
+    () => {
+        use $crate::me;
+
+        /// The description with Model Exchange.
+        fn build_description() -> $crate::Fmi3Description {
+            $crate::Fmi3Description::with_model_exchange(
+                <M as $crate::fmi2_export::Model>::definition(),
+                <M as $crate::fmi2_export::ContinuousModel>::continuous_states(),
+            )
+            .expect("the model definition is checked by the model's tests")
+        }
+        $crate::fmi2_export::description_cache!($crate::Fmi3Description, build_description);
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+            name: Fmi3String,
+            token: Fmi3String,
+            resources: Fmi3String,
+            visible: bool,
+            logging_on: bool,
+            env: *mut c_void,
+            log: Log,
+        ) -> Fmi3Instance {
+            me::instantiate_model_exchange::<M>(
+                description,
+                name,
+                token,
+                resources,
+                visible,
+                logging_on,
+                env,
+                log,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
+            me::exit_initialization_mode::<M>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status {
+            me::enter_event_mode::<M>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+            c: Fmi3Instance,
+            need_update: *mut bool,
+            terminate: *mut bool,
+            nominals_changed: *mut bool,
+            values_changed: *mut bool,
+            next_defined: *mut bool,
+            next: *mut f64,
+        ) -> Fmi3Status {
+            me::update_discrete_states::<M>(
+                c,
+                need_update,
+                terminate,
+                nominals_changed,
+                values_changed,
+                next_defined,
+                next,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status {
+            me::enter_continuous_time_mode::<M>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+            c: Fmi3Instance,
+            _no_prior: bool,
+            enter_event_mode: *mut bool,
+            terminate: *mut bool,
+        ) -> Fmi3Status {
+            me::completed_integrator_step::<M>(c, enter_event_mode, terminate)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, t: f64) -> Fmi3Status {
+            me::set_time::<M>(c, t)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetContinuousStates(
+            c: Fmi3Instance,
+            x: *const f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::set_continuous_states::<M>(c, x, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+            c: Fmi3Instance,
+            dx: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_continuous_state_derivatives::<M>(c, dx, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetEventIndicators(
+            c: Fmi3Instance,
+            z: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_event_indicators::<M>(c, z, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetContinuousStates(
+            c: Fmi3Instance,
+            x: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_continuous_states::<M>(c, x, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+            c: Fmi3Instance,
+            x: *mut f64,
+            n: usize,
+        ) -> Fmi3Status {
+            me::get_nominals_of_continuous_states::<M>(c, x, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+            c: Fmi3Instance,
+            n: *mut usize,
+        ) -> Fmi3Status {
+            me::get_number_of_event_indicators::<M>(c, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+            c: Fmi3Instance,
+            n: *mut usize,
+        ) -> Fmi3Status {
+            me::get_number_of_continuous_states::<M>(c, n)
+        }
+    };
 }
