@@ -308,31 +308,21 @@ fn ldlt_solve(
     a33: f64,
     b: &Vec3,
 ) -> Option<Vec3> {
-    let (x, pivots_ok) = ldlt_unchecked(a11, a21, a31, a22, a32, a33, b);
-    (pivots_ok && x.iter().all(|v| v.is_finite())).then_some(x)
-}
-
-/// The arithmetic of [`ldlt_solve`] without a branch: the solution, and whether the
-/// three pivots are usable ([`pivot_ok`]). A caller that takes the solution must
-/// refuse it when they are not, or when it is not finite; the RK4 step does both
-/// once per step ([`Plant::step`]) rather than per stage.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn ldlt_unchecked(
-    a11: f64,
-    a21: f64,
-    a31: f64,
-    a22: f64,
-    a32: f64,
-    a33: f64,
-    b: &Vec3,
-) -> (Vec3, bool) {
     let d1 = a11;
+    if !pivot_ok(d1) {
+        return None;
+    }
     let l21 = a21 / d1;
     let l31 = a31 / d1;
     let d2 = a22 - l21 * a21;
+    if !pivot_ok(d2) {
+        return None;
+    }
     let l32 = (a32 - l31 * a21) / d2;
     let d3 = a33 - l31 * a31 - l32 * l32 * d2;
+    if !pivot_ok(d3) {
+        return None;
+    }
     // L y = b, D z = y, Lᵀ x = z.
     let y1 = b[0];
     let y2 = b[1] - l21 * y1;
@@ -340,16 +330,14 @@ fn ldlt_unchecked(
     let x3 = y3 / d3;
     let x2 = y2 / d2 - l32 * x3;
     let x1 = y1 / d1 - l21 * x2 - l31 * x3;
-    // `&`, not `&&`: the three verdicts are computed, not branched on.
-    let pivots_ok = pivot_ok(d1) & pivot_ok(d2) & pivot_ok(d3);
-    (Vec3::new(x1, x2, x3), pivots_ok)
+    let x = Vec3::new(x1, x2, x3);
+    (x1.is_finite() && x2.is_finite() && x3.is_finite()).then_some(x)
 }
 
-/// A usable LDLᵀ pivot: positive and finite (NaN and ±inf fail); for a positive
-/// number, finite is below +inf.
-#[inline(always)]
+/// A usable LDLᵀ pivot: positive and finite (NaN and ±inf fail).
+#[inline]
 fn pivot_ok(d: f64) -> bool {
-    (d > 0.0) & (d < f64::INFINITY)
+    d > 0.0 && d.is_finite()
 }
 
 /// Fault time profile γ(t), eq. (4): 0 for `t < time`, `1 - exp(-rate (t - time))` after.
@@ -543,19 +531,17 @@ impl Plant {
         state: &State,
         tau0: &Vec3,
     ) -> Result<(Vec3, Vec3), Diverged> {
-        let (qdd, pivots_ok, tau) = self.dynamics(t, state, tau0);
-        if pivots_ok && qdd.iter().all(|x| x.is_finite()) {
-            Ok((qdd, tau))
-        } else {
-            Err(Diverged { time: t })
+        let (qdd, tau) = self.dynamics(t, state, tau0);
+        match qdd {
+            Some(qdd) => Ok((qdd, tau)),
+            None => Err(Diverged { time: t }),
         }
     }
 
-    /// [`Plant::acceleration`]'s q̈, whether the factorization of M had usable pivots
-    /// (q̈ is to be refused when not, or when it is not finite), and the actuator
-    /// torque; inlined into the RK4 stages, which use only q̈.
+    /// [`Plant::acceleration`]'s q̈ (None: M not factorizable or q̈ not finite) and
+    /// actuator torque; inlined into the RK4 stages, which use only q̈.
     #[inline(always)]
-    fn dynamics(&self, t: f64, state: &State, tau0: &Vec3) -> (Vec3, bool, Vec3) {
+    fn dynamics(&self, t: f64, state: &State, tau0: &Vec3) -> (Option<Vec3>, Vec3) {
         let (q, qd) = (&state.q, &state.qd);
         let tr = Trig::new(q);
         let m = mass_t(&tr);
@@ -566,7 +552,7 @@ impl Plant {
         }
         // M is symmetric by construction (mass_t writes m12, m13, m23 once for both
         // triangles): the solve skips solve_spd's input checks, same arithmetic.
-        let (qdd, pivots_ok) = ldlt_unchecked(
+        let qdd = ldlt_solve(
             m[(0, 0)],
             m[(1, 0)],
             m[(2, 0)],
@@ -575,16 +561,14 @@ impl Plant {
             m[(2, 2)],
             &rhs,
         );
-        (qdd, pivots_ok, tau)
+        (qdd, tau)
     }
 
     /// Advance from `t` by `h` with classic RK4 over [`substep_count`]`(h, max_step)` equal
     /// substeps, τ0 held constant (zero-order hold of the command); faults are evaluated at the
     /// stage times since γ(t) is part of the right-hand side.
     ///
-    /// `Err(Diverged)` when a stage's inertia matrix cannot be factorized or a stage or
-    /// the state is not finite: never a silent NaN. The time is that of the first
-    /// stage refused, or the end of the substep whose state is not finite.
+    /// `Err(Diverged)` as soon as a stage or the state becomes non-finite: never a silent NaN.
     pub fn step(
         &self,
         t: f64,
@@ -598,7 +582,12 @@ impl Plant {
             // One substep (every communication step of the FMU at its default
             // max_step): what the loop below does for n = 1 (dt = h / 1 = h,
             // t + 0 dt = t), without its divisions.
-            return self.rk4(t, state, tau0, h);
+            let s = self.rk4(t, state, tau0, h)?;
+            return if s.is_finite() {
+                Ok(s)
+            } else {
+                Err(Diverged { time: t + h })
+            };
         }
         let n = substep_count(h, max_step);
         let dt = h / n as f64;
@@ -607,73 +596,34 @@ impl Plant {
             // t + k dt rather than accumulating dt, so the end time is t + h to rounding.
             let tk = t + k as f64 * dt;
             s = self.rk4(tk, &s, tau0, dt)?;
+            if !s.is_finite() {
+                return Err(Diverged { time: tk + dt });
+            }
         }
         Ok(s)
     }
 
-    /// One checked RK4 substep. The checks are made once, on the result: the stages'
-    /// pivots are collected, and a non-finite stage cannot leave a finite state (each
-    /// stage's q̈ and velocity enter the new state with a positive weight, and a sum
-    /// or positive multiple of a non-finite number is not finite), so a finite result
-    /// with usable pivots is exactly a step every stage of which
-    /// [`Plant::acceleration`] accepts. A refused step is taken again with the checks
-    /// per stage, for the time of the first stage refused.
     #[inline]
     fn rk4(&self, t: f64, s: &State, tau0: &Vec3, dt: f64) -> Result<State, Diverged> {
-        let mut pivots_ok = true;
-        let Ok(next) = rk4_with(t, s, dt, |tt, st| -> Result<Vec3, std::convert::Infallible> {
-            let (qdd, ok, _) = self.dynamics(tt, st, tau0);
-            pivots_ok &= ok;
-            Ok(qdd)
-        });
-        if pivots_ok && next.is_finite() {
-            Ok(next)
-        } else {
-            Err(self.divergence(t, s, tau0, dt))
-        }
+        let half = 0.5 * dt;
+        let acc = |tt: f64, st: &State| self.dynamics(tt, st, tau0).0.ok_or(Diverged { time: tt });
+        let k1v = s.qd;
+        let k1a = acc(t, s)?;
+        let s2 = State::new(s.q + half * k1v, s.qd + half * k1a);
+        let k2v = s2.qd;
+        let k2a = acc(t + half, &s2)?;
+        let s3 = State::new(s.q + half * k2v, s.qd + half * k2a);
+        let k3v = s3.qd;
+        let k3a = acc(t + half, &s3)?;
+        let s4 = State::new(s.q + dt * k3v, s.qd + dt * k3a);
+        let k4v = s4.qd;
+        let k4a = acc(t + dt, &s4)?;
+        let w = dt / 6.0;
+        Ok(State::new(
+            s.q + w * (k1v + 2.0 * (k2v + k3v) + k4v),
+            s.qd + w * (k1a + 2.0 * (k2a + k3a) + k4a),
+        ))
     }
-
-    /// Where a refused substep failed: the first stage [`Plant::acceleration`] refuses,
-    /// else the end of the substep (its state is not finite).
-    #[cold]
-    #[inline(never)]
-    fn divergence(&self, t: f64, s: &State, tau0: &Vec3, dt: f64) -> Diverged {
-        let checked = rk4_with(t, s, dt, |tt, st| {
-            self.acceleration(tt, st, tau0).map(|(qdd, _)| qdd)
-        });
-        match checked {
-            Err(d) => d,
-            Ok(_) => Diverged { time: t + dt },
-        }
-    }
-}
-
-/// One classic RK4 step of length `dt` from `s` at `t`, with `stage` giving q̈ at each
-/// stage (time, state), in the order of the stages; a stage's `Err` ends the step.
-#[inline(always)]
-fn rk4_with<E>(
-    t: f64,
-    s: &State,
-    dt: f64,
-    mut stage: impl FnMut(f64, &State) -> Result<Vec3, E>,
-) -> Result<State, E> {
-    let half = 0.5 * dt;
-    let k1v = s.qd;
-    let k1a = stage(t, s)?;
-    let s2 = State::new(s.q + half * k1v, s.qd + half * k1a);
-    let k2v = s2.qd;
-    let k2a = stage(t + half, &s2)?;
-    let s3 = State::new(s.q + half * k2v, s.qd + half * k2a);
-    let k3v = s3.qd;
-    let k3a = stage(t + half, &s3)?;
-    let s4 = State::new(s.q + dt * k3v, s.qd + dt * k3a);
-    let k4v = s4.qd;
-    let k4a = stage(t + dt, &s4)?;
-    let w = dt / 6.0;
-    Ok(State::new(
-        s.q + w * (k1v + 2.0 * (k2v + k3v) + k4v),
-        s.qd + w * (k1a + 2.0 * (k2a + k3a) + k4a),
-    ))
 }
 
 /// Number of equal substeps `ceil(h / max_step)` (at least 1), with a relative tolerance of

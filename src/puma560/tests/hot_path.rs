@@ -189,5 +189,8 @@ fn checking_once_per_step_refuses_what_every_stage_check_refuses() {
         }
     }
     // Both outcomes are exercised.
-    assert!(refused > 1000 && accepted > 1000, "{refused} refused, {accepted} accepted");
+    assert!(
+        refused > 1000 && accepted > 1000,
+        "{refused} refused, {accepted} accepted"
+    );
 }
