@@ -12,9 +12,9 @@
 #[cfg(not(panic = "unwind"))]
 compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
-// Leaf first: variables, handles, definition, xml, description; logger, state; instance;
-// ffi (the generic C entry points), me (those of Model Exchange); export (the macros
-// that stamp them out).
+// Leaf first: variables, handles, definition, xml, description; logger, state; boundary,
+// fmu_state (the FMU-state calls of both versions); instance; ffi (the generic C entry
+// points), me (those of Model Exchange); export (the macros that stamp them out).
 pub mod boundary;
 pub mod cache;
 pub mod continuous;
@@ -24,6 +24,7 @@ pub mod definition;
 pub mod description;
 mod export;
 pub mod ffi;
+pub mod fmu_state;
 pub mod handles;
 pub mod instance;
 pub mod logger;
