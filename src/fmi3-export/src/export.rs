@@ -230,7 +230,7 @@ macro_rules! export_fmi3 {
             }
 
             $crate::__fmi3_unsupported!(
-                fmi3GetDirectionalDerivative(_unknowns: *const Vr, _nu: usize, _knowns: *const Vr, _nk: usize, _seed: *const f64, _ns: usize, _sensitivity: *mut f64, _nsens: usize) => "providesDirectionalDerivative is false";
+                fmi3GetDirectionalDerivative(_unknowns: *const Vr, _nu: usize, _knowns: *const Vr, _nk: usize, _seed: *const f64, _ns: usize, _sensitivity: *mut f64, _nsens: usize) => "providesDirectionalDerivatives is false";
                 fmi3GetAdjointDerivative(_unknowns: *const Vr, _nu: usize, _knowns: *const Vr, _nk: usize, _seed: *const f64, _ns: usize, _sensitivity: *mut f64, _nsens: usize) => "providesAdjointDerivatives is false";
                 fmi3EnterConfigurationMode() => "the FMU has no structural parameters";
                 fmi3ExitConfigurationMode() => "the FMU has no structural parameters";

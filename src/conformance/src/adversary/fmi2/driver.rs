@@ -255,7 +255,11 @@ impl<'t, 'f> Driver<'t, 'f> {
             2 => -1,
             _ => 1,
         };
-        valid &= fmu_type == 1;
+        // An FMU that declares Model Exchange accepts fmuType 0; such an instance is
+        // freed at once (the Model Exchange state machine has its own oracle, in
+        // tests/compliance_me.rs), so the sequence stays one of Co-Simulation instances.
+        let model_exchange = fmu_type == 0 && self.t.description.model_exchange.is_some();
+        valid &= fmu_type == 1 || model_exchange;
         let guid: Option<String> = match pick(&mut || e.below(14)) {
             0 => None,
             1 => Some(self.t.foreign.identity.clone()),
@@ -322,6 +326,13 @@ impl<'t, 'f> Driver<'t, 'f> {
             return Err(self
                 .s
                 .violation("fmi2Instantiate refused without a message"));
+        }
+        if !c.is_null() && model_exchange {
+            self.s
+                .note("fmi2FreeInstance (the Model Exchange instance)".to_string());
+            // SAFETY: the instance just made, freed once; its callbacks are still alive.
+            unsafe { (self.f().fmi2FreeInstance)(c) };
+            return Ok(());
         }
         if !c.is_null() {
             let on = logging_on != 0;
