@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{ec49c50e-2cb8-2d3f-344b-68c59826c508}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{90347040-e344-9599-8a71-14f6c88f50a2}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -25,6 +25,11 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="s" unit="s"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
+    <Float64Type name="N.m" unit="N.m"/>
     <EnumerationType name="Controller" description="control law">
       <Item name="CTC" value="1" description="computed-torque control (51), the baseline"/>
       <Item name="PFTC" value="2" description="passive fault tolerant control (16)-(18): equivalent control plus reaching law"/>
@@ -74,29 +79,29 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="30.0" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="0" causality="independent" variability="continuous" unit="s" description="simulation time"/>
-    <Float64 name="q" valueReference="1" description="element i: measured angle of joint i" causality="input" variability="continuous" unit="rad" start="0.0 0.0 0.0">
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous" declaredType="s" description="simulation time"/>
+    <Float64 name="q" valueReference="1" description="element i: measured angle of joint i" causality="input" variability="continuous" declaredType="rad" start="0.0 0.0 0.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="qd" valueReference="2" description="element i: measured velocity (used only when velocity_source = measured) of joint i" causality="input" variability="continuous" unit="rad/s" start="0.0 0.0 0.0">
+    <Float64 name="qd" valueReference="2" description="element i: measured velocity (used only when velocity_source = measured) of joint i" causality="input" variability="continuous" declaredType="rad/s" start="0.0 0.0 0.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="q_ref" valueReference="3" description="element i: reference angle (used only when reference = external) of joint i" causality="input" variability="continuous" unit="rad" start="0.0 0.0 0.0">
+    <Float64 name="q_ref" valueReference="3" description="element i: reference angle (used only when reference = external) of joint i" causality="input" variability="continuous" declaredType="rad" start="0.0 0.0 0.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="qd_ref" valueReference="4" description="element i: reference velocity (used only when reference = external) of joint i" causality="input" variability="continuous" unit="rad/s" start="0.0 0.0 0.0">
+    <Float64 name="qd_ref" valueReference="4" description="element i: reference velocity (used only when reference = external) of joint i" causality="input" variability="continuous" declaredType="rad/s" start="0.0 0.0 0.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="qdd_ref" valueReference="5" description="element i: reference acceleration (used only when reference = external) of joint i" causality="input" variability="continuous" unit="rad/s2" start="0.0 0.0 0.0">
+    <Float64 name="qdd_ref" valueReference="5" description="element i: reference acceleration (used only when reference = external) of joint i" causality="input" variability="continuous" declaredType="rad/s2" start="0.0 0.0 0.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="tau" valueReference="6" description="element i: torque command for the coming step, computed from the current inputs of joint i" causality="output" variability="continuous" initial="calculated" unit="N.m">
+    <Float64 name="tau" valueReference="6" description="element i: torque command for the coming step, computed from the current inputs of joint i" causality="output" variability="continuous" initial="calculated" declaredType="N.m">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="residual" valueReference="7" description="element i: filtered TDE residual H (estimate of uncertainty plus fault, as an acceleration) of joint i" causality="output" variability="continuous" initial="calculated" unit="rad/s2">
+    <Float64 name="residual" valueReference="7" description="element i: filtered TDE residual H (estimate of uncertainty plus fault, as an acceleration) of joint i" causality="output" variability="continuous" initial="calculated" declaredType="rad/s2">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="fault_estimate" valueReference="8" description="element i: M(q) H: the residual as a torque, estimated actuator fault plus uncertainty of joint i" causality="output" variability="continuous" initial="calculated" unit="N.m">
+    <Float64 name="fault_estimate" valueReference="8" description="element i: M(q) H: the residual as a torque, estimated actuator fault plus uncertainty of joint i" causality="output" variability="continuous" initial="calculated" declaredType="N.m">
       <Dimension start="3"/>
     </Float64>
     <Boolean name="fault_detected" valueReference="9" description="element i: actuator i is faulty: its residual is beyond its threshold (see detection)" causality="output" variability="discrete" initial="calculated">
@@ -105,7 +110,7 @@
     <Float64 name="detection_threshold" valueReference="10" description="[1] the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this of joint 1; [2] the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this of joint 2; [3] the threshold |fault_estimate| (|residual| for detection = acceleration) is compared with at this sample, in the test&apos;s unit (N.m or rad/s2); a raised flag stays while the residual averaged since it was raised is above (1 - detection_hysteresis) x this of joint 3" causality="output" variability="continuous" initial="calculated">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="error" valueReference="11" description="element i: tracking error e = q - q_ref of joint i" causality="output" variability="continuous" initial="calculated" unit="rad">
+    <Float64 name="error" valueReference="11" description="element i: tracking error e = q - q_ref of joint i" causality="output" variability="continuous" initial="calculated" declaredType="rad">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="sliding" valueReference="12" description="element i: sliding variable s of joint i" causality="output" variability="continuous" initial="calculated">
@@ -120,11 +125,11 @@
     <Boolean name="predict_held_measurement" valueReference="19" description="outputs read at a new communication point while q still holds the last sample&apos;s value (a Jacobi master reads before it sets) are computed from the controller&apos;s prediction of q; the step always uses q as set" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Enumeration name="reference" valueReference="20" description="reference trajectory: paper or external" causality="parameter" variability="fixed" initial="exact" declaredType="Reference" start="1"/>
     <Enumeration name="detection" valueReference="21" description="fault detection test: torque (default, fixed thresholds), adaptive (widened where the command changes fast) or acceleration (the paper&apos;s (30))" causality="parameter" variability="fixed" initial="exact" declaredType="Detection" start="1"/>
-    <Float64 name="omega" valueReference="22" description="frequency of the paper trajectory; pi/5 reads the printed t/5pi as (t/5) pi, 1/(5 pi) is the other reading" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.6283185307179586"/>
-    <Float64 name="threshold" valueReference="23" description="element i: threshold H_th on |residual[i]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" unit="rad/s2" start="2.0 2.0 5.0">
+    <Float64 name="omega" valueReference="22" description="frequency of the paper trajectory; pi/5 reads the printed t/5pi as (t/5) pi, 1/(5 pi) is the other reading" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="0.6283185307179586"/>
+    <Float64 name="threshold" valueReference="23" description="element i: threshold H_th on |residual[i]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="rad/s2" start="2.0 2.0 5.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="torque_threshold" valueReference="24" description="[1] threshold on |fault_estimate[1]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin; [2] threshold on |fault_estimate[2]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin; [3] threshold on |fault_estimate[3]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" unit="N.m" start="5.0 8.0 5.0">
+    <Float64 name="torque_threshold" valueReference="24" description="[1] threshold on |fault_estimate[1]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin; [2] threshold on |fault_estimate[2]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin; [3] threshold on |fault_estimate[3]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="N.m" start="5.0 8.0 5.0">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="l" valueReference="25" description="NFTSM exponent numerator l (odd, 1 &lt; l/p &lt; 2); section V: 9" causality="parameter" variability="fixed" initial="exact" start="9.0"/>
@@ -153,11 +158,11 @@
     <Float64 name="lambda1" valueReference="48" description="SOED (45) gain lambda1; printed 5, default 3 C^(1/3) with C = 2000 rad/s3 (see documentation)" causality="parameter" variability="tunable" initial="exact" start="37.8"/>
     <Float64 name="lambda2" valueReference="49" description="SOED (45) gain lambda2; printed 5, default 1.5 C^(1/2) with C = 2000 rad/s3" causality="parameter" variability="tunable" initial="exact" start="67.08"/>
     <Float64 name="lambda3" valueReference="50" description="SOED (45) gain lambda3; printed 5, default 1.1 C with C = 2000 rad/s3" causality="parameter" variability="tunable" initial="exact" start="2200.0"/>
-    <Float64 name="filter_time" valueReference="51" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="tunable" initial="exact" unit="s" start="0.01"/>
+    <Float64 name="filter_time" valueReference="51" description="time constant T_f of the residual low-pass filter (48), also the TDE&apos;s compensation; not in the paper: 10 ms (see documentation)" causality="parameter" variability="tunable" initial="exact" declaredType="s" start="0.01"/>
     <Float64 name="detection_hysteresis" valueReference="52" description="a raised fault_detected[i] drops only when its residual, averaged over 5 filter times since it was raised, falls below (1 - detection_hysteresis) x its threshold, 0 &lt;= h &lt; 1; 0 is (30) as written (no memory); not in the paper: 0.2, so that the flag neither flickers while a fault&apos;s residual rises through the threshold nor drops with the loop&apos;s sample-to-sample chatter at long steps" causality="parameter" variability="tunable" initial="exact" start="0.2"/>
-    <Float64 name="q_resolution" valueReference="53" description="quantum of the measured angles q (an encoder&apos;s 2 pi / counts), 0 = ideal angles, &gt;= 0; set it equal to the plant&apos;s encoder_resolution; used by detection = adaptive (the differentiator&apos;s accuracy bound and its disagreement with the samples)" causality="parameter" variability="fixed" initial="exact" unit="rad" start="0.0"/>
+    <Float64 name="q_resolution" valueReference="53" description="quantum of the measured angles q (an encoder&apos;s 2 pi / counts), 0 = ideal angles, &gt;= 0; set it equal to the plant&apos;s encoder_resolution; used by detection = adaptive (the differentiator&apos;s accuracy bound and its disagreement with the samples)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" start="0.0"/>
     <Float64 name="threshold_widening" valueReference="54" description="detection = adaptive: gain on the held change of the command without its TDE term plus the differentiator&apos;s disagreement with the chord velocity (see documentation); not in the paper" causality="parameter" variability="fixed" initial="exact" start="0.3"/>
-    <Float64 name="detection_filter_time" valueReference="55" description="detection = adaptive: time constant of the detection&apos;s own low-pass of the TDE residual (filter_time serves the control); at least one sampling interval; not in the paper (see documentation)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.05"/>
+    <Float64 name="detection_filter_time" valueReference="55" description="detection = adaptive: time constant of the detection&apos;s own low-pass of the TDE residual (filter_time serves the control); at least one sampling interval; not in the paper (see documentation)" causality="parameter" variability="fixed" initial="exact" declaredType="s" start="0.05"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>

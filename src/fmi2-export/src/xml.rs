@@ -134,11 +134,13 @@ pub fn type_definitions(
     def: &ModelDefinition,
     element: &str,
     wrapper: Option<&str>,
+    leading: &str,
 ) {
-    if def.enumerations.is_empty() {
+    if def.enumerations.is_empty() && leading.is_empty() {
         return;
     }
     let _ = writeln!(w, "  <TypeDefinitions>");
+    w.push_str(leading);
     for e in &def.enumerations {
         let _ = writeln!(
             w,
@@ -313,7 +315,7 @@ pub fn model_description_of(
 
     unit_definitions(w, def);
 
-    type_definitions(w, def, "SimpleType", Some("Enumeration"));
+    type_definitions(w, def, "SimpleType", Some("Enumeration"), "");
     log_categories(w, |c| c.description().to_string());
     default_experiment(w, def);
 

@@ -5,7 +5,7 @@ use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
 use fmi2_export::logger::Category;
 use fmi2_export::xml::{
     causality, default_experiment, dependency_attributes, escape, initial, log_categories,
-    real_attributes, root_start, start_text, type_definitions, unit_definitions, variability,
+    real_text, root_start, start_text, type_definitions, unit_definitions, variability,
 };
 use fmi2_export::{Causality, VarType};
 use std::fmt::Write;
@@ -44,7 +44,21 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
 
     unit_definitions(w, def);
 
-    type_definitions(w, def, "EnumerationType", None);
+    let float_types = float64_types(d);
+    let mut leading = String::new();
+    for (unit, display) in &float_types {
+        let _ = write!(
+            leading,
+            r#"    <Float64Type name="{}" unit="{}""#,
+            escape(&float64_type_name(unit, *display)),
+            escape(unit)
+        );
+        if let Some(display) = display {
+            let _ = write!(leading, r#" displayUnit="{}""#, escape(display));
+        }
+        let _ = writeln!(leading, "/>");
+    }
+    type_definitions(w, def, "EnumerationType", None, &leading);
 
     log_categories(w, category_description);
     default_experiment(w, def);
@@ -52,7 +66,7 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
     let _ = writeln!(w, "  <ModelVariables>");
     let _ = writeln!(
         w,
-        r#"    <Float64 name="time" valueReference="{TIME_VALUE_REFERENCE}" causality="independent" variability="continuous" unit="s" description="simulation time"/>"#
+        r#"    <Float64 name="time" valueReference="{TIME_VALUE_REFERENCE}" causality="independent" variability="continuous" declaredType="s" description="simulation time"/>"#
     );
     for v in &d.variables {
         let s = d.source(v);
@@ -75,8 +89,22 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
             let _ = write!(w, r#" initial="{}""#, initial(i));
         }
         match &s.ty {
-            VarType::Real { .. } => {
-                let _ = write!(w, "{}", real_attributes(&s.ty));
+            VarType::Real {
+                unit,
+                display_unit,
+                min,
+                max,
+            } => {
+                if let Some(u) = unit {
+                    let name = float64_type_name(u, *display_unit);
+                    let _ = write!(w, r#" declaredType="{}""#, escape(&name));
+                }
+                if let Some(m) = min {
+                    let _ = write!(w, r#" min="{}""#, real_text(*m));
+                }
+                if let Some(m) = max {
+                    let _ = write!(w, r#" max="{}""#, real_text(*m));
+                }
             }
             VarType::Enumeration(t) => {
                 let _ = write!(w, r#" declaredType="{}""#, escape(t));
@@ -169,4 +197,34 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
     let _ = writeln!(w, "  </ModelStructure>");
     let _ = writeln!(w, "</fmiModelDescription>");
     x
+}
+
+/// The Float64 types of the description: one per unit and display unit the variables
+/// use (and `s` for time), in order of first use. Variables name their unit through
+/// `declaredType`, as the standard's Reference-FMUs do, rather than by a `unit`
+/// attribute of their own: the standard allows both, but not every FMI 3.0 reader
+/// knows the second (the `fmi` crate's schema refuses it).
+fn float64_types(d: &Fmi3Description) -> Vec<(&'static str, Option<&'static str>)> {
+    let mut types: Vec<(&'static str, Option<&'static str>)> = vec![("s", None)];
+    for v in &d.variables {
+        if let VarType::Real {
+            unit: Some(u),
+            display_unit,
+            ..
+        } = d.source(v).ty
+        {
+            if !types.contains(&(u, display_unit)) {
+                types.push((u, display_unit));
+            }
+        }
+    }
+    types
+}
+
+/// The name of the Float64 type of a unit: the unit itself, or "unit (display unit)".
+fn float64_type_name(unit: &str, display: Option<&str>) -> String {
+    match display {
+        Some(d) => format!("{unit} ({d})"),
+        None => unit.to_string(),
+    }
 }

@@ -23,8 +23,9 @@ fn instantiate_refusals_are_logged() {
     assert!(e.contains("fmi2Instantiate") && e.contains("GUID"), "{e}");
     // The GUID the binary checks is the one of the packaged modelDescription.xml.
     assert!(e.contains(&guid), "{e}");
-    let e = refused("model exchange", 0, &guid, Some(&uri));
-    assert!(e.contains("fmuType 0"), "{e}");
+    // The plant implements Model Exchange (0) and Co-Simulation (1); nothing else.
+    let e = refused("unknown type", 2, &guid, Some(&uri));
+    assert!(e.contains("fmuType 2"), "{e}");
     let e = refused("", 1, &guid, Some(&uri));
     assert!(e.contains("instanceName"), "{e}");
     let e = refused("http", 1, &guid, Some("http://example.com/resources"));
