@@ -26,5 +26,8 @@ cargo run --release -p fmu-build
 step "cargo test"
 cargo test --workspace
 
+step "second importer: the fmi crate (rust-fmi) drives both versions' closed loop"
+cargo test --manifest-path src/fmi-crate-check/Cargo.toml
+
 step "importer tests (pytest)"
 .venv/bin/python -m pytest tests/python -q

@@ -182,6 +182,20 @@ fn fmi3_vr(import: &Fmi3Import, name: &str) -> u32 {
         .value_reference()
 }
 
+/// The value reference of an FMI 3.0 Enumeration variable. The `fmi` crate's schema
+/// (0.8) has no Enumeration variables and passes over them, so this one name comes
+/// from the plant's committed modelDescription.xml (the packager refuses to package
+/// when it differs from the archive's) through the project's reader; the calls still
+/// go through the `fmi` crate.
+fn fmi3_enumeration_vr(name: &str) -> u32 {
+    let path = fmu_build::workspace_root().join("modelDescription/fmi3/Puma560.xml");
+    let xml = std::fs::read_to_string(&path).expect("modelDescription/fmi3/Puma560.xml");
+    fmi3_host::ModelInfo3::parse(&xml)
+        .expect("the plant's FMI 3.0 description")
+        .vr(name)
+        .expect("an Enumeration variable of the plant")
+}
+
 /// The same loop on the FMI 3.0 FMUs: one value reference per array.
 fn fmi3_loop(s: &Scenario, fault_scenario: i64) -> Record {
     let (plant_path, ctrl_path) = (
@@ -197,10 +211,7 @@ fn fmi3_loop(s: &Scenario, fault_scenario: i64) -> Record {
         .instantiate_cs("controller", false, false, false, false, &[])
         .expect("controller");
     plant
-        .set_int64(
-            &[fmi3_vr(&plant_import, "fault_scenario")],
-            &[fault_scenario],
-        )
+        .set_int64(&[fmi3_enumeration_vr("fault_scenario")], &[fault_scenario])
         .expect("fault_scenario");
     plant
         .set_float64(&[fmi3_vr(&plant_import, "qd0")], &[0.0, qd0_2(s), 0.0])
