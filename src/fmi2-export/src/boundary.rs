@@ -25,6 +25,7 @@ pub trait Guarded {
     /// ("the FMI 2.0 calling sequence").
     const SEQUENCE: &'static str;
     fn logger(&self) -> &Logger;
+    fn logger_mut(&mut self) -> &mut Logger;
     /// The current state as one bit of the state machine's masks.
     fn state_bits(&self) -> u32;
     fn state_name(&self) -> &'static str;
@@ -93,30 +94,43 @@ pub trait Guarded {
     }
 }
 
-/// [`Guarded`] for an instance type `$ty<M>` with fields `logger` and `state` (a state
-/// machine enum `$state` with `name()`, `Error` and `Fatal`), in both layers.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! impl_guarded {
-    ($ty:ident, $state:ident, $sequence:expr) => {
-        impl<M: $crate::Model> $crate::boundary::Guarded for $ty<M> {
-            const SEQUENCE: &'static str = $sequence;
-            fn logger(&self) -> &$crate::Logger {
-                &self.logger
-            }
-            fn state_bits(&self) -> u32 {
-                self.state as u32
-            }
-            fn state_name(&self) -> &'static str {
-                self.state.name()
-            }
-            fn enter_error(&mut self) {
-                if self.state != $state::Fatal {
-                    self.state = $state::Error;
-                }
+/// fmi2SetDebugLogging and fmi3SetDebugLogging once the pointers are checked: every
+/// category for an empty list, else the named ones (an unknown name refuses the call,
+/// which then changes nothing).
+///
+/// # Safety
+/// Every pointer of `categories` is null or a NUL-terminated string.
+pub unsafe fn set_debug_logging<I: Guarded>(
+    inst: &mut I,
+    function: &str,
+    on: bool,
+    categories: &[*const c_char],
+) -> Status {
+    if categories.is_empty() {
+        inst.logger_mut().set_all(on);
+        return Status::Ok;
+    }
+    let mut parsed = Vec::with_capacity(categories.len());
+    for &p in categories {
+        match c_str(p).and_then(Category::from_name) {
+            Some(cat) => parsed.push(cat),
+            None => {
+                let given = c_str(p).unwrap_or("<null>").to_string();
+                let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
+                return inst.fail(
+                    function,
+                    &format!(
+                        "unknown log category '{given}' (known: {})",
+                        known.join(", ")
+                    ),
+                );
             }
         }
-    };
+    }
+    for cat in parsed {
+        inst.logger_mut().set(cat, on);
+    }
+    Status::Ok
 }
 
 /// The text of a caught panic.

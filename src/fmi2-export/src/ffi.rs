@@ -5,13 +5,15 @@
 //! The functions here are generic over the model; [`crate::export_fmi2!`] stamps
 //! out the `#[no_mangle]` symbols for one model in its cdylib (see `export.rs`).
 
-use crate::boundary::{c_str, checked_instance, firewall, slice, slice_mut, Guarded};
+use crate::boundary::{
+    c_str, checked_instance, firewall, set_debug_logging as set_debug_logging_checked, slice,
+    slice_mut, Guarded,
+};
 use crate::description::Description;
-use crate::fmu_state;
 use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
 use crate::logger::{Category, Logger};
 use crate::Model;
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 // The C types, defined once in fmi2-sys; re-exported here for the layer's users.
@@ -183,7 +185,7 @@ pub unsafe fn instantiate<M: Model>(
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         if let Some(inst) = instance::<M>(c) {
-            inst.logger.log(Category::Calls, "fmi2FreeInstance");
+            inst.logger().log(Category::Calls, "fmi2FreeInstance");
             inst.magic = 0;
             let description = inst.description;
             drop(Box::from_raw(c as *mut Instance<M>));
@@ -202,35 +204,10 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> Fmi2Status {
     const F: &str = "fmi2SetDebugLogging";
     call::<M>(c, F, mask::SET_DEBUG_LOGGING, |inst| {
-        let Some(cats) = slice(categories, n) else {
-            return inst.fail(F, "categories is null but nCategories > 0");
-        };
-        let on = logging_on != 0;
-        if cats.is_empty() {
-            inst.logger_mut().set_all(on);
-            return Status::Ok;
+        match slice(categories, n) {
+            Some(cats) => set_debug_logging_checked(inst, F, logging_on != 0, cats),
+            None => inst.fail(F, "categories is null but nCategories > 0"),
         }
-        let mut parsed = Vec::with_capacity(cats.len());
-        for &p in cats {
-            match c_str(p).and_then(Category::from_name) {
-                Some(cat) => parsed.push(cat),
-                None => {
-                    let given = c_str(p).unwrap_or("<null>").to_string();
-                    let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
-                    return inst.fail(
-                        F,
-                        &format!(
-                            "unknown log category '{given}' (known: {})",
-                            known.join(", ")
-                        ),
-                    );
-                }
-            }
-        }
-        for cat in parsed {
-            inst.logger_mut().set(cat, on);
-        }
-        Status::Ok
     })
 }
 
@@ -583,67 +560,17 @@ pub unsafe fn get_string_status<M: Model>(
 
 // FMU state: the calls shared with the FMI 3.0 layer (`crate::fmu_state`), on what
 // `Instance` saves (its `SavesState`).
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| fmu_state::get(inst, F, state))
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: *mut c_void) -> Fmi2Status {
-    const F: &str = "fmi2SetFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| fmu_state::set(inst, F, state))
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::free(inst, F, state)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: Fmi2Component,
-    state: *mut c_void,
-    size: *mut usize,
-) -> Fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::serialized_size(inst, F, state, size)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: Fmi2Component,
-    state: *mut c_void,
-    bytes: *mut c_char,
-    size: usize,
-) -> Fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::serialize(inst, F, state, bytes as *mut u8, size)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: Fmi2Component,
-    bytes: *const c_char,
-    size: usize,
-    state: *mut *mut c_void,
-) -> Fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::deserialize(inst, F, bytes as *const u8, size, state)
-    })
-}
+crate::fmu_state_entry_points!(
+    Fmi2Component,
+    Fmi2Status,
+    c_char,
+    mask::FMU_STATE,
+    [
+        "fmi2GetFMUstate",
+        "fmi2SetFMUstate",
+        "fmi2FreeFMUstate",
+        "fmi2SerializedFMUstateSize",
+        "fmi2SerializeFMUstate",
+        "fmi2DeSerializeFMUstate"
+    ]
+);

@@ -2,79 +2,43 @@
 //! own calls are in [`crate::me`]), argument checks and value storage around a [`Model`].
 
 use crate::boundary::Guarded;
-use crate::core::{Compute, Core, StepFailure};
+use crate::core::Core;
 use crate::description::{Access, Description};
 use crate::fmu_state::{SavesState, StateNames};
 use crate::logger::Logger;
+use crate::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
 use crate::state::{Writer, FMI2_ENVELOPE};
 use crate::variables::{Store, Values, VarType, Variable};
-use crate::{Failure, Model};
+use crate::Model;
 
-/// The states of the FMI 2.0 state machines (Co-Simulation, 4.2.4; Model Exchange,
-/// 3.2.3), as bits so that each function's allowed states are one mask. A
-/// Co-Simulation instance never reaches event or continuous-time mode, a Model
-/// Exchange instance never a step state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u32)]
-pub enum FmuState {
-    Instantiated = 1,
-    InitializationMode = 2,
-    StepComplete = 4,
-    StepFailed = 8,
-    StepCanceled = 16,
-    Terminated = 32,
-    Error = 64,
-    Fatal = 128,
-    /// Model Exchange only.
-    EventMode = 256,
-    ContinuousTimeMode = 512,
-}
-
-impl FmuState {
-    fn name(self) -> &'static str {
-        match self {
-            FmuState::Instantiated => "instantiated",
-            FmuState::InitializationMode => "initialization mode",
-            FmuState::StepComplete => "step complete",
-            FmuState::StepFailed => "step failed",
-            FmuState::StepCanceled => "step canceled",
-            FmuState::Terminated => "terminated",
-            FmuState::Error => "error",
-            FmuState::Fatal => "fatal",
-            FmuState::EventMode => "event mode",
-            FmuState::ContinuousTimeMode => "continuous-time mode",
-        }
-    }
-    fn from_bits(b: u32) -> Option<Self> {
-        [
-            FmuState::Instantiated,
-            FmuState::InitializationMode,
-            FmuState::StepComplete,
-            FmuState::StepFailed,
-            FmuState::StepCanceled,
-            FmuState::Terminated,
-            FmuState::Error,
-            FmuState::Fatal,
-            FmuState::EventMode,
-            FmuState::ContinuousTimeMode,
-        ]
-        .into_iter()
-        .find(|s| *s as u32 == b)
+crate::state_machine! {
+    /// The states of the FMI 2.0 state machines (Co-Simulation, 4.2.4; Model Exchange,
+    /// 3.2.3). A Co-Simulation instance never reaches event or continuous-time mode, a
+    /// Model Exchange instance never a step state. The bits are the serialized codes.
+    pub enum FmuState: "the FMI 2.0 calling sequence",
+    stepping StepComplete, discarded StepFailed,
+    computing [StepComplete, EventMode, ContinuousTimeMode, Terminated]
+    {
+        Instantiated = 1 "instantiated",
+        InitializationMode = 2 "initialization mode",
+        StepComplete = 4 "step complete",
+        StepFailed = 8 "step failed",
+        StepCanceled = 16 "step canceled",
+        Terminated = 32 "terminated",
+        Error = 64 "error",
+        Fatal = 128 "fatal",
+        /// Model Exchange only.
+        EventMode = 256 "event mode",
+        ContinuousTimeMode = 512 "continuous-time mode",
     }
 }
 
 /// Allowed states per function (FMI 2.0, the tables of sections 4.2.4 for
 /// Co-Simulation and 3.2.3 for Model Exchange).
 pub mod mask {
-    use super::FmuState::*;
-    const fn m(states: &[super::FmuState]) -> u32 {
-        let mut bits = 0;
-        let mut i = 0;
-        while i < states.len() {
-            bits |= states[i] as u32;
-            i += 1;
-        }
-        bits
+    use super::FmuState::{self, *};
+    const fn m(states: &[FmuState]) -> u32 {
+        FmuState::mask(states)
     }
     pub const SET_DEBUG_LOGGING: u32 = m(&[
         Instantiated,
@@ -173,13 +137,7 @@ pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
 /// What an FMU state of an instance holds (behind the header of
 /// [`crate::fmu_state::Saved`], shared with the FMI 3.0 layer).
-#[derive(Clone)]
-pub struct Saved<M> {
-    state: FmuState,
-    core: Core<M>,
-    /// Taken from a Model Exchange instance: restored only into one.
-    model_exchange: bool,
-}
+pub type Saved<M> = Snapshot<M, FmuState>;
 
 const SAVED_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
 
@@ -190,55 +148,43 @@ pub struct Instance<M: Model> {
     /// loaded in the same process (whose instances share the magic) is refused.
     pub(crate) model_type: std::any::TypeId,
     pub(crate) description: &'static Description,
-    pub(crate) logger: Logger,
-    pub(crate) state: FmuState,
-    /// Values, model, time and stale output groups (shared with the FMI 3.0 layer);
-    /// `core.halted` is set when a step was discarded.
-    pub(crate) core: Core<M>,
-    /// Instantiated for Model Exchange (fmuType fmi2ModelExchange), else Co-Simulation.
-    pub(crate) model_exchange: bool,
+    /// Logger, state, values, model, time and interface (shared with the FMI 3.0 layer).
+    pub(crate) session: Session<M, FmuState>,
 }
 
-crate::impl_guarded!(Instance, FmuState, "the FMI 2.0 calling sequence");
+crate::impl_guarded!(Instance, FmuState);
 
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Description, logger: Logger) -> Self {
-        Instance {
-            magic: INSTANCE_MAGIC,
-            model_type: std::any::TypeId::of::<M>(),
-            description,
-            logger,
-            state: FmuState::Instantiated,
-            core: Core::new(description),
-            model_exchange: false,
-        }
+        Self::with_interface(description, logger, false)
     }
 
     /// An instance for Model Exchange: initialization leads to event mode.
     pub fn new_model_exchange(description: &'static Description, logger: Logger) -> Self {
-        let mut inst = Instance::new(description, logger);
-        inst.model_exchange = true;
-        inst
+        Self::with_interface(description, logger, true)
+    }
+
+    fn with_interface(description: &'static Description, logger: Logger, me: bool) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            model_type: std::any::TypeId::of::<M>(),
+            description,
+            session: Session::new(description, logger, me),
+        }
     }
 
     pub fn is_model_exchange(&self) -> bool {
-        self.model_exchange
+        self.session.model_exchange
     }
 
     pub fn state(&self) -> FmuState {
-        self.state
+        self.session.state
     }
     pub fn time(&self) -> f64 {
-        self.core.time
+        self.session.core.time
     }
     pub fn values(&self) -> &Values {
-        &self.core.values
-    }
-    pub fn logger(&self) -> &Logger {
-        &self.logger
-    }
-    pub fn logger_mut(&mut self) -> &mut Logger {
-        &mut self.logger
+        &self.session.core.values
     }
 
     pub fn setup_experiment(
@@ -247,68 +193,27 @@ impl<M: Model> Instance<M> {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Status {
-        match self.core.setup(tolerance, start_time, stop_time) {
+        match self.session.core.setup(tolerance, start_time, stop_time) {
             Ok(()) => Status::Ok,
             Err(message) => self.fail("fmi2SetupExperiment", &message),
         }
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
-        self.state = FmuState::InitializationMode;
-        self.core.stale = self.description.all_groups;
-        Status::Ok
+        self.session.enter_initialization_mode()
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2ExitInitializationMode";
-        // Initializing again rebuilt the model: what outputs computed during
-        // initialization mode prepared is gone. They are computed when read (or
-        // before the first step when it uses them).
-        if let Err(e) = self.core.initialize(&self.logger) {
-            // Invalid parameters cannot be stepped: an error, whatever the model said.
-            return self.fail(F, &e.message);
-        }
-        self.state = if self.model_exchange {
-            FmuState::EventMode
-        } else {
-            FmuState::StepComplete
-        };
-        Status::Ok
+        self.session
+            .exit_initialization_mode("fmi2ExitInitializationMode")
     }
 
-    /// The model and its time stay as they were: a read after fmi2Terminate computes
-    /// what a read just before it would have (the final values), also for outputs
-    /// never read during the run.
     pub fn terminate(&mut self) -> Status {
-        self.state = FmuState::Terminated;
-        Status::Ok
+        self.session.terminate()
     }
 
     pub fn reset(&mut self) -> Status {
-        self.core.reset(self.description);
-        self.state = FmuState::Instantiated;
-        Status::Ok
-    }
-
-    /// Brings the output groups in `needs` up to date where the state allows
-    /// computing ([`Core::refresh`]); a group that cannot be computed answers with the
-    /// model's refusal and the state of the instance does not change.
-    #[inline]
-    pub(crate) fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
-        let compute = match self.state {
-            FmuState::InitializationMode => Compute::Initialize,
-            FmuState::StepComplete | FmuState::EventMode | FmuState::ContinuousTimeMode => {
-                Compute::Current
-            }
-            // Terminated after a successful step: the model is where it ended, and
-            // computes the final values. After a failed step nothing is computed.
-            FmuState::Terminated if !self.core.halted => Compute::Current,
-            _ => Compute::Nothing,
-        };
-        match self.core.refresh(needs, compute, &self.logger) {
-            Ok(()) => Ok(()),
-            Err(e) => Err(self.model_failure(function, e)),
-        }
+        self.session.reset(self.description)
     }
 
     /// What the call checks of `vr` (precomputed in the description).
@@ -340,7 +245,7 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             needs |= self.access(function, store, vr)?.needs;
         }
-        self.refresh(function, needs)
+        self.session.refresh(function, needs)
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
@@ -348,7 +253,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.core.values.reals[vr as usize];
+            *o = self.session.core.values.reals[vr as usize];
         }
         Status::Ok
     }
@@ -358,7 +263,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.core.values.integers[vr as usize];
+            *o = self.session.core.values.integers[vr as usize];
         }
         Status::Ok
     }
@@ -368,7 +273,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.core.values.booleans[vr as usize] as i32;
+            *o = self.session.core.values.booleans[vr as usize] as i32;
         }
         Status::Ok
     }
@@ -376,7 +281,7 @@ impl<M: Model> Instance<M> {
     /// Checks that the variable may be set now.
     #[inline]
     fn check_settable(&mut self, function: &str, a: &Access) -> Result<(), Status> {
-        let ok = match self.state {
+        let ok = match self.session.state {
             FmuState::Instantiated | FmuState::InitializationMode => a.settable_before_init,
             FmuState::StepComplete | FmuState::EventMode => a.settable_after_init,
             // Between events only continuous inputs change (FMI 2.0, 3.2.3).
@@ -397,7 +302,7 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn not_settable(&mut self, function: &str, v: &Variable) -> Status {
-        let state = self.state.name();
+        let state = self.session.state.name();
         self.fail(
             function,
             &format!(
@@ -523,14 +428,19 @@ impl<M: Model> Instance<M> {
         slot: impl Fn(&mut Values) -> &mut Vec<T>,
     ) -> Status {
         let Effect { invalidates, tunes } = effect;
-        let tunes = tunes && matches!(self.state, FmuState::StepComplete | FmuState::EventMode);
+        let tunes = tunes
+            && matches!(
+                self.session.state,
+                FmuState::StepComplete | FmuState::EventMode
+            );
         let writes = vrs
             .iter()
             .enumerate()
             .map(|(k, &vr)| (vr as usize, value(k)));
-        match self
+        let session = &mut self.session;
+        match session
             .core
-            .commit(tunes, invalidates, writes, slot, &self.logger)
+            .commit(tunes, invalidates, writes, slot, &session.logger)
         {
             Ok(()) => Status::Ok,
             Err(e) => self.refuse_tuning(function, &e.message),
@@ -538,30 +448,14 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn do_step(&mut self, point: f64, step: f64) -> Status {
-        const F: &str = "fmi2DoStep";
-        match self.core.step(point, step, &self.logger) {
-            Ok(()) => Status::Ok,
-            Err(StepFailure::Refused(r)) => self.step_refused(&r, point, step),
-            Err(StepFailure::Model(e)) => {
-                if e.failure == Failure::Discard {
-                    self.state = FmuState::StepFailed;
-                }
-                self.model_failure(F, e)
-            }
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn step_refused(&mut self, r: &crate::core::StepRefusal, point: f64, step: f64) -> Status {
-        self.fail("fmi2DoStep", &r.message(point, step))
+        self.session.step("fmi2DoStep", point, step)
     }
 
     pub fn last_successful_time(&self) -> f64 {
-        self.core.time
+        self.session.core.time
     }
     pub fn terminated(&self) -> bool {
-        self.core.halted
+        self.session.core.halted
     }
 }
 
@@ -587,22 +481,10 @@ impl<M: Model> SavesState for Instance<M> {
     }
 
     fn save(&self) -> Saved<M> {
-        Saved {
-            state: self.state,
-            core: self.core.clone(),
-            model_exchange: self.model_exchange,
-        }
+        self.session.save()
     }
-
-    /// Restores a state of this FMU; one taken from an instance of the other interface
-    /// (Model Exchange, Co-Simulation) is refused with the message.
     fn restore(&mut self, s: &Saved<M>) -> Result<(), String> {
-        if s.model_exchange != self.model_exchange {
-            return Err(interface_mismatch(s.model_exchange, self.model_exchange));
-        }
-        self.state = s.state;
-        self.core.clone_from(&s.core);
-        Ok(())
+        self.session.restore(s)
     }
 
     /// Format 3: the state code (with [`MODEL_EXCHANGE_BIT`] for a Model Exchange
@@ -628,8 +510,11 @@ impl<M: Model> SavesState for Instance<M> {
         let r = &mut opened.payload;
         let code = r.u32()?;
         let model_exchange = code & MODEL_EXCHANGE_BIT != 0;
-        if model_exchange != self.model_exchange {
-            return Err(interface_mismatch(model_exchange, self.model_exchange));
+        if model_exchange != self.session.model_exchange {
+            return Err(interface_mismatch(
+                model_exchange,
+                self.session.model_exchange,
+            ));
         }
         let state = code & !MODEL_EXCHANGE_BIT;
         let state = FmuState::from_bits(state).ok_or(format!("invalid FMU state code {code}"))?;
@@ -672,20 +557,3 @@ impl<M: Model> SavesState for Instance<M> {
 
 /// Set in a serialized state's code when it was taken from a Model Exchange instance.
 pub const MODEL_EXCHANGE_BIT: u32 = 1 << 16;
-
-fn interface_name(model_exchange: bool) -> &'static str {
-    if model_exchange {
-        "Model Exchange"
-    } else {
-        "Co-Simulation"
-    }
-}
-
-#[cold]
-fn interface_mismatch(state_is_me: bool, instance_is_me: bool) -> String {
-    format!(
-        "the FMU state was taken from a {} instance; this instance runs {}",
-        interface_name(state_is_me),
-        interface_name(instance_is_me)
-    )
-}

@@ -13,8 +13,9 @@
 compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
 // Leaf first: variables, handles, definition, xml, description; logger, state; boundary,
-// fmu_state (the FMU-state calls of both versions); instance; ffi (the generic C entry
-// points), me (those of Model Exchange); export (the macros that stamp them out).
+// fmu_state (the FMU-state calls of both versions); core, session (what an instance of
+// either version does); instance; ffi (the generic C entry points), me (those of Model
+// Exchange); export (the macros that stamp them out).
 pub mod boundary;
 pub mod cache;
 pub mod continuous;
@@ -29,6 +30,7 @@ pub mod handles;
 pub mod instance;
 pub mod logger;
 pub mod me;
+pub mod session;
 pub mod state;
 pub mod time;
 pub mod variables;

@@ -11,149 +11,63 @@
 //! [`crate::ffi`], which follow the instance's interface.
 
 use crate::boundary::{slice, slice_mut, Guarded};
-use crate::continuous::ModelExchange;
 use crate::ffi::call;
-use crate::instance::{mask, FmuState, Instance, Status};
+use crate::instance::{mask, Instance, Status};
+use crate::session::Continuous;
 use crate::ContinuousModel;
 use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE, FMI2_TRUE};
 
+/// The size argument of the continuous-state arrays in FMI 2.0's messages.
+const NX: &str = "nx";
+
 impl<M: ContinuousModel> Instance<M> {
-    fn me(&self) -> &'static ModelExchange {
-        self.description
+    fn continuous(&self) -> (usize, Continuous<'static>) {
+        let me = self
+            .description
             .model_exchange
             .as_ref()
-            .expect("Model Exchange instances exist only for descriptions that declare it")
-    }
-
-    fn state_count(&self) -> usize {
-        self.description
-            .model_exchange
-            .as_ref()
-            .map_or(0, |me| me.states.len())
-    }
-
-    /// A Model Exchange function on a Co-Simulation instance: refused by name.
-    fn model_exchange_only(&mut self, function: &str) -> Result<(), Status> {
-        if self.model_exchange {
-            Ok(())
-        } else {
-            Err(self.fail(
-                function,
-                "a Model Exchange function, and this instance runs Co-Simulation",
-            ))
-        }
-    }
-
-    fn check_count(&mut self, function: &str, what: &str, given: usize) -> Result<(), Status> {
-        let n = self.state_count();
-        if given == n {
-            Ok(())
-        } else {
-            Err(self.fail(function, &format!("{what} = {given}, the model has {n}")))
-        }
-    }
-
-    /// fmi2ExitInitializationMode of a Model Exchange instance: the model also refuses
-    /// what only Co-Simulation supports; then event mode.
-    fn exit_initialization_mode_me(&mut self) -> Status {
-        const F: &str = "fmi2ExitInitializationMode";
-        if let Err(e) = initialize_model_exchange(&mut self.core, &self.logger) {
-            return self.fail(F, &e.message);
-        }
-        self.exit_initialization_mode()
-    }
-
-    /// fmi2SetTime: any finite time from the start time on (a solver may go back within
-    /// a step it retries); every output is computed anew.
-    fn set_time(&mut self, time: f64) -> Status {
-        if !time.is_finite() || time < self.core.start_time {
-            let start = self.core.start_time;
-            return self.fail(
-                "fmi2SetTime",
-                &format!("time {time} is not a finite time at or after startTime {start}"),
-            );
-        }
-        self.core.time = time;
-        self.core.stale = self.core.all_groups;
-        Status::Ok
-    }
-
-    fn set_continuous_states(&mut self, x: &[f64]) -> Status {
-        const F: &str = "fmi2SetContinuousStates";
-        if let Err(s) = self.check_count(F, "nx", x.len()) {
-            return s;
-        }
-        match self.core.model.set_continuous_states(x) {
-            Ok(()) => {
-                self.core.stale = self.core.all_groups;
-                Status::Ok
-            }
-            Err(e) => self.model_failure(F, e),
-        }
-    }
-
-    fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
-        const F: &str = "fmi2GetContinuousStates";
-        if let Err(s) = self.check_count(F, "nx", x.len()) {
-            return s;
-        }
-        // In initialization mode the states follow the parameters set so far (q0, qd0).
-        if self.state == FmuState::InitializationMode {
-            let core = &mut self.core;
-            if let Err(e) = core
-                .model
-                .initialize(core.start_time, &core.values, &self.logger)
-            {
-                return self.model_failure(F, e);
-            }
-        }
-        self.core.model.get_continuous_states(x);
-        Status::Ok
+            .expect("Model Exchange instances exist only for descriptions that declare it");
+        let states = Continuous {
+            derivatives: &me.derivatives,
+            derivative_needs: me.derivative_needs,
+        };
+        (me.states.len(), states)
     }
 
     fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
-        const F: &str = "fmi2GetDerivatives";
-        if let Err(s) = self.check_count(F, "nx", dx.len()) {
-            return s;
-        }
-        // Computed as a get of the derivative variables computes them: a discard (an
-        // acceleration the dynamics cannot give) is reported, not hidden.
-        if let Err(s) = self.refresh(F, self.me().derivative_needs) {
-            return s;
-        }
-        for (d, &vr) in dx.iter_mut().zip(&self.me().derivatives) {
-            *d = self.core.values.reals[vr as usize];
-        }
-        Status::Ok
+        let (_, states) = self.continuous();
+        self.session
+            .get_derivatives("fmi2GetDerivatives", NX, states, dx)
+    }
+
+    fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
+        let (n, _) = self.continuous();
+        self.session
+            .get_continuous_states("fmi2GetContinuousStates", NX, n, x)
     }
 
     fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
-        if let Err(s) = self.check_count("fmi2GetNominalsOfContinuousStates", "nx", nominals.len())
-        {
-            return s;
-        }
-        nominals.fill(1.0);
-        Status::Ok
+        let (n, _) = self.continuous();
+        self.session
+            .get_nominals("fmi2GetNominalsOfContinuousStates", NX, n, nominals)
     }
 
     /// The model declares no event indicators (numberOfEventIndicators = 0): only the
     /// empty call succeeds.
     fn get_event_indicators(&mut self, z: &[f64]) -> Status {
-        if z.is_empty() {
-            Status::Ok
-        } else {
-            let n = z.len();
-            self.fail(
-                "fmi2GetEventIndicators",
-                &format!("ni = {n}, the model has 0 event indicators"),
-            )
+        match self
+            .session
+            .check_count("fmi2GetEventIndicators", "ni", z.len(), 0)
+        {
+            Ok(()) => Status::Ok,
+            Err(s) => s,
         }
     }
 
     /// fmi2NewDiscreteStates: no discrete state of the model changes at an event (the
     /// faults are functions of time); the next time event is announced.
     fn new_discrete_states(&mut self, info: &mut Fmi2EventInfo) -> Status {
-        let next = self.core.model.next_time_event(self.core.time);
+        let next = self.session.next_time_event();
         *info = Fmi2EventInfo {
             new_discrete_states_needed: FMI2_FALSE,
             terminate_simulation: FMI2_FALSE,
@@ -167,8 +81,8 @@ impl<M: ContinuousModel> Instance<M> {
             next_event_time: next.unwrap_or(0.0),
         };
         if let Some(t) = next {
-            if self.logger.is_enabled(crate::Category::Events) {
-                self.logger
+            if self.logger().is_enabled(crate::Category::Events) {
+                self.logger()
                     .event(&format!("fmi2NewDiscreteStates: next time event at {t} s"));
             }
         }
@@ -176,15 +90,15 @@ impl<M: ContinuousModel> Instance<M> {
     }
 }
 
-/// What leaving initialization mode checks of a Model Exchange instance, in both FMI
-/// versions: the model initializes from the parameters, then refuses what only
-/// Co-Simulation supports (the layer then initializes as for Co-Simulation; the
-/// model's initialization is idempotent).
+/// What leaving initialization mode does to a Model Exchange instance, in both FMI
+/// versions: the model initializes from the parameters once, as for Co-Simulation
+/// ([`Core::initialize`](crate::core::Core::initialize)), then refuses what only
+/// Co-Simulation supports.
 pub fn initialize_model_exchange<M: ContinuousModel>(
     core: &mut crate::core::Core<M>,
     log: &crate::Logger,
 ) -> Result<(), crate::ModelError> {
-    core.model.initialize(core.start_time, &core.values, log)?;
+    core.initialize(log)?;
     core.model.check_model_exchange(&core.values)
 }
 
@@ -200,7 +114,7 @@ unsafe fn me_call<M: ContinuousModel>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Fmi2Status {
     call::<M>(c, function, allowed, |inst| {
-        match inst.model_exchange_only(function) {
+        match inst.session.model_exchange_only(function) {
             Ok(()) => body(inst),
             Err(s) => s,
         }
@@ -212,26 +126,17 @@ unsafe fn me_call<M: ContinuousModel>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(
-        c,
-        "fmi2ExitInitializationMode",
-        mask::EXIT_INITIALIZATION_MODE,
-        |inst| {
-            if inst.model_exchange {
-                inst.exit_initialization_mode_me()
-            } else {
-                inst.exit_initialization_mode()
-            }
-        },
-    )
+    const F: &str = "fmi2ExitInitializationMode";
+    call::<M>(c, F, mask::EXIT_INITIALIZATION_MODE, |inst| {
+        inst.session.exit_initialization_mode_either(F)
+    })
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
     me_call::<M>(c, "fmi2EnterEventMode", mask::ENTER_EVENT_MODE, |inst| {
-        inst.state = FmuState::EventMode;
-        Status::Ok
+        inst.session.enter_event_mode()
     })
 }
 
@@ -257,10 +162,7 @@ pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi2Component) -
         c,
         "fmi2EnterContinuousTimeMode",
         mask::ENTER_CONTINUOUS_TIME_MODE,
-        |inst| {
-            inst.state = FmuState::ContinuousTimeMode;
-            Status::Ok
-        },
+        |inst| inst.session.enter_continuous_time_mode(),
     )
 }
 
@@ -295,7 +197,8 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn set_time<M: ContinuousModel>(c: Fmi2Component, time: f64) -> Fmi2Status {
-    me_call::<M>(c, "fmi2SetTime", mask::SET_TIME, |inst| inst.set_time(time))
+    const F: &str = "fmi2SetTime";
+    me_call::<M>(c, F, mask::SET_TIME, |inst| inst.session.set_time(F, time))
 }
 
 /// # Safety
@@ -308,7 +211,10 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
     const F: &str = "fmi2SetContinuousStates";
     me_call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
         match slice(x, nx) {
-            Some(x) => inst.set_continuous_states(x),
+            Some(x) => {
+                let (n, _) = inst.continuous();
+                inst.session.set_continuous_states(F, NX, n, x)
+            }
             None => inst.fail(F, "x is null but nx > 0"),
         }
     })

@@ -7,8 +7,10 @@
 
 use crate::description::Fmi3Description;
 use crate::instance::{mask, Family, Instance, Status, INSTANCE_MAGIC};
-use fmi2_export::boundary::{c_str, checked_instance, firewall, slice, slice_mut, Guarded};
-use fmi2_export::fmu_state;
+use fmi2_export::boundary::{
+    c_str, checked_instance, firewall, set_debug_logging as set_debug_logging_checked, slice,
+    slice_mut, Guarded,
+};
 use fmi2_export::logger::{Category, Fmi3LogMessageCallback, Logger};
 use fmi2_export::Model;
 use std::ffi::{c_char, c_int, c_void, CStr};
@@ -228,7 +230,7 @@ pub unsafe fn instantiate_not_declared(
 pub unsafe fn free_instance<M: Model>(c: Fmi3Instance) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         if let Some(inst) = instance::<M>(c) {
-            inst.logger.log(Category::Calls, "fmi3FreeInstance");
+            inst.logger().log(Category::Calls, "fmi3FreeInstance");
             inst.magic = 0;
             let description = inst.description;
             drop(Box::from_raw(c as *mut Instance<M>));
@@ -247,34 +249,10 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> Fmi3Status {
     const F: &str = "fmi3SetDebugLogging";
     call::<M>(c, F, mask::SET_DEBUG_LOGGING, |inst| {
-        let Some(cats) = slice(categories, n) else {
-            return inst.fail(F, "categories is null but nCategories > 0");
-        };
-        if cats.is_empty() {
-            inst.logger_mut().set_all(logging_on);
-            return Status::Ok;
+        match slice(categories, n) {
+            Some(cats) => set_debug_logging_checked(inst, F, logging_on, cats),
+            None => inst.fail(F, "categories is null but nCategories > 0"),
         }
-        let mut parsed = Vec::with_capacity(cats.len());
-        for &p in cats {
-            match c_str(p).and_then(Category::from_name) {
-                Some(cat) => parsed.push(cat),
-                None => {
-                    let given = c_str(p).unwrap_or("<null>").to_string();
-                    let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
-                    return inst.fail(
-                        F,
-                        &format!(
-                            "unknown log category '{given}' (known: {})",
-                            known.join(", ")
-                        ),
-                    );
-                }
-            }
-        }
-        for cat in parsed {
-            inst.logger_mut().set(cat, logging_on);
-        }
-        Status::Ok
     })
 }
 
@@ -498,70 +476,20 @@ pub unsafe fn do_step<M: Model>(
 
 // FMU state: the calls are the FMI 2.0 layer's (`fmi2_export::fmu_state`), on what
 // `Instance` saves (its `SavesState`).
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn get_fmu_state<M: Model>(c: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
-    const F: &str = "fmi3GetFMUState";
-    call::<M>(c, F, mask::FMU_STATE, |inst| fmu_state::get(inst, F, state))
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn set_fmu_state<M: Model>(c: Fmi3Instance, state: *mut c_void) -> Fmi3Status {
-    const F: &str = "fmi3SetFMUState";
-    call::<M>(c, F, mask::FMU_STATE, |inst| fmu_state::set(inst, F, state))
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn free_fmu_state<M: Model>(c: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
-    const F: &str = "fmi3FreeFMUState";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::free(inst, F, state)
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: Fmi3Instance,
-    state: *mut c_void,
-    size: *mut usize,
-) -> Fmi3Status {
-    const F: &str = "fmi3SerializedFMUStateSize";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::serialized_size(inst, F, state, size)
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: Fmi3Instance,
-    state: *mut c_void,
-    bytes: *mut u8,
-    size: usize,
-) -> Fmi3Status {
-    const F: &str = "fmi3SerializeFMUState";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::serialize(inst, F, state, bytes, size)
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: Fmi3Instance,
-    bytes: *const u8,
-    size: usize,
-    state: *mut *mut c_void,
-) -> Fmi3Status {
-    const F: &str = "fmi3DeserializeFMUState";
-    call::<M>(c, F, mask::FMU_STATE, |inst| {
-        fmu_state::deserialize(inst, F, bytes, size, state)
-    })
-}
+fmi2_export::fmu_state_entry_points!(
+    Fmi3Instance,
+    Fmi3Status,
+    u8,
+    mask::FMU_STATE,
+    [
+        "fmi3GetFMUState",
+        "fmi3SetFMUState",
+        "fmi3FreeFMUState",
+        "fmi3SerializedFMUStateSize",
+        "fmi3SerializeFMUState",
+        "fmi3DeserializeFMUState"
+    ]
+);
 
 pub type LogCallback = Fmi3LogMessageCallback;
 

@@ -4,71 +4,40 @@
 
 use crate::description::Fmi3Description;
 use fmi2_export::boundary::Guarded;
-use fmi2_export::core::{Compute, Core, StepFailure, StepRefusal};
+use fmi2_export::core::Core;
 use fmi2_export::fmu_state::{SavesState, StateNames};
 use fmi2_export::logger::Logger;
+use fmi2_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
 use fmi2_export::state::{Envelope, Writer};
 use fmi2_export::Model;
 
-/// The states of the FMI 3.0 state machines (Co-Simulation, 4.3; Model Exchange, 3.2)
-/// this FMU reaches, as bits so that each function's allowed states are one mask.
-/// Co-Simulation declares `hasEventMode="false"`, and there are no structural
-/// parameters: Event Mode is reached in Model Exchange only, Configuration Mode never.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u32)]
-pub enum FmuState {
-    Instantiated = 1,
-    InitializationMode = 2,
-    StepMode = 4,
-    Terminated = 8,
-    Error = 16,
-    Fatal = 32,
-    /// Model Exchange only.
-    EventMode = 64,
-    ContinuousTimeMode = 128,
-}
-
-impl FmuState {
-    pub fn name(self) -> &'static str {
-        match self {
-            FmuState::Instantiated => "Instantiated",
-            FmuState::InitializationMode => "Initialization Mode",
-            FmuState::StepMode => "Step Mode",
-            FmuState::Terminated => "Terminated",
-            FmuState::Error => "Error",
-            FmuState::Fatal => "Fatal",
-            FmuState::EventMode => "Event Mode",
-            FmuState::ContinuousTimeMode => "Continuous-Time Mode",
-        }
-    }
-    fn from_bits(b: u32) -> Option<Self> {
-        [
-            FmuState::Instantiated,
-            FmuState::InitializationMode,
-            FmuState::StepMode,
-            FmuState::Terminated,
-            FmuState::Error,
-            FmuState::Fatal,
-            FmuState::EventMode,
-            FmuState::ContinuousTimeMode,
-        ]
-        .into_iter()
-        .find(|s| *s as u32 == b)
+fmi2_export::state_machine! {
+    /// The states of the FMI 3.0 state machines (Co-Simulation, 4.3; Model Exchange,
+    /// 3.2) this FMU reaches. Co-Simulation declares `hasEventMode="false"`, and there
+    /// are no structural parameters: Event Mode is reached in Model Exchange only,
+    /// Configuration Mode never. The bits are the serialized codes.
+    pub enum FmuState: "the FMI 3.0 state machines",
+    stepping StepMode, discarded StepMode,
+    computing [StepMode, EventMode, ContinuousTimeMode, Terminated]
+    {
+        Instantiated = 1 "Instantiated",
+        InitializationMode = 2 "Initialization Mode",
+        StepMode = 4 "Step Mode",
+        Terminated = 8 "Terminated",
+        Error = 16 "Error",
+        Fatal = 32 "Fatal",
+        /// Model Exchange only.
+        EventMode = 64 "Event Mode",
+        ContinuousTimeMode = 128 "Continuous-Time Mode",
     }
 }
 
 /// Allowed states per function (FMI 3.0, the state machine of section 4.3 without
 /// the modes this FMU does not declare).
 pub mod mask {
-    use super::FmuState::*;
-    const fn m(states: &[super::FmuState]) -> u32 {
-        let mut bits = 0;
-        let mut i = 0;
-        while i < states.len() {
-            bits |= states[i] as u32;
-            i += 1;
-        }
-        bits
+    use super::FmuState::{self, *};
+    const fn m(states: &[FmuState]) -> u32 {
+        FmuState::mask(states)
     }
     pub const SET_DEBUG_LOGGING: u32 = m(&[
         Instantiated,
@@ -83,7 +52,9 @@ pub mod mask {
     pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
     pub const TERMINATE: u32 = m(&[StepMode, EventMode, ContinuousTimeMode]);
     pub const RESET: u32 = SET_DEBUG_LOGGING;
-    /// In Instantiated, only values that are not computed (parameters, inputs).
+    /// In Instantiated, only values that are not computed (parameters, inputs). Not in
+    /// Error: after fmi3Error only a restored FMU state, fmi3Reset or fmi3FreeInstance
+    /// go on (FMI 3.0, 2.2.3), unlike FMI 2.0, whose error state allows the getters.
     pub const GET: u32 = m(&[
         Instantiated,
         InitializationMode,
@@ -91,7 +62,6 @@ pub mod mask {
         EventMode,
         ContinuousTimeMode,
         Terminated,
-        Error,
     ]);
     pub const SET: u32 = m(&[
         Instantiated,
@@ -115,7 +85,15 @@ pub mod mask {
         ContinuousTimeMode,
         Terminated,
     ]);
-    pub const ANY: u32 = SET_DEBUG_LOGGING;
+    /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators (Model
+    /// Exchange only, FMI 3.0, 2.3.2): from Instantiated on, not after an error.
+    pub const NUMBER_OF: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+    ]);
 }
 
 pub use fmi2_export::boundary::Status;
@@ -138,12 +116,7 @@ const ENVELOPE: Envelope = Envelope {
 
 /// What an FMU state of an instance holds (behind the shared header of
 /// [`fmi2_export::fmu_state::Saved`]).
-#[derive(Clone)]
-pub struct Saved<M> {
-    state: FmuState,
-    core: Core<M>,
-    model_exchange: bool,
-}
+pub type Saved<M> = Snapshot<M, FmuState>;
 
 #[repr(C)]
 pub struct Instance<M: Model> {
@@ -151,49 +124,39 @@ pub struct Instance<M: Model> {
     /// The model type, checked with the magic (another FMU's instance pointer is refused).
     pub(crate) model_type: std::any::TypeId,
     pub(crate) description: &'static Fmi3Description,
-    pub(crate) logger: Logger,
-    pub(crate) state: FmuState,
-    /// Values, model, time and stale output groups, shared with the FMI 2.0 layer
-    /// (`fmi2_export::core`). `core.halted` is set when a step was discarded: the
-    /// model cannot go on from this point, fmi3DoStep answered terminateSimulation.
-    pub(crate) core: Core<M>,
-    /// Instantiated for Model Exchange (else Co-Simulation).
-    pub(crate) model_exchange: bool,
+    /// Logger, state, values, model, time and interface, shared with the FMI 2.0 layer
+    /// ([`fmi2_export::session`]). `session.core.halted` is set when a step was
+    /// discarded: the model cannot go on from this point, fmi3DoStep answered
+    /// terminateSimulation.
+    pub(crate) session: Session<M, FmuState>,
 }
 
-fmi2_export::impl_guarded!(Instance, FmuState, "the FMI 3.0 state machines");
+fmi2_export::impl_guarded!(Instance, FmuState);
 
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Fmi3Description, logger: Logger) -> Self {
-        Instance {
-            magic: INSTANCE_MAGIC,
-            model_type: std::any::TypeId::of::<M>(),
-            description,
-            logger,
-            state: FmuState::Instantiated,
-            core: Core::new(&description.base),
-            model_exchange: false,
-        }
+        Self::with_interface(description, logger, false)
     }
 
     /// An instance for Model Exchange: initialization leads to Event Mode.
     pub fn new_model_exchange(description: &'static Fmi3Description, logger: Logger) -> Self {
-        let mut inst = Instance::new(description, logger);
-        inst.model_exchange = true;
-        inst
+        Self::with_interface(description, logger, true)
+    }
+
+    fn with_interface(description: &'static Fmi3Description, logger: Logger, me: bool) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            model_type: std::any::TypeId::of::<M>(),
+            description,
+            session: Session::new(&description.base, logger, me),
+        }
     }
 
     pub fn state(&self) -> FmuState {
-        self.state
+        self.session.state
     }
     pub fn time(&self) -> f64 {
-        self.core.time
-    }
-    pub fn logger(&self) -> &Logger {
-        &self.logger
-    }
-    pub fn logger_mut(&mut self) -> &mut Logger {
-        &mut self.logger
+        self.session.core.time
     }
 
     /// fmi3EnterInitializationMode carries FMI 2.0's fmi2SetupExperiment arguments.
@@ -203,96 +166,40 @@ impl<M: Model> Instance<M> {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Status {
-        if let Err(message) = self.core.setup(tolerance, start_time, stop_time) {
+        if let Err(message) = self.session.core.setup(tolerance, start_time, stop_time) {
             return self.fail("fmi3EnterInitializationMode", &message);
         }
-        self.state = FmuState::InitializationMode;
-        Status::Ok
+        self.session.enter_initialization_mode()
     }
 
-    /// The outputs are computed when read (or before the first step when it uses
-    /// them), as in the FMI 2.0 layer.
     pub fn exit_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi3ExitInitializationMode";
-        if let Err(e) = self.core.initialize(&self.logger) {
-            return self.fail(F, &e.message);
-        }
-        self.state = if self.model_exchange {
-            FmuState::EventMode
-        } else {
-            FmuState::StepMode
-        };
-        Status::Ok
+        self.session
+            .exit_initialization_mode("fmi3ExitInitializationMode")
     }
 
-    /// The model and its time stay as they were: a read after fmi3Terminate computes
-    /// what a read just before it would have (the final values), also for outputs
-    /// never read during the run.
     pub fn terminate(&mut self) -> Status {
-        self.state = FmuState::Terminated;
-        Status::Ok
+        self.session.terminate()
     }
 
     pub fn reset(&mut self) -> Status {
-        self.core.reset(&self.description.base);
-        self.state = FmuState::Instantiated;
-        Status::Ok
-    }
-
-    /// What a read may compute in the current state.
-    fn compute(&self) -> Compute {
-        match self.state {
-            FmuState::InitializationMode => Compute::Initialize,
-            FmuState::StepMode
-            | FmuState::EventMode
-            | FmuState::ContinuousTimeMode
-            | FmuState::Terminated
-                if !self.core.halted =>
-            {
-                Compute::Current
-            }
-            _ => Compute::Nothing,
-        }
-    }
-
-    /// Brings the output groups in `needs` up to date where the state allows
-    /// computing ([`Core::refresh`]); a group that cannot be computed answers with the
-    /// model's refusal, the state of the instance unchanged (other groups can still be
-    /// read, a step that needs the group fails on its own).
-    #[inline]
-    pub(crate) fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
-        let compute = self.compute();
-        match self.core.refresh(needs, compute, &self.logger) {
-            Ok(()) => Ok(()),
-            Err(e) => Err(self.model_failure(function, e)),
-        }
+        self.session.reset(&self.description.base)
     }
 
     /// fmi3DoStep: returns the status and (terminateSimulation, lastSuccessfulTime).
     pub fn do_step(&mut self, point: f64, step: f64) -> (Status, bool, f64) {
         const F: &str = "fmi3DoStep";
-        if self.core.halted {
+        if self.session.core.halted {
             let s = self.fail(
                 F,
                 &format!(
                     "the step from t = {} s was discarded (terminateSimulation); restore an FMU state, reset or terminate",
-                    self.core.time
+                    self.session.core.time
                 ),
             );
-            return (s, true, self.core.time);
+            return (s, true, self.session.core.time);
         }
-        let status = match self.core.step(point, step, &self.logger) {
-            Ok(()) => Status::Ok,
-            Err(StepFailure::Refused(r)) => self.step_refused(&r, point, step),
-            Err(StepFailure::Model(e)) => self.model_failure(F, e),
-        };
-        (status, self.core.halted, self.core.time)
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn step_refused(&mut self, r: &StepRefusal, point: f64, step: f64) -> Status {
-        self.fail("fmi3DoStep", &r.message(point, step))
+        let status = self.session.step(F, point, step);
+        (status, self.session.core.halted, self.session.core.time)
     }
 }
 
@@ -318,22 +225,10 @@ impl<M: Model> SavesState for Instance<M> {
     }
 
     fn save(&self) -> Saved<M> {
-        Saved {
-            state: self.state,
-            core: self.core.clone(),
-            model_exchange: self.model_exchange,
-        }
+        self.session.save()
     }
-
-    /// A Model Exchange state holds modes a Co-Simulation instance does not have, and
-    /// vice versa: only a state of this instance's interface is restored.
     fn restore(&mut self, s: &Saved<M>) -> Result<(), String> {
-        if s.model_exchange != self.model_exchange {
-            return Err("the FMU state was taken in the other interface (Model Exchange or Co-Simulation) of this FMU".into());
-        }
-        self.state = s.state;
-        self.core.clone_from(&s.core);
-        Ok(())
+        self.session.restore(s)
     }
 
     /// The state code, the interface, then the core's payload ([`Core::write`]).
@@ -358,11 +253,10 @@ impl<M: Model> SavesState for Instance<M> {
             return Err("no FMU state is ever taken in state 'Fatal'".into());
         }
         let model_exchange = r.bool()?;
-        if model_exchange != self.model_exchange {
-            return Err(format!(
-                "the state was taken in {}, this instance runs {}",
-                interface_name(model_exchange),
-                interface_name(self.model_exchange)
+        if model_exchange != self.session.model_exchange {
+            return Err(interface_mismatch(
+                model_exchange,
+                self.session.model_exchange,
             ));
         }
         let valid_here = if model_exchange {
@@ -390,14 +284,6 @@ impl<M: Model> SavesState for Instance<M> {
             core,
             model_exchange,
         })
-    }
-}
-
-fn interface_name(model_exchange: bool) -> &'static str {
-    if model_exchange {
-        "Model Exchange"
-    } else {
-        "Co-Simulation"
     }
 }
 

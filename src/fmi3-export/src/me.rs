@@ -5,18 +5,28 @@
 
 use crate::description::Fmi3Description;
 use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, Instantiation, LogCallback};
-use crate::instance::{mask, FmuState, Instance, Status};
+use crate::instance::{mask, Instance, Status};
 use fmi2_export::boundary::{slice, slice_mut, Guarded};
+use fmi2_export::session::Continuous;
 use fmi2_export::ContinuousModel;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+/// The size argument of the continuous-state arrays in FMI 3.0's messages.
+const NX: &str = "nContinuousStates";
+
 impl<M: ContinuousModel> Instance<M> {
-    fn me(&self) -> &'static crate::description::ModelExchange {
-        self.description
+    fn continuous(&self) -> (usize, Continuous<'static>) {
+        let me = self
+            .description
             .model_exchange
             .as_ref()
-            .expect("Model Exchange instances exist only for descriptions that declare it")
+            .expect("Model Exchange instances exist only for descriptions that declare it");
+        let states = Continuous {
+            derivatives: &me.derivative_elements,
+            derivative_needs: me.derivative_needs,
+        };
+        (me.state_elements.len(), states)
     }
 
     pub fn number_of_continuous_states(&self) -> usize {
@@ -26,124 +36,36 @@ impl<M: ContinuousModel> Instance<M> {
             .map_or(0, |me| me.state_elements.len())
     }
 
-    /// fmi3ExitInitializationMode of a Model Exchange instance: the model also checks
-    /// what Model Exchange cannot do.
-    pub fn exit_initialization_mode_me(&mut self) -> Status {
-        const F: &str = "fmi3ExitInitializationMode";
-        if let Err(e) = fmi2_export::me::initialize_model_exchange(&mut self.core, &self.logger) {
-            return self.fail(F, &e.message);
-        }
-        self.exit_initialization_mode()
-    }
-
-    pub fn enter_event_mode(&mut self) -> Status {
-        self.state = FmuState::EventMode;
-        Status::Ok
-    }
-
-    pub fn enter_continuous_time_mode(&mut self) -> Status {
-        self.state = FmuState::ContinuousTimeMode;
-        Status::Ok
-    }
-
-    /// fmi3UpdateDiscreteStates: no discrete state of the model changes at an event
-    /// (the faults are functions of time); the next time event is announced.
-    pub fn next_time_event(&self) -> Option<f64> {
-        self.core.model.next_time_event(self.core.time)
-    }
-
-    pub fn set_time(&mut self, time: f64) -> Status {
-        const F: &str = "fmi3SetTime";
-        if !time.is_finite() || time < self.core.start_time {
-            return self.fail(
-                F,
-                &format!(
-                    "time {time} is not a finite time at or after startTime {}",
-                    self.core.start_time
-                ),
-            );
-        }
-        self.core.time = time;
-        self.core.stale = self.core.all_groups;
-        Status::Ok
-    }
-
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
-        const F: &str = "fmi3SetContinuousStates";
-        let n = self.number_of_continuous_states();
-        if x.len() != n {
-            return self.fail(
-                F,
-                &format!("nContinuousStates = {}, the model has {n}", x.len()),
-            );
-        }
-        match self.core.model.set_continuous_states(x) {
-            Ok(()) => {
-                self.core.stale = self.core.all_groups;
-                Status::Ok
-            }
-            Err(e) => self.fail(F, &e.message),
-        }
-    }
-
-    fn check_count(
-        &mut self,
-        function: &str,
-        what: &str,
-        given: usize,
-        n: usize,
-    ) -> Result<(), Status> {
-        if given == n {
-            Ok(())
-        } else {
-            Err(self.fail(function, &format!("{what} = {given}, the model has {n}")))
-        }
+        let (n, _) = self.continuous();
+        self.session
+            .set_continuous_states("fmi3SetContinuousStates", NX, n, x)
     }
 
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
-        let n = self.number_of_continuous_states();
-        if let Err(s) = self.check_count("fmi3GetContinuousStates", "nContinuousStates", x.len(), n)
-        {
-            return s;
-        }
-        self.core.model.get_continuous_states(x);
-        Status::Ok
+        let (n, _) = self.continuous();
+        self.session
+            .get_continuous_states("fmi3GetContinuousStates", NX, n, x)
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
-        const F: &str = "fmi3GetContinuousStateDerivatives";
-        let n = self.number_of_continuous_states();
-        if let Err(s) = self.check_count(F, "nContinuousStates", dx.len(), n) {
-            return s;
-        }
-        // The derivatives are computed as a get would compute them; a Discard (a
-        // non-finite acceleration) is reported, not hidden.
-        if let Err(s) = self.refresh(F, self.me().derivative_needs) {
-            return s;
-        }
-        for (d, &vr) in dx.iter_mut().zip(&self.me().derivative_elements) {
-            *d = self.core.values.reals[vr as usize];
-        }
-        Status::Ok
+        let (_, states) = self.continuous();
+        self.session
+            .get_derivatives("fmi3GetContinuousStateDerivatives", NX, states, dx)
     }
 
     pub fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
-        let n = self.number_of_continuous_states();
-        if let Err(s) = self.check_count(
-            "fmi3GetNominalsOfContinuousStates",
-            "nContinuousStates",
-            nominals.len(),
-            n,
-        ) {
-            return s;
-        }
-        nominals.fill(1.0);
-        Status::Ok
+        let (n, _) = self.continuous();
+        self.session
+            .get_nominals("fmi3GetNominalsOfContinuousStates", NX, n, nominals)
     }
 
     /// The model declares no event indicators: only the empty call succeeds.
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
-        match self.check_count("fmi3GetEventIndicators", "nEventIndicators", z.len(), 0) {
+        match self
+            .session
+            .check_count("fmi3GetEventIndicators", "nEventIndicators", z.len(), 0)
+        {
             Ok(()) => Status::Ok,
             Err(s) => s,
         }
@@ -186,31 +108,16 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
 
 /// A Model Exchange function on a Co-Simulation instance: refused by name.
 fn me_only<M: ContinuousModel>(inst: &mut Instance<M>, function: &str) -> Result<(), Status> {
-    if inst.model_exchange {
-        Ok(())
-    } else {
-        Err(inst.fail(
-            function,
-            "a Model Exchange function, and this instance runs Co-Simulation",
-        ))
-    }
+    inst.session.model_exchange_only(function)
 }
 
 /// # Safety
 /// FMI 3.0 pointer rules.
 pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
-    call::<M>(
-        c,
-        "fmi3ExitInitializationMode",
-        mask::EXIT_INITIALIZATION_MODE,
-        |inst| {
-            if inst.model_exchange {
-                inst.exit_initialization_mode_me()
-            } else {
-                inst.exit_initialization_mode()
-            }
-        },
-    )
+    const F: &str = "fmi3ExitInitializationMode";
+    call::<M>(c, F, mask::EXIT_INITIALIZATION_MODE, |inst| {
+        inst.session.exit_initialization_mode_either(F)
+    })
 }
 
 /// # Safety
@@ -219,7 +126,7 @@ pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Statu
     const F: &str = "fmi3EnterEventMode";
     call::<M>(c, F, mask::ENTER_EVENT_MODE, |inst| {
         match me_only(inst, F) {
-            Ok(()) => inst.enter_event_mode(),
+            Ok(()) => inst.session.enter_event_mode(),
             Err(s) => s,
         }
     })
@@ -234,7 +141,7 @@ pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi3Instance) ->
         F,
         mask::ENTER_CONTINUOUS_TIME_MODE,
         |inst| match me_only(inst, F) {
-            Ok(()) => inst.enter_continuous_time_mode(),
+            Ok(()) => inst.session.enter_continuous_time_mode(),
             Err(s) => s,
         },
     )
@@ -266,7 +173,7 @@ pub unsafe fn update_discrete_states<M: ContinuousModel>(
         {
             return inst.fail(F, "an output argument is null");
         }
-        let next = inst.next_time_event();
+        let next = inst.session.next_time_event();
         *discrete_states_need_update = false;
         *terminate_simulation = false;
         *nominals_changed = false;
@@ -303,7 +210,7 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel>(
 pub unsafe fn set_time<M: ContinuousModel>(c: Fmi3Instance, time: f64) -> Fmi3Status {
     const F: &str = "fmi3SetTime";
     call::<M>(c, F, mask::SET_TIME, |inst| match me_only(inst, F) {
-        Ok(()) => inst.set_time(time),
+        Ok(()) => inst.session.set_time(F, time),
         Err(s) => s,
     })
 }
@@ -381,7 +288,10 @@ pub unsafe fn get_number_of_continuous_states<M: ContinuousModel>(
     n: *mut usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3GetNumberOfContinuousStates";
-    call::<M>(c, F, mask::ANY, |inst| {
+    call::<M>(c, F, mask::NUMBER_OF, |inst| {
+        if let Err(s) = me_only(inst, F) {
+            return s;
+        }
         if n.is_null() {
             return inst.fail(F, "nContinuousStates is null");
         }
@@ -397,7 +307,10 @@ pub unsafe fn get_number_of_event_indicators<M: ContinuousModel>(
     n: *mut usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3GetNumberOfEventIndicators";
-    call::<M>(c, F, mask::ANY, |inst| {
+    call::<M>(c, F, mask::NUMBER_OF, |inst| {
+        if let Err(s) = me_only(inst, F) {
+            return s;
+        }
         if n.is_null() {
             return inst.fail(F, "nEventIndicators is null");
         }

@@ -74,10 +74,10 @@ impl<M: Model> Instance<M> {
             return Err(self.wrong_count(function, vrs.len(), total, n_values));
         }
         if computed {
-            if self.state == FmuState::Instantiated {
+            if self.session.state == FmuState::Instantiated {
                 return Err(self.not_computed_yet(function, vrs));
             }
-            self.refresh(function, needs)?;
+            self.session.refresh(function, needs)?;
         }
         Ok(())
     }
@@ -141,10 +141,10 @@ impl<M: Model> Instance<M> {
             return Err(self.wrong_count(function, vrs.len(), total, n_values));
         }
         if computed {
-            if self.state == FmuState::Instantiated {
+            if self.session.state == FmuState::Instantiated {
                 return Err(self.not_computed_yet(function, vrs));
             }
-            self.refresh(function, needs)?;
+            self.session.refresh(function, needs)?;
         }
         Ok(())
     }
@@ -155,7 +155,7 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.prepare_fast_get(f, Family::Float64, float64, vrs, out.len()) {
             return s;
         }
-        let (time, reals) = (self.core.time, &self.core.values.reals);
+        let (time, reals) = (self.session.core.time, &self.session.core.values.reals);
         gather(self.description, vrs, out, time, |e| reals[e]);
         Status::Ok
     }
@@ -175,7 +175,7 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             let v = self.description.variable(vr).expect("checked");
             for &e in &v.elements {
-                out[k] = T::from(self.core.values.integers[e as usize]);
+                out[k] = T::from(self.session.core.values.integers[e as usize]);
                 k += 1;
             }
         }
@@ -188,7 +188,7 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.prepare_fast_get(f, Family::Boolean, boolean, vrs, out.len()) {
             return s;
         }
-        let booleans = &self.core.values.booleans;
+        let booleans = &self.session.core.values.booleans;
         // The independent variable is Float64: never among a Boolean get's references.
         gather(self.description, vrs, out, 0, |e| booleans[e] as u8);
         Status::Ok
@@ -197,7 +197,7 @@ impl<M: Model> Instance<M> {
     /// Checks that the variable may be set now.
     #[inline]
     fn check_settable(&mut self, function: &str, v: &'static Fmi3Variable) -> Result<(), Status> {
-        let ok = match self.state {
+        let ok = match self.session.state {
             FmuState::Instantiated | FmuState::InitializationMode => v.settable_before_init,
             FmuState::StepMode | FmuState::EventMode => v.settable_after_init,
             // Between events only continuous inputs change (FMI 3.0, 3.2.1).
@@ -218,7 +218,7 @@ impl<M: Model> Instance<M> {
     #[inline(never)]
     fn not_settable(&mut self, function: &str, v: &Fmi3Variable) -> Status {
         let s = self.description.source(v);
-        let state = self.state.name();
+        let state = self.session.state.name();
         self.fail(
             function,
             &format!(
@@ -284,7 +284,7 @@ impl<M: Model> Instance<M> {
         let d = self.description;
         // What may be set in this state, decided once for the call (check_settable's
         // rules on the access entries).
-        let (before_init, after_init, inputs_only) = match self.state {
+        let (before_init, after_init, inputs_only) = match self.session.state {
             FmuState::Instantiated | FmuState::InitializationMode => (true, false, false),
             FmuState::StepMode | FmuState::EventMode => (false, true, false),
             FmuState::ContinuousTimeMode => (false, true, true),
@@ -320,7 +320,7 @@ impl<M: Model> Instance<M> {
         if k != values.len() {
             return self.wrong_set_count(F, Family::Float64, vrs, values.len());
         }
-        if tunes && matches!(self.state, FmuState::StepMode | FmuState::EventMode) {
+        if tunes && matches!(self.session.state, FmuState::StepMode | FmuState::EventMode) {
             // A tuning keeps the old values to put back if the model refuses it.
             let writes = vrs
                 .iter()
@@ -331,7 +331,7 @@ impl<M: Model> Instance<M> {
         }
         // Inputs and parameters before initialization: stored in one plain pass (what
         // `Core::commit` does without a tuning).
-        let reals = &mut self.core.values.reals;
+        let reals = &mut self.session.core.values.reals;
         let mut rest = values;
         for &vr in vrs {
             let elements = d.elements_of(d.access(vr));
@@ -341,7 +341,7 @@ impl<M: Model> Instance<M> {
             }
             rest = after;
         }
-        self.core.stale |= invalidates;
+        self.session.core.stale |= invalidates;
         Status::Ok
     }
 
@@ -366,10 +366,11 @@ impl<M: Model> Instance<M> {
         writes: impl Iterator<Item = (usize, T)> + Clone,
         slot: impl Fn(&mut Values) -> &mut Vec<T>,
     ) -> Status {
-        let tunes = tunes && matches!(self.state, FmuState::StepMode | FmuState::EventMode);
-        match self
+        let tunes = tunes && matches!(self.session.state, FmuState::StepMode | FmuState::EventMode);
+        let session = &mut self.session;
+        match session
             .core
-            .commit(tunes, invalidates, writes, slot, &self.logger)
+            .commit(tunes, invalidates, writes, slot, &session.logger)
         {
             Ok(()) => Status::Ok,
             Err(e) => self.refuse_tuning(function, &e.message),

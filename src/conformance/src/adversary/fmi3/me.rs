@@ -28,18 +28,15 @@ impl Driver3<'_, '_> {
             }
             F::fmi3SetTime => Group3::SetTime,
             F::fmi3GetNumberOfEventIndicators | F::fmi3GetNumberOfContinuousStates => {
-                Group3::AnyButFatal
+                Group3::NumberOf
             }
             _ => Group3::GetContinuous,
         };
-        let counts = matches!(
-            function,
-            F::fmi3GetNumberOfEventIndicators | F::fmi3GetNumberOfContinuousStates
-        );
-        // The numbers of states and event indicators are the FMU's, whatever the
-        // instance's interface; the other functions need a Model Exchange instance.
+        // Every one of them, the numbers of states and event indicators included ("can
+        // only be called in Model Exchange", FMI 3.0, 2.3.2), needs a Model Exchange
+        // instance.
         let declared = self.t.model_exchange();
-        let me = self.s.mirror(comp).is_some_and(|m| m.me) || counts;
+        let me = self.s.mirror(comp).is_some_and(|m| m.me);
         let refused = !declared || !me || self.refused(comp, group);
         let legal = self.s.legal;
         let states = self.t.continuous_states();

@@ -8,8 +8,9 @@
 //! Mode is refused), no structural parameters (no Configuration Mode), no clocks, no
 //! Scheduled Execution, no directional or adjoint derivatives. Where the standard
 //! lets an FMU choose, it expects what the layer documents: getters of values that
-//! are not computed work from Instantiated on, getters and the FMU-state functions
-//! keep working in the error state (for diagnosis), a discarded step leaves the
+//! are not computed work from Instantiated on, the FMU-state functions keep working in
+//! the error state (a restore is the way out besides reset; getters do not, FMI 3.0,
+//! 2.2.3), a discarded step leaves the
 //! instance in Step Mode with terminateSimulation set, after which only a restore,
 //! reset or terminate helps.
 
@@ -44,8 +45,10 @@ pub enum State3 {
 /// The functions by the set of states they are allowed in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Group3 {
-    /// fmi3SetDebugLogging, fmi3Reset, the FMU-state functions, fmi3GetNumberOf*.
+    /// fmi3SetDebugLogging, fmi3Reset, the FMU-state functions.
     AnyButFatal,
+    /// fmi3GetNumberOfContinuousStates, fmi3GetNumberOfEventIndicators.
+    NumberOf,
     EnterInitialization,
     ExitInitialization,
     Terminate,
@@ -73,7 +76,11 @@ impl Group3 {
             Group3::EnterInitialization => s == Instantiated,
             Group3::ExitInitialization => s == InitializationMode,
             Group3::Terminate => matches!(s, StepMode | EventMode | ContinuousTimeMode),
-            Group3::Get => s != Fatal,
+            Group3::Get => !matches!(s, Error | Fatal),
+            Group3::NumberOf => matches!(
+                s,
+                Instantiated | InitializationMode | EventMode | ContinuousTimeMode | Terminated
+            ),
             Group3::Set => matches!(
                 s,
                 Instantiated | InitializationMode | StepMode | EventMode | ContinuousTimeMode
