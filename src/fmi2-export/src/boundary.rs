@@ -170,6 +170,27 @@ pub fn firewall<I: Guarded>(
     }
 }
 
+/// The firewall of an entry point whose pointer `p` must be an instance `I` (magic
+/// number and model type as [`checked_instance`] checks them): anything else is an
+/// error with nothing to log to.
+///
+/// # Safety
+/// As for [`checked_instance`].
+#[inline]
+pub unsafe fn guarded_call<I: Guarded>(
+    p: *mut std::ffi::c_void,
+    magic: u64,
+    model_type: std::any::TypeId,
+    function: &str,
+    allowed: u32,
+    body: impl FnOnce(&mut I) -> Status,
+) -> Status {
+    match checked_instance::<I>(p, magic, model_type) {
+        Some(inst) => firewall(inst, function, allowed, body),
+        None => Status::Error,
+    }
+}
+
 /// The instance behind a pointer a master hands over, if it is one of ours for the
 /// model type `model_type`: the instance types are `repr(C)` with a magic number and
 /// the model's type id first, the same prefix for every model, read before the memory

@@ -6,7 +6,7 @@
 //! out the `#[no_mangle]` symbols for one model in its cdylib (see `export.rs`).
 
 use crate::boundary::{
-    c_str, checked_instance, firewall, set_debug_logging as set_debug_logging_checked, slice,
+    c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
     slice_mut, Guarded,
 };
 use crate::description::Description;
@@ -55,11 +55,8 @@ pub unsafe fn call<M: Model>(
     allowed: u32,
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Fmi2Status {
-    let Some(inst) = instance::<M>(c) else {
-        // No instance: nothing to log to.
-        return Fmi2Status::Error;
-    };
-    firewall(inst, function, allowed, body).into()
+    let model_type = std::any::TypeId::of::<M>();
+    guarded_call(c, INSTANCE_MAGIC, model_type, function, allowed, body).into()
 }
 
 /// Decodes a percent-encoded `file:` URI (`file:///a%20b`, `file:/a`,
@@ -437,6 +434,35 @@ pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
     )
 }
 
+/// The fmi2Get*Status calls: the value of a status kind that has one here
+/// (`answer`), else Discard with a message saying why (`missing`); no asynchronous step
+/// is ever pending.
+unsafe fn status<M: Model, T>(
+    c: Fmi2Component,
+    function: &'static str,
+    value: *mut T,
+    answer: impl FnOnce(&Instance<M>) -> Option<T>,
+    missing: impl FnOnce() -> String,
+) -> Fmi2Status {
+    call::<M>(c, function, mask::GET_STATUS, |inst| {
+        if value.is_null() {
+            return inst.fail(function, "value is null");
+        }
+        match answer(inst) {
+            Some(v) => {
+                *value = v;
+                Status::Ok
+            }
+            None => {
+                let why = missing();
+                inst.logger()
+                    .log(Category::StatusDiscard, &format!("{function}: {why}"));
+                Status::Discard
+            }
+        }
+    })
+}
+
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn get_status<M: Model>(
@@ -444,28 +470,18 @@ pub unsafe fn get_status<M: Model>(
     kind: c_int,
     value: *mut Fmi2Status,
 ) -> Fmi2Status {
-    const F: &str = "fmi2GetStatus";
-    call::<M>(c, F, mask::GET_STATUS, |inst| {
-        if value.is_null() {
-            return inst.fail(F, "value is null");
-        }
-        match kind {
+    status::<M, _>(
+        c,
+        "fmi2GetStatus",
+        value,
+        |_| None,
+        || match kind {
             FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS => {
-                inst.logger().log(
-                    Category::StatusDiscard,
-                    "fmi2GetStatus: no asynchronous step is ever pending",
-                );
-                Status::Discard
+                "no asynchronous step is ever pending".into()
             }
-            _ => {
-                inst.logger().log(
-                    Category::StatusDiscard,
-                    &format!("fmi2GetStatus: status kind {kind} has no fmi2Status value"),
-                );
-                Status::Discard
-            }
-        }
-    })
+            _ => format!("status kind {kind} has no fmi2Status value"),
+        },
+    )
 }
 
 /// # Safety
@@ -475,21 +491,11 @@ pub unsafe fn get_real_status<M: Model>(
     kind: c_int,
     value: *mut f64,
 ) -> Fmi2Status {
-    const F: &str = "fmi2GetRealStatus";
-    call::<M>(c, F, mask::GET_STATUS, |inst| {
-        if value.is_null() {
-            return inst.fail(F, "value is null");
-        }
-        if kind == FMI2_LAST_SUCCESSFUL_TIME {
-            *value = inst.last_successful_time();
-            Status::Ok
-        } else {
-            inst.logger().log(
-                Category::StatusDiscard,
-                &format!("fmi2GetRealStatus: status kind {kind} has no Real value (fmi2LastSuccessfulTime = 2 has)"),
-            );
-            Status::Discard
-        }
+    let answer = |inst: &Instance<M>| {
+        (kind == FMI2_LAST_SUCCESSFUL_TIME).then(|| inst.last_successful_time())
+    };
+    status::<M, _>(c, "fmi2GetRealStatus", value, answer, || {
+        format!("status kind {kind} has no Real value (fmi2LastSuccessfulTime = 2 has)")
     })
 }
 
@@ -500,17 +506,13 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: c_int,
     value: *mut c_int,
 ) -> Fmi2Status {
-    const F: &str = "fmi2GetIntegerStatus";
-    call::<M>(c, F, mask::GET_STATUS, |inst| {
-        if value.is_null() {
-            return inst.fail(F, "value is null");
-        }
-        inst.logger().log(
-            Category::StatusDiscard,
-            &format!("fmi2GetIntegerStatus: status kind {kind} has no Integer value"),
-        );
-        Status::Discard
-    })
+    status::<M, _>(
+        c,
+        "fmi2GetIntegerStatus",
+        value,
+        |_| None,
+        || format!("status kind {kind} has no Integer value"),
+    )
 }
 
 /// # Safety
@@ -520,21 +522,10 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: c_int,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    const F: &str = "fmi2GetBooleanStatus";
-    call::<M>(c, F, mask::GET_STATUS, |inst| {
-        if value.is_null() {
-            return inst.fail(F, "value is null");
-        }
-        if kind == FMI2_TERMINATED {
-            *value = inst.terminated() as Fmi2Boolean;
-            Status::Ok
-        } else {
-            inst.logger().log(
-                Category::StatusDiscard,
-                &format!("fmi2GetBooleanStatus: status kind {kind} has no Boolean value (fmi2Terminated = 3 has)"),
-            );
-            Status::Discard
-        }
+    let answer =
+        |inst: &Instance<M>| (kind == FMI2_TERMINATED).then(|| inst.terminated() as Fmi2Boolean);
+    status::<M, _>(c, "fmi2GetBooleanStatus", value, answer, || {
+        format!("status kind {kind} has no Boolean value (fmi2Terminated = 3 has)")
     })
 }
 
@@ -545,17 +536,13 @@ pub unsafe fn get_string_status<M: Model>(
     kind: c_int,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    const F: &str = "fmi2GetStringStatus";
-    call::<M>(c, F, mask::GET_STATUS, |inst| {
-        if value.is_null() {
-            return inst.fail(F, "value is null");
-        }
-        inst.logger().log(
-            Category::StatusDiscard,
-            &format!("fmi2GetStringStatus: status kind {kind} has no String value"),
-        );
-        Status::Discard
-    })
+    status::<M, _>(
+        c,
+        "fmi2GetStringStatus",
+        value,
+        |_| None,
+        || format!("status kind {kind} has no String value"),
+    )
 }
 
 // FMU state: the calls shared with the FMI 3.0 layer (`crate::fmu_state`), on what

@@ -278,6 +278,21 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
+    /// The access entry of `vr` if it may be set now, its effect added to `effect`.
+    #[inline]
+    fn settable(
+        &mut self,
+        function: &str,
+        store: Store,
+        vr: u32,
+        effect: &mut Effect,
+    ) -> Result<&'static Access, Status> {
+        let a = self.access(function, store, vr)?;
+        effect.add(a);
+        self.check_settable(function, a)?;
+        Ok(a)
+    }
+
     /// Checks that the variable may be set now.
     #[inline]
     fn check_settable(&mut self, function: &str, a: &Access) -> Result<(), Status> {
@@ -342,14 +357,10 @@ impl<M: Model> Instance<M> {
         const F: &str = "fmi2SetReal";
         let mut effect = Effect::default();
         for (&vr, &x) in vrs.iter().zip(values) {
-            let a = match self.access(F, Store::Real, vr) {
+            let a = match self.settable(F, Store::Real, vr, &mut effect) {
                 Ok(a) => a,
                 Err(s) => return s,
             };
-            effect.add(a);
-            if let Err(s) = self.check_settable(F, a) {
-                return s;
-            }
             if !(x.is_finite() && x >= a.min && x <= a.max) {
                 return self.refuse_real(F, self.variable_of(a), x);
             }
@@ -361,14 +372,10 @@ impl<M: Model> Instance<M> {
         const F: &str = "fmi2SetInteger";
         let mut effect = Effect::default();
         for (&vr, &x) in vrs.iter().zip(values) {
-            let a = match self.access(F, Store::Integer, vr) {
+            let a = match self.settable(F, Store::Integer, vr, &mut effect) {
                 Ok(a) => a,
                 Err(s) => return s,
             };
-            effect.add(a);
-            if let Err(s) = self.check_settable(F, a) {
-                return s;
-            }
             let v = self.variable_of(a);
             if let VarType::Enumeration(t) = v.ty {
                 let e = self
@@ -401,23 +408,14 @@ impl<M: Model> Instance<M> {
         const F: &str = "fmi2SetBoolean";
         let mut effect = Effect::default();
         for &vr in vrs {
-            let a = match self.access(F, Store::Boolean, vr) {
-                Ok(a) => a,
-                Err(s) => return s,
-            };
-            effect.add(a);
-            if let Err(s) = self.check_settable(F, a) {
+            if let Err(s) = self.settable(F, Store::Boolean, vr, &mut effect) {
                 return s;
             }
         }
         self.commit(F, effect, vrs, |k| values[k] != 0, |v| &mut v.booleans)
     }
 
-    /// Stores checked values and marks the output groups that depend on them stale.
-    /// Tunable parameters set after initialization are handed to [`Model::tune`]
-    /// first; when it refuses them, the old values are put back, nothing changed and
-    /// the call answers fmi2Error with the model's message, the instance staying in
-    /// step complete (the previous values remain in force).
+    /// Stores checked values ([`Session::commit`]).
     #[inline]
     fn commit<T: Copy>(
         &mut self,
@@ -427,24 +425,12 @@ impl<M: Model> Instance<M> {
         value: impl Fn(usize) -> T,
         slot: impl Fn(&mut Values) -> &mut Vec<T>,
     ) -> Status {
-        let Effect { invalidates, tunes } = effect;
-        let tunes = tunes
-            && matches!(
-                self.session.state,
-                FmuState::StepComplete | FmuState::EventMode
-            );
         let writes = vrs
             .iter()
             .enumerate()
             .map(|(k, &vr)| (vr as usize, value(k)));
-        let session = &mut self.session;
-        match session
-            .core
-            .commit(tunes, invalidates, writes, slot, &session.logger)
-        {
-            Ok(()) => Status::Ok,
-            Err(e) => self.refuse_tuning(function, &e.message),
-        }
+        self.session
+            .commit(function, effect.invalidates, effect.tunes, writes, slot)
     }
 
     pub fn do_step(&mut self, point: f64, step: f64) -> Status {

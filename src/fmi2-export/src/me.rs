@@ -13,7 +13,7 @@
 use crate::boundary::{slice, slice_mut, Guarded};
 use crate::ffi::call;
 use crate::instance::{mask, Instance, Status};
-use crate::session::Continuous;
+use crate::session::{declared, Continuous};
 use crate::ContinuousModel;
 use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE, FMI2_TRUE};
 
@@ -21,46 +21,12 @@ use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE
 const NX: &str = "nx";
 
 impl<M: ContinuousModel> Instance<M> {
-    fn continuous(&self) -> (usize, Continuous<'static>) {
-        let me = self
-            .description
-            .model_exchange
-            .as_ref()
-            .expect("Model Exchange instances exist only for descriptions that declare it");
-        let states = Continuous {
+    fn continuous(&self) -> Continuous<'static> {
+        let me = declared(&self.description.model_exchange);
+        Continuous {
+            states: me.states.len(),
             derivatives: &me.derivatives,
             derivative_needs: me.derivative_needs,
-        };
-        (me.states.len(), states)
-    }
-
-    fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
-        let (_, states) = self.continuous();
-        self.session
-            .get_derivatives("fmi2GetDerivatives", NX, states, dx)
-    }
-
-    fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
-        let (n, _) = self.continuous();
-        self.session
-            .get_continuous_states("fmi2GetContinuousStates", NX, n, x)
-    }
-
-    fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
-        let (n, _) = self.continuous();
-        self.session
-            .get_nominals("fmi2GetNominalsOfContinuousStates", NX, n, nominals)
-    }
-
-    /// The model declares no event indicators (numberOfEventIndicators = 0): only the
-    /// empty call succeeds.
-    fn get_event_indicators(&mut self, z: &[f64]) -> Status {
-        match self
-            .session
-            .check_count("fmi2GetEventIndicators", "ni", z.len(), 0)
-        {
-            Ok(()) => Status::Ok,
-            Err(s) => s,
         }
     }
 
@@ -212,8 +178,8 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
     me_call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
         match slice(x, nx) {
             Some(x) => {
-                let (n, _) = inst.continuous();
-                inst.session.set_continuous_states(F, NX, n, x)
+                let states = inst.continuous();
+                inst.session.set_continuous_states(F, NX, states, x)
             }
             None => inst.fail(F, "x is null but nx > 0"),
         }
@@ -230,7 +196,10 @@ macro_rules! getter {
             n: usize,
         ) -> Fmi2Status {
             me_call::<M>(c, $fname, $mask, |inst| match slice_mut(out, n) {
-                Some(out) => inst.$method(out),
+                Some(out) => {
+                    let states = inst.continuous();
+                    inst.session.$method($fname, $count, states, out)
+                }
                 None => inst.fail($fname, concat!($array, " is null but ", $count, " > 0")),
             })
         }

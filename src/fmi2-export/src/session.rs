@@ -17,6 +17,7 @@ use crate::boundary::{Guarded, Status};
 use crate::core::{Compute, Core, StepFailure};
 use crate::description::Description;
 use crate::logger::Logger;
+use crate::variables::Values;
 use crate::{ContinuousModel, Failure, Model};
 
 /// A version's state machine: one bit per state (so that a function's allowed states
@@ -289,6 +290,31 @@ impl<M: Model, S: StateMachine> Session<M, S> {
         }
     }
 
+    /// Stores checked values and marks the output groups that depend on them stale
+    /// ([`Core::commit`]). Tunable parameters set after initialization (step complete
+    /// or Step Mode, Event Mode) are handed to [`Model::tune`] first; when it refuses
+    /// them, the old values are put back, nothing changed and the call answers Error
+    /// with the model's message, the instance staying where it was (the previous
+    /// values remain in force).
+    #[inline]
+    pub fn commit<T: Copy>(
+        &mut self,
+        function: &str,
+        invalidates: u64,
+        tunes: bool,
+        writes: impl Iterator<Item = (usize, T)> + Clone,
+        slot: impl Fn(&mut Values) -> &mut Vec<T>,
+    ) -> Status {
+        let tunes = tunes && (self.state == S::STEPPING || self.state == S::EVENT_MODE);
+        match self
+            .core
+            .commit(tunes, invalidates, writes, slot, &self.logger)
+        {
+            Ok(()) => Status::Ok,
+            Err(e) => self.refuse_tuning(function, &e.message),
+        }
+    }
+
     pub fn save(&self) -> Snapshot<M, S> {
         Snapshot {
             state: self.state,
@@ -332,8 +358,17 @@ pub fn interface_mismatch(state_is_me: bool, instance_is_me: bool) -> String {
 /// state-vector order, and the output groups they are computed in.
 #[derive(Clone, Copy)]
 pub struct Continuous<'a> {
+    /// The number of continuous states.
+    pub states: usize,
     pub derivatives: &'a [u32],
     pub derivative_needs: u64,
+}
+
+/// The Model Exchange part of the description of a Model Exchange instance.
+pub fn declared<T>(model_exchange: &Option<T>) -> &T {
+    model_exchange
+        .as_ref()
+        .expect("Model Exchange instances exist only for descriptions that declare it")
 }
 
 /// Model Exchange (FMI 2.0 chapter 3, FMI 3.0 section 3): the calls on the continuous
@@ -413,10 +448,10 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         &mut self,
         function: &str,
         what: &str,
-        n: usize,
+        states: Continuous<'_>,
         x: &[f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, x.len(), n) {
+        if let Err(s) = self.check_count(function, what, x.len(), states.states) {
             return s;
         }
         match self.core.model.set_continuous_states(x) {
@@ -433,10 +468,10 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         &mut self,
         function: &str,
         what: &str,
-        n: usize,
+        states: Continuous<'_>,
         x: &mut [f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, x.len(), n) {
+        if let Err(s) = self.check_count(function, what, x.len(), states.states) {
             return s;
         }
         if self.state == S::INITIALIZATION_MODE {
@@ -461,7 +496,7 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         states: Continuous<'_>,
         dx: &mut [f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, dx.len(), states.derivatives.len()) {
+        if let Err(s) = self.check_count(function, what, dx.len(), states.states) {
             return s;
         }
         if let Err(s) = self.refresh(function, states.derivative_needs) {
@@ -478,13 +513,31 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         &mut self,
         function: &str,
         what: &str,
-        n: usize,
+        states: Continuous<'_>,
         nominals: &mut [f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, nominals.len(), n) {
+        if let Err(s) = self.check_count(function, what, nominals.len(), states.states) {
             return s;
         }
         nominals.fill(1.0);
         Status::Ok
+    }
+
+    /// The model declares no event indicators (numberOfEventIndicators = 0): only the
+    /// empty call succeeds.
+    pub fn get_event_indicators(
+        &mut self,
+        function: &str,
+        what: &str,
+        _states: Continuous<'_>,
+        z: &mut [f64],
+    ) -> Status {
+        match z.len() {
+            0 => Status::Ok,
+            n => self.fail(
+                function,
+                &format!("{what} = {n}, the model has 0 event indicators"),
+            ),
+        }
     }
 }

@@ -126,58 +126,31 @@ macro_rules! export_fmi3 {
                 fmi3GetBoolean, fmi3SetBoolean, Fmi3BooleanByte
             );
 
-            // The types no variable of the model has: the empty call succeeds, any
-            // value reference is refused.
+            // The types no variable of the model has (with the C arguments after the
+            // value references, unread): the empty call succeeds, any value reference
+            // is refused.
             $crate::__fmi3_no_variables!(
-                fmi3GetFloat32, fmi3SetFloat32, Float32;
-                fmi3GetInt8, fmi3SetInt8, Int8;
-                fmi3GetUInt8, fmi3SetUInt8, UInt8;
-                fmi3GetInt16, fmi3SetInt16, Int16;
-                fmi3GetUInt16, fmi3SetUInt16, UInt16;
-                fmi3GetUInt32, fmi3SetUInt32, UInt32;
-                fmi3GetUInt64, fmi3SetUInt64, UInt64;
-                fmi3GetString, fmi3SetString, String
+                fmi3GetFloat32(_v: *mut c_void, _n: usize) => GET, Float32;
+                fmi3SetFloat32(_v: *const c_void, _n: usize) => SET, Float32;
+                fmi3GetInt8(_v: *mut c_void, _n: usize) => GET, Int8;
+                fmi3SetInt8(_v: *const c_void, _n: usize) => SET, Int8;
+                fmi3GetUInt8(_v: *mut c_void, _n: usize) => GET, UInt8;
+                fmi3SetUInt8(_v: *const c_void, _n: usize) => SET, UInt8;
+                fmi3GetInt16(_v: *mut c_void, _n: usize) => GET, Int16;
+                fmi3SetInt16(_v: *const c_void, _n: usize) => SET, Int16;
+                fmi3GetUInt16(_v: *mut c_void, _n: usize) => GET, UInt16;
+                fmi3SetUInt16(_v: *const c_void, _n: usize) => SET, UInt16;
+                fmi3GetUInt32(_v: *mut c_void, _n: usize) => GET, UInt32;
+                fmi3SetUInt32(_v: *const c_void, _n: usize) => SET, UInt32;
+                fmi3GetUInt64(_v: *mut c_void, _n: usize) => GET, UInt64;
+                fmi3SetUInt64(_v: *const c_void, _n: usize) => SET, UInt64;
+                fmi3GetString(_v: *mut c_void, _n: usize) => GET, String;
+                fmi3SetString(_v: *const c_void, _n: usize) => SET, String;
+                fmi3GetBinary(_sizes: *mut usize, _v: *mut *const u8, _n: usize) => GET, Binary;
+                fmi3SetBinary(_sizes: *const usize, _v: *const *const u8, _n: usize) => SET, Binary;
+                fmi3GetClock(_v: *mut bool) => GET, Clock;
+                fmi3SetClock(_v: *const bool) => SET, Clock;
             );
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBinary(
-                c: Fmi3Instance,
-                vr: *const Vr,
-                nvr: usize,
-                _sizes: *mut usize,
-                _v: *mut *const u8,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::no_variables::<M>(c, "fmi3GetBinary", mask::GET, Family::Binary, vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBinary(
-                c: Fmi3Instance,
-                vr: *const Vr,
-                nvr: usize,
-                _sizes: *const usize,
-                _v: *const *const u8,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::no_variables::<M>(c, "fmi3SetBinary", mask::SET, Family::Binary, vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetClock(
-                c: Fmi3Instance,
-                vr: *const Vr,
-                nvr: usize,
-                _v: *mut bool,
-            ) -> Fmi3Status {
-                f::no_variables::<M>(c, "fmi3GetClock", mask::GET, Family::Clock, vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetClock(
-                c: Fmi3Instance,
-                vr: *const Vr,
-                nvr: usize,
-                _v: *const bool,
-            ) -> Fmi3Status {
-                f::no_variables::<M>(c, "fmi3SetClock", mask::SET, Family::Clock, vr, nvr)
-            }
 
             $crate::__fmi3_unsupported!(
                 fmi3GetNumberOfVariableDependencies(_vr: Vr, _n: *mut usize) => "providesPerElementDependencies is false; the ModelStructure declares the dependencies";
@@ -356,30 +329,21 @@ macro_rules! __fmi3_get_set {
     };
 }
 
+/// The get and set symbols of the families no variable of the model has: each a call
+/// of [`crate::ffi::no_variables`] with the function's mask and family.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_no_variables {
-    ($($get:ident, $set:ident, $family:ident);*) => {
+    ($($name:ident($($arg:ident: $ty:ty),*) => $mask:ident, $family:ident;)*) => {
         $(
             #[no_mangle]
-            pub unsafe extern "C" fn $get(
+            pub unsafe extern "C" fn $name(
                 c: Fmi3Instance,
                 vr: *const Vr,
                 nvr: usize,
-                _v: *mut c_void,
-                _n: usize,
+                $($arg: $ty),*
             ) -> Fmi3Status {
-                f::no_variables::<M>(c, stringify!($get), mask::GET, Family::$family, vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn $set(
-                c: Fmi3Instance,
-                vr: *const Vr,
-                nvr: usize,
-                _v: *const c_void,
-                _n: usize,
-            ) -> Fmi3Status {
-                f::no_variables::<M>(c, stringify!($set), mask::SET, Family::$family, vr, nvr)
+                f::no_variables::<M>(c, stringify!($name), mask::$mask, Family::$family, vr, nvr)
             }
         )*
     };

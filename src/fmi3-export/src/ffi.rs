@@ -8,7 +8,7 @@
 use crate::description::Fmi3Description;
 use crate::instance::{mask, Family, Instance, Status, INSTANCE_MAGIC};
 use fmi2_export::boundary::{
-    c_str, checked_instance, firewall, set_debug_logging as set_debug_logging_checked, slice,
+    c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
     slice_mut, Guarded,
 };
 use fmi2_export::logger::{Category, Fmi3LogMessageCallback, Logger};
@@ -68,10 +68,8 @@ pub unsafe fn call<M: Model>(
     allowed: u32,
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Fmi3Status {
-    let Some(inst) = instance::<M>(c) else {
-        return Fmi3Status::Error;
-    };
-    firewall(inst, function, allowed, body).into()
+    let model_type = std::any::TypeId::of::<M>();
+    guarded_call(c, INSTANCE_MAGIC, model_type, function, allowed, body).into()
 }
 
 /// What every fmi3Instantiate* checks alike (instance name, instantiation token,

@@ -7,7 +7,7 @@ use crate::description::Fmi3Description;
 use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, Instantiation, LogCallback};
 use crate::instance::{mask, Instance, Status};
 use fmi2_export::boundary::{slice, slice_mut, Guarded};
-use fmi2_export::session::Continuous;
+use fmi2_export::session::{declared, Continuous};
 use fmi2_export::ContinuousModel;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -16,58 +16,12 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 const NX: &str = "nContinuousStates";
 
 impl<M: ContinuousModel> Instance<M> {
-    fn continuous(&self) -> (usize, Continuous<'static>) {
-        let me = self
-            .description
-            .model_exchange
-            .as_ref()
-            .expect("Model Exchange instances exist only for descriptions that declare it");
-        let states = Continuous {
+    fn continuous(&self) -> Continuous<'static> {
+        let me = declared(&self.description.model_exchange);
+        Continuous {
+            states: me.state_elements.len(),
             derivatives: &me.derivative_elements,
             derivative_needs: me.derivative_needs,
-        };
-        (me.state_elements.len(), states)
-    }
-
-    pub fn number_of_continuous_states(&self) -> usize {
-        self.description
-            .model_exchange
-            .as_ref()
-            .map_or(0, |me| me.state_elements.len())
-    }
-
-    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
-        let (n, _) = self.continuous();
-        self.session
-            .set_continuous_states("fmi3SetContinuousStates", NX, n, x)
-    }
-
-    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
-        let (n, _) = self.continuous();
-        self.session
-            .get_continuous_states("fmi3GetContinuousStates", NX, n, x)
-    }
-
-    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
-        let (_, states) = self.continuous();
-        self.session
-            .get_derivatives("fmi3GetContinuousStateDerivatives", NX, states, dx)
-    }
-
-    pub fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
-        let (n, _) = self.continuous();
-        self.session
-            .get_nominals("fmi3GetNominalsOfContinuousStates", NX, n, nominals)
-    }
-
-    /// The model declares no event indicators: only the empty call succeeds.
-    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
-        match self
-            .session
-            .check_count("fmi3GetEventIndicators", "nEventIndicators", z.len(), 0)
-        {
-            Ok(()) => Status::Ok,
-            Err(s) => s,
         }
     }
 }
@@ -228,14 +182,17 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
             return s;
         }
         match slice(x, n) {
-            Some(x) => inst.set_continuous_states(x),
+            Some(x) => {
+                let states = inst.continuous();
+                inst.session.set_continuous_states(F, NX, states, x)
+            }
             None => inst.fail(F, "continuousStates is null but nContinuousStates > 0"),
         }
     })
 }
 
 macro_rules! getter {
-    ($name:ident, $fname:literal, $mask:expr, $method:ident) => {
+    ($name:ident, $fname:literal, $method:ident, $what:expr) => {
         /// # Safety
         /// FMI 3.0 pointer rules.
         pub unsafe fn $name<M: ContinuousModel>(
@@ -243,12 +200,15 @@ macro_rules! getter {
             out: *mut f64,
             n: usize,
         ) -> Fmi3Status {
-            call::<M>(c, $fname, $mask, |inst| {
+            call::<M>(c, $fname, mask::GET_CONTINUOUS, |inst| {
                 if let Err(s) = me_only(inst, $fname) {
                     return s;
                 }
                 match slice_mut(out, n) {
-                    Some(out) => inst.$method(out),
+                    Some(out) => {
+                        let states = inst.continuous();
+                        inst.session.$method($fname, $what, states, out)
+                    }
                     None => inst.fail($fname, "the array is null but its size > 0"),
                 }
             })
@@ -259,62 +219,55 @@ macro_rules! getter {
 getter!(
     get_continuous_states,
     "fmi3GetContinuousStates",
-    mask::GET_CONTINUOUS,
-    get_continuous_states
+    get_continuous_states,
+    NX
 );
 getter!(
     get_continuous_state_derivatives,
     "fmi3GetContinuousStateDerivatives",
-    mask::GET_CONTINUOUS,
-    get_derivatives
+    get_derivatives,
+    NX
 );
 getter!(
     get_nominals_of_continuous_states,
     "fmi3GetNominalsOfContinuousStates",
-    mask::GET_CONTINUOUS,
-    get_nominals
+    get_nominals,
+    NX
 );
 getter!(
     get_event_indicators,
     "fmi3GetEventIndicators",
-    mask::GET_CONTINUOUS,
-    get_event_indicators
+    get_event_indicators,
+    "nEventIndicators"
 );
 
+/// fmi3GetNumberOfContinuousStates (`event_indicators` false) and
+/// fmi3GetNumberOfEventIndicators (true; the model declares none).
+///
 /// # Safety
 /// FMI 3.0 pointer rules.
-pub unsafe fn get_number_of_continuous_states<M: ContinuousModel>(
+pub unsafe fn get_number_of<M: ContinuousModel>(
     c: Fmi3Instance,
+    event_indicators: bool,
     n: *mut usize,
 ) -> Fmi3Status {
-    const F: &str = "fmi3GetNumberOfContinuousStates";
-    call::<M>(c, F, mask::NUMBER_OF, |inst| {
-        if let Err(s) = me_only(inst, F) {
+    let (function, argument) = if event_indicators {
+        ("fmi3GetNumberOfEventIndicators", "nEventIndicators")
+    } else {
+        ("fmi3GetNumberOfContinuousStates", NX)
+    };
+    call::<M>(c, function, mask::NUMBER_OF, |inst| {
+        if let Err(s) = me_only(inst, function) {
             return s;
         }
         if n.is_null() {
-            return inst.fail(F, "nContinuousStates is null");
+            return inst.fail(function, &format!("{argument} is null"));
         }
-        *n = inst.number_of_continuous_states();
-        Status::Ok
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn get_number_of_event_indicators<M: ContinuousModel>(
-    c: Fmi3Instance,
-    n: *mut usize,
-) -> Fmi3Status {
-    const F: &str = "fmi3GetNumberOfEventIndicators";
-    call::<M>(c, F, mask::NUMBER_OF, |inst| {
-        if let Err(s) = me_only(inst, F) {
-            return s;
-        }
-        if n.is_null() {
-            return inst.fail(F, "nEventIndicators is null");
-        }
-        *n = 0;
+        *n = if event_indicators {
+            0
+        } else {
+            inst.continuous().states
+        };
         Status::Ok
     })
 }
@@ -446,14 +399,14 @@ macro_rules! __fmi3_model_exchange {
             c: Fmi3Instance,
             n: *mut usize,
         ) -> Fmi3Status {
-            me::get_number_of_event_indicators::<M>(c, n)
+            me::get_number_of::<M>(c, true, n)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
             c: Fmi3Instance,
             n: *mut usize,
         ) -> Fmi3Status {
-            me::get_number_of_continuous_states::<M>(c, n)
+            me::get_number_of::<M>(c, false, n)
         }
     };
 }

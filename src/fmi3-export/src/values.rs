@@ -70,6 +70,21 @@ impl<M: Model> Instance<M> {
             needs |= self.description.access(vr).needs;
             total += v.len();
         }
+        self.checked_get(function, vrs, (total, n_values), computed, needs)
+    }
+
+    /// The end of a get's checks: `total` values for the `n_values` given, and the
+    /// output groups `needs` brought up to date if a variable read is `computed` (not
+    /// before Initialization Mode).
+    #[inline(always)]
+    fn checked_get(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        (total, n_values): (usize, usize),
+        computed: bool,
+        needs: u64,
+    ) -> Result<(), Status> {
         if total != n_values {
             return Err(self.wrong_count(function, vrs.len(), total, n_values));
         }
@@ -137,16 +152,7 @@ impl<M: Model> Instance<M> {
             computed |= a.computed;
             needs |= a.needs;
         }
-        if total != n_values {
-            return Err(self.wrong_count(function, vrs.len(), total, n_values));
-        }
-        if computed {
-            if self.session.state == FmuState::Instantiated {
-                return Err(self.not_computed_yet(function, vrs));
-            }
-            self.session.refresh(function, needs)?;
-        }
-        Ok(())
+        self.checked_get(function, vrs, (total, n_values), computed, needs)
     }
 
     pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
@@ -353,11 +359,7 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    /// Stores checked values and marks the output groups that depend on them stale
-    /// ([`Core::commit`]). Tunable parameters set in Step Mode or Event Mode are handed
-    /// to [`Model::tune`] first; when it refuses them, the old values are put back,
-    /// nothing changed and the call answers fmi3Error with the model's message, the
-    /// instance staying in its mode (the previous values remain in force).
+    /// Stores checked values ([`fmi2_export::session::Session::commit`]).
     #[inline]
     fn commit<T: Copy>(
         &mut self,
@@ -366,15 +368,8 @@ impl<M: Model> Instance<M> {
         writes: impl Iterator<Item = (usize, T)> + Clone,
         slot: impl Fn(&mut Values) -> &mut Vec<T>,
     ) -> Status {
-        let tunes = tunes && matches!(self.session.state, FmuState::StepMode | FmuState::EventMode);
-        let session = &mut self.session;
-        match session
-            .core
-            .commit(tunes, invalidates, writes, slot, &session.logger)
-        {
-            Ok(()) => Status::Ok,
-            Err(e) => self.refuse_tuning(function, &e.message),
-        }
+        self.session
+            .commit(function, invalidates, tunes, writes, slot)
     }
 
     #[cold]
