@@ -69,10 +69,10 @@ def test_fmi2_model_exchange_initializes_the_model_once(plant2):
         def log(component, instance_name, status, category, message):
             messages.append(message.decode())
 
-        callbacks = fmi2.fmi2CallbackFunctions()
-        callbacks.logger = fmi2.fmi2CallbackLoggerTYPE(log)
-        callbacks.allocateMemory = fmi2.defaultCallbacks.allocateMemory
-        callbacks.freeMemory = fmi2.defaultCallbacks.freeMemory
+        callbacks = fmi2.fmi2CallbackFunctions(
+            logger=fmi2.fmi2CallbackLoggerTYPE(log),
+            allocateMemory=fmi2.defaultCallbacks.allocateMemory,
+            freeMemory=fmi2.defaultCallbacks.freeMemory)
         m = interface(guid=md.guid, unzipDirectory=folder, modelIdentifier="Puma560",
                       instanceName="once")
         m.instantiate(callbacks=callbacks, loggingOn=True)

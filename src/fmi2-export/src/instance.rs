@@ -279,7 +279,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// The access entry of `vr` if it may be set now, its effect added to `effect`.
-    #[inline]
+    /// Inlined into each set's loop over its value references (a call per value
+    /// reference costs the FMI 2.0 loop about 290 instructions a step).
+    #[inline(always)]
     fn settable(
         &mut self,
         function: &str,

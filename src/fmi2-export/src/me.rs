@@ -226,7 +226,7 @@ getter!(
     get_continuous_states,
     "fmi2GetContinuousStates",
     mask::GET_CONTINUOUS_STATES,
-    get_continuous_states,
+    get_continuous_states_initialized,
     "x",
     "nx"
 );

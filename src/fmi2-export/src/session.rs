@@ -463,7 +463,7 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         }
     }
 
-    /// In initialization mode the states follow the parameters set so far (q0, qd0).
+    /// The state vector as the model holds it.
     pub fn get_continuous_states(
         &mut self,
         function: &str,
@@ -474,7 +474,21 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         if let Err(s) = self.check_count(function, what, x.len(), states.states) {
             return s;
         }
-        if self.state == S::INITIALIZATION_MODE {
+        self.core.model.get_continuous_states(x);
+        Status::Ok
+    }
+
+    /// [`Session::get_continuous_states`], but in initialization mode the states
+    /// follow the parameters set so far (q0, qd0): the model initializes first (the
+    /// FMI 2.0 layer; the FMI 3.0 layer answers the states as they stand).
+    pub fn get_continuous_states_initialized(
+        &mut self,
+        function: &str,
+        what: &str,
+        states: Continuous<'_>,
+        x: &mut [f64],
+    ) -> Status {
+        if self.state == S::INITIALIZATION_MODE && x.len() == states.states {
             let core = &mut self.core;
             if let Err(e) = core
                 .model
@@ -483,8 +497,7 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
                 return self.model_failure(function, e);
             }
         }
-        self.core.model.get_continuous_states(x);
-        Status::Ok
+        self.get_continuous_states(function, what, states, x)
     }
 
     /// Computed as a get of the derivative variables computes them: a discard (an
