@@ -56,18 +56,6 @@ impl<M: ContinuousModel> Instance<M> {
     }
 }
 
-/// What leaving initialization mode does to a Model Exchange instance, in both FMI
-/// versions: the model initializes from the parameters once, as for Co-Simulation
-/// ([`Core::initialize`](crate::core::Core::initialize)), then refuses what only
-/// Co-Simulation supports.
-pub fn initialize_model_exchange<M: ContinuousModel>(
-    core: &mut crate::core::Core<M>,
-    log: &crate::Logger,
-) -> Result<(), crate::ModelError> {
-    core.initialize(log)?;
-    core.model.check_model_exchange(&core.values)
-}
-
 /// A Model Exchange call: the firewall and sequence check of [`call`], then the check
 /// that the instance runs Model Exchange, then `body`.
 ///

@@ -393,7 +393,11 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         if !self.model_exchange {
             return self.exit_initialization_mode(function);
         }
-        match crate::me::initialize_model_exchange(&mut self.core, &self.logger) {
+        let core = &mut self.core;
+        let checked = core
+            .initialize(&self.logger)
+            .and_then(|()| core.model.check_model_exchange(&core.values));
+        match checked {
             Ok(()) => self.initialized(),
             Err(e) => self.fail(function, &e.message),
         }
