@@ -2,9 +2,9 @@
 //! and [`crate::model_variables!`] (a model's variables, one line each, with their
 //! typed handles). What they generate is built from [`crate::handles`].
 
-/// Declares an FMI enumeration type as a Rust enum implementing [`crate::Enumeration`]:
-/// its FMI name and description, then one line per item (variant, FMI name,
-/// description), in FMI order.
+/// Declares FMI enumeration types as Rust enums implementing [`crate::Enumeration`]:
+/// for each, its FMI name and description, then one line per item (variant, FMI name,
+/// description), in FMI order. One invocation may declare several enumerations.
 ///
 /// ```
 /// fmi2_export::enumeration! {
@@ -20,12 +20,12 @@
 /// ```
 #[macro_export]
 macro_rules! enumeration {
-    (
+    ($(
         $(#[$meta:meta])*
         $vis:vis enum $Name:ident : $fmi_name:literal, $description:literal {
             $( $(#[$item_meta:meta])* $Item:ident = $item_name:literal, $item_description:expr; )*
         }
-    ) => {
+    )+) => {$(
         $(#[$meta])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         $vis enum $Name {
@@ -38,7 +38,7 @@ macro_rules! enumeration {
             const ITEMS: &'static [(Self, &'static str, &'static str)] =
                 &[ $( ($Name::$Item, $item_name, $item_description), )* ];
         }
-    };
+    )+};
 }
 
 /// Declares a model's variables, one line each, in the order of the model

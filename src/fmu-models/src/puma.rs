@@ -20,8 +20,6 @@ pub mod items {
             Custom = "custom", "the per-actuator faults fault[i].kind/time/value/rate";
             Paper2Loss = "paper2Loss", "fault 2 of the paper read as the 75 % loss the text describes: actuator 3 gets -0.75 tau0_3 from t = 20 s";
         }
-    }
-    fmi2_export::enumeration! {
         /// `fault[i].kind`.
         pub enum FaultKind: "FaultKind", "kind of a custom actuator fault" {
             None = "none", "healthy actuator";

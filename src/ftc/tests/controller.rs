@@ -3,7 +3,9 @@
 
 use ftc::*;
 
-const DT: f64 = 1e-3;
+mod support;
+use support::{study_nftsm, study_super_twisting, DT, PRINTED_SOED};
+
 const OMEGA: f64 = std::f64::consts::PI / 5.0;
 
 fn toy_m() -> Mat3 {
@@ -27,30 +29,18 @@ fn coupled(q: &Vec3, qd: &Vec3) -> (Mat3, Vec3) {
     (m, b)
 }
 
-fn nftsm() -> Surface {
-    Surface::Nftsm {
-        sigma1: 0.8,
-        sigma2: 1.0,
-        phi: 1.5,
-        l: 9.0,
-        p: 7.0,
-    }
-}
-
-fn stw() -> ReachingLaw {
-    ReachingLaw::SuperTwisting { k1: 5.0, k2: 6.0 }
-}
-
-fn config(law: Law, reaching: ReachingLaw, velocity: VelocitySource, tf: f64) -> ControllerConfig {
-    ControllerConfig {
+/// The controller for `law` on the section V surface, detecting at 0.3 N.m.
+fn controller(law: Law, reaching: ReachingLaw, velocity: VelocitySource, tf: f64) -> Controller {
+    Controller::new(ControllerConfig {
         law,
-        surface: nftsm(),
+        surface: study_nftsm(),
         reaching,
         velocity,
         filter_time: tf,
         detection: Detection::Torque([0.3; 3]),
         detection_hysteresis: 0.0,
-    }
+    })
+    .unwrap()
 }
 
 /// One sample of a closed-loop run.
@@ -129,7 +119,12 @@ fn aftc_tde_is_exact_with_measured_velocity() {
     // With measured velocity, q̈_k = (q̇_k − q̇_{k−1})/dt is the mean acceleration over the last
     // interval; for a constant M and b = 0 that is exactly a_{k−1} + M⁻¹ dτ, so H = M⁻¹ dτ from
     // the first valid sample on, up to rounding (|q̇| ≈ 1, ulp/dt ≈ 2e-13).
-    let ctl = Controller::new(config(Law::Aftc, stw(), VelocitySource::Measured, 0.0)).unwrap();
+    let ctl = controller(
+        Law::Aftc,
+        study_super_twisting(),
+        VelocitySource::Measured,
+        0.0,
+    );
     let (run, err) = simulate(&ctl, toy, constant_disturbance, 12.0, 1);
     assert!(err.is_none() && run.len() == 12001);
     let d = toy_m().lu().solve(&DTAU).unwrap();
@@ -146,13 +141,12 @@ fn aftc_tde_is_exact_with_measured_velocity() {
 
 #[test]
 fn aftc_tde_converges_with_backward_differences() {
-    let ctl = Controller::new(config(
+    let ctl = controller(
         Law::Aftc,
-        stw(),
+        study_super_twisting(),
         VelocitySource::BackwardDifference,
         0.01,
-    ))
-    .unwrap();
+    );
     let (run, err) = simulate(&ctl, toy, constant_disturbance, 12.0, 1);
     assert!(err.is_none() && run.len() == 12001);
     let d = toy_m().lu().solve(&DTAU).unwrap();
@@ -181,7 +175,7 @@ fn aftc_beats_pftc_under_disturbance() {
     };
     let mut e = [0.0; 2];
     for (i, law) in [Law::Pftc, Law::Aftc].into_iter().enumerate() {
-        let ctl = Controller::new(config(law, cont, VelocitySource::Measured, 0.0)).unwrap();
+        let ctl = controller(law, cont, VelocitySource::Measured, 0.0);
         let (run, err) = simulate(&ctl, toy, constant_disturbance, 12.0, 1);
         assert!(err.is_none() && run.len() == 12001);
         e[i] = max_after(&run, 6.0, |o| o.error.amax());
@@ -199,7 +193,7 @@ fn aftc_beats_pftc_under_disturbance() {
 #[test]
 fn ctc_tracks_without_disturbance_and_offsets_with_one() {
     let ctc = Law::Ctc { kp: 15.0, kv: 10.0 };
-    let ctl = Controller::new(config(ctc, stw(), VelocitySource::Measured, 0.0)).unwrap();
+    let ctl = controller(ctc, study_super_twisting(), VelocitySource::Measured, 0.0);
     let (run, err) = simulate(&ctl, toy, |_| Vec3::zeros(), 12.0, 1);
     assert!(err.is_none() && run.len() == 12001);
     // ë + 10 ė + 15 e = 0 (poles −1.84, −8.16) from ė(0) = (0, ω, 0): decays like e^(−1.84 t);
@@ -227,7 +221,12 @@ fn detection_and_isolation_on_a_coupled_model() {
             Vec3::zeros()
         }
     };
-    let ctl = Controller::new(config(Law::Aftc, stw(), VelocitySource::Measured, 0.01)).unwrap();
+    let ctl = controller(
+        Law::Aftc,
+        study_super_twisting(),
+        VelocitySource::Measured,
+        0.01,
+    );
     let (run, err) = simulate(&ctl, coupled, fault, 6.0, 2);
     assert!(err.is_none() && run.len() == 6001);
     // Healthy: the residual is only the TDE's O(dt) error (the model is exact but evaluated at
@@ -279,72 +278,47 @@ fn aftc_with_soed_acceleration_diverges_known_limitation() {
     // loop is unstable — even started on the reference with the estimator initialised exactly
     // and no disturbance. BD (a half-sample lag) and measured velocity are stable (tests above).
     // A filter time T_f lowers the integrator gain to dt/T_f per sample (u_TDE uses H̄).
-    let q0 = paper_reference(OMEGA, 0.0);
-    for soed in [
-        Soed {
-            lambda1: 5.0,
-            lambda2: 5.0,
-            lambda3: 5.0,
-            discretization: SoedDiscretization::Euler,
-            acceleration: SoedAcceleration::Z2,
-        },
-        Soed::levant(100.0),
-    ] {
-        let ctl =
-            Controller::new(config(Law::Aftc, stw(), VelocitySource::Soed(soed), 0.0)).unwrap();
-        let mut st = ControllerState::new();
-        st.estimator = Some(EstimatorState::Soed(SoedState {
-            z0: q0.q,
-            z1: q0.qd,
-            z2: q0.qdd,
-        }));
-        let (mut q, mut qd) = (q0.q, q0.qd);
-        let mut worst = 0.0f64;
-        for k in 1..=3000 {
-            let t = k as f64 * DT;
-            let r = paper_reference(OMEGA, t);
-            match ctl.update(&toy, &st, &Measurement { q, qd }, &r, DT) {
-                Ok((o, s2)) => {
-                    st = s2;
-                    worst = worst.max(o.error.amax());
-                    let a = toy_m().lu().solve(&o.tau).unwrap();
-                    q += qd * DT + a * (0.5 * DT * DT);
-                    qd += a * DT;
-                }
-                Err(_) => {
-                    worst = f64::INFINITY;
-                }
-            }
-            if worst > 1.0 {
-                break;
-            }
-        }
+    for soed in [PRINTED_SOED, Soed::levant(100.0)] {
+        let worst = worst_error_from_the_reference(Law::Aftc, soed);
         println!("AFTC with SOED {soed:?}: max |e| within 3 s {worst:.1e}");
         assert!(worst > 1.0, "{soed:?} stayed stable: {worst}");
         // The same start under PFTC (no TDE in the loop) tracks.
-        let ctl =
-            Controller::new(config(Law::Pftc, stw(), VelocitySource::Soed(soed), 0.0)).unwrap();
-        let mut st = ControllerState::new();
-        st.estimator = Some(EstimatorState::Soed(SoedState {
-            z0: q0.q,
-            z1: q0.qd,
-            z2: q0.qdd,
-        }));
-        let (mut q, mut qd) = (q0.q, q0.qd);
-        let mut worst = 0.0f64;
-        for k in 1..=3000 {
-            let r = paper_reference(OMEGA, k as f64 * DT);
-            let (o, s2) = ctl
-                .update(&toy, &st, &Measurement { q, qd }, &r, DT)
-                .unwrap();
-            st = s2;
-            worst = worst.max(o.error.amax());
-            let a = toy_m().lu().solve(&o.tau).unwrap();
-            q += qd * DT + a * (0.5 * DT * DT);
-            qd += a * DT;
-        }
+        let worst = worst_error_from_the_reference(Law::Pftc, soed);
         assert!(worst < 1e-3, "PFTC with {soed:?}: {worst}");
     }
+}
+
+/// The largest |e| over 3 s of `law` with `soed` (filter_time = 0) on the toy plant,
+/// started on the reference with the estimator initialised exactly and no
+/// disturbance; infinite if the controller errs, and the run stops once |e| > 1.
+fn worst_error_from_the_reference(law: Law, soed: Soed) -> f64 {
+    let q0 = paper_reference(OMEGA, 0.0);
+    let ctl = controller(law, study_super_twisting(), VelocitySource::Soed(soed), 0.0);
+    let mut st = ControllerState::new();
+    st.estimator = Some(EstimatorState::Soed(SoedState {
+        z0: q0.q,
+        z1: q0.qd,
+        z2: q0.qdd,
+    }));
+    let (mut q, mut qd) = (q0.q, q0.qd);
+    let mut worst = 0.0f64;
+    for k in 1..=3000 {
+        let r = paper_reference(OMEGA, k as f64 * DT);
+        match ctl.update(&toy, &st, &Measurement { q, qd }, &r, DT) {
+            Ok((o, s2)) => {
+                st = s2;
+                worst = worst.max(o.error.amax());
+                let a = toy_m().lu().solve(&o.tau).unwrap();
+                q += qd * DT + a * (0.5 * DT * DT);
+                qd += a * DT;
+            }
+            Err(_) => worst = f64::INFINITY,
+        }
+        if worst > 1.0 {
+            break;
+        }
+    }
+    worst
 }
 
 /// Steps alternating 1 and 3 ms: the SOED's velocity error on a smooth signal stays within
@@ -354,7 +328,12 @@ fn aftc_with_soed_acceleration_diverges_known_limitation() {
 #[test]
 fn soed_velocity_is_unbiased_under_alternating_steps() {
     let soed = Soed::levant(2000.0).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
-    let ctl = Controller::new(config(Law::Pftc, stw(), VelocitySource::Soed(soed), 0.01)).unwrap();
+    let ctl = controller(
+        Law::Pftc,
+        study_super_twisting(),
+        VelocitySource::Soed(soed),
+        0.01,
+    );
     let x = |t: f64| Vec3::new(t.sin(), 0.5 * (2.0 * t).cos(), 0.3 * t);
     let xd = |t: f64| Vec3::new(t.cos(), -(2.0 * t).sin(), 0.3);
     let mean_error = |steps: &[f64]| {

@@ -1,8 +1,9 @@
-//! Single-update semantics of the controller, error handling, and configuration validation.
+//! Single-update semantics of the controller and its error handling.
 
 use ftc::*;
 
-const DT: f64 = 1e-3;
+mod support;
+use support::{meas, valid_config, DT};
 
 fn toy(_q: &Vec3, _qd: &Vec3) -> (Mat3, Vec3) {
     (
@@ -11,32 +12,27 @@ fn toy(_q: &Vec3, _qd: &Vec3) -> (Mat3, Vec3) {
     )
 }
 
-fn good() -> ControllerConfig {
-    ControllerConfig {
-        law: Law::Aftc,
-        surface: Surface::Nftsm {
-            sigma1: 0.8,
-            sigma2: 1.0,
-            phi: 1.5,
-            l: 9.0,
-            p: 7.0,
-        },
-        reaching: ReachingLaw::SuperTwisting { k1: 5.0, k2: 6.0 },
-        velocity: VelocitySource::Soed(Soed {
-            lambda1: 5.0,
-            lambda2: 5.0,
-            lambda3: 5.0,
-            discretization: SoedDiscretization::Euler,
-            acceleration: SoedAcceleration::Z2,
-        }),
-        filter_time: 0.01,
-        detection: Detection::Torque([1.0; 3]),
-        detection_hysteresis: 0.0,
-    }
+/// Two consecutive samples of the angles and the velocities, near the reference.
+const Q: [Vec3; 2] = [
+    Vec3::new(0.2, -0.1, 0.25),
+    Vec3::new(0.2005, -0.1002, 0.2499),
+];
+const QD: [Vec3; 2] = [Vec3::new(0.4, -0.2, 0.0), Vec3::new(0.5, -0.25, -0.1)];
+
+/// The controller's state after its first sample, taken from a fresh state.
+fn after_first(ctl: &Controller, m: &Measurement, r: &Reference) -> ControllerState {
+    ctl.update(&toy, &ControllerState::new(), m, r, DT)
+        .unwrap()
+        .1
 }
 
-fn meas(q: Vec3, qd: Vec3) -> Measurement {
-    Measurement { q, qd }
+/// The controller for `valid_config()` with another velocity source.
+fn with_velocity(velocity: VelocitySource) -> Controller {
+    Controller::new(ControllerConfig {
+        velocity,
+        ..valid_config()
+    })
+    .unwrap()
 }
 
 fn reference() -> Reference {
@@ -61,7 +57,7 @@ fn first_sample_semantics() {
             let ctl = Controller::new(ControllerConfig {
                 law,
                 velocity: v,
-                ..good()
+                ..valid_config()
             })
             .unwrap();
             // dt is ignored at the first sample, even NaN.
@@ -108,20 +104,16 @@ fn first_sample_semantics() {
 
 #[test]
 fn second_sample_estimates_and_tde() {
-    let q0 = Vec3::new(0.2, -0.1, 0.25);
-    let q1 = Vec3::new(0.2005, -0.1002, 0.2499);
-    let (qd0, qd1) = (Vec3::new(0.4, -0.2, 0.0), Vec3::new(0.5, -0.25, -0.1));
+    let ([q0, q1], [qd0, qd1]) = (Q, QD);
     let r = reference();
     // BD: q̇ = (q1 − q0)/dt; q̈ = (q1 − 2q0 + q0)/dt² (history filled with q0).
     let ctl = Controller::new(ControllerConfig {
         velocity: VelocitySource::BackwardDifference,
         filter_time: 0.0,
-        ..good()
+        ..valid_config()
     })
     .unwrap();
-    let (_, st0) = ctl
-        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
-        .unwrap();
+    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
     let (o, st1) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
     assert!((o.velocity - (q1 - q0) / DT).amax() < 1e-12);
     assert!((o.acceleration - (q1 - q0) / (DT * DT)).amax() < 1e-9);
@@ -131,28 +123,16 @@ fn second_sample_estimates_and_tde() {
     // Super-twisting integral: z1 = −dt K2 sign(s0).
     assert_eq!(st1.z, st0.s_prev.map(|s| -DT * 6.0 * s.signum()));
     // Measured: q̈ = (qd1 − qd0)/dt.
-    let ctl = Controller::new(ControllerConfig {
-        velocity: VelocitySource::Measured,
-        ..good()
-    })
-    .unwrap();
-    let (_, st0) = ctl
-        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
-        .unwrap();
+    let ctl = with_velocity(VelocitySource::Measured);
+    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
     let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
     assert_eq!(o.velocity, qd1);
     assert!((o.acceleration - (qd1 - qd0) / DT).amax() < 1e-12);
     // SOED: one Euler step of (45) with the newest sample, from the start moved one
     // interval ahead.
     let soed = Soed::levant(6.0);
-    let ctl = Controller::new(ControllerConfig {
-        velocity: VelocitySource::Soed(soed),
-        ..good()
-    })
-    .unwrap();
-    let (_, st0) = ctl
-        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
-        .unwrap();
+    let ctl = with_velocity(VelocitySource::Soed(soed));
+    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
     let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
     let start = SoedState {
         z0: q0,
@@ -167,21 +147,15 @@ fn second_sample_estimates_and_tde() {
 #[test]
 fn aftc_compensates_the_filtered_residual() {
     // u = M (ë_eq + q̈_ref − H̄ − v) + b with H̄ the low-passed TDE residual.
-    let (q0, q1) = (
-        Vec3::new(0.2, -0.1, 0.25),
-        Vec3::new(0.2005, -0.1002, 0.2499),
-    );
-    let (qd0, qd1) = (Vec3::new(0.4, -0.2, 0.0), Vec3::new(0.5, -0.25, -0.1));
+    let ([q0, q1], [qd0, qd1]) = (Q, QD);
     let r = reference();
     let ctl = Controller::new(ControllerConfig {
         velocity: VelocitySource::Measured,
         filter_time: 0.01,
-        ..good()
+        ..valid_config()
     })
     .unwrap();
-    let (_, st0) = ctl
-        .update(&toy, &ControllerState::new(), &meas(q0, qd0), &r, DT)
-        .unwrap();
+    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
     let (o, st1) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
     let mem = st0.tde.unwrap();
     let h = (qd1 - qd0) / DT - mem.f - mem.minv_u;
@@ -199,7 +173,7 @@ fn aftc_compensates_the_filtered_residual() {
 
 #[test]
 fn update_is_pure() {
-    let ctl = Controller::new(good()).unwrap();
+    let ctl = Controller::new(valid_config()).unwrap();
     let r = reference();
     let (_, st) = ctl
         .update(
@@ -221,11 +195,7 @@ fn update_is_pure() {
 
 #[test]
 fn errors_instead_of_non_finite_torques() {
-    let ctl = Controller::new(ControllerConfig {
-        velocity: VelocitySource::Measured,
-        ..good()
-    })
-    .unwrap();
+    let ctl = with_velocity(VelocitySource::Measured);
     let r = reference();
     let z = Vec3::zeros();
     let fresh = ControllerState::new();
@@ -276,11 +246,7 @@ fn errors_instead_of_non_finite_torques() {
         nonfinite("tau")
     );
     // Measured velocity is not checked when it is not used.
-    let bd = Controller::new(ControllerConfig {
-        velocity: VelocitySource::BackwardDifference,
-        ..good()
-    })
-    .unwrap();
+    let bd = with_velocity(VelocitySource::BackwardDifference);
     assert!(bd.update(&toy, &fresh, &meas(z, nan), &r, DT).is_ok());
 }
 
@@ -301,7 +267,7 @@ fn ftsm_singularity_is_reported() {
             law,
             surface: ftsm,
             velocity: VelocitySource::Measured,
-            ..good()
+            ..valid_config()
         })
         .unwrap();
         let res = ctl.update(&toy, &ControllerState::new(), &meas(q, qd), &r, DT);
@@ -317,7 +283,7 @@ fn ftsm_singularity_is_reported() {
         law: Law::Ctc { kp: 15.0, kv: 10.0 },
         surface: ftsm,
         velocity: VelocitySource::Measured,
-        ..good()
+        ..valid_config()
     })
     .unwrap();
     let (o, _) = ctl
@@ -340,12 +306,10 @@ fn detection_thresholds() {
             velocity: VelocitySource::Measured,
             filter_time: 0.0,
             detection: det,
-            ..good()
+            ..valid_config()
         })
         .unwrap();
-        let (_, st) = ctl
-            .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
-            .unwrap();
+        let st = after_first(&ctl, &meas(q, q), &r);
         let mem = st.tde.unwrap();
         // Choose qd1 so that H = (0.4, 0.4, 0.4): M H = (0.8, 1.2, 1.6).
         let h = Vec3::repeat(0.4);
@@ -374,12 +338,10 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
         filter_time: 0.0,
         detection: Detection::Torque([1.0; 3]),
         detection_hysteresis: 0.25,
-        ..good()
+        ..valid_config()
     })
     .unwrap();
-    let (_, mut st) = ctl
-        .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
-        .unwrap();
+    let mut st = after_first(&ctl, &meas(q, q), &r);
     let mut qd = q;
     // Joint 1's torque residual (M11 = 2) over the samples, and the flag it must give.
     let mut flags = Vec::new();
@@ -441,7 +403,11 @@ fn predicted_position_extrapolates_each_estimator() {
         VelocitySource::BackwardDifference,
         VelocitySource::Soed(Soed::levant(2000.0)),
     ] {
-        let ctl = Controller::new(ControllerConfig { velocity, ..good() }).unwrap();
+        let ctl = Controller::new(ControllerConfig {
+            velocity,
+            ..valid_config()
+        })
+        .unwrap();
         let before = ControllerState::new();
         assert_eq!(before.predicted_position(&last(0.0), DT), q(0.0));
         let (_, mut st) = ctl.update(&toy, &before, &last(0.0), &r, DT).unwrap();
@@ -463,15 +429,9 @@ fn predicted_position_extrapolates_each_estimator() {
 fn changing_the_velocity_source_restarts() {
     let r = reference();
     let q = Vec3::new(0.1, 0.2, 0.3);
-    let a = Controller::new(good()).unwrap();
-    let (_, st) = a
-        .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
-        .unwrap();
-    let b = Controller::new(ControllerConfig {
-        velocity: VelocitySource::BackwardDifference,
-        ..good()
-    })
-    .unwrap();
+    let a = Controller::new(valid_config()).unwrap();
+    let st = after_first(&a, &meas(q, q), &r);
+    let b = with_velocity(VelocitySource::BackwardDifference);
     let fresh = b
         .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
         .unwrap();
@@ -480,377 +440,4 @@ fn changing_the_velocity_source_restarts() {
         b.update(&toy, &st, &meas(q, q), &r, f64::NAN).unwrap(),
         fresh
     );
-}
-
-#[test]
-fn validation_accepts_the_study_settings() {
-    assert_eq!(good().validate(), Ok(()));
-    for surface in [
-        Surface::Ntsm { k: 1.0, a: 1.5 },
-        Surface::Ftsm {
-            k1: 1.0,
-            a1: 1.0,
-            k2: 1.0,
-            a2: 0.5,
-        },
-    ] {
-        assert_eq!(ControllerConfig { surface, ..good() }.validate(), Ok(()));
-    }
-    for reaching in [
-        ReachingLaw::Sign { gain: 0.0 },
-        ReachingLaw::Continuous {
-            k1: 7.0,
-            k2: 7.0,
-            nu: 0.5,
-        },
-        ReachingLaw::Sigmoid {
-            gain: 6.0,
-            b: 1000.0,
-        },
-    ] {
-        assert_eq!(ControllerConfig { reaching, ..good() }.validate(), Ok(()));
-    }
-    let ctc = ControllerConfig {
-        law: Law::Ctc { kp: 15.0, kv: 10.0 },
-        velocity: VelocitySource::Measured,
-        filter_time: 0.0,
-        detection: Detection::Acceleration([0.5; 3]),
-        ..good()
-    };
-    assert_eq!(ctc.validate(), Ok(()));
-}
-
-#[test]
-fn validation_names_each_bad_parameter() {
-    let nftsm = |sigma1, sigma2, phi, l, p| Surface::Nftsm {
-        sigma1,
-        sigma2,
-        phi,
-        l,
-        p,
-    };
-    let ftsm = |k1, a1, k2, a2| Surface::Ftsm { k1, a1, k2, a2 };
-    let soed = |lambda1, lambda2, lambda3| {
-        VelocitySource::Soed(Soed {
-            lambda1,
-            lambda2,
-            lambda3,
-            discretization: SoedDiscretization::Euler,
-            acceleration: SoedAcceleration::Z2,
-        })
-    };
-    let g = good();
-    let nan = f64::NAN;
-    let cases: Vec<(&str, ControllerConfig)> = vec![
-        (
-            "l",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 1.5, 8.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "l",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 1.5, 9.5, 7.0),
-                ..g
-            },
-        ),
-        (
-            "l",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 1.5, -9.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "l",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 1.5, nan, 7.0),
-                ..g
-            },
-        ),
-        (
-            "p",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 1.5, 9.0, 6.0),
-                ..g
-            },
-        ),
-        (
-            "p",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 1.5, 9.0, 0.0),
-                ..g
-            },
-        ),
-        // l/p outside (1, 2).
-        (
-            "l",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 2.5, 7.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "l",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 2.5, 15.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "l",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 2.5, 5.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "phi",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, 1.2, 9.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "phi",
-            ControllerConfig {
-                surface: nftsm(0.8, 1.0, nan, 9.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "sigma1",
-            ControllerConfig {
-                surface: nftsm(-0.1, 1.0, 1.5, 9.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "sigma2",
-            ControllerConfig {
-                surface: nftsm(0.8, 0.0, 1.5, 9.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "sigma2",
-            ControllerConfig {
-                surface: nftsm(0.8, f64::INFINITY, 1.5, 9.0, 7.0),
-                ..g
-            },
-        ),
-        (
-            "ntsm_k",
-            ControllerConfig {
-                surface: Surface::Ntsm { k: 0.0, a: 1.5 },
-                ..g
-            },
-        ),
-        (
-            "ntsm_a",
-            ControllerConfig {
-                surface: Surface::Ntsm { k: 1.0, a: 2.0 },
-                ..g
-            },
-        ),
-        (
-            "ntsm_a",
-            ControllerConfig {
-                surface: Surface::Ntsm { k: 1.0, a: 1.0 },
-                ..g
-            },
-        ),
-        (
-            "ftsm_k1",
-            ControllerConfig {
-                surface: ftsm(0.0, 1.0, 1.0, 0.5),
-                ..g
-            },
-        ),
-        (
-            "ftsm_a1",
-            ControllerConfig {
-                surface: ftsm(1.0, 0.9, 1.0, 0.5),
-                ..g
-            },
-        ),
-        (
-            "ftsm_k2",
-            ControllerConfig {
-                surface: ftsm(1.0, 1.0, -1.0, 0.5),
-                ..g
-            },
-        ),
-        (
-            "ftsm_a2",
-            ControllerConfig {
-                surface: ftsm(1.0, 1.0, 1.0, 1.0),
-                ..g
-            },
-        ),
-        (
-            "ftsm_a2",
-            ControllerConfig {
-                surface: ftsm(1.0, 1.0, 1.0, 0.0),
-                ..g
-            },
-        ),
-        (
-            "k1",
-            ControllerConfig {
-                reaching: ReachingLaw::Continuous {
-                    k1: -1.0,
-                    k2: 7.0,
-                    nu: 0.5,
-                },
-                ..g
-            },
-        ),
-        (
-            "k2",
-            ControllerConfig {
-                reaching: ReachingLaw::Continuous {
-                    k1: 7.0,
-                    k2: nan,
-                    nu: 0.5,
-                },
-                ..g
-            },
-        ),
-        (
-            "nu",
-            ControllerConfig {
-                reaching: ReachingLaw::Continuous {
-                    k1: 7.0,
-                    k2: 7.0,
-                    nu: 1.0,
-                },
-                ..g
-            },
-        ),
-        (
-            "nu",
-            ControllerConfig {
-                reaching: ReachingLaw::Continuous {
-                    k1: 7.0,
-                    k2: 7.0,
-                    nu: 0.0,
-                },
-                ..g
-            },
-        ),
-        (
-            "K1",
-            ControllerConfig {
-                reaching: ReachingLaw::SuperTwisting { k1: -1.0, k2: 6.0 },
-                ..g
-            },
-        ),
-        (
-            "K2",
-            ControllerConfig {
-                reaching: ReachingLaw::SuperTwisting {
-                    k1: 5.0,
-                    k2: f64::INFINITY,
-                },
-                ..g
-            },
-        ),
-        (
-            "sign_gain",
-            ControllerConfig {
-                reaching: ReachingLaw::Sign { gain: -1.0 },
-                ..g
-            },
-        ),
-        (
-            "sigmoid_gain",
-            ControllerConfig {
-                reaching: ReachingLaw::Sigmoid {
-                    gain: nan,
-                    b: 1000.0,
-                },
-                ..g
-            },
-        ),
-        (
-            "b",
-            ControllerConfig {
-                reaching: ReachingLaw::Sigmoid { gain: 6.0, b: 0.0 },
-                ..g
-            },
-        ),
-        (
-            "Kp",
-            ControllerConfig {
-                law: Law::Ctc { kp: -1.0, kv: 10.0 },
-                ..g
-            },
-        ),
-        (
-            "Kv",
-            ControllerConfig {
-                law: Law::Ctc { kp: 15.0, kv: nan },
-                ..g
-            },
-        ),
-        (
-            "lambda1",
-            ControllerConfig {
-                velocity: soed(0.0, 5.0, 5.0),
-                ..g
-            },
-        ),
-        (
-            "lambda2",
-            ControllerConfig {
-                velocity: soed(5.0, -5.0, 5.0),
-                ..g
-            },
-        ),
-        (
-            "lambda3",
-            ControllerConfig {
-                velocity: soed(5.0, 5.0, nan),
-                ..g
-            },
-        ),
-        (
-            "filter_time",
-            ControllerConfig {
-                filter_time: -1e-3,
-                ..g
-            },
-        ),
-        (
-            "filter_time",
-            ControllerConfig {
-                filter_time: nan,
-                ..g
-            },
-        ),
-        (
-            "threshold",
-            ControllerConfig {
-                detection: Detection::Acceleration([1.0, 0.0, 1.0]),
-                ..g
-            },
-        ),
-        (
-            "torque_threshold",
-            ControllerConfig {
-                detection: Detection::Torque([1.0, 1.0, nan]),
-                ..g
-            },
-        ),
-    ];
-    for (name, cfg) in cases {
-        let err = cfg.validate().expect_err(name);
-        assert_eq!(err.name, name, "{cfg:?}: {err}");
-        assert!(err.to_string().contains(name));
-        assert!(!err.reason.is_empty());
-        assert!(Controller::new(cfg).is_err());
-    }
 }

@@ -3,7 +3,8 @@
 
 use ftc::{BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState, Vec3};
 
-const DT: f64 = 1e-3;
+mod support;
+use support::{DT, PRINTED_SOED};
 
 // ---------------------------------------------------------------------------------------------
 // Backward differences
@@ -127,24 +128,29 @@ fn settle_time(run: &[(f64, f64, f64, SoedState)], tol: f64, i: usize) -> f64 {
 /// C = 6 bounds |x'''| ≤ 5 with 20 % margin: λ1 = 5.45, λ2 = 3.67, λ3 = 6.6.
 const C: f64 = 6.0;
 
-#[test]
-fn soed_levant_gains_converge_on_smooth_signal() {
-    let soed = Soed::levant(C);
-    let run = run_soed(&soed, 0.0, sig, 20.0);
+/// Runs `soed` on [`sig`] for 20 s, prints when each derivative settles, and checks
+/// both converged by 2.5 s: from then on |z1 − x'| < 6e-3 and |z2 − x''| < 3e-2.
+fn assert_converges_on_sig(soed: &Soed, label: &str) {
+    let run = run_soed(soed, 0.0, sig, 20.0);
     let (e1, e2) = (max_err_after(&run, 2.5, 1), max_err_after(&run, 2.5, 2));
     println!(
-        "SOED levant(C=6): |z1-x'| < 1e-2 after {:.3} s, |z2-x''| < 3e-2 after {:.3} s; \
+        "SOED {label} on sin t + 0.5 sin 2t: |z1-x'| < 1e-2 after {:.3} s, |z2-x''| < 3e-2 after {:.3} s; \
          max over [2.5, 20] s: z1 {e1:.2e}, z2 {e2:.2e}",
         settle_time(&run, 1e-2, 1),
         settle_time(&run, 3e-2, 2)
     );
+    assert!(e1 < 6e-3, "{label}: z1 error {e1}");
+    assert!(e2 < 3e-2, "{label}: z2 error {e2}");
+}
+
+#[test]
+fn soed_levant_gains_converge_on_smooth_signal() {
     // Started with z1 = z2 = 0 against x'(0) = 2: converged by 2.5 s (measured ≈ 1.8 s).
     // z1: the explicit Euler step with the newest sample makes z1 lead x' by ≈ 1.5 samples
     // (measured: z1(t_k) ≈ x'(t_k + 1.5 dt) to 3e-5), so |z1 − x'| ≈ 1.5 dt max|x''| ≈ 4.1e-3.
-    assert!(e1 < 6e-3, "z1 error {e1}");
     // z2: sign-driven chattering of order λ3·dt = 6.6e-3 times a small factor (Levant's O(C τ));
     // measured 1.7e-2.
-    assert!(e2 < 3e-2, "z2 error {e2}");
+    assert_converges_on_sig(&Soed::levant(C), "levant(C=6)");
 }
 
 #[test]
@@ -190,29 +196,12 @@ fn soed_quantized_input_errors_scale_as_levant_predicts() {
     assert!((1.5..3.0).contains(&r2), "z2 ratio {r2}");
 }
 
-/// The study's printed gains.
-const PAPER: Soed = Soed {
-    lambda1: 5.0,
-    lambda2: 5.0,
-    lambda3: 5.0,
-    discretization: SoedDiscretization::Euler,
-    acceleration: SoedAcceleration::Z2,
-};
-
 #[test]
 fn soed_paper_gains_on_the_faster_signal() {
-    // |x'''| ≤ 5: λ = 5 is at the edge of Levant's λ3 = 1.1 C (C = 4.5), yet it converges.
-    let run = run_soed(&PAPER, 0.0, sig, 20.0);
-    let (e1, e2) = (max_err_after(&run, 2.5, 1), max_err_after(&run, 2.5, 2));
-    println!(
-        "SOED λ=5 on sin t + 0.5 sin 2t: |z1-x'| < 1e-2 after {:.3} s, |z2-x''| < 3e-2 after {:.3} s; \
-         max over [2.5, 20] s: z1 {e1:.2e}, z2 {e2:.2e}",
-        settle_time(&run, 1e-2, 1),
-        settle_time(&run, 3e-2, 2)
-    );
-    // Same tolerances and reasons as for Levant's gains (measured 4.1e-3, 1.7e-2).
-    assert!(e1 < 6e-3, "z1 error {e1}");
-    assert!(e2 < 3e-2, "z2 error {e2}");
+    // |x'''| ≤ 5: λ = 5 is at the edge of Levant's λ3 = 1.1 C (C = 4.5), yet it converges,
+    // within the same tolerances and for the same reasons as Levant's gains (measured
+    // 4.1e-3, 1.7e-2).
+    assert_converges_on_sig(&PRINTED_SOED, "λ=5");
 }
 
 #[test]
@@ -225,7 +214,7 @@ fn soed_paper_gains_converge_on_the_slow_reference() {
         (c - 1.0, -w * s, -w * w * c)
     };
     for step in [0.0, 1e-5] {
-        let run = run_soed(&PAPER, step, f, 20.0);
+        let run = run_soed(&PRINTED_SOED, step, f, 20.0);
         let (e1, e2) = (max_err_after(&run, 0.5, 1), max_err_after(&run, 0.5, 2));
         println!(
             "SOED λ=5 on the reference, quantization {step:e}: z2 within 5e-2 after {:.3} s; \
@@ -242,7 +231,7 @@ fn soed_paper_gains_converge_on_the_slow_reference() {
 fn soed_paper_gains_cannot_follow_an_acceleration_step() {
     // x = 2t² from rest: an acceleration step of 4 rad/s² at t = 0.
     let f = |t: f64| (2.0 * t * t, 4.0 * t, 4.0);
-    let run = run_soed(&PAPER, 0.0, f, 3.0);
+    let run = run_soed(&PRINTED_SOED, 0.0, f, 3.0);
     let at50 = run[49].3;
     assert!((run[49].0 - 0.05).abs() < 1e-12);
     // |ż2| ≤ λ3 = 5, so after 50 ms z2 ≤ 0.25 whatever happens: 94 % of the step is missing.

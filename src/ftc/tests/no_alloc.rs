@@ -1,8 +1,11 @@
 //! `Controller::update` does not touch the heap (static nalgebra types only).
 
 use ftc::*;
+
+mod support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+use support::study_nftsm;
 
 struct Counting;
 
@@ -81,13 +84,7 @@ fn update_does_not_allocate() {
                 let ctl = Controller {
                     config: ControllerConfig {
                         law,
-                        surface: Surface::Nftsm {
-                            sigma1: 0.8,
-                            sigma2: 1.0,
-                            phi: 1.5,
-                            l: 9.0,
-                            p: 7.0,
-                        },
+                        surface: study_nftsm(),
                         reaching,
                         velocity,
                         filter_time: 0.01,

@@ -12,16 +12,12 @@ pub mod items {
             Pftc = "PFTC", "passive fault tolerant control (16)-(18): equivalent control plus reaching law";
             Aftc = "AFTC", "active fault tolerant control (35)-(37): with time delay estimation of uncertainty and faults";
         }
-    }
-    fmi2_export::enumeration! {
         /// `surface`.
         pub enum Surface: "Surface", "sliding surface" {
             Ntsm = "NTSM", "nonsingular terminal sliding mode (10b)";
             Ftsm = "FTSM", "fast terminal sliding mode (11); singular when e = 0 with de/dt != 0";
             Nftsm = "NFTSM", "nonsingular fast terminal sliding mode (12)";
         }
-    }
-    fmi2_export::enumeration! {
         /// `reaching`.
         pub enum ReachingLaw: "ReachingLaw", "reaching law" {
             Sign = "sign", "discontinuous sign law (18)/(37)";
@@ -29,37 +25,27 @@ pub mod items {
             Sigmoid = "sigmoid", "sigmoid law (40)";
             SuperTwisting = "superTwisting", "super-twisting law (41)";
         }
-    }
-    fmi2_export::enumeration! {
         /// `velocity_source`.
         pub enum VelocitySource: "VelocitySource", "source of velocity and acceleration" {
             Measured = "measured", "velocity input qd; acceleration by its backward difference";
             BackwardDifference = "backwardDifference", "backward differences (43), (44) of q";
             Soed = "SOED", "second-order exact (Levant) differentiator (45) of q";
         }
-    }
-    fmi2_export::enumeration! {
         /// `soed_discretization`.
         pub enum SoedDiscretization: "SoedDiscretization", "how the SOED (45) is stepped over a sampling interval" {
             Euler = "euler", "explicit Euler step of (45), as written";
             Taylor = "taylor", "Euler plus the second-order term dt^2/2 z2 in z0 (Livne and Levant); default";
         }
-    }
-    fmi2_export::enumeration! {
         /// `soed_acceleration`.
         pub enum SoedAcceleration: "SoedAcceleration", "which SOED estimate is the acceleration the TDE uses" {
             Z2 = "z2", "z2 of (45), as written";
             V1 = "v1", "v1 = dz1/dt of (45): the same limit, one integration less lag; default";
         }
-    }
-    fmi2_export::enumeration! {
         /// `reference`.
         pub enum Reference: "Reference", "reference trajectory" {
             Paper = "paper", "the section V trajectory with frequency omega";
             External = "external", "the q_ref, qd_ref, qdd_ref inputs";
         }
-    }
-    fmi2_export::enumeration! {
         /// `detection`.
         pub enum Detection: "Detection", "fault detection test" {
             Torque = "torque", "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i] (times h / 1 ms at steps h above 1 ms), widened after the start by the differentiator's prior mismatch (see documentation)";

@@ -1,0 +1,54 @@
+//! What the controller's test files share: the sampling interval and the section V
+//! settings of the surface and the reaching law.
+// Each test file compiles its own copy and uses only some of these.
+#![allow(dead_code)]
+
+use ftc::*;
+
+/// The sampling interval of the study, 1 ms.
+pub const DT: f64 = 1e-3;
+
+/// The NFTSM surface with the section V settings (l/p = 9/7, phi = 1.5).
+pub fn study_nftsm() -> Surface {
+    Surface::Nftsm {
+        sigma1: 0.8,
+        sigma2: 1.0,
+        phi: 1.5,
+        l: 9.0,
+        p: 7.0,
+    }
+}
+
+/// The super-twisting reaching law with the section V gains K1 = 5, K2 = 6.
+pub fn study_super_twisting() -> ReachingLaw {
+    ReachingLaw::SuperTwisting { k1: 5.0, k2: 6.0 }
+}
+
+/// The SOED (45) as the paper prints it: lambda = 5, an explicit Euler step, z2 as
+/// the acceleration.
+pub const PRINTED_SOED: Soed = Soed {
+    lambda1: 5.0,
+    lambda2: 5.0,
+    lambda3: 5.0,
+    discretization: SoedDiscretization::Euler,
+    acceleration: SoedAcceleration::Z2,
+};
+
+/// A valid configuration: AFTC on the section V surface and reaching law, with the
+/// SOED as printed (lambda = 5, Euler step, z2).
+pub fn valid_config() -> ControllerConfig {
+    ControllerConfig {
+        law: Law::Aftc,
+        surface: study_nftsm(),
+        reaching: study_super_twisting(),
+        velocity: VelocitySource::Soed(PRINTED_SOED),
+        filter_time: 0.01,
+        detection: Detection::Torque([1.0; 3]),
+        detection_hysteresis: 0.0,
+    }
+}
+
+/// A measurement of angles and velocities.
+pub fn meas(q: Vec3, qd: Vec3) -> Measurement {
+    Measurement { q, qd }
+}
