@@ -65,10 +65,3 @@ impl BuildError {
         move |source| BuildError::Zip { entry, source }
     }
 }
-
-/// For callers that still report errors as text.
-impl From<BuildError> for String {
-    fn from(e: BuildError) -> String {
-        e.to_string()
-    }
-}

@@ -5,22 +5,17 @@
 //! importer costs by itself.
 
 use crate::FmuSpec;
-use fmi2_export::Model;
 use std::path::PathBuf;
 
-pub const TRIVIAL_PLANT: FmuSpec = FmuSpec {
-    crate_name: "bench-fixture-plant-fmu",
-    library_file: "libbench_fixture_plant_fmu.so",
-    definition: <bench_fixtures::TrivialPlant as Model>::definition,
-    continuous_states: None,
-};
+pub const TRIVIAL_PLANT: FmuSpec = FmuSpec::co_simulation::<bench_fixtures::TrivialPlant>(
+    "bench-fixture-plant-fmu",
+    "libbench_fixture_plant_fmu.so",
+);
 
-pub const TRIVIAL_CONTROLLER: FmuSpec = FmuSpec {
-    crate_name: "bench-fixture-controller-fmu",
-    library_file: "libbench_fixture_controller_fmu.so",
-    definition: <bench_fixtures::TrivialController as Model>::definition,
-    continuous_states: None,
-};
+pub const TRIVIAL_CONTROLLER: FmuSpec = FmuSpec::co_simulation::<bench_fixtures::TrivialController>(
+    "bench-fixture-controller-fmu",
+    "libbench_fixture_controller_fmu.so",
+);
 
 pub const ALL: [FmuSpec; 2] = [TRIVIAL_PLANT, TRIVIAL_CONTROLLER];
 

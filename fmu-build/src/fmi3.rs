@@ -4,23 +4,14 @@
 
 use crate::{date_time_now, docs, fmu_dir, workspace_root, BuildError, FmuSpec};
 use fmi2_export::xml::escape;
-use fmi2_export::{ContinuousModel, Model};
 use fmi3_export::{Fmi3Description, Fmi3Type};
 use std::path::{Path, PathBuf};
 
-pub const PUMA560: FmuSpec = FmuSpec {
-    crate_name: "puma560-fmu3",
-    library_file: "libpuma560_fmu3.so",
-    definition: <fmu_models::Puma560Fmu as Model>::definition,
-    continuous_states: Some(<fmu_models::Puma560Fmu as ContinuousModel>::continuous_states),
-};
+pub const PUMA560: FmuSpec =
+    FmuSpec::with_model_exchange::<fmu_models::Puma560Fmu>("puma560-fmu3", "libpuma560_fmu3.so");
 
-pub const AFTC: FmuSpec = FmuSpec {
-    crate_name: "aftc-fmu3",
-    library_file: "libaftc_fmu3.so",
-    definition: <fmu_models::AftcFmu as Model>::definition,
-    continuous_states: None,
-};
+pub const AFTC: FmuSpec =
+    FmuSpec::co_simulation::<fmu_models::AftcFmu>("aftc-fmu3", "libaftc_fmu3.so");
 
 pub const ALL: [FmuSpec; 2] = [PUMA560, AFTC];
 

@@ -32,6 +32,29 @@ pub struct FmuSpec {
 pub type ContinuousStates = fn() -> Vec<(String, String)>;
 
 impl FmuSpec {
+    /// The Co-Simulation FMU of model `M` whose binary the cdylib `crate_name` builds
+    /// as `library_file`.
+    pub const fn co_simulation<M: Model>(
+        crate_name: &'static str,
+        library_file: &'static str,
+    ) -> FmuSpec {
+        FmuSpec {
+            crate_name,
+            library_file,
+            definition: M::definition,
+            continuous_states: None,
+        }
+    }
+    /// [`FmuSpec::co_simulation`] for a model also exported for Model Exchange.
+    pub const fn with_model_exchange<M: ContinuousModel>(
+        crate_name: &'static str,
+        library_file: &'static str,
+    ) -> FmuSpec {
+        FmuSpec {
+            continuous_states: Some(M::continuous_states),
+            ..FmuSpec::co_simulation::<M>(crate_name, library_file)
+        }
+    }
     pub fn description(&self) -> Description {
         match self.continuous_states {
             Some(states) => Description::with_model_exchange((self.definition)(), states()),
@@ -55,19 +78,11 @@ impl From<&FmuSpec> for Description {
     }
 }
 
-pub const PUMA560: FmuSpec = FmuSpec {
-    crate_name: "puma560-fmu",
-    library_file: "libpuma560_fmu.so",
-    definition: <fmu_models::Puma560Fmu as Model>::definition,
-    continuous_states: Some(<fmu_models::Puma560Fmu as ContinuousModel>::continuous_states),
-};
+pub const PUMA560: FmuSpec =
+    FmuSpec::with_model_exchange::<fmu_models::Puma560Fmu>("puma560-fmu", "libpuma560_fmu.so");
 
-pub const AFTC: FmuSpec = FmuSpec {
-    crate_name: "aftc-fmu",
-    library_file: "libaftc_fmu.so",
-    definition: <fmu_models::AftcFmu as Model>::definition,
-    continuous_states: None,
-};
+pub const AFTC: FmuSpec =
+    FmuSpec::co_simulation::<fmu_models::AftcFmu>("aftc-fmu", "libaftc_fmu.so");
 
 pub const ALL: [FmuSpec; 2] = [PUMA560, AFTC];
 

@@ -1,10 +1,5 @@
 """Aftc.fmu seen by importers: validators, the interface page, refusals of bad parameters."""
 
-import shutil
-import subprocess
-import sys
-from pathlib import Path
-
 import pytest
 from fmpy import extract, read_model_description
 from fmpy import fmi2
@@ -12,6 +7,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
+from fmpy_support import fmutool_check
 from closed_loop_support import packaged  # noqa: F401  (fixture)
 
 
@@ -25,15 +21,7 @@ def test_fmpy_validate_finds_no_problem(aftc):
 
 
 def test_fmutool_check_passes(aftc):
-    fmutool = Path(sys.executable).parent / "fmutool"
-    if not fmutool.exists():
-        fmutool = shutil.which("fmutool")
-    assert fmutool, "fmutool (fmu-manipulation-toolbox) is not installed in the venv"
-    out = subprocess.run([str(fmutool), "-input", aftc, "-check"], capture_output=True, text=True, timeout=120)
-    text = out.stdout + out.stderr
-    assert out.returncode == 0, text
-    assert "ERROR" not in text, text
-    assert "compliant with FMI-2.0" in text, text
+    fmutool_check(aftc)
 
 
 def test_interface_page(aftc):

@@ -17,6 +17,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+from fmpy_support import names
 from closed_loop_support import (  # noqa: F401  (fixtures)
     OMEGA,
     RMSE_BOUND,
@@ -35,9 +36,6 @@ H = 1e-3
 # compiler difference between the two processes, far below what a wrong wiring would give.
 TOL = 1e-9  # rad
 
-
-def names(base):
-    return [f"{base}[{i}]" for i in (1, 2, 3)]
 
 
 class Slave:

@@ -3,6 +3,8 @@ hardware-in-the-loop set-ups) fmpy's points (t_k = start + k h) step both FMUs,
 and a doStep half a second ahead of the FMU's time is refused with a message naming the
 expected and the given point (it used to be accepted: the FMU jumped 0.5 s)."""
 
+from contextlib import contextmanager
+
 from fmpy import extract, fmi2, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException  # fmpy raises it for FMI 2.0 calls too
 from fmpy.fmi2 import FMU2Slave
@@ -30,21 +32,28 @@ def slave(path, messages):
     return s
 
 
+@contextmanager
+def stepping_from_epoch(path, messages):
+    """A slave of ``path`` initialized at ``T0``, in step mode; freed on exit."""
+    s = slave(str(path), messages)
+    try:
+        s.setupExperiment(startTime=T0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        yield s
+    finally:
+        s.freeInstance()
+
+
 @pytest.mark.parametrize("name", ["Puma560.fmu", "Aftc.fmu"])
 def test_fmpy_steps_from_an_epoch_start_time(packaged, name):  # noqa: F811
     # fmpy's simulate_fmu cannot run there: it stops when math.isclose(time, stop_time),
     # a relative 1e-9, i.e. 1.7 s early at 1.7e9. Its loop's points, t_k = start + k h,
     # through FMU2Slave instead.
     messages = []
-    s = slave(str(packaged[name]), messages)
-    try:
-        s.setupExperiment(startTime=T0)
-        s.enterInitializationMode()
-        s.exitInitializationMode()
+    with stepping_from_epoch(packaged[name], messages) as s:
         for k in range(10_000):
             s.doStep(currentCommunicationPoint=T0 + k * H, communicationStepSize=H)
-    finally:
-        s.freeInstance()
     assert not messages, messages
 
 
@@ -60,16 +69,10 @@ def test_simulate_fmu_runs_from_1e3(packaged, name):  # noqa: F811
 @pytest.mark.parametrize("name", ["Puma560.fmu", "Aftc.fmu"])
 def test_a_point_half_a_second_ahead_is_refused(packaged, name):  # noqa: F811
     messages = []
-    fmu = slave(str(packaged[name]), messages)
-    try:
-        fmu.setupExperiment(startTime=T0)
-        fmu.enterInitializationMode()
-        fmu.exitInitializationMode()
+    with stepping_from_epoch(packaged[name], messages) as fmu:
         fmu.doStep(currentCommunicationPoint=T0, communicationStepSize=H)
         t = T0 + H
         with pytest.raises(FMICallException):
             fmu.doStep(currentCommunicationPoint=t + 0.5, communicationStepSize=H)
-    finally:
-        fmu.freeInstance()
     text = " ".join(messages)
     assert f"expected {t!r}" in text and f"given {t + 0.5!r}" in text, text

@@ -14,14 +14,10 @@ from fmpy import fmi2
 from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2EventInfo
 from fmpy.validation import validate_fmu
 
+from fmpy_support import names
 from closed_loop_support import packaged  # noqa: F401  (fixture)
 
 ME_TOLERANCE = 1e-6  # rad, the bound between Model Exchange and Co-Simulation
-JOINTS = (1, 2, 3)
-
-
-def names(base):
-    return [f"{base}[{i}]" for i in JOINTS]
 
 
 @pytest.fixture(scope="module")

@@ -12,16 +12,15 @@ t_k and held over the step. Inputs (N.m):
 
 import math
 import shutil
-import subprocess
-import sys
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
+
+from fmpy_support import fmutool_check, names, simulate_logged
 
 H = 1e-3
 STOP = 12.0
@@ -47,9 +46,6 @@ def sine_tau(t):
 def step_tau(t):
     return STEP_BEFORE if t < STEP_TIME else STEP_AFTER
 
-
-def names(base):
-    return [f"{base}[{i}]" for i in JOINTS]
 
 
 @pytest.fixture(scope="session")
@@ -87,44 +83,7 @@ def test_fmpy_validation_finds_no_problem(fmu_path):
 
 
 def test_fmutool_check_passes(fmu_path):
-    fmutool = Path(sys.executable).parent / "fmutool"
-    if not fmutool.exists():
-        fmutool = shutil.which("fmutool")
-    assert fmutool, "fmutool (fmu-manipulation-toolbox) is not installed in the venv"
-    result = subprocess.run(
-        [str(fmutool), "-input", fmu_path, "-check"], capture_output=True, text=True, timeout=120
-    )
-    output = result.stdout + result.stderr
-    assert result.returncode == 0, output
-    assert not [line for line in output.splitlines() if "ERROR" in line], output
-    assert "compliant with FMI-2.0" in output, output
-
-
-# ---------------------------------------------------------------------------------------------
-# The interface (shared/spec/fmu-interface.md)
-# ---------------------------------------------------------------------------------------------
-
-# name -> (causality, variability, type, unit, start) as the interface page states them; a
-# start of None means the page gives none (checked only to exist for parameters).
-INTERFACE = {}
-for i in JOINTS:
-    INTERFACE[f"tau[{i}]"] = ("input", "continuous", "Real", "N.m", 0.0)
-    INTERFACE[f"q[{i}]"] = ("output", "continuous", "Real", "rad", None)
-    INTERFACE[f"qd[{i}]"] = ("output", "continuous", "Real", "rad/s", None)
-    INTERFACE[f"qdd[{i}]"] = ("output", "continuous", "Real", "rad/s2", None)
-    INTERFACE[f"tau_actual[{i}]"] = ("output", "continuous", "Real", "N.m", None)
-    INTERFACE[f"q0[{i}]"] = ("parameter", "fixed", "Real", "rad", 0.0)
-    INTERFACE[f"qd0[{i}]"] = ("parameter", "fixed", "Real", "rad/s", 0.0)
-    # Tunable (the interface page's round 2): a master injects a fault during a run.
-    INTERFACE[f"fault[{i}].kind"] = ("parameter", "tunable", "Enumeration", None, "none")
-    INTERFACE[f"fault[{i}].time"] = ("parameter", "tunable", "Real", "s", None)
-    # "N.m or 1": the unit depends on the kind, so none is declared.
-    INTERFACE[f"fault[{i}].value"] = ("parameter", "tunable", "Real", None, None)
-    INTERFACE[f"fault[{i}].rate"] = ("parameter", "tunable", "Real", "1/s", None)
-INTERFACE["uncertainty"] = ("parameter", "fixed", "Boolean", None, True)
-INTERFACE["fault_scenario"] = ("parameter", "fixed", "Enumeration", None, "none")
-INTERFACE["encoder_resolution"] = ("parameter", "fixed", "Real", "rad", 0.0)
-INTERFACE["max_step"] = ("parameter", "fixed", "Real", "s", 1e-3)
+    fmutool_check(fmu_path)
 
 
 def test_variables_follow_the_interface(md, variables):
@@ -367,13 +326,13 @@ def test_simulate_fmu_stops_at_a_discarded_step(fmu_path):
     # fmi2Discard, fmpy asks fmi2GetBooleanStatus(fmi2Terminated) (true) and
     # fmi2GetRealStatus(fmi2LastSuccessfulTime) (0) and ends the simulation there.
     messages = []
-    result = simulate_fmu(
+    result = simulate_logged(
         fmu_path,
+        messages,
         stop_time=1.0,
         output_interval=H,
         start_values={n: 1e300 for n in names("tau")},
         output=names("q"),
-        logger=lambda *args: messages.append(args[-1]),
     )
     assert list(result["time"]) == [0.0, 0.0]
     assert any(b"non-finite" in m for m in messages), messages

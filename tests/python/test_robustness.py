@@ -16,11 +16,10 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException  # fmpy raises it for FMI 2.0 calls too
 
+from fmpy_support import names, simulate_logged
+
 H = 1e-3
 
-
-def names(base):
-    return [f"{base}[{i}]" for i in (1, 2, 3)]
 
 
 def torque_table(switch_time, huge):
@@ -37,13 +36,13 @@ def torque_table(switch_time, huge):
 
 def test_plant_diverging_mid_run_stops_at_the_last_successful_time(fmu_path):
     messages = []
-    result = simulate_fmu(
+    result = simulate_logged(
         fmu_path,
+        messages,
         stop_time=1.0,
         output_interval=H,
         input=torque_table(0.25, 1e300),
         output=names("q") + names("qd") + names("tau_actual"),
-        logger=lambda *args: messages.append(args[-1]),
     )
     t = result["time"]
     # Stopped at the step that diverged, not at the stop time, without raising.
@@ -67,14 +66,14 @@ def test_a_hostile_controller_gain_ends_gracefully(fmu_path):
     outputs = names("tau") + names("residual")
     # Only q is driven: fmpy warns about the other inputs, which keep their start values.
     try:
-        result = simulate_fmu(
+        result = simulate_logged(
             aftc,
+            messages,
             stop_time=0.5,
             output_interval=H,
             input=table,
             start_values={"lambda3": 1e300},
             output=outputs,
-            logger=lambda *args: messages.append(args[-1]),
         )
     except FMICallException as e:
         # A clean exception: the controller computes its outputs when they are read,
@@ -92,11 +91,11 @@ def test_a_hostile_controller_gain_ends_gracefully(fmu_path):
 def test_invalid_parameter_raises_a_clean_exception(fmu_path):
     messages = []
     with pytest.raises(FMICallException):
-        simulate_fmu(
+        simulate_logged(
             fmu_path,
+            messages,
             stop_time=0.01,
             start_values={"fault_scenario": 4, "fault[1].kind": 2, "fault[1].rate": 0.0},
-            logger=lambda *args: messages.append(args[-1]),
         )
     assert any(b"fault[1].rate" in m for m in messages), messages
 
@@ -105,12 +104,12 @@ def test_a_step_too_large_to_compute_is_refused_at_once(fmu_path):
     messages = []
     started = time.monotonic()
     with pytest.raises(FMICallException):
-        simulate_fmu(
+        simulate_logged(
             fmu_path,
+            messages,
             stop_time=1e6,
             output_interval=1e6,
             output=names("q"),
-            logger=lambda *args: messages.append(args[-1]),
         )
     assert time.monotonic() - started < 10.0
     assert any(b"substeps" in m for m in messages), messages

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fmpy_support import names
 from closed_loop_support import (  # noqa: F401  (fixtures)
     FAULT_TIME,
     OMEGA,
@@ -47,9 +48,6 @@ N = 30000
 TOL = 1e-9  # rad: |q_master - q_rust| at every communication point
 ON_REFERENCE = (f"qd0[2]={-OMEGA!r}",)  # fault-free, the arm on the reference
 
-
-def names(base):
-    return [f"{base}[{i}]" for i in (1, 2, 3)]
 
 
 def compare(label, q, rust_q):

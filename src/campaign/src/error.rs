@@ -37,11 +37,12 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A line of a folder's scenarios.csv.
-    #[error("{}: line {line}: {what}", path.display())]
+    #[error("{}: line {line}: {source}", path.display())]
     Csv {
         path: PathBuf,
         line: usize,
-        what: String,
+        #[source]
+        source: crate::output::RowError,
     },
     /// The output folder is not the one this run can use (it holds another campaign,
     /// or not all of this one), with what to do.

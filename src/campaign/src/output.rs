@@ -147,41 +147,45 @@ impl Row {
     }
 
     /// Reads a CSV line back (without its newline).
-    pub fn parse(line: &str) -> Result<Row, String> {
+    pub fn parse(line: &str) -> Result<Row, RowError> {
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != COLUMNS.len() {
-            return Err(format!("{} fields instead of {}", f.len(), COLUMNS.len()));
+            return Err(RowError::FieldCount {
+                found: f.len(),
+                expected: COLUMNS.len(),
+            });
         }
-        let num = |i: usize| -> Result<Option<f64>, String> {
+        let refused = |i: usize, reason: &dyn std::fmt::Display| RowError::Value {
+            column: COLUMNS[i],
+            text: f[i].to_string(),
+            reason: reason.to_string(),
+        };
+        let num = |i: usize| -> Result<Option<f64>, RowError> {
             if f[i].is_empty() {
                 Ok(None)
             } else {
-                f[i].parse::<f64>()
-                    .map(Some)
-                    .map_err(|e| format!("{}: {:?}: {e}", COLUMNS[i], f[i]))
+                f[i].parse::<f64>().map(Some).map_err(|e| refused(i, &e))
             }
         };
-        let flag = |i: usize| -> Result<Option<bool>, String> {
+        let flag = |i: usize| -> Result<Option<bool>, RowError> {
             match f[i] {
                 "" => Ok(None),
                 "true" => Ok(Some(true)),
                 "false" => Ok(Some(false)),
-                x => Err(format!("{}: {x:?} is not true/false", COLUMNS[i])),
+                _ => Err(refused(i, &"not true/false")),
             }
         };
-        let req = |x: Result<Option<f64>, String>, i: usize| -> Result<f64, String> {
-            x?.ok_or_else(|| format!("{} is empty", COLUMNS[i]))
-        };
+        let required = |x: Option<f64>, i: usize| x.ok_or(RowError::Empty(COLUMNS[i]));
         Ok(Row {
-            id: f[0].parse().map_err(|e| format!("id {:?}: {e}", f[0]))?,
+            id: f[0].parse().map_err(|e| refused(0, &e))?,
             kind: match f[1] {
                 k @ ("bias" | "gain" | "none") => k.to_string(),
-                k => return Err(format!("kind {k:?}")),
+                _ => return Err(refused(1, &"not bias, gain or none")),
             },
             joint: if f[2].is_empty() {
                 None
             } else {
-                Some(f[2].parse().map_err(|e| format!("joint {:?}: {e}", f[2]))?)
+                Some(f[2].parse().map_err(|e| refused(2, &e))?)
             },
             value: num(3)?,
             time: num(4)?,
@@ -191,10 +195,35 @@ impl Row {
             delay_ms: num(10)?,
             detected: flag(11)?,
             isolated: flag(12)?,
-            false_alarm: flag(13)?.ok_or("false_alarm is empty")?,
-            rmse: [req(num(14), 14)?, req(num(15), 15)?, req(num(16), 16)?],
+            false_alarm: flag(13)?.ok_or(RowError::Empty(COLUMNS[13]))?,
+            rmse: [
+                required(num(14)?, 14)?,
+                required(num(15)?, 15)?,
+                required(num(16)?, 16)?,
+            ],
         })
     }
+}
+
+/// Why a line of a folder's scenarios.csv was refused.
+#[derive(Debug, PartialEq, thiserror::Error)]
+pub enum RowError {
+    /// Not one field per column.
+    #[error("{found} fields instead of {expected}")]
+    FieldCount { found: usize, expected: usize },
+    /// A field that does not read as its column's type.
+    #[error("{column}: {text:?}: {reason}")]
+    Value {
+        column: &'static str,
+        text: String,
+        reason: String,
+    },
+    /// An empty field of a column that always has a value.
+    #[error("{0} is empty")]
+    Empty(&'static str),
+    /// A scenario id the campaign does not have, or a second line for one.
+    #[error("scenario {0} is not in the campaign or appears twice")]
+    Scenario(usize),
 }
 
 fn header() -> String {
@@ -235,17 +264,14 @@ fn read_rows(path: &Path, n: usize) -> Result<(Vec<Row>, u64), Error> {
     let mut seen = vec![false; n];
     let mut rows = Vec::new();
     for (k, line) in lines.enumerate() {
-        let at = |what: String| Error::Csv {
+        let at = |source: RowError| Error::Csv {
             path: path.to_path_buf(),
             line: k + 2,
-            what,
+            source,
         };
         let row = Row::parse(line).map_err(at)?;
         if row.id >= n || seen[row.id] {
-            return Err(at(format!(
-                "scenario {} is not in the campaign or appears twice",
-                row.id
-            )));
+            return Err(at(RowError::Scenario(row.id)));
         }
         seen[row.id] = true;
         rows.push(row);

@@ -61,13 +61,6 @@ pub enum SpecError {
     },
 }
 
-/// For callers that report errors as text.
-impl From<SpecError> for String {
-    fn from(e: SpecError) -> String {
-        e.to_string()
-    }
-}
-
 /// A number or a list of them (`value = 2.0` or `value = [2.0, 5.0]`).
 #[derive(Deserialize, Debug, Clone)]
 #[serde(untagged)]
@@ -614,8 +607,8 @@ mod tests {
 
     const HEAD: &str = "name = \"t\"\nduration = 1.0\nstep = 1e-3\nstart = \"reference\"\n";
 
-    fn parse(body: &str) -> Result<Campaign, String> {
-        Campaign::parse(&format!("{HEAD}{body}"), "t.toml").map_err(String::from)
+    fn parse(body: &str) -> Result<Campaign, SpecError> {
+        Campaign::parse(&format!("{HEAD}{body}"), "t.toml")
     }
 
     #[test]
@@ -694,7 +687,7 @@ mod tests {
             ),
             ("".into(), "no [[grid]] table"),
         ] {
-            let e = parse(&body).expect_err(&body);
+            let e = parse(&body).expect_err(&body).to_string();
             assert!(e.contains(want), "{e:?} does not contain {want:?}");
             assert!(e.starts_with("t.toml"), "{e}");
         }

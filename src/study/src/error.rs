@@ -79,7 +79,8 @@ impl From<String> for Error {
     }
 }
 
-/// For callers that still report errors as text.
+/// For the one module that still reports errors as text (the host-conditions
+/// sweep); goes with it when that module returns [`Error`].
 impl From<Error> for String {
     fn from(e: Error) -> String {
         e.to_string()
