@@ -12,6 +12,7 @@ use crate::Error;
 use fmi2_host::Fmu;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
+use study::closed_loop::joint_vectors;
 
 /// The two packaged FMUs, loaded.
 pub struct Fmus {
@@ -70,16 +71,10 @@ pub fn run_scenario_on(
     let e = |x: fmi2_host::CallError| context(x.into());
     let pi = &fmus.plant.info;
     let ci = &fmus.controller.info;
-    let mut plant_out = [0u32; 6];
-    plant_out[..3].copy_from_slice(&pi.vr3("q")?);
-    plant_out[3..].copy_from_slice(&pi.vr3("qd")?);
+    let plant_out: [u32; 6] = joint_vectors(pi, &["q", "qd"]).map_err(context)?;
     let plant_tau = pi.vr3("tau")?;
-    let mut ctrl_in = [0u32; 6];
-    ctrl_in[..3].copy_from_slice(&ci.vr3("q")?);
-    ctrl_in[3..].copy_from_slice(&ci.vr3("qd")?);
-    let mut ctrl_out = [0u32; 6];
-    ctrl_out[..3].copy_from_slice(&ci.vr3("tau")?);
-    ctrl_out[3..].copy_from_slice(&ci.vr3("error")?);
+    let ctrl_in: [u32; 6] = joint_vectors(ci, &["q", "qd"]).map_err(context)?;
+    let ctrl_out: [u32; 6] = joint_vectors(ci, &["tau", "error"]).map_err(context)?;
     let detected_vr = ci.vr3("fault_detected")?;
     let onset = s.fault.map(|f| f.time);
 

@@ -416,6 +416,20 @@ pub fn initialized_pair<'a>(
     Ok((plant, ctrl))
 }
 
+/// The value references of the joint vectors `names` (`name[1]`..`name[3]` each),
+/// one vector after the other: `["q", "qd"]` gives those of q[1..3], qd[1..3].
+pub fn joint_vectors<const N: usize>(
+    info: &fmi2_host::ModelInfo,
+    names: &[&str],
+) -> Result<[u32; N], Error> {
+    assert_eq!(N, 3 * names.len(), "three value references per name");
+    let mut vrs = [0; N];
+    for (chunk, name) in vrs.chunks_exact_mut(3).zip(names) {
+        chunk.copy_from_slice(&info.vr3(name)?);
+    }
+    Ok(vrs)
+}
+
 /// The closed loop through the packaged FMUs' C ABI, in the master order of the
 /// interface page: read q, qd from the plant; set them on the controller; read tau;
 /// set it on the plant; step both.
@@ -453,23 +467,13 @@ impl<'a> FmuPair<'a> {
             initialized_pair(plant_fmu, ctrl_fmu, &s.plant, &s.controller, s.stop_time)?;
         let pi = &plant_fmu.info;
         let ci = &ctrl_fmu.info;
-        let mut plant_out = [0u32; 6];
-        plant_out[..3].copy_from_slice(&pi.vr3("q")?);
-        plant_out[3..].copy_from_slice(&pi.vr3("qd")?);
-        let mut ctrl_in = [0u32; 6];
-        ctrl_in[..3].copy_from_slice(&ci.vr3("q")?);
-        ctrl_in[3..].copy_from_slice(&ci.vr3("qd")?);
-        let mut ctrl_out = [0u32; 15];
-        for (j, name) in CONTROLLER_OUTPUTS.iter().enumerate() {
-            ctrl_out[3 * j..3 * j + 3].copy_from_slice(&ci.vr3(name)?);
-        }
         Ok(FmuPair {
             plant,
             ctrl,
-            plant_out,
+            plant_out: joint_vectors(pi, &["q", "qd"])?,
             plant_tau: pi.vr3("tau")?,
-            ctrl_in,
-            ctrl_out,
+            ctrl_in: joint_vectors(ci, &["q", "qd"])?,
+            ctrl_out: joint_vectors(ci, &CONTROLLER_OUTPUTS)?,
             detected_vr: ci.vr3("fault_detected")?,
         })
     }
