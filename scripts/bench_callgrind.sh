@@ -11,18 +11,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 t1=${1:-5}
 t2=${2:-15}
-command -v valgrind >/dev/null || { echo "valgrind is not installed (apt-get install valgrind)" >&2; exit 1; }
-cargo run --release -q -p fmu-build
-bench=$(cargo bench -p study --bench fmi_tax --no-run --message-format=json 2>/dev/null |
-  python3 -c 'import json,sys
-for l in sys.stdin:
-    m = json.loads(l)
-    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "fmi_tax" and m.get("executable"):
-        print(m["executable"])')
-count() { # mode stop -> instructions
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bench" --instructions "$1" "$2" 2>&1 |
-    sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
-}
+source scripts/callgrind_common.sh
+callgrind_setup fmi_tax
 steps=$(python3 -c "print(round(($t2 - $t1) / 1e-3))")
 declare -A per_step
 for mode in direct fmus; do

@@ -15,18 +15,8 @@ cd "$root"
 t1=${1:-5}
 t2=${2:-15}
 against=${3:-}
-command -v valgrind >/dev/null || { echo "valgrind is not installed (apt-get install valgrind)" >&2; exit 1; }
-cargo run --release -q -p fmu-build
-bench=$(cargo bench -p study --bench fmi3_tax --no-run --message-format=json 2>/dev/null |
-  python3 -c 'import json,sys
-for l in sys.stdin:
-    m = json.loads(l)
-    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "fmi3_tax" and m.get("executable"):
-        print(m["executable"])')
-count() { # mode stop [dir] -> instructions
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bench" --instructions "$@" 2>&1 |
-    sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
-}
+source scripts/callgrind_common.sh
+callgrind_setup fmi3_tax
 steps=$(python3 -c "print(round(($t2 - $t1) / 1e-3))")
 declare -A per_step
 modes=(direct fmi2 fmi3)
