@@ -91,6 +91,17 @@ def save(fig, outdir, name):
     print(f"wrote {path}")
 
 
+def save_joint_figure(fig, axes, outdir, name, title, bottom):
+    """Finishes a figure of one panel per joint (time axis below the last, the first
+    panel's legend under all, ``title`` above) and saves it as ``name``."""
+    axes[-1].set_xlabel("time (s)")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=9, frameon=False)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, bottom, 1, 1))
+    save(fig, outdir, name)
+
+
 def fig_residuals(meta, series, outdir, fault, number):
     case = find(meta, purpose="table", controller="AFTC-STW", fault=fault)
     if case is None:
@@ -159,13 +170,11 @@ def fig_trajectories(meta, series, outdir, fault, number):
         ax.set_ylabel(f"q{j} (rad)")
         ax.set_title(f"joint {j}")
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=9, frameon=False)
-    fig.suptitle(f"Fig. {number}: desired and actual joint angles under fault {FAULT_NAMES[fault]} "
-                 "(the FTC controllers lie on the reference at this scale; errors in Figs. 8, 9)")
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
-    save(fig, outdir, f"fig{number:02d}_trajectories_fault{1 if number == 3 else 2}.png")
+    save_joint_figure(
+        fig, axes, outdir, f"fig{number:02d}_trajectories_fault{1 if number == 3 else 2}.png",
+        f"Fig. {number}: desired and actual joint angles under fault {FAULT_NAMES[fault]} "
+        "(the FTC controllers lie on the reference at this scale; errors in Figs. 8, 9)",
+        bottom=0.04)
 
 
 def fig_errors(meta, series, outdir, fault, number):
@@ -192,12 +201,11 @@ def fig_errors(meta, series, outdir, fault, number):
         ax.set_ylabel(f"e{j} = q{j} - q_ref{j} (rad)")
         ax.set_title(f"joint {j} (symmetric log scale, linear within ±1e-4 rad)")
         ax.grid(alpha=0.3, which="both")
-    axes[-1].set_xlabel("time (s)")
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=9, frameon=False)
-    fig.suptitle(f"Fig. {number}: tracking errors of the seven controllers under fault {FAULT_NAMES[fault]}, from rest")
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    save(fig, outdir, f"fig{number:02d}_errors_fault{1 if number == 8 else 2}.png")
+    save_joint_figure(
+        fig, axes, outdir, f"fig{number:02d}_errors_fault{1 if number == 8 else 2}.png",
+        f"Fig. {number}: tracking errors of the seven controllers under fault "
+        f"{FAULT_NAMES[fault]}, from rest",
+        bottom=0.05)
 
 
 def fig_torques(meta, series, outdir, fault):
@@ -225,13 +233,11 @@ def fig_torques(meta, series, outdir, fault):
         ax.set_ylabel(f"τ{j} (N·m)")
         ax.set_title(f"joint {j}: torque command τ0,{j}")
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=9, frameon=False)
-    fig.suptitle(f"Fig. 10: control efforts under fault {FAULT_NAMES[fault]} (samples every 10 ms; "
-                 "y range from the runs that did not diverge)")
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    save(fig, outdir, "fig10_torques_fault2.png")
+    save_joint_figure(
+        fig, axes, outdir, "fig10_torques_fault2.png",
+        f"Fig. 10: control efforts under fault {FAULT_NAMES[fault]} (samples every 10 ms; "
+        "y range from the runs that did not diverge)",
+        bottom=0.05)
 
 
 def fig_velocity(meta, series, outdir):
