@@ -348,7 +348,7 @@ pub fn claims_markdown(study: &Study) -> String {
         let _ = writeln!(
             s,
             "- **{}**: {}\n  - {}",
-            if c.holds { "HOLDS" } else { "FAILS" },
+            c.verdict(),
             c.statement,
             c.evidence.join("\n  - ")
         );
@@ -363,7 +363,7 @@ pub fn claims_text(study: &Study) -> String {
         let _ = writeln!(
             s,
             "{:<5} {}\n      {}",
-            if c.holds { "HOLDS" } else { "FAILS" },
+            c.verdict(),
             c.statement,
             c.evidence.join("\n      ")
         );

@@ -86,6 +86,17 @@ pub struct Claim {
     pub evidence: Vec<String>,
 }
 
+impl Claim {
+    /// "HOLDS" or "FAILS".
+    pub fn verdict(&self) -> &'static str {
+        if self.holds {
+            "HOLDS"
+        } else {
+            "FAILS"
+        }
+    }
+}
+
 /// Detection summary of one AFTC run.
 #[derive(Clone, Debug)]
 pub struct Detection {

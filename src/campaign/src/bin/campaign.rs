@@ -17,74 +17,56 @@ use campaign::output::{self, Store};
 use campaign::run::{self, Fmus};
 use campaign::spec::{Campaign, SpecError};
 use std::io::{Read, Write};
+use std::num::NonZeroUsize;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage:
-  campaign run FILE [--out DIR] [--jobs N] [--resume] [--fmus DIR] [--quiet]
-  campaign check FILE [--fmus DIR]
-  campaign prepare FILE --out DIR [--resume]
-  campaign batch FILE|- --ids LIST [--fmus DIR]
-  campaign finish FILE --out DIR
-FILE is a campaign file (TOML, see campaigns/example.toml); DIR defaults to
-target/campaign/NAME; --fmus to the folder of the packaged Puma560.fmu and Aftc.fmu
-(target/fmu); --jobs to the available cores; LIST is ids and ranges (0-9,12).";
-
-struct Args {
-    command: String,
-    file: String,
-    out: Option<PathBuf>,
-    fmus: PathBuf,
-    jobs: Option<usize>,
-    resume: bool,
-    quiet: bool,
-    ids: Option<String>,
+/// What to do with the campaign.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Command {
+    /// Run every scenario on local threads.
+    Run,
+    /// Check the campaign's parameters against the FMUs.
+    Check,
+    /// Open the output folder and print the ids still to run.
+    Prepare,
+    /// Run the scenarios of --ids and print their CSV rows.
+    Batch,
+    /// Sort the rows and write the summary.
+    Finish,
 }
 
-fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
-    if args.is_empty() || args.iter().any(|a| a == "--help" || a == "-h") {
-        return Ok(None);
-    }
-    let mut a = Args {
-        command: args[0].clone(),
-        file: String::new(),
-        out: None,
-        fmus: fmu_build::fmu_dir(),
-        jobs: None,
-        resume: false,
-        quiet: false,
-        ids: None,
-    };
-    let mut it = args[1..].iter();
-    while let Some(arg) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{name} needs a value"))
-        };
-        match arg.as_str() {
-            "--out" => a.out = Some(PathBuf::from(value("--out")?)),
-            "--fmus" => a.fmus = PathBuf::from(value("--fmus")?),
-            "--ids" => a.ids = Some(value("--ids")?),
-            "--jobs" => {
-                let v = value("--jobs")?;
-                let n: usize = v.parse().map_err(|e| format!("--jobs {v}: {e}"))?;
-                if n == 0 {
-                    return Err("--jobs must be at least 1".into());
-                }
-                a.jobs = Some(n);
-            }
-            "--resume" => a.resume = true,
-            "--quiet" => a.quiet = true,
-            x if x.starts_with("--") => return Err(format!("unknown option {x}\n{USAGE}")),
-            x if a.file.is_empty() => a.file = x.to_string(),
-            x => return Err(format!("unexpected argument {x}\n{USAGE}")),
-        }
-    }
-    if a.file.is_empty() {
-        return Err(format!("no campaign file\n{USAGE}"));
-    }
-    Ok(Some(a))
+/// Fault-injection campaigns through the packaged FMUs.
+#[derive(clap::Parser)]
+#[command(
+    name = "campaign",
+    after_help = "DIR defaults to target/campaign/NAME; --fmus to the folder of the packaged \
+                  Puma560.fmu and Aftc.fmu (target/fmu); --jobs to the available cores; LIST \
+                  is ids and ranges (0-9,12)."
+)]
+struct Args {
+    #[arg(value_enum)]
+    command: Command,
+    /// The campaign file (TOML, see campaigns/example.toml); `-` reads it from stdin.
+    file: String,
+    /// The output folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// The folder of the packaged FMUs.
+    #[arg(long, value_name = "DIR", default_value_os_t = fmu_build::fmu_dir())]
+    fmus: PathBuf,
+    /// Worker threads of `run`.
+    #[arg(long, value_name = "N")]
+    jobs: Option<NonZeroUsize>,
+    /// Continue a folder that holds part of this campaign.
+    #[arg(long)]
+    resume: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
+    /// The scenarios of `batch`.
+    #[arg(long, value_name = "LIST")]
+    ids: Option<String>,
 }
 
 fn load(file: &str) -> Result<Campaign, SpecError> {
@@ -119,21 +101,18 @@ fn out_dir(a: &Args, c: &Campaign) -> PathBuf {
     })
 }
 
-fn load_fmus(a: &Args) -> Result<Fmus, String> {
+/// The packaged FMUs, or what to do when they are missing.
+fn load_fmus(a: &Args) -> Result<Fmus, Box<dyn std::error::Error>> {
     Fmus::load(&a.fmus).map_err(|e| {
-        format!("{e} (build and package the FMUs first: cargo run --release -p fmu-build)")
+        format!("{e} (build and package the FMUs first: cargo run --release -p fmu-build)").into()
     })
 }
 
 fn run() -> Result<ExitCode, Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let Some(a) = parse_args(&args)? else {
-        println!("{USAGE}");
-        return Ok(ExitCode::SUCCESS);
-    };
+    let a = <Args as clap::Parser>::parse();
     let c = load(&a.file)?;
-    match a.command.as_str() {
-        "check" => {
+    match a.command {
+        Command::Check => {
             let fmus = load_fmus(&a)?;
             campaign::check_parameters(&fmus, &c)?;
             println!(
@@ -144,11 +123,11 @@ fn run() -> Result<ExitCode, Box<dyn std::error::Error>> {
                 c.communication_points().len()
             );
         }
-        "run" => {
+        Command::Run => {
             let fmus = load_fmus(&a)?;
             campaign::check_parameters(&fmus, &c)?;
             let out = out_dir(&a, &c);
-            let jobs = a.jobs.unwrap_or_else(|| {
+            let jobs = a.jobs.map(NonZeroUsize::get).unwrap_or_else(|| {
                 std::thread::available_parallelism()
                     .map(|n| n.get())
                     .unwrap_or(1)
@@ -186,13 +165,13 @@ fn run() -> Result<ExitCode, Box<dyn std::error::Error>> {
                 print!("{}", output::summary_markdown(s));
             }
         }
-        "prepare" => {
+        Command::Prepare => {
             let out = out_dir(&a, &c);
             let (_, pending) = Store::open(&out, &c, a.resume)?;
             let list: Vec<String> = pending.iter().map(|i| i.to_string()).collect();
             println!("{}", list.join(","));
         }
-        "batch" => {
+        Command::Batch => {
             let ids = campaign::parse_ids(
                 a.ids.as_deref().ok_or("batch needs --ids")?,
                 c.scenarios.len(),
@@ -205,12 +184,11 @@ fn run() -> Result<ExitCode, Box<dyn std::error::Error>> {
                 .and_then(|_| stdout.flush())
                 .map_err(|e| format!("stdout: {e}"))?;
         }
-        "finish" => {
+        Command::Finish => {
             let out = out_dir(&a, &c);
             let s = output::finish(&out, &c)?;
             print!("{}", output::summary_markdown(&s));
         }
-        other => return Err(format!("unknown command {other}\n{USAGE}").into()),
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -59,6 +59,17 @@ fn binary_dependencies_and_exports() {
     assert_eq!(FUNCTION_NAMES.len(), 34);
 }
 
+/// The text of the archive's entry `name`.
+fn read_entry(zip: &mut zip::ZipArchive<std::fs::File>, name: &str) -> String {
+    use std::io::Read;
+    let mut text = String::new();
+    zip.by_name(name)
+        .unwrap()
+        .read_to_string(&mut text)
+        .unwrap();
+    text
+}
+
 #[test]
 fn archive_layout_and_model_description() {
     let paths = fmu_build::ensure_packaged();
@@ -78,15 +89,7 @@ fn archive_layout_and_model_description() {
         assert!(!n.contains('\\'), "backslash in {n}");
         assert!(!n.starts_with('/'), "absolute entry {n}");
     }
-    let xml = {
-        use std::io::Read;
-        let mut s = String::new();
-        zip.by_name("modelDescription.xml")
-            .unwrap()
-            .read_to_string(&mut s)
-            .unwrap();
-        s
-    };
+    let xml = read_entry(&mut zip, "modelDescription.xml");
     // The generation date is the only difference to the description of the code.
     let key = " generationDateAndTime=\"";
     let start = xml.find(key).expect("generationDateAndTime is written") + key.len();
@@ -116,15 +119,7 @@ fn archive_layout_and_model_description() {
     assert!(xml.contains(&format!("guid=\"{}\"", description.guid)));
     fmu.instantiate("guid", false)
         .expect("the binary accepts the XML's GUID");
-    let html = {
-        use std::io::Read;
-        let mut s = String::new();
-        zip.by_name("documentation/index.html")
-            .unwrap()
-            .read_to_string(&mut s)
-            .unwrap();
-        s
-    };
+    let html = read_entry(&mut zip, "documentation/index.html");
     assert!(
         html.contains("tau_actual"),
         "documentation lists the variables"

@@ -143,10 +143,7 @@ fn bad_step_sizes() {
             &["fmi2DoStep", "communicationStepSize", "positive finite"],
         );
     }
-    let mut inst = fmu.instantiate("past stop", false).unwrap();
-    inst.setup_experiment(0.0, Some(0.01)).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized_with(&fmu, "past stop", &[], 0.0, Some(0.01));
     inst.do_step(0.0, 0.01).unwrap();
     assert_error(inst.do_step(0.01, 0.01), &["fmi2DoStep", "stopTime"]);
 }

@@ -48,8 +48,23 @@ pub fn set3(inst: &mut Instance<'_>, vrs: [u32; 3], values: [f64; 3]) {
 
 /// Instantiated, experiment set up at t = 0, initialized with the start values.
 pub fn initialized<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
+    initialized_with(fmu, name, &[], 0.0, None)
+}
+
+/// Instantiated with the `(name, value)` parameters set, the experiment set up from
+/// `start` (to `stop`), initialized.
+pub fn initialized_with<'a>(
+    fmu: &'a Fmu,
+    name: &str,
+    parameters: &[(&str, &str)],
+    start: f64,
+    stop: Option<f64>,
+) -> Instance<'a> {
     let mut inst = fmu.instantiate(name, false).unwrap();
-    inst.setup_experiment(0.0, None).unwrap();
+    for (parameter, value) in parameters {
+        inst.set_by_name(parameter, value).unwrap();
+    }
+    inst.setup_experiment(start, stop).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();
     inst
@@ -185,6 +200,38 @@ pub fn raw_messages(environment: *mut c_void) -> Vec<String> {
         .filter(|l| l.environment == environment as usize)
         .map(|l| format!("{}: {}", l.category, l.message))
         .collect()
+}
+
+/// fmi2GetStatus of `kind` (its value is never asked for: no kind has one).
+pub fn status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
+    let mut value = Fmi2Status::Fatal;
+    unsafe { (inst.f().fmi2GetStatus)(inst.component, kind, &mut value) }
+}
+
+/// fmi2GetRealStatus of `kind`: the status and the value.
+pub fn real_status(inst: &Instance<'_>, kind: c_int) -> (Fmi2Status, f64) {
+    let mut value = -1.0;
+    let st = unsafe { (inst.f().fmi2GetRealStatus)(inst.component, kind, &mut value) };
+    (st, value)
+}
+
+/// fmi2GetIntegerStatus of `kind`.
+pub fn integer_status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
+    let mut value = -1;
+    unsafe { (inst.f().fmi2GetIntegerStatus)(inst.component, kind, &mut value) }
+}
+
+/// fmi2GetBooleanStatus of `kind`: the status and the value.
+pub fn boolean_status(inst: &Instance<'_>, kind: c_int) -> (Fmi2Status, c_int) {
+    let mut value = -1;
+    let st = unsafe { (inst.f().fmi2GetBooleanStatus)(inst.component, kind, &mut value) };
+    (st, value)
+}
+
+/// fmi2GetStringStatus of `kind`.
+pub fn string_status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
+    let mut value: *const c_char = null();
+    unsafe { (inst.f().fmi2GetStringStatus)(inst.component, kind, &mut value) }
 }
 
 /// fmi2GetFMUstate into a fresh pointer.

@@ -55,13 +55,17 @@ fn reset_returns_to_start_values() {
     let mut fresh = initialized(&fmu, "fresh");
     let (_, fresh_trace) = run_sine(&mut fresh, 0.0, 100);
 
-    let mut inst = fmu.instantiate("reset", false).unwrap();
-    inst.set_by_name("q0[2]", "0.7").unwrap();
-    inst.set_by_name("fault_scenario", "paper2").unwrap();
-    inst.set_by_name("uncertainty", "false").unwrap();
-    inst.setup_experiment(5.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized_with(
+        &fmu,
+        "reset",
+        &[
+            ("q0[2]", "0.7"),
+            ("fault_scenario", "paper2"),
+            ("uncertainty", "false"),
+        ],
+        5.0,
+        None,
+    );
     set3(&mut inst, tau, [3.0, 2.0, 1.0]);
     inst.do_step(5.0, 0.1).unwrap();
     inst.reset().unwrap();
@@ -111,10 +115,11 @@ fn fmu_state_get_set_is_bit_identical() {
     let (_, fourth) = run_sine(&mut inst, t2, 50);
     assert_bits(&fourth, &third, "second restore");
     // A state restores the time and the outputs too.
-    let mut last = 0.0;
     unsafe { (inst.f().fmi2SetFMUstate)(inst.component, s2) };
-    unsafe { (inst.f().fmi2GetRealStatus)(inst.component, LAST_SUCCESSFUL_TIME, &mut last) };
-    assert_eq!(last, t2);
+    assert_eq!(
+        real_status(&inst, LAST_SUCCESSFUL_TIME),
+        (Fmi2Status::Ok, t2)
+    );
     free_state(&inst, s2);
     // Restoring out of a failed step (the point of FMU states).
     let tau = vr3(&fmu, "tau");
@@ -137,13 +142,17 @@ fn fmu_state_get_set_is_bit_identical() {
 #[test]
 fn serialized_state_continues_in_a_fresh_instance() {
     let fmu = load();
-    let mut inst = fmu.instantiate("serialize", false).unwrap();
-    inst.set_by_name("fault_scenario", "paper1").unwrap();
-    inst.set_by_name("q0[1]", "0.3").unwrap();
-    inst.set_by_name("max_step", "0.0005").unwrap();
-    inst.setup_experiment(9.9, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized_with(
+        &fmu,
+        "serialize",
+        &[
+            ("fault_scenario", "paper1"),
+            ("q0[1]", "0.3"),
+            ("max_step", "0.0005"),
+        ],
+        9.9,
+        None,
+    );
     let (t, _) = run_sine(&mut inst, 9.9, 50);
     let s = get_state(&inst);
     let bytes = serialize(&inst, s);

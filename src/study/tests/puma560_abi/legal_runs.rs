@@ -76,11 +76,7 @@ fn full_legal_run_matches_the_physics_crate() {
 fn paper1_fault_adds_12_nm_on_joint_1_from_10_s() {
     let fmu = load();
     let (tau, tau_actual, q) = (vr3(&fmu, "tau"), vr3(&fmu, "tau_actual"), vr3(&fmu, "q"));
-    let mut inst = fmu.instantiate("paper1", false).unwrap();
-    inst.set_by_name("fault_scenario", "paper1").unwrap();
-    inst.setup_experiment(0.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized_with(&fmu, "paper1", &[("fault_scenario", "paper1")], 0.0, None);
     let plant = Plant::new(true, FaultScenario::Paper1);
     let mut s = State::default();
     let u = [5.0, 60.0, 10.0];
@@ -110,14 +106,18 @@ fn paper1_fault_adds_12_nm_on_joint_1_from_10_s() {
 fn custom_bias_fault_on_joint_2() {
     let fmu = load();
     let (tau, tau_actual) = (vr3(&fmu, "tau"), vr3(&fmu, "tau_actual"));
-    let mut inst = fmu.instantiate("custom", false).unwrap();
-    inst.set_by_name("fault_scenario", "custom").unwrap();
-    inst.set_by_name("fault[2].kind", "bias").unwrap();
-    inst.set_by_name("fault[2].time", "0.25").unwrap();
-    inst.set_by_name("fault[2].value", "3").unwrap();
-    inst.setup_experiment(0.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized_with(
+        &fmu,
+        "custom",
+        &[
+            ("fault_scenario", "custom"),
+            ("fault[2].kind", "bias"),
+            ("fault[2].time", "0.25"),
+            ("fault[2].value", "3"),
+        ],
+        0.0,
+        None,
+    );
     set3(&mut inst, tau, [1.0, 2.0, 3.0]);
     assert_eq!(get3(&mut inst, tau_actual), [1.0, 2.0, 3.0]);
     inst.do_step(0.0, 0.5).unwrap();
@@ -178,9 +178,7 @@ fn variable_step_sizes_and_accumulated_time() {
     }
     assert_close(&get3(&mut inst, q), &a3(&s.q), "q after variable steps");
     assert_close(&get3(&mut inst, qd), &a3(&s.qd), "qd after variable steps");
-    let mut last = 0.0;
-    let st =
-        unsafe { (inst.f().fmi2GetRealStatus)(inst.component, LAST_SUCCESSFUL_TIME, &mut last) };
+    let (st, last) = real_status(&inst, LAST_SUCCESSFUL_TIME);
     assert_eq!(st, Fmi2Status::Ok);
     assert!(
         (last - t).abs() <= 1e-12,
@@ -200,11 +198,13 @@ fn reference_experiment_matches_the_fmu() {
     };
     let rows = experiment.run().unwrap();
     let (tau, q, qd) = (vr3(&fmu, "tau"), vr3(&fmu, "q"), vr3(&fmu, "qd"));
-    let mut inst = fmu.instantiate("reference", false).unwrap();
-    inst.set_by_name("fault_scenario", "paper1").unwrap();
-    inst.setup_experiment(0.0, Some(experiment.stop)).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized_with(
+        &fmu,
+        "reference",
+        &[("fault_scenario", "paper1")],
+        0.0,
+        Some(experiment.stop),
+    );
     for k in 0..experiment.steps() {
         let (t, next) = (experiment.time(k), experiment.time(k + 1));
         set3(&mut inst, tau, experiment.signal.tau(t));

@@ -72,49 +72,16 @@ fn status_kinds() {
     let fmu = load();
     let mut inst = initialized(&fmu, "status");
     inst.do_step(0.0, 0.25).unwrap();
-    let (f, c) = (inst.f(), inst.component);
-    let mut status = Fmi2Status::Fatal;
-    let mut real = -1.0;
-    let mut int = -1 as c_int;
-    let mut boolean = -1 as c_int;
-    let mut string: *const c_char = null();
-    unsafe {
-        // No asynchronous step is ever pending: those kinds have no answer.
-        assert_eq!(
-            (f.fmi2GetStatus)(c, DO_STEP_STATUS, &mut status),
-            Fmi2Status::Discard
-        );
-        assert_eq!(
-            (f.fmi2GetStatus)(c, PENDING_STATUS, &mut status),
-            Fmi2Status::Discard
-        );
-        assert_eq!(
-            (f.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut real),
-            Fmi2Status::Ok
-        );
-        assert_eq!(real, 0.25);
-        assert_eq!(
-            (f.fmi2GetRealStatus)(c, TERMINATED, &mut real),
-            Fmi2Status::Discard
-        );
-        assert_eq!(
-            (f.fmi2GetBooleanStatus)(c, TERMINATED, &mut boolean),
-            Fmi2Status::Ok
-        );
-        assert_eq!(boolean, 0);
-        assert_eq!(
-            (f.fmi2GetBooleanStatus)(c, LAST_SUCCESSFUL_TIME, &mut boolean),
-            Fmi2Status::Discard
-        );
-        assert_eq!(
-            (f.fmi2GetIntegerStatus)(c, DO_STEP_STATUS, &mut int),
-            Fmi2Status::Discard
-        );
-        assert_eq!(
-            (f.fmi2GetStringStatus)(c, PENDING_STATUS, &mut string),
-            Fmi2Status::Discard
-        );
-    }
+    use Fmi2Status::{Discard, Ok};
+    // No asynchronous step is ever pending: those kinds have no answer.
+    assert_eq!(status(&inst, DO_STEP_STATUS), Discard);
+    assert_eq!(status(&inst, PENDING_STATUS), Discard);
+    assert_eq!(real_status(&inst, LAST_SUCCESSFUL_TIME), (Ok, 0.25));
+    assert_eq!(real_status(&inst, TERMINATED).0, Discard);
+    assert_eq!(boolean_status(&inst, TERMINATED), (Ok, 0));
+    assert_eq!(boolean_status(&inst, LAST_SUCCESSFUL_TIME).0, Discard);
+    assert_eq!(integer_status(&inst, DO_STEP_STATUS), Discard);
+    assert_eq!(string_status(&inst, PENDING_STATUS), Discard);
     let log = inst.log.messages();
     assert_logged(&log, &["logStatusDiscard", "fmi2GetStatus"]);
     assert_logged(&log, &["logStatusDiscard", "fmi2GetStringStatus"]);
@@ -122,8 +89,7 @@ fn status_kinds() {
     inst.do_step(0.25, H).unwrap();
     // Not before the first step.
     let inst = fmu.instantiate("status early", false).unwrap();
-    let st =
-        unsafe { (inst.f().fmi2GetRealStatus)(inst.component, LAST_SUCCESSFUL_TIME, &mut real) };
+    let (st, _) = real_status(&inst, LAST_SUCCESSFUL_TIME);
     assert_raw_error(&inst, st, &["fmi2GetRealStatus", "instantiated"]);
 }
 
@@ -140,20 +106,11 @@ fn divergence_discards_the_step_and_terminates() {
     let e = inst.do_step(0.2, 0.1).expect_err("a diverging step");
     assert_eq!(e.status, Fmi2Status::Discard, "{e}");
     assert_logged(&e.log, &["logStatusDiscard", "fmi2DoStep", "non-finite"]);
-    let (f, c) = (inst.f(), inst.component);
-    let mut terminated = 0 as c_int;
-    let mut last = 0.0;
-    unsafe {
-        assert_eq!(
-            (f.fmi2GetBooleanStatus)(c, TERMINATED, &mut terminated),
-            Fmi2Status::Ok
-        );
-        assert_eq!(
-            (f.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut last),
-            Fmi2Status::Ok
-        );
-    }
+    let (st, terminated) = boolean_status(&inst, TERMINATED);
+    assert_eq!(st, Fmi2Status::Ok);
     assert_eq!(terminated, 1, "fmi2Terminated after the discard");
+    let (st, last) = real_status(&inst, LAST_SUCCESSFUL_TIME);
+    assert_eq!(st, Fmi2Status::Ok);
     assert!((last - 0.2).abs() < 1e-15, "last successful time {last}");
     // The state is that of the last successful step, and no further step is allowed.
     assert_eq!(get3(&mut inst, vr3(&fmu, "q")), before);
