@@ -9,8 +9,9 @@ per joint, fault 1 of the paper (12 N.m on joint 1 from t = 10 s), the arm on th
 
 Usage: plot_conditions.py [FMU_DIR] [OUT.png]
 (defaults: target/fmu, docs/figures/fig_conditions_residuals.png). The FMUs come from
-``cargo run --release -p fmu-build``; the loop is fmpy's FMU2Slave in the interface page's
-order (read q, qd from the plant, set them on the controller, read tau, set it, step both).
+``cargo run --release -p fmu-build``; the loop is fmpy's FMU2Slave (through the wrapper of
+examples/fmpy_closed_loop.py) in the interface page's order (read q, qd from the plant, set
+them on the controller, read tau, set it, step both).
 Needs fmpy, numpy and matplotlib (tests/requirements.txt).
 """
 
@@ -23,52 +24,30 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from fmpy import extract, read_model_description  # noqa: E402
-from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "examples"))
+from fmpy_closed_loop import Slave  # noqa: E402  (the example's FMU wrapper)
+
 OMEGA = math.pi / 5
 ENCODER = 2 * math.pi / 2**16
 STOP = 12.0
 
 
-def names(base):
-    return [f"{base}[{i}]" for i in (1, 2, 3)]
-
-
-class Slave:
-    def __init__(self, path, name):
-        md = read_model_description(str(path))
-        self.vars = {v.name: v for v in md.modelVariables}
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)),
-                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate()
-
-    def vr(self, names_):
-        return [self.vars[n].valueReference for n in names_]
-
-    def enum(self, name, item):
-        return {i.name: int(i.value) for i in self.vars[name].declaredType.items}[item]
-
-
 def run(fmu_dir, h, encoder, detection):
-    plant = Slave(fmu_dir / "Puma560.fmu", "plant")
-    ctrl = Slave(fmu_dir / "Aftc.fmu", "controller")
-    for s in (plant, ctrl):
-        s.fmu.setupExperiment(startTime=0.0, stopTime=STOP)
-    plant.fmu.setInteger(plant.vr(["fault_scenario"]), [plant.enum("fault_scenario", "paper1")])
-    plant.fmu.setReal(plant.vr(["qd0[2]"]), [-OMEGA])
-    ctrl.fmu.setInteger(ctrl.vr(["detection"]), [ctrl.enum("detection", detection)])
+    plant = Slave(str(fmu_dir / "Puma560.fmu"), "plant")
+    ctrl = Slave(str(fmu_dir / "Aftc.fmu"), "controller")
+    plant_parameters = {"fault_scenario": "paper1", "qd0[2]": -OMEGA}
+    controller_parameters = {"detection": detection}
     if encoder:
-        plant.fmu.setReal(plant.vr(["encoder_resolution"]), [encoder])
-        ctrl.fmu.setReal(ctrl.vr(["q_resolution"]), [encoder])
-    for s in (plant, ctrl):
-        s.fmu.enterInitializationMode()
-        s.fmu.exitInitializationMode()
-    y_vr = plant.vr(names("q") + names("qd"))
-    u_vr = ctrl.vr(names("q") + names("qd"))
-    tau_c, tau_p = ctrl.vr(names("tau")), plant.vr(names("tau"))
-    diag_vr = ctrl.vr(names("fault_estimate") + names("detection_threshold"))
+        plant_parameters["encoder_resolution"] = encoder
+        controller_parameters["q_resolution"] = encoder
+    plant.initialize(plant_parameters, STOP)
+    ctrl.initialize(controller_parameters, STOP)
+    y_vr = plant.vrs("q") + plant.vrs("qd")
+    u_vr = ctrl.vrs("q") + ctrl.vrs("qd")
+    tau_c, tau_p = ctrl.vrs("tau"), plant.vrs("tau")
+    diag_vr = ctrl.vrs("fault_estimate") + ctrl.vrs("detection_threshold")
     n = math.ceil(STOP / h - 1e-9)
     time, residual, threshold = np.empty(n), np.empty((n, 3)), np.empty((n, 3))
     t = 0.0
@@ -82,9 +61,8 @@ def run(fmu_dir, h, encoder, detection):
         plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         t = (k + 1) * h
-    for s in (plant, ctrl):
-        s.fmu.terminate()
-        s.fmu.freeInstance()
+    plant.close()
+    ctrl.close()
     return time, residual, threshold
 
 

@@ -451,6 +451,12 @@ pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result
 struct FmuPair<'a> {
     plant: fmi2_host::Instance<'a>,
     ctrl: fmi2_host::Instance<'a>,
+    vr: Exchanged,
+}
+
+/// The value references a closed loop exchanges.
+#[derive(Clone, Copy)]
+struct Exchanged {
     /// The plant's q[1..3], qd[1..3].
     plant_out: [u32; 6],
     plant_tau: [u32; 3],
@@ -458,7 +464,7 @@ struct FmuPair<'a> {
     ctrl_in: [u32; 6],
     /// The controller's [`CONTROLLER_OUTPUTS`], three each.
     ctrl_out: [u32; 15],
-    detected_vr: [u32; 3],
+    detected: [u32; 3],
 }
 
 impl<'a> FmuPair<'a> {
@@ -467,15 +473,14 @@ impl<'a> FmuPair<'a> {
             initialized_pair(plant_fmu, ctrl_fmu, &s.plant, &s.controller, s.stop_time)?;
         let pi = &plant_fmu.info;
         let ci = &ctrl_fmu.info;
-        Ok(FmuPair {
-            plant,
-            ctrl,
+        let vr = Exchanged {
             plant_out: joint_vectors(pi, &["q", "qd"])?,
             plant_tau: pi.vr3("tau")?,
             ctrl_in: joint_vectors(ci, &["q", "qd"])?,
             ctrl_out: joint_vectors(ci, &CONTROLLER_OUTPUTS)?,
-            detected_vr: ci.vr3("fault_detected")?,
-        })
+            detected: ci.vr3("fault_detected")?,
+        };
+        Ok(FmuPair { plant, ctrl, vr })
     }
 }
 
@@ -488,11 +493,7 @@ fn fmu_loop<R: Recorder>(
     let FmuPair {
         mut plant,
         mut ctrl,
-        plant_out,
-        plant_tau,
-        ctrl_in,
-        ctrl_out,
-        detected_vr,
+        vr,
     } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
@@ -501,17 +502,17 @@ fn fmu_loop<R: Recorder>(
     let mut t = 0.0;
     for k in 0..n {
         let (h, next) = s.step_from(k, n, t);
-        if let Err(err) = plant.get_real(&plant_out, &mut y) {
+        if let Err(err) = plant.get_real(&vr.plant_out, &mut y) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.set_real(&ctrl_in, &y)?;
-        if let Err(err) = ctrl.get_real(&ctrl_out, &mut u) {
+        ctrl.set_real(&vr.ctrl_in, &y)?;
+        if let Err(err) = ctrl.get_real(&vr.ctrl_out, &mut u) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.get_boolean(&detected_vr, &mut d)?;
-        plant.set_real(&plant_tau, &u[..3])?;
+        ctrl.get_boolean(&vr.detected, &mut d)?;
+        plant.set_real(&vr.plant_tau, &u[..3])?;
         rec.record(t, &y, &u, d);
         if let Err(err) = plant.do_step(t, h) {
             rec.stop(err.to_string());
@@ -596,11 +597,7 @@ pub fn run_fmus_jacobi(
     let FmuPair {
         mut plant,
         mut ctrl,
-        plant_out,
-        plant_tau,
-        ctrl_in,
-        ctrl_out,
-        detected_vr,
+        vr,
     } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
     // y: the plant's outputs at t_k; y_in: the measurement the controller gets at
     // t_k (y, except on the first step of a zero start); u: the controller's outputs
@@ -608,14 +605,14 @@ pub fn run_fmus_jacobi(
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
-    plant.get_real(&plant_out, &mut y)?;
+    plant.get_real(&vr.plant_out, &mut y)?;
     let mut y_in = match start {
         JacobiStart::Outputs => y,
         JacobiStart::Zero => [0.0; 6],
     };
-    ctrl.set_real(&ctrl_in, &y_in)?;
-    ctrl.get_real(&ctrl_out, &mut u)?;
-    ctrl.get_boolean(&detected_vr, &mut d)?;
+    ctrl.set_real(&vr.ctrl_in, &y_in)?;
+    ctrl.get_real(&vr.ctrl_out, &mut u)?;
+    ctrl.get_boolean(&vr.detected, &mut d)?;
     if start == JacobiStart::Zero {
         u[..3].fill(0.0);
     }
@@ -631,8 +628,8 @@ pub fn run_fmus_jacobi(
             Clock::Nanoseconds => ns_time(k + 1) - t,
         };
         trace.record(t, &y, &u, d);
-        plant.set_real(&plant_tau, &u[..3])?;
-        ctrl.set_real(&ctrl_in, &y_in)?;
+        plant.set_real(&vr.plant_tau, &u[..3])?;
+        ctrl.set_real(&vr.ctrl_in, &y_in)?;
         if let Err(err) = plant.do_step(t, h) {
             trace.stopped = Some(err.to_string());
             break;
@@ -642,15 +639,15 @@ pub fn run_fmus_jacobi(
             break;
         }
         let mut y_next = [0.0; 6];
-        if let Err(err) = plant.get_real(&plant_out, &mut y_next) {
+        if let Err(err) = plant.get_real(&vr.plant_out, &mut y_next) {
             trace.stopped = Some(err.to_string());
             break;
         }
-        if let Err(err) = ctrl.get_real(&ctrl_out, &mut u) {
+        if let Err(err) = ctrl.get_real(&vr.ctrl_out, &mut u) {
             trace.stopped = Some(err.to_string());
             break;
         }
-        ctrl.get_boolean(&detected_vr, &mut d)?;
+        ctrl.get_boolean(&vr.detected, &mut d)?;
         y = y_next;
         y_in = y;
         t = match master.clock {
