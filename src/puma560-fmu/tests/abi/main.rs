@@ -1,6 +1,6 @@
-//! Puma560.fmu driven through its C ABI, as an importer sees it: the packaged
-//! archive is unzipped, its binary dlopened and every call goes through the
-//! exported `fmi2*` symbols ([`fmi2_host`]).
+//! Puma560.fmu driven through its C ABI, as an importer sees it (`cargo test -p
+//! puma560-fmu --test abi`): the packaged archive is unzipped, its binary dlopened
+//! and every call goes through the exported `fmi2*` symbols ([`fmi2_host`]).
 //!
 //! What the FMU computes is compared with the physics crate's own
 //! `puma560::Plant::step`, which is the same code: the results agree to the bit in
