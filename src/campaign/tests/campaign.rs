@@ -179,14 +179,7 @@ fn an_interrupted_campaign_resumes_to_the_same_file() {
     campaign::run_local(fmus(), &c, &reference, 2, false, false).expect("uninterrupted run");
 
     let out = dir.join("interrupted");
-    let bin = env!("CARGO_BIN_EXE_campaign");
-    let mut child = Command::new(bin)
-        .args([
-            "run",
-            file.to_str().expect("utf-8"),
-            "--out",
-            out.to_str().expect("utf-8"),
-        ])
+    let mut child = campaign_run(&file, &out)
         .args([
             "--jobs",
             "1",
@@ -216,14 +209,8 @@ fn an_interrupted_campaign_resumes_to_the_same_file() {
     // A crash in the middle of an append leaves a torn last line: dropped on resume.
     std::fs::write(&csv, format!("{partial}17,bias,2,3.0")).expect("torn line");
 
-    let again = Command::new(bin)
-        .args([
-            "run",
-            file.to_str().expect("utf-8"),
-            "--out",
-            out.to_str().expect("utf-8"),
-            "--quiet",
-        ])
+    let again = campaign_run(&file, &out)
+        .args(["--quiet"])
         .output()
         .expect("runs");
     assert!(
@@ -233,28 +220,15 @@ fn an_interrupted_campaign_resumes_to_the_same_file() {
     assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
     let other = dir.join("other.toml");
     std::fs::write(&other, text.replace("count = 4", "count = 5")).expect("file");
-    let wrong = Command::new(bin)
-        .args([
-            "run",
-            other.to_str().expect("utf-8"),
-            "--out",
-            out.to_str().expect("utf-8"),
-            "--resume",
-        ])
+    let wrong = campaign_run(&other, &out)
+        .args(["--resume"])
         .output()
         .expect("runs");
     assert!(!wrong.status.success());
     assert!(String::from_utf8_lossy(&wrong.stderr).contains("holds another campaign"));
 
-    let resumed = Command::new(bin)
-        .args([
-            "run",
-            file.to_str().expect("utf-8"),
-            "--out",
-            out.to_str().expect("utf-8"),
-            "--resume",
-            "--quiet",
-        ])
+    let resumed = campaign_run(&file, &out)
+        .args(["--resume", "--quiet"])
         .output()
         .expect("runs");
     assert!(
@@ -305,4 +279,11 @@ fn a_batch_prints_the_rows_of_its_ids() {
         campaign::run_batch(fmus(), &c, &[1, 4, 5, 6]).expect("in process")
     );
     assert!(campaign::parse_ids("3-40", c.scenarios.len()).is_err());
+}
+
+/// `campaign run FILE --out OUT`, for more arguments.
+fn campaign_run(file: &std::path::Path, out: &std::path::Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_campaign"));
+    command.arg("run").arg(file).arg("--out").arg(out);
+    command
 }
