@@ -202,36 +202,42 @@ pub fn raw_messages(environment: *mut c_void) -> Vec<String> {
         .collect()
 }
 
-/// fmi2GetStatus of `kind` (its value is never asked for: no kind has one).
+/// One of the five status getters for `kind`, its value starting as `initial`:
+/// the status and the value.
+fn status_of<T>(
+    inst: &Instance<'_>,
+    getter: unsafe extern "C" fn(*mut c_void, c_int, *mut T) -> Fmi2Status,
+    kind: c_int,
+    initial: T,
+) -> (Fmi2Status, T) {
+    let mut value = initial;
+    let st = unsafe { getter(inst.component, kind, &mut value) };
+    (st, value)
+}
+
+/// fmi2GetStatus of `kind` (no kind has an answer).
 pub fn status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
-    let mut value = Fmi2Status::Fatal;
-    unsafe { (inst.f().fmi2GetStatus)(inst.component, kind, &mut value) }
+    status_of(inst, inst.f().fmi2GetStatus, kind, Fmi2Status::Fatal).0
 }
 
 /// fmi2GetRealStatus of `kind`: the status and the value.
 pub fn real_status(inst: &Instance<'_>, kind: c_int) -> (Fmi2Status, f64) {
-    let mut value = -1.0;
-    let st = unsafe { (inst.f().fmi2GetRealStatus)(inst.component, kind, &mut value) };
-    (st, value)
+    status_of(inst, inst.f().fmi2GetRealStatus, kind, -1.0)
 }
 
 /// fmi2GetIntegerStatus of `kind`.
 pub fn integer_status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
-    let mut value = -1;
-    unsafe { (inst.f().fmi2GetIntegerStatus)(inst.component, kind, &mut value) }
+    status_of(inst, inst.f().fmi2GetIntegerStatus, kind, -1).0
 }
 
 /// fmi2GetBooleanStatus of `kind`: the status and the value.
 pub fn boolean_status(inst: &Instance<'_>, kind: c_int) -> (Fmi2Status, c_int) {
-    let mut value = -1;
-    let st = unsafe { (inst.f().fmi2GetBooleanStatus)(inst.component, kind, &mut value) };
-    (st, value)
+    status_of(inst, inst.f().fmi2GetBooleanStatus, kind, -1)
 }
 
 /// fmi2GetStringStatus of `kind`.
 pub fn string_status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
-    let mut value: *const c_char = null();
-    unsafe { (inst.f().fmi2GetStringStatus)(inst.component, kind, &mut value) }
+    status_of(inst, inst.f().fmi2GetStringStatus, kind, null()).0
 }
 
 /// fmi2GetFMUstate into a fresh pointer.
