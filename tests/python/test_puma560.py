@@ -47,7 +47,6 @@ def step_tau(t):
     return STEP_BEFORE if t < STEP_TIME else STEP_AFTER
 
 
-
 @pytest.fixture(scope="session")
 def md(fmu_path):
     return read_model_description(fmu_path, validate=True)
@@ -84,6 +83,33 @@ def test_fmpy_validation_finds_no_problem(fmu_path):
 
 def test_fmutool_check_passes(fmu_path):
     fmutool_check(fmu_path)
+
+
+# ---------------------------------------------------------------------------------------------
+# The interface (shared/spec/fmu-interface.md)
+# ---------------------------------------------------------------------------------------------
+
+# name -> (causality, variability, type, unit, start) as the interface page states them; a
+# start of None means the page gives none (checked only to exist for parameters).
+INTERFACE = {}
+for i in JOINTS:
+    INTERFACE[f"tau[{i}]"] = ("input", "continuous", "Real", "N.m", 0.0)
+    INTERFACE[f"q[{i}]"] = ("output", "continuous", "Real", "rad", None)
+    INTERFACE[f"qd[{i}]"] = ("output", "continuous", "Real", "rad/s", None)
+    INTERFACE[f"qdd[{i}]"] = ("output", "continuous", "Real", "rad/s2", None)
+    INTERFACE[f"tau_actual[{i}]"] = ("output", "continuous", "Real", "N.m", None)
+    INTERFACE[f"q0[{i}]"] = ("parameter", "fixed", "Real", "rad", 0.0)
+    INTERFACE[f"qd0[{i}]"] = ("parameter", "fixed", "Real", "rad/s", 0.0)
+    # Tunable (the interface page's round 2): a master injects a fault during a run.
+    INTERFACE[f"fault[{i}].kind"] = ("parameter", "tunable", "Enumeration", None, "none")
+    INTERFACE[f"fault[{i}].time"] = ("parameter", "tunable", "Real", "s", None)
+    # "N.m or 1": the unit depends on the kind, so none is declared.
+    INTERFACE[f"fault[{i}].value"] = ("parameter", "tunable", "Real", None, None)
+    INTERFACE[f"fault[{i}].rate"] = ("parameter", "tunable", "Real", "1/s", None)
+INTERFACE["uncertainty"] = ("parameter", "fixed", "Boolean", None, True)
+INTERFACE["fault_scenario"] = ("parameter", "fixed", "Enumeration", None, "none")
+INTERFACE["encoder_resolution"] = ("parameter", "fixed", "Real", "rad", 0.0)
+INTERFACE["max_step"] = ("parameter", "fixed", "Real", "s", 1e-3)
 
 
 def test_variables_follow_the_interface(md, variables):
