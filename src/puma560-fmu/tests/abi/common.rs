@@ -48,8 +48,23 @@ pub fn set3(inst: &mut Instance<'_>, vrs: [u32; 3], values: [f64; 3]) {
 
 /// Instantiated, experiment set up at t = 0, initialized with the start values.
 pub fn initialized<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
+    initialized_with(fmu, name, &[], 0.0, None)
+}
+
+/// Instantiated with the `(name, value)` parameters set, the experiment set up from
+/// `start` (to `stop`), initialized.
+pub fn initialized_with<'a>(
+    fmu: &'a Fmu,
+    name: &str,
+    parameters: &[(&str, &str)],
+    start: f64,
+    stop: Option<f64>,
+) -> Instance<'a> {
     let mut inst = fmu.instantiate(name, false).unwrap();
-    inst.setup_experiment(0.0, None).unwrap();
+    for (parameter, value) in parameters {
+        inst.set_by_name(parameter, value).unwrap();
+    }
+    inst.setup_experiment(start, stop).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();
     inst
@@ -185,6 +200,44 @@ pub fn raw_messages(environment: *mut c_void) -> Vec<String> {
         .filter(|l| l.environment == environment as usize)
         .map(|l| format!("{}: {}", l.category, l.message))
         .collect()
+}
+
+/// One of the five status getters for `kind`, its value starting as `initial`:
+/// the status and the value.
+fn status_of<T>(
+    inst: &Instance<'_>,
+    getter: unsafe extern "C" fn(*mut c_void, c_int, *mut T) -> Fmi2Status,
+    kind: c_int,
+    initial: T,
+) -> (Fmi2Status, T) {
+    let mut value = initial;
+    let st = unsafe { getter(inst.component, kind, &mut value) };
+    (st, value)
+}
+
+/// fmi2GetStatus of `kind` (no kind has an answer).
+pub fn status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
+    status_of(inst, inst.f().fmi2GetStatus, kind, Fmi2Status::Fatal).0
+}
+
+/// fmi2GetRealStatus of `kind`: the status and the value.
+pub fn real_status(inst: &Instance<'_>, kind: c_int) -> (Fmi2Status, f64) {
+    status_of(inst, inst.f().fmi2GetRealStatus, kind, -1.0)
+}
+
+/// fmi2GetIntegerStatus of `kind`.
+pub fn integer_status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
+    status_of(inst, inst.f().fmi2GetIntegerStatus, kind, -1).0
+}
+
+/// fmi2GetBooleanStatus of `kind`: the status and the value.
+pub fn boolean_status(inst: &Instance<'_>, kind: c_int) -> (Fmi2Status, c_int) {
+    status_of(inst, inst.f().fmi2GetBooleanStatus, kind, -1)
+}
+
+/// fmi2GetStringStatus of `kind`.
+pub fn string_status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
+    status_of(inst, inst.f().fmi2GetStringStatus, kind, null()).0
 }
 
 /// fmi2GetFMUstate into a fresh pointer.
