@@ -98,6 +98,11 @@ pub struct ControllerConfig {
     /// the threshold carries the estimator's sample-to-sample ripple, and a plain
     /// comparison then flickers at the onset of a fault.
     pub detection_hysteresis: f64,
+    /// The quantum of the measured angles (rad, ≥ 0; FMU `q_resolution`), 0 = ideal. When
+    /// positive, the TDE residual is computed in integrated form from the angles
+    /// themselves and the torque thresholds widen by the quantum's bound
+    /// ([`crate::QuantizedTde`]).
+    pub q_resolution: f64,
 }
 
 /// A parameter that fails validation; `name` is the FMU's name of the parameter.
@@ -239,6 +244,7 @@ impl ControllerConfig {
             positive("lambda3", s.lambda3)?;
         }
         non_negative("filter_time", self.filter_time)?;
+        non_negative("q_resolution", self.q_resolution)?;
         let h = finite("detection_hysteresis", self.detection_hysteresis)?;
         if !(0.0..1.0).contains(&h) {
             return Err(bad(

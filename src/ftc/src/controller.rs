@@ -4,6 +4,7 @@ use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, Velocity
 use crate::error::ControlError;
 use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
+use crate::quantized::{torque_bound, QuantizedTde, QuantizedTdeState};
 use crate::reference::Reference;
 
 /// The position measurement of one sample.
@@ -127,6 +128,9 @@ pub struct ControllerState {
     /// inherits from the differentiator's prior ([`PRIOR_GAIN`]); 0 when the prior agreed
     /// with the first samples.
     pub prior_bound: Vec3,
+    /// The quantized-angle TDE's filters ([`crate::QuantizedTde`]; default when
+    /// `q_resolution` = 0).
+    pub quantized: QuantizedTdeState,
 }
 
 impl ControllerState {
@@ -309,10 +313,21 @@ impl Controller {
         check(&reference.qd, "reference")?;
         check(&reference.qdd, "reference")?;
 
+        // Quantized angles (crate::QuantizedTde): the differentiator tuned to the quantum
+        // and started from a velocity the first samples allow.
+        let qtde = (cfg.q_resolution > 0.0).then(|| QuantizedTde {
+            time_constant: cfg.filter_time.max(dt),
+            quantum: cfg.q_resolution,
+        });
+        let velocity = match (cfg.velocity, qtde) {
+            (VelocitySource::Soed(soed), Some(qt)) => VelocitySource::Soed(qt.tuned(soed)),
+            (v, _) => v,
+        };
+
         // 1. Velocity and acceleration estimates.
         let mut soed_rates = SoedRates::default();
         let mut prior_mismatch = Vec3::zeros();
-        let (estimator, qd, qdd) = match (cfg.velocity, prev.map(|p| p.0)) {
+        let (estimator, qd, qdd) = match (velocity, prev.map(|p| p.0)) {
             (VelocitySource::Measured, Some(EstimatorState::Measured { qd_prev })) => (
                 EstimatorState::Measured { qd_prev: meas.qd },
                 meas.qd,
@@ -371,6 +386,13 @@ impl Controller {
                 // How far the prior velocity was from the chord of the first interval:
                 // the error the differentiator now has to work off, and the TDE with it.
                 prior_mismatch = (st.z1 - (q - state.q_prev) / dt).abs();
+                let st = match qtde {
+                    Some(qt) => SoedState {
+                        z1: qt.start_velocity(&state.q_prev, &q, &st.z1, &st.z2, dt).0,
+                        ..st
+                    },
+                    None => st,
+                };
                 let (st, qd, qdd, rates) = soed.step_with_rates(&st.ahead(dt), &q, dt);
                 soed_rates = rates;
                 (EstimatorState::Soed(st), qd, qdd)
@@ -410,9 +432,24 @@ impl Controller {
         let h_raw = prev
             .and_then(|p| p.1.tde)
             .map(|mem| qdd - mem.f - mem.minv_u);
-        let hbar = match h_raw {
-            Some(h) => low_pass(&state.hbar, &h, dt, cfg.filter_time),
-            None => Vec3::zeros(),
+        // Quantized angles: the residual in integrated form from the angles themselves
+        // (no differentiated acceleration), with its bound (see crate::QuantizedTde).
+        let quantized = qtde.map(|qt| {
+            let a_prev = state.tde.map_or(reference.qdd, |mem| mem.f + mem.minv_u);
+            qt.update(
+                &state.quantized,
+                prev.is_none(),
+                &state.q_prev,
+                &q,
+                &a_prev,
+                (reference.qd, reference.qdd),
+                dt,
+            )
+        });
+        let hbar = match (quantized, h_raw) {
+            (Some(qz), _) => qz.residual,
+            (None, Some(h)) => low_pass(&state.hbar, &h, dt, cfg.filter_time),
+            (None, None) => Vec3::zeros(),
         };
 
         // 5. Super-twisting integral.
@@ -488,7 +525,12 @@ impl Controller {
         } else {
             Vec3::zeros()
         };
-        let prior_torque = m.abs() * prior_bound;
+        // With quantized angles the TDE does not use the differentiator's acceleration:
+        // the widening is the quantized residual's own bound.
+        let prior_torque = match quantized {
+            Some(qz) => torque_bound(&m, &qz.bound),
+            None => torque_bound(&m, &prior_bound),
+        };
         let threshold: [f64; 3] = match cfg.detection {
             Detection::Adaptive {
                 torque,
@@ -578,6 +620,7 @@ impl Controller {
             q_prev: q,
             detection_residual: held_residual,
             prior_bound,
+            quantized: quantized.map_or_else(QuantizedTdeState::default, |qz| qz.state),
         };
         Ok((
             ControlOutput {

@@ -24,12 +24,14 @@
 // Physics-free and FMI-free control laws: nothing here needs unsafe code.
 #![forbid(unsafe_code)]
 
-// Leaf first: math, error, reference, estimator, reaching, surface, config, controller.
+// Leaf first: math, error, reference, estimator, quantized, reaching, surface, config,
+// controller.
 mod config;
 mod controller;
 mod error;
 mod estimator;
 mod math;
+mod quantized;
 mod reaching;
 mod reference;
 mod surface;
@@ -45,6 +47,7 @@ pub use estimator::{
     SoedState,
 };
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
+pub use quantized::{QuantizedResidual, QuantizedTde, QuantizedTdeState, Stages, QUANTUM_GAIN};
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};
 pub use reference::{paper_reference, Reference};
 pub use surface::Surface;

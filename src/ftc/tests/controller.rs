@@ -50,6 +50,7 @@ fn config(law: Law, reaching: ReachingLaw, velocity: VelocitySource, tf: f64) ->
         filter_time: tf,
         detection: Detection::Torque([0.3; 3]),
         detection_hysteresis: 0.0,
+        q_resolution: 0.0,
     }
 }
 

@@ -32,6 +32,7 @@ fn good() -> ControllerConfig {
         filter_time: 0.01,
         detection: Detection::Torque([1.0; 3]),
         detection_hysteresis: 0.0,
+        q_resolution: 0.0,
     }
 }
 

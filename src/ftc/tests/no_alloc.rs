@@ -93,6 +93,8 @@ fn update_does_not_allocate() {
                         filter_time: 0.01,
                         detection,
                         detection_hysteresis: 0.0,
+                        // Quantized angles (crate::QuantizedTde) for two of the laws.
+                        q_resolution: if law == Law::Pftc { 0.0 } else { 1e-4 },
                     },
                 };
                 let before = allocations();

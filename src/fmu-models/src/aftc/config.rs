@@ -125,6 +125,7 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
         filter_time: g(V.filter_time),
         detection,
         detection_hysteresis: g(V.detection_hysteresis),
+        q_resolution: g(V.q_resolution),
     };
     config
         .validate()

@@ -256,6 +256,7 @@ impl Model for AftcFmu {
 
     fn save_state(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
+        w.u8(state::LAYOUT);
         w.bool(self.committed.is_some());
         write_sample(&mut w, self.committed.as_ref().unwrap_or(&self.pending));
         write_sample(&mut w, &self.pending);
@@ -263,6 +264,13 @@ impl Model for AftcFmu {
     }
 
     fn load_state(&mut self, input: &mut Reader<'_>) -> Result<(), String> {
+        let layout = input.u8()?;
+        if layout != state::LAYOUT {
+            return Err(format!(
+                "controller state layout {layout}, this FMU reads layout {}",
+                state::LAYOUT
+            ));
+        }
         let has_committed = input.bool()?;
         let committed = read_sample(input)?;
         self.committed = has_committed.then_some(committed);

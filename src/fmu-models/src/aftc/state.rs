@@ -5,8 +5,12 @@ use super::Sample;
 use fmi2_export::state::{Reader, Writer};
 use ftc::{
     BackwardDifferenceState, ControlOutput, ControllerState, EstimatorState, Measurement,
-    SoedState, TdeMemory, Vec3,
+    QuantizedTdeState, SoedState, Stages, TdeMemory, Vec3,
 };
+
+/// The layout of the controller's part of an FMU state, written first: 2 added the
+/// quantized-angle TDE's filters (states of layout 1 had no marker and are refused).
+pub(super) const LAYOUT: u8 = 2;
 
 pub(super) fn write_sample(w: &mut Writer<'_>, s: &Sample) {
     w.f64(s.time);
@@ -135,6 +139,40 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &s.q_prev);
     write_vec(w, &s.detection_residual);
     write_vec(w, &s.prior_bound);
+    write_quantized(w, &s.quantized);
+}
+
+/// The quantized-angle TDE's filters (layout 2 of the controller state).
+fn write_quantized(w: &mut Writer<'_>, q: &QuantizedTdeState) {
+    w.bool(q.started);
+    for v in q.angle.0.iter().chain(&q.command.0) {
+        write_vec(w, v);
+    }
+    write_vec(w, &q.prior.0);
+    write_vec(w, &q.prior.1);
+    w.f64(q.age);
+}
+
+fn read_quantized(r: &mut Reader<'_>) -> Result<QuantizedTdeState, String> {
+    let started = r.bool()?;
+    let mut stages = [Vec3::zeros(); 6];
+    for v in stages.iter_mut() {
+        *v = read_vec(r)?;
+    }
+    let prior = (read_vec(r)?, read_vec(r)?);
+    let age = r.f64()?;
+    if !(age.is_finite() && age >= 0.0) {
+        return Err(format!(
+            "the controller state holds an invalid filter age {age}"
+        ));
+    }
+    Ok(QuantizedTdeState {
+        started,
+        angle: Stages([stages[0], stages[1], stages[2]]),
+        command: Stages([stages[3], stages[4], stages[5]]),
+        prior,
+        age,
+    })
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -188,6 +226,7 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     let q_prev = read_vec(r)?;
     let detection_residual = read_vec(r)?;
     let prior_bound = read_vec(r)?;
+    let quantized = read_quantized(r)?;
     Ok(ControllerState {
         estimator,
         z,
@@ -201,5 +240,6 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         q_prev,
         detection_residual,
         prior_bound,
+        quantized,
     })
 }
