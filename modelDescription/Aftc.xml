@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{9063821f-d9c3-b5a5-036a-98462e872c57}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{f07c6157-9227-80e4-404b-36d6c5b47c87}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -411,7 +411,7 @@
       <Real start="0.2"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="q_resolution" valueReference="65" description="quantum of the measured angles q (an encoder&apos;s 2 pi / counts), 0 = ideal angles, &gt;= 0; set it equal to the plant&apos;s encoder_resolution; used by detection = adaptive (the differentiator&apos;s accuracy bound and its disagreement with the samples)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q_resolution" valueReference="65" description="quantum of the measured angles q (an encoder&apos;s 2 pi / counts), 0 = ideal angles, &gt;= 0; set it equal to the plant&apos;s encoder_resolution; when &gt; 0 the TDE residual is computed in integrated form from the angles, the thresholds widen by the quantum&apos;s bound and the differentiator&apos;s gains are tuned to the quantum (see documentation); also used by detection = adaptive" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 82 -->

@@ -40,9 +40,9 @@ use crate::estimator::Soed;
 use crate::math::{Mat3, Vec3};
 
 /// `T² ‖f''‖₁` for `F(s) = (T s + 1)^-3`: with `x = t/T`, `T³ f'' = (x² − 4x + 2) e^(−x) / 2`,
-/// whose integral of the absolute value is `2 (G(2 − √2) − G(2 + √2))`, `G(x) = x (2 − x)
-/// e^(−x)`, `= 1.2402`, halved.
-pub const QUANTUM_GAIN: f64 = 0.620_102_1;
+/// which changes sign at `2 ∓ √2`; `G(x) = x (2 − x) e^(−x)` is the primitive of twice it,
+/// so the integral of its absolute value is `G(2 − √2) − G(2 + √2)`.
+pub const QUANTUM_GAIN: f64 = 0.620_025_015;
 
 /// The quantized-angle TDE's filter and quantum.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -271,8 +271,9 @@ mod tests {
 
     #[test]
     fn a_parabola_gives_its_acceleration_and_the_residual_is_zero() {
-        // q = a t²/2 + v t sampled at uneven intervals, a commanded: H̄ stays 0 (up to
-        // the chord's error of the interpolation, second order in dt).
+        // q = a t²/2 + v t sampled at uneven intervals (1 and 3 ms), a commanded: H̄
+        // stays 0 up to the ripple of the linear interpolation between the samples (the
+        // parabola's curvature seen as kinks at the samples), here 0.15 % of |a|.
         let tde = QuantizedTde {
             time_constant: 0.01,
             quantum: 1e-12,
@@ -299,7 +300,7 @@ mod tests {
             t += dt;
             worst = worst.max(r.residual.amax());
         }
-        assert!(worst < 1e-9, "{worst}");
+        assert!(worst < 2e-3 * a.amax(), "{worst}");
     }
 
     #[test]

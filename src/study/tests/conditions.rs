@@ -77,7 +77,8 @@ fn failures(
     out
 }
 
-/// At 0.5 and 1 ms, with steps alternating 1.0/1.1 ms and under a Jacobi master: no flag
+/// At 0.5 and 1 ms, with steps alternating 1.0/1.1 ms, under a Jacobi master and with a
+/// 16-bit encoder at 1 ms (RMSE <= 5e-4 rad there): no flag
 /// in a fault-free run from rest or on the reference, paper1 on joint 1 only within
 /// 50 ms and staying up, RMSE <= 1e-3 rad, every custom fault (biases and gain faults)
 /// isolated on its joint within 50 ms and staying up, and the 12 N.m bias on joint 1
@@ -94,6 +95,7 @@ fn conditions_that_hold() {
         "h = 1 ms",
         "steps 1.0 / 1.1 ms",
         "Jacobi, h = 1 ms",
+        "16-bit encoder, h = 1 ms",
     ] {
         all.extend(failures(&condition(name), true, |_| true, true));
     }

@@ -198,7 +198,7 @@ fmi2_export::model_variables! {
         detection_hysteresis: Real = parameter(0.2).tunable()
             .describe("a raised fault_detected[i] drops only when its residual, averaged over 5 filter times since it was raised, falls below (1 - detection_hysteresis) x its threshold, 0 <= h < 1; 0 is (30) as written (no memory); not in the paper: 0.2, so that the flag neither flickers while a fault's residual rises through the threshold nor drops with the loop's sample-to-sample chatter at long steps"),
         q_resolution: Real = parameter(0.0).unit("rad")
-            .describe("quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles, >= 0; set it equal to the plant's encoder_resolution; used by detection = adaptive (the differentiator's accuracy bound and its disagreement with the samples)"),
+            .describe("quantum of the measured angles q (an encoder's 2 pi / counts), 0 = ideal angles, >= 0; set it equal to the plant's encoder_resolution; when > 0 the TDE residual is computed in integrated form from the angles, the thresholds widen by the quantum's bound and the differentiator's gains are tuned to the quantum (see documentation); also used by detection = adaptive"),
         threshold_widening: Real = parameter(DEFAULT_THRESHOLD_WIDENING)
             .describe("detection = adaptive: gain on the held change of the command without its TDE term plus the differentiator's disagreement with the chord velocity (see documentation); not in the paper"),
         detection_filter_time: Real = parameter(DEFAULT_DETECTION_FILTER_TIME).unit("s")
