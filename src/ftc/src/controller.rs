@@ -265,7 +265,11 @@ impl Controller {
     ///    minus what the nominal model predicted for the command applied over it. At the first
     ///    sample `H = 0`. The filtered residual starts at `H̄ = 0` (the filter state (48) at
     ///    rest) and is then `H̄_k = low_pass(H̄_{k−1}, H_k, dt, filter_time)`; at the first
-    ///    sample it stays 0.
+    ///    sample it stays 0. With `q_resolution` > 0, `H̄` is instead the residual in
+    ///    integrated form of [`crate::QuantizedTde`] (no differentiated acceleration), the
+    ///    SOED runs with [`crate::QuantizedTde::tuned`] gains and starts from
+    ///    [`crate::QuantizedTde::start_velocity`], and the torque thresholds widen by `|M|`
+    ///    times the quantized residual's bound instead of the prior's.
     /// 5. **Super-twisting integral**, explicit Euler with the previous `s`:
     ///    `z_k = z_{k−1} − dt K2 sign(s_{k−1})`, `z = 0` at the first sample.
     /// 6. **Command**, `τ = M a + b` with the commanded acceleration `a`:
@@ -437,8 +441,7 @@ impl Controller {
         let quantized = qtde.map(|qt| {
             let a_prev = state.tde.map_or(reference.qdd, |mem| mem.f + mem.minv_u);
             qt.update(
-                &state.quantized,
-                prev.is_none(),
+                prev.map(|_| &state.quantized),
                 &state.q_prev,
                 &q,
                 &a_prev,

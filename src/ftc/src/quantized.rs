@@ -186,14 +186,13 @@ impl QuantizedTde {
         }
     }
 
-    /// One sample. `first`: this is the controller's first sample (no interval yet);
-    /// `q_prev`, `a_prev`: the previous sample's angles and commanded acceleration (the
+    /// One sample. `st`: the state of the previous sample, `None` at the controller's
+    /// first sample (no interval yet); `q_prev`, `a_prev`: the previous sample's angles and commanded acceleration (the
     /// one applied over the interval `dt` just ended); `prior_v`, `prior_a`: the
     /// reference's velocity and acceleration at this sample.
     pub fn update(
         &self,
-        st: &QuantizedTdeState,
-        first: bool,
+        st: Option<&QuantizedTdeState>,
         q_prev: &Vec3,
         q: &Vec3,
         a_prev: &Vec3,
@@ -202,7 +201,7 @@ impl QuantizedTde {
     ) -> QuantizedResidual {
         let t = self.time_constant;
         let noise = Vec3::repeat(self.quantum_bound());
-        if first {
+        let Some(st) = st else {
             return QuantizedResidual {
                 state: QuantizedTdeState {
                     started: false,
@@ -212,7 +211,7 @@ impl QuantizedTde {
                 residual: Vec3::zeros(),
                 bound: noise,
             };
-        }
+        };
         let mut st = *st;
         if !st.started {
             // The velocities the first two samples allow, each known to ±δ/2, on the
@@ -281,21 +280,13 @@ mod tests {
         let (v, a) = (Vec3::new(0.3, -0.2, 0.0), Vec3::new(1.0, 2.0, -3.0));
         let at = |t: f64| v * t + a * (0.5 * t * t);
         let mut st = tde
-            .update(
-                &QuantizedTdeState::default(),
-                true,
-                &Vec3::zeros(),
-                &at(0.0),
-                &a,
-                (v, a),
-                0.0,
-            )
+            .update(None, &Vec3::zeros(), &at(0.0), &a, (v, a), 0.0)
             .state;
         let mut t = 0.0;
         let mut worst = 0.0f64;
         for k in 0..400 {
             let dt = if k % 2 == 0 { 1e-3 } else { 3e-3 };
-            let r = tde.update(&st, false, &at(t), &at(t + dt), &a, (v, a), dt);
+            let r = tde.update(Some(&st), &at(t), &at(t + dt), &a, (v, a), dt);
             st = r.state;
             t += dt;
             worst = worst.max(r.residual.amax());
@@ -316,8 +307,7 @@ mod tests {
         let dt = 1e-3;
         let mut st = tde
             .update(
-                &QuantizedTdeState::default(),
-                true,
+                None,
                 &Vec3::zeros(),
                 &qz(x(0.0)),
                 &Vec3::zeros(),
@@ -331,8 +321,7 @@ mod tests {
             // The acceleration held over the interval: its middle value.
             let a = xdd(t - 0.5 * dt);
             let r = tde.update(
-                &st,
-                false,
+                Some(&st),
                 &qz(x(t - dt)),
                 &qz(x(t)),
                 &a,
