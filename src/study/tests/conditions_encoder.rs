@@ -9,7 +9,8 @@ use study::conditions::{
 
 /// Fault-free 30 s from rest and on the reference with the encoder: the healthy torque
 /// residual stays below its threshold on every joint (no flag) and comes within a
-/// factor 2 of it on some joint (measured: see the output), so that the defaults fail
+/// factor 2 of it on some joint (measured: 0.575 on joint 3 on the reference, 0.573 from
+/// rest; see the output), so that the defaults fail
 /// this test when they go stale either way (a bound that grew too wide, or a residual
 /// that grew).
 #[test]
