@@ -335,6 +335,18 @@ mod tests {
     }
 
     #[test]
+    fn a_controller_state_of_another_layout_is_refused() {
+        let m = AftcFmu::new();
+        let mut out = Vec::new();
+        m.save_state(&mut out);
+        let mut back = AftcFmu::new();
+        assert_eq!(back.load_state(&mut Reader::new(&out)), Ok(()));
+        out[0] = state::LAYOUT - 1;
+        let e = back.load_state(&mut Reader::new(&out)).unwrap_err();
+        assert!(e.contains("layout 1"), "{e}");
+    }
+
+    #[test]
     fn default_parameters_form_a_valid_configuration() {
         let d = Description::new(AftcFmu::definition()).unwrap();
         let c = configuration(&d.start_values).expect("defaults valid");
