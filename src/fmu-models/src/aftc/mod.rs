@@ -256,6 +256,7 @@ impl Model for AftcFmu {
 
     fn save_state(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
+        w.u8(state::LAYOUT);
         w.bool(self.committed.is_some());
         write_sample(&mut w, self.committed.as_ref().unwrap_or(&self.pending));
         write_sample(&mut w, &self.pending);
@@ -263,6 +264,13 @@ impl Model for AftcFmu {
     }
 
     fn load_state(&mut self, input: &mut Reader<'_>) -> Result<(), String> {
+        let layout = input.u8()?;
+        if layout != state::LAYOUT {
+            return Err(format!(
+                "controller state layout {layout}, this FMU reads layout {}",
+                state::LAYOUT
+            ));
+        }
         let has_committed = input.bool()?;
         let committed = read_sample(input)?;
         self.committed = has_committed.then_some(committed);
@@ -324,6 +332,18 @@ mod tests {
         assert!((start.get(V.lambda1) - s.lambda1).abs() < 0.05);
         assert!((start.get(V.lambda2) - s.lambda2).abs() < 0.05);
         assert!((start.get(V.lambda3) - s.lambda3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_controller_state_of_another_layout_is_refused() {
+        let m = AftcFmu::new();
+        let mut out = Vec::new();
+        m.save_state(&mut out);
+        let mut back = AftcFmu::new();
+        assert_eq!(back.load_state(&mut Reader::new(&out)), Ok(()));
+        out[0] = state::LAYOUT - 1;
+        let e = back.load_state(&mut Reader::new(&out)).unwrap_err();
+        assert!(e.contains("layout 1"), "{e}");
     }
 
     #[test]
