@@ -4,6 +4,7 @@ use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, Velocity
 use crate::error::ControlError;
 use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
+use crate::motion::motion_residual;
 use crate::reference::Reference;
 
 /// The position measurement of one sample.
@@ -127,6 +128,17 @@ pub struct ControllerState {
     /// inherits from the differentiator's prior ([`PRIOR_GAIN`]); 0 when the prior agreed
     /// with the first samples.
     pub prior_bound: Vec3,
+    /// The position two samples back, `q_{k−2}` (for [`Detection::Torque`]'s motion
+    /// residual).
+    pub q_prev2: Vec3,
+    /// The command issued at the previous sample, `τ_{k−1}`, applied over the interval
+    /// that ends at this one.
+    pub tau_prev: Vec3,
+    /// The command issued two samples back, `τ_{k−2}`.
+    pub tau_prev2: Vec3,
+    /// The motion residual of [`Detection::Torque`] low-passed with `filter_time` (N m):
+    /// see [`motion_residual`].
+    pub motion_residual: Vec3,
 }
 
 impl ControllerState {
@@ -184,13 +196,6 @@ pub struct Controller {
 pub const SAMPLING_ACCURACY: f64 = 1.0;
 /// See [`SAMPLING_ACCURACY`].
 pub const NOISE_ACCURACY: f64 = 1.5;
-
-/// The sampling interval (s) the fixed torque thresholds of [`crate::Detection::Torque`]
-/// hold for: the paper's 1 ms, at which their defaults are chosen from the healthy
-/// residual. At longer intervals `h` the TDE's delay grows and with it the healthy
-/// residual (fault-free on the reference: largest 4.8 N.m at 1 ms, 11.1 at 2 ms), so
-/// the thresholds scale by `h / THRESHOLD_STEP`; at shorter ones they stay.
-pub const THRESHOLD_STEP: f64 = 1e-3;
 
 /// How long, in residual filter times (`filter_time`, at least one sampling interval),
 /// a raised flag's residual is averaged to decide whether it stays up. Why: above 1 ms
@@ -450,7 +455,29 @@ impl Controller {
             (Detection::Adaptive { .. }, None) => Vec3::zeros(),
             _ => hbar,
         };
-        let fault_estimate = m * detection_residual;
+        // The default test's residual: the torque the measured motion needs minus the
+        // commands held over the last two intervals, with the residual filter (48).
+        let motion = match prev {
+            Some((_, st)) if st.dt_prev > 0.0 => {
+                let r = motion_residual(
+                    &m,
+                    &b,
+                    &q,
+                    &st.q_prev,
+                    &st.q_prev2,
+                    dt,
+                    st.dt_prev,
+                    &st.tau_prev,
+                    &st.tau_prev2,
+                );
+                low_pass(&st.motion_residual, &r, dt, cfg.filter_time)
+            }
+            _ => Vec3::zeros(),
+        };
+        let fault_estimate = match cfg.detection {
+            Detection::Torque(_) => motion,
+            _ => m * detection_residual,
+        };
         let x = match cfg.detection {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
@@ -513,19 +540,9 @@ impl Controller {
                     torque[i] + m[(i, i)] * (bound + k * widening[i]) + prior_torque[i]
                 })
             }
-            Detection::Torque(th) => {
-                // The TDE's delay is the sampling interval: the healthy residual grows
-                // with the change of the uncertainty over it. The thresholds are chosen
-                // at THRESHOLD_STEP; a longer interval (this one, or the one the
-                // command being judged was applied over) scales them with it.
-                let step = dt.max(state.dt_prev).max(THRESHOLD_STEP);
-                let scale = if prev.is_some() {
-                    step / THRESHOLD_STEP
-                } else {
-                    1.0
-                };
-                std::array::from_fn(|i| th[i] * scale + prior_torque[i])
-            }
+            // The motion residual is the model's uncertainty whatever the step and
+            // whatever the controller commands: fixed thresholds.
+            Detection::Torque(th) => th,
             Detection::Acceleration(th) => th,
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
@@ -578,6 +595,10 @@ impl Controller {
             q_prev: q,
             detection_residual: held_residual,
             prior_bound,
+            q_prev2: state.q_prev,
+            tau_prev: tau,
+            tau_prev2: state.tau_prev,
+            motion_residual: motion,
         };
         Ok((
             ControlOutput {

@@ -30,6 +30,7 @@ mod controller;
 mod error;
 mod estimator;
 mod math;
+mod motion;
 mod reaching;
 mod reference;
 mod surface;
@@ -37,7 +38,7 @@ mod surface;
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
-    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, SAMPLING_ACCURACY, THRESHOLD_STEP,
+    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, SAMPLING_ACCURACY,
 };
 pub use error::ControlError;
 pub use estimator::{
@@ -45,6 +46,7 @@ pub use estimator::{
     SoedState,
 };
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
+pub use motion::motion_residual;
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};
 pub use reference::{paper_reference, Reference};
 pub use surface::Surface;

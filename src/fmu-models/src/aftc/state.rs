@@ -135,6 +135,10 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &s.q_prev);
     write_vec(w, &s.detection_residual);
     write_vec(w, &s.prior_bound);
+    write_vec(w, &s.q_prev2);
+    write_vec(w, &s.tau_prev);
+    write_vec(w, &s.tau_prev2);
+    write_vec(w, &s.motion_residual);
 }
 
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
@@ -188,6 +192,10 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     let q_prev = read_vec(r)?;
     let detection_residual = read_vec(r)?;
     let prior_bound = read_vec(r)?;
+    let q_prev2 = read_vec(r)?;
+    let tau_prev = read_vec(r)?;
+    let tau_prev2 = read_vec(r)?;
+    let motion_residual = read_vec(r)?;
     Ok(ControllerState {
         estimator,
         z,
@@ -201,5 +209,9 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         q_prev,
         detection_residual,
         prior_bound,
+        q_prev2,
+        tau_prev,
+        tau_prev2,
+        motion_residual,
     })
 }

@@ -67,9 +67,13 @@ fn row(c: &Condition, extra: &[(String, String)]) -> Result<(String, [f64; 3]), 
 
 fn main() -> ExitCode {
     // Extra controller parameters NAME=VALUE for every run (to explore settings).
-    let extra: Vec<(String, String)> = std::env::args()
+    let args: Vec<String> = std::env::args().collect();
+    let extra: Vec<(String, String)> = args
+        .iter()
+        .enumerate()
         .skip(1)
-        .filter_map(|a| {
+        .filter(|(i, _)| args[i - 1] != "--only")
+        .filter_map(|(_, a)| {
             a.split_once('=')
                 .map(|(n, v)| (n.to_string(), v.to_string()))
         })
@@ -77,7 +81,15 @@ fn main() -> ExitCode {
     println!("| condition | fault-free from rest: samples flagged | fault-free on the reference: samples flagged | paper1: delay (ms) | 12 N.m bias at 0.1 s from rest: delay (ms) | custom faults: delay (ms), bias j1 / j2 / j3, gain +100 % j2 / loss 50 % j2 / loss 75 % j3 | paper1: RMSE (rad) |");
     println!("|---|---|---|---|---|---|---|");
     let mut maxima = Vec::new();
-    for c in &CONDITIONS {
+    // `--only TEXT`: the conditions whose name contains TEXT.
+    let only = args
+        .iter()
+        .position(|a| a == "--only")
+        .and_then(|i| args.get(i + 1).cloned());
+    for c in CONDITIONS
+        .iter()
+        .filter(|c| only.as_ref().is_none_or(|o| c.name.contains(o.as_str())))
+    {
         match row(c, &extra) {
             Ok((line, healthy)) => {
                 println!("{line}");
