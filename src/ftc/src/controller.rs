@@ -541,8 +541,12 @@ impl Controller {
                 })
             }
             // The motion residual is the model's uncertainty whatever the step and
-            // whatever the controller commands: fixed thresholds.
-            Detection::Torque(th) => th,
+            // whatever the controller commands, as long as the command it pairs with the
+            // motion is the one applied. Under a Jacobi master the plant is driven over an
+            // interval by the command computed from the predicted position, and the
+            // differentiator's prior transient after a start from rest makes that differ
+            // from the committed one: widened by the same known bound (see [`PRIOR_GAIN`]).
+            Detection::Torque(th) => std::array::from_fn(|i| th[i] + prior_torque[i]),
             Detection::Acceleration(th) => th,
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);
