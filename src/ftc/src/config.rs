@@ -36,11 +36,12 @@ pub enum VelocitySource {
 /// Fault detection (30): joint `i` is faulty when the residual exceeds its threshold.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Detection {
-    /// Thresholds (N m) on `|M(q) H̄|`, the fault estimate as a torque
-    /// (FMU name `torque_threshold`), for sampling intervals up to
-    /// [`crate::THRESHOLD_STEP`] and scaled by `h / THRESHOLD_STEP` for longer ones (the
-    /// TDE's delay), widened after the start by `|M| b` for the differentiator's prior
-    /// mismatch (see [`crate::PRIOR_GAIN`]; nothing on a start on the reference).
+    /// Thresholds (N m) on the motion residual [`crate::motion_residual`] low-passed with
+    /// `filter_time` (the default test; FMU name `torque_threshold`): the torque the
+    /// measured angles need minus the commands held over the last two intervals, with no
+    /// differentiator, so the same thresholds hold at any step; widened after the start
+    /// by `|M| b` for the differentiator's prior mismatch (see [`crate::PRIOR_GAIN`];
+    /// nothing on a start on the reference).
     Torque([f64; 3]),
     /// Thresholds (rad/s²) on `|H̄|`, the residual as an acceleration, as in the paper's (30)
     /// (FMU name `threshold`).

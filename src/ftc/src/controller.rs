@@ -599,9 +599,10 @@ impl Controller {
             q_prev: q,
             detection_residual: held_residual,
             prior_bound,
-            q_prev2: state.q_prev,
+            // A fresh start has no earlier sample: its own (unused until two intervals).
+            q_prev2: prev.map_or(q, |p| p.1.q_prev),
             tau_prev: tau,
-            tau_prev2: state.tau_prev,
+            tau_prev2: prev.map_or(tau, |p| p.1.tau_prev),
             motion_residual: motion,
         };
         Ok((

@@ -352,13 +352,30 @@ fn detection_thresholds() {
         let qd1 = (h + mem.f + mem.minv_u) * DT;
         let (o, _) = ctl.update(&toy, &st, &meas(q, qd1), &r, DT).unwrap();
         assert!((o.residual - h).amax() < 1e-9);
-        assert!((o.fault_estimate - Vec3::new(0.8, 1.2, 1.6)).amax() < 1e-9);
         if want == 0 {
+            // The torque test is on the motion residual: drive it to (0.8, 1.2, 1.6).
+            let (_, st) = ctl.update(&toy, &st, &meas(q, qd1), &r, DT).unwrap();
+            let target = Vec3::new(0.8, 1.2, 1.6);
+            let (o, _) = ctl
+                .update(&toy, &st, &meas(motion_position(&st, target), qd1), &r, DT)
+                .unwrap();
+            assert!((o.fault_estimate - target).amax() < 1e-9, "{o:?}");
             assert_eq!(o.fault_detected, [false, true, true]);
         } else {
+            assert!((o.fault_estimate - Vec3::new(0.8, 1.2, 1.6)).amax() < 1e-9);
             assert_eq!(o.fault_detected, [false; 3]);
         }
     }
+}
+
+/// The position at the next sample (`DT` after the last) that makes the motion residual
+/// of [`Detection::Torque`] equal `target` under the toy model (filter_time = 0):
+/// `M (q − 2 q1 + q2) / DT² + b − (τ1 + τ2) / 2 = target`.
+fn motion_position(st: &ControllerState, target: Vec3) -> Vec3 {
+    let (m, b) = toy(&Vec3::zeros(), &Vec3::zeros());
+    let applied = (st.tau_prev + st.tau_prev2) * 0.5;
+    let a = m.lu().solve(&(target + applied - b)).unwrap();
+    st.q_prev * 2.0 - st.q_prev2 + a * (DT * DT)
 }
 
 #[test]
@@ -380,7 +397,7 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
     let (_, mut st) = ctl
         .update(&toy, &ControllerState::new(), &meas(q, q), &r, DT)
         .unwrap();
-    let mut qd = q;
+    let qd = q;
     // Joint 1's torque residual (M11 = 2) over the samples, and the flag it must give.
     let mut flags = Vec::new();
     let torques = [0.9, 1.1, 0.8, 0.4, 1.0, 0.4, 0.4, 0.4, 0.4, 0.9, 1.01];
@@ -392,11 +409,11 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
         held = if was { held + alpha * (x - held) } else { x };
         expected.push(if was { held > 0.75 } else { x > 1.0 });
     }
+    // A second sample, so that the motion residual has two intervals.
+    st = ctl.update(&toy, &st, &meas(q, qd), &r, DT).unwrap().1;
     for torque in torques {
-        let mem = st.tde.unwrap();
-        // q̈ = (qd_new − qd)/dt must equal H + f + M⁻¹u with H = (torque / 2, 0, 0).
-        let h = Vec3::new(torque / 2.0, 0.0, 0.0);
-        qd += (h + mem.f + mem.minv_u) * DT;
+        // The motion residual of joint 1 driven to `torque`.
+        let q = motion_position(&st, Vec3::new(torque, 0.0, 0.0));
         let (o, next) = ctl.update(&toy, &st, &meas(q, qd), &r, DT).unwrap();
         assert!((o.fault_estimate[0] - torque).abs() < 1e-9, "{o:?}");
         flags.push(o.fault_detected[0]);

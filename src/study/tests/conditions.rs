@@ -29,6 +29,7 @@ fn failures(
     from_rest: bool,
     custom: impl Fn(&Fault) -> bool,
     startup: bool,
+    rmse_bound: bool,
 ) -> Vec<String> {
     let mut out = Vec::new();
     let mut free = vec![("on the reference", fault_free_on_reference())];
@@ -51,7 +52,8 @@ fn failures(
         out.push(format!("{}: paper1: {iso:?}", c.name));
     }
     let rmse = t.rmse(0.0);
-    if rmse.iter().any(|r| *r > c.rmse_bound()) {
+    println!("{}: paper1 {iso:?}, RMSE {rmse:?}", c.name);
+    if rmse_bound && rmse.iter().any(|r| *r > c.rmse_bound()) {
         out.push(format!(
             "{}: paper1 RMSE {rmse:?} > {:e}",
             c.name,
@@ -77,36 +79,30 @@ fn failures(
     out
 }
 
-/// At 0.5 and 1 ms, with steps alternating 1.0/1.1 ms and under a Jacobi master: no flag
-/// in a fault-free run from rest or on the reference, paper1 on joint 1 only within
-/// 50 ms and staying up, RMSE <= 1e-3 rad, every custom fault (biases and gain faults)
-/// isolated on its joint within 50 ms and staying up, and the 12 N.m bias on joint 1
-/// from t = 0.1 s from rest flagged within 50 ms with no flag before it. At 2 ms the
-/// same except the 10 N.m bias on joint 3 (the threshold is 10 N.m there) and the
-/// doubled gain on joint 2 (the loop chatters by +-12 N.m on joint 2 with it, and its
-/// average residual takes about 100 ms to exceed the hold limit). At 5 ms the tracking
-/// bound holds (the diagnosis does not).
+/// The conditions whose diagnosis holds: every one but the 16-bit encoder.
+const DIAGNOSIS_HOLDS: [&str; 7] = [
+    "h = 0.5 ms",
+    "h = 1 ms",
+    "h = 2 ms",
+    "h = 5 ms",
+    "steps 1.0 / 1.1 ms",
+    "steps 1 / 3 ms",
+    "Jacobi, h = 1 ms",
+];
+
+/// At 0.5, 1, 2 and 5 ms, with steps alternating 1.0/1.1 ms and 1/3 ms and under a
+/// Jacobi master: no flag in a fault-free run from rest or on the reference, paper1 on
+/// joint 1 only within 50 ms (100 ms at 5 ms) and staying up, every custom fault
+/// (biases and gain faults) isolated on its joint within the same delay and staying up,
+/// and the 12 N.m bias on joint 1 from t = 0.1 s from rest flagged within 50 ms with no
+/// flag before it; paper1's tracking RMSE within its bound everywhere but with 1/3 ms
+/// steps (1.2e-3, 1.0e-3, 1.7e-3 rad: the TDE's tracking, not the diagnosis).
 #[test]
 fn conditions_that_hold() {
     let mut all = Vec::new();
-    for name in [
-        "h = 0.5 ms",
-        "h = 1 ms",
-        "steps 1.0 / 1.1 ms",
-        "Jacobi, h = 1 ms",
-    ] {
-        all.extend(failures(&condition(name), true, |_| true, true));
-    }
-    // Joints are 0-based: the bias on joint 3 and the gain (not the loss) on joint 2.
-    let at_2_ms = |f: &Fault| {
-        !(f.joint == 2 && f.kind == "bias" || f.joint == 1 && f.kind == "gain" && f.value > 0.0)
-    };
-    all.extend(failures(&condition("h = 2 ms"), true, at_2_ms, true));
-    let c = condition("h = 5 ms");
-    let rmse = run(&c, paper1()).rmse(0.0);
-    println!("h = 5 ms: paper1 RMSE {rmse:?}");
-    if rmse.iter().any(|r| *r > c.rmse_bound()) {
-        all.push(format!("h = 5 ms: paper1 RMSE {rmse:?}"));
+    for name in DIAGNOSIS_HOLDS {
+        let rmse = name != "steps 1 / 3 ms";
+        all.extend(failures(&condition(name), true, |_| true, true, rmse));
     }
     assert!(all.is_empty(), "{all:#?}");
 }
@@ -122,12 +118,7 @@ fn prior_widening_comes_from_the_starts_from_rest() {
     let (p, f) = fmu_build::packaged_fmus();
     let fixed = fmu_models::aftc::DEFAULT_TORQUE_THRESHOLD;
     let mut worst = f64::NEG_INFINITY;
-    for name in [
-        "h = 0.5 ms",
-        "h = 1 ms",
-        "steps 1.0 / 1.1 ms",
-        "Jacobi, h = 1 ms",
-    ] {
+    for name in DIAGNOSIS_HOLDS {
         let c = condition(name);
         let s = study::closed_loop::Scenario {
             stop_time: 0.3,
@@ -153,26 +144,31 @@ fn prior_widening_comes_from_the_starts_from_rest() {
 fn every_condition_of_the_matrix() {
     let mut all = Vec::new();
     for c in &CONDITIONS {
-        all.extend(failures(c, true, |_| true, true));
+        all.extend(failures(c, true, |_| true, true, true));
     }
     assert!(all.is_empty(), "{} failures: {all:#?}", all.len());
 }
 
-/// The step scaling of the torque thresholds (`ftc::THRESHOLD_STEP`) comes from the
-/// fault-free run on the reference at 2 ms: the healthy torque residual stays below
-/// the scaled threshold on every joint and comes within a factor 2 of it on some joint
-/// (measured: 0.69 on joint 2, the margin of the fixed thresholds at 1 ms), so that the
-/// scaling fails this test when it goes stale either way.
+/// The default torque thresholds (`torque_threshold`, the motion residual's) come from
+/// the fault-free runs on the reference: under every condition where the diagnosis
+/// holds, the healthy residual stays below the threshold on every joint (no flag), and
+/// on some joint within a factor 2 of it (measured: see the output, about 0.6 on joint
+/// 3 at every step), so that the defaults fail this test when they go stale either way.
 #[test]
-fn step_scaled_thresholds_come_from_the_fault_free_run_at_2_ms() {
+fn torque_thresholds_come_from_the_fault_free_runs() {
     let (p, f) = fmu_build::packaged_fmus();
-    let c = condition("h = 2 ms");
-    let r = study::conditions::threshold_ratio(&c, p, f, &fault_free_on_reference()).expect("runs");
-    println!("h = 2 ms: largest |fault_estimate| / detection_threshold {r:.3?}");
-    assert!(r.iter().all(|x| *x < 1.0), "flagged: {r:?}");
+    let mut worst = 0.0f64;
+    for name in DIAGNOSIS_HOLDS {
+        let c = condition(name);
+        let r =
+            study::conditions::threshold_ratio(&c, p, f, &fault_free_on_reference()).expect("runs");
+        println!("{name}: largest |fault_estimate| / detection_threshold {r:.3?}");
+        assert!(r.iter().all(|x| *x < 1.0), "{name}: flagged: {r:?}");
+        worst = r.iter().copied().fold(worst, f64::max);
+    }
     assert!(
-        r.iter().any(|x| *x >= 0.5),
-        "the healthy residual peaks below 1/2 of the scaled thresholds: stale (too wide): {r:?}"
+        worst >= 0.5,
+        "the healthy residual peaks at {worst:.3} of the thresholds, below 1/2: stale (too wide)"
     );
 }
 

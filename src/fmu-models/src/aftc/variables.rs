@@ -62,7 +62,7 @@ pub mod items {
     fmi2_export::enumeration! {
         /// `detection`.
         pub enum Detection: "Detection", "fault detection test" {
-            Torque = "torque", "compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i] (times h / 1 ms at steps h above 1 ms), widened after the start by the differentiator's prior mismatch (see documentation)";
+            Torque = "torque", "compare |fault_estimate[i]|, the motion residual (the torque the measured angles need minus the commands applied, no differentiator), with torque_threshold[i], widened after the start by the differentiator's prior mismatch (see documentation)";
             Acceleration = "acceleration", "the paper's (30): compare |residual[i]| with threshold[i]";
             Adaptive = "adaptive", "compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant's accuracy bounds for the step and q_resolution, by the held command change and after the start by the differentiator's prior mismatch (see documentation)";
         }
@@ -120,7 +120,7 @@ fmi2_export::model_variables! {
         residual[3]: Real = output(0).depends_on(|i| vars![V.q, V.qd[i - 1]]).unit("rad/s2")
             .describe("filtered TDE residual H (estimate of uncertainty plus fault, as an acceleration) of joint {i}"),
         fault_estimate[3]: Real = output(0).depends_on(|_| vars![V.q, V.qd]).unit("N.m")
-            .describe("M(q) H: the residual as a torque, estimated actuator fault plus uncertainty of joint {i}"),
+            .describe("estimated actuator fault plus uncertainty of joint {i} as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H"),
         fault_detected[3]: Boolean = output(0).depends_on(|_| vars![V.q, V.qd])
             .describe("actuator {i} is faulty: its residual is beyond its threshold (see detection)"),
         // Widened by |M(q)| (all angles) and, for the adaptive test, by joint i's
@@ -155,7 +155,7 @@ fmi2_export::model_variables! {
         threshold[3]: Real = parameter_each(&DEFAULT_THRESHOLD).tunable().unit("rad/s2")
             .describe("threshold H_th on |residual[{i}]| (detection = acceleration); from a fault-free run with a margin"),
         torque_threshold[3]: Real = parameter_each(&DEFAULT_TORQUE_THRESHOLD).tunable().unit("N.m")
-            .describe("threshold on |fault_estimate[{i}]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin"),
+            .describe("threshold on |fault_estimate[{i}]| (detection = torque and adaptive), at any step; from fault-free runs with a margin"),
         l: Real = parameter(9.0).describe("NFTSM exponent numerator l (odd, 1 < l/p < 2); section V: 9"),
         p: Real = parameter(7.0).describe("NFTSM exponent denominator p (odd); section V: 7"),
         phi: Real = parameter(1.5).describe("NFTSM exponent phi (> l/p); section V: 1.5"),
