@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{9063821f-d9c3-b5a5-036a-98462e872c57}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{717f502b-4379-8686-114f-f8b5103b8a5f}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -74,7 +74,7 @@
     </SimpleType>
     <SimpleType name="Detection" description="fault detection test">
       <Enumeration>
-        <Item name="torque" value="1" description="compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i] (times h / 1 ms at steps h above 1 ms), widened after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
+        <Item name="torque" value="1" description="compare |fault_estimate[i]|, the motion residual (the torque the measured angles need minus the commands applied, no differentiator), with torque_threshold[i], widened after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
         <Item name="acceleration" value="2" description="the paper&apos;s (30): compare |residual[i]| with threshold[i]"/>
         <Item name="adaptive" value="3" description="compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant&apos;s accuracy bounds for the step and q_resolution, by the held command change and after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
       </Enumeration>
@@ -175,15 +175,15 @@
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="fault_estimate[1]" valueReference="21" description="M(q) H: the residual as a torque, estimated actuator fault plus uncertainty of joint 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fault_estimate[1]" valueReference="21" description="estimated actuator fault plus uncertainty of joint 1 as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="fault_estimate[2]" valueReference="22" description="M(q) H: the residual as a torque, estimated actuator fault plus uncertainty of joint 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fault_estimate[2]" valueReference="22" description="estimated actuator fault plus uncertainty of joint 2 as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="fault_estimate[3]" valueReference="23" description="M(q) H: the residual as a torque, estimated actuator fault plus uncertainty of joint 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fault_estimate[3]" valueReference="23" description="estimated actuator fault plus uncertainty of joint 3 as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 25 -->
@@ -287,15 +287,15 @@
       <Real unit="rad/s2" start="5.0"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="8.0"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
     <!-- index 53 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{90347040-e344-9599-8a71-14f6c88f50a2}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{4acaac3d-5cd3-ff7d-9d8f-56dfea13721e}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -64,7 +64,7 @@
       <Item name="external" value="2" description="the q_ref, qd_ref, qdd_ref inputs"/>
     </EnumerationType>
     <EnumerationType name="Detection" description="fault detection test">
-      <Item name="torque" value="1" description="compare |fault_estimate[i]| = |M(q) H[i]| with torque_threshold[i] (times h / 1 ms at steps h above 1 ms), widened after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
+      <Item name="torque" value="1" description="compare |fault_estimate[i]|, the motion residual (the torque the measured angles need minus the commands applied, no differentiator), with torque_threshold[i], widened after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
       <Item name="acceleration" value="2" description="the paper&apos;s (30): compare |residual[i]| with threshold[i]"/>
       <Item name="adaptive" value="3" description="compare |fault_estimate[i]| (the residual filtered over detection_filter_time) with torque_threshold[i] widened by Levant&apos;s accuracy bounds for the step and q_resolution, by the held command change and after the start by the differentiator&apos;s prior mismatch (see documentation)"/>
     </EnumerationType>
@@ -101,7 +101,7 @@
     <Float64 name="residual" valueReference="7" description="element i: filtered TDE residual H (estimate of uncertainty plus fault, as an acceleration) of joint i" causality="output" variability="continuous" initial="calculated" declaredType="rad/s2">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="fault_estimate" valueReference="8" description="element i: M(q) H: the residual as a torque, estimated actuator fault plus uncertainty of joint i" causality="output" variability="continuous" initial="calculated" declaredType="N.m">
+    <Float64 name="fault_estimate" valueReference="8" description="element i: estimated actuator fault plus uncertainty of joint i as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H" causality="output" variability="continuous" initial="calculated" declaredType="N.m">
       <Dimension start="3"/>
     </Float64>
     <Boolean name="fault_detected" valueReference="9" description="element i: actuator i is faulty: its residual is beyond its threshold (see detection)" causality="output" variability="discrete" initial="calculated">
@@ -129,7 +129,7 @@
     <Float64 name="threshold" valueReference="23" description="element i: threshold H_th on |residual[i]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="rad/s2" start="2.0 2.0 5.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="torque_threshold" valueReference="24" description="[1] threshold on |fault_estimate[1]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin; [2] threshold on |fault_estimate[2]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin; [3] threshold on |fault_estimate[3]| (detection = torque) at steps up to 1 ms, times h / 1 ms at longer steps h; from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="N.m" start="5.0 8.0 5.0">
+    <Float64 name="torque_threshold" valueReference="24" description="element i: threshold on |fault_estimate[i]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="N.m" start="5.0 8.0 5.0">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="l" valueReference="25" description="NFTSM exponent numerator l (odd, 1 &lt; l/p &lt; 2); section V: 9" causality="parameter" variability="fixed" initial="exact" start="9.0"/>
