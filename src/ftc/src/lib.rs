@@ -19,12 +19,13 @@
 //! - the TDE residual low-pass filter (48): [`low_pass`];
 //! - the study's reference trajectory: [`paper_reference`];
 //! - the controllers CTC (51), PFTC (16)-(18), AFTC (35)-(37) with TDE (29) and fault
-//!   detection (30): [`Controller`], [`ControllerConfig`].
+//!   detection (30): [`Controller`], [`ControllerConfig`]; the default detection test's residual from
+//!   the measured motion: [`motion_residual`].
 
 // Physics-free and FMI-free control laws: nothing here needs unsafe code.
 #![forbid(unsafe_code)]
 
-// Leaf first: math, error, reference, estimator, reaching, surface, config, controller.
+// Leaf first: math, motion, error, reference, estimator, reaching, surface, config, controller.
 mod config;
 mod controller;
 mod error;

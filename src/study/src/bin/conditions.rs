@@ -50,16 +50,18 @@ fn row(c: &Condition, extra: &[(String, String)]) -> Result<(String, [f64; 3]), 
     }
     Ok((
         format!(
-            "| {} | {} | {} | {} | {} | {} | {:.1e}, {:.1e}, {:.1e} |",
+            "| {} | {} | {} | {} | {} | {} | {} |",
             c.name,
             free(&rest),
             free(&reference),
             ms(&p1_iso, w),
             ms(&startup, 0.05),
             custom.join(" / "),
-            rmse[0],
-            rmse[1],
-            rmse[2]
+            rmse.map(|r| {
+                let mark = if r > c.rmse_bound() { " ✗" } else { "" };
+                format!("{r:.1e}{mark}")
+            })
+            .join(", ")
         ),
         healthy,
     ))
