@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The diagnosis under two host conditions of the README's condition table: the torque
-residual |fault_estimate[i]| and the threshold it is compared with (detection_threshold[i])
+residual |fault_estimate[i]| (the motion residual for the default test, M(q) H for
+detection = adaptive) and the threshold it is compared with (detection_threshold[i])
 per joint, fault 1 of the paper (12 N.m on joint 1 from t = 10 s), the arm on the reference,
 12 s, with the default test (detection = torque) and with detection = adaptive:
 
