@@ -224,6 +224,15 @@ pub const PRIOR_GAIN: f64 = 2.5;
 /// See [`PRIOR_GAIN`].
 pub const PRIOR_DECAY: f64 = 4.0;
 
+/// [`PRIOR_GAIN`] for [`crate::Detection::Torque`]'s motion residual. The motion residual
+/// does not see the prior transient itself (it is real motion driven by real commands);
+/// it sees it only under a Jacobi master, which drives the plant with the command of the
+/// predicted position, and the transient makes that differ from the committed one: a
+/// tenth of what the TDE residual carries. Measured on the fault-free start from rest
+/// under the plain Jacobi master at 1 ms (`study`'s condition matrix), with the margin of
+/// the fixed thresholds.
+pub const PRIOR_GAIN_MOTION: f64 = 0.25;
+
 fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
     if all_finite(v) {
         Ok(())
@@ -545,8 +554,11 @@ impl Controller {
             // motion is the one applied. Under a Jacobi master the plant is driven over an
             // interval by the command computed from the predicted position, and the
             // differentiator's prior transient after a start from rest makes that differ
-            // from the committed one: widened by the same known bound (see [`PRIOR_GAIN`]).
-            Detection::Torque(th) => std::array::from_fn(|i| th[i] + prior_torque[i]),
+            // from the committed one: widened by the same known bound, scaled to what the
+            // motion residual sees of it (see [`PRIOR_GAIN_MOTION`]).
+            Detection::Torque(th) => {
+                std::array::from_fn(|i| th[i] + prior_torque[i] * (PRIOR_GAIN_MOTION / PRIOR_GAIN))
+            }
             Detection::Acceleration(th) => th,
         };
         let was = prev.map_or([false; 3], |p| p.1.fault_detected);

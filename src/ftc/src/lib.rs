@@ -39,7 +39,7 @@ mod surface;
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
-    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, SAMPLING_ACCURACY,
+    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, PRIOR_GAIN_MOTION, SAMPLING_ACCURACY,
 };
 pub use error::ControlError;
 pub use estimator::{

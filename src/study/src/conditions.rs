@@ -278,10 +278,8 @@ impl Isolation {
 
 /// The largest ratio, per joint, of the torque residual `|fault_estimate[i]|` to the
 /// threshold it is compared with (`detection_threshold[i]`) over a run of `s` under
-/// `c` in the interface page's order: below 1
+/// `c` (in the interface page's order, or under the plain Jacobi master): below 1
 /// when no flag is raised; how close to 1 says how much margin the thresholds leave.
-/// (The Jacobi condition runs here in that order too: its controller sees the same
-/// samples.)
 pub fn threshold_ratio(
     c: &Condition,
     plant_fmu: &Fmu,
@@ -297,7 +295,7 @@ pub fn threshold_ratio(
 /// fixed[i]` that the healthy torque residual uses beyond the fixed part
 /// `fixed[i]` (`torque_threshold[i]`): `(|fault_estimate[i]| − fixed[i]) / (widening)`
 /// over the samples where the threshold is widened (by more than 1e-9 N.m), in the
-/// interface page's order. Above 1 exactly when such a sample is flagged; how far
+/// interface page's order (the plain Jacobi master's for a Jacobi condition). Above 1 exactly when such a sample is flagged; how far
 /// below 1 says how much margin the widening leaves. `−∞` when nothing widened.
 pub fn widening_use(
     c: &Condition,
@@ -316,7 +314,7 @@ pub fn widening_use(
 
 /// The largest of `ratio(|fault_estimate[i]|, detection_threshold[i])` (joints in turn;
 /// `None` skips a sample) per joint over a run of `s` under `c` in the interface
-/// page's order.
+/// page's order (the plain Jacobi master's for a Jacobi condition).
 fn largest_over_run(
     c: &Condition,
     plant_fmu: &Fmu,
@@ -354,6 +352,33 @@ fn largest_over_run(
     let mut ratio = [f64::NEG_INFINITY; 3];
     let n = s.steps();
     let mut t = 0.0;
+    if c.jacobi {
+        // Both stepped on the previous outputs (`run_fmus_jacobi`'s plain master): the
+        // torque read after the controller's step drives the plant over the next step,
+        // and the diagnosis read with it is the last measured sample's.
+        plant.get_real(&y_vr, &mut y).map_err(e)?;
+        ctrl.set_real(&u_vr, &y).map_err(e)?;
+        ctrl.get_real(&tau_c, &mut tau).map_err(e)?;
+        for k in 0..n {
+            let (h, next) = s.step_from(k, n, t);
+            plant.set_real(&tau_p, &tau).map_err(e)?;
+            ctrl.set_real(&u_vr, &y).map_err(e)?;
+            plant.do_step(t, h).map_err(e)?;
+            ctrl.do_step(t, h).map_err(e)?;
+            plant.get_real(&y_vr, &mut y).map_err(e)?;
+            ctrl.get_real(&tau_c, &mut tau).map_err(e)?;
+            ctrl.get_real(&d_vr, &mut d).map_err(e)?;
+            for i in 0..3 {
+                if let Some(r) = ratio_of(d[i].abs(), d[3 + i]) {
+                    ratio[i] = ratio[i].max(r);
+                }
+            }
+            t = next;
+        }
+        let _ = plant.terminate();
+        let _ = ctrl.terminate();
+        return Ok(ratio);
+    }
     for k in 0..n {
         let (h, next) = s.step_from(k, n, t);
         plant.get_real(&y_vr, &mut y).map_err(e)?;

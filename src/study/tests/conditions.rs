@@ -107,8 +107,9 @@ fn conditions_that_hold() {
     assert!(all.is_empty(), "{all:#?}");
 }
 
-/// The widening for the differentiator's prior (`ftc::PRIOR_GAIN`, `ftc::PRIOR_DECAY`)
-/// comes from the fault-free starts from rest: under the conditions where the start
+/// The widening for the differentiator's prior of the default test
+/// (`ftc::PRIOR_GAIN_MOTION`, `ftc::PRIOR_DECAY`) comes from the fault-free starts from
+/// rest (only the Jacobi master's uses it: measured 0.57 on joint 2): under the conditions where the start
 /// holds, the healthy torque residual uses less than all of the widening beyond
 /// `torque_threshold` on every joint (no flag), and on some joint at least half of it
 /// (measured: see the output), so that the constants fail this test when they go
@@ -133,7 +134,7 @@ fn prior_widening_comes_from_the_starts_from_rest() {
     }
     assert!(
         worst >= 0.5,
-        "the healthy start uses at most {worst:.3} of the prior widening: PRIOR_GAIN / PRIOR_DECAY are stale (too wide)"
+        "the healthy start uses at most {worst:.3} of the prior widening: PRIOR_GAIN_MOTION / PRIOR_DECAY are stale (too wide)"
     );
 }
 
