@@ -5,6 +5,7 @@ use crate::error::ControlError;
 use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
 use crate::quantized::{torque_bound, QuantizedTde, QuantizedTdeState};
+use crate::motion::motion_residual;
 use crate::reference::Reference;
 
 /// The position measurement of one sample.
@@ -131,6 +132,17 @@ pub struct ControllerState {
     /// The quantized-angle TDE's filters ([`crate::QuantizedTde`]; default when
     /// `q_resolution` = 0).
     pub quantized: QuantizedTdeState,
+    /// The position two samples back, `q_{k−2}` (for [`Detection::Torque`]'s motion
+    /// residual).
+    pub q_prev2: Vec3,
+    /// The command issued at the previous sample, `τ_{k−1}`, applied over the interval
+    /// that ends at this one.
+    pub tau_prev: Vec3,
+    /// The command issued two samples back, `τ_{k−2}`.
+    pub tau_prev2: Vec3,
+    /// The motion residual of [`Detection::Torque`] low-passed with `filter_time` (N m):
+    /// see [`motion_residual`].
+    pub motion_residual: Vec3,
 }
 
 impl ControllerState {
@@ -189,13 +201,6 @@ pub const SAMPLING_ACCURACY: f64 = 1.0;
 /// See [`SAMPLING_ACCURACY`].
 pub const NOISE_ACCURACY: f64 = 1.5;
 
-/// The sampling interval (s) the fixed torque thresholds of [`crate::Detection::Torque`]
-/// hold for: the paper's 1 ms, at which their defaults are chosen from the healthy
-/// residual. At longer intervals `h` the TDE's delay grows and with it the healthy
-/// residual (fault-free on the reference: largest 4.8 N.m at 1 ms, 11.1 at 2 ms), so
-/// the thresholds scale by `h / THRESHOLD_STEP`; at shorter ones they stay.
-pub const THRESHOLD_STEP: f64 = 1e-3;
-
 /// How long, in residual filter times (`filter_time`, at least one sampling interval),
 /// a raised flag's residual is averaged to decide whether it stays up. Why: above 1 ms
 /// the closed loop chatters at a few samples' period (at 2 ms paper1's fault estimate
@@ -222,6 +227,15 @@ pub const HOLD_FILTERS: f64 = 5.0;
 pub const PRIOR_GAIN: f64 = 2.5;
 /// See [`PRIOR_GAIN`].
 pub const PRIOR_DECAY: f64 = 4.0;
+
+/// [`PRIOR_GAIN`] for [`crate::Detection::Torque`]'s motion residual. The motion residual
+/// does not see the prior transient itself (it is real motion driven by real commands);
+/// it sees it only under a Jacobi master, which drives the plant with the command of the
+/// predicted position, and the transient makes that differ from the committed one: a
+/// tenth of what the TDE residual carries. Measured on the fault-free start from rest
+/// under the plain Jacobi master at 1 ms (`study`'s condition matrix), with the margin of
+/// the fixed thresholds.
+pub const PRIOR_GAIN_MOTION: f64 = 0.25;
 
 fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
     if all_finite(v) {
@@ -490,7 +504,31 @@ impl Controller {
             (Detection::Adaptive { .. }, None) => Vec3::zeros(),
             _ => hbar,
         };
-        let fault_estimate = m * detection_residual;
+        // The default test's residual: the torque the measured motion needs minus the
+        // commands held over the last two intervals, with the residual filter (48).
+        let motion = match prev {
+            Some((_, st)) if st.dt_prev > 0.0 => {
+                let r = motion_residual(
+                    &m,
+                    &b,
+                    &q,
+                    &st.q_prev,
+                    &st.q_prev2,
+                    dt,
+                    st.dt_prev,
+                    &st.tau_prev,
+                    &st.tau_prev2,
+                );
+                low_pass(&st.motion_residual, &r, dt, cfg.filter_time)
+            }
+            _ => Vec3::zeros(),
+        };
+        // With quantized angles the second difference divides the quantum by h²: the
+        // torque test then reads the quantized TDE's residual in integrated form instead.
+        let fault_estimate = match (cfg.detection, quantized) {
+            (Detection::Torque(_), None) => motion,
+            _ => m * detection_residual,
+        };
         let x = match cfg.detection {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
@@ -558,18 +596,22 @@ impl Controller {
                     torque[i] + m[(i, i)] * (bound + k * widening[i]) + prior_torque[i]
                 })
             }
+            // The motion residual is the model's uncertainty whatever the step and
+            // whatever the controller commands, as long as the command it pairs with the
+            // motion is the one applied. Under a Jacobi master the plant is driven over an
+            // interval by the command computed from the predicted position, and the
+            // differentiator's prior transient after a start from rest makes that differ
+            // from the committed one: widened by the same known bound, scaled to what the
+            // motion residual sees of it (see [`PRIOR_GAIN_MOTION`]).
+            // With quantized angles the residual is the quantized TDE's, widened by its
+            // own bound in full.
             Detection::Torque(th) => {
-                // The TDE's delay is the sampling interval: the healthy residual grows
-                // with the change of the uncertainty over it. The thresholds are chosen
-                // at THRESHOLD_STEP; a longer interval (this one, or the one the
-                // command being judged was applied over) scales them with it.
-                let step = dt.max(state.dt_prev).max(THRESHOLD_STEP);
-                let scale = if prev.is_some() {
-                    step / THRESHOLD_STEP
-                } else {
+                let share = if quantized.is_some() {
                     1.0
+                } else {
+                    PRIOR_GAIN_MOTION / PRIOR_GAIN
                 };
-                std::array::from_fn(|i| th[i] * scale + prior_torque[i])
+                std::array::from_fn(|i| th[i] + prior_torque[i] * share)
             }
             Detection::Acceleration(th) => th,
         };
@@ -624,6 +666,11 @@ impl Controller {
             detection_residual: held_residual,
             prior_bound,
             quantized: quantized.map_or_else(QuantizedTdeState::default, |qz| qz.state),
+            // A fresh start has no earlier sample: its own (unused until two intervals).
+            q_prev2: prev.map_or(q, |p| p.1.q_prev),
+            tau_prev: tau,
+            tau_prev2: prev.map_or(tau, |p| p.1.tau_prev),
+            motion_residual: motion,
         };
         Ok((
             ControlOutput {

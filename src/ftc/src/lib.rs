@@ -19,19 +19,21 @@
 //! - the TDE residual low-pass filter (48): [`low_pass`];
 //! - the study's reference trajectory: [`paper_reference`];
 //! - the controllers CTC (51), PFTC (16)-(18), AFTC (35)-(37) with TDE (29) and fault
-//!   detection (30): [`Controller`], [`ControllerConfig`].
+//!   detection (30): [`Controller`], [`ControllerConfig`]; the default detection test's residual from
+//!   the measured motion: [`motion_residual`].
 
 // Physics-free and FMI-free control laws: nothing here needs unsafe code.
 #![forbid(unsafe_code)]
 
-// Leaf first: math, error, reference, estimator, quantized, reaching, surface, config,
-// controller.
+// Leaf first: math, motion, error, reference, estimator, quantized, reaching, surface,
+// config, controller.
 mod config;
 mod controller;
 mod error;
 mod estimator;
 mod math;
 mod quantized;
+mod motion;
 mod reaching;
 mod reference;
 mod surface;
@@ -39,7 +41,7 @@ mod surface;
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
-    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, SAMPLING_ACCURACY, THRESHOLD_STEP,
+    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, PRIOR_GAIN_MOTION, SAMPLING_ACCURACY,
 };
 pub use error::ControlError;
 pub use estimator::{
@@ -48,6 +50,7 @@ pub use estimator::{
 };
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
 pub use quantized::{QuantizedResidual, QuantizedTde, QuantizedTdeState, Stages, QUANTUM_GAIN};
+pub use motion::motion_residual;
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};
 pub use reference::{paper_reference, Reference};
 pub use surface::Surface;

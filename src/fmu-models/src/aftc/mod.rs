@@ -343,7 +343,7 @@ mod tests {
         assert_eq!(back.load_state(&mut Reader::new(&out)), Ok(()));
         out[0] = state::LAYOUT - 1;
         let e = back.load_state(&mut Reader::new(&out)).unwrap_err();
-        assert!(e.contains("layout 1"), "{e}");
+        assert!(e.contains(&format!("layout {}", state::LAYOUT - 1)), "{e}");
     }
 
     #[test]

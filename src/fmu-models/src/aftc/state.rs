@@ -9,8 +9,9 @@ use ftc::{
 };
 
 /// The layout of the controller's part of an FMU state, written first: 2 added the
-/// quantized-angle TDE's filters (states of layout 1 had no marker and are refused).
-pub(super) const LAYOUT: u8 = 2;
+/// quantized-angle TDE's filters, 3 the motion residual's samples and commands (states
+/// of layout 1 had no marker and are refused).
+pub(super) const LAYOUT: u8 = 3;
 
 pub(super) fn write_sample(w: &mut Writer<'_>, s: &Sample) {
     w.f64(s.time);
@@ -139,10 +140,14 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &s.q_prev);
     write_vec(w, &s.detection_residual);
     write_vec(w, &s.prior_bound);
+    write_vec(w, &s.q_prev2);
+    write_vec(w, &s.tau_prev);
+    write_vec(w, &s.tau_prev2);
+    write_vec(w, &s.motion_residual);
     write_quantized(w, &s.quantized);
 }
 
-/// The quantized-angle TDE's filters (layout 2 of the controller state).
+/// The quantized-angle TDE's filters (from layout 2 of the controller state).
 fn write_quantized(w: &mut Writer<'_>, q: &QuantizedTdeState) {
     w.bool(q.started);
     for v in q.angle.0.iter().chain(&q.command.0) {
@@ -226,6 +231,10 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     let q_prev = read_vec(r)?;
     let detection_residual = read_vec(r)?;
     let prior_bound = read_vec(r)?;
+    let q_prev2 = read_vec(r)?;
+    let tau_prev = read_vec(r)?;
+    let tau_prev2 = read_vec(r)?;
+    let motion_residual = read_vec(r)?;
     let quantized = read_quantized(r)?;
     Ok(ControllerState {
         estimator,
@@ -240,6 +249,10 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         q_prev,
         detection_residual,
         prior_bound,
+        q_prev2,
+        tau_prev,
+        tau_prev2,
+        motion_residual,
         quantized,
     })
 }
