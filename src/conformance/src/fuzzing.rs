@@ -14,121 +14,33 @@
 //!
 //! All panic on a violation (what a fuzzer reports as a crash).
 
-use crate::adversary::fmi2::Fmi2;
 use crate::adversary::fmi3::{Fmi3, Target3};
+use crate::adversary::legal::Keep;
 use crate::adversary::recorder::Recorder;
 use crate::adversary::session::{Sequence, Version};
-use crate::adversary::{ByteSource, Driver, Status, Target};
-use fmi3_export::Fmi3Type;
-use std::ffi::{c_int, c_void, CString};
-use std::ptr::{null, null_mut};
+use crate::adversary::{ByteSource, Driver, LegalCalls, Status, Target};
+use std::ffi::c_void;
+use std::ptr::null_mut;
 
-/// fmi2StatusKind fmi2LastSuccessfulTime.
-const LAST_SUCCESSFUL_TIME: c_int = 2;
-
-/// What the deserialization harness needs of an FMU besides its FMU-state functions.
-trait StateTarget {
-    type V: Version;
-    /// The message prefix of a refused deserialization.
+/// What the deserialization harness needs of an FMU besides its legal calls: the
+/// message of a refused deserialization.
+trait StateTarget: LegalCalls {
     const REFUSED: &'static str;
-    fn functions(&self) -> &<Self::V as Version>::Functions;
-    /// A new Co-Simulation instance logging into `log` (null if refused).
-    fn instantiate(&self, log: &Recorder) -> *mut c_void;
-    /// The computed Float64 (Real) outputs.
-    unsafe fn outputs(&self, c: *mut c_void) -> (Status, Vec<f64>);
-    /// The time the instance is at, if it can say.
-    unsafe fn time(&self, c: *mut c_void) -> Option<f64>;
-    unsafe fn step(&self, c: *mut c_void, t: f64, h: f64) -> Status;
+    /// A new Co-Simulation instance logging into `log`, and what it was given.
+    fn fuzz_instance(&self, log: &Recorder) -> (*mut c_void, Keep) {
+        match self.instantiate(c"fuzz", log) {
+            Ok(instance) => instance,
+            Err(e) => panic!("a valid instantiation: {e}"),
+        }
+    }
 }
 
 impl StateTarget for Target<'_> {
-    type V = Fmi2;
     const REFUSED: &'static str = "fmi2DeSerializeFMUstate: refused";
-    fn functions(&self) -> &fmi2_host::Functions {
-        self.functions
-    }
-    fn instantiate(&self, log: &Recorder) -> *mut c_void {
-        let callbacks = log.callbacks();
-        let guid = CString::new(self.guid.as_str()).expect("no NUL");
-        // SAFETY: valid arguments; the callbacks are copied by the layer, the recorder
-        // outlives the instance.
-        unsafe {
-            (self.functions.fmi2Instantiate)(
-                c"fuzz".as_ptr(),
-                1,
-                guid.as_ptr(),
-                null(),
-                &callbacks,
-                0,
-                0,
-            )
-        }
-    }
-    unsafe fn outputs(&self, c: *mut c_void) -> (Status, Vec<f64>) {
-        let vrs: Vec<u32> = self
-            .description
-            .definition
-            .variables
-            .iter()
-            .filter(|v| v.is_computed() && v.ty.store() == fmi2_export::Store::Real)
-            .map(|v| v.value_reference)
-            .collect();
-        let mut y = vec![0.0; vrs.len()];
-        let st = (self.functions.fmi2GetReal)(c, vrs.as_ptr(), vrs.len(), y.as_mut_ptr());
-        (st.into(), y)
-    }
-    unsafe fn time(&self, c: *mut c_void) -> Option<f64> {
-        let mut t = 0.0;
-        let st = (self.functions.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut t);
-        (Status::from(st) == Status::Ok).then_some(t)
-    }
-    unsafe fn step(&self, c: *mut c_void, t: f64, h: f64) -> Status {
-        (self.functions.fmi2DoStep)(c, t, h, 1).into()
-    }
 }
 
 impl StateTarget for Target3<'_> {
-    type V = Fmi3;
     const REFUSED: &'static str = "fmi3DeserializeFMUState: refused";
-    fn functions(&self) -> &fmi3_host::RawFunctions {
-        self.functions
-    }
-    fn instantiate(&self, log: &Recorder) -> *mut c_void {
-        self.instantiate_cs(c"fuzz", log)
-    }
-    unsafe fn outputs(&self, c: *mut c_void) -> (Status, Vec<f64>) {
-        let outputs: Vec<_> = self
-            .description
-            .variables
-            .iter()
-            .filter(|v| v.computed && v.ty == Fmi3Type::Float64)
-            .collect();
-        let vrs: Vec<u32> = outputs.iter().map(|v| v.value_reference).collect();
-        let mut y = vec![0.0; outputs.iter().map(|v| v.len()).sum()];
-        let st =
-            (self.functions.fmi3GetFloat64)(c, vrs.as_ptr(), vrs.len(), y.as_mut_ptr(), y.len());
-        (Status::from_fmi3(st), y)
-    }
-    unsafe fn time(&self, c: *mut c_void) -> Option<f64> {
-        let mut t = 0.0;
-        let time = fmi3_export::description::TIME_VALUE_REFERENCE;
-        let st = (self.functions.fmi3GetFloat64)(c, &time, 1, &mut t, 1);
-        (st == 0).then_some(t)
-    }
-    unsafe fn step(&self, c: *mut c_void, t: f64, h: f64) -> Status {
-        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-        let st = (self.functions.fmi3DoStep)(
-            c,
-            t,
-            h,
-            true,
-            &mut event,
-            &mut terminate,
-            &mut early,
-            &mut last,
-        );
-        Status::from_fmi3(st)
-    }
 }
 
 /// Feeds `data` to fmi2DeSerializeFMUstate of `target` and checks what follows.
@@ -146,11 +58,7 @@ pub fn deserialize_state3(target: &Target3<'_>, data: &[u8]) -> Option<String> {
 /// FMU's driver as foreign) through a new instance.
 pub fn free_state3(target: &Target3<'_>, mut state: *mut c_void) {
     let log = Recorder::default();
-    let c = target.instantiate(&log);
-    assert!(
-        !c.is_null(),
-        "fmi3InstantiateCoSimulation refused a valid call"
-    );
+    let (c, _keep) = target.fuzz_instance(&log);
     // SAFETY: a state of this FMU, freed once, through a live instance freed after.
     unsafe {
         assert_eq!(
@@ -164,8 +72,7 @@ pub fn free_state3(target: &Target3<'_>, mut state: *mut c_void) {
 fn deserialize<T: StateTarget>(target: &T, data: &[u8]) -> Option<String> {
     let f = target.functions();
     let log = Recorder::default();
-    let c = target.instantiate(&log);
-    assert!(!c.is_null(), "instantiation refused a valid call");
+    let (c, keep) = target.fuzz_instance(&log);
     let mut state = null_mut();
     // SAFETY: `data` holds data.len() bytes; `state` a live local.
     let st = unsafe { T::V::deserialize(f, c, data.as_ptr(), data.len(), &mut state) };
@@ -190,8 +97,9 @@ fn deserialize<T: StateTarget>(target: &T, data: &[u8]) -> Option<String> {
         }
         other => panic!("deserialization returned {other:?}"),
     };
-    // SAFETY: freed once.
+    // SAFETY: freed once, before what it was given.
     unsafe { T::V::free_instance(f, c) };
+    drop(keep);
     refusal
 }
 
@@ -237,7 +145,7 @@ unsafe fn accepted<T: StateTarget>(
     // A step from the state's time: any outcome but a crash, a hang or Fatal.
     if let Some(t) = target.time(c) {
         assert!(t.is_finite());
-        let st = target.step(c, t, 1e-3);
+        let (st, _) = target.do_step(c, t, 1e-3);
         assert!(
             matches!(st, Status::Ok | Status::Discard | Status::Error),
             "the step returned {st:?}"

@@ -2,7 +2,7 @@
 //! they watch (soak, reload) and how their tests read it, and the lifecycle of an
 //! instance they repeat.
 
-use crate::adversary::{RunError, Target, Violation};
+use crate::adversary::{LegalCalls, RunError, Target, Violation};
 use fmi2_host::{Fmu, Instance};
 use std::collections::HashMap;
 use std::path::PathBuf;

@@ -8,7 +8,9 @@
 //! reference run on a new instance must give the bits of a clean run: nothing of
 //! one instance leaks into another.
 
-use conformance::adversary::{Driver, Foreign, Sequence, Stats, Target, XorShift, CALLS};
+use conformance::adversary::{
+    Driver, Foreign, LegalCalls, Sequence, Stats, Target, XorShift, CALLS,
+};
 use fmi2_host::{Fmu, FUNCTION_NAMES};
 use fmu_build::FmuSpec;
 use std::sync::atomic::Ordering;

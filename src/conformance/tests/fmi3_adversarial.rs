@@ -8,7 +8,7 @@
 //! restored as the FMI 3.0 state machine says (state fuzzing).
 
 use conformance::adversary::fmi3::{Driver3, Target3};
-use conformance::adversary::{Foreign, Sequence, Stats, Status, XorShift};
+use conformance::adversary::{Foreign, LegalCalls, Sequence, Stats, Status, XorShift};
 use conformance::fuzzing;
 use fmi3_host::{Fmu3, RawFunctions, RAW_FUNCTION_NAMES};
 use fmu_build::FmuSpec;

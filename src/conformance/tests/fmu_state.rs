@@ -5,7 +5,7 @@
 //! Runs of the same binary must agree to the bit: a restored state continues
 //! exactly as the original did.
 
-use conformance::adversary::Target;
+use conformance::adversary::{LegalCalls, Target};
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
 use fmu_build::{FmuSpec, AFTC, PUMA560};

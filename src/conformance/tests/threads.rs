@@ -3,7 +3,7 @@
 //! exactly the results of the same runs done one after another: no global mutable
 //! state in the layer or the models, nothing shared between instances.
 
-use conformance::adversary::Target;
+use conformance::adversary::{LegalCalls, Target};
 use fmi2_host::Fmu;
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::sync::Barrier;

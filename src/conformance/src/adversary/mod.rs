@@ -24,13 +24,15 @@
 //! The pieces, by concern: `entropy` (where the choices come from), `report`
 //! (statuses, expectations, counters, errors), `recorder` (the logger), `session`
 //! (the instances and states of a run, the check of every call), `fmu_state` (the
-//! FMU-state calls, the same in both versions), `values` (the arguments of gets and
+//! FMU-state calls, the same in both versions), `legal` (the legal runs the tests
+//! compare, over each version's calls), `values` (the arguments of gets and
 //! sets), `rules` (the models' step rules), and one module per version with its
 //! oracle, its calls and its reference runs.
 
 mod arguments;
 mod entropy;
 mod fmu_state;
+pub mod legal;
 pub(crate) mod recorder;
 mod report;
 mod rules;
@@ -42,6 +44,7 @@ pub mod fmi3;
 
 pub use entropy::{ByteSource, Entropy, XorShift};
 pub use fmi2::{Driver, Group, Mirror, State, Target};
+pub use legal::LegalCalls;
 pub use recorder::{record3, Recorder, CATEGORIES};
 pub use report::{RunError, Stats, Status, Violation, CALLS};
 pub use rules::{Foreign, StepRules};

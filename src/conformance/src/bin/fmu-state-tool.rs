@@ -5,13 +5,13 @@
 //! `fmu-state-tool <file.fmu> <state.bin> <steps>`: loads the FMU, instantiates it,
 //! deserializes the bytes of `state.bin` (fmi2DeSerializeFMUstate), restores them
 //! (fmi2SetFMUstate), steps `steps` times by 1 ms from the state's time with the
-//! inputs of `conformance::adversary::Target::reference_input`, and prints the bits
+//! inputs of `conformance::adversary::LegalCalls::reference_input`, and prints the bits
 //! of every computed output after each step, one hexadecimal word a line.
 //!
 //! Exit status: 0 on success, 2 when the FMU refuses the bytes (its message on
 //! stderr), 1 on any other failure.
 
-use conformance::adversary::Target;
+use conformance::adversary::{LegalCalls, Target};
 use conformance::tools::ToolError;
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::Fmu;

@@ -23,7 +23,7 @@
 //! models linked into this binary instead. `write-corpus` writes the seed corpus
 //! from real runs of the packaged FMUs.
 
-use conformance::adversary::{Entropy, Target, XorShift};
+use conformance::adversary::{Entropy, LegalCalls, Target, XorShift};
 use conformance::fuzzing;
 use conformance::tools::ToolError;
 use fmi2_host::{Fmu, Functions};

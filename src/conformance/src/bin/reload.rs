@@ -16,7 +16,7 @@
 //! grew the RSS by more than K KiB (1024).
 
 use conformance::adversary::fmi3::Target3;
-use conformance::adversary::Target;
+use conformance::adversary::{LegalCalls, Target};
 use conformance::tools::{lifecycle, rss_kib, ToolError};
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::Fmu;

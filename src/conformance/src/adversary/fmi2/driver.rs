@@ -9,7 +9,7 @@ use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_O
 use crate::adversary::rules::Step;
 use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
 use crate::adversary::values::Family;
-use crate::adversary::Entropy;
+use crate::adversary::{Entropy, LegalCalls};
 use fmi2_export::{Description, Store, Variable};
 use fmi2_host::Functions;
 use std::ffi::{c_char, c_int, CStr, CString};
@@ -83,27 +83,13 @@ impl<'t, 'f> Driver<'t, 'f> {
 
     fn instantiate_valid(&mut self) -> Result<(), Violation> {
         let log = Box::new(Recorder::default());
-        let callbacks = Box::new(log.callbacks());
-        let guid = CString::new(self.t.guid.as_str()).expect("no NUL");
-        // SAFETY: valid arguments; the callbacks outlive the instance (kept in Live).
-        let c = unsafe {
-            (self.f().fmi2Instantiate)(
-                c"cleanup".as_ptr(),
-                1,
-                guid.as_ptr(),
-                null(),
-                &*callbacks,
-                0,
-                0,
-            )
-        };
-        if c.is_null() {
+        let Ok((c, keep)) = self.t.instantiate(c"cleanup", &log) else {
             return Err(self.s.violation("a valid fmi2Instantiate returned NULL"));
-        }
+        };
         self.s.live.push(Live {
             c,
             log,
-            _keep: Some(callbacks),
+            _keep: keep,
             has_logger: true,
             enabled: [true, true, true, true, false, false],
             m: Mirror::new(),

@@ -126,13 +126,6 @@ pub(crate) fn settable(v: &Variable, s: State) -> bool {
     }
 }
 
-pub(crate) fn computed(v: &Variable) -> bool {
-    matches!(
-        v.causality,
-        Causality::Output | Causality::Local | Causality::CalculatedParameter
-    )
-}
-
 /// FMI 2.0 for the shared machinery.
 pub struct Fmi2;
 

@@ -3,7 +3,7 @@
 //! of what a get returned.
 
 use super::driver::{store_index, Driver};
-use super::{computed, settable, Group, State};
+use super::{settable, Group, State};
 use crate::adversary::entropy::wild_real;
 use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK, OK_OR_ERROR};
 use crate::adversary::session::Comp;
@@ -88,7 +88,7 @@ impl Driver<'_, '_> {
         for vr in vrs {
             match self.vars.find(store, *vr) {
                 None => return ERROR,
-                Some(v) => any_computed |= computed(v),
+                Some(v) => any_computed |= v.is_computed(),
             }
         }
         let m = self.s.mirror(comp).expect("an instance");

@@ -9,7 +9,7 @@ use crate::adversary::recorder::{record3, Recorder};
 use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
 use crate::adversary::rules::Step;
 use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
-use crate::adversary::Entropy;
+use crate::adversary::{Entropy, LegalCalls};
 use fmi3_host::{RawFunction as F, RawFunctions};
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
@@ -47,16 +47,15 @@ impl<'t, 'f> Driver3<'t, 'f> {
     pub fn cleanup(&mut self) -> Result<(), Violation> {
         if !self.s.states.is_empty() && self.s.live.is_empty() {
             let log = Box::new(Recorder::default());
-            let c = self.t.instantiate_cs(c"cleanup", &log);
-            if c.is_null() {
+            let Ok((c, keep)) = self.t.instantiate(c"cleanup", &log) else {
                 return Err(self
                     .s
                     .violation("a valid fmi3InstantiateCoSimulation returned NULL"));
-            }
+            };
             self.s.live.push(Live {
                 c,
                 log,
-                _keep: None,
+                _keep: keep,
                 has_logger: true,
                 enabled: [true, true, true, true, false, false],
                 m: Mirror3::new(false),
