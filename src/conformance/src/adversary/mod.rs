@@ -23,13 +23,15 @@
 //!
 //! The pieces, by concern: `entropy` (where the choices come from), `report`
 //! (statuses, expectations, counters, errors), `recorder` (the logger), `session`
-//! (the instances and states of a run, the check of every call), `fmu_state` (the
+//! (the instances and states of a run, the check of every call), `calls` (the
+//! calls both versions make the same way), `fmu_state` (the
 //! FMU-state calls, the same in both versions), `legal` (the legal runs the tests
 //! compare, over each version's calls), `values` (the arguments of gets and
 //! sets), `rules` (the models' step rules), and one module per version with its
 //! oracle, its calls and its reference runs.
 
 mod arguments;
+mod calls;
 mod entropy;
 mod fmu_state;
 pub mod legal;

@@ -37,6 +37,11 @@ pub trait Version {
     /// Restoring `state` from bytes may be refused by the model (hostile parameters
     /// past initialization are checked again).
     fn restore_may_refuse(state: &Self::Mirror) -> bool;
+    /// The model's numbers may refuse or diverge (see the mirrors' `hostile`).
+    fn hostile(m: &Self::Mirror) -> bool;
+    fn hostile_mut(m: &mut Self::Mirror) -> &mut bool;
+    /// The model's time, start time and stop time.
+    fn times_mut(m: &mut Self::Mirror) -> (&mut f64, &mut f64, &mut Option<f64>);
 
     /// # Safety
     /// The FMI function of that name with these arguments.

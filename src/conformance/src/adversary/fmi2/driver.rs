@@ -5,14 +5,14 @@
 use super::{Fmi2, Group, Mirror, State, Target};
 use crate::adversary::arguments::{instance_name, Experiment};
 use crate::adversary::recorder::Recorder;
-use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
+use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK};
 use crate::adversary::rules::Step;
 use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
 use crate::adversary::values::Family;
 use crate::adversary::{Entropy, LegalCalls};
 use fmi2_export::{Description, Store, Variable};
 use fmi2_host::Functions;
-use std::ffi::{c_char, c_int, CStr, CString};
+use std::ffi::{c_char, c_int, CString};
 use std::ptr::null;
 
 /// The variables of each store (Real, Integer, Boolean).
@@ -102,10 +102,6 @@ impl<'t, 'f> Driver<'t, 'f> {
         self.s.refused_unless(comp, |m| group.allows(m.state))
     }
 
-    fn hostile(&self, comp: Comp) -> bool {
-        self.s.mirror(comp).is_some_and(|m| m.hostile)
-    }
-
     /// One random call.
     pub fn one_call(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
         if self.s.live.is_empty() && !e.chance(10) {
@@ -191,40 +187,16 @@ impl<'t, 'f> Driver<'t, 'f> {
         }
     }
 
-    /// fmi2GetTypesPlatform and fmi2GetVersion: a static string.
-    fn call_static_string(&mut self, function: usize, expected: &str) -> Result<(), Violation> {
-        let f = self.f();
-        // SAFETY: no arguments; the FMU returns a static C string.
-        let p = unsafe {
-            if function == 0 {
-                (f.fmi2GetTypesPlatform)()
-            } else {
-                (f.fmi2GetVersion)()
-            }
-        };
-        // SAFETY: as above.
-        let s = unsafe { CStr::from_ptr(p) }.to_str().unwrap_or("");
-        let name = fmi2_host::FUNCTION_NAMES[function];
-        self.s.note(format!("{name}()"));
-        self.s.check(
-            function,
-            Comp::Null,
-            Status::Ok,
-            OK,
-            self.s.before(Comp::Null),
-        )?;
-        if s != expected {
-            return Err(self.s.violation(format!("{name} returned {s:?}")));
-        }
-        Ok(())
-    }
-
     fn call_types_platform(&mut self) -> Result<(), Violation> {
-        self.call_static_string(0, "default")
+        // SAFETY: no arguments.
+        let call = |f: &Functions| unsafe { (f.fmi2GetTypesPlatform)() };
+        self.s.call_static_string(0, call, "default")
     }
 
     fn call_version(&mut self) -> Result<(), Violation> {
-        self.call_static_string(1, "2.0")
+        // SAFETY: no arguments.
+        let call = |f: &Functions| unsafe { (f.fmi2GetVersion)() };
+        self.s.call_static_string(1, call, "2.0")
     }
 
     fn call_instantiate(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
@@ -300,19 +272,8 @@ impl<'t, 'f> Driver<'t, 'f> {
                 logging_on,
             )
         };
-        let got = if c.is_null() {
-            Status::Error
-        } else {
-            Status::Ok
-        };
-        let expect = Expect::error_if(!valid, OK);
-        self.s
-            .check(3, Comp::Null, got, expect, self.s.before(Comp::Null))?;
-        if !valid && with_functions && has_logger && log.errors() == 0 {
-            return Err(self
-                .s
-                .violation("fmi2Instantiate refused without a message"));
-        }
+        let logs = with_functions && has_logger;
+        self.s.check_instantiation(3, c, valid, logs, &log)?;
         if !c.is_null() && model_exchange {
             self.s
                 .note("fmi2FreeInstance (the Model Exchange instance)".to_string());
@@ -335,27 +296,20 @@ impl<'t, 'f> Driver<'t, 'f> {
     }
 
     fn call_setup_experiment(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let x = Experiment::pick(e, self.s.legal);
-        let refused = self.refused(comp, Group::InstantiatedOnly) || !x.valid();
-        let c = self.s.comp_ptr(comp);
-        self.s
-            .note(format!("fmi2SetupExperiment({})", x.describe()));
-        let before = self.s.before(comp);
-        let (tol_defined, stop_defined) = (x.tol_defined as c_int, x.stop_defined as c_int);
+        let allowed = |m: &Mirror| Group::InstantiatedOnly.allows(m.state);
         // SAFETY: scalar arguments.
-        let got = unsafe {
-            (self.f().fmi2SetupExperiment)(c, tol_defined, x.tol, x.start, stop_defined, x.stop)
+        let call = |f: &Functions, c, x: &Experiment| unsafe {
+            let (tol_defined, stop_defined) = (x.tol_defined as c_int, x.stop_defined as c_int);
+            Status::from((f.fmi2SetupExperiment)(
+                c,
+                tol_defined,
+                x.tol,
+                x.start,
+                stop_defined,
+                x.stop,
+            ))
         };
-        let got = Status::from(got);
-        self.s
-            .check(5, comp, got, Expect::error_if(refused, OK), before)?;
-        if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
-            m.start_time = x.start;
-            m.time = x.start;
-            m.stop_time = x.stop_time();
-        }
-        Ok(())
+        self.s.call_experiment(e, 5, allowed, call, |_| {})
     }
 
     /// fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2Terminate,
@@ -366,40 +320,26 @@ impl<'t, 'f> Driver<'t, 'f> {
         function: usize,
         group: Group,
     ) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let expect = if self.refused(comp, group) {
-            ERROR
-        } else if function == 7 && self.hostile(comp) {
-            Expect::OneOf(OK_OR_ERROR)
-        } else {
-            OK
-        };
-        let c = self.s.comp_ptr(comp);
-        self.s.note(fmi2_host::FUNCTION_NAMES[function].to_string());
-        let f = self.f();
-        let before = self.s.before(comp);
+        let allowed = |m: &Mirror| group.allows(m.state);
         // SAFETY: the component is the only argument.
-        let got = unsafe {
-            match function {
+        let call = |f: &Functions, c| unsafe {
+            Status::from(match function {
                 6 => (f.fmi2EnterInitializationMode)(c),
                 7 => (f.fmi2ExitInitializationMode)(c),
                 8 => (f.fmi2Terminate)(c),
                 9 => (f.fmi2Reset)(c),
                 _ => (f.fmi2CancelStep)(c),
-            }
+            })
         };
-        let got = Status::from(got);
-        self.s.check(function, comp, got, expect, before)?;
-        if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
-            match function {
-                6 => m.state = State::InitializationMode,
-                7 => m.state = State::StepComplete,
-                8 => m.state = State::Terminated,
-                9 => *m = Mirror::new(),
-                _ => {}
-            }
-        }
-        Ok(())
+        let then = |m: &mut Mirror| match function {
+            6 => m.state = State::InitializationMode,
+            7 => m.state = State::StepComplete,
+            8 => m.state = State::Terminated,
+            9 => *m = Mirror::new(),
+            _ => {}
+        };
+        let simple = (allowed, function == 7);
+        self.s.call_simple(e, function, simple, call, then)
     }
 
     fn call_do_step(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {

@@ -148,6 +148,15 @@ impl Version for Fmi2 {
     fn restore_may_refuse(m: &Mirror) -> bool {
         m.hostile && !matches!(m.state, State::Instantiated | State::InitializationMode)
     }
+    fn hostile(m: &Mirror) -> bool {
+        m.hostile
+    }
+    fn hostile_mut(m: &mut Mirror) -> &mut bool {
+        &mut m.hostile
+    }
+    fn times_mut(m: &mut Mirror) -> (&mut f64, &mut f64, &mut Option<f64>) {
+        (&mut m.time, &mut m.start_time, &mut m.stop_time)
+    }
     unsafe fn get_fmu_state(f: &Functions, c: *mut c_void, s: *mut *mut c_void) -> Status {
         (f.fmi2GetFMUstate)(c, s).into()
     }

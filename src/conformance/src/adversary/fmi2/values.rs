@@ -5,7 +5,7 @@
 use super::driver::{store_index, Driver};
 use super::{settable, Group, State};
 use crate::adversary::entropy::wild_real;
-use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK, OK_OR_ERROR};
+use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
 use crate::adversary::session::Comp;
 use crate::adversary::values::{in_ptr, Out, Request};
 use crate::adversary::Entropy;
@@ -211,25 +211,8 @@ impl Driver<'_, '_> {
                 _ => (f.fmi2SetString)(c, vr, n, in_ptr(&strings, null_value)),
             }
         };
-        // Tunable parameters are checked by the model as a combination: a valid
-        // value of its own may still be refused (fmi2Error), which changes nothing
-        // and leaves the instance in step complete.
-        let tuning_refusable = tunes && expect == Status::Ok;
-        let expect = if tuning_refusable {
-            Expect::OneOf(OK_OR_ERROR)
-        } else {
-            Expect::Exactly(expect)
-        };
-        let got = Status::from(got);
-        self.s.check(function, comp, got, expect, before)?;
-        if let Some(m) = self.s.mirror_mut(comp) {
-            match got {
-                Status::Ok => m.hostile |= hostile,
-                Status::Error if tuning_refusable => m.state = state.expect("an instance"),
-                _ => {}
-            }
-        }
-        Ok(())
+        let expect = (expect, tunes, hostile);
+        (self.s).check_set(function, comp, got.into(), expect, before)
     }
 
     /// The values of a set: start values and plausible ones in legal calls, wild

@@ -6,12 +6,12 @@
 use super::{Fmi3, Group3, Mirror3, State3, Target3};
 use crate::adversary::arguments::{instance_name, Experiment};
 use crate::adversary::recorder::{record3, Recorder};
-use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK, OK_OR_ERROR};
+use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR};
 use crate::adversary::rules::Step;
 use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
 use crate::adversary::{Entropy, LegalCalls};
 use fmi3_host::{RawFunction as F, RawFunctions};
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 /// Drives one FMI 3.0 FMU through random call sequences: every FMI 3.0 function, in
@@ -269,23 +269,10 @@ impl<'t, 'f> Driver3<'t, 'f> {
     }
 
     fn call_version(&mut self) -> Result<(), Violation> {
-        // SAFETY: no arguments; the FMU returns a static C string.
-        let p = unsafe { (self.f().fmi3GetVersion)() };
-        // SAFETY: as above.
-        let s = unsafe { CStr::from_ptr(p) }.to_str().unwrap_or("");
-        self.s.note("fmi3GetVersion()".into());
-        let function = F::fmi3GetVersion as usize;
-        self.s.check(
-            function,
-            Comp::Null,
-            Status::Ok,
-            OK,
-            self.s.before(Comp::Null),
-        )?;
-        if s != "3.0" {
-            return Err(self.s.violation(format!("fmi3GetVersion returned {s:?}")));
-        }
-        Ok(())
+        // SAFETY: no arguments.
+        let call = |f: &RawFunctions| unsafe { (f.fmi3GetVersion)() };
+        self.s
+            .call_static_string(F::fmi3GetVersion as usize, call, "3.0")
     }
 
     fn call_instantiate(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
@@ -391,23 +378,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
             "{}(name {c_name:?}, token {c_token:?}, resource {c_res:?}, eventModeUsed {event_mode_used}, required {n_required}, logger {has_logger}, loggingOn {logging_on})",
             function.name()
         ));
-        let got = if c.is_null() {
-            Status::Error
-        } else {
-            Status::Ok
-        };
-        self.s.check(
-            function as usize,
-            Comp::Null,
-            got,
-            Expect::error_if(!valid, OK),
-            self.s.before(Comp::Null),
-        )?;
-        if !valid && has_logger && log.errors() == 0 {
-            return Err(self
-                .s
-                .violation(format!("{} refused without a message", function.name())));
-        }
+        (self.s).check_instantiation(function as usize, c, valid, has_logger, &log)?;
         if !c.is_null() {
             self.s.live.push(Live {
                 c,
@@ -422,73 +393,47 @@ impl<'t, 'f> Driver3<'t, 'f> {
     }
 
     fn call_enter_initialization_mode(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let x = Experiment::pick(e, self.s.legal);
-        let refused = self.refused(comp, Group3::EnterInitialization) || !x.valid();
-        let c = self.s.comp_ptr(comp);
-        self.s
-            .note(format!("fmi3EnterInitializationMode({})", x.describe()));
-        let before = self.s.before(comp);
+        let function = F::fmi3EnterInitializationMode as usize;
+        let allowed = |m: &Mirror3| Group3::EnterInitialization.allows(m.state);
         // SAFETY: scalar arguments.
-        let got = unsafe {
-            (self.f().fmi3EnterInitializationMode)(
+        let call = |f: &RawFunctions, c, x: &Experiment| unsafe {
+            Status::from_fmi3((f.fmi3EnterInitializationMode)(
                 c,
                 x.tol_defined,
                 x.tol,
                 x.start,
                 x.stop_defined,
                 x.stop,
-            )
+            ))
         };
-        let function = F::fmi3EnterInitializationMode;
-        let got = self.checked(function, comp, got, Expect::error_if(refused, OK), before)?;
-        if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
-            m.state = State3::InitializationMode;
-            m.start_time = x.start;
-            m.time = x.start;
-            m.stop_time = x.stop_time();
-        }
-        Ok(())
+        let then = |m: &mut Mirror3| m.state = State3::InitializationMode;
+        self.s.call_experiment(e, function, allowed, call, then)
     }
 
     /// fmi3ExitInitializationMode, fmi3Terminate, fmi3Reset.
     fn call_simple(&mut self, e: &mut impl Entropy, function: F) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
         let group = match function {
             F::fmi3ExitInitializationMode => Group3::ExitInitialization,
             F::fmi3Terminate => Group3::Terminate,
             _ => Group3::AnyButFatal,
         };
-        let hostile = self.s.mirror(comp).is_some_and(|m| m.hostile);
-        let expect = if self.refused(comp, group) {
-            ERROR
-        } else if function == F::fmi3ExitInitializationMode && hostile {
-            Expect::OneOf(OK_OR_ERROR)
-        } else {
-            OK
-        };
-        let c = self.s.comp_ptr(comp);
-        self.s.note(function.name().to_string());
-        let f = self.f();
-        let before = self.s.before(comp);
+        let allowed = |m: &Mirror3| group.allows(m.state);
         // SAFETY: the instance is the only argument.
-        let got = unsafe {
-            match function {
+        let call = |f: &RawFunctions, c| unsafe {
+            Status::from_fmi3(match function {
                 F::fmi3ExitInitializationMode => (f.fmi3ExitInitializationMode)(c),
                 F::fmi3Terminate => (f.fmi3Terminate)(c),
                 _ => (f.fmi3Reset)(c),
-            }
+            })
         };
-        let got = self.checked(function, comp, got, expect, before)?;
-        if let (Some(m), Status::Ok) = (self.s.mirror_mut(comp), got) {
-            match function {
-                F::fmi3ExitInitializationMode if m.me => m.state = State3::EventMode,
-                F::fmi3ExitInitializationMode => m.state = State3::StepMode,
-                F::fmi3Terminate => m.state = State3::Terminated,
-                _ => *m = Mirror3::new(m.me),
-            }
-        }
-        Ok(())
+        let then = |m: &mut Mirror3| match function {
+            F::fmi3ExitInitializationMode if m.me => m.state = State3::EventMode,
+            F::fmi3ExitInitializationMode => m.state = State3::StepMode,
+            F::fmi3Terminate => m.state = State3::Terminated,
+            _ => *m = Mirror3::new(m.me),
+        };
+        let simple = (allowed, function == F::fmi3ExitInitializationMode);
+        self.s.call_simple(e, function as usize, simple, call, then)
     }
 
     fn call_do_step(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {

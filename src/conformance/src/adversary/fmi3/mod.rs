@@ -168,6 +168,15 @@ impl Version for Fmi3 {
     fn restore_may_refuse(m: &Mirror3) -> bool {
         m.hostile && !matches!(m.state, State3::Instantiated | State3::InitializationMode)
     }
+    fn hostile(m: &Mirror3) -> bool {
+        m.hostile
+    }
+    fn hostile_mut(m: &mut Mirror3) -> &mut bool {
+        &mut m.hostile
+    }
+    fn times_mut(m: &mut Mirror3) -> (&mut f64, &mut f64, &mut Option<f64>) {
+        (&mut m.time, &mut m.start_time, &mut m.stop_time)
+    }
     unsafe fn get_fmu_state(f: &RawFunctions, c: *mut c_void, s: *mut *mut c_void) -> Status {
         Status::from_fmi3((f.fmi3GetFMUState)(c, s))
     }

@@ -6,7 +6,7 @@
 use super::driver::Driver3;
 use super::{Group3, Mirror3, State3};
 use crate::adversary::entropy::wild_real;
-use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK, OK_OR_ERROR};
+use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
 use crate::adversary::session::Comp;
 use crate::adversary::values::{in_ptr, Family, Out, Request};
 use crate::adversary::Entropy;
@@ -320,23 +320,8 @@ impl Driver3<'_, '_> {
                 _ => (f.fmi3SetBoolean)(c, vr, n, in_ptr(&bytes, null), n_values),
             }
         };
-        // A tunable parameter is checked by the model with the others: a valid value
-        // may be refused (Error), which changes nothing and keeps the mode.
-        let tuning_refusable = tunes && expect == Status::Ok;
-        let expect = if tuning_refusable {
-            Expect::OneOf(OK_OR_ERROR)
-        } else {
-            Expect::Exactly(expect)
-        };
-        let got = self.checked(function, comp, got, expect, before)?;
-        if let Some(m) = self.s.mirror_mut(comp) {
-            match got {
-                Status::Ok => m.hostile |= hostile,
-                Status::Error if tuning_refusable => m.state = state.expect("an instance"),
-                _ => {}
-            }
-        }
-        Ok(())
+        let (got, expect) = (Status::from_fmi3(got), (expect, tunes, hostile));
+        (self.s).check_set(function as usize, comp, got, expect, before)
     }
 
     /// The values of a set, element by element: start values and plausible ones in
