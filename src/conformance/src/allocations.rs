@@ -53,3 +53,15 @@ pub fn allocations_of(f: impl FnOnce()) -> usize {
     COUNTING.with(|on| on.set(false));
     ALLOCATIONS.with(|n| n.get())
 }
+
+/// The check of a closed loop measured with [`allocations_of`]: `allocations` in
+/// `steps` steps must be none, and the controller must have raised its fault flag
+/// (`detections` times), so that the loop measured is the one that diagnoses.
+#[track_caller]
+pub fn assert_closed_loop_allocates_nothing(allocations: usize, steps: usize, detections: usize) {
+    assert!(detections > 0, "the fault on actuator 1 was never detected");
+    assert_eq!(
+        allocations, 0,
+        "{allocations} allocations in {steps} steps after initialization"
+    );
+}

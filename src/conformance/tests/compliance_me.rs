@@ -296,14 +296,8 @@ fn oracle(call: Call, s: S) -> Option<S> {
         // A Co-Simulation function: never in a Model Exchange state.
         Call::DoStep => &[],
         Call::Terminate => &[Event, Continuous],
-        Call::Reset | Call::GetFmuState | Call::SetFmuState => &[
-            Instantiated,
-            Initialization,
-            Event,
-            Continuous,
-            Terminated,
-            Error,
-        ],
+        // Every state (the oracle has no fatal one).
+        Call::Reset | Call::GetFmuState | Call::SetFmuState => std::slice::from_ref(&s),
     };
     if !allowed.contains(&s) {
         return None;

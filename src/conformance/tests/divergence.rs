@@ -35,21 +35,22 @@ fn vr3(fmu: &Fmu, name: &str) -> [u32; 3] {
     fmu.info.vr3(name).unwrap()
 }
 
-/// Every Real output of the FMU, read now: refused (fmi2Discard/fmi2Error, when
-/// computing them diverges too) or finite.
-#[track_caller]
-fn assert_outputs_finite_or_refused(inst: &mut Instance<'_>, what: &str) {
-    let vrs: Vec<u32> = inst
-        .fmu
-        .info
-        .variables
-        .values()
+/// Every Real output of the FMU, read now.
+fn read_outputs(inst: &mut Instance<'_>) -> Result<Vec<f64>, fmi2_host::CallError> {
+    let vrs: Vec<u32> = (inst.fmu.info.variables.values())
         .filter(|v| v.causality == "output" && v.kind == fmi2_host::Kind::Real)
         .map(|v| v.value_reference)
         .collect();
     let mut y = vec![0.0; vrs.len()];
-    match inst.get_real(&vrs, &mut y) {
-        Ok(()) => assert!(y.iter().all(|x| x.is_finite()), "{what}: outputs {y:?}"),
+    inst.get_real(&vrs, &mut y).map(|()| y)
+}
+
+/// Every Real output of the FMU, read now: refused (fmi2Discard/fmi2Error, when
+/// computing them diverges too) or finite.
+#[track_caller]
+fn assert_outputs_finite_or_refused(inst: &mut Instance<'_>, what: &str) {
+    match read_outputs(inst) {
+        Ok(y) => assert!(y.iter().all(|x| x.is_finite()), "{what}: outputs {y:?}"),
         Err(e) => assert!(
             matches!(e.status, Fmi2Status::Discard | Fmi2Status::Error),
             "{what}: {e}"
@@ -60,17 +61,7 @@ fn assert_outputs_finite_or_refused(inst: &mut Instance<'_>, what: &str) {
 /// Every Real output of the FMU, read now; all must be finite.
 #[track_caller]
 fn assert_outputs_finite(inst: &mut Instance<'_>, what: &str) {
-    let vrs: Vec<u32> = inst
-        .fmu
-        .info
-        .variables
-        .values()
-        .filter(|v| v.causality == "output" && v.kind == fmi2_host::Kind::Real)
-        .map(|v| v.value_reference)
-        .collect();
-    let mut y = vec![0.0; vrs.len()];
-    inst.get_real(&vrs, &mut y)
-        .unwrap_or_else(|e| panic!("{what}: reading the outputs: {e}"));
+    let y = read_outputs(inst).unwrap_or_else(|e| panic!("{what}: reading the outputs: {e}"));
     assert!(y.iter().all(|x| x.is_finite()), "{what}: outputs {y:?}");
 }
 

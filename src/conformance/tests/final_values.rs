@@ -73,15 +73,7 @@ fn the_plant_reports_its_final_values_after_terminate() {
     };
     let (_, unread, q_end) = run(false);
     let (before, after, _) = run(true);
-    assert_eq!(
-        before.as_ref(),
-        Some(&after),
-        "a read after terminate repeats the read before"
-    );
-    assert_eq!(
-        unread, after,
-        "the final values do not depend on earlier reads"
-    );
+    assert_final_values(before, &after, &unread);
     // The arm moved: 100 ms of 10 N.m on joint 1 from rest.
     assert!(
         q_end.iter().all(|x| *x != 0.0),
@@ -136,17 +128,24 @@ fn the_controller_reports_its_final_values_after_terminate() {
     };
     let (_, unread, tau_end, _) = run(false);
     let (before, after, _, earlier) = run(true);
+    assert_final_values(before, &after, &unread);
+    assert_ne!(
+        tau_end, earlier,
+        "the final command is not an earlier sample's"
+    );
+}
+
+/// The values read after fmi2Terminate: those of a read just before it, and the
+/// same whether anything was read earlier (`unread`: nothing was).
+#[track_caller]
+fn assert_final_values<T: PartialEq + std::fmt::Debug>(before: Option<T>, after: &T, unread: &T) {
     assert_eq!(
         before.as_ref(),
-        Some(&after),
+        Some(after),
         "a read after terminate repeats the read before"
     );
     assert_eq!(
         unread, after,
         "the final values do not depend on earlier reads"
-    );
-    assert_ne!(
-        tau_end, earlier,
-        "the final command is not an earlier sample's"
     );
 }

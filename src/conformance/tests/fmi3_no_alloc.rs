@@ -7,7 +7,7 @@
 //! cdylibs' entry points call (a dlopened binary allocates through its own allocator,
 //! which this counter cannot see; see no_alloc.rs for the FMI 2.0 layer).
 
-use conformance::allocations::{allocations_of, Counting};
+use conformance::allocations::{allocations_of, assert_closed_loop_allocates_nothing, Counting};
 use fmi2_export::{Logger, Model};
 use fmi3_export::instance::{Instance, Status};
 use fmi3_export::Fmi3Description;
@@ -89,9 +89,5 @@ fn an_fmi3_step_allocates_nothing() {
             flags_up += d[0] as usize;
         }
     });
-    assert!(flags_up > 0, "the fault on actuator 1 was never detected");
-    assert_eq!(
-        n, 0,
-        "{n} allocations in {STEPS} steps after initialization"
-    );
+    assert_closed_loop_allocates_nothing(n, STEPS, flags_up);
 }

@@ -10,7 +10,7 @@
 //!   `export_fmi2!` stamps into the FMUs' binaries, called through the function
 //!   table of `conformance::inprocess` (the same code as the cdylib, minus dlopen).
 
-use conformance::allocations::{allocations_of, Counting};
+use conformance::allocations::{allocations_of, assert_closed_loop_allocates_nothing, Counting};
 use conformance::inprocess::{functions, Exported};
 use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2Status};
 use fmi2_export::instance::{Instance, Status};
@@ -128,11 +128,7 @@ fn a_step_through_the_rust_api_allocates_nothing() {
             flags_up += d[0] as usize;
         }
     });
-    assert!(flags_up > 0, "the fault on actuator 1 was never detected");
-    assert_eq!(
-        n, 0,
-        "{n} allocations in {STEPS} steps after initialization"
-    );
+    assert_closed_loop_allocates_nothing(n, STEPS, flags_up);
 }
 
 unsafe extern "C" fn ignore(
@@ -234,11 +230,7 @@ fn a_step_through_the_c_abi_allocates_nothing() {
             flags_up += d[0] as usize;
         }
     });
-    assert!(flags_up > 0, "the fault on actuator 1 was never detected");
-    assert_eq!(
-        n, 0,
-        "{n} allocations in {STEPS} steps after initialization"
-    );
+    assert_closed_loop_allocates_nothing(n, STEPS, flags_up);
 }
 
 #[test]
