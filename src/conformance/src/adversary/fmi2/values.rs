@@ -28,8 +28,14 @@ fn store_of(function: usize) -> Option<Store> {
 }
 
 impl Driver<'_, '_> {
-    fn request(&self, e: &mut impl Entropy, store: Store) -> Request {
-        Request::pick(e, self.s.legal, &self.vars.families[store_index(store)])
+    /// The instance, the store and the arguments of get or set number `function`
+    /// (fmi2GetString, fmi2SetString: the layer has no String variables; the
+    /// Boolean store's references, which are unknown as Strings).
+    fn pick_request(&mut self, e: &mut impl Entropy, function: usize) -> (Comp, Store, Request) {
+        let comp = self.s.pick_comp(e);
+        let store = store_of(function).unwrap_or(Store::Boolean);
+        let family = &self.vars.families[store_index(store)];
+        (comp, store, Request::pick(e, self.s.legal, family))
     }
 
     pub(super) fn call_get(
@@ -37,11 +43,7 @@ impl Driver<'_, '_> {
         e: &mut impl Entropy,
         function: usize,
     ) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        // fmi2GetString: the layer has no String variables (the Boolean store's
-        // references, which are unknown as Strings).
-        let store = store_of(function).unwrap_or(Store::Boolean);
-        let r = self.request(e, store);
+        let (comp, store, r) = self.pick_request(e, function);
         let expect = if self.refused(comp, Group::Get) || r.null_vr && r.n > 0 {
             ERROR
         } else if store_of(function).is_none() {
@@ -152,10 +154,8 @@ impl Driver<'_, '_> {
         e: &mut impl Entropy,
         function: usize,
     ) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let store = store_of(function).unwrap_or(Store::Boolean);
+        let (comp, store, mut r) = self.pick_request(e, function);
         let legal = self.s.legal;
-        let mut r = self.request(e, store);
         // Inputs more often than anything else: the sets that follow the sequence.
         if function == 14 && !r.huge && (legal || e.chance(50)) {
             let inputs: Vec<u32> = self.vars.by_store[0]
