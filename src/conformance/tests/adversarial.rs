@@ -16,16 +16,13 @@ use fmu_build::FmuSpec;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
+mod support;
+use support::load;
+
 /// Sequences per FMU, and the most calls in one (their number is drawn in 5..MAX).
 const SEQUENCES: u64 = 10_000;
 const MAX_CALLS: usize = 120;
 const REFERENCE_STEPS: usize = 20;
-
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
 
 /// Aborts the process (with the count) if no call completes for a minute: a hang
 /// of the FMU must fail the test, not stall it.

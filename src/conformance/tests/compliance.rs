@@ -25,11 +25,8 @@ use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::collections::BTreeSet;
 use std::ffi::CStr;
 
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
+mod support;
+use support::load;
 
 /// The value of attribute `name` in the first tag of `text` that has it.
 fn attribute<'a>(text: &'a str, name: &str) -> Option<&'a str> {

@@ -10,25 +10,15 @@ use fmi2_host::{Fmu, Instance};
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::ffi::c_int;
 
+mod support;
+use support::{initialized, load, logged};
+
 const H: f64 = 1e-3;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
 
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
-
 fn start<'a>(fmu: &'a Fmu, name: &str, params: &[(&str, &str)]) -> Instance<'a> {
-    let mut inst = fmu.instantiate(name, false).unwrap();
-    for (n, v) in params {
-        inst.set_by_name(n, v).unwrap();
-    }
-    inst.setup_experiment(0.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
-    inst
+    initialized(fmu, name, 0.0, params)
 }
 
 fn vr3(fmu: &Fmu, name: &str) -> [u32; 3] {
@@ -125,9 +115,7 @@ fn plant_with_a_huge_torque_discards_mid_run() {
         );
         assert_eq!(e.status, Fmi2Status::Discard, "{e}");
         assert!(
-            e.log
-                .iter()
-                .any(|m| m.contains("logStatusDiscard") && m.contains("fmi2DoStep")),
+            logged(&e.log, &["logStatusDiscard", "fmi2DoStep"]),
             "a message says why: {:?}",
             e.log
         );
@@ -333,13 +321,7 @@ fn a_step_too_large_to_compute_is_refused_at_once() {
         let e = inst.do_step(0.0, h).expect_err("refused");
         assert!(started.elapsed().as_secs_f64() < 1.0, "refused at once");
         assert_eq!(e.status, Fmi2Status::Error, "{e}");
-        assert!(
-            e.log
-                .iter()
-                .any(|m| m.contains("substeps") && m.contains("max_step")),
-            "{:?}",
-            e.log
-        );
+        assert!(logged(&e.log, &["substeps", "max_step"]), "{:?}", e.log);
     }
     // Just below the limit still steps (10^7 substeps would take seconds: 2 s of
     // 1 ms substeps is the everyday case).

@@ -10,6 +10,9 @@ use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
 use std::ffi::c_int;
 
+mod support;
+use support::initialized;
+
 const H: f64 = 1e-3;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const START_TIMES: [f64; 3] = [0.0, 1e3, 1.7e9];
@@ -21,11 +24,7 @@ fn fmus() -> [&'static Fmu; 2] {
 
 /// An initialized instance at `start` with the default parameters.
 fn start(fmu: &Fmu, start: f64) -> Instance<'_> {
-    let mut inst = fmu.instantiate("exact time", false).unwrap();
-    inst.setup_experiment(start, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
-    inst
+    initialized(fmu, "exact time", start, &[])
 }
 
 fn last_successful_time(inst: &Instance<'_>) -> f64 {

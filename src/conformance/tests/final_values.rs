@@ -4,18 +4,14 @@
 
 use fmi2_host::{Fmu, Instance};
 
+mod support;
+use support::initialized;
+
 const H: f64 = 1e-3;
 const STEPS: usize = 100;
 
 fn started<'a>(fmu: &'a Fmu, parameters: &[(&str, &str)]) -> Instance<'a> {
-    let mut c = fmu.instantiate("final values", false).expect("instantiate");
-    for (name, value) in parameters {
-        c.set_by_name(name, value).expect("parameter");
-    }
-    c.setup_experiment(0.0, None).unwrap();
-    c.enter_initialization_mode().unwrap();
-    c.exit_initialization_mode().unwrap();
-    c
+    initialized(fmu, "final values", 0.0, parameters)
 }
 
 /// Every Real output's value reference, and every Boolean output's.

@@ -7,6 +7,9 @@ use std::sync::OnceLock;
 use study::closed_loop::{run_fmus, Scenario};
 use study::closed_loop3::run_fmus3;
 
+mod support;
+use support::logged;
+
 /// The packaged FMI 3.0 FMUs (built and packaged with the FMI 2.0 ones), loaded once.
 fn fmus3() -> &'static (Fmu3, Fmu3) {
     static FMUS: OnceLock<(Fmu3, Fmu3)> = OnceLock::new();
@@ -631,9 +634,7 @@ fn communication_points_are_exact_at_1_7e9() {
             let (e, _) = inst2.do_step(point, H).expect_err("not the FMU's time");
             assert_eq!(e.status, ERROR);
             assert!(
-                e.log
-                    .iter()
-                    .any(|m| m.contains("does not match") && m.contains("expected")),
+                logged(&e.log, &["does not match", "expected"]),
                 "{:?}",
                 e.log
             );

@@ -12,15 +12,12 @@ use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::ffi::{c_char, c_int, c_void};
 use std::ptr::null_mut;
 
+mod support;
+use support::load;
+
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
 const H: f64 = 1e-3;
-
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
 
 /// Non-default parameters, so that a restored state must carry them.
 fn parameters(spec: &FmuSpec) -> &'static [(&'static str, &'static str)] {

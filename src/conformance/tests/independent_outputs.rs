@@ -6,6 +6,9 @@
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
 
+mod support;
+use support::{initialized, logged};
+
 const H: f64 = 1e-3;
 
 fn plant() -> &'static Fmu {
@@ -13,14 +16,7 @@ fn plant() -> &'static Fmu {
 }
 
 fn started<'a>(fmu: &'a Fmu, parameters: &[(&str, &str)]) -> Instance<'a> {
-    let mut c = fmu.instantiate("plant", false).expect("instantiate");
-    for (name, value) in parameters {
-        c.set_by_name(name, value).expect("parameter");
-    }
-    c.setup_experiment(0.0, None).unwrap();
-    c.enter_initialization_mode().unwrap();
-    c.exit_initialization_mode().unwrap();
-    c
+    initialized(fmu, "plant", 0.0, parameters)
 }
 
 #[test]
@@ -57,9 +53,7 @@ fn q_and_qd_are_readable_whatever_the_torque() {
             .expect_err("the dynamics of DBL_MAX N.m");
         assert_eq!(e.status, Fmi2Status::Discard, "{name}: {e}");
         assert!(
-            e.log
-                .iter()
-                .any(|m| m.contains("logStatusDiscard") && m.contains("fmi2GetReal")),
+            logged(&e.log, &["logStatusDiscard", "fmi2GetReal"]),
             "{name}: a message says why: {:?}",
             e.log
         );

@@ -9,14 +9,13 @@
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance, Kind};
 
+mod support;
+use support::initialized;
+
 const H: f64 = 1e-3;
 
 fn start(fmu: &Fmu, t0: f64) -> Instance<'_> {
-    let mut inst = fmu.instantiate("short steps", false).unwrap();
-    inst.setup_experiment(t0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
-    inst
+    initialized(fmu, "short steps", t0, &[])
 }
 
 /// Every Real output, read now.

@@ -8,18 +8,15 @@ use fmi2_host::Fmu;
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::sync::Barrier;
 
+mod support;
+use support::load;
+
 const THREADS: usize = 8;
 const STEPS: usize = 1_500;
 
 /// Parameters of run `k`: different for every thread.
 fn parameters(spec: &FmuSpec, k: usize) -> Vec<(&'static str, f64)> {
     conformance::adversary::Target::run_parameters(spec.model_identifier(), k)
-}
-
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
 }
 
 #[test]

@@ -8,6 +8,9 @@ use fmi2_host::{Fmu, Instance};
 use std::ffi::{c_char, c_void};
 use std::ptr::null_mut;
 
+mod support;
+use support::initialized;
+
 const H: f64 = 1e-3;
 
 fn fmus() -> &'static (Fmu, Fmu) {
@@ -15,14 +18,7 @@ fn fmus() -> &'static (Fmu, Fmu) {
 }
 
 fn started<'a>(fmu: &'a Fmu, name: &str, parameters: &[(&str, &str)]) -> Instance<'a> {
-    let mut c = fmu.instantiate(name, false).expect("instantiate");
-    for (n, v) in parameters {
-        c.set_by_name(n, v).unwrap_or_else(|e| panic!("{n}: {e}"));
-    }
-    c.setup_experiment(0.0, None).unwrap();
-    c.enter_initialization_mode().unwrap();
-    c.exit_initialization_mode().unwrap();
-    c
+    initialized(fmu, name, 0.0, parameters)
 }
 
 /// The closed loop: the plant started on the reference (qd0[2] = -omega), the default
