@@ -1,8 +1,9 @@
 //! The FMUs' conformance tools, independent of what the models compute:
 //!
-//! - [`adversary`]: random and hostile FMI 2.0 and FMI 3.0 call sequences, every
-//!   status checked against a model of the standard's state machine (the oracle),
-//!   then a clean run compared with a reference run;
+//! - [`adversary`] (the `adversary` crate, re-exported): random and hostile FMI 2.0
+//!   and FMI 3.0 call sequences, every status checked against a model of the
+//!   standard's state machine (the oracle), then a clean run compared with a
+//!   reference run;
 //! - [`fuzzing`]: the entry points of the fuzzers (FMU state deserialization, call
 //!   sequences), shared by `fuzz/` (libFuzzer) and `--bin fuzz-fmu` (stable);
 //! - [`inprocess`]: the models' FMI functions linked into this process, for the
@@ -13,7 +14,7 @@
 //!
 //! The binaries: `fuzz-fmu`, `soak`, `reload` and `fmu-state-tool`.
 
-pub mod adversary;
+pub use adversary;
 pub mod allocations;
 pub mod fuzzing;
 pub mod inprocess;

@@ -92,12 +92,7 @@ fn run(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
         FUNCTION_NAMES.len() - never.len(),
         started.elapsed().as_secs_f64()
     );
-    for (k, name) in FUNCTION_NAMES.iter().enumerate() {
-        println!(
-            "  {name:30} {:6} calls, {:6} fmi2OK",
-            stats.per_function[k], stats.ok_per_function[k]
-        );
-    }
+    print!("{}", stats.per_function_table(&FUNCTION_NAMES, "fmi2"));
     assert!(never.is_empty(), "{id}: never called: {never:?}");
     assert!(
         stats.statuses[0] > 0 && stats.statuses[2] > 0 && stats.statuses[3] > 0,

@@ -21,7 +21,7 @@
 
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance, Kind, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
-use fmu_build::{FmuSpec, AFTC, PUMA560};
+use fmu_build::{AFTC, PUMA560};
 use std::collections::BTreeSet;
 use std::ffi::CStr;
 

@@ -7,7 +7,7 @@
 
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
-use fmu_build::{FmuSpec, AFTC, PUMA560};
+use fmu_build::{AFTC, PUMA560};
 use std::ffi::c_int;
 
 mod support;

@@ -116,12 +116,7 @@ fn sequences(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
         RAW_FUNCTION_NAMES.len(),
         started.elapsed().as_secs_f64()
     );
-    for (k, name) in RAW_FUNCTION_NAMES.iter().enumerate() {
-        println!(
-            "  {name:36} {:6} calls, {:6} fmi3OK",
-            stats.per_function[k], stats.ok_per_function[k]
-        );
-    }
+    print!("{}", stats.per_function_table(RAW_FUNCTION_NAMES, "fmi3"));
     assert!(never.is_empty(), "{id}: never called: {never:?}");
     assert!(
         ok > 0 && discard > 0 && error > 0,

@@ -4,7 +4,6 @@
 //! state in the layer or the models, nothing shared between instances.
 
 use conformance::adversary::{LegalCalls, Target};
-use fmi2_host::Fmu;
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::sync::Barrier;
 

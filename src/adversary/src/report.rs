@@ -163,6 +163,15 @@ impl Stats {
             .map(|(name, _)| *name)
             .collect()
     }
+    /// A line per function of `names` (of the version `prefix`): its calls, and how
+    /// many returned OK.
+    pub fn per_function_table(&self, names: &[&str], prefix: &str) -> String {
+        let width = names.iter().map(|n| n.len()).max().unwrap_or(0) + 2;
+        let counts = self.per_function.iter().zip(&self.ok_per_function);
+        (names.iter().zip(counts))
+            .map(|(name, (n, ok))| format!("  {name:width$} {n:6} calls, {ok:6} {prefix}OK\n"))
+            .collect()
+    }
 }
 
 /// The number of calls made by all drivers of this process (for a watchdog).

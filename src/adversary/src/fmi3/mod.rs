@@ -123,7 +123,7 @@ impl Mirror3 {
     pub(crate) fn extreme(&self) -> bool {
         self.time.abs() > 1e6 || self.start_time.abs() > 1e6
     }
-    /// Time, start time and stop time, for [`crate::adversary::StepRules`].
+    /// Time, start time and stop time, for [`crate::StepRules`].
     pub(crate) fn times(&self) -> (f64, f64, Option<f64>) {
         (self.time, self.start_time, self.stop_time)
     }

@@ -1,10 +1,12 @@
 //! Adversarial call sequences, checked against a model of the calling sequence, for
 //! FMI 2.0 Co-Simulation ([`Driver`]) and FMI 3.0 Co-Simulation and Model Exchange
-//! ([`fmi3::Driver3`]).
+//! ([`fmi3::Driver3`]): the oracle and its drivers, as a library. The conformance
+//! suite (`conformance`: the fuzzers, the tools, the tests on the packaged FMUs)
+//! uses it and re-exports it as `conformance::adversary`.
 //!
 //! A driver makes random calls of all the version's functions through the FMU's
-//! function table (a dlopened FMU's, or [`crate::inprocess`]'s for the fuzz
-//! targets), in legal and illegal orders, with random arguments: null pointers,
+//! function table (a dlopened FMU's, or `conformance::inprocess`'s for the
+//! fuzz targets), in legal and illegal orders, with random arguments: null pointers,
 //! unknown value references, zero and huge counts (huge ones only with null
 //! pointers), wrong numbers of values for arrays (FMI 3.0), NaN and infinities,
 //! negative and zero steps, steps off the current time, null and foreign FMU
@@ -35,10 +37,10 @@ mod calls;
 mod entropy;
 mod fmu_state;
 pub mod legal;
-pub(crate) mod recorder;
+pub mod recorder;
 mod report;
 mod rules;
-pub(crate) mod session;
+pub mod session;
 mod values;
 
 pub mod fmi2;

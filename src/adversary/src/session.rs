@@ -102,14 +102,11 @@ pub trait Version {
 /// `cleanup`, and a `Drop` that frees what a run left.
 macro_rules! sequence_of_driver {
     ($ty:ident) => {
-        impl $crate::adversary::Sequence for $ty<'_, '_> {
-            fn one_call<E: $crate::adversary::Entropy>(
-                &mut self,
-                e: &mut E,
-            ) -> Result<(), $crate::adversary::Violation> {
+        impl $crate::Sequence for $ty<'_, '_> {
+            fn one_call<E: $crate::Entropy>(&mut self, e: &mut E) -> Result<(), $crate::Violation> {
                 $ty::one_call(self, e)
             }
-            fn cleanup(&mut self) -> Result<(), $crate::adversary::Violation> {
+            fn cleanup(&mut self) -> Result<(), $crate::Violation> {
                 $ty::cleanup(self)
             }
         }

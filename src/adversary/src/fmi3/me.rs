@@ -5,11 +5,11 @@
 
 use super::driver::Driver3;
 use super::{Group3, State3};
-use crate::adversary::entropy::{step_size, wild_real};
-use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
-use crate::adversary::session::Comp;
-use crate::adversary::values::Out;
-use crate::adversary::Entropy;
+use crate::entropy::{step_size, wild_real};
+use crate::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
+use crate::session::Comp;
+use crate::values::Out;
+use crate::Entropy;
 use fmi3_host::RawFunction as F;
 use std::ptr::null_mut;
 

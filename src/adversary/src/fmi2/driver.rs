@@ -3,13 +3,13 @@
 //! and sets are in `values.rs`, the FMU-state calls are shared (`../fmu_state.rs`).
 
 use super::{Fmi2, Group, Mirror, State, Target};
-use crate::adversary::arguments::{instance_name, Experiment};
-use crate::adversary::recorder::Recorder;
-use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR, OK};
-use crate::adversary::rules::Step;
-use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
-use crate::adversary::values::Family;
-use crate::adversary::{Entropy, LegalCalls};
+use crate::arguments::{instance_name, Experiment};
+use crate::recorder::Recorder;
+use crate::report::{Expect, Stats, Status, Violation, ERROR, OK};
+use crate::rules::Step;
+use crate::session::{sequence_of_driver, Comp, Live, Session};
+use crate::values::Family;
+use crate::{Entropy, LegalCalls};
 use fmi2_export::{Description, Store, Variable};
 use fmi2_host::Functions;
 use std::ffi::{c_char, c_int, CString};

@@ -4,12 +4,12 @@
 //! gets and sets in `values.rs`, the FMU-state calls are shared (`../fmu_state.rs`).
 
 use super::{Fmi3, Group3, Mirror3, State3, Target3};
-use crate::adversary::arguments::{instance_name, Experiment};
-use crate::adversary::recorder::{record3, Recorder};
-use crate::adversary::report::{Expect, Stats, Status, Violation, ERROR};
-use crate::adversary::rules::Step;
-use crate::adversary::session::{sequence_of_driver, Comp, Live, Session};
-use crate::adversary::{Entropy, LegalCalls};
+use crate::arguments::{instance_name, Experiment};
+use crate::recorder::{record3, Recorder};
+use crate::report::{Expect, Stats, Status, Violation, ERROR};
+use crate::rules::Step;
+use crate::session::{sequence_of_driver, Comp, Live, Session};
+use crate::{Entropy, LegalCalls};
 use fmi3_host::{RawFunction as F, RawFunctions};
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
@@ -76,7 +76,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
         comp: Comp,
         got: std::ffi::c_int,
         expect: Expect,
-        before: crate::adversary::session::Before,
+        before: crate::session::Before,
     ) -> Result<Status, Violation> {
         let got = Status::from_fmi3(got);
         self.s.check(function as usize, comp, got, expect, before)?;

@@ -2,10 +2,10 @@
 //! (`../legal.rs`).
 
 use super::Fmi3;
-use crate::adversary::legal::{Call, Keep, LegalCalls, ReferenceIo};
-use crate::adversary::recorder::{record3, Recorder};
-use crate::adversary::report::{RunError, Status};
-use crate::adversary::rules::{Foreign, StepRules};
+use crate::legal::{Call, Keep, LegalCalls, ReferenceIo};
+use crate::recorder::{record3, Recorder};
+use crate::report::{RunError, Status};
+use crate::rules::{Foreign, StepRules};
 use fmi2_export::{Causality, Start};
 use fmi3_export::description::TIME_VALUE_REFERENCE;
 use fmi3_export::{Fmi3Description, Fmi3Type, Fmi3Variable};

@@ -5,11 +5,11 @@
 
 use super::driver::Driver3;
 use super::{Group3, Mirror3, State3};
-use crate::adversary::entropy::wild_real;
-use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
-use crate::adversary::session::Comp;
-use crate::adversary::values::{in_ptr, Family, Out, Request};
-use crate::adversary::Entropy;
+use crate::entropy::wild_real;
+use crate::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
+use crate::session::Comp;
+use crate::values::{in_ptr, Family, Out, Request};
+use crate::Entropy;
 use fmi2_export::{Causality, Initial, Start, Variability};
 use fmi3_export::description::TIME_VALUE_REFERENCE;
 use fmi3_export::{Fmi3Description, Fmi3Type, Fmi3Variable};

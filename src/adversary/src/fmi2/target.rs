@@ -1,10 +1,10 @@
 //! The FMI 2.0 FMU under test, and its calls of the legal runs (`../legal.rs`).
 
 use super::Fmi2;
-use crate::adversary::legal::{Call, Keep, LegalCalls, ReferenceIo};
-use crate::adversary::recorder::Recorder;
-use crate::adversary::report::{RunError, Status};
-use crate::adversary::rules::{Foreign, StepRules};
+use crate::legal::{Call, Keep, LegalCalls, ReferenceIo};
+use crate::recorder::Recorder;
+use crate::report::{RunError, Status};
+use crate::rules::{Foreign, StepRules};
 use fmi2_export::{Causality, Description, Store, Variable};
 use fmi2_host::Functions;
 use std::ffi::{c_int, c_void, CStr, CString};
@@ -46,7 +46,7 @@ impl<'a> Target<'a> {
     }
 
     /// Parameters of run `k` of the thread tests (FMI 2.0 names, which
-    /// [`crate::adversary::fmi3::Target3::element`] takes too): different for every
+    /// [`crate::fmi3::Target3::element`] takes too): different for every
     /// `k`, each a change the model's results show.
     pub fn run_parameters(model_identifier: &str, k: usize) -> Vec<(&'static str, f64)> {
         let x = k as f64;

@@ -4,11 +4,11 @@
 
 use super::driver::{store_index, Driver};
 use super::{settable, Group, State};
-use crate::adversary::entropy::wild_real;
-use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
-use crate::adversary::session::Comp;
-use crate::adversary::values::{in_ptr, Out, Request};
-use crate::adversary::Entropy;
+use crate::entropy::wild_real;
+use crate::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
+use crate::session::Comp;
+use crate::values::{in_ptr, Out, Request};
+use crate::Entropy;
 use fmi2_export::{Causality, Start, Store, VarType, Variability};
 use std::ffi::{c_char, c_int};
 use std::ptr::null;
