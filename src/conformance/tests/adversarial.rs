@@ -8,22 +8,21 @@
 //! reference run on a new instance must give the bits of a clean run: nothing of
 //! one instance leaks into another.
 
-use conformance::adversary::{Driver, Foreign, Sequence, Stats, Target, XorShift, CALLS};
+use conformance::adversary::{
+    Driver, Foreign, LegalCalls, Sequence, Stats, Target, XorShift, CALLS,
+};
 use fmi2_host::{Fmu, FUNCTION_NAMES};
 use fmu_build::FmuSpec;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
+mod support;
+use support::load;
+
 /// Sequences per FMU, and the most calls in one (their number is drawn in 5..MAX).
 const SEQUENCES: u64 = 10_000;
 const MAX_CALLS: usize = 120;
 const REFERENCE_STEPS: usize = 20;
-
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
 
 /// Aborts the process (with the count) if no call completes for a minute: a hang
 /// of the FMU must fail the test, not stall it.
@@ -93,12 +92,7 @@ fn run(spec: FmuSpec, other: FmuSpec, seed_base: u64) -> Stats {
         FUNCTION_NAMES.len() - never.len(),
         started.elapsed().as_secs_f64()
     );
-    for (k, name) in FUNCTION_NAMES.iter().enumerate() {
-        println!(
-            "  {name:30} {:6} calls, {:6} fmi2OK",
-            stats.per_function[k], stats.ok_per_function[k]
-        );
-    }
+    print!("{}", stats.per_function_table(&FUNCTION_NAMES, "fmi2"));
     assert!(never.is_empty(), "{id}: never called: {never:?}");
     assert!(
         stats.statuses[0] > 0 && stats.statuses[2] > 0 && stats.statuses[3] > 0,

@@ -21,15 +21,12 @@
 
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance, Kind, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
-use fmu_build::{FmuSpec, AFTC, PUMA560};
+use fmu_build::{AFTC, PUMA560};
 use std::collections::BTreeSet;
 use std::ffi::CStr;
 
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
+mod support;
+use support::load;
 
 /// The value of attribute `name` in the first tag of `text` that has it.
 fn attribute<'a>(text: &'a str, name: &str) -> Option<&'a str> {

@@ -7,49 +7,40 @@
 
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
-use fmu_build::{FmuSpec, AFTC, PUMA560};
+use fmu_build::{AFTC, PUMA560};
 use std::ffi::c_int;
+
+mod support;
+use support::{initialized, load, logged};
 
 const H: f64 = 1e-3;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
 
-fn load(spec: &FmuSpec) -> Fmu {
-    fmu_build::ensure_packaged();
-    let path = fmu_build::fmu_path(spec);
-    Fmu::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
-
 fn start<'a>(fmu: &'a Fmu, name: &str, params: &[(&str, &str)]) -> Instance<'a> {
-    let mut inst = fmu.instantiate(name, false).unwrap();
-    for (n, v) in params {
-        inst.set_by_name(n, v).unwrap();
-    }
-    inst.setup_experiment(0.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
-    inst
+    initialized(fmu, name, 0.0, params)
 }
 
 fn vr3(fmu: &Fmu, name: &str) -> [u32; 3] {
     fmu.info.vr3(name).unwrap()
 }
 
-/// Every Real output of the FMU, read now: refused (fmi2Discard/fmi2Error, when
-/// computing them diverges too) or finite.
-#[track_caller]
-fn assert_outputs_finite_or_refused(inst: &mut Instance<'_>, what: &str) {
-    let vrs: Vec<u32> = inst
-        .fmu
-        .info
-        .variables
-        .values()
+/// Every Real output of the FMU, read now.
+fn read_outputs(inst: &mut Instance<'_>) -> Result<Vec<f64>, fmi2_host::CallError> {
+    let vrs: Vec<u32> = (inst.fmu.info.variables.values())
         .filter(|v| v.causality == "output" && v.kind == fmi2_host::Kind::Real)
         .map(|v| v.value_reference)
         .collect();
     let mut y = vec![0.0; vrs.len()];
-    match inst.get_real(&vrs, &mut y) {
-        Ok(()) => assert!(y.iter().all(|x| x.is_finite()), "{what}: outputs {y:?}"),
+    inst.get_real(&vrs, &mut y).map(|()| y)
+}
+
+/// Every Real output of the FMU, read now: refused (fmi2Discard/fmi2Error, when
+/// computing them diverges too) or finite.
+#[track_caller]
+fn assert_outputs_finite_or_refused(inst: &mut Instance<'_>, what: &str) {
+    match read_outputs(inst) {
+        Ok(y) => assert!(y.iter().all(|x| x.is_finite()), "{what}: outputs {y:?}"),
         Err(e) => assert!(
             matches!(e.status, Fmi2Status::Discard | Fmi2Status::Error),
             "{what}: {e}"
@@ -60,17 +51,7 @@ fn assert_outputs_finite_or_refused(inst: &mut Instance<'_>, what: &str) {
 /// Every Real output of the FMU, read now; all must be finite.
 #[track_caller]
 fn assert_outputs_finite(inst: &mut Instance<'_>, what: &str) {
-    let vrs: Vec<u32> = inst
-        .fmu
-        .info
-        .variables
-        .values()
-        .filter(|v| v.causality == "output" && v.kind == fmi2_host::Kind::Real)
-        .map(|v| v.value_reference)
-        .collect();
-    let mut y = vec![0.0; vrs.len()];
-    inst.get_real(&vrs, &mut y)
-        .unwrap_or_else(|e| panic!("{what}: reading the outputs: {e}"));
+    let y = read_outputs(inst).unwrap_or_else(|e| panic!("{what}: reading the outputs: {e}"));
     assert!(y.iter().all(|x| x.is_finite()), "{what}: outputs {y:?}");
 }
 
@@ -134,9 +115,7 @@ fn plant_with_a_huge_torque_discards_mid_run() {
         );
         assert_eq!(e.status, Fmi2Status::Discard, "{e}");
         assert!(
-            e.log
-                .iter()
-                .any(|m| m.contains("logStatusDiscard") && m.contains("fmi2DoStep")),
+            logged(&e.log, &["logStatusDiscard", "fmi2DoStep"]),
             "a message says why: {:?}",
             e.log
         );
@@ -342,13 +321,7 @@ fn a_step_too_large_to_compute_is_refused_at_once() {
         let e = inst.do_step(0.0, h).expect_err("refused");
         assert!(started.elapsed().as_secs_f64() < 1.0, "refused at once");
         assert_eq!(e.status, Fmi2Status::Error, "{e}");
-        assert!(
-            e.log
-                .iter()
-                .any(|m| m.contains("substeps") && m.contains("max_step")),
-            "{:?}",
-            e.log
-        );
+        assert!(logged(&e.log, &["substeps", "max_step"]), "{:?}", e.log);
     }
     // Just below the limit still steps (10^7 substeps would take seconds: 2 s of
     // 1 ms substeps is the everyday case).

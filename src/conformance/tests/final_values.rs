@@ -4,18 +4,14 @@
 
 use fmi2_host::{Fmu, Instance};
 
+mod support;
+use support::initialized;
+
 const H: f64 = 1e-3;
 const STEPS: usize = 100;
 
 fn started<'a>(fmu: &'a Fmu, parameters: &[(&str, &str)]) -> Instance<'a> {
-    let mut c = fmu.instantiate("final values", false).expect("instantiate");
-    for (name, value) in parameters {
-        c.set_by_name(name, value).expect("parameter");
-    }
-    c.setup_experiment(0.0, None).unwrap();
-    c.enter_initialization_mode().unwrap();
-    c.exit_initialization_mode().unwrap();
-    c
+    initialized(fmu, "final values", 0.0, parameters)
 }
 
 /// Every Real output's value reference, and every Boolean output's.
@@ -73,15 +69,7 @@ fn the_plant_reports_its_final_values_after_terminate() {
     };
     let (_, unread, q_end) = run(false);
     let (before, after, _) = run(true);
-    assert_eq!(
-        before.as_ref(),
-        Some(&after),
-        "a read after terminate repeats the read before"
-    );
-    assert_eq!(
-        unread, after,
-        "the final values do not depend on earlier reads"
-    );
+    assert_final_values(before, &after, &unread);
     // The arm moved: 100 ms of 10 N.m on joint 1 from rest.
     assert!(
         q_end.iter().all(|x| *x != 0.0),
@@ -136,17 +124,24 @@ fn the_controller_reports_its_final_values_after_terminate() {
     };
     let (_, unread, tau_end, _) = run(false);
     let (before, after, _, earlier) = run(true);
+    assert_final_values(before, &after, &unread);
+    assert_ne!(
+        tau_end, earlier,
+        "the final command is not an earlier sample's"
+    );
+}
+
+/// The values read after fmi2Terminate: those of a read just before it, and the
+/// same whether anything was read earlier (`unread`: nothing was).
+#[track_caller]
+fn assert_final_values<T: PartialEq + std::fmt::Debug>(before: Option<T>, after: &T, unread: &T) {
     assert_eq!(
         before.as_ref(),
-        Some(&after),
+        Some(after),
         "a read after terminate repeats the read before"
     );
     assert_eq!(
         unread, after,
         "the final values do not depend on earlier reads"
-    );
-    assert_ne!(
-        tau_end, earlier,
-        "the final command is not an earlier sample's"
     );
 }

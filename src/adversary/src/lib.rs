@@ -1,10 +1,12 @@
 //! Adversarial call sequences, checked against a model of the calling sequence, for
 //! FMI 2.0 Co-Simulation ([`Driver`]) and FMI 3.0 Co-Simulation and Model Exchange
-//! ([`fmi3::Driver3`]).
+//! ([`fmi3::Driver3`]): the oracle and its drivers, as a library. The conformance
+//! suite (`conformance`: the fuzzers, the tools, the tests on the packaged FMUs)
+//! uses it and re-exports it as `conformance::adversary`.
 //!
 //! A driver makes random calls of all the version's functions through the FMU's
-//! function table (a dlopened FMU's, or [`crate::inprocess`]'s for the fuzz
-//! targets), in legal and illegal orders, with random arguments: null pointers,
+//! function table (a dlopened FMU's, or `conformance::inprocess`'s for the
+//! fuzz targets), in legal and illegal orders, with random arguments: null pointers,
 //! unknown value references, zero and huge counts (huge ones only with null
 //! pointers), wrong numbers of values for arrays (FMI 3.0), NaN and infinities,
 //! negative and zero steps, steps off the current time, null and foreign FMU
@@ -23,18 +25,22 @@
 //!
 //! The pieces, by concern: `entropy` (where the choices come from), `report`
 //! (statuses, expectations, counters, errors), `recorder` (the logger), `session`
-//! (the instances and states of a run, the check of every call), `fmu_state` (the
-//! FMU-state calls, the same in both versions), `values` (the arguments of gets and
+//! (the instances and states of a run, the check of every call), `calls` (the
+//! calls both versions make the same way), `fmu_state` (the
+//! FMU-state calls, the same in both versions), `legal` (the legal runs the tests
+//! compare, over each version's calls), `values` (the arguments of gets and
 //! sets), `rules` (the models' step rules), and one module per version with its
 //! oracle, its calls and its reference runs.
 
 mod arguments;
+mod calls;
 mod entropy;
 mod fmu_state;
-pub(crate) mod recorder;
+pub mod legal;
+pub mod recorder;
 mod report;
 mod rules;
-pub(crate) mod session;
+pub mod session;
 mod values;
 
 pub mod fmi2;
@@ -42,6 +48,7 @@ pub mod fmi3;
 
 pub use entropy::{ByteSource, Entropy, XorShift};
 pub use fmi2::{Driver, Group, Mirror, State, Target};
+pub use legal::LegalCalls;
 pub use recorder::{record3, Recorder, CATEGORIES};
 pub use report::{RunError, Stats, Status, Violation, CALLS};
 pub use rules::{Foreign, StepRules};

@@ -37,6 +37,11 @@ pub trait Version {
     /// Restoring `state` from bytes may be refused by the model (hostile parameters
     /// past initialization are checked again).
     fn restore_may_refuse(state: &Self::Mirror) -> bool;
+    /// The model's numbers may refuse or diverge (see the mirrors' `hostile`).
+    fn hostile(m: &Self::Mirror) -> bool;
+    fn hostile_mut(m: &mut Self::Mirror) -> &mut bool;
+    /// The model's time, start time and stop time.
+    fn times_mut(m: &mut Self::Mirror) -> (&mut f64, &mut f64, &mut Option<f64>);
 
     /// # Safety
     /// The FMI function of that name with these arguments.
@@ -97,14 +102,11 @@ pub trait Version {
 /// `cleanup`, and a `Drop` that frees what a run left.
 macro_rules! sequence_of_driver {
     ($ty:ident) => {
-        impl $crate::adversary::Sequence for $ty<'_, '_> {
-            fn one_call<E: $crate::adversary::Entropy>(
-                &mut self,
-                e: &mut E,
-            ) -> Result<(), $crate::adversary::Violation> {
+        impl $crate::Sequence for $ty<'_, '_> {
+            fn one_call<E: $crate::Entropy>(&mut self, e: &mut E) -> Result<(), $crate::Violation> {
                 $ty::one_call(self, e)
             }
-            fn cleanup(&mut self) -> Result<(), $crate::adversary::Violation> {
+            fn cleanup(&mut self) -> Result<(), $crate::Violation> {
                 $ty::cleanup(self)
             }
         }

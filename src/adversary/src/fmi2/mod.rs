@@ -104,7 +104,7 @@ impl Mirror {
     pub(crate) fn extreme(&self) -> bool {
         self.time.abs() > 1e6 || self.start_time.abs() > 1e6
     }
-    /// Time, start time and stop time, for [`crate::adversary::StepRules`].
+    /// Time, start time and stop time, for [`crate::StepRules`].
     pub(crate) fn times(&self) -> (f64, f64, Option<f64>) {
         (self.time, self.start_time, self.stop_time)
     }
@@ -124,13 +124,6 @@ pub(crate) fn settable(v: &Variable, s: State) -> bool {
         }
         _ => false,
     }
-}
-
-pub(crate) fn computed(v: &Variable) -> bool {
-    matches!(
-        v.causality,
-        Causality::Output | Causality::Local | Causality::CalculatedParameter
-    )
 }
 
 /// FMI 2.0 for the shared machinery.
@@ -154,6 +147,15 @@ impl Version for Fmi2 {
     }
     fn restore_may_refuse(m: &Mirror) -> bool {
         m.hostile && !matches!(m.state, State::Instantiated | State::InitializationMode)
+    }
+    fn hostile(m: &Mirror) -> bool {
+        m.hostile
+    }
+    fn hostile_mut(m: &mut Mirror) -> &mut bool {
+        &mut m.hostile
+    }
+    fn times_mut(m: &mut Mirror) -> (&mut f64, &mut f64, &mut Option<f64>) {
+        (&mut m.time, &mut m.start_time, &mut m.stop_time)
     }
     unsafe fn get_fmu_state(f: &Functions, c: *mut c_void, s: *mut *mut c_void) -> Status {
         (f.fmi2GetFMUstate)(c, s).into()

@@ -3,12 +3,12 @@
 //! of what a get returned.
 
 use super::driver::{store_index, Driver};
-use super::{computed, settable, Group, State};
-use crate::adversary::entropy::wild_real;
-use crate::adversary::report::{Expect, Status, Violation, COMPUTE, ERROR, OK, OK_OR_ERROR};
-use crate::adversary::session::Comp;
-use crate::adversary::values::{in_ptr, Out, Request};
-use crate::adversary::Entropy;
+use super::{settable, Group, State};
+use crate::entropy::wild_real;
+use crate::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
+use crate::session::Comp;
+use crate::values::{in_ptr, Out, Request};
+use crate::Entropy;
 use fmi2_export::{Causality, Start, Store, VarType, Variability};
 use std::ffi::{c_char, c_int};
 use std::ptr::null;
@@ -28,8 +28,14 @@ fn store_of(function: usize) -> Option<Store> {
 }
 
 impl Driver<'_, '_> {
-    fn request(&self, e: &mut impl Entropy, store: Store) -> Request {
-        Request::pick(e, self.s.legal, &self.vars.families[store_index(store)])
+    /// The instance, the store and the arguments of get or set number `function`
+    /// (fmi2GetString, fmi2SetString: the layer has no String variables; the
+    /// Boolean store's references, which are unknown as Strings).
+    fn pick_request(&mut self, e: &mut impl Entropy, function: usize) -> (Comp, Store, Request) {
+        let comp = self.s.pick_comp(e);
+        let store = store_of(function).unwrap_or(Store::Boolean);
+        let family = &self.vars.families[store_index(store)];
+        (comp, store, Request::pick(e, self.s.legal, family))
     }
 
     pub(super) fn call_get(
@@ -37,11 +43,7 @@ impl Driver<'_, '_> {
         e: &mut impl Entropy,
         function: usize,
     ) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        // fmi2GetString: the layer has no String variables (the Boolean store's
-        // references, which are unknown as Strings).
-        let store = store_of(function).unwrap_or(Store::Boolean);
-        let r = self.request(e, store);
+        let (comp, store, r) = self.pick_request(e, function);
         let expect = if self.refused(comp, Group::Get) || r.null_vr && r.n > 0 {
             ERROR
         } else if store_of(function).is_none() {
@@ -88,7 +90,7 @@ impl Driver<'_, '_> {
         for vr in vrs {
             match self.vars.find(store, *vr) {
                 None => return ERROR,
-                Some(v) => any_computed |= computed(v),
+                Some(v) => any_computed |= v.is_computed(),
             }
         }
         let m = self.s.mirror(comp).expect("an instance");
@@ -152,10 +154,8 @@ impl Driver<'_, '_> {
         e: &mut impl Entropy,
         function: usize,
     ) -> Result<(), Violation> {
-        let comp = self.s.pick_comp(e);
-        let store = store_of(function).unwrap_or(Store::Boolean);
+        let (comp, store, mut r) = self.pick_request(e, function);
         let legal = self.s.legal;
-        let mut r = self.request(e, store);
         // Inputs more often than anything else: the sets that follow the sequence.
         if function == 14 && !r.huge && (legal || e.chance(50)) {
             let inputs: Vec<u32> = self.vars.by_store[0]
@@ -211,25 +211,8 @@ impl Driver<'_, '_> {
                 _ => (f.fmi2SetString)(c, vr, n, in_ptr(&strings, null_value)),
             }
         };
-        // Tunable parameters are checked by the model as a combination: a valid
-        // value of its own may still be refused (fmi2Error), which changes nothing
-        // and leaves the instance in step complete.
-        let tuning_refusable = tunes && expect == Status::Ok;
-        let expect = if tuning_refusable {
-            Expect::OneOf(OK_OR_ERROR)
-        } else {
-            Expect::Exactly(expect)
-        };
-        let got = Status::from(got);
-        self.s.check(function, comp, got, expect, before)?;
-        if let Some(m) = self.s.mirror_mut(comp) {
-            match got {
-                Status::Ok => m.hostile |= hostile,
-                Status::Error if tuning_refusable => m.state = state.expect("an instance"),
-                _ => {}
-            }
-        }
-        Ok(())
+        let expect = (expect, tunes, hostile);
+        (self.s).check_set(function, comp, got.into(), expect, before)
     }
 
     /// The values of a set: start values and plausible ones in legal calls, wild
