@@ -275,12 +275,16 @@ impl<M: Model> Core<M> {
         if !(step.is_finite() && step > 0.0) {
             return Err(StepRefusal::StepNotPositive);
         }
-        let tolerance = crate::time::point_tolerance(self.time, point, self.start_time, step);
-        if (point - self.time).abs() > tolerance {
-            return Err(StepRefusal::PointMismatch {
-                expected: self.time,
-                tolerance,
-            });
+        // The point a master normally passes is the FMU's time itself: no tolerance
+        // to compute (it is never negative, so that point is always accepted).
+        if point != self.time {
+            let tolerance = crate::time::point_tolerance(self.time, point, self.start_time, step);
+            if (point - self.time).abs() > tolerance {
+                return Err(StepRefusal::PointMismatch {
+                    expected: self.time,
+                    tolerance,
+                });
+            }
         }
         let end = point + step;
         if end == point || end - point < M::MIN_STEP {

@@ -55,7 +55,14 @@ pub fn point_tolerance(time: f64, point: f64, start_time: f64, step: f64) -> f64
 /// per step, so its last step may end that far past stopTime (30.00000000001 after
 /// 30,000 steps of 1 ms). Allowed: the rounding of one point plus one ulp of stopTime
 /// per step of size `step` between the start time and stopTime.
+#[inline]
 pub fn ends_after(point: f64, step: f64, start_time: f64, stop: f64) -> bool {
+    // Every step but the last ends at or before stop: the allowance below is never
+    // negative (or NaN, which refuses nothing), so it need not be computed, nor its
+    // division.
+    if point + step <= stop {
+        return false;
+    }
     let steps = ((stop - start_time) / step).abs() + 1.0;
     point + step > stop + point_tolerance(stop, point, start_time, step) + steps * ulp(stop)
 }

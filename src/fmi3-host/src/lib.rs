@@ -356,15 +356,24 @@ impl Drop for Instance3<'_> {
 }
 
 impl Instance3<'_> {
+    /// Ok for fmi3OK and fmi3Warning; otherwise the error with what the FMU logged
+    /// (built out of line: the per-step wrappers inline only the comparison).
+    #[inline]
     fn check(&self, function: &'static str, status: Status) -> Result<(), CallError3> {
         if status == OK || status == WARNING {
             Ok(())
         } else {
-            Err(CallError3 {
-                status,
-                function,
-                log: self.log.messages(),
-            })
+            Err(self.call_error(function, status))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn call_error(&self, function: &'static str, status: Status) -> CallError3 {
+        CallError3 {
+            status,
+            function,
+            log: self.log.messages(),
         }
     }
 
@@ -433,6 +442,7 @@ impl Instance3<'_> {
     }
 
     /// fmi3GetFloat64 with nValues = `out.len()`.
+    #[inline]
     pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), CallError3> {
         let n = out.len();
         self.get_float64_n(vrs, out, n)
@@ -440,6 +450,7 @@ impl Instance3<'_> {
 
     /// fmi3GetFloat64 with the given nValues (at most `out.len()`, so that a wrong
     /// count cannot make the FMU write past the buffer even if it did not check it).
+    #[inline]
     pub fn get_float64_n(
         &mut self,
         vrs: &[u32],
@@ -476,11 +487,13 @@ impl Instance3<'_> {
         self.check("fmi3GetFloat64", s)
     }
 
+    #[inline]
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CallError3> {
         let n = values.len();
         self.set_float64_n(vrs, values, n)
     }
 
+    #[inline]
     pub fn set_float64_n(
         &mut self,
         vrs: &[u32],
@@ -558,6 +571,7 @@ impl Instance3<'_> {
     }
 
     /// fmi3GetBoolean into `bool`s, through bytes (at most 16 values: no allocation).
+    #[inline]
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), CallError3> {
         let mut bytes = [0u8; 16];
         assert!(out.len() <= bytes.len(), "at most 16 Booleans per call");
@@ -593,6 +607,7 @@ impl Instance3<'_> {
         self.check("fmi3SetBoolean", s)
     }
 
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepResult, (CallError3, StepResult)> {
         let mut r = StepResult::default();
         // SAFETY: the out pointers are live locals.
