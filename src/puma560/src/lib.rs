@@ -331,13 +331,26 @@ fn ldlt_solve(
     let x2 = y2 / d2 - l32 * x3;
     let x1 = y1 / d1 - l21 * x2 - l31 * x3;
     let x = Vec3::new(x1, x2, x3);
-    (x1.is_finite() && x2.is_finite() && x3.is_finite()).then_some(x)
+    (finite(x1) && finite(x2) && finite(x3)).then_some(x)
 }
 
 /// A usable LDLᵀ pivot: positive and finite (NaN and ±inf fail).
+///
+/// Two comparisons: LLVM folds `d > 0.0 && d.is_finite()` into a floating-point class
+/// test ("positive normal or subnormal") that it lowers to about twenty integer
+/// instructions, for each of the twelve pivots of an RK4 step, where the C's
+/// `d > 0.0` is one comparison. For a d above zero, `d <= f64::MAX` is exactly
+/// `d.is_finite()`.
 #[inline]
 fn pivot_ok(d: f64) -> bool {
-    d > 0.0 && d.is_finite()
+    d > 0.0 && d <= f64::MAX
+}
+
+/// `x.is_finite()` as one comparison of |x| (NaN compares false), for the same reason
+/// as [`pivot_ok`].
+#[inline]
+fn finite(x: f64) -> bool {
+    x.abs() <= f64::MAX
 }
 
 /// Fault time profile γ(t), eq. (4): 0 for `t < time`, `1 - exp(-rate (t - time))` after.
@@ -475,7 +488,7 @@ impl State {
     /// True if every component is finite.
     #[inline]
     pub fn is_finite(&self) -> bool {
-        self.q.iter().chain(self.qd.iter()).all(|x| x.is_finite())
+        self.q.iter().chain(self.qd.iter()).all(|&x| finite(x))
     }
 }
 
