@@ -4,8 +4,8 @@ use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, Velocity
 use crate::error::ControlError;
 use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
-use crate::quantized::{torque_bound, QuantizedTde, QuantizedTdeState};
 use crate::motion::motion_residual;
+use crate::quantized::{torque_bound, QuantizedTde, QuantizedTdeState};
 use crate::reference::Reference;
 
 /// The position measurement of one sample.

@@ -32,8 +32,8 @@ mod controller;
 mod error;
 mod estimator;
 mod math;
-mod quantized;
 mod motion;
+mod quantized;
 mod reaching;
 mod reference;
 mod surface;
@@ -49,8 +49,8 @@ pub use estimator::{
     SoedState,
 };
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
-pub use quantized::{QuantizedResidual, QuantizedTde, QuantizedTdeState, Stages, QUANTUM_GAIN};
 pub use motion::motion_residual;
+pub use quantized::{QuantizedResidual, QuantizedTde, QuantizedTdeState, Stages, QUANTUM_GAIN};
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};
 pub use reference::{paper_reference, Reference};
 pub use surface::Surface;
