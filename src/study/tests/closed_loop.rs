@@ -55,10 +55,13 @@ fn no_detection_in_a_fault_free_run() {
     assert!(rmse.iter().all(|r| *r < 1e-3), "RMSE {rmse:?}");
 }
 
-/// The thresholds: the largest healthy torque residual of a fault-free run (the
-/// paper's Fig. 2 reading) times a margin of 1.5, rounded up to a whole N.m. This run
-/// is the record of how the defaults were chosen; it fails if the model or the
-/// controller changes the healthy residual enough to make them stale.
+/// The acceleration thresholds of (30): the largest healthy residual H̄ of a fault-free
+/// run (the paper's Fig. 2 reading) times a margin of 1.5, rounded up. This run is the
+/// record of how those defaults were chosen; it fails if the model or the controller
+/// changes the healthy residual enough to make them stale. The torque thresholds are on
+/// the motion residual now, chosen over every host condition: their record is
+/// `torque_thresholds_come_from_the_fault_free_runs` (tests/conditions.rs); here they
+/// must only stay above this run's healthy motion residual.
 #[test]
 fn default_thresholds_come_from_the_healthy_residual() {
     let t = run(&Scenario::paper().on_reference());
@@ -67,12 +70,11 @@ fn default_thresholds_come_from_the_healthy_residual() {
     let chosen = fmu_models::aftc::DEFAULT_TORQUE_THRESHOLD;
     let chosen_accel = fmu_models::aftc::DEFAULT_THRESHOLD;
     for i in 0..3 {
-        let expect = (1.5 * torque[i]).ceil();
-        assert_eq!(
-            chosen[i],
-            expect,
-            "torque_threshold[{}]: 1.5 x {} rounded up",
+        assert!(
+            torque[i] < chosen[i],
+            "torque_threshold[{}] = {} is below the healthy motion residual {}",
             i + 1,
+            chosen[i],
             torque[i]
         );
         let expect = (1.5 * accel[i]).ceil();
