@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{fd17ca8a-208c-d3b7-f96c-959ebc02364f}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{8d32b84d-4f66-e333-57c8-52665e16b7b8}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -288,11 +288,11 @@
     </ScalarVariable>
     <!-- index 50 -->
     <ScalarVariable name="torque_threshold[1]" valueReference="34" description="threshold on |fault_estimate[1]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m" start="5.0"/>
+      <Real unit="N.m" start="3.0"/>
     </ScalarVariable>
     <!-- index 51 -->
     <ScalarVariable name="torque_threshold[2]" valueReference="35" description="threshold on |fault_estimate[2]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m" start="8.0"/>
+      <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
     <!-- index 52 -->
     <ScalarVariable name="torque_threshold[3]" valueReference="36" description="threshold on |fault_estimate[3]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{806028dc-69cf-d630-da9e-8d210d3deaa2}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Aftc" instantiationToken="{29af41af-a303-7258-92f5-68bd774a2205}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi3-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -129,7 +129,7 @@
     <Float64 name="threshold" valueReference="23" description="element i: threshold H_th on |residual[i]| (detection = acceleration); from a fault-free run with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="rad/s2" start="2.0 2.0 5.0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="torque_threshold" valueReference="24" description="element i: threshold on |fault_estimate[i]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="N.m" start="5.0 8.0 5.0">
+    <Float64 name="torque_threshold" valueReference="24" description="element i: threshold on |fault_estimate[i]| (detection = torque and adaptive), at any step; from fault-free runs with a margin" causality="parameter" variability="tunable" initial="exact" declaredType="N.m" start="3.0 5.0 5.0">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="l" valueReference="25" description="NFTSM exponent numerator l (odd, 1 &lt; l/p &lt; 2); section V: 9" causality="parameter" variability="fixed" initial="exact" start="9.0"/>

@@ -55,13 +55,13 @@ fn no_detection_in_a_fault_free_run() {
     assert!(rmse.iter().all(|r| *r < 1e-3), "RMSE {rmse:?}");
 }
 
-/// The acceleration thresholds of (30): the largest healthy residual H̄ of a fault-free
-/// run (the paper's Fig. 2 reading) times a margin of 1.5, rounded up. This run is the
-/// record of how those defaults were chosen; it fails if the model or the controller
-/// changes the healthy residual enough to make them stale. The torque thresholds are on
-/// the motion residual now, chosen over every host condition: their record is
-/// `torque_thresholds_come_from_the_fault_free_runs` (tests/conditions.rs); here they
-/// must only stay above this run's healthy motion residual.
+/// The thresholds: the largest healthy residual of a fault-free run at 1 ms on the
+/// reference (the paper's Fig. 2 reading; the motion residual for `torque_threshold`,
+/// H̄ for the acceleration thresholds of (30)) times a margin of 1.5, rounded up to a
+/// whole unit. This run is the record of how the defaults were chosen; it fails if the
+/// model or the controller changes the healthy residual enough to make them stale
+/// (`torque_thresholds_come_from_the_fault_free_runs` in tests/conditions.rs checks the
+/// torque thresholds over every host condition).
 #[test]
 fn default_thresholds_come_from_the_healthy_residual() {
     let t = run(&Scenario::paper().on_reference());
@@ -70,11 +70,12 @@ fn default_thresholds_come_from_the_healthy_residual() {
     let chosen = fmu_models::aftc::DEFAULT_TORQUE_THRESHOLD;
     let chosen_accel = fmu_models::aftc::DEFAULT_THRESHOLD;
     for i in 0..3 {
-        assert!(
-            torque[i] < chosen[i],
-            "torque_threshold[{}] = {} is below the healthy motion residual {}",
-            i + 1,
+        let expect = (1.5 * torque[i]).ceil();
+        assert_eq!(
             chosen[i],
+            expect,
+            "torque_threshold[{}]: 1.5 x {} rounded up",
+            i + 1,
             torque[i]
         );
         let expect = (1.5 * accel[i]).ceil();

@@ -68,7 +68,7 @@ pub const DEFAULT_THRESHOLD_WIDENING: f64 = 0.3;
 
 /// Default detection thresholds; chosen from the healthy residual of a fault-free
 /// closed-loop run (the paper's Fig. 2) with a margin; the test `thresholds` records it.
-pub const DEFAULT_TORQUE_THRESHOLD: [f64; 3] = [5.0, 8.0, 5.0];
+pub const DEFAULT_TORQUE_THRESHOLD: [f64; 3] = [3.0, 5.0, 5.0];
 pub const DEFAULT_THRESHOLD: [f64; 3] = [2.0, 2.0, 5.0];
 
 fmi2_export::model_variables! {
