@@ -33,7 +33,7 @@ fn unit(v: &Variable) -> &'static str {
 }
 
 /// The start value as a user writes it (enumeration items by name).
-pub fn start_text(d: &Description, v: &Variable) -> String {
+pub fn start_text(d: &fmi2_export::fmi_export::Description, v: &Variable) -> String {
     match (&v.ty, v.start) {
         (VarType::Enumeration(t), Some(Start::Integer(x))) => d
             .enumeration(t)

@@ -1,12 +1,10 @@
 //! [`TrivialController`]: Aftc.fmu's inputs and outputs, the PD law
 //! `tau = qdd_ref - e - 2 de/dt` (which keeps the fixture loop bounded).
 
-use fmi2_export::state::{Reader, Writer};
-use fmi2_export::{
-    vars, AnyVar, Boolean, Logger, Model, ModelDefinition, ModelError, Real, Values,
-};
+use fmi_model::state::{Reader, Writer};
+use fmi_model::{vars, AnyVar, Boolean, Logger, Model, ModelDefinition, ModelError, Real, Values};
 
-fmi2_export::model_variables! {
+fmi_model::model_variables! {
     /// The variables of [`TrivialController`] (names and value references of Aftc.fmu's).
     pub struct ControllerVariables {
         q[3]: Real = input(0.0).describe("q"),

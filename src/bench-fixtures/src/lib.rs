@@ -1,4 +1,4 @@
-//! Benchmark fixtures: two [`fmi2_export::Model`]s with the interfaces of
+//! Benchmark fixtures: two [`fmi_model::Model`]s with the interfaces of
 //! Puma560.fmu and Aftc.fmu (the same variable names, value references, inputs and
 //! outputs) and next to no computation, so that an importer driving them measures
 //! its own cost and the FMI layer's, not the physics or the control law.
@@ -20,7 +20,7 @@ pub mod plant;
 pub use controller::TrivialController;
 pub use plant::{TrivialPlant, Q0};
 
-use fmi2_export::{ModelDefinition, Variable};
+use fmi_model::{ModelDefinition, Variable};
 
 fn definition(
     model_identifier: &'static str,

@@ -1,10 +1,10 @@
 //! [`TrivialPlant`]: Puma560.fmu's inputs and outputs, `q'' = tau` by one explicit
 //! Euler step per communication step.
 
-use fmi2_export::state::{Reader, Writer};
-use fmi2_export::{vars, Logger, Model, ModelDefinition, ModelError, Real, Values};
+use fmi_model::state::{Reader, Writer};
+use fmi_model::{vars, Logger, Model, ModelDefinition, ModelError, Real, Values};
 
-fmi2_export::model_variables! {
+fmi_model::model_variables! {
     /// The variables of [`TrivialPlant`] (names and value references of Puma560.fmu's).
     pub struct PlantVariables {
         tau[3]: Real = input(0.0).describe("torque"),

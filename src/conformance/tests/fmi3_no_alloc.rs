@@ -51,7 +51,7 @@ fn an_fmi3_step_allocates_nothing() {
         ),
         plant.set_integers(
             "fmi3SetInt64",
-            fmi3_export::instance::Family::Int64,
+            fmi3_export::values::Family::Int64,
             &[vr(pd, "fault_scenario"), vr(pd, "fault.kind")],
             &[
                 item("FaultScenario", "custom"),

@@ -1,405 +1,70 @@
-//! The validated, indexed model description shared by all instances of a model.
+//! The FMI 2.0 description of a model: the version-neutral description
+//! ([`fmi_export::Description`]: checks, access tables, start values, output groups,
+//! Model Exchange states) with the FMI 2.0 modelDescription.xml and its GUID.
 
-use crate::continuous::ModelExchange;
-pub use crate::definition::ModelDefinition;
-use crate::variables::{
-    Causality, EnumerationType, Initial, Start, Store, Values, VarType, Variable,
-};
 use crate::xml;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use fmi_export::cache::CountsUsers;
+use fmi_model::ModelDefinition;
 
-/// What every `fmi2Get*`/`fmi2Set*` checks of one value reference, derived once from
-/// its [`Variable`] when the description is built (instead of from causality,
-/// variability and initial at every call).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Access {
-    /// Index into `definition.variables`; [`Access::NONE`] for an unused value reference.
-    pub variable: u32,
-    /// [`Variable::is_computed`]: reading it needs the outputs to be current.
-    pub computed: bool,
-    /// [`Variable::settable_before_init`].
-    pub settable_before_init: bool,
-    /// [`Variable::settable_after_init`].
-    pub settable_after_init: bool,
-    /// [`Variable::is_tunable_parameter`]: a set after initialization goes through
-    /// [`crate::Model::tune`].
-    pub tunable: bool,
-    /// For a computed variable: the output groups a read of it needs current (its
-    /// own group; every group for a computed variable that is not an output).
-    pub needs: u64,
-    /// For a known (input, parameter): the output groups that depend on it directly,
-    /// made stale when it is set.
-    pub invalidates: u64,
-    /// The declared range of a Real (infinite when not declared).
-    pub min: f64,
-    pub max: f64,
-}
-
-impl Access {
-    pub const NONE: u32 = u32::MAX;
-    const UNUSED: Access = Access {
-        variable: Access::NONE,
-        computed: false,
-        settable_before_init: false,
-        settable_after_init: false,
-        tunable: false,
-        needs: 0,
-        invalidates: 0,
-        min: f64::NEG_INFINITY,
-        max: f64::INFINITY,
-    };
-    fn of(index: usize, v: &Variable, def: &ModelDefinition, all_groups: u64) -> Access {
-        let (min, max) = v.ty.bounds();
-        let needs = match v.causality {
-            Causality::Output => 1u64 << v.group,
-            _ if v.is_computed() => all_groups,
-            _ => 0,
-        };
-        // The groups with an output that depends on v (or on everything).
-        let invalidates = if v.is_computed() {
-            0
-        } else {
-            def.variables
-                .iter()
-                .filter(|o| o.causality == Causality::Output)
-                .filter(|o| {
-                    o.dependencies
-                        .as_ref()
-                        .is_none_or(|deps| deps.contains(&v.name))
-                })
-                .fold(0, |mask, o| mask | 1u64 << o.group)
-        };
-        Access {
-            variable: u32::try_from(index).expect("fewer than 2^32 variables"),
-            computed: v.is_computed(),
-            settable_before_init: v.settable_before_init(),
-            settable_after_init: v.settable_after_init(),
-            tunable: v.is_tunable_parameter(),
-            needs,
-            invalidates,
-            min,
-            max,
-        }
-    }
-}
-
-/// A model definition checked for consistency, with lookup tables and its GUID.
+/// A model definition checked for consistency, with its lookup tables, its FMI 2.0
+/// modelDescription.xml and its GUID. FMI 2.0's variables are the definition's
+/// scalars themselves, so every query of the neutral description is one of this one:
+/// it dereferences to it.
 #[derive(Debug)]
 pub struct Description {
-    pub definition: ModelDefinition,
-    /// Per store, value reference -> what a get or set checks of it.
-    real_access: Vec<Access>,
-    integer_access: Vec<Access>,
-    boolean_access: Vec<Access>,
+    pub base: fmi_export::Description,
     /// The `modelDescription.xml` without `generationDateAndTime`.
     pub xml: String,
     pub guid: String,
-    /// Values at the start values of the definition.
-    pub start_values: Values,
-    /// One bit per output group (bit g for group g).
-    pub all_groups: u64,
-    /// Declared when the FMU implements Model Exchange too (the same archive and binary).
-    pub model_exchange: Option<ModelExchange>,
-    /// Live instances and FMU states made through the C ABI, which point into this
-    /// description: it is not freed while any is alive ([`crate::cache`]).
-    users: AtomicUsize,
+}
+
+impl std::ops::Deref for Description {
+    type Target = fmi_export::Description;
+    fn deref(&self) -> &fmi_export::Description {
+        &self.base
+    }
+}
+
+impl CountsUsers for Description {
+    fn users(&self) -> usize {
+        self.base.users()
+    }
 }
 
 impl Description {
-    /// Checks the definition (unique names and value references, legal
-    /// causality/variability/initial combinations, start values where required,
-    /// units and types defined, dependencies naming inputs) and indexes it.
+    /// Checks the definition ([`fmi_export::Description::new`]) and writes its XML.
     pub fn new(definition: ModelDefinition) -> Result<Self, String> {
-        Self::build(definition, None)
+        Self::with_xml(fmi_export::Description::new(definition)?)
     }
 
     /// [`Description::new`] for a model also exported for Model Exchange, with its
     /// continuous states as (state, derivative) names in state-vector order
-    /// ([`crate::ContinuousModel::continuous_states`]).
+    /// ([`fmi_model::ContinuousModel::continuous_states`]).
     pub fn with_model_exchange(
         definition: ModelDefinition,
         states: Vec<(String, String)>,
     ) -> Result<Self, String> {
-        Self::build(definition, Some(states))
+        Self::with_xml(fmi_export::Description::with_model_exchange(
+            definition, states,
+        )?)
     }
 
-    fn build(
-        definition: ModelDefinition,
-        states: Option<Vec<(String, String)>>,
-    ) -> Result<Self, String> {
-        check(&definition)?;
-        let groups = group_count(&definition);
-        let all_groups = if groups == 64 {
-            u64::MAX
-        } else {
-            (1u64 << groups) - 1
-        };
-        let mut access = [Vec::new(), Vec::new(), Vec::new()];
-        for (i, v) in definition.variables.iter().enumerate() {
-            let table = &mut access[store_slot(v.store())];
-            let vr = v.value_reference as usize;
-            if table.len() <= vr {
-                table.resize(vr + 1, Access::UNUSED);
-            }
-            table[vr] = Access::of(i, v, &definition, all_groups);
-        }
-        let [real_access, integer_access, boolean_access] = access;
-        let mut start_values = Values {
-            reals: vec![0.0; real_access.len()],
-            integers: vec![0; integer_access.len()],
-            booleans: vec![false; boolean_access.len()],
-        };
-        for v in &definition.variables {
-            let vr = v.value_reference as usize;
-            match v.start {
-                Some(Start::Real(x)) => start_values.reals[vr] = x,
-                Some(Start::Integer(x)) => start_values.integers[vr] = x,
-                Some(Start::Boolean(x)) => start_values.booleans[vr] = x,
-                None => {}
-            }
-        }
-        let model_exchange = states
-            .map(|s| ModelExchange::resolve(&definition, &s, all_groups))
-            .transpose()?;
-        let me = model_exchange.as_ref();
-        let body = xml::model_description_of(&definition, me, "GUID", None);
+    /// The GUID hashes the document written with a placeholder GUID and no date.
+    fn with_xml(base: fmi_export::Description) -> Result<Self, String> {
+        let me = base.model_exchange.as_ref();
+        let body = xml::model_description_of(&base.definition, me, "GUID", None);
         let guid = xml::guid_of(&body);
-        let xml = xml::model_description_of(&definition, me, &guid, None);
-        Ok(Description {
-            definition,
-            real_access,
-            integer_access,
-            boolean_access,
-            xml,
-            guid,
-            start_values,
-            all_groups,
-            model_exchange,
-            users: AtomicUsize::new(0),
-        })
-    }
-
-    /// The number of output groups.
-    pub fn group_count(&self) -> usize {
-        self.all_groups.count_ones() as usize
-    }
-
-    /// An instance or FMU state now refers to this description.
-    pub fn add_user(&self) {
-        self.users.fetch_add(1, Ordering::AcqRel);
-    }
-
-    /// An instance or FMU state that referred to this description is gone.
-    pub fn remove_user(&self) {
-        self.users.fetch_sub(1, Ordering::AcqRel);
-    }
-
-    /// How many instances and FMU states refer to this description.
-    pub fn users(&self) -> usize {
-        self.users.load(Ordering::Acquire)
+        let xml = xml::model_description_of(&base.definition, me, &guid, None);
+        Ok(Description { base, xml, guid })
     }
 
     /// The model description with a generation date (xs:dateTime) inserted.
     pub fn xml_with_date(&self, date_time: &str) -> String {
         xml::model_description_of(
-            &self.definition,
-            self.model_exchange.as_ref(),
+            &self.base.definition,
+            self.base.model_exchange.as_ref(),
             &self.guid,
             Some(date_time),
         )
     }
-
-    /// What a get or set checks of this value reference in this store; `None` when
-    /// no variable has it.
-    #[inline]
-    pub fn access(&self, store: Store, vr: u32) -> Option<&Access> {
-        let table = match store {
-            Store::Real => &self.real_access,
-            Store::Integer => &self.integer_access,
-            Store::Boolean => &self.boolean_access,
-        };
-        table
-            .get(vr as usize)
-            .filter(|a| a.variable != Access::NONE)
-    }
-
-    /// The variable with this value reference in this store.
-    #[inline]
-    pub fn variable(&self, store: Store, vr: u32) -> Option<&Variable> {
-        self.access(store, vr)
-            .map(|a| &self.definition.variables[a.variable as usize])
-    }
-
-    pub fn by_name(&self, name: &str) -> Option<&Variable> {
-        self.definition.variables.iter().find(|v| v.name == name)
-    }
-
-    pub fn enumeration(&self, name: &str) -> Option<&EnumerationType> {
-        self.definition.enumerations.iter().find(|e| e.name == name)
-    }
-
-    /// The variables with causality output, in document order.
-    pub fn outputs(&self) -> impl Iterator<Item = (usize, &Variable)> {
-        self.definition
-            .variables
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output)
-    }
-}
-
-/// Output groups are numbered 0..n; a model without outputs has one (empty) group.
-fn group_count(def: &ModelDefinition) -> usize {
-    def.variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .map(|v| v.group as usize + 1)
-        .max()
-        .unwrap_or(1)
-}
-
-fn store_slot(store: Store) -> usize {
-    match store {
-        Store::Real => 0,
-        Store::Integer => 1,
-        Store::Boolean => 2,
-    }
-}
-
-fn check(def: &ModelDefinition) -> Result<(), String> {
-    use crate::variables::Variability as V;
-    use Causality as C;
-    let mut names = std::collections::HashSet::new();
-    let mut refs = std::collections::HashSet::new();
-    for v in &def.variables {
-        let who = &v.name;
-        if !names.insert(v.name.as_str()) {
-            return Err(format!("variable name {who} is declared twice"));
-        }
-        if !refs.insert((store_slot(v.store()), v.value_reference)) {
-            return Err(format!(
-                "value reference {} of {who} is used twice for one type",
-                v.value_reference
-            ));
-        }
-        if v.description.is_empty() {
-            return Err(format!("variable {who} has no description"));
-        }
-        // FMI 2.0 section 2.2.7: the legal combinations we use.
-        let legal = match (v.causality, v.variability) {
-            (C::Parameter, V::Fixed | V::Tunable) => v.initial == Some(Initial::Exact),
-            (C::CalculatedParameter, V::Fixed | V::Tunable) => {
-                matches!(v.initial, Some(Initial::Calculated) | Some(Initial::Approx))
-            }
-            (C::Input, V::Discrete | V::Continuous) => v.initial.is_none(),
-            (C::Output | C::Local, V::Discrete | V::Continuous) => v.initial.is_some(),
-            (C::Independent, V::Continuous) => v.initial.is_none(),
-            _ => false,
-        };
-        if !legal {
-            return Err(format!(
-                "variable {who}: causality {:?} with variability {:?} and initial {:?} is not legal",
-                v.causality, v.variability, v.initial
-            ));
-        }
-        if !matches!(v.ty, VarType::Real { .. }) && v.variability == V::Continuous {
-            return Err(format!("variable {who}: only Reals may be continuous"));
-        }
-        let needs_start = v.causality == C::Input
-            || matches!(v.initial, Some(Initial::Exact) | Some(Initial::Approx));
-        let forbids_start = v.initial == Some(Initial::Calculated) || v.causality == C::Independent;
-        if needs_start && v.start.is_none() {
-            return Err(format!("variable {who} needs a start value"));
-        }
-        if forbids_start && v.start.is_some() {
-            return Err(format!("variable {who} must not have a start value"));
-        }
-        let start_fits = match (&v.ty, v.start) {
-            (_, None) => true,
-            (VarType::Real { min, max, .. }, Some(Start::Real(x))) => {
-                x.is_finite() && min.is_none_or(|m| x >= m) && max.is_none_or(|m| x <= m)
-            }
-            (VarType::Integer, Some(Start::Integer(_))) => true,
-            (VarType::Boolean, Some(Start::Boolean(_))) => true,
-            (VarType::Enumeration(t), Some(Start::Integer(x))) => def
-                .enumerations
-                .iter()
-                .find(|e| e.name == *t)
-                .is_some_and(|e| e.contains(x)),
-            _ => false,
-        };
-        if !start_fits {
-            return Err(format!("variable {who}: start value does not fit its type"));
-        }
-        match &v.ty {
-            VarType::Real {
-                unit, display_unit, ..
-            } => {
-                if let Some(u) = unit {
-                    let Some(def_unit) = def.units.iter().find(|x| x.name == *u) else {
-                        return Err(format!("variable {who}: unit {u} is not defined"));
-                    };
-                    if let Some(d) = display_unit {
-                        if !def_unit.display.iter().any(|(n, _)| n == d) {
-                            return Err(format!("variable {who}: display unit {d} is not defined"));
-                        }
-                    }
-                } else if display_unit.is_some() {
-                    return Err(format!("variable {who}: display unit without unit"));
-                }
-            }
-            VarType::Enumeration(t) if !def.enumerations.iter().any(|e| e.name == *t) => {
-                return Err(format!(
-                    "variable {who}: enumeration type {t} is not defined"
-                ));
-            }
-            _ => {}
-        }
-        match (&v.dependencies, v.causality) {
-            (Some(deps), C::Output) => {
-                for (k, d) in deps.iter().enumerate() {
-                    let known = def
-                        .variables
-                        .iter()
-                        .any(|x| &x.name == d && x.is_known_at_initialization());
-                    if !known {
-                        return Err(format!(
-                            "output {who} depends on {d}, which is neither an input nor a parameter"
-                        ));
-                    }
-                    if deps[..k].contains(d) {
-                        return Err(format!("output {who} names the dependency {d} twice"));
-                    }
-                }
-            }
-            (Some(_), _) => {
-                return Err(format!("variable {who}: only outputs declare dependencies"))
-            }
-            _ => {}
-        }
-        if v.group != 0 && v.causality != C::Output {
-            return Err(format!(
-                "variable {who}: only outputs belong to output groups"
-            ));
-        }
-        if v.group >= 64 {
-            return Err(format!(
-                "variable {who}: output group {} (at most 64 groups)",
-                v.group
-            ));
-        }
-    }
-    let groups = group_count(def);
-    for g in 0..groups {
-        let used = def
-            .variables
-            .iter()
-            .any(|v| v.causality == C::Output && v.group as usize == g);
-        if !used && def.variables.iter().any(|v| v.causality == C::Output) {
-            return Err(format!(
-                "output group {g} has no output (groups are 0, 1, ... without gaps)"
-            ));
-        }
-    }
-    Ok(())
 }

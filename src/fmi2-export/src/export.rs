@@ -64,7 +64,7 @@ macro_rules! __fmi2_entry_points {
                 .expect("the model definition is checked by the model's tests")
         }
         // `description()`: built on first use, freed when the binary is unloaded.
-        $crate::description_cache!($crate::Description, build_description);
+        $crate::fmi_export::description_cache!($crate::Description, build_description);
 
         $crate::sys::with_fmi2_functions!($crate::__fmi2_entry_point; $mode $interfaces);
 

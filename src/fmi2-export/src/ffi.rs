@@ -5,14 +5,13 @@
 //! The functions here are generic over the model; [`crate::export_fmi2!`] stamps
 //! out the `#[no_mangle]` symbols for one model in its cdylib (see `export.rs`).
 
-use crate::boundary::{
+use crate::description::Description;
+use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
+use fmi_export::boundary::{
     c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
     slice_mut, Guarded,
 };
-use crate::description::Description;
-use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
-use crate::logger::{Category, Logger};
-use crate::Model;
+use fmi_model::{Category, Model};
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -23,15 +22,15 @@ pub use fmi2_sys::{
     FMI2_MODEL_EXCHANGE, FMI2_PENDING_STATUS, FMI2_TERMINATED,
 };
 
-impl From<Status> for Fmi2Status {
-    fn from(s: Status) -> Self {
-        match s {
-            Status::Ok => Fmi2Status::Ok,
-            Status::Warning => Fmi2Status::Warning,
-            Status::Discard => Fmi2Status::Discard,
-            Status::Error => Fmi2Status::Error,
-            Status::Fatal => Fmi2Status::Fatal,
-        }
+/// The fmi2Status of a call's outcome.
+#[inline]
+pub fn fmi2_status(s: Status) -> Fmi2Status {
+    match s {
+        Status::Ok => Fmi2Status::Ok,
+        Status::Warning => Fmi2Status::Warning,
+        Status::Discard => Fmi2Status::Discard,
+        Status::Error => Fmi2Status::Error,
+        Status::Fatal => Fmi2Status::Fatal,
     }
 }
 
@@ -56,7 +55,14 @@ pub unsafe fn call<M: Model>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Fmi2Status {
     let model_type = std::any::TypeId::of::<M>();
-    guarded_call(c, INSTANCE_MAGIC, model_type, function, allowed, body).into()
+    fmi2_status(guarded_call(
+        c,
+        INSTANCE_MAGIC,
+        model_type,
+        function,
+        allowed,
+        body,
+    ))
 }
 
 /// Decodes a percent-encoded `file:` URI (`file:///a%20b`, `file:/a`,
@@ -117,7 +123,7 @@ pub unsafe fn instantiate<M: Model>(
         }
         let functions = &*functions;
         let name = c_str(instance_name);
-        let logger = Logger::new(
+        let logger = crate::logger::logger(
             functions.logger,
             functions.component_environment,
             name.unwrap_or(""),
@@ -545,9 +551,9 @@ pub unsafe fn get_string_status<M: Model>(
     )
 }
 
-// FMU state: the calls shared with the FMI 3.0 layer (`crate::fmu_state`), on what
-// `Instance` saves (its `SavesState`).
-crate::fmu_state_entry_points!(
+// FMU state: the calls shared with the FMI 3.0 layer (`fmi_export::fmu_state`), on
+// what `Instance` saves (its `SavesState`).
+fmi_export::fmu_state_entry_points!(
     Fmi2Component,
     Fmi2Status,
     c_char,

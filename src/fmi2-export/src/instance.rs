@@ -1,17 +1,17 @@
 //! One FMU instance: the FMI 2.0 state machines (Co-Simulation; Model Exchange, whose
 //! own calls are in [`crate::me`]), argument checks and value storage around a [`Model`].
 
-use crate::boundary::Guarded;
-use crate::core::Core;
-use crate::description::{Access, Description};
-use crate::fmu_state::{SavesState, StateNames};
-use crate::logger::Logger;
-use crate::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
-use crate::state::{Writer, FMI2_ENVELOPE};
-use crate::variables::{Store, Values, VarType, Variable};
-use crate::Model;
+use crate::description::Description;
+use fmi_export::boundary::Guarded;
+use fmi_export::core::Core;
+use fmi_export::envelope::Envelope;
+use fmi_export::fmu_state::{SavesState, StateNames};
+use fmi_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
+use fmi_export::Access;
+use fmi_model::state::Writer;
+use fmi_model::{Causality, Logger, Model, Store, Values, VarType, Variability, Variable};
 
-crate::state_machine! {
+fmi_export::state_machine! {
     /// The states of the FMI 2.0 state machines (Co-Simulation, 4.2.4; Model Exchange,
     /// 3.2.3). A Co-Simulation instance never reaches event or continuous-time mode, a
     /// Model Exchange instance never a step state. The bits are the serialized codes.
@@ -131,12 +131,12 @@ impl Effect {
     }
 }
 
-pub use crate::boundary::Status;
+pub use fmi_export::boundary::Status;
 
 pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
 /// What an FMU state of an instance holds (behind the header of
-/// [`crate::fmu_state::Saved`], shared with the FMI 3.0 layer).
+/// [`fmi_export::fmu_state::Saved`], shared with the FMI 3.0 layer).
 pub type Saved<M> = Snapshot<M, FmuState>;
 
 const SAVED_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
@@ -152,7 +152,7 @@ pub struct Instance<M: Model> {
     pub(crate) session: Session<M, FmuState>,
 }
 
-crate::impl_guarded!(Instance, FmuState);
+fmi_export::impl_guarded!(Instance, FmuState);
 
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Description, logger: Logger) -> Self {
@@ -304,8 +304,7 @@ impl<M: Model> Instance<M> {
             // Between events only continuous inputs change (FMI 2.0, 3.2.3).
             FmuState::ContinuousTimeMode => {
                 let v = self.variable_of(a);
-                v.causality == crate::Causality::Input
-                    && v.variability == crate::Variability::Continuous
+                v.causality == Causality::Input && v.variability == Variability::Continuous
             }
             _ => false,
         };
@@ -447,7 +446,7 @@ impl<M: Model> Instance<M> {
     }
 }
 
-/// FMU state get/set/serialize ([`crate::fmu_state`], shared with the FMI 3.0 layer):
+/// FMU state get/set/serialize ([`fmi_export::fmu_state`], shared with the FMI 3.0 layer):
 /// what a state holds and its serialized form (format 3).
 impl<M: Model> SavesState for Instance<M> {
     type State = Saved<M>;
@@ -542,6 +541,20 @@ impl<M: Model> SavesState for Instance<M> {
         })
     }
 }
+
+/// The serialized state's format. Increment when the layout of the payload changes.
+/// Version 2 added the checksum; version 3 replaced the one "outputs current" flag by
+/// the stale output groups (u64), and its values carry the tunable parameters as tuned.
+pub const FORMAT_VERSION: u32 = 3;
+pub const MAGIC: &[u8; 8] = b"FMI2STAT";
+
+/// The FMI 2.0 layer's envelope.
+pub const FMI2_ENVELOPE: Envelope = Envelope {
+    magic: MAGIC,
+    version: FORMAT_VERSION,
+    identity_name: "GUID",
+    kind: "FMU state",
+};
 
 /// Set in a serialized state's code when it was taken from a Model Exchange instance.
 pub const MODEL_EXCHANGE_BIT: u32 = 1 << 16;

@@ -1,169 +1,42 @@
-//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for a model
-//! that also implements [`ContinuousModel`].
+//! The FMI 2.0 export layer: the C ABI of FMI 2.0 Co-Simulation, and of Model
+//! Exchange for a model that also implements [`ContinuousModel`], over the
+//! version-neutral machinery of `fmi-export`.
 //!
 //! Exporting a model means implementing [`Model`] (its variables, how it
-//! initializes, computes its outputs and steps) and invoking [`export_fmi2!`]
-//! in a `cdylib` crate. Everything FMI — the C ABI, the calling-sequence state
-//! machine, argument checks, logging, the model description and its GUID, FMU
-//! state — lives here and knows nothing of the model's domain.
+//! initializes, computes its outputs and steps; the model API is `fmi-model`'s,
+//! re-exported here) and invoking [`export_fmi2!`] in a `cdylib` crate. What is FMI
+//! 2.0's own lives here: its C types ([`sys`]), entry points ([`ffi`], [`me`]), state
+//! machines and masks ([`instance`]), logger callback ([`logger`]), modelDescription.xml
+//! and GUID ([`xml`], [`description`]) and serialized state.
 
 // The panic firewall (`catch_unwind` at every C entry point) needs unwinding panics:
 // with `panic = "abort"` a panic in a model would abort the importer's process.
 #[cfg(not(panic = "unwind"))]
 compile_error!("fmi2-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
-// Leaf first: variables, handles, definition, xml, description; logger, state; boundary,
-// fmu_state (the FMU-state calls of both versions); core, session (what an instance of
-// either version does); instance; ffi (the generic C entry points), me (those of Model
-// Exchange); export (the macros that stamp them out).
-pub mod boundary;
-pub mod cache;
-pub mod continuous;
-pub mod core;
-mod declare;
-pub mod definition;
+// Leaf first: xml, description, logger; instance; ffi (the generic C entry points), me
+// (those of Model Exchange); export (the macros that stamp them out).
 pub mod description;
 mod export;
 pub mod ffi;
-pub mod fmu_state;
-pub mod handles;
 pub mod instance;
 pub mod logger;
 pub mod me;
-pub mod session;
-pub mod state;
-pub mod time;
-pub mod variables;
 pub mod xml;
 
-pub use continuous::{ContinuousModel, ModelExchange};
-pub use definition::ModelDefinition;
 pub use description::Description;
 /// The C types and the function list of FMI 2.0 (for the macros and the layer's users).
 pub use fmi2_sys as sys;
-pub use handles::{AnyVar, Boolean, Enumeration, Integer, Real, Var};
-pub use logger::{Category, Logger};
-pub use variables::{
-    Causality, EnumerationType, Initial, Start, Store, Unit, Values, VarType, Variability, Variable,
+/// The version-neutral machinery (for the macros and the layer's users).
+pub use fmi_export;
+pub use fmi_export::time;
+pub use fmi_export::ModelExchange;
+/// The model API (for the macros and the layer's users).
+pub use fmi_model;
+/// The byte encoding of FMU states and which communication points a step accepts.
+pub use fmi_model::state;
+pub use fmi_model::{
+    enumeration, model_variables, vars, AnyVar, Boolean, Category, Causality, ContinuousModel,
+    Enumeration, EnumerationType, Failure, Initial, Integer, Logger, Model, ModelDefinition,
+    ModelError, Real, Start, Store, Unit, Values, Var, VarType, Variability, Variable,
 };
-
-/// Status a model returns when a call cannot be completed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Failure {
-    /// The step (or computation) cannot be done, but the instance is still usable
-    /// (restore a state, reset or terminate): `fmi2Discard`.
-    Discard,
-    /// The instance cannot go on: `fmi2Error`.
-    Error,
-}
-
-/// A model's refusal, with the message that tells the user what was wrong.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ModelError {
-    pub failure: Failure,
-    pub message: String,
-}
-
-impl ModelError {
-    pub fn error(message: impl Into<String>) -> Self {
-        ModelError {
-            failure: Failure::Error,
-            message: message.into(),
-        }
-    }
-    pub fn discard(message: impl Into<String>) -> Self {
-        ModelError {
-            failure: Failure::Discard,
-            message: message.into(),
-        }
-    }
-}
-
-impl From<handles::InvalidItem> for ModelError {
-    fn from(e: handles::InvalidItem) -> Self {
-        ModelError::error(e.to_string())
-    }
-}
-
-/// A Co-Simulation model. The layer owns the values of all variables (in
-/// [`Values`], indexed by value reference, initialized from the start values) and
-/// guarantees the calling sequence; the model only computes.
-pub trait Model: Clone + Send + Sized + 'static {
-    /// Whether [`Model::do_step`] relies on [`Model::calculate_outputs`] having run
-    /// for the current inputs and time (it reads outputs from `values`, or state that
-    /// `calculate_outputs` prepares). When true, the layer brings every output group
-    /// up to date before every step. A model whose step reads only its own state and
-    /// the inputs sets it to false: an input set after the outputs were read (the
-    /// torque of a plant in a closed loop) then costs no output computation nobody
-    /// reads before the step; the outputs are computed when next read.
-    const STEP_USES_OUTPUTS: bool = true;
-
-    /// The smallest time a step may advance, as the FMU's time sees it
-    /// (`(point + step) - point` in double precision). A sampled model whose update
-    /// divides by the time elapsed since its last sample declares where that
-    /// arithmetic stops being meaningful; a shorter step is refused with fmi2Error and
-    /// a message before the model sees it. A step that does not advance the time at
-    /// all (`point + step == point`) is refused whatever the model.
-    const MIN_STEP: f64 = 0.0;
-
-    /// The model's identity and variables; called once per process and cached.
-    fn definition() -> ModelDefinition;
-
-    /// A model before initialization.
-    fn new() -> Self;
-
-    /// Reads the parameters and sets the initial state at `start_time`. Called when
-    /// initialization mode is left, and before outputs are read during it, so it must
-    /// be idempotent. Invalid parameters are refused here with a message naming them.
-    fn initialize(
-        &mut self,
-        start_time: f64,
-        values: &Values,
-        log: &Logger,
-    ) -> Result<(), ModelError>;
-
-    /// Computes the outputs of output group `group` ([`Variable::in_group`]) at `time`
-    /// from the current state and inputs, and writes them (only them) to `values`.
-    ///
-    /// The layer keeps one "stale" bit per group: a step makes every group stale, a
-    /// set makes stale the groups with an output that declares the variable set among
-    /// its dependencies. A read computes only the stale groups of the variables read,
-    /// so an output is computed only when it, or something it depends on, is read (and
-    /// a group that cannot be computed, a plant's acceleration for a huge torque, does
-    /// not keep the others from being read). Before every step all stale groups are
-    /// computed unless [`Model::STEP_USES_OUTPUTS`] is false.
-    fn calculate_outputs(
-        &mut self,
-        group: usize,
-        time: f64,
-        values: &mut Values,
-        log: &Logger,
-    ) -> Result<(), ModelError>;
-
-    /// Applies tunable parameters set after initialization (between steps): `values`
-    /// hold the new values. Effective from the current communication point on: the
-    /// outputs read after the set and the step that follows use them. An invalid
-    /// combination is refused (checked as [`Model::initialize`] checks it); the layer
-    /// then puts the old values back and answers fmi2Error, and the model must be left
-    /// as it was. A model without tunable parameters is never called.
-    fn tune(&mut self, time: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
-        let _ = (time, values, log);
-        Err(ModelError::error("this model has no tunable parameters"))
-    }
-
-    /// Advances the internal state from `time` to `time + step` with the inputs held.
-    fn do_step(
-        &mut self,
-        time: f64,
-        step: f64,
-        values: &Values,
-        log: &Logger,
-    ) -> Result<(), ModelError>;
-
-    /// Appends the internal state (not the variable values, which the layer saves)
-    /// to `out` for FMU state serialization.
-    fn save_state(&self, out: &mut Vec<u8>);
-
-    /// Restores what [`Model::save_state`] wrote; `input` holds exactly those bytes.
-    fn load_state(&mut self, input: &mut state::Reader<'_>) -> Result<(), String>;
-}

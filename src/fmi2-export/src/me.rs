@@ -10,21 +10,20 @@
 //! ([`crate::ffi::call`]). The functions common to both interfaces are those of
 //! [`crate::ffi`], which follow the instance's interface.
 
-use crate::boundary::{slice, slice_mut, Guarded};
 use crate::ffi::call;
 use crate::instance::{mask, Instance, Status};
-use crate::session::{declared, Continuous};
-use crate::ContinuousModel;
 use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE, FMI2_TRUE};
-
-/// The size argument of the continuous-state arrays in FMI 2.0's messages.
-const NX: &str = "nx";
+use fmi_export::boundary::{slice, slice_mut, Guarded};
+use fmi_export::session::{declared, Continuous};
+use fmi_model::{Category, ContinuousModel};
 
 impl<M: ContinuousModel> Instance<M> {
     fn continuous(&self) -> Continuous<'static> {
         let me = declared(&self.description.model_exchange);
         Continuous {
             states: me.states.len(),
+            count: "nx",
+            indicators: "ni",
             derivatives: &me.derivatives,
             derivative_needs: me.derivative_needs,
         }
@@ -47,7 +46,7 @@ impl<M: ContinuousModel> Instance<M> {
             next_event_time: next.unwrap_or(0.0),
         };
         if let Some(t) = next {
-            if self.logger().is_enabled(crate::Category::Events) {
+            if self.logger().is_enabled(Category::Events) {
                 self.logger()
                     .event(&format!("fmi2NewDiscreteStates: next time event at {t} s"));
             }
@@ -167,7 +166,7 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
         match slice(x, nx) {
             Some(x) => {
                 let states = inst.continuous();
-                inst.session.set_continuous_states(F, NX, states, x)
+                inst.session.set_continuous_states(F, states, x)
             }
             None => inst.fail(F, "x is null but nx > 0"),
         }
@@ -186,7 +185,7 @@ macro_rules! getter {
             me_call::<M>(c, $fname, $mask, |inst| match slice_mut(out, n) {
                 Some(out) => {
                     let states = inst.continuous();
-                    inst.session.$method($fname, $count, states, out)
+                    inst.session.$method($fname, states, out)
                 }
                 None => inst.fail($fname, concat!($array, " is null but ", $count, " > 0")),
             })

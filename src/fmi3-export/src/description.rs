@@ -1,10 +1,8 @@
 //! The FMI 3.0 view of a model definition: the FMI 2.0 scalars grouped into arrays,
 //! new value references, and what every get and set checks of them.
 
-use crate::xml;
-use fmi2_export::{
-    Causality, Description, Initial, ModelDefinition, Start, Store, VarType, Variable,
-};
+use fmi_export::Description;
+use fmi_model::{Causality, Initial, ModelDefinition, Start, Store, VarType, Variable};
 use std::collections::HashMap;
 
 /// The FMI 3.0 type of a variable (its element in ModelVariables and its get/set family).
@@ -78,11 +76,11 @@ pub struct Access3 {
     /// An input (the only variables set in Continuous-Time Mode).
     pub input: bool,
     /// A tunable parameter: a set in Step Mode or Event Mode goes through
-    /// [`fmi2_export::Model::tune`].
+    /// [`fmi_model::Model::tune`].
     pub tunable: bool,
     /// The output groups a read needs current, and those a set makes stale: the
     /// union over the elements of the FMI 2.0 layer's
-    /// [`fmi2_export::description::Access`].
+    /// [`fmi_export::description::Access`].
     pub needs: u64,
     pub invalidates: u64,
     pub first: u32,
@@ -219,7 +217,7 @@ fn fmi3_type(v: &Variable) -> Fmi3Type {
     }
 }
 
-impl fmi2_export::cache::CountsUsers for Fmi3Description {
+impl fmi_export::cache::CountsUsers for Fmi3Description {
     /// The instances and FMU states are counted in the FMI 2.0 description inside.
     fn users(&self) -> usize {
         self.base.users()
@@ -227,26 +225,9 @@ impl fmi2_export::cache::CountsUsers for Fmi3Description {
 }
 
 impl Fmi3Description {
-    /// Checks the definition as FMI 2.0 does, then groups the elements of every vector
-    /// `name[1..n]` into one array. A group whose elements differ in anything but their
-    /// start value, description and dependencies (type, unit, range, causality,
-    /// variability, initial), or whose indices are not 1..n, is refused.
-    pub fn new(definition: ModelDefinition) -> Result<Self, String> {
-        Self::build(definition, None)
-    }
-
-    /// [`Fmi3Description::new`] for a model also exported for Model Exchange, with its
-    /// continuous states as (state, derivative) FMI 2.0 names in state-vector order
-    /// ([`fmi2_export::ContinuousModel::continuous_states`]). The states must form whole
-    /// FMI 3.0 arrays, each with one array of derivatives.
-    pub fn with_model_exchange(
-        definition: ModelDefinition,
-        states: Vec<(String, String)>,
-    ) -> Result<Self, String> {
-        Self::build(definition, Some(states))
-    }
-
-    fn build(
+    /// The description without its document (`xml` and `instantiation_token` empty):
+    /// [`Fmi3Description::new`] (in [`crate::xml`], which writes them) completes it.
+    pub(crate) fn build(
         definition: ModelDefinition,
         states: Option<Vec<(String, String)>>,
     ) -> Result<Self, String> {
@@ -400,7 +381,7 @@ impl Fmi3Description {
             Some(states) => Some(model_exchange(&base, &mut variables, &states)?),
             None => None,
         };
-        let mut d = Fmi3Description {
+        let d = Fmi3Description {
             base,
             variables,
             by_value_reference,
@@ -410,19 +391,11 @@ impl Fmi3Description {
             instantiation_token: String::new(),
             model_exchange,
         };
-        let body = xml::model_description(&d, "TOKEN", None);
-        d.instantiation_token = fmi2_export::xml::guid_of(&body);
-        d.xml = xml::model_description(&d, &d.instantiation_token, None);
         Ok(d)
     }
 
     pub fn definition(&self) -> &ModelDefinition {
         &self.base.definition
-    }
-
-    /// The modelDescription.xml with a generation date (xs:dateTime).
-    pub fn xml_with_date(&self, date_time: &str) -> String {
-        xml::model_description(self, &self.instantiation_token, Some(date_time))
     }
 
     /// The variable with this FMI 3.0 value reference (`time` has none here).

@@ -18,7 +18,8 @@ macro_rules! export_fmi3 {
             use std::ffi::{c_char, c_void};
             use $crate::ffi as f;
             use $crate::ffi::{Fmi3BooleanByte, Fmi3Instance, Fmi3Status, Fmi3String};
-            use $crate::instance::{mask, Family};
+            use $crate::instance::mask;
+            use $crate::values::Family;
             type M = $model;
             type Vr = u32;
             type Log = Option<$crate::ffi::LogCallback>;
@@ -254,10 +255,10 @@ macro_rules! export_fmi3 {
 macro_rules! __fmi3_cs_only {
     () => {
         fn build_description() -> $crate::Fmi3Description {
-            $crate::Fmi3Description::new(<M as $crate::fmi2_export::Model>::definition())
+            $crate::Fmi3Description::new(<M as $crate::fmi_model::Model>::definition())
                 .expect("the model definition is checked by the model's tests")
         }
-        $crate::fmi2_export::description_cache!($crate::Fmi3Description, build_description);
+        $crate::fmi_export::description_cache!($crate::Fmi3Description, build_description);
 
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(

@@ -6,13 +6,14 @@
 //! (`export.rs`) stamps out the `#[no_mangle]` symbols for one model in its cdylib.
 
 use crate::description::Fmi3Description;
-use crate::instance::{mask, Family, Instance, Status, INSTANCE_MAGIC};
-use fmi2_export::boundary::{
+use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
+use crate::logger::{logger, Fmi3LogMessageCallback};
+use crate::values::Family;
+use fmi_export::boundary::{
     c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
     slice_mut, Guarded,
 };
-use fmi2_export::logger::{Category, Fmi3LogMessageCallback, Logger};
-use fmi2_export::Model;
+use fmi_model::{Category, Logger, Model};
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -99,7 +100,7 @@ impl Instantiation {
         log_message: Option<Fmi3LogMessageCallback>,
     ) -> Option<Self> {
         let name = c_str(instance_name);
-        let logger = Logger::new_fmi3(log_message, environment, name.unwrap_or(""), logging_on);
+        let logger = logger(log_message, environment, name.unwrap_or(""), logging_on);
         let this = Instantiation {
             function,
             logger,
@@ -210,7 +211,7 @@ pub unsafe fn instantiate_not_declared(
     log_message: Option<Fmi3LogMessageCallback>,
 ) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let logger = Logger::new_fmi3(
+        let logger = logger(
             log_message,
             environment,
             c_str(instance_name).unwrap_or(""),
@@ -472,9 +473,9 @@ pub unsafe fn do_step<M: Model>(
     })
 }
 
-// FMU state: the calls are the FMI 2.0 layer's (`fmi2_export::fmu_state`), on what
+// FMU state: the calls both versions share (`fmi_export::fmu_state`), on what
 // `Instance` saves (its `SavesState`).
-fmi2_export::fmu_state_entry_points!(
+fmi_export::fmu_state_entry_points!(
     Fmi3Instance,
     Fmi3Status,
     u8,

@@ -1,17 +1,17 @@
 //! One FMI 3.0 Co-Simulation instance: the calling sequence, argument checks and
-//! value storage around an [`fmi2_export::Model`], the same model the FMI 2.0 layer
+//! value storage around an [`fmi_model::Model`], the same model the FMI 2.0 layer
 //! drives (same calls, same arithmetic).
 
 use crate::description::Fmi3Description;
-use fmi2_export::boundary::Guarded;
-use fmi2_export::core::Core;
-use fmi2_export::fmu_state::{SavesState, StateNames};
-use fmi2_export::logger::Logger;
-use fmi2_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
-use fmi2_export::state::{Envelope, Writer};
-use fmi2_export::Model;
+use fmi_export::boundary::Guarded;
+use fmi_export::core::Core;
+use fmi_export::envelope::Envelope;
+use fmi_export::fmu_state::{SavesState, StateNames};
+use fmi_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
+use fmi_model::state::Writer;
+use fmi_model::{Logger, Model};
 
-fmi2_export::state_machine! {
+fmi_export::state_machine! {
     /// The states of the FMI 3.0 state machines (Co-Simulation, 4.3; Model Exchange,
     /// 3.2) this FMU reaches. Co-Simulation declares `hasEventMode="false"`, and there
     /// are no structural parameters: Event Mode is reached in Model Exchange only,
@@ -96,14 +96,14 @@ pub mod mask {
     ]);
 }
 
-pub use fmi2_export::boundary::Status;
+pub use fmi_export::boundary::Status;
 
 pub(crate) const INSTANCE_MAGIC: u64 = 0x464d_4933_494e_5354; // "FMI3INST"
 const SAVED_MAGIC: u64 = 0x464d_4933_5354_4154; // "FMI3STAT"
 
 /// The serialized state: magic, format version, total size, instantiation token,
-/// payload, FNV-1a checksum; the FMI 2.0 layer's envelope
-/// ([`fmi2_export::state::Envelope`]). Version 2: the payload is the state code, the
+/// payload, FNV-1a checksum; the envelope both versions share
+/// ([`fmi_export::envelope::Envelope`]). Version 2: the payload is the state code, the
 /// interface, then the shared core's (stale output groups as in FMI 2.0 format 3).
 pub const STATE_MAGIC: &[u8; 8] = b"FMI3STAT";
 pub const STATE_FORMAT_VERSION: u32 = 2;
@@ -115,7 +115,7 @@ const ENVELOPE: Envelope = Envelope {
 };
 
 /// What an FMU state of an instance holds (behind the shared header of
-/// [`fmi2_export::fmu_state::Saved`]).
+/// [`fmi_export::fmu_state::Saved`]).
 pub type Saved<M> = Snapshot<M, FmuState>;
 
 #[repr(C)]
@@ -125,13 +125,13 @@ pub struct Instance<M: Model> {
     pub(crate) model_type: std::any::TypeId,
     pub(crate) description: &'static Fmi3Description,
     /// Logger, state, values, model, time and interface, shared with the FMI 2.0 layer
-    /// ([`fmi2_export::session`]). `session.core.halted` is set when a step was
+    /// ([`fmi_export::session`]). `session.core.halted` is set when a step was
     /// discarded: the model cannot go on from this point, fmi3DoStep answered
     /// terminateSimulation.
     pub(crate) session: Session<M, FmuState>,
 }
 
-fmi2_export::impl_guarded!(Instance, FmuState);
+fmi_export::impl_guarded!(Instance, FmuState);
 
 impl<M: Model> Instance<M> {
     pub fn new(description: &'static Fmi3Description, logger: Logger) -> Self {
@@ -203,8 +203,8 @@ impl<M: Model> Instance<M> {
     }
 }
 
-/// FMU state get/set/serialize: the calls are the FMI 2.0 layer's
-/// ([`fmi2_export::fmu_state`]); what a state holds and its serialized form are these.
+/// FMU state get/set/serialize: the calls both versions share
+/// ([`fmi_export::fmu_state`]); what a state holds and its serialized form are these.
 impl<M: Model> SavesState for Instance<M> {
     type State = Saved<M>;
     const MAGIC: u64 = SAVED_MAGIC;
@@ -286,5 +286,3 @@ impl<M: Model> SavesState for Instance<M> {
         })
     }
 }
-
-pub use crate::values::Family;

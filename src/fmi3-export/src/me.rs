@@ -6,9 +6,9 @@
 use crate::description::Fmi3Description;
 use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, Instantiation, LogCallback};
 use crate::instance::{mask, Instance, Status};
-use fmi2_export::boundary::{slice, slice_mut, Guarded};
-use fmi2_export::session::{declared, Continuous};
-use fmi2_export::ContinuousModel;
+use fmi_export::boundary::{slice, slice_mut, Guarded};
+use fmi_export::session::{declared, Continuous};
+use fmi_model::ContinuousModel;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -20,6 +20,8 @@ impl<M: ContinuousModel> Instance<M> {
         let me = declared(&self.description.model_exchange);
         Continuous {
             states: me.state_elements.len(),
+            count: NX,
+            indicators: "nEventIndicators",
             derivatives: &me.derivative_elements,
             derivative_needs: me.derivative_needs,
         }
@@ -60,9 +62,24 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
 
-/// A Model Exchange function on a Co-Simulation instance: refused by name.
-fn me_only<M: ContinuousModel>(inst: &mut Instance<M>, function: &str) -> Result<(), Status> {
-    inst.session.model_exchange_only(function)
+/// A Model Exchange call: the firewall and sequence check of [`call`], then the check
+/// that the instance runs Model Exchange (a Co-Simulation one is refused by name),
+/// then `body`.
+///
+/// # Safety
+/// As for [`call`].
+unsafe fn me_call<M: ContinuousModel>(
+    c: Fmi3Instance,
+    function: &str,
+    allowed: u32,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Fmi3Status {
+    call::<M>(c, function, allowed, |inst| {
+        match inst.session.model_exchange_only(function) {
+            Ok(()) => body(inst),
+            Err(s) => s,
+        }
+    })
 }
 
 /// # Safety
@@ -78,11 +95,8 @@ pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi3Instance) -> F
 /// FMI 3.0 pointer rules.
 pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
     const F: &str = "fmi3EnterEventMode";
-    call::<M>(c, F, mask::ENTER_EVENT_MODE, |inst| {
-        match me_only(inst, F) {
-            Ok(()) => inst.session.enter_event_mode(),
-            Err(s) => s,
-        }
+    me_call::<M>(c, F, mask::ENTER_EVENT_MODE, |inst| {
+        inst.session.enter_event_mode()
     })
 }
 
@@ -90,15 +104,9 @@ pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Statu
 /// FMI 3.0 pointer rules.
 pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
     const F: &str = "fmi3EnterContinuousTimeMode";
-    call::<M>(
-        c,
-        F,
-        mask::ENTER_CONTINUOUS_TIME_MODE,
-        |inst| match me_only(inst, F) {
-            Ok(()) => inst.session.enter_continuous_time_mode(),
-            Err(s) => s,
-        },
-    )
+    me_call::<M>(c, F, mask::ENTER_CONTINUOUS_TIME_MODE, |inst| {
+        inst.session.enter_continuous_time_mode()
+    })
 }
 
 /// # Safety
@@ -114,10 +122,7 @@ pub unsafe fn update_discrete_states<M: ContinuousModel>(
     next_event_time: *mut f64,
 ) -> Fmi3Status {
     const F: &str = "fmi3UpdateDiscreteStates";
-    call::<M>(c, F, mask::UPDATE_DISCRETE_STATES, |inst| {
-        if let Err(s) = me_only(inst, F) {
-            return s;
-        }
+    me_call::<M>(c, F, mask::UPDATE_DISCRETE_STATES, |inst| {
         if discrete_states_need_update.is_null()
             || terminate_simulation.is_null()
             || nominals_changed.is_null()
@@ -146,10 +151,7 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel>(
     terminate_simulation: *mut bool,
 ) -> Fmi3Status {
     const F: &str = "fmi3CompletedIntegratorStep";
-    call::<M>(c, F, mask::COMPLETED_INTEGRATOR_STEP, |inst| {
-        if let Err(s) = me_only(inst, F) {
-            return s;
-        }
+    me_call::<M>(c, F, mask::COMPLETED_INTEGRATOR_STEP, |inst| {
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
             return inst.fail(F, "enterEventMode or terminateSimulation is null");
         }
@@ -163,10 +165,7 @@ pub unsafe fn completed_integrator_step<M: ContinuousModel>(
 /// FMI 3.0 pointer rules.
 pub unsafe fn set_time<M: ContinuousModel>(c: Fmi3Instance, time: f64) -> Fmi3Status {
     const F: &str = "fmi3SetTime";
-    call::<M>(c, F, mask::SET_TIME, |inst| match me_only(inst, F) {
-        Ok(()) => inst.session.set_time(F, time),
-        Err(s) => s,
-    })
+    me_call::<M>(c, F, mask::SET_TIME, |inst| inst.session.set_time(F, time))
 }
 
 /// # Safety
@@ -177,14 +176,11 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
     n: usize,
 ) -> Fmi3Status {
     const F: &str = "fmi3SetContinuousStates";
-    call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
-        if let Err(s) = me_only(inst, F) {
-            return s;
-        }
+    me_call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
         match slice(x, n) {
             Some(x) => {
                 let states = inst.continuous();
-                inst.session.set_continuous_states(F, NX, states, x)
+                inst.session.set_continuous_states(F, states, x)
             }
             None => inst.fail(F, "continuousStates is null but nContinuousStates > 0"),
         }
@@ -192,7 +188,7 @@ pub unsafe fn set_continuous_states<M: ContinuousModel>(
 }
 
 macro_rules! getter {
-    ($name:ident, $fname:literal, $method:ident, $what:expr) => {
+    ($name:ident, $fname:literal, $method:ident) => {
         /// # Safety
         /// FMI 3.0 pointer rules.
         pub unsafe fn $name<M: ContinuousModel>(
@@ -200,14 +196,11 @@ macro_rules! getter {
             out: *mut f64,
             n: usize,
         ) -> Fmi3Status {
-            call::<M>(c, $fname, mask::GET_CONTINUOUS, |inst| {
-                if let Err(s) = me_only(inst, $fname) {
-                    return s;
-                }
+            me_call::<M>(c, $fname, mask::GET_CONTINUOUS, |inst| {
                 match slice_mut(out, n) {
                     Some(out) => {
                         let states = inst.continuous();
-                        inst.session.$method($fname, $what, states, out)
+                        inst.session.$method($fname, states, out)
                     }
                     None => inst.fail($fname, "the array is null but its size > 0"),
                 }
@@ -219,26 +212,22 @@ macro_rules! getter {
 getter!(
     get_continuous_states,
     "fmi3GetContinuousStates",
-    get_continuous_states,
-    NX
+    get_continuous_states
 );
 getter!(
     get_continuous_state_derivatives,
     "fmi3GetContinuousStateDerivatives",
-    get_derivatives,
-    NX
+    get_derivatives
 );
 getter!(
     get_nominals_of_continuous_states,
     "fmi3GetNominalsOfContinuousStates",
-    get_nominals,
-    NX
+    get_nominals
 );
 getter!(
     get_event_indicators,
     "fmi3GetEventIndicators",
-    get_event_indicators,
-    "nEventIndicators"
+    get_event_indicators
 );
 
 /// fmi3GetNumberOfContinuousStates (`event_indicators` false) and
@@ -256,10 +245,7 @@ pub unsafe fn get_number_of<M: ContinuousModel>(
     } else {
         ("fmi3GetNumberOfContinuousStates", NX)
     };
-    call::<M>(c, function, mask::NUMBER_OF, |inst| {
-        if let Err(s) = me_only(inst, function) {
-            return s;
-        }
+    me_call::<M>(c, function, mask::NUMBER_OF, |inst| {
         if n.is_null() {
             return inst.fail(function, &format!("{argument} is null"));
         }
@@ -272,7 +258,7 @@ pub unsafe fn get_number_of<M: ContinuousModel>(
     })
 }
 
-/// The description and the Model Exchange entry points of a [`fmi2_export::ContinuousModel`].
+/// The description and the Model Exchange entry points of a [`fmi_model::ContinuousModel`].
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_model_exchange {
@@ -282,12 +268,12 @@ macro_rules! __fmi3_model_exchange {
         /// The description with Model Exchange.
         fn build_description() -> $crate::Fmi3Description {
             $crate::Fmi3Description::with_model_exchange(
-                <M as $crate::fmi2_export::Model>::definition(),
-                <M as $crate::fmi2_export::ContinuousModel>::continuous_states(),
+                <M as $crate::fmi_model::Model>::definition(),
+                <M as $crate::fmi_model::ContinuousModel>::continuous_states(),
             )
             .expect("the model definition is checked by the model's tests")
         }
-        $crate::fmi2_export::description_cache!($crate::Fmi3Description, build_description);
+        $crate::fmi_export::description_cache!($crate::Fmi3Description, build_description);
         #[no_mangle]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
             name: Fmi3String,

@@ -6,8 +6,8 @@
 
 use crate::description::{Access3, Fmi3Description, Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
 use crate::instance::{FmuState, Instance, Status};
-use fmi2_export::boundary::Guarded;
-use fmi2_export::{Model, Values};
+use fmi_export::boundary::Guarded;
+use fmi_model::{Model, Values};
 
 impl<M: Model> Instance<M> {
     /// The variable of `vr`, checked to be of type `ty` (a family of get/set calls).
@@ -209,7 +209,7 @@ impl<M: Model> Instance<M> {
             // Between events only continuous inputs change (FMI 3.0, 3.2.1).
             FmuState::ContinuousTimeMode => {
                 v.settable_after_init
-                    && self.description.source(v).causality == fmi2_export::Causality::Input
+                    && self.description.source(v).causality == fmi_model::Causality::Input
             }
             _ => false,
         };
@@ -359,7 +359,7 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    /// Stores checked values ([`fmi2_export::session::Session::commit`]).
+    /// Stores checked values ([`fmi_export::session::Session::commit`]).
     #[inline]
     fn commit<T: Copy>(
         &mut self,

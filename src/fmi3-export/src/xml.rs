@@ -2,13 +2,49 @@
 //! FMI 2.0 one.
 
 use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
-use fmi2_export::logger::Category;
-use fmi2_export::xml::{
-    causality, default_experiment, dependency_attributes, escape, initial, log_categories,
+use fmi_export::xml::{
+    causality, default_experiment, dependency_attributes, escape, guid_of, initial, log_categories,
     real_text, root_start, start_text, type_definitions, unit_definitions, variability,
 };
-use fmi2_export::{Causality, VarType};
+use fmi_model::{Category, Causality, ModelDefinition, VarType};
 use std::fmt::Write;
+
+/// A description is complete with its document: its constructors are here, where the
+/// document is written.
+impl Fmi3Description {
+    /// Checks the definition as FMI 2.0 does, then groups the elements of every vector
+    /// `name[1..n]` into one array. A group whose elements differ in anything but their
+    /// start value, description and dependencies (type, unit, range, causality,
+    /// variability, initial), or whose indices are not 1..n, is refused.
+    pub fn new(definition: ModelDefinition) -> Result<Self, String> {
+        Self::build(definition, None).map(Self::with_document)
+    }
+
+    /// [`Fmi3Description::new`] for a model also exported for Model Exchange, with its
+    /// continuous states as (state, derivative) FMI 2.0 names in state-vector order
+    /// ([`fmi_model::ContinuousModel::continuous_states`]). The states must form whole
+    /// FMI 3.0 arrays, each with one array of derivatives.
+    pub fn with_model_exchange(
+        definition: ModelDefinition,
+        states: Vec<(String, String)>,
+    ) -> Result<Self, String> {
+        Self::build(definition, Some(states)).map(Self::with_document)
+    }
+
+    /// The instantiation token hashes the document written with a placeholder token
+    /// and no date.
+    fn with_document(mut d: Fmi3Description) -> Fmi3Description {
+        let body = model_description(&d, "TOKEN", None);
+        d.instantiation_token = guid_of(&body);
+        d.xml = model_description(&d, &d.instantiation_token, None);
+        d
+    }
+
+    /// The modelDescription.xml with a generation date (xs:dateTime).
+    pub fn xml_with_date(&self, date_time: &str) -> String {
+        model_description(self, &self.instantiation_token, Some(date_time))
+    }
+}
 
 /// The log category descriptions, in FMI 3.0's status names.
 pub fn category_description(c: Category) -> String {

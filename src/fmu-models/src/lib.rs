@@ -1,4 +1,4 @@
-//! The two FMUs as [`fmi2_export::Model`]s: which variables each declares, and how
+//! The two FMUs as [`fmi_model::Model`]s: which variables each declares, and how
 //! they map onto the physics (`puma560`) and the control laws (`ftc`). No FMI code
 //! lives here; the cdylib crates only export these models.
 
@@ -8,7 +8,7 @@ pub mod puma;
 pub use aftc::AftcFmu;
 pub use puma::Puma560Fmu;
 
-use fmi2_export::{EnumerationType, ModelDefinition, Real, Unit, Values, Var, Variable};
+use fmi_model::{EnumerationType, ModelDefinition, Real, Unit, Values, Var, Variable};
 
 pub const AUTHOR: &str = "puma560-ftc-fmu contributors";
 pub const LICENSE: &str = "MIT OR Apache-2.0";
@@ -82,10 +82,10 @@ pub fn set_vec3(values: &mut Values, handles: [Var<Real>; 3], x: &nalgebra::Vect
 /// public names of the interface, a contract the importers' tests rely on).
 #[cfg(test)]
 fn assert_declares(
-    definition: fmi2_export::ModelDefinition,
+    definition: fmi_model::ModelDefinition,
     names: &[&str],
-) -> fmi2_export::Description {
-    let d = fmi2_export::Description::new(definition).expect("valid definition");
+) -> fmi_export::Description {
+    let d = fmi_export::Description::new(definition).expect("valid definition");
     for name in names {
         assert!(d.by_name(name).is_some(), "{name} missing");
     }

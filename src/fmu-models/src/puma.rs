@@ -1,8 +1,8 @@
 //! Puma560.fmu: the 3-DOF PUMA560 with the paper's uncertainties and actuator faults.
 
 use crate::{element_names, set_vec3, vec3};
-use fmi2_export::state::{Reader, Writer};
-use fmi2_export::{
+use fmi_model::state::{Reader, Writer};
+use fmi_model::{
     vars, AnyVar, Boolean, ContinuousModel, Logger, Model, ModelDefinition, ModelError, Real,
     Values,
 };
@@ -11,7 +11,7 @@ use puma560::{ActuatorFault, FaultScenario, Plant, State, Vec3};
 /// The FMI enumerations of the plant's parameters (the physics crate has its own
 /// types, with data; [`Puma560Fmu::faults`] maps one onto the other).
 pub mod items {
-    fmi2_export::enumeration! {
+    fmi_model::enumeration! {
         /// `fault_scenario`.
         pub enum FaultScenario: "FaultScenario", "actuator fault scenario" {
             None = "none", "no actuator fault";
@@ -38,7 +38,7 @@ pub mod group {
     pub const DYNAMICS: u8 = 1;
 }
 
-fmi2_export::model_variables! {
+fmi_model::model_variables! {
     /// The variables of Puma560.fmu, in the order of its model description. What
     /// each output depends on directly, at initialization and at a communication
     /// point, for some setting of the others, is the one source of the model
@@ -245,7 +245,7 @@ impl Model for Puma560Fmu {
         self.encoder_resolution = values.get(V.encoder_resolution);
         self.plant = Plant::new(values.get(V.uncertainty), Self::faults(values)?);
         self.state = State::new(vec3(values, V.q0), vec3(values, V.qd0));
-        if log.is_enabled(fmi2_export::Category::Events) {
+        if log.is_enabled(fmi_model::Category::Events) {
             log.event(&format!(
                 "initialized: uncertainty {}, faults {:?}, max_step {max_step} s",
                 self.plant.uncertainty, self.plant.faults
@@ -278,7 +278,7 @@ impl Model for Puma560Fmu {
     /// the new parameters from the current time on; the state is untouched.
     fn tune(&mut self, _time: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
         let faults = Self::faults(values)?;
-        if log.is_enabled(fmi2_export::Category::Events) {
+        if log.is_enabled(fmi_model::Category::Events) {
             log.event(&format!("faults tuned: {faults:?}"));
         }
         self.plant.faults = faults;
@@ -384,7 +384,7 @@ impl ContinuousModel for Puma560Fmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_export::Variability;
+    use fmi_model::Variability;
 
     #[test]
     fn definition_is_valid_and_follows_the_interface() {

@@ -12,7 +12,7 @@
 mod common;
 
 use criterion::Criterion;
-use fmi2_export::{Description, Model};
+use fmi2_export::{fmi_export::Description, Model};
 use fmu_models::AftcFmu;
 use ftc::{paper_reference, Controller, ControllerState, Measurement};
 use puma560::{FaultScenario, Plant, State, Vec3};

@@ -11,7 +11,7 @@
 mod common;
 
 use criterion::Criterion;
-use fmi2_export::{Description, Model};
+use fmi2_export::{fmi_export::Description, Model};
 use fmu_models::AftcFmu;
 use ftc::{paper_reference, Controller, ControllerConfig, ControllerState, Measurement};
 use puma560::Vec3;

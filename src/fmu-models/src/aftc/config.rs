@@ -2,7 +2,7 @@
 //! the control crate's types, read through the typed handles.
 
 use super::variables::{items, AftcVariables, V};
-use fmi2_export::{Logger, ModelError, Real, Values, Var};
+use fmi_model::{Logger, ModelError, Real, Values, Var};
 use ftc::{
     ControllerConfig, Detection, Law, ReachingLaw, Soed, SoedAcceleration, SoedDiscretization,
     Surface, VelocitySource,
@@ -19,7 +19,7 @@ pub(super) fn checked_configuration(
         let eps = values.get(V.epsilon_bar);
         if !ftc::super_twisting_gains_ok(k1, k2, eps) {
             log.log(
-                fmi2_export::Category::StatusWarning,
+                fmi_model::Category::StatusWarning,
                 &format!(
                     "K1 = {k1}, K2 = {k2} do not satisfy the gain rule (42) for epsilon_bar = {eps}"
                 ),

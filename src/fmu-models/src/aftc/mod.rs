@@ -17,8 +17,8 @@ pub use variables::{
 
 use crate::{set_vec3, vec3};
 use config::checked_configuration;
-use fmi2_export::state::{Reader, Writer};
-use fmi2_export::{Logger, Model, ModelDefinition, ModelError, Values};
+use fmi_model::state::{Reader, Writer};
+use fmi_model::{Logger, Model, ModelDefinition, ModelError, Values};
 use ftc::{
     paper_reference, ControlError, ControlOutput, Controller, ControllerState, Measurement,
     Reference, Vec3,
@@ -148,7 +148,7 @@ impl Model for AftcFmu {
         self.external_reference = values.item(V.reference)? == items::Reference::External;
         self.omega = values.get(V.omega);
         self.predict_held_measurement = values.get(V.predict_held_measurement);
-        if log.is_enabled(fmi2_export::Category::Events) {
+        if log.is_enabled(fmi_model::Category::Events) {
             log.event(&format!("initialized: {config:?}"));
         }
         Ok(())
@@ -159,7 +159,7 @@ impl Model for AftcFmu {
     /// memory, super-twisting integral, flags) carries on.
     fn tune(&mut self, time: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
         let config = checked_configuration(values, log)?;
-        if log.is_enabled(fmi2_export::Category::Events) {
+        if log.is_enabled(fmi_model::Category::Events) {
             log.event(&format!("t = {time} s: tuned: {config:?}"));
         }
         self.controller = Some(Controller { config });
@@ -231,7 +231,7 @@ impl Model for AftcFmu {
         }
         // The message is formatted only when the category is on: fmi2DoStep does not
         // allocate when a flag changes with logging off.
-        let events = log.is_enabled(fmi2_export::Category::Events);
+        let events = log.is_enabled(fmi_model::Category::Events);
         let before = self
             .committed
             .as_ref()
@@ -283,7 +283,7 @@ impl Model for AftcFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_export::Description;
+    use fmi_export::Description;
     use ftc::{Law, ReachingLaw, Soed, Surface, VelocitySource};
 
     #[test]

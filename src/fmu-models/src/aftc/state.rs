@@ -2,7 +2,7 @@
 //! samples (measurement, controller state, outputs), checked when read back.
 
 use super::Sample;
-use fmi2_export::state::{Reader, Writer};
+use fmi_model::state::{Reader, Writer};
 use ftc::{
     BackwardDifferenceState, ControlOutput, ControllerState, EstimatorState, Measurement,
     QuantizedTdeState, SoedState, Stages, TdeMemory, Vec3,

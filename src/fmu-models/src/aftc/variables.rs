@@ -1,11 +1,11 @@
 //! Aftc.fmu's variables and enumerations, each declared once.
 
-use fmi2_export::{vars, AnyVar, Boolean, Causality, Real, Variable};
+use fmi_model::{vars, AnyVar, Boolean, Causality, Real, Variable};
 
 /// The FMI enumerations of the controller's parameters (the control crate has its
 /// own types, with data; [`super::configuration`] maps one onto the other).
 pub mod items {
-    fmi2_export::enumeration! {
+    fmi_model::enumeration! {
         /// `controller`.
         pub enum Controller: "Controller", "control law" {
             Ctc = "CTC", "computed-torque control (51), the baseline";
@@ -71,7 +71,7 @@ pub const DEFAULT_THRESHOLD_WIDENING: f64 = 0.3;
 pub const DEFAULT_TORQUE_THRESHOLD: [f64; 3] = [3.0, 5.0, 5.0];
 pub const DEFAULT_THRESHOLD: [f64; 3] = [2.0, 2.0, 5.0];
 
-fmi2_export::model_variables! {
+fmi_model::model_variables! {
     /// The variables of Aftc.fmu, in the order of its model description.
     ///
     /// The outputs name the inputs they depend on directly (structurally, for every

@@ -286,7 +286,7 @@ macro_rules! fmu_state_entry_points {
     ) => {
         /// # Safety
         /// The version's pointer rules.
-        pub unsafe fn get_fmu_state<M: $crate::Model>(
+        pub unsafe fn get_fmu_state<M: $crate::fmi_model::Model>(
             c: $c,
             state: *mut *mut std::ffi::c_void,
         ) -> $status {
@@ -297,7 +297,7 @@ macro_rules! fmu_state_entry_points {
 
         /// # Safety
         /// The version's pointer rules.
-        pub unsafe fn set_fmu_state<M: $crate::Model>(
+        pub unsafe fn set_fmu_state<M: $crate::fmi_model::Model>(
             c: $c,
             state: *mut std::ffi::c_void,
         ) -> $status {
@@ -308,7 +308,7 @@ macro_rules! fmu_state_entry_points {
 
         /// # Safety
         /// The version's pointer rules.
-        pub unsafe fn free_fmu_state<M: $crate::Model>(
+        pub unsafe fn free_fmu_state<M: $crate::fmi_model::Model>(
             c: $c,
             state: *mut *mut std::ffi::c_void,
         ) -> $status {
@@ -319,7 +319,7 @@ macro_rules! fmu_state_entry_points {
 
         /// # Safety
         /// The version's pointer rules.
-        pub unsafe fn serialized_fmu_state_size<M: $crate::Model>(
+        pub unsafe fn serialized_fmu_state_size<M: $crate::fmi_model::Model>(
             c: $c,
             state: *mut std::ffi::c_void,
             size: *mut usize,
@@ -331,7 +331,7 @@ macro_rules! fmu_state_entry_points {
 
         /// # Safety
         /// The version's pointer rules.
-        pub unsafe fn serialize_fmu_state<M: $crate::Model>(
+        pub unsafe fn serialize_fmu_state<M: $crate::fmi_model::Model>(
             c: $c,
             state: *mut std::ffi::c_void,
             bytes: *mut $byte,
@@ -344,7 +344,7 @@ macro_rules! fmu_state_entry_points {
 
         /// # Safety
         /// The version's pointer rules.
-        pub unsafe fn deserialize_fmu_state<M: $crate::Model>(
+        pub unsafe fn deserialize_fmu_state<M: $crate::fmi_model::Model>(
             c: $c,
             bytes: *const $byte,
             size: usize,

@@ -1,5 +1,5 @@
 //! The version-neutral core of an instance, driven by the FMI 2.0 layer
-//! ([`crate::instance`]) and the FMI 3.0 layer (`fmi3-export`) alike: the variable
+//! (`fmi2-export`) and the FMI 3.0 layer (`fmi3-export`) alike: the variable
 //! values, the model, the time, the stale output groups, tuning with its rollback, the
 //! checks and bookkeeping of a step, and the payload of a serialized FMU state.
 //!
@@ -9,10 +9,10 @@
 //! scalars, whose [`Values`] this core holds).
 
 use crate::description::Description;
-use crate::logger::Logger;
-use crate::state::{Reader, Writer};
-use crate::variables::{Values, VarType};
-use crate::{Failure, Model, ModelError};
+use fmi_model::logger::Logger;
+use fmi_model::state::{Reader, Writer};
+use fmi_model::variables::{Values, VarType};
+use fmi_model::{Failure, Model, ModelError};
 
 /// What a read may compute, as the layer's state machine decides.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -190,10 +190,10 @@ pub const fn consecutive<K, const N: usize>(first: u32) -> [Var<K>; N] {
 /// So a value reference used twice in one store does not compile:
 ///
 /// ```compile_fail
-/// fmi2_export::model_variables! {
+/// fmi_model::model_variables! {
 ///     struct Clash {
-///         a: fmi2_export::Real = input(0.0).describe("a"),
-///         b @ 0: fmi2_export::Real = input(0.0).describe("b"),
+///         a: fmi_model::Real = input(0.0).describe("a"),
+///         b @ 0: fmi_model::Real = input(0.0).describe("b"),
 ///     }
 /// }
 /// const _: Clash = Clash::HANDLES;
@@ -202,10 +202,10 @@ pub const fn consecutive<K, const N: usize>(first: u32) -> [Var<K>; N] {
 /// while distinct ones do:
 ///
 /// ```
-/// fmi2_export::model_variables! {
+/// fmi_model::model_variables! {
 ///     struct NoClash {
-///         a: fmi2_export::Real = input(0.0).describe("a"),
-///         b @ 1: fmi2_export::Real = input(0.0).describe("b"),
+///         a: fmi_model::Real = input(0.0).describe("a"),
+///         b @ 1: fmi_model::Real = input(0.0).describe("b"),
 ///     }
 /// }
 /// const H: NoClash = NoClash::HANDLES;
@@ -368,7 +368,7 @@ impl<K: Kind> Declaration<K> {
         self
     }
     /// A parameter whose elements start at `starts[i - 1]` (a vector's declaration);
-    /// an element without a start value is refused by [`crate::Description::new`].
+    /// an element without a start value is refused by `Description::new` (fmi-export).
     pub fn parameter_each(mut self, starts: &[K::Value]) -> Self {
         let start = self
             .index
@@ -444,7 +444,7 @@ impl Declaration<Real> {
 
 /// The variables with their dependencies named. A handle that names no declared
 /// variable (another model's) becomes a name no variable has, which
-/// [`crate::Description::new`] refuses.
+/// `Description::new` (fmi-export) refuses.
 pub fn resolve_dependencies(declared: Vec<(Variable, Option<Vec<AnyVar>>)>) -> Vec<Variable> {
     let name_of = |h: &AnyVar| {
         declared.iter().find(|(v, _)| h.is(v)).map_or_else(

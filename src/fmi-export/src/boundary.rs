@@ -3,8 +3,8 @@
 //! tuning), the panic firewall, and the checks of the pointers a master hands over.
 //! Each version keeps its own C types, state machine and entry points.
 
-use crate::logger::{Category, Logger};
-use crate::{Failure, ModelError};
+use fmi_model::logger::{Category, Logger};
+use fmi_model::{Failure, ModelError};
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -226,13 +226,10 @@ pub unsafe fn checked_instance<'a, T>(
 pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
-    {
-        None
-    } else {
+    } else if holds_array(ptr, n) {
         Some(std::slice::from_raw_parts(ptr, n))
+    } else {
+        None
     }
 }
 
@@ -243,14 +240,18 @@ pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
 pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
-    } else if ptr.is_null()
-        || !ptr.is_aligned()
-        || n > isize::MAX as usize / std::mem::size_of::<T>().max(1)
-    {
-        None
-    } else {
+    } else if holds_array(ptr, n) {
         Some(std::slice::from_raw_parts_mut(ptr, n))
+    } else {
+        None
     }
+}
+
+/// Whether `ptr` may be the start of `n > 0` elements: not null, aligned, and `n` of
+/// them fit in the address space.
+#[inline]
+fn holds_array<T>(ptr: *const T, n: usize) -> bool {
+    !ptr.is_null() && ptr.is_aligned() && n <= isize::MAX as usize / std::mem::size_of::<T>().max(1)
 }
 
 /// A C string as UTF-8 (`None` for null or invalid UTF-8).

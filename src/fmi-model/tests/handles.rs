@@ -2,12 +2,13 @@
 //! references assigned in declaration order, explicit ones kept, structured vectors
 //! in index order, typed reads and writes, dependencies named from handles.
 
-use fmi2_export::{
-    vars, Boolean, Causality, Description, Enumeration, ModelDefinition, Real, Start, Store,
-    Values, VarType, Variability,
+use fmi_export::Description;
+use fmi_model::{
+    vars, Boolean, Causality, Enumeration, ModelDefinition, Real, Start, Store, Values, VarType,
+    Variability,
 };
 
-fmi2_export::enumeration! {
+fmi_model::enumeration! {
     /// A test enumeration.
     pub enum Mode: "Mode", "how it runs" {
         Slow = "slow", "the first item";
@@ -15,7 +16,7 @@ fmi2_export::enumeration! {
     }
 }
 
-fmi2_export::model_variables! {
+fmi_model::model_variables! {
     /// A small model's variables.
     pub struct TestVariables {
         u[2]: Real = input(1.5).unit("s").describe("input {i}"),
@@ -44,7 +45,7 @@ fn definition() -> ModelDefinition {
         copyright: "",
         license: "",
         default_experiment: None,
-        units: vec![fmi2_export::Unit {
+        units: vec![fmi_model::Unit {
             name: "s",
             kg: 0,
             m: 0,
@@ -60,7 +61,7 @@ fn definition() -> ModelDefinition {
 
 #[test]
 fn value_references_follow_the_declaration_order_per_store() {
-    let vr = |h: fmi2_export::AnyVar| (h.store, h.vr);
+    let vr = |h: fmi_model::AnyVar| (h.store, h.vr);
     assert_eq!(vr(V.u[0].any()), (Store::Real, 0));
     assert_eq!(vr(V.u[1].any()), (Store::Real, 1));
     assert_eq!(vr(V.y[1].any()), (Store::Real, 3));

@@ -7,14 +7,14 @@
 /// description), in FMI order. One invocation may declare several enumerations.
 ///
 /// ```
-/// fmi2_export::enumeration! {
+/// fmi_model::enumeration! {
 ///     /// How an actuator fails.
 ///     pub enum FaultKind: "FaultKind", "kind of an actuator fault" {
 ///         None = "none", "healthy actuator";
 ///         Bias = "bias", "additive fault";
 ///     }
 /// }
-/// use fmi2_export::Enumeration;
+/// use fmi_model::Enumeration;
 /// assert_eq!(FaultKind::Bias.value(), 2);
 /// assert_eq!(FaultKind::from_value(1), Some(FaultKind::None));
 /// ```

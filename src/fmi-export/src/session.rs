@@ -1,5 +1,5 @@
 //! What an instance does whatever the FMI version, written once for the FMI 2.0 layer
-//! ([`crate::instance`]) and the FMI 3.0 layer (`fmi3-export`): a [`Session`] holds
+//! (`fmi2-export`) and the FMI 3.0 layer (`fmi3-export`): a [`Session`] holds
 //! the logger, the state machine's state, the [`Core`] (values, model, time, output
 //! groups) and the interface (Model Exchange or Co-Simulation), and makes the
 //! transitions both state machines share (initialization, terminate, reset, Event and
@@ -16,9 +16,9 @@
 use crate::boundary::{Guarded, Status};
 use crate::core::{Compute, Core, StepFailure};
 use crate::description::Description;
-use crate::logger::Logger;
-use crate::variables::Values;
-use crate::{ContinuousModel, Failure, Model};
+use fmi_model::logger::Logger;
+use fmi_model::variables::Values;
+use fmi_model::{ContinuousModel, Failure, Model};
 
 /// A version's state machine: one bit per state (so that a function's allowed states
 /// are one mask), with the states the shared transitions go to. The variants
@@ -161,12 +161,12 @@ impl<M: Model, S: StateMachine> Guarded for Session<M, S> {
 #[macro_export]
 macro_rules! impl_guarded {
     ($ty:ident, $state:ty) => {
-        impl<M: $crate::Model> $crate::boundary::Guarded for $ty<M> {
+        impl<M: $crate::fmi_model::Model> $crate::boundary::Guarded for $ty<M> {
             const SEQUENCE: &'static str = <$state as $crate::session::StateMachine>::SEQUENCE;
-            fn logger(&self) -> &$crate::Logger {
+            fn logger(&self) -> &$crate::fmi_model::Logger {
                 &self.session.logger
             }
-            fn logger_mut(&mut self) -> &mut $crate::Logger {
+            fn logger_mut(&mut self) -> &mut $crate::fmi_model::Logger {
                 &mut self.session.logger
             }
             #[inline]
@@ -360,6 +360,10 @@ pub fn interface_mismatch(state_is_me: bool, instance_is_me: bool) -> String {
 pub struct Continuous<'a> {
     /// The number of continuous states.
     pub states: usize,
+    /// The version's names of the array sizes in messages: of the state vector (`nx`,
+    /// `nContinuousStates`) and of the event indicators (`ni`, `nEventIndicators`).
+    pub count: &'static str,
+    pub indicators: &'static str,
     pub derivatives: &'a [u32],
     pub derivative_needs: u64,
 }
@@ -372,8 +376,8 @@ pub fn declared<T>(model_exchange: &Option<T>) -> &T {
 }
 
 /// Model Exchange (FMI 2.0 chapter 3, FMI 3.0 section 3): the calls on the continuous
-/// states, with the version's function names and the name of its array size argument
-/// (`nx`, `nContinuousStates`) in the messages.
+/// states, with the version's function names and the names of its array size
+/// arguments ([`Continuous`]) in the messages.
 impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
     /// A Model Exchange function on a Co-Simulation instance: refused by name.
     pub fn model_exchange_only(&mut self, function: &str) -> Result<(), Status> {
@@ -419,17 +423,20 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         self.core.model.next_time_event(self.core.time)
     }
 
-    pub fn check_count(
+    /// A call on the state vector: `given` elements, as many as the model has states,
+    /// or the refusal naming the version's size argument.
+    fn on_states(
         &mut self,
         function: &str,
-        what: &str,
+        states: Continuous<'_>,
         given: usize,
-        n: usize,
-    ) -> Result<(), Status> {
-        if given == n {
-            Ok(())
+        body: impl FnOnce(&mut Self) -> Status,
+    ) -> Status {
+        if given == states.states {
+            body(self)
         } else {
-            Err(self.fail(function, &format!("{what} = {given}, the model has {n}")))
+            let (what, n) = (states.count, states.states);
+            self.fail(function, &format!("{what} = {given}, the model has {n}"))
         }
     }
 
@@ -451,35 +458,31 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
     pub fn set_continuous_states(
         &mut self,
         function: &str,
-        what: &str,
         states: Continuous<'_>,
         x: &[f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, x.len(), states.states) {
-            return s;
-        }
-        match self.core.model.set_continuous_states(x) {
-            Ok(()) => {
-                self.core.stale = self.core.all_groups;
-                Status::Ok
+        self.on_states(function, states, x.len(), |s| {
+            match s.core.model.set_continuous_states(x) {
+                Ok(()) => {
+                    s.core.stale = s.core.all_groups;
+                    Status::Ok
+                }
+                Err(e) => s.model_failure(function, e),
             }
-            Err(e) => self.model_failure(function, e),
-        }
+        })
     }
 
     /// The state vector as the model holds it.
     pub fn get_continuous_states(
         &mut self,
         function: &str,
-        what: &str,
         states: Continuous<'_>,
         x: &mut [f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, x.len(), states.states) {
-            return s;
-        }
-        self.core.model.get_continuous_states(x);
-        Status::Ok
+        self.on_states(function, states, x.len(), |s| {
+            s.core.model.get_continuous_states(x);
+            Status::Ok
+        })
     }
 
     /// [`Session::get_continuous_states`], but in initialization mode the states
@@ -488,7 +491,6 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
     pub fn get_continuous_states_initialized(
         &mut self,
         function: &str,
-        what: &str,
         states: Continuous<'_>,
         x: &mut [f64],
     ) -> Status {
@@ -501,7 +503,7 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
                 return self.model_failure(function, e);
             }
         }
-        self.get_continuous_states(function, what, states, x)
+        self.get_continuous_states(function, states, x)
     }
 
     /// Computed as a get of the derivative variables computes them: a discard (an
@@ -509,35 +511,31 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
     pub fn get_derivatives(
         &mut self,
         function: &str,
-        what: &str,
         states: Continuous<'_>,
         dx: &mut [f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, dx.len(), states.states) {
-            return s;
-        }
-        if let Err(s) = self.refresh(function, states.derivative_needs) {
-            return s;
-        }
-        for (d, &vr) in dx.iter_mut().zip(states.derivatives) {
-            *d = self.core.values.reals[vr as usize];
-        }
-        Status::Ok
+        self.on_states(function, states, dx.len(), |s| {
+            if let Err(status) = s.refresh(function, states.derivative_needs) {
+                return status;
+            }
+            for (d, &vr) in dx.iter_mut().zip(states.derivatives) {
+                *d = s.core.values.reals[vr as usize];
+            }
+            Status::Ok
+        })
     }
 
     /// The model has no information on the scale of its states: 1.0 each.
     pub fn get_nominals(
         &mut self,
         function: &str,
-        what: &str,
         states: Continuous<'_>,
         nominals: &mut [f64],
     ) -> Status {
-        if let Err(s) = self.check_count(function, what, nominals.len(), states.states) {
-            return s;
-        }
-        nominals.fill(1.0);
-        Status::Ok
+        self.on_states(function, states, nominals.len(), |_| {
+            nominals.fill(1.0);
+            Status::Ok
+        })
     }
 
     /// The model declares no event indicators (numberOfEventIndicators = 0): only the
@@ -545,15 +543,17 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
     pub fn get_event_indicators(
         &mut self,
         function: &str,
-        what: &str,
-        _states: Continuous<'_>,
+        states: Continuous<'_>,
         z: &mut [f64],
     ) -> Status {
         match z.len() {
             0 => Status::Ok,
             n => self.fail(
                 function,
-                &format!("{what} = {n}, the model has 0 event indicators"),
+                &format!(
+                    "{} = {n}, the model has 0 event indicators",
+                    states.indicators
+                ),
             ),
         }
     }

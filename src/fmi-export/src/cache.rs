@@ -16,7 +16,7 @@
 //! again per instance would be the alternative; it would cost every fmi2Instantiate
 //! a rebuild and leave FMU states referring to a freed description.
 
-use crate::Description;
+use crate::description::Description;
 use std::sync::atomic::{AtomicPtr, Ordering};
 
 /// A description that counts the instances and FMU states referring to it (the FMI
@@ -138,7 +138,7 @@ macro_rules! description_cache {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ModelDefinition;
+    use fmi_model::ModelDefinition;
 
     fn definition() -> ModelDefinition {
         ModelDefinition {
