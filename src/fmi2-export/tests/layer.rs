@@ -9,6 +9,8 @@ use fmi2_export::{
     Variable,
 };
 
+mod support;
+
 /// x' = u: an integrator with a gain parameter and a mode enumeration.
 #[derive(Clone)]
 struct Integrator {
@@ -18,14 +20,6 @@ struct Integrator {
 
 fn definition(variables: Vec<Variable>) -> ModelDefinition {
     ModelDefinition {
-        model_identifier: "Integrator",
-        model_name: "Integrator",
-        description: "toy",
-        author: "",
-        version: "1",
-        copyright: "",
-        license: "",
-        default_experiment: None,
         units: vec![Unit {
             name: "s",
             kg: 0,
@@ -39,8 +33,7 @@ fn definition(variables: Vec<Variable>) -> ModelDefinition {
             description: "mode",
             items: vec![("a", "first"), ("b", "second")],
         }],
-        variables,
-        documentation_html: String::new(),
+        ..support::toy_definition("Integrator", variables)
     }
 }
 
@@ -107,57 +100,34 @@ fn instance() -> Instance<Integrator> {
     Instance::new(description(), Logger::silent())
 }
 
+/// Why the toy model with `extra` added is refused.
+fn refusal(extra: Variable) -> String {
+    let mut variables = toy_variables();
+    variables.push(extra);
+    Description::new(definition(variables)).unwrap_err()
+}
+
 #[test]
 fn invalid_definitions_are_refused_with_the_culprit_named() {
-    let mut dup = toy_variables();
-    dup.push(
-        Variable::real("u", 9)
+    let input = |name, vr, text| {
+        Variable::real(name, vr)
             .input(Start::Real(0.0))
-            .describe("again"),
-    );
-    assert!(Description::new(definition(dup)).unwrap_err().contains("u"));
-    let mut vr = toy_variables();
-    vr.push(
-        Variable::real("y", 1)
-            .input(Start::Real(0.0))
-            .describe("same vr as x"),
-    );
-    assert!(Description::new(definition(vr))
-        .unwrap_err()
-        .contains("value reference 1"));
-    let mut unit = toy_variables();
-    unit.push(
-        Variable::real("z", 5)
-            .parameter(Start::Real(0.0))
-            .unit("furlong")
-            .describe("z"),
-    );
-    assert!(Description::new(definition(unit))
-        .unwrap_err()
-        .contains("furlong"));
-    let mut dep = toy_variables();
-    dep.push(
-        Variable::real("w", 6)
-            .output(["x"])
-            .describe("depends on an output"),
-    );
-    assert!(Description::new(definition(dep))
-        .unwrap_err()
-        .contains("neither an input nor a parameter"));
-    let mut start = toy_variables();
-    start.push(
-        Variable::enumeration("m2", 3, "Mode")
-            .parameter(Start::Integer(7))
-            .describe("bad"),
-    );
-    assert!(Description::new(definition(start))
-        .unwrap_err()
-        .contains("start value"));
-    let mut nodesc = toy_variables();
-    nodesc.push(Variable::real("v", 7).input(Start::Real(0.0)));
-    assert!(Description::new(definition(nodesc))
-        .unwrap_err()
-        .contains("description"));
+            .describe(text)
+    };
+    assert!(refusal(input("u", 9, "again")).contains("u"));
+    assert!(refusal(input("y", 1, "same vr as x")).contains("value reference 1"));
+    let furlong = Variable::real("z", 5)
+        .parameter(Start::Real(0.0))
+        .unit("furlong");
+    assert!(refusal(furlong.describe("z")).contains("furlong"));
+    let on_output = Variable::real("w", 6)
+        .output(["x"])
+        .describe("depends on an output");
+    assert!(refusal(on_output).contains("neither an input nor a parameter"));
+    let not_an_item = Variable::enumeration("m2", 3, "Mode").parameter(Start::Integer(7));
+    assert!(refusal(not_an_item.describe("bad")).contains("start value"));
+    let undescribed = Variable::real("v", 7).input(Start::Real(0.0));
+    assert!(refusal(undescribed).contains("description"));
 }
 
 #[test]

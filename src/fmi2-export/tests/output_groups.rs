@@ -7,6 +7,8 @@ use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
     Description, Logger, Model, ModelDefinition, ModelError, Start, Values, Variable,
 };
+mod support;
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Computations per group.
@@ -27,18 +29,9 @@ impl Model for Toy {
     const STEP_USES_OUTPUTS: bool = false;
 
     fn definition() -> ModelDefinition {
-        ModelDefinition {
-            model_identifier: "Toy",
-            model_name: "Toy",
-            description: "toy",
-            author: "",
-            version: "1",
-            copyright: "",
-            license: "",
-            default_experiment: None,
-            units: vec![],
-            enumerations: vec![],
-            variables: vec![
+        support::toy_definition(
+            "Toy",
+            vec![
                 Variable::real("u", U)
                     .input(Start::Real(0.0))
                     .describe("input"),
@@ -55,8 +48,7 @@ impl Model for Toy {
                     .tunable()
                     .describe("gain below 10"),
             ],
-            documentation_html: String::new(),
-        }
+        )
     }
     fn new() -> Self {
         Toy { x: 0.0, k: 1.0 }

@@ -7,6 +7,8 @@ use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
     Description, Logger, Model, ModelDefinition, ModelError, Start, Values, Variable,
 };
+mod support;
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Calls of calculate_outputs, per value of STEP_USES_OUTPUTS.
@@ -22,25 +24,15 @@ impl<const USES: bool> Model for Integrator<USES> {
     const STEP_USES_OUTPUTS: bool = USES;
 
     fn definition() -> ModelDefinition {
-        ModelDefinition {
-            model_identifier: "Integrator",
-            model_name: "Integrator",
-            description: "toy",
-            author: "",
-            version: "1",
-            copyright: "",
-            license: "",
-            default_experiment: None,
-            units: vec![],
-            enumerations: vec![],
-            variables: vec![
+        support::toy_definition(
+            "Integrator",
+            vec![
                 Variable::real("u", 0)
                     .input(Start::Real(0.0))
                     .describe("input"),
                 Variable::real("y", 1).output(["u"]).describe("x + u"),
             ],
-            documentation_html: String::new(),
-        }
+        )
     }
     fn new() -> Self {
         Integrator { x: 0.0 }
