@@ -4,7 +4,8 @@
 //! state machine's state and the transitions both versions make), the C-boundary
 //! firewall and pointer checks ([`boundary`]), the six FMU-state calls
 //! ([`fmu_state`]) and the envelope of a serialized state ([`envelope`]), the
-//! per-binary description cache ([`cache`]), which communication points a step
+//! per-binary description cache ([`cache`]), the logger of an importer's C callback
+//! ([`log`]), which communication points a step
 //! accepts ([`time`]) and what both modelDescription.xml share ([`xml`]).
 //!
 //! Each version (`fmi2-export`, `fmi3-export`) adds its C types, state machine and
@@ -16,14 +17,15 @@
 #[cfg(not(panic = "unwind"))]
 compile_error!("fmi-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
-// Leaf first: time, xml, description, envelope; boundary; fmu_state, cache; core;
-// session.
+// Leaf first: time, xml, description, envelope, log; boundary; fmu_state, cache;
+// core; session.
 pub mod boundary;
 pub mod cache;
 pub mod core;
 pub mod description;
 pub mod envelope;
 pub mod fmu_state;
+pub mod log;
 pub mod session;
 pub mod time;
 pub mod xml;
