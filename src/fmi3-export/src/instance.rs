@@ -3,6 +3,7 @@
 //! drives (same calls, same arithmetic).
 
 use crate::description::Fmi3Description;
+use crate::value_table::{Calls, ValueTable};
 use fmi2_export::boundary::Guarded;
 use fmi2_export::core::Core;
 use fmi2_export::fmu_state::{SavesState, StateNames};
@@ -129,6 +130,11 @@ pub struct Instance<M: Model> {
     /// discarded: the model cannot go on from this point, fmi3DoStep answered
     /// terminateSimulation.
     pub(crate) session: Session<M, FmuState>,
+    /// What the get and set calls check of each value reference, and where its values
+    /// are ([`crate::value_table`]).
+    pub(crate) table: ValueTable,
+    /// The last checked references of the hot gets and sets ([`crate::value_table::Checked`]).
+    pub(crate) calls: Calls,
 }
 
 fmi2_export::impl_guarded!(Instance, FmuState);
@@ -149,6 +155,8 @@ impl<M: Model> Instance<M> {
             model_type: std::any::TypeId::of::<M>(),
             description,
             session: Session::new(&description.base, logger, me),
+            table: ValueTable::new::<FmuState>(description),
+            calls: Calls::default(),
         }
     }
 

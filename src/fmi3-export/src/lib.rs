@@ -14,7 +14,8 @@
 //! names. The values stay where the model reads them: an FMI 3.0 value reference is
 //! a list of FMI 2.0 value references into the same [`fmi2_export::Values`].
 
-// Leaf first: description, xml; instance (state machine, steps, FMU state), values
+// Leaf first: description, xml, value_table (what the hot gets and sets check of
+// each value reference); instance (state machine, steps, FMU state), values
 // (get and set); ffi (the generic C entry points), me (Model Exchange); export (the
 // macro that stamps them out).
 pub mod description;
@@ -22,6 +23,7 @@ mod export;
 pub mod ffi;
 pub mod instance;
 pub mod me;
+mod value_table;
 pub mod values;
 pub mod xml;
 

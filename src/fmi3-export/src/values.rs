@@ -3,37 +3,26 @@
 //! value against its variable's range or items and against what may be set in the
 //! current state, all before anything is read or stored; the outputs brought up to
 //! date when a computed variable is read.
+//!
+//! Each reference is checked with one entry of the instance's value table
+//! ([`crate::value_table`]): one test for "known, of this family and, for a set,
+//! settable now"; a refusal goes to a cold path that finds out which rule was broken
+//! and says so.
 
-use crate::description::{Access3, Fmi3Description, Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
+use crate::description::{Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
 use crate::instance::{FmuState, Instance, Status};
+use crate::value_table::{
+    copy_run, read_runs, settable_now, within_runs, write_runs, Checked, Slot, BOOLEAN, COMPUTED,
+    CONTIGUOUS, FLOAT64, INT32, INT64, TUNABLE,
+};
 use fmi2_export::boundary::Guarded;
 use fmi2_export::{Model, Values};
 
 impl<M: Model> Instance<M> {
-    /// The variable of `vr`, checked to be of type `ty` (a family of get/set calls).
-    #[inline]
-    fn variable(
-        &mut self,
-        function: &str,
-        vr: u32,
-        family: Family,
-    ) -> Result<&'static Fmi3Variable, Status> {
-        match self.description.variable(vr) {
-            Some(v) if family.accepts(v.ty) => Ok(v),
-            other => Err(self.wrong_reference(function, vr, family, other)),
-        }
-    }
-
     #[cold]
     #[inline(never)]
-    fn wrong_reference(
-        &mut self,
-        function: &str,
-        vr: u32,
-        family: Family,
-        found: Option<&'static Fmi3Variable>,
-    ) -> Status {
-        let message = match found {
+    fn wrong_reference(&mut self, function: &str, vr: u32, family: Family) -> Status {
+        let message = match self.description.variable(vr) {
             Some(v) => format!(
                 "value reference {vr} is {} ({}), not a variable of this function ({})",
                 v.name,
@@ -48,47 +37,32 @@ impl<M: Model> Instance<M> {
         self.fail(function, &message)
     }
 
-    /// Checks every value reference and the number of values; refreshes the outputs
-    /// if one of them is computed. Returns the number of values.
-    fn prepare_get(
+    /// Checks every value reference of a get (known, of `family`) and the number of
+    /// values; refreshes the output groups they need if one of them is computed (not
+    /// before Initialization Mode).
+    #[inline(always)]
+    fn checked_reads(
         &mut self,
         function: &str,
         family: Family,
         vrs: &[u32],
         n_values: usize,
     ) -> Result<(), Status> {
-        let mut computed = false;
-        let mut needs = 0;
-        let mut total = 0usize;
+        let bit = 1 << family.index();
+        let (mut total, mut needs, mut flags) = (0usize, 0u64, 0u8);
         for &vr in vrs {
-            if family == Family::Float64 && vr == TIME_VALUE_REFERENCE {
-                total += 1;
-                continue;
+            let s = self.table.slot(vr);
+            if s.readable & bit == 0 {
+                return Err(self.wrong_reference(function, vr, family));
             }
-            let v = self.variable(function, vr, family)?;
-            computed |= v.computed;
-            needs |= self.description.access(vr).needs;
-            total += v.len();
+            total += s.len as usize;
+            needs |= s.needs;
+            flags |= s.flags;
         }
-        self.checked_get(function, vrs, (total, n_values), computed, needs)
-    }
-
-    /// The end of a get's checks: `total` values for the `n_values` given, and the
-    /// output groups `needs` brought up to date if a variable read is `computed` (not
-    /// before Initialization Mode).
-    #[inline(always)]
-    fn checked_get(
-        &mut self,
-        function: &str,
-        vrs: &[u32],
-        (total, n_values): (usize, usize),
-        computed: bool,
-        needs: u64,
-    ) -> Result<(), Status> {
         if total != n_values {
             return Err(self.wrong_count(function, vrs.len(), total, n_values));
         }
-        if computed {
+        if flags & COMPUTED != 0 {
             if self.session.state == FmuState::Instantiated {
                 return Err(self.not_computed_yet(function, vrs));
             }
@@ -126,97 +100,124 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// The hot path of the Float64 and Boolean gets: one [`Access3`] per value
-    /// reference, checked first (type, count), then the outputs refreshed if one is
-    /// computed. Other families take [`Instance::prepare_get`]. Inlined into each get,
-    /// with `of_family` (a test of the access entry's type) known there.
+    /// Writes the values of the checked `vrs` into `out` (whose length is their
+    /// count), element after element: `time` for the independent variable,
+    /// `f(store[e])` for the FMI 2.0 element `e`, a run of the store at once where the
+    /// elements are one.
     #[inline(always)]
-    fn prepare_fast_get(
-        &mut self,
-        function: &str,
-        family: Family,
-        of_family: impl Fn(&Access3) -> bool,
+    fn gather<T: Copy, S: Copy>(
+        &self,
         vrs: &[u32],
-        n_values: usize,
-    ) -> Result<(), Status> {
+        out: &mut [T],
+        time: T,
+        store: &[S],
+        f: impl Fn(S) -> T + Copy,
+    ) {
         let d = self.description;
-        let mut total = 0usize;
-        let mut computed = false;
-        let mut needs = 0;
+        let mut rest = out;
         for &vr in vrs {
-            let a = d.access(vr);
-            if !of_family(a) {
-                return Err(self.wrong_reference(function, vr, family, d.variable(vr)));
+            let s = self.table.slot(vr);
+            let n = s.len as usize;
+            let (here, after) = std::mem::take(&mut rest).split_at_mut(n);
+            if s.flags & CONTIGUOUS != 0 {
+                let first = s.first as usize;
+                copy_run(here, &store[first..first + n], f);
+            } else if vr == TIME_VALUE_REFERENCE {
+                here.fill(time);
+            } else {
+                for (o, &e) in here.iter_mut().zip(d.elements_of(d.access(vr))) {
+                    *o = f(store[e as usize]);
+                }
             }
-            total += a.len as usize;
-            computed |= a.computed;
-            needs |= a.needs;
+            rest = after;
         }
-        self.checked_get(function, vrs, (total, n_values), computed, needs)
     }
 
     pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        let float64 = |a: &Access3| matches!(a.ty, Some(Fmi3Type::Float64));
-        let f = "fmi3GetFloat64";
-        if let Err(s) = self.prepare_fast_get(f, Family::Float64, float64, vrs, out.len()) {
+        const F: &str = "fmi3GetFloat64";
+        let c = &self.calls.get_float64;
+        if c.holds(vrs) && self.readable(c, out.len()) {
+            if let Err(s) = self.refresh_for(F, (c.flags, c.needs)) {
+                return s;
+            }
+            let reals = &self.session.core.values.reals;
+            read_runs(self.calls.get_float64.runs(), out, reals, |x| x);
+            return Status::Ok;
+        }
+        if let Err(s) = self.checked_reads(F, Family::Float64, vrs, out.len()) {
             return s;
         }
         let (time, reals) = (self.session.core.time, &self.session.core.values.reals);
-        gather(self.description, vrs, out, time, |e| reals[e]);
+        self.gather(vrs, out, time, reals, |x| x);
+        self.calls.get_float64.remember(&self.table, vrs);
         Status::Ok
     }
 
+    /// Whether a get of the references checked in `c` into `n_values` values passes
+    /// the checks that depend on the call (the count, computed values before
+    /// Initialization Mode); if not, the full check refuses it.
+    #[inline(always)]
+    fn readable(&self, c: &Checked, n_values: usize) -> bool {
+        c.total == n_values
+            && (c.flags & COMPUTED == 0 || self.session.state != FmuState::Instantiated)
+    }
+
+    /// The refresh a get of the references checked in `c` needs.
+    #[inline(always)]
+    fn refresh_for(&mut self, function: &str, (flags, needs): (u8, u64)) -> Result<(), Status> {
+        if flags & COMPUTED != 0 {
+            self.session.refresh(function, needs)?;
+        }
+        Ok(())
+    }
+
     /// Int32 (FMI 2.0 Integers) and Int64 (enumerations) share the integer store.
-    pub fn get_integers<T: From<i32>>(
+    pub fn get_integers<T: From<i32> + Copy>(
         &mut self,
         function: &str,
         family: Family,
         vrs: &[u32],
         out: &mut [T],
     ) -> Status {
-        if let Err(s) = self.prepare_get(function, family, vrs, out.len()) {
+        if let Err(s) = self.checked_reads(function, family, vrs, out.len()) {
             return s;
         }
-        let mut k = 0;
-        for &vr in vrs {
-            let v = self.description.variable(vr).expect("checked");
-            for &e in &v.elements {
-                out[k] = T::from(self.session.core.values.integers[e as usize]);
-                k += 1;
-            }
-        }
+        let integers = &self.session.core.values.integers;
+        // The independent variable is Float64: never among these references.
+        self.gather(vrs, out, T::from(0), integers, T::from);
         Status::Ok
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [u8]) -> Status {
-        let boolean = |a: &Access3| matches!(a.ty, Some(Fmi3Type::Boolean));
-        let f = "fmi3GetBoolean";
-        if let Err(s) = self.prepare_fast_get(f, Family::Boolean, boolean, vrs, out.len()) {
+        const F: &str = "fmi3GetBoolean";
+        let c = &self.calls.get_boolean;
+        if c.holds(vrs) && self.readable(c, out.len()) {
+            if let Err(s) = self.refresh_for(F, (c.flags, c.needs)) {
+                return s;
+            }
+            let booleans = &self.session.core.values.booleans;
+            read_runs(self.calls.get_boolean.runs(), out, booleans, |b| b as u8);
+            return Status::Ok;
+        }
+        if let Err(s) = self.checked_reads(F, Family::Boolean, vrs, out.len()) {
             return s;
         }
         let booleans = &self.session.core.values.booleans;
-        // The independent variable is Float64: never among a Boolean get's references.
-        gather(self.description, vrs, out, 0, |e| booleans[e] as u8);
+        self.gather(vrs, out, 0, booleans, |b| b as u8);
+        self.calls.get_boolean.remember(&self.table, vrs);
         Status::Ok
     }
 
-    /// Checks that the variable may be set now.
-    #[inline]
-    fn check_settable(&mut self, function: &str, v: &'static Fmi3Variable) -> Result<(), Status> {
-        let ok = match self.session.state {
-            FmuState::Instantiated | FmuState::InitializationMode => v.settable_before_init,
-            FmuState::StepMode | FmuState::EventMode => v.settable_after_init,
-            // Between events only continuous inputs change (FMI 3.0, 3.2.1).
-            FmuState::ContinuousTimeMode => {
-                v.settable_after_init
-                    && self.description.source(v).causality == fmi2_export::Causality::Input
-            }
-            _ => false,
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(self.not_settable(function, v))
+    /// A set's refusal of `vr`, which is not settable by a set of `family` now: not
+    /// of the family (or unknown, or the independent variable), or of a causality and
+    /// variability that cannot be set in this state.
+    #[cold]
+    #[inline(never)]
+    fn refuse_set(&mut self, function: &str, vr: u32, family: Family) -> Status {
+        let of_family = self.table.slot(vr).readable & 1 << family.index() != 0;
+        match self.description.variable(vr) {
+            Some(v) if of_family => self.not_settable(function, v),
+            _ => self.wrong_reference(function, vr, family),
         }
     }
 
@@ -234,34 +235,41 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// Checks the references, settability and count of a set, and each value with
-    /// `check` (its variable, element index from 1, value), in one pass over the value
-    /// references, before anything is stored.
-    #[inline]
-    fn prepare_set<T: Copy>(
+    /// Checks the references (known, of `family`, settable now) and the count of a
+    /// set, and each value with `check` (its slot, value reference, element index
+    /// from 1, value), in one pass over the value references, before anything is
+    /// stored. Returns the output groups the set makes stale and the union of the
+    /// slots' flags.
+    #[inline(always)]
+    fn checked_writes<T: Copy>(
         &mut self,
         function: &str,
         family: Family,
         vrs: &[u32],
         values: &[T],
-        mut check: impl FnMut(&mut Self, &'static Fmi3Variable, usize, T) -> Result<(), Status>,
-    ) -> Result<(), Status> {
-        let mut k = 0usize;
+        check: impl Fn(&mut Self, &Slot, u32, usize, T) -> Result<(), Status>,
+    ) -> Result<(u64, u8), Status> {
+        let now = settable_now(self.session.state as u32, family.index());
+        let (mut k, mut invalidates, mut flags) = (0usize, 0u64, 0u8);
         for &vr in vrs {
-            let v = self.variable(function, vr, family)?;
-            self.check_settable(function, v)?;
-            let Some(xs) = values.get(k..k + v.len()) else {
+            let s = *self.table.slot(vr);
+            if s.settable & now == 0 {
+                return Err(self.refuse_set(function, vr, family));
+            }
+            invalidates |= s.invalidates;
+            flags |= s.flags;
+            let Some(xs) = values.get(k..k + s.len as usize) else {
                 return Err(self.wrong_set_count(function, family, vrs, values.len()));
             };
             for (i, &x) in xs.iter().enumerate() {
-                check(self, v, i + 1, x)?;
+                check(self, &s, vr, i + 1, x)?;
             }
-            k += v.len();
+            k += s.len as usize;
         }
         if k != values.len() {
             return Err(self.wrong_set_count(function, family, vrs, values.len()));
         }
-        Ok(())
+        Ok((invalidates, flags))
     }
 
     #[cold]
@@ -276,6 +284,55 @@ impl<M: Model> Instance<M> {
         self.wrong_count(function, vrs.len(), total, n)
     }
 
+    /// Stores the checked `values` of `vrs` in `slot`'s store as `f` converts them,
+    /// and marks `invalidates` stale. A tuning (a tunable parameter set in Step or
+    /// Event Mode) goes through [`fmi2_export::session::Session::commit`], which
+    /// hands the new values to the model and puts the old ones back if it refuses
+    /// them; anything else is stored in one plain pass, a run at a time.
+    #[inline(always)]
+    fn store<T: Copy, S: Copy>(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        values: &[T],
+        (invalidates, flags): (u64, u8),
+        slot: impl Fn(&mut Values) -> &mut Vec<S>,
+        f: impl Fn(T) -> S + Copy,
+    ) -> Status {
+        let d = self.description;
+        if flags & TUNABLE != 0
+            && matches!(self.session.state, FmuState::StepMode | FmuState::EventMode)
+        {
+            let writes = vrs
+                .iter()
+                .flat_map(|&vr| d.elements_of(d.access(vr)))
+                .zip(values)
+                .map(|(&e, &x)| (e as usize, f(x)));
+            return self
+                .session
+                .commit(function, invalidates, true, writes, slot);
+        }
+        let table = &self.table;
+        let store = slot(&mut self.session.core.values);
+        let mut rest = values;
+        for &vr in vrs {
+            let s = table.slot(vr);
+            let n = s.len as usize;
+            let (here, after) = rest.split_at(n);
+            if s.flags & CONTIGUOUS != 0 {
+                let first = s.first as usize;
+                copy_run(&mut store[first..first + n], here, f);
+            } else {
+                for (&e, &x) in d.elements_of(d.access(vr)).iter().zip(here) {
+                    store[e as usize] = f(x);
+                }
+            }
+            rest = after;
+        }
+        self.session.core.stale |= invalidates;
+        Status::Ok
+    }
+
     /// The name of element `i` of `v` as a user writes it (`q[2]`, or the scalar's name).
     fn element_name(v: &Fmi3Variable, i: usize) -> String {
         match v.dimension {
@@ -284,107 +341,58 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Whether a set of the references checked in `c` with `n_values` values may go
+    /// the short way: settable now, the count right, no tuning (which the full path
+    /// hands to the model).
+    #[inline(always)]
+    fn writable(&self, c: &Checked, family: u32, n_values: usize) -> bool {
+        c.settable & settable_now(self.session.state as u32, family) != 0
+            && c.total == n_values
+            && c.flags & TUNABLE == 0
+    }
+
     /// All values are checked before any is stored, so a refused call changes nothing.
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi3SetFloat64";
-        let d = self.description;
-        // What may be set in this state, decided once for the call (check_settable's
-        // rules on the access entries).
-        let (before_init, after_init, inputs_only) = match self.session.state {
-            FmuState::Instantiated | FmuState::InitializationMode => (true, false, false),
-            FmuState::StepMode | FmuState::EventMode => (false, true, false),
-            FmuState::ContinuousTimeMode => (false, true, true),
-            _ => (false, false, false),
-        };
-        let mut k = 0usize;
-        let (mut invalidates, mut tunes) = (0, false);
-        for &vr in vrs {
-            let a = d.access(vr);
-            invalidates |= a.invalidates;
-            tunes |= a.tunable;
-            if !matches!(a.ty, Some(Fmi3Type::Float64)) || a.time {
-                return self.wrong_reference(F, vr, Family::Float64, d.variable(vr));
+        let c = &self.calls.set_float64;
+        if c.holds(vrs) && self.writable(c, FLOAT64, values.len()) && within_runs(c.runs(), values)
+        {
+            let reals = &mut self.session.core.values.reals;
+            write_runs(self.calls.set_float64.runs(), values, reals, |x| x);
+            self.session.core.stale |= self.calls.set_float64.invalidates;
+            return Status::Ok;
+        }
+        let checked = self.checked_writes(F, Family::Float64, vrs, values, |inst, s, vr, i, x| {
+            if s.lo <= x && x <= s.hi {
+                Ok(())
+            } else {
+                Err(inst.refuse_real(F, vr, i, x))
             }
-            let settable = (before_init && a.settable_before_init)
-                || (after_init && a.settable_after_init && (a.input || !inputs_only));
-            if !settable {
-                let v = d.variable(vr).expect("a variable");
-                return self.not_settable(F, v);
-            }
-            let len = a.len as usize;
-            let Some(xs) = values.get(k..k + len) else {
-                return self.wrong_set_count(F, Family::Float64, vrs, values.len());
-            };
-            for (i, &x) in xs.iter().enumerate() {
-                if !(x.is_finite() && x >= a.min && x <= a.max) {
-                    let v = d.variable(vr).expect("a variable");
-                    return self.refuse_real(F, v, i + 1, x);
+        });
+        match checked {
+            Ok(effect) => {
+                let status = self.store(F, vrs, values, effect, |v| &mut v.reals, |x| x);
+                if status == Status::Ok {
+                    self.calls.set_float64.remember(&self.table, vrs);
                 }
+                status
             }
-            k += len;
+            Err(s) => s,
         }
-        if k != values.len() {
-            return self.wrong_set_count(F, Family::Float64, vrs, values.len());
-        }
-        if tunes && matches!(self.session.state, FmuState::StepMode | FmuState::EventMode) {
-            // A tuning keeps the old values to put back if the model refuses it.
-            let writes = vrs
-                .iter()
-                .flat_map(|&vr| d.elements_of(d.access(vr)))
-                .zip(values)
-                .map(|(&e, &x)| (e as usize, x));
-            return self.commit(F, (invalidates, tunes), writes, |v| &mut v.reals);
-        }
-        // Inputs and parameters before initialization: stored in one plain pass (what
-        // `Core::commit` does without a tuning).
-        let reals = &mut self.session.core.values.reals;
-        let mut rest = values;
-        for &vr in vrs {
-            let elements = d.elements_of(d.access(vr));
-            let (here, after) = rest.split_at(elements.len());
-            for (&e, &x) in elements.iter().zip(here) {
-                reals[e as usize] = x;
-            }
-            rest = after;
-        }
-        self.session.core.stale |= invalidates;
-        Status::Ok
-    }
-
-    /// The output groups a set of `vrs` makes stale, and whether it tunes a parameter.
-    fn effect(&self, vrs: &[u32]) -> (u64, bool) {
-        vrs.iter().fold((0, false), |(invalidates, tunes), &vr| {
-            let a = self.description.access(vr);
-            (invalidates | a.invalidates, tunes | a.tunable)
-        })
-    }
-
-    /// Stores checked values ([`fmi2_export::session::Session::commit`]).
-    #[inline]
-    fn commit<T: Copy>(
-        &mut self,
-        function: &str,
-        (invalidates, tunes): (u64, bool),
-        writes: impl Iterator<Item = (usize, T)> + Clone,
-        slot: impl Fn(&mut Values) -> &mut Vec<T>,
-    ) -> Status {
-        self.session
-            .commit(function, invalidates, tunes, writes, slot)
     }
 
     #[cold]
     #[inline(never)]
-    fn refuse_real(&mut self, function: &str, v: &Fmi3Variable, i: usize, x: f64) -> Status {
+    fn refuse_real(&mut self, function: &str, vr: u32, i: usize, x: f64) -> Status {
+        let v = self.description.variable(vr).expect("a checked reference");
         let name = Self::element_name(v, i);
         if !x.is_finite() {
             return self.fail(function, &format!("{name} = {x} is not a finite number"));
         }
+        let (min, max) = (v.min, v.max);
         self.fail(
             function,
-            &format!(
-                "{name} = {x} is outside its declared range [{}, {}]",
-                v.min, v.max
-            ),
+            &format!("{name} = {x} is outside its declared range [{min}, {max}]"),
         )
     }
 
@@ -397,8 +405,9 @@ impl<M: Model> Instance<M> {
         values: &[T],
     ) -> Status {
         let description = self.description;
-        let checked = self.prepare_set(function, family, vrs, values, |inst, v, i, x| {
+        let checked = self.checked_writes(function, family, vrs, values, |inst, _, vr, i, x| {
             let x: i64 = x.into();
+            let v = description.variable(vr).expect("a checked reference");
             let fits = match v.ty {
                 Fmi3Type::Enumeration(t) => {
                     let e = description
@@ -415,16 +424,20 @@ impl<M: Model> Instance<M> {
                 Err(inst.refuse_integer(function, v, i, x))
             }
         });
-        if let Err(s) = checked {
-            return s;
+        match checked {
+            Ok(effect) => self.store(
+                function,
+                vrs,
+                values,
+                effect,
+                |v| &mut v.integers,
+                |x| {
+                    // Checked to fit above.
+                    x.into() as i32
+                },
+            ),
+            Err(s) => s,
         }
-        let d = self.description;
-        let writes = vrs
-            .iter()
-            .flat_map(|&vr| d.elements_of(d.access(vr)))
-            .zip(values)
-            .map(|(&e, &x)| (e as usize, x.into() as i32));
-        self.commit(function, self.effect(vrs), writes, |v| &mut v.integers)
     }
 
     #[cold]
@@ -455,26 +468,31 @@ impl<M: Model> Instance<M> {
     /// Any non-zero byte is true, as in C.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[u8]) -> Status {
         const F: &str = "fmi3SetBoolean";
-        if let Err(s) = self.prepare_set(F, Family::Boolean, vrs, values, |_, _, _, _| Ok(())) {
-            return s;
+        let c = &self.calls.set_boolean;
+        if c.holds(vrs) && self.writable(c, BOOLEAN, values.len()) {
+            let booleans = &mut self.session.core.values.booleans;
+            write_runs(self.calls.set_boolean.runs(), values, booleans, |x| x != 0);
+            self.session.core.stale |= self.calls.set_boolean.invalidates;
+            return Status::Ok;
         }
-        let d = self.description;
-        let writes = vrs
-            .iter()
-            .flat_map(|&vr| d.elements_of(d.access(vr)))
-            .zip(values)
-            .map(|(&e, &x)| (e as usize, x != 0));
-        self.commit(F, self.effect(vrs), writes, |v| &mut v.booleans)
+        let any = |_: &mut Self, _: &Slot, _, _, _| Ok(());
+        match self.checked_writes(F, Family::Boolean, vrs, values, any) {
+            Ok(effect) => {
+                let status = self.store(F, vrs, values, effect, |v| &mut v.booleans, |x| x != 0);
+                if status == Status::Ok {
+                    self.calls.set_boolean.remember(&self.table, vrs);
+                }
+                status
+            }
+            Err(s) => s,
+        }
     }
 
     /// A call of a type family no variable has: only the empty call succeeds.
     pub fn no_variables(&mut self, function: &str, vrs: &[u32], family: Family) -> Status {
         match vrs.first() {
             None => Status::Ok,
-            Some(&vr) => match self.variable(function, vr, family) {
-                Ok(_) => unreachable!("no variable is of this family"),
-                Err(s) => s,
-            },
+            Some(&vr) => self.wrong_reference(function, vr, family),
         }
     }
 }
@@ -500,6 +518,18 @@ pub enum Family {
 }
 
 impl Family {
+    /// The family's index in the value table ([`crate::value_table`]); the families
+    /// without variables share one that no slot has.
+    #[inline(always)]
+    const fn index(self) -> u32 {
+        match self {
+            Family::Float64 => FLOAT64,
+            Family::Int32 => INT32,
+            Family::Int64 => INT64,
+            Family::Boolean => BOOLEAN,
+            _ => 4,
+        }
+    }
     fn accepts(self, ty: Fmi3Type) -> bool {
         matches!(
             (self, ty),
@@ -535,31 +565,5 @@ fn type_name(ty: Fmi3Type) -> &'static str {
         Fmi3Type::Int32 => "Int32",
         Fmi3Type::Boolean => "Boolean",
         Fmi3Type::Enumeration(_) => "Enumeration, read and written with fmi3GetInt64/fmi3SetInt64",
-    }
-}
-
-/// Writes the values of the checked `vrs` into `out` (whose length is their count),
-/// element after element: `time` for the independent variable, `element(e)` for the
-/// FMI 2.0 element `e`.
-#[inline(always)]
-fn gather<T: Copy>(
-    d: &Fmi3Description,
-    vrs: &[u32],
-    out: &mut [T],
-    time: T,
-    element: impl Fn(usize) -> T,
-) {
-    let mut rest = out;
-    for &vr in vrs {
-        let a = d.access(vr);
-        let (here, after) = std::mem::take(&mut rest).split_at_mut(a.len as usize);
-        if a.time {
-            here.fill(time);
-        } else {
-            for (o, &e) in here.iter_mut().zip(d.elements_of(a)) {
-                *o = element(e as usize);
-            }
-        }
-        rest = after;
     }
 }
