@@ -15,7 +15,8 @@
 //! names. The values stay where the model reads them: an FMI 3.0 value reference is
 //! a list of FMI 2.0 value references into the same [`fmi_model::Values`].
 
-// Leaf first: logger, xml, description; instance (state machine, steps, FMU state),
+// Leaf first: logger, xml, description, value_table (what the hot gets and sets
+// check of each value reference); instance (state machine, steps, FMU state),
 // values (get and set); ffi (the generic C entry points), me (Model Exchange); export
 // (the macro that stamps them out).
 pub mod description;
@@ -24,6 +25,7 @@ pub mod ffi;
 pub mod instance;
 pub mod logger;
 pub mod me;
+mod value_table;
 pub mod values;
 pub mod xml;
 
