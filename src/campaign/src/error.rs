@@ -48,9 +48,13 @@ pub enum Error {
     /// or not all of this one), with what to do.
     #[error("{0}")]
     Folder(String),
-    /// What a host's by-name API refused, in its words.
+    /// A refusal reported as text.
     #[error("{0}")]
     Host(String),
+    /// What the FMI 2.0 host refused (an unknown variable, a value that does not
+    /// parse, an FMU that returned no instance).
+    #[error(transparent)]
+    Host2(#[from] fmi2_host::Error),
 }
 
 impl Error {
@@ -61,7 +65,19 @@ impl Error {
     }
 }
 
-/// The hosts' by-name API reports refusals as text.
+impl From<fmi2_host::VariableError> for Error {
+    fn from(e: fmi2_host::VariableError) -> Error {
+        Error::Host2(e.into())
+    }
+}
+
+impl From<fmi2_host::InstantiateError> for Error {
+    fn from(e: fmi2_host::InstantiateError) -> Error {
+        Error::Host2(e.into())
+    }
+}
+
+/// Other tools report refusals as text.
 impl From<String> for Error {
     fn from(message: String) -> Error {
         Error::Host(message)

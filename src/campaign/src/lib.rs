@@ -228,7 +228,8 @@ pub fn check_parameters(fmus: &Fmus, campaign: &Campaign) -> Result<(), Error> {
                 )));
             }
             let mut inst = fmu.instantiate("check", false)?;
-            inst.set_by_name(&p.name, &p.value).map_err(at)?;
+            inst.set_by_name(&p.name, &p.value)
+                .map_err(|e| at(e.to_string()))?;
         }
     }
     // Values that pass alone but not together (l/p, phi) are refused at initialization.

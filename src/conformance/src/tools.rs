@@ -29,23 +29,40 @@ pub enum ToolError {
     Run(#[from] RunError),
     #[error(transparent)]
     Violation(#[from] Violation),
-    /// An importer function that reports its failure as text.
-    #[error("{0}")]
-    Host(String),
+    /// What the FMI 2.0 importer refused (an unknown variable, an FMU that returned no
+    /// instance, a library that did not unload).
+    #[error(transparent)]
+    Host(#[from] fmi2_host::Error),
+    /// What the FMI 3.0 importer refused.
+    #[error(transparent)]
+    Host3(#[from] fmi3_host::Error3),
     /// A property the tool checks does not hold.
     #[error("{0}")]
     Failed(String),
 }
 
 impl ToolError {
-    /// The error of an importer function that reports its failure as text.
-    pub fn host(message: impl Into<String>) -> Self {
-        ToolError::Host(message.into())
-    }
     pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
         let path = path.into();
         move |source| ToolError::Io { path, source }
     }
+}
+
+/// The importers' refusals by kind (each is one of the host's `Error`s).
+macro_rules! from_host_errors {
+    ($($variant:ident: $host:ty => $($e:ty),*;)*) => {$($(
+        impl From<$e> for ToolError {
+            fn from(e: $e) -> ToolError {
+                ToolError::$variant(<$host>::from(e))
+            }
+        }
+    )*)*};
+}
+from_host_errors! {
+    Host: fmi2_host::Error => fmi2_host::VariableError, fmi2_host::InstantiateError,
+        fmi2_host::LibraryError;
+    Host3: fmi3_host::Error3 => fmi3_host::LoadError3, fmi3_host::VariableError3,
+        fmi3_host::InstantiateError3;
 }
 
 /// The resident set size of this process in KiB (0 where /proc is not there).
@@ -89,7 +106,7 @@ pub fn lifecycle(
     name: &str,
     then: impl FnOnce(&Instance<'_>) -> Result<(), ToolError>,
 ) -> Result<(), ToolError> {
-    let mut inst = fmu.instantiate(name, false).map_err(ToolError::host)?;
+    let mut inst = fmu.instantiate(name, false)?;
     inst.setup_experiment(0.0, Some(1.0))?;
     inst.enter_initialization_mode()?;
     inst.exit_initialization_mode()?;

@@ -16,7 +16,7 @@
 
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_export::sys::{Fmi2EventInfo, FMI2_MODEL_EXCHANGE};
-use fmi2_host::{Fmu, Instance, ModelExchangeFunctions};
+use fmi2_host::{Fmu, Instance, InstantiateError, ModelExchangeFunctions};
 use fmu_build::{AFTC, PUMA560};
 use std::ptr::null_mut;
 
@@ -66,12 +66,13 @@ fn model_exchange_is_bound_where_declared_and_refused_elsewhere() {
         Some(&aftc.resource_uri()),
         false,
     );
-    let Err(message) = refused else {
-        panic!("Aftc instantiated for Model Exchange")
+    let Err(InstantiateError::Refused { log }) = refused else {
+        panic!("Aftc must refuse Model Exchange: {:?}", refused.err())
     };
     assert!(
-        message.contains("fmuType 0 requested; this FMU implements Co-Simulation (1) only"),
-        "{message}"
+        log.iter()
+            .any(|m| m.contains("fmuType 0 requested; this FMU implements Co-Simulation (1) only")),
+        "{log:?}"
     );
     // A Co-Simulation instance of the plant refuses the Model Exchange functions, a
     // Model Exchange instance fmi2DoStep.

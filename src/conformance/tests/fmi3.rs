@@ -2,7 +2,7 @@
 //! the closed loop against the FMI 2.0 one, the state machine, the argument checks,
 //! discard, FMU states and threads.
 
-use fmi3_host::{Fmu3, Instance3, DISCARD, ERROR};
+use fmi3_host::{Fmu3, Instance3, InstantiateError3, DISCARD, ERROR};
 use std::sync::OnceLock;
 use study::closed_loop::{run_fmus, Scenario};
 use study::closed_loop3::run_fmus3;
@@ -86,21 +86,39 @@ fn the_fmi3_closed_loop_gives_the_fmi2_loop_results_to_the_bit() {
 fn version_and_instantiation_checks() {
     let p = plant();
     assert_eq!(p.version(), "3.0");
-    let err = p
-        .instantiate_with("x", "{not-the-token}", false)
-        .err()
-        .unwrap();
-    assert!(err.contains("instantiationToken"), "{err}");
+    // What the FMU logged when it returned NULL from `function`.
+    let refused = |function: &str, result: Result<(), InstantiateError3>| match result {
+        Err(InstantiateError3::Refused { function: f, log }) if f == function => log,
+        other => panic!("{function} must return NULL: {other:?}"),
+    };
+    let co_simulation = "fmi3InstantiateCoSimulation";
+    let log = refused(
+        co_simulation,
+        p.instantiate_with("x", "{not-the-token}", false).map(drop),
+    );
+    assert!(logged(&log, &["instantiationToken"]), "{log:?}");
     let token = p.info.instantiation_token.clone();
-    let err = p.instantiate_with("", &token, false).err().unwrap();
-    assert!(err.contains("instanceName is empty"), "{err}");
-    let err = p.instantiate_with("x", &token, true).err().unwrap();
-    assert!(err.contains("hasEventMode"), "{err}");
+    let log = refused(
+        co_simulation,
+        p.instantiate_with("", &token, false).map(drop),
+    );
+    assert!(logged(&log, &["instanceName is empty"]), "{log:?}");
+    let log = refused(
+        co_simulation,
+        p.instantiate_with("x", &token, true).map(drop),
+    );
+    assert!(logged(&log, &["hasEventMode"]), "{log:?}");
     // The plant declares Model Exchange, the controller does not.
     p.instantiate_model_exchange("x")
         .expect("the plant's Model Exchange");
-    let err = controller().instantiate_model_exchange("x").unwrap_err();
-    assert!(err.contains("does not declare Model Exchange"), "{err}");
+    let log = refused(
+        "fmi3InstantiateModelExchange",
+        controller().instantiate_model_exchange("x"),
+    );
+    assert!(
+        logged(&log, &["does not declare Model Exchange"]),
+        "{log:?}"
+    );
     // The tokens of the two FMUs differ, and neither accepts the other's.
     let other = controller().info.instantiation_token.clone();
     assert_ne!(token, other);

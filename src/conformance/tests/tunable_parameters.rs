@@ -9,7 +9,7 @@ use std::ffi::{c_char, c_void};
 use std::ptr::null_mut;
 
 mod support;
-use support::initialized;
+use support::{initialized, logged};
 
 const H: f64 = 1e-3;
 
@@ -182,11 +182,12 @@ fn an_invalid_tuning_is_refused_and_changes_nothing() {
                     set(inst, "fault[2].kind", "bias");
                 }
                 inst.log.clear();
-                let e = inst
-                    .set_by_name(name, value)
-                    .expect_err("an invalid tuning is refused");
-                assert!(e.contains("Error"), "{name} = {value}: {e}");
-                assert!(e.contains(name), "the message names {name}: {e}");
+                let e = match inst.set_by_name(name, value) {
+                    Err(fmi2_host::Error::Call(e)) => e,
+                    other => panic!("{name} = {value}: an invalid tuning is refused: {other:?}"),
+                };
+                assert_eq!(e.status, Fmi2Status::Error, "{name} = {value}: {e}");
+                assert!(logged(&e.log, &[name]), "the message names {name}: {e}");
                 refusals.push(e);
                 if name == "fault[2].rate" {
                     set(inst, "fault[2].kind", "none");
@@ -204,8 +205,10 @@ fn an_invalid_tuning_is_refused_and_changes_nothing() {
     // instance is then in the error state).
     let (_, c) = fmus();
     let mut ctrl = started(c, "fixed", &[]);
-    let e = ctrl.set_by_name("l", "11").expect_err("l is fixed");
-    assert!(e.contains("cannot be set"), "{e}");
+    match ctrl.set_by_name("l", "11") {
+        Err(fmi2_host::Error::Call(e)) => assert!(logged(&e.log, &["cannot be set"]), "{e}"),
+        other => panic!("l is fixed: {other:?}"),
+    }
     let mut ctrl = started(c, "fixed", &[]);
     assert!(ctrl.set_by_name("controller", "CTC").is_err());
 }

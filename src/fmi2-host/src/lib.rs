@@ -8,16 +8,23 @@
 // is sound.
 #![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
 
+mod error;
 pub mod xml;
 
+pub use error::{
+    BinaryError, CallError, DescriptionError, Error, InstantiateError, LoadError, VariableError,
+};
+
 use fmi2_sys::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
-use fmu_loader::{c_text, ExtractError, Library, LibraryError};
+use fmu_loader::{ExtractError, Library};
 use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::{Path, PathBuf};
+use DescriptionError::{NoAttribute, NoElement};
 
-/// Collects what an instance logs (shared with the FMI 3.0 host).
-pub use fmu_loader::LogSink;
+/// Collects what an instance logs (shared with the FMI 3.0 host); why a library did
+/// not load or unload.
+pub use fmu_loader::{LibraryError, LogSink};
 
 type Vr = u32;
 
@@ -59,20 +66,24 @@ pub struct ModelInfo {
 impl ModelInfo {
     /// Reads the parts of a model description a master needs, from its start tags
     /// ([`xml::start_tags`]).
-    pub fn parse(xml: &str) -> Result<ModelInfo, String> {
+    pub fn parse(xml: &str) -> Result<ModelInfo, DescriptionError> {
         let tags = xml::start_tags(xml)?;
+        let missing = |element, attribute| NoAttribute { element, attribute };
         let root = tags
             .iter()
             .find(|t| t.name == "fmiModelDescription")
-            .ok_or("no fmiModelDescription element")?;
-        let guid = root.attribute("guid").ok_or("no guid")?.to_string();
+            .ok_or(NoElement("fmiModelDescription"))?;
+        let guid = root
+            .attribute("guid")
+            .ok_or(missing("fmiModelDescription", "guid"))?
+            .to_string();
         let cs = tags
             .iter()
             .find(|t| t.name == "CoSimulation")
-            .ok_or("no CoSimulation element")?;
+            .ok_or(NoElement("CoSimulation"))?;
         let model_identifier = cs
             .attribute("modelIdentifier")
-            .ok_or("no modelIdentifier")?
+            .ok_or(missing("CoSimulation", "modelIdentifier"))?
             .to_string();
         let mut enumerations: HashMap<String, HashMap<String, i32>> = HashMap::new();
         let mut variables = HashMap::new();
@@ -83,17 +94,19 @@ impl ModelInfo {
         for tag in &tags {
             match tag.name.as_str() {
                 "SimpleType" => {
-                    let name = tag.attribute("name").ok_or("SimpleType without name")?;
+                    let name = tag.attribute("name").ok_or(missing("SimpleType", "name"))?;
                     enumerations.insert(name.to_string(), HashMap::new());
                     simple_type = Some(name.to_string());
                 }
                 "Item" => {
-                    let t = simple_type.as_ref().ok_or("Item outside a SimpleType")?;
-                    let n = tag.attribute("name").ok_or("Item without name")?;
+                    let t = simple_type
+                        .as_ref()
+                        .ok_or(DescriptionError::ItemOutsideType)?;
+                    let n = tag.attribute("name").ok_or(missing("Item", "name"))?;
                     let v = tag
                         .attribute("value")
                         .and_then(|v| v.parse().ok())
-                        .ok_or("Item without value")?;
+                        .ok_or(missing("Item", "value"))?;
                     enumerations
                         .get_mut(t)
                         .expect("inserted with its SimpleType")
@@ -101,14 +114,16 @@ impl ModelInfo {
                 }
                 "ScalarVariable" => {
                     simple_type = None;
-                    let name = tag.attribute("name").ok_or("ScalarVariable without name")?;
-                    if pending.is_some() {
-                        return Err(format!("variable before {name}: no type element"));
+                    let name = tag
+                        .attribute("name")
+                        .ok_or(missing("ScalarVariable", "name"))?;
+                    if let Some((before, _, _)) = pending {
+                        return Err(DescriptionError::NoTypeElement(before));
                     }
                     let value_reference = tag
                         .attribute("valueReference")
                         .and_then(|v| v.parse().ok())
-                        .ok_or("ScalarVariable without valueReference")?;
+                        .ok_or(missing("ScalarVariable", "valueReference"))?;
                     let causality = tag.attribute("causality").unwrap_or("local").to_string();
                     pending = Some((name.to_string(), value_reference, causality));
                 }
@@ -125,7 +140,7 @@ impl ModelInfo {
                             Kind::Enumeration,
                             tag.attribute("declaredType").map(str::to_string),
                         ),
-                        _ => return Err(format!("variable {name}: unsupported type element")),
+                        _ => return Err(DescriptionError::UnsupportedType(name)),
                     };
                     variables.insert(
                         name,
@@ -138,14 +153,14 @@ impl ModelInfo {
                     );
                 }
                 _ => {
-                    if let Some((name, _, _)) = &pending {
-                        return Err(format!("variable {name}: unsupported type element"));
+                    if let Some((name, _, _)) = pending {
+                        return Err(DescriptionError::UnsupportedType(name));
                     }
                 }
             }
         }
         if let Some((name, _, _)) = pending {
-            return Err(format!("variable {name}: no type element"));
+            return Err(DescriptionError::NoTypeElement(name));
         }
         Ok(ModelInfo {
             model_identifier,
@@ -156,18 +171,21 @@ impl ModelInfo {
         })
     }
 
-    pub fn variable(&self, name: &str) -> Result<&VariableInfo, String> {
+    pub fn variable(&self, name: &str) -> Result<&VariableInfo, VariableError> {
         self.variables
             .get(name)
-            .ok_or_else(|| format!("{}: no variable named {name}", self.model_identifier))
+            .ok_or_else(|| VariableError::Unknown {
+                model: self.model_identifier.clone(),
+                name: name.to_string(),
+            })
     }
 
-    pub fn vr(&self, name: &str) -> Result<Vr, String> {
+    pub fn vr(&self, name: &str) -> Result<Vr, VariableError> {
         Ok(self.variable(name)?.value_reference)
     }
 
     /// Value references of `name[1]`, `name[2]`, `name[3]`.
-    pub fn vr3(&self, name: &str) -> Result<[Vr; 3], String> {
+    pub fn vr3(&self, name: &str) -> Result<[Vr; 3], VariableError> {
         Ok([
             self.vr(&format!("{name}[1]"))?,
             self.vr(&format!("{name}[2]"))?,
@@ -176,30 +194,20 @@ impl ModelInfo {
     }
 
     /// The value of enumeration item `item` for variable `name`.
-    pub fn enum_value(&self, name: &str, item: &str) -> Result<i32, String> {
+    pub fn enum_value(&self, name: &str, item: &str) -> Result<i32, VariableError> {
         let v = self.variable(name)?;
         let t = v
             .declared_type
             .as_deref()
-            .ok_or_else(|| format!("{name} is not an enumeration"))?;
+            .ok_or_else(|| VariableError::NotEnumeration(name.to_string()))?;
         self.enumerations
             .get(t)
             .and_then(|items| items.get(item).copied())
-            .ok_or_else(|| format!("{item} is not an item of {t}"))
+            .ok_or_else(|| VariableError::NoItem {
+                item: item.to_string(),
+                enumeration: t.to_string(),
+            })
     }
-}
-
-/// Why [`Fmu::load`] failed; each names the file.
-#[derive(Debug, thiserror::Error)]
-pub enum LoadError {
-    #[error("{0}: {1}")]
-    Open(String, #[source] std::io::Error),
-    #[error("{0}: not a readable FMU archive: {1}")]
-    Archive(String, #[source] zip::result::ZipError),
-    #[error("{0}: modelDescription.xml: {1}")]
-    ModelDescription(String, String),
-    #[error("{0}: {1}")]
-    Binary(String, String),
 }
 
 /// A loaded FMU: the extracted archive, its description and its binary.
@@ -227,15 +235,14 @@ impl Fmu {
         let binary = dir
             .join("binaries/linux64")
             .join(format!("{}.so", info.model_identifier));
-        let binary_error =
-            |e: LibraryError| LoadError::Binary(binary.display().to_string(), e.to_string());
-        let library = Library::open(&binary).map_err(binary_error)?;
+        let binary_error = |e: BinaryError| LoadError::Binary(binary.display().to_string(), e);
+        let library = Library::open(&binary).map_err(|e| binary_error(e.into()))?;
         // SAFETY: the library just loaded is an FMI 2.0 binary, whose `fmi2*` symbols
         // have the types of the headers (what an FMU promises).
-        let functions = unsafe { Self::bind(&library) }.map_err(binary_error)?;
+        let functions = unsafe { Self::bind(&library) }.map_err(|e| binary_error(e.into()))?;
         // SAFETY: as for `bind`.
-        let model_exchange = unsafe { Self::bind_model_exchange(&library) }
-            .map_err(|e| LoadError::Binary(binary.display().to_string(), e))?;
+        let model_exchange =
+            unsafe { Self::bind_model_exchange(&library) }.map_err(binary_error)?;
         Ok(Fmu {
             info,
             dir,
@@ -279,7 +286,7 @@ impl Fmu {
     /// As for [`Fmu::bind`].
     unsafe fn bind_model_exchange(
         library: &Library,
-    ) -> Result<Option<ModelExchangeFunctions>, String> {
+    ) -> Result<Option<ModelExchangeFunctions>, BinaryError> {
         let found: Vec<bool> = MODEL_EXCHANGE_FUNCTION_NAMES
             .iter()
             .map(|n| library.symbol(n).is_ok())
@@ -288,9 +295,8 @@ impl Fmu {
             return Ok(None);
         }
         if let Some(k) = found.iter().position(|f| !f) {
-            return Err(format!(
-                "the binary exports Model Exchange functions but not {}",
-                MODEL_EXCHANGE_FUNCTION_NAMES[k]
+            return Err(BinaryError::PartialModelExchange(
+                MODEL_EXCHANGE_FUNCTION_NAMES[k],
             ));
         }
         macro_rules! bind {
@@ -304,8 +310,7 @@ impl Fmu {
                     // (checked by fmi2-sys's test), as the caller promises.
                     $($name: unsafe {
                         library
-                            .function::<unsafe extern "C" fn($($ty),*) -> $ret>(stringify!($name))
-                            .map_err(|e| e.to_string())?
+                            .function::<unsafe extern "C" fn($($ty),*) -> $ret>(stringify!($name))?
                     },)*
                 }
             };
@@ -328,7 +333,11 @@ impl Fmu {
     }
 
     /// Instantiates with the FMU's own GUID.
-    pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance<'_>, String> {
+    pub fn instantiate(
+        &self,
+        name: &str,
+        logging_on: bool,
+    ) -> Result<Instance<'_>, InstantiateError> {
         self.instantiate_with(
             name,
             1,
@@ -346,7 +355,7 @@ impl Fmu {
         guid: &str,
         resource_uri: Option<&str>,
         logging_on: bool,
-    ) -> Result<Instance<'_>, String> {
+    ) -> Result<Instance<'_>, InstantiateError> {
         let log = Box::new(LogSink::default());
         let callbacks = Box::new(Fmi2CallbackFunctions {
             logger: Some(variadic_logger(log_message)),
@@ -355,9 +364,9 @@ impl Fmu {
             step_finished: None,
             component_environment: &*log as *const LogSink as *mut c_void,
         });
-        let c_name = CString::new(name).map_err(|e| e.to_string())?;
-        let c_guid = CString::new(guid).map_err(|e| e.to_string())?;
-        let c_uri = resource_uri.map(|u| CString::new(u).expect("no NUL"));
+        let c_name = CString::new(name)?;
+        let c_guid = CString::new(guid)?;
+        let c_uri = resource_uri.map(CString::new).transpose()?;
         // SAFETY: every pointer is valid for the call (the strings and the callbacks
         // live in this frame or in the returned Instance, which owns the callbacks).
         let c = unsafe {
@@ -372,10 +381,9 @@ impl Fmu {
             )
         };
         if c.is_null() {
-            return Err(format!(
-                "fmi2Instantiate returned NULL: {}",
-                log.messages().join("; ")
-            ));
+            return Err(InstantiateError::Refused {
+                log: log.messages(),
+            });
         }
         Ok(Instance {
             fmu: self,
@@ -392,11 +400,11 @@ impl Fmu {
     /// is gone (they borrow the `Fmu`). Returns whether the library left the process:
     /// a binary that registered a thread-local destructor with glibc, or that another
     /// handle still holds, stays mapped.
-    pub fn unload(self) -> Result<bool, String> {
+    pub fn unload(self) -> Result<bool, LibraryError> {
         // SAFETY: `self` is consumed, so no instance of it is alive (they borrow it)
         // and its function table goes with it: nothing of the library is called
         // afterwards, and it is closed once.
-        let left = unsafe { self.library.close() }.map_err(|e| e.to_string())?;
+        let left = unsafe { self.library.close() }?;
         drop(self); // removes the extracted files
         Ok(left)
     }
@@ -444,25 +452,11 @@ unsafe extern "C" fn log_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: the environment is the LogSink that the Instance passed at
-    // fmi2Instantiate and owns for as long as the FMU may call back.
-    let sink = unsafe { &*(env as *const LogSink) };
-    // SAFETY: the FMU passes NUL-terminated strings or null.
-    let (category, message) = unsafe { (c_text(category), c_text(message)) };
-    // The message is a printf format string without arguments.
-    sink.push(status, category, message.replace("%%", "%"));
-}
-
-/// An error status from a call, with what the FMU logged.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{function} returned {status:?}: {}", log.join("; "))]
-pub struct CallError {
-    pub status: Fmi2Status,
-    pub function: &'static str,
-    pub log: Vec<String>,
+    // SAFETY: the environment is null or the LogSink that the Instance passed at
+    // fmi2Instantiate and owns for as long as the FMU may call back; the FMU passes
+    // NUL-terminated strings or null. The message is a printf format string without
+    // arguments.
+    unsafe { LogSink::push_from_c(env, status, category, message, |m| m.replace("%%", "%")) };
 }
 
 /// fmi2Booleans (C ints) for a get or set of `bool`s: on the stack for the few of a
@@ -735,9 +729,13 @@ impl Instance<'_> {
 
     /// Sets a parameter by name: a number for Reals and Integers, an item name for
     /// enumerations, "true"/"false" for Booleans.
-    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), Error> {
         let info = self.fmu.info.variable(name)?.clone();
-        let bad = |e: &dyn std::fmt::Display| format!("{name} = {value}: {e}");
+        let bad = |e: &dyn std::fmt::Display| VariableError::BadValue {
+            name: name.to_string(),
+            value: value.to_string(),
+            reason: e.to_string(),
+        };
         let r = match info.kind {
             Kind::Real => self.set_real(
                 &[info.value_reference],
@@ -756,7 +754,7 @@ impl Instance<'_> {
                 self.set_integer(&[info.value_reference], &[v])
             }
         };
-        r.map_err(|e| e.to_string())
+        Ok(r?)
     }
 }
 

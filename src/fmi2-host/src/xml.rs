@@ -22,9 +22,36 @@ impl Tag {
     }
 }
 
+/// Where and why a document is not well-formed (the reason in quick-xml's words).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum XmlError {
+    #[error("<{element}> at byte {at}: {reason}")]
+    Attribute {
+        element: String,
+        at: usize,
+        reason: String,
+    },
+    #[error("<{element}> at byte {at}, attribute {key}: {reason}")]
+    Value {
+        element: String,
+        at: usize,
+        key: String,
+        reason: String,
+    },
+    #[error("not well-formed XML at byte {at}: {reason}")]
+    NotWellFormed { at: u64, reason: String },
+}
+
+/// For readers that report their own errors as text (the SSP packager's checks).
+impl From<XmlError> for String {
+    fn from(e: XmlError) -> String {
+        e.to_string()
+    }
+}
+
 /// The start tags of `xml` in order (declarations, comments, text and end tags
 /// skipped); an error names the byte where the document is not well-formed.
-pub fn start_tags(xml: &str) -> Result<Vec<Tag>, String> {
+pub fn start_tags(xml: &str) -> Result<Vec<Tag>, XmlError> {
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut tags = Vec::new();
     loop {
@@ -34,11 +61,20 @@ pub fn start_tags(xml: &str) -> Result<Vec<Tag>, String> {
                 let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
                 let mut attributes = BTreeMap::new();
                 for a in e.attributes() {
-                    let a = a.map_err(|err| format!("<{name}> at byte {at}: {err}"))?;
+                    let a = a.map_err(|err| XmlError::Attribute {
+                        element: name.clone(),
+                        at,
+                        reason: err.to_string(),
+                    })?;
                     let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
                     let value = a
                         .unescape_value()
-                        .map_err(|err| format!("<{name}> at byte {at}, attribute {key}: {err}"))?
+                        .map_err(|err| XmlError::Value {
+                            element: name.clone(),
+                            at,
+                            key: key.clone(),
+                            reason: err.to_string(),
+                        })?
                         .into_owned();
                     attributes.insert(key, value);
                 }
@@ -51,10 +87,10 @@ pub fn start_tags(xml: &str) -> Result<Vec<Tag>, String> {
             Ok(Event::Eof) => break,
             Ok(_) => {}
             Err(e) => {
-                return Err(format!(
-                    "not well-formed XML at byte {}: {e}",
-                    reader.error_position()
-                ))
+                return Err(XmlError::NotWellFormed {
+                    at: reader.error_position(),
+                    reason: e.to_string(),
+                })
             }
         }
     }

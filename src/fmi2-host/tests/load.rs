@@ -1,6 +1,6 @@
 //! What `Fmu::load` says about files that are not FMUs (each error names the file).
 
-use fmi2_host::{Fmu, LoadError};
+use fmi2_host::{BinaryError, DescriptionError, Fmu, LibraryError, LoadError};
 use std::io::Write;
 
 fn temp(name: &str) -> std::path::PathBuf {
@@ -45,8 +45,15 @@ fn refusals_say_which_file_and_what() {
         &[("modelDescription.xml", "<fmiModelDescription/>")],
     );
     match Fmu::load(&bad) {
-        Err(e @ LoadError::ModelDescription(..)) => {
-            assert!(e.to_string().contains("no guid"), "{e}")
+        Err(LoadError::ModelDescription(file, e)) => {
+            assert!(file.ends_with("bad.fmu"), "{file}");
+            assert_eq!(
+                e,
+                DescriptionError::NoAttribute {
+                    element: "fmiModelDescription",
+                    attribute: "guid"
+                }
+            );
         }
         other => panic!("{:?}", other.err()),
     }
@@ -58,7 +65,9 @@ fn refusals_say_which_file_and_what() {
         )],
     );
     match Fmu::load(&no_binary) {
-        Err(e @ LoadError::Binary(..)) => assert!(e.to_string().contains("dlopen"), "{e}"),
+        Err(LoadError::Binary(file, BinaryError::Library(LibraryError::Open(_)))) => {
+            assert!(file.ends_with("Nothing.so"), "{file}")
+        }
         other => panic!("{:?}", other.err()),
     }
     for p in [not_zip, empty, bad, no_binary] {

@@ -1,7 +1,8 @@
 //! The model-description reader on the committed model descriptions of both FMUs and
 //! on documents it must refuse.
 
-use fmi2_host::{Kind, ModelInfo};
+use fmi2_host::xml::XmlError;
+use fmi2_host::{DescriptionError, Kind, ModelInfo};
 use std::path::Path;
 
 fn committed(id: &str) -> String {
@@ -52,21 +53,25 @@ fn reads_every_variable_and_enumeration_of_both_fmus() {
 #[test]
 fn refuses_what_it_cannot_read() {
     let cs = "<CoSimulation modelIdentifier=\"M\"/>";
-    for (xml, message) in [
-        ("<a/>", "no fmiModelDescription"),
-        ("<fmiModelDescription/>", "no guid"),
-        ("<fmiModelDescription guid=\"g\"/>", "no CoSimulation"),
-        ("<fmiModelDescription guid=\"g\"><x></fmiModelDescription>", "not well-formed"),
+    let missing = |element, attribute| DescriptionError::NoAttribute { element, attribute };
+    for (xml, expected) in [
+        ("<a/>", DescriptionError::NoElement("fmiModelDescription")),
+        ("<fmiModelDescription/>", missing("fmiModelDescription", "guid")),
+        ("<fmiModelDescription guid=\"g\"/>", DescriptionError::NoElement("CoSimulation")),
         (
             &format!("<fmiModelDescription guid=\"g\">{cs}<ScalarVariable name=\"s\" valueReference=\"0\"><String/></ScalarVariable></fmiModelDescription>"),
-            "variable s: unsupported type element",
+            DescriptionError::UnsupportedType("s".into()),
         ),
         (
             &format!("<fmiModelDescription guid=\"g\">{cs}<ScalarVariable name=\"s\"><Real/></ScalarVariable></fmiModelDescription>"),
-            "without valueReference",
+            missing("ScalarVariable", "valueReference"),
         ),
     ] {
-        let err = ModelInfo::parse(xml).unwrap_err();
-        assert!(err.contains(message), "{xml}: {err}");
+        assert_eq!(ModelInfo::parse(xml).unwrap_err(), expected, "{xml}");
+    }
+    let xml = "<fmiModelDescription guid=\"g\"><x></fmiModelDescription>";
+    match ModelInfo::parse(xml) {
+        Err(DescriptionError::Xml(XmlError::NotWellFormed { .. })) => {}
+        other => panic!("{xml}: {other:?}"),
     }
 }

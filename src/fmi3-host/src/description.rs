@@ -2,6 +2,7 @@
 //! descriptions this project writes (one variable per line), not arbitrary ones: an
 //! importer test of foreign FMUs would need a real XML parser.
 
+use crate::{DescriptionError3, VariableError3};
 use std::collections::HashMap;
 
 /// One variable of the model description.
@@ -44,30 +45,36 @@ fn attribute(line: &str, name: &str) -> Option<String> {
 }
 
 impl ModelInfo3 {
-    pub fn parse(xml: &str) -> Result<Self, String> {
+    pub fn parse(xml: &str) -> Result<Self, DescriptionError3> {
+        use DescriptionError3::*;
+        let missing = |element: &str, attribute| NoAttribute {
+            element: element.to_string(),
+            attribute,
+        };
         let mut info = ModelInfo3::default();
         let mut enumeration: Option<String> = None;
         let mut in_variables = false;
         for line in xml.lines().map(str::trim) {
             if line.starts_with("<fmiModelDescription") {
                 if attribute(line, "fmiVersion").as_deref() != Some("3.0") {
-                    return Err("not an FMI 3.0 model description".into());
+                    return Err(NotFmi3);
                 }
-                info.instantiation_token =
-                    attribute(line, "instantiationToken").ok_or("no instantiationToken")?;
+                info.instantiation_token = attribute(line, "instantiationToken")
+                    .ok_or_else(|| missing("fmiModelDescription", "instantiationToken"))?;
             } else if line.starts_with("<CoSimulation") {
-                info.model_identifier =
-                    attribute(line, "modelIdentifier").ok_or("no modelIdentifier")?;
+                info.model_identifier = attribute(line, "modelIdentifier")
+                    .ok_or_else(|| missing("CoSimulation", "modelIdentifier"))?;
             } else if line.starts_with("<EnumerationType") {
-                let name = attribute(line, "name").ok_or("EnumerationType without name")?;
+                let name =
+                    attribute(line, "name").ok_or_else(|| missing("EnumerationType", "name"))?;
                 info.enumerations.insert(name.clone(), HashMap::new());
                 enumeration = Some(name);
             } else if line.starts_with("<Item") {
-                let t = enumeration.as_ref().ok_or("Item outside EnumerationType")?;
-                let name = attribute(line, "name").ok_or("Item without name")?;
+                let t = enumeration.as_ref().ok_or(ItemOutsideType)?;
+                let name = attribute(line, "name").ok_or_else(|| missing("Item", "name"))?;
                 let value = attribute(line, "value")
                     .and_then(|v| v.parse().ok())
-                    .ok_or("Item without value")?;
+                    .ok_or_else(|| missing("Item", "value"))?;
                 info.enumerations
                     .get_mut(t)
                     .expect("inserted")
@@ -79,18 +86,18 @@ impl ModelInfo3 {
             } else if in_variables && line.starts_with("<Dimension") {
                 let n = attribute(line, "start")
                     .and_then(|v| v.parse().ok())
-                    .ok_or("Dimension without start")?;
-                info.variables.last_mut().ok_or("Dimension first")?.len = n;
+                    .ok_or_else(|| missing("Dimension", "start"))?;
+                info.variables.last_mut().ok_or(DimensionFirst)?.len = n;
             } else if in_variables && line.starts_with('<') && !line.starts_with("</") {
                 let kind: String = line[1..]
                     .chars()
                     .take_while(|c| c.is_ascii_alphanumeric())
                     .collect();
-                let name = attribute(line, "name").ok_or("variable without name")?;
+                let name = attribute(line, "name").ok_or_else(|| missing(&kind, "name"))?;
                 info.variables.push(Variable3 {
                     value_reference: attribute(line, "valueReference")
                         .and_then(|v| v.parse().ok())
-                        .ok_or_else(|| format!("{name}: no valueReference"))?,
+                        .ok_or_else(|| missing(&name, "valueReference"))?,
                     name,
                     kind,
                     causality: attribute(line, "causality").unwrap_or_else(|| "local".into()),
@@ -103,19 +110,19 @@ impl ModelInfo3 {
             }
         }
         if info.model_identifier.is_empty() {
-            return Err("no CoSimulation element".into());
+            return Err(NoElement("CoSimulation"));
         }
         Ok(info)
     }
 
-    pub fn variable(&self, name: &str) -> Result<&Variable3, String> {
+    pub fn variable(&self, name: &str) -> Result<&Variable3, VariableError3> {
         self.variables
             .iter()
             .find(|v| v.name == name)
-            .ok_or_else(|| format!("no variable {name}"))
+            .ok_or_else(|| VariableError3::Unknown(name.to_string()))
     }
 
-    pub fn vr(&self, name: &str) -> Result<u32, String> {
+    pub fn vr(&self, name: &str) -> Result<u32, VariableError3> {
         Ok(self.variable(name)?.value_reference)
     }
 }

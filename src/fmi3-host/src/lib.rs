@@ -8,9 +8,13 @@
 // is sound.
 #![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
 
-use fmu_loader::{c_text, ExtractError, Library, LibraryError};
+use fmu_loader::{ExtractError, Library, LibraryError};
 
+mod error;
 mod raw;
+pub use error::{
+    CallError3, DescriptionError3, Error3, InstantiateError3, LoadError3, VariableError3,
+};
 pub use raw::{RawFunction, RawFunctions, RAW_FUNCTION_NAMES};
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -104,7 +108,7 @@ pub struct Fmu3 {
     pub info: ModelInfo3,
     pub dir: PathBuf,
     /// Kept loaded for as long as the table's functions may be called.
-    _library: Library,
+    library: Library,
     pub functions: Functions,
 }
 
@@ -117,26 +121,28 @@ impl Drop for Fmu3 {
 
 impl Fmu3 {
     /// Unzips `path` into a fresh temporary folder and loads its x86_64-linux binary.
-    pub fn load(path: &Path) -> Result<Fmu3, String> {
+    pub fn load(path: &Path) -> Result<Fmu3, LoadError3> {
+        let at = || path.display().to_string();
         let dir = fmu_loader::extract(path, "fmu3").map_err(|e| match e {
-            ExtractError::Extract(e) => format!("extracting {}: {e}", path.display()),
-            e => format!("{}: {e}", path.display()),
+            ExtractError::Open(e) => LoadError3::Open(at(), e),
+            ExtractError::Archive(e) | ExtractError::Extract(e) => LoadError3::Archive(at(), e),
         })?;
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-            .map_err(|e| format!("modelDescription.xml: {e}"))?;
-        let info = ModelInfo3::parse(&xml)?;
+            .map_err(|e| LoadError3::Open(format!("{}: modelDescription.xml", at()), e))?;
+        let info = ModelInfo3::parse(&xml).map_err(|e| LoadError3::ModelDescription(at(), e))?;
         let binary = dir
             .join("binaries")
             .join(PLATFORM)
             .join(format!("{}.so", info.model_identifier));
-        let library = Library::open(&binary).map_err(|e| format!("{}: {e}", binary.display()))?;
+        let binary_error = |e| LoadError3::Binary(binary.display().to_string(), e);
+        let library = Library::open(&binary).map_err(binary_error)?;
         // SAFETY: the library just loaded is an FMI 3.0 binary; each symbol is bound
         // to the type of its FMI 3.0 declaration (fmi3FunctionTypes.h).
-        let functions = unsafe { Self::bind(&library) }.map_err(|e| e.to_string())?;
+        let functions = unsafe { Self::bind(&library) }.map_err(binary_error)?;
         Ok(Fmu3 {
             info,
             dir,
-            _library: library,
+            library,
             functions,
         })
     }
@@ -190,7 +196,7 @@ impl Fmu3 {
     }
 
     /// Instantiates for Co-Simulation with the FMU's own token.
-    pub fn instantiate(&self, name: &str) -> Result<Instance3<'_>, String> {
+    pub fn instantiate(&self, name: &str) -> Result<Instance3<'_>, InstantiateError3> {
         let token = self.info.instantiation_token.clone();
         self.instantiate_with(name, &token, false)
     }
@@ -201,12 +207,11 @@ impl Fmu3 {
         name: &str,
         token: &str,
         event_mode_used: bool,
-    ) -> Result<Instance3<'_>, String> {
+    ) -> Result<Instance3<'_>, InstantiateError3> {
         let log = Box::new(LogSink3::default());
-        let c_name = CString::new(name).map_err(|e| e.to_string())?;
-        let c_token = CString::new(token).map_err(|e| e.to_string())?;
-        let resources = CString::new(self.dir.join("resources").to_string_lossy().as_bytes())
-            .map_err(|e| e.to_string())?;
+        let c_name = CString::new(name)?;
+        let c_token = CString::new(token)?;
+        let resources = CString::new(self.dir.join("resources").to_string_lossy().as_bytes())?;
         // SAFETY: all strings are NUL-terminated and outlive the call; the log sink is
         // boxed and lives as long as the instance (it is dropped after fmi3FreeInstance).
         let inst = unsafe {
@@ -226,10 +231,10 @@ impl Fmu3 {
             )
         };
         if inst.is_null() {
-            return Err(format!(
-                "fmi3InstantiateCoSimulation returned NULL: {}",
-                log.messages().join("; ")
-            ));
+            return Err(InstantiateError3::Refused {
+                function: "fmi3InstantiateCoSimulation",
+                log: log.messages(),
+            });
         }
         Ok(Instance3 {
             fmu: self,
@@ -240,11 +245,10 @@ impl Fmu3 {
 
     /// fmi3InstantiateModelExchange: NULL (with the logged reason) when the FMU does
     /// not declare Model Exchange.
-    pub fn instantiate_model_exchange(&self, name: &str) -> Result<(), String> {
+    pub fn instantiate_model_exchange(&self, name: &str) -> Result<(), InstantiateError3> {
         let log = LogSink3::default();
-        let c_name = CString::new(name).map_err(|e| e.to_string())?;
-        let c_token =
-            CString::new(self.info.instantiation_token.as_str()).map_err(|e| e.to_string())?;
+        let c_name = CString::new(name)?;
+        let c_token = CString::new(self.info.instantiation_token.as_str())?;
         // SAFETY: as in instantiate_with; the sink outlives the call and the instance.
         let inst = unsafe {
             (self.functions.fmi3InstantiateModelExchange)(
@@ -258,7 +262,10 @@ impl Fmu3 {
             )
         };
         if inst.is_null() {
-            Err(log.messages().join("; "))
+            Err(InstantiateError3::Refused {
+                function: "fmi3InstantiateModelExchange",
+                log: log.messages(),
+            })
         } else {
             // SAFETY: inst was returned by the FMU's instantiate function.
             unsafe { (self.functions.fmi3FreeInstance)(inst) };
@@ -296,37 +303,10 @@ unsafe extern "C" fn log_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: the environment given to instantiate is a live LogSink3.
-    let sink = unsafe { &*(env as *const LogSink3) };
-    // SAFETY: the FMU passes NUL-terminated strings or null.
-    let (category, message) = unsafe { (c_text(category), c_text(message)) };
-    sink.push(status, category, message);
+    // SAFETY: the environment given to instantiate is null or a live LogSink3, the
+    // strings null or NUL-terminated (the caller's promise).
+    unsafe { LogSink3::push_from_c(env, status, category, message, |m| m) };
 }
-
-/// A non-OK status with what the FMU logged.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct CallError3 {
-    pub status: Status,
-    pub function: &'static str,
-    pub log: Vec<String>,
-}
-
-impl std::fmt::Display for CallError3 {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} returned {}: {}",
-            self.function,
-            self.status,
-            self.log.join("; ")
-        )
-    }
-}
-
-impl std::error::Error for CallError3 {}
 
 /// The out-arguments of fmi3DoStep.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -650,13 +630,17 @@ impl Instance3<'_> {
     /// Sets a value by its FMI 2.0 or FMI 3.0 name: `q0[2]` is element 2 of the
     /// array `q0`, `fault[1].kind` element 1 of `fault.kind`; other elements keep
     /// their start values (call before initialization). Enumerations take item names.
-    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), Error3> {
+        let bad_index = || VariableError3::BadIndex(name.to_string());
+        let bad_value = |t: &str, expected| VariableError3::BadValue {
+            name: name.to_string(),
+            value: t.to_string(),
+            expected,
+        };
         let (array, element) = match name.find('[') {
             Some(open) => {
-                let close = open + name[open..].find(']').ok_or("unbalanced [")?;
-                let k: usize = name[open + 1..close]
-                    .parse()
-                    .map_err(|_| format!("{name}: bad index"))?;
+                let close = open + name[open..].find(']').ok_or_else(bad_index)?;
+                let k: usize = name[open + 1..close].parse().map_err(|_| bad_index())?;
                 (format!("{}{}", &name[..open], &name[close + 1..]), Some(k))
             }
             None => (name.to_string(), None),
@@ -670,21 +654,25 @@ impl Instance3<'_> {
         };
         match element {
             Some(k) if (1..=v.len).contains(&k) => texts[k - 1] = value.to_string(),
-            Some(k) => return Err(format!("{name}: {array} has {} elements, not {k}", v.len)),
+            Some(index) => {
+                return Err(VariableError3::OutOfRange {
+                    name: name.to_string(),
+                    array,
+                    len: v.len,
+                    index,
+                }
+                .into())
+            }
             None => texts = vec![value.to_string(); v.len],
         }
         let vr = [v.value_reference];
-        let e = |x: CallError3| x.to_string();
         match v.kind.as_str() {
             "Float64" => {
                 let xs = texts
                     .iter()
-                    .map(|t| {
-                        t.parse::<f64>()
-                            .map_err(|_| format!("{name} = {t}: not a number"))
-                    })
+                    .map(|t| t.parse::<f64>().map_err(|_| bad_value(t, "a number")))
                     .collect::<Result<Vec<_>, _>>()?;
-                self.set_float64(&vr, &xs).map_err(e)
+                Ok(self.set_float64(&vr, &xs)?)
             }
             "Boolean" => {
                 let xs = texts
@@ -692,17 +680,17 @@ impl Instance3<'_> {
                     .map(|t| match t.as_str() {
                         "true" | "1" => Ok(1u8),
                         "false" | "0" => Ok(0u8),
-                        _ => Err(format!("{name} = {t}: not a Boolean")),
+                        _ => Err(bad_value(t, "a Boolean")),
                     })
                     .collect::<Result<Vec<_>, _>>()?;
-                self.set_boolean_bytes(&vr, &xs).map_err(e)
+                Ok(self.set_boolean_bytes(&vr, &xs)?)
             }
             "Enumeration" => {
                 let items = v
                     .declared_type
                     .as_ref()
                     .and_then(|t| info.enumerations.get(t))
-                    .ok_or(format!("{name}: no enumeration type"))?;
+                    .ok_or_else(|| VariableError3::NoEnumerationType(name.to_string()))?;
                 let xs = texts
                     .iter()
                     .map(|t| {
@@ -710,12 +698,16 @@ impl Instance3<'_> {
                             .get(t)
                             .copied()
                             .or_else(|| t.parse().ok())
-                            .ok_or(format!("{name} = {t}: not an item"))
+                            .ok_or_else(|| bad_value(t, "an item"))
                     })
                     .collect::<Result<Vec<_>, _>>()?;
-                self.set_int64(&vr, &xs).map_err(e)
+                Ok(self.set_int64(&vr, &xs)?)
             }
-            other => Err(format!("{name}: type {other} is not settable here")),
+            other => Err(VariableError3::NotSettable {
+                name: name.to_string(),
+                kind: other.to_string(),
+            }
+            .into()),
         }
     }
 

@@ -8,8 +8,9 @@
 //! [`RawFunction`], the order of the list below (the table of section 2.3 of the
 //! standard, grouped as in `fmi3FunctionTypes.h`).
 
-use crate::{Fmu3, PLATFORM};
-use std::ffi::{c_char, c_int, c_void, CString};
+use crate::Fmu3;
+use fmu_loader::{Library, LibraryError};
+use std::ffi::{c_char, c_int, c_void};
 
 type Inst = *mut c_void;
 type Vr = u32;
@@ -47,23 +48,12 @@ macro_rules! raw_functions {
 
         impl RawFunctions {
             /// # Safety
-            /// `handle` is a loaded library.
-            #[allow(clippy::missing_transmute_annotations)]
-            unsafe fn bind(handle: *mut c_void) -> Result<Self, String> {
-                let sym = |name: &str| -> Result<*mut c_void, String> {
-                    let c = CString::new(name).expect("no NUL in names");
-                    // SAFETY: handle is a loaded library, c a C string.
-                    let p = unsafe { libc::dlsym(handle, c.as_ptr()) };
-                    if p.is_null() {
-                        Err(format!("the binary does not export {name}"))
-                    } else {
-                        Ok(p)
-                    }
-                };
+            /// `library`'s `fmi3*` symbols must have the types of the FMI 3.0 headers.
+            unsafe fn bind(library: &Library) -> Result<Self, LibraryError> {
                 Ok(RawFunctions {
-                    // SAFETY: the target type of each transmute is the field's, the
-                    // function's type in the FMI 3.0 headers.
-                    $($name: unsafe { std::mem::transmute::<*mut c_void, _>(sym(stringify!($name))?) },)*
+                    // SAFETY: the type of each field is the function's type in the
+                    // FMI 3.0 headers, as the caller promises.
+                    $($name: unsafe { library.function(stringify!($name))? },)*
                 })
             }
         }
@@ -149,56 +139,23 @@ raw_functions! {
 }
 
 impl Fmu3 {
-    fn binary_path(&self) -> Result<CString, String> {
-        let binary = self
-            .dir
-            .join("binaries")
-            .join(PLATFORM)
-            .join(format!("{}.so", self.info.model_identifier));
-        CString::new(binary.to_string_lossy().as_bytes()).map_err(|e| e.to_string())
-    }
-
-    /// The handle of the loaded binary, with one more reference on it (close it).
-    fn handle(&self) -> Result<*mut c_void, String> {
-        let path = self.binary_path()?;
-        // SAFETY: RTLD_NOLOAD only looks up the library `load` opened; no initializer runs.
-        let handle = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_NOLOAD) };
-        if handle.is_null() {
-            Err(format!("{} is not loaded", path.to_string_lossy()))
-        } else {
-            Ok(handle)
-        }
-    }
-
     /// All functions of the binary (the library stays loaded as long as `self`).
-    pub fn raw_functions(&self) -> Result<RawFunctions, String> {
-        let handle = self.handle()?;
-        // SAFETY: a loaded library; each symbol bound to its FMI 3.0 type.
-        let raw = unsafe { RawFunctions::bind(handle) };
-        // SAFETY: drops the reference `handle` took; `load`'s own keeps it loaded.
-        unsafe { libc::dlclose(handle) };
-        raw
+    pub fn raw_functions(&self) -> Result<RawFunctions, LibraryError> {
+        // SAFETY: the library is the FMU's FMI 3.0 binary; each symbol is bound to its
+        // FMI 3.0 type.
+        unsafe { RawFunctions::bind(&self.library) }
     }
 
     /// Unloads the binary (`dlclose`) and removes the extracted files, as a master that
     /// loads the FMU for each run does; every instance is gone (they borrow the
     /// `Fmu3`). Returns whether the library left the process.
-    pub fn unload(self) -> Result<bool, String> {
-        let path = self.binary_path()?;
-        let handle = self.handle()?;
-        // SAFETY: closes the lookup's reference and then `load`'s; no instance is
-        // alive and nothing of the library is called afterwards.
-        let closed = unsafe { libc::dlclose(handle) == 0 && libc::dlclose(handle) == 0 };
-        if !closed {
-            return Err(format!("dlclose {} failed", path.to_string_lossy()));
-        }
-        // SAFETY: RTLD_NOLOAD only looks the library up; a handle it returns is closed.
-        let still = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_NOLOAD) };
-        if !still.is_null() {
-            // SAFETY: the handle the lookup just returned, closed once.
-            unsafe { libc::dlclose(still) };
-        }
+    pub fn unload(self) -> Result<bool, LibraryError> {
+        // SAFETY: `self` is consumed, so no instance of it is alive (they borrow it)
+        // and its function tables go with it (a `RawFunctions` taken from it must not
+        // be called afterwards, as the caller of `raw_functions` knows): nothing of the
+        // library is called afterwards, and it is closed once.
+        let left = unsafe { self.library.close() }?;
         drop(self); // removes the extracted files
-        Ok(still.is_null())
+        Ok(left)
     }
 }

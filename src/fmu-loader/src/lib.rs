@@ -7,7 +7,7 @@
 // Every unsafe operation is in a block that says why it is sound.
 #![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
 
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -206,6 +206,30 @@ impl LogSink {
         if let Ok(mut e) = self.entries.lock() {
             e.push((status, category, message));
         }
+    }
+    /// Records a message as an FMU passes it to a host's logger callback: `env` is
+    /// the callback's environment pointer, the sink the host gave at instantiation
+    /// (nothing is recorded for null); null strings become `<null>`; `text` turns the
+    /// message into what is kept (FMI 2.0's is a printf format without arguments).
+    ///
+    /// # Safety
+    /// `env` is null or points to a live `LogSink`; `category` and `message` are null
+    /// or NUL-terminated strings valid for the call.
+    pub unsafe fn push_from_c(
+        env: *mut c_void,
+        status: c_int,
+        category: *const c_char,
+        message: *const c_char,
+        text: impl FnOnce(String) -> String,
+    ) {
+        if env.is_null() {
+            return;
+        }
+        // SAFETY: not null, so a live LogSink (the caller's promise).
+        let sink = unsafe { &*(env as *const LogSink) };
+        // SAFETY: null or NUL-terminated (the caller's promise).
+        let (category, message) = unsafe { (c_text(category), c_text(message)) };
+        sink.push(status, category, text(message));
     }
     /// The messages so far, as "category: message".
     pub fn messages(&self) -> Vec<String> {

@@ -17,10 +17,16 @@ pub enum Error {
     /// An FMI 3.0 call that returned an error status, with what the FMU logged.
     #[error(transparent)]
     Call3(#[from] fmi3_host::CallError3),
-    /// What a host's by-name API or instantiation refused (an unknown variable, a
-    /// value that does not parse, an FMU that returned no instance), in its words.
+    /// A refusal reported as text (the host-conditions sweep).
     #[error("{0}")]
     Host(String),
+    /// What the FMI 2.0 host refused (an unknown variable, a value that does not
+    /// parse, an FMU that returned no instance).
+    #[error(transparent)]
+    Host2(#[from] fmi2_host::Error),
+    /// What the FMI 3.0 host refused.
+    #[error(transparent)]
+    Host3(#[from] fmi3_host::Error3),
     /// A parameter the models' own description refuses (the direct loop).
     #[error("{0}")]
     Parameter(String),
@@ -72,7 +78,22 @@ pub fn exit_with<E: std::fmt::Display>(
     }
 }
 
-/// The hosts' by-name API reports refusals as text.
+/// The hosts' typed refusals by kind (each is one of the host's `Error`s).
+macro_rules! from_host_errors {
+    ($($variant:ident: $host:ty => $($e:ty),*;)*) => {$($(
+        impl From<$e> for Error {
+            fn from(e: $e) -> Error {
+                Error::$variant(<$host>::from(e))
+            }
+        }
+    )*)*};
+}
+from_host_errors! {
+    Host2: fmi2_host::Error => fmi2_host::VariableError, fmi2_host::InstantiateError;
+    Host3: fmi3_host::Error3 => fmi3_host::VariableError3, fmi3_host::InstantiateError3;
+}
+
+/// Other tools report refusals as text.
 impl From<String> for Error {
     fn from(message: String) -> Error {
         Error::Host(message)

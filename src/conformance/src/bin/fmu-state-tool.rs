@@ -59,7 +59,7 @@ fn run() -> Result<Vec<u64>, Failure> {
     let target = Target::new(&fmu.functions, &spec, fmu.resource_uri());
     let inst = fmu
         .instantiate("fmu-state-tool", false)
-        .map_err(ToolError::host)?;
+        .map_err(ToolError::from)?;
     let f = inst.f();
     let mut state = std::ptr::null_mut();
     // SAFETY: `bytes` holds bytes.len() bytes; `state` a live local.

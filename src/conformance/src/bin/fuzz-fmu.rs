@@ -434,7 +434,7 @@ fn write_corpus(dir: &Path) -> Result<(), ToolError> {
                     .ok_or(ToolError::Failed("serializing failed".into()))
             }
         };
-        let mut inst = fmu.instantiate("corpus", false).map_err(ToolError::host)?;
+        let mut inst = fmu.instantiate("corpus", false)?;
         write(states.join(format!("{id}-instantiated.bin")), &take(&inst)?)?;
         inst.setup_experiment(0.0, Some(30.0))?;
         inst.enter_initialization_mode()?;
@@ -453,10 +453,10 @@ fn write_corpus(dir: &Path) -> Result<(), ToolError> {
         write(states.join(format!("{id}-error.bin")), &take(&inst)?)?;
         // A failed step (Puma560: a torque that overflows the state).
         if spec.model_identifier() == "Puma560" {
-            let mut inst = fmu.instantiate("corpus", false).map_err(ToolError::host)?;
+            let mut inst = fmu.instantiate("corpus", false)?;
             inst.enter_initialization_mode()?;
             inst.exit_initialization_mode()?;
-            let tau = fmu.info.vr3("tau").map_err(ToolError::host)?;
+            let tau = fmu.info.vr3("tau")?;
             inst.set_real(&tau, &[1e300; 3])?;
             let _ = inst.do_step(0.0, 0.1);
             write(states.join(format!("{id}-step-failed.bin")), &take(&inst)?)?;

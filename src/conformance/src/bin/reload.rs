@@ -72,22 +72,17 @@ fn cycle(spec: &FmuSpec, k: u64) -> Result<(), ToolError> {
         Ok(())
     })?;
     drop(target);
-    still_loaded(
-        spec.model_identifier(),
-        fmu.unload().map_err(ToolError::host)?,
-    )
+    still_loaded(spec.model_identifier(), fmu.unload()?)
 }
 
 /// One load, run and unload of `spec`'s packaged FMI 3.0 FMU.
 fn cycle3(spec: &FmuSpec, k: u64) -> Result<(), ToolError> {
-    let fmu = Fmu3::load(&fmu_build::fmi3::fmu3_path(spec)).map_err(ToolError::host)?;
+    let fmu = Fmu3::load(&fmu_build::fmi3::fmu3_path(spec))?;
     {
-        let raw = fmu.raw_functions().map_err(ToolError::host)?;
+        let raw = fmu.raw_functions()?;
         let resources = fmu.dir.join("resources").to_string_lossy().into_owned();
         let target = Target3::new(&raw, fmu_build::fmi3::description(spec), resources);
-        let mut inst = fmu
-            .instantiate(&format!("reload {k}"))
-            .map_err(ToolError::host)?;
+        let mut inst = fmu.instantiate(&format!("reload {k}"))?;
         inst.enter_initialization_mode(0.0, Some(1.0))?;
         inst.exit_initialization_mode()?;
         // SAFETY: a live Co-Simulation instance of this FMU.
@@ -100,10 +95,7 @@ fn cycle3(spec: &FmuSpec, k: u64) -> Result<(), ToolError> {
         inst.free_state(state)?;
         inst.terminate()?;
     } // fmi3FreeInstance
-    still_loaded(
-        spec.model_identifier(),
-        fmu.unload().map_err(ToolError::host)?,
-    )
+    still_loaded(spec.model_identifier(), fmu.unload()?)
 }
 
 /// The warm-up and `cycles` cycles of one FMU, with the RSS lines; whether it stayed

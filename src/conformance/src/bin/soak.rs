@@ -39,22 +39,19 @@ fn closed_loop(
     steps: u64,
     checkpoint: &mut dyn FnMut(u64),
 ) -> Result<(), ToolError> {
-    let mut p = plant.instantiate("plant", false).map_err(ToolError::host)?;
-    let mut c = ctrl
-        .instantiate("controller", false)
-        .map_err(ToolError::host)?;
+    let mut p = plant.instantiate("plant", false)?;
+    let mut c = ctrl.instantiate("controller", false)?;
     let stop = steps as f64 * 1e-3;
     for inst in [&mut p, &mut c] {
         inst.setup_experiment(0.0, Some(stop))?;
         inst.enter_initialization_mode()?;
     }
     // On the reference at t = 0: qd0 = qd_ref(0) = (0, -omega, 0).
-    p.set_by_name("qd0[2]", &(-std::f64::consts::PI / 5.0).to_string())
-        .map_err(ToolError::host)?;
+    p.set_by_name("qd0[2]", &(-std::f64::consts::PI / 5.0).to_string())?;
     for inst in [&mut p, &mut c] {
         inst.exit_initialization_mode()?;
     }
-    let vr3 = |f: &Fmu, n: &str| f.info.vr3(n).map_err(ToolError::host);
+    let vr3 = |f: &Fmu, n: &str| f.info.vr3(n).map_err(ToolError::from);
     let (p_q, p_qd, p_tau) = (vr3(plant, "q")?, vr3(plant, "qd")?, vr3(plant, "tau")?);
     let (c_q, c_qd, c_tau) = (vr3(ctrl, "q")?, vr3(ctrl, "qd")?, vr3(ctrl, "tau")?);
     let (mut q, mut qd, mut tau) = ([0.0f64; 3], [0.0f64; 3], [0.0f64; 3]);

@@ -6,7 +6,7 @@
 #![allow(dead_code, unused_imports)]
 
 pub use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
-pub use fmi2_host::{CallError, Fmu, Instance, FUNCTION_NAMES};
+pub use fmi2_host::{CallError, Fmu, Instance, InstantiateError, FUNCTION_NAMES};
 pub use puma560::{FaultScenario, Plant, State, Vec3};
 pub use std::collections::BTreeSet;
 pub use std::ffi::{c_char, c_int, c_void, CStr, CString};

@@ -11,8 +11,11 @@ fn instantiate_refusals_are_logged() {
     let refused = |name: &str, ty: c_int, g: &str, u: Option<&str>| match fmu
         .instantiate_with(name, ty, g, u, false)
     {
-        Ok(_) => panic!("instantiate({name}, {ty}, {g}, {u:?}) must return NULL"),
-        Err(e) => e,
+        Err(InstantiateError::Refused { log }) => log.join("; "),
+        other => panic!(
+            "instantiate({name}, {ty}, {g}, {u:?}) must return NULL: {:?}",
+            other.err()
+        ),
     };
     let e = refused(
         "guid",
