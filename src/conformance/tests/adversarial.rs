@@ -16,8 +16,7 @@ use fmu_build::FmuSpec;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-mod support;
-use support::load;
+use compliance::support::load;
 
 /// Sequences per FMU, and the most calls in one (their number is drawn in 5..MAX).
 const SEQUENCES: u64 = 10_000;

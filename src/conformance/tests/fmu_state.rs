@@ -12,8 +12,8 @@ use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::ffi::{c_char, c_int, c_void};
 use std::ptr::null_mut;
 
-mod support;
-use support::load;
+use compliance::raw_state::{deserialize, free_state, get_state, serialize, set_state};
+use compliance::support::load;
 
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
@@ -68,51 +68,6 @@ fn assert_same(a: &[u64], b: &[u64], what: &str) {
             f64::from_bits(b[i])
         );
     }
-}
-
-fn get_state(inst: &Instance<'_>) -> *mut c_void {
-    let mut s = null_mut();
-    let st = unsafe { (inst.f().fmi2GetFMUstate)(inst.component, &mut s) };
-    assert_eq!(st, Fmi2Status::Ok, "{:?}", inst.log.messages());
-    assert!(!s.is_null());
-    s
-}
-
-fn set_state(inst: &Instance<'_>, s: *mut c_void) {
-    let st = unsafe { (inst.f().fmi2SetFMUstate)(inst.component, s) };
-    assert_eq!(st, Fmi2Status::Ok, "{:?}", inst.log.messages());
-}
-
-fn free_state(inst: &Instance<'_>, mut s: *mut c_void) {
-    let st = unsafe { (inst.f().fmi2FreeFMUstate)(inst.component, &mut s) };
-    assert_eq!(st, Fmi2Status::Ok, "{:?}", inst.log.messages());
-    assert!(s.is_null());
-}
-
-fn serialize(inst: &Instance<'_>, s: *mut c_void) -> Vec<u8> {
-    let f = inst.f();
-    let mut size = 0usize;
-    let st = unsafe { (f.fmi2SerializedFMUstateSize)(inst.component, s, &mut size) };
-    assert_eq!(st, Fmi2Status::Ok);
-    let mut bytes = vec![0u8; size];
-    let st = unsafe {
-        (f.fmi2SerializeFMUstate)(inst.component, s, bytes.as_mut_ptr() as *mut c_char, size)
-    };
-    assert_eq!(st, Fmi2Status::Ok, "{:?}", inst.log.messages());
-    bytes
-}
-
-fn deserialize(inst: &Instance<'_>, bytes: &[u8]) -> (Fmi2Status, *mut c_void) {
-    let mut s = null_mut();
-    let st = unsafe {
-        (inst.f().fmi2DeSerializeFMUstate)(
-            inst.component,
-            bytes.as_ptr() as *const c_char,
-            bytes.len(),
-            &mut s,
-        )
-    };
-    (st, s)
 }
 
 fn last_time(inst: &Instance<'_>) -> f64 {

@@ -7,8 +7,7 @@ use conformance::adversary::{LegalCalls, Target};
 use fmu_build::{FmuSpec, AFTC, PUMA560};
 use std::sync::Barrier;
 
-mod support;
-use support::load;
+use compliance::support::load;
 
 const THREADS: usize = 8;
 const STEPS: usize = 1_500;

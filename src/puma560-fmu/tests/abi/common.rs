@@ -5,6 +5,8 @@
 // Each test module uses a part of the helpers.
 #![allow(dead_code, unused_imports)]
 
+/// The FMU-state functions on raw pointers, shared with the conformance suite.
+pub use compliance::raw_state::{deserialize, deserialize_into, free_state, get_state, serialize};
 pub use fmi2_export::ffi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
 pub use fmi2_host::{CallError, Fmu, Instance, InstantiateError, FUNCTION_NAMES};
 pub use puma560::{FaultScenario, Plant, State, Vec3};
@@ -238,55 +240,6 @@ pub fn boolean_status(inst: &Instance<'_>, kind: c_int) -> (Fmi2Status, c_int) {
 /// fmi2GetStringStatus of `kind`.
 pub fn string_status(inst: &Instance<'_>, kind: c_int) -> Fmi2Status {
     status_of(inst, inst.f().fmi2GetStringStatus, kind, null()).0
-}
-
-/// fmi2GetFMUstate into a fresh pointer.
-pub fn get_state(inst: &Instance<'_>) -> *mut c_void {
-    let mut s = null_mut();
-    let st = unsafe { (inst.f().fmi2GetFMUstate)(inst.component, &mut s) };
-    assert_eq!(st, Fmi2Status::Ok, "{:?}", inst.log.messages());
-    assert!(!s.is_null());
-    s
-}
-
-pub fn free_state(inst: &Instance<'_>, mut s: *mut c_void) {
-    let st = unsafe { (inst.f().fmi2FreeFMUstate)(inst.component, &mut s) };
-    assert_eq!(st, Fmi2Status::Ok);
-    assert!(s.is_null(), "fmi2FreeFMUstate sets the pointer to NULL");
-}
-
-pub fn serialize(inst: &Instance<'_>, s: *mut c_void) -> Vec<u8> {
-    let f = inst.f();
-    let mut size = 0usize;
-    let st = unsafe { (f.fmi2SerializedFMUstateSize)(inst.component, s, &mut size) };
-    assert_eq!(st, Fmi2Status::Ok);
-    let mut bytes = vec![0u8; size];
-    let st = unsafe {
-        (f.fmi2SerializeFMUstate)(inst.component, s, bytes.as_mut_ptr() as *mut c_char, size)
-    };
-    assert_eq!(st, Fmi2Status::Ok, "{:?}", inst.log.messages());
-    bytes
-}
-
-pub fn deserialize(inst: &Instance<'_>, bytes: &[u8]) -> (Fmi2Status, *mut c_void) {
-    deserialize_into(inst, bytes, null_mut())
-}
-
-/// fmi2DeSerializeFMUstate into `s` (null: a new state).
-pub fn deserialize_into(
-    inst: &Instance<'_>,
-    bytes: &[u8],
-    mut s: *mut c_void,
-) -> (Fmi2Status, *mut c_void) {
-    let st = unsafe {
-        (inst.f().fmi2DeSerializeFMUstate)(
-            inst.component,
-            bytes.as_ptr() as *const c_char,
-            bytes.len(),
-            &mut s,
-        )
-    };
-    (st, s)
 }
 
 /// Steps `n` times by H from `t0` with the sine input; returns the time reached

@@ -4,8 +4,7 @@
 
 use fmi2_host::{Fmu, Instance};
 
-mod support;
-use support::initialized;
+use compliance::support::initialized;
 
 const H: f64 = 1e-3;
 const STEPS: usize = 100;

@@ -10,8 +10,7 @@ use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
 use std::ffi::c_int;
 
-mod support;
-use support::initialized;
+use compliance::support::initialized;
 
 const H: f64 = 1e-3;
 const LAST_SUCCESSFUL_TIME: c_int = 2;

@@ -1,12 +1,11 @@
-//! What the tests of the packaged FMI 2.0 FMUs share: loading an FMU, an instance
-//! initialized for an experiment, the search of what an error logged. Each test
-//! binary includes this module and uses what it needs.
-#![allow(dead_code)]
+//! Loading a packaged FMI 2.0 FMU, an instance initialized for an experiment, the
+//! search of what an error logged.
 
 use fmi2_host::{Fmu, Instance};
 use fmu_build::FmuSpec;
 
-/// The packaged FMU of `spec` (built and packaged first, once per test process).
+/// The packaged FMU of `spec` (built and packaged first, once per test process),
+/// unzipped into a fresh folder (removed when the `Fmu` is dropped).
 pub fn load(spec: &FmuSpec) -> Fmu {
     fmu_build::ensure_packaged();
     let path = fmu_build::fmu_path(spec);

@@ -8,8 +8,7 @@ use fmi2_host::{Fmu, Instance};
 use std::ffi::{c_char, c_void};
 use std::ptr::null_mut;
 
-mod support;
-use support::{initialized, logged};
+use compliance::support::{initialized, logged};
 
 const H: f64 = 1e-3;
 

@@ -10,8 +10,7 @@ use fmi2_host::{Fmu, Instance};
 use fmu_build::{AFTC, PUMA560};
 use std::ffi::c_int;
 
-mod support;
-use support::{initialized, load, logged};
+use compliance::support::{initialized, load, logged};
 
 const H: f64 = 1e-3;
 const LAST_SUCCESSFUL_TIME: c_int = 2;

@@ -7,8 +7,7 @@ use std::sync::OnceLock;
 use study::closed_loop::{run_fmus, Scenario};
 use study::closed_loop3::run_fmus3;
 
-mod support;
-use support::logged;
+use compliance::support::logged;
 
 /// The packaged FMI 3.0 FMUs (built and packaged with the FMI 2.0 ones), loaded once.
 fn fmus3() -> &'static (Fmu3, Fmu3) {

@@ -9,8 +9,7 @@
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance, Kind};
 
-mod support;
-use support::initialized;
+use compliance::support::initialized;
 
 const H: f64 = 1e-3;
 

@@ -6,8 +6,7 @@
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
 
-mod support;
-use support::{initialized, logged};
+use compliance::support::{initialized, logged};
 
 const H: f64 = 1e-3;
 

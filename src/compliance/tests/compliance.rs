@@ -25,8 +25,7 @@ use fmu_build::{AFTC, PUMA560};
 use std::collections::BTreeSet;
 use std::ffi::CStr;
 
-mod support;
-use support::load;
+use compliance::support::load;
 
 /// The value of attribute `name` in the first tag of `text` that has it.
 fn attribute<'a>(text: &'a str, name: &str) -> Option<&'a str> {
