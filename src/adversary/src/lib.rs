@@ -23,33 +23,41 @@
 //! Discard of an instance must come with a logged message (while that log category
 //! is on); no output read with OK may be NaN or infinite.
 //!
-//! The pieces, by concern: `entropy` (where the choices come from), `report`
-//! (statuses, expectations, counters, errors), `recorder` (the logger), `session`
-//! (the instances and states of a run, the check of every call), `calls` (the
-//! calls both versions make the same way), `fmu_state` (the
-//! FMU-state calls, the same in both versions), `legal` (the legal runs the tests
-//! compare, over each version's calls), `values` (the arguments of gets and
-//! sets), `rules` (the models' step rules), and one module per version with its
-//! oracle, its calls and its reference runs.
+//! What both versions share (the session, the check of every call, the calls made
+//! alike, the legal runs, entropy, statuses) is the `adversary-core` crate,
+//! re-exported here; this crate is one module per version with its oracle (the
+//! model of the version's state machines), its driver (the calls of every function
+//! of the version) and its target (the reference runs).
 
-mod arguments;
-mod calls;
-mod entropy;
-mod fmu_state;
-pub mod legal;
-pub mod recorder;
-mod report;
-mod rules;
-pub mod session;
-mod values;
+pub use adversary_core::{
+    arguments, entropy, legal, recorder, report, rules, session, values, ByteSource, Entropy,
+    Foreign, LegalCalls, Recorder, RunError, Sequence, Stats, Status, StepRules, Violation,
+    XorShift, CALLS, CATEGORIES,
+};
+pub use recorder::record3;
+
+/// [`Sequence`] for a driver type `$ty<'t, 'f>` from its inherent `one_call` and
+/// `cleanup`, and a `Drop` that frees what a run left.
+macro_rules! sequence_of_driver {
+    ($ty:ident) => {
+        impl $crate::Sequence for $ty<'_, '_> {
+            fn one_call<E: $crate::Entropy>(&mut self, e: &mut E) -> Result<(), $crate::Violation> {
+                $ty::one_call(self, e)
+            }
+            fn cleanup(&mut self) -> Result<(), $crate::Violation> {
+                $ty::cleanup(self)
+            }
+        }
+
+        impl Drop for $ty<'_, '_> {
+            fn drop(&mut self) {
+                let _ = $ty::cleanup(self);
+            }
+        }
+    };
+}
 
 pub mod fmi2;
 pub mod fmi3;
 
-pub use entropy::{ByteSource, Entropy, XorShift};
 pub use fmi2::{Driver, Group, Mirror, State, Target};
-pub use legal::LegalCalls;
-pub use recorder::{record3, Recorder, CATEGORIES};
-pub use report::{RunError, Stats, Status, Violation, CALLS};
-pub use rules::{Foreign, StepRules};
-pub use session::Sequence;

@@ -7,7 +7,7 @@ use crate::arguments::{instance_name, Experiment};
 use crate::recorder::Recorder;
 use crate::report::{Expect, Stats, Status, Violation, ERROR, OK};
 use crate::rules::Step;
-use crate::session::{sequence_of_driver, Comp, Live, Session};
+use crate::session::{Comp, Live, Session};
 use crate::values::Family;
 use crate::{Entropy, LegalCalls};
 use fmi2_export::{Description, Store, Variable};

@@ -8,7 +8,7 @@ use crate::arguments::{instance_name, Experiment};
 use crate::recorder::{record3, Recorder};
 use crate::report::{Expect, Stats, Status, Violation, ERROR};
 use crate::rules::Step;
-use crate::session::{sequence_of_driver, Comp, Live, Session};
+use crate::session::{Comp, Live, Session};
 use crate::{Entropy, LegalCalls};
 use fmi3_host::{RawFunction as F, RawFunctions};
 use std::ffi::CString;

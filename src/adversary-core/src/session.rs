@@ -98,28 +98,6 @@ pub trait Version {
     ) -> Status;
 }
 
-/// [`Sequence`] for a driver type `$ty<'t, 'f>` from its inherent `one_call` and
-/// `cleanup`, and a `Drop` that frees what a run left.
-macro_rules! sequence_of_driver {
-    ($ty:ident) => {
-        impl $crate::Sequence for $ty<'_, '_> {
-            fn one_call<E: $crate::Entropy>(&mut self, e: &mut E) -> Result<(), $crate::Violation> {
-                $ty::one_call(self, e)
-            }
-            fn cleanup(&mut self) -> Result<(), $crate::Violation> {
-                $ty::cleanup(self)
-            }
-        }
-
-        impl Drop for $ty<'_, '_> {
-            fn drop(&mut self) {
-                let _ = $ty::cleanup(self);
-            }
-        }
-    };
-}
-pub(crate) use sequence_of_driver;
-
 /// A driver of one FMI version: one random call, and freeing what a run made.
 pub trait Sequence {
     fn one_call<E: Entropy>(&mut self, e: &mut E) -> Result<(), Violation>;
@@ -146,7 +124,7 @@ pub trait Sequence {
 }
 
 /// One live instance.
-pub(crate) struct Live<M> {
+pub struct Live<M> {
     pub c: *mut c_void,
     pub log: Box<Recorder>,
     /// What the instance was given that must outlive it (FMI 2.0's callbacks).
@@ -158,14 +136,14 @@ pub(crate) struct Live<M> {
 }
 
 /// One FMU state the run made.
-pub(crate) struct Slot<M> {
+pub struct Slot<M> {
     pub ptr: *mut c_void,
     pub m: M,
 }
 
 /// Which component a call goes to.
 #[derive(Clone, Copy, Debug)]
-pub(crate) enum Comp {
+pub enum Comp {
     Live(usize),
     Null,
     Zero,
@@ -173,13 +151,13 @@ pub(crate) enum Comp {
 
 /// The error and discard messages an instance had logged before a call.
 #[derive(Clone, Copy)]
-pub(crate) struct Before {
+pub struct Before {
     errors: u64,
     discards: u64,
 }
 
 /// The instances and states of a run, and the check of every call.
-pub(crate) struct Session<'f, V: Version> {
+pub struct Session<'f, V: Version> {
     pub f: &'f V::Functions,
     /// A state made by another FMU, and a state of another FMU serialized: both must
     /// be refused.

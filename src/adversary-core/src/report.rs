@@ -148,7 +148,7 @@ impl Stats {
             self.ok_per_function[i] += ok;
         }
     }
-    pub(crate) fn count(&mut self, function: usize, got: Status) {
+    pub fn count(&mut self, function: usize, got: Status) {
         self.calls += 1;
         self.statuses[got.index()] += 1;
         self.per_function[function] += 1;
@@ -188,7 +188,7 @@ pub struct Violation {
 
 /// The last calls of a driver, for the report of a violation.
 #[derive(Default)]
-pub(crate) struct Trace(Vec<String>);
+pub struct Trace(Vec<String>);
 
 impl Trace {
     pub fn note(&mut self, text: String) {
@@ -229,7 +229,7 @@ pub enum RunError {
 
 /// OK, or the [`RunError`] of `function` (at time `t`, where given) with the last
 /// message `log` recorded.
-pub(crate) fn run_ok(
+pub fn run_ok(
     s: Status,
     prefix: &str,
     function: &'static str,

@@ -9,7 +9,7 @@ use super::Entropy;
 
 /// The arguments of a step: the communication point and the step size.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Step {
+pub struct Step {
     pub point: f64,
     pub h: f64,
 }
@@ -59,7 +59,7 @@ impl StepRules {
     /// the model at `(time, start time, stop time)`: refused (bad arguments, or more
     /// substeps than the plant takes, unless its parameters are hostile), computed
     /// (hostile numbers, a step far outside the models' range, extreme times), or OK.
-    pub(crate) fn step(
+    pub fn step(
         &self,
         Step { point, h }: Step,
         (time, start, stop): (f64, f64, Option<f64>),

@@ -10,7 +10,7 @@ use std::ptr::null;
 
 /// An instance name: valid, or (by `choice`) null, empty or not UTF-8 (which clears
 /// `valid`), or with printf directives (which must not be interpreted).
-pub(crate) fn instance_name(choice: usize, valid: &mut bool) -> Option<Vec<u8>> {
+pub fn instance_name(choice: usize, valid: &mut bool) -> Option<Vec<u8>> {
     match choice {
         0 => {
             *valid = false;
@@ -30,7 +30,7 @@ pub(crate) fn instance_name(choice: usize, valid: &mut bool) -> Option<Vec<u8>> 
 }
 
 /// The categories of a SetDebugLogging call: known names, an unknown one, a NULL entry.
-pub(crate) struct Categories {
+pub struct Categories {
     pub names: Vec<Option<CString>>,
     ptrs: Vec<*const c_char>,
 }
@@ -93,7 +93,7 @@ impl Categories {
 
 /// The tolerance, start and stop time of an experiment.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Experiment {
+pub struct Experiment {
     pub tol_defined: bool,
     pub tol: f64,
     pub start: f64,
