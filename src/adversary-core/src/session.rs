@@ -198,6 +198,19 @@ impl<'f, V: Version> Session<'f, V> {
         self.zero.as_mut_ptr() as *mut c_void
     }
 
+    /// Starts a call: `true` when it is to be an instantiation (no live instance, nine
+    /// times in ten; 70 % of those legal), otherwise `legal` is drawn (`legal_percent`
+    /// of the calls follow the calling sequence) and no function is chosen yet.
+    pub fn begin_call(&mut self, e: &mut impl Entropy, legal_percent: u32) -> bool {
+        if self.live.is_empty() && !e.chance(10) {
+            self.legal = e.chance(70);
+            return true;
+        }
+        self.legal = e.chance(legal_percent);
+        self.chosen = None;
+        false
+    }
+
     pub fn note(&mut self, text: String) {
         self.trace.note(text);
     }

@@ -27,6 +27,9 @@ use DescriptionError::{NoAttribute, NoElement};
 pub use fmu_loader::{LibraryError, LogSink};
 
 type Vr = u32;
+/// fmi2Set{Type} and fmi2Get{Type} of a type whose values are `T`.
+type SetFn<T> = unsafe extern "C" fn(*mut c_void, *const Vr, usize, *const T) -> Fmi2Status;
+type GetFn<T> = unsafe extern "C" fn(*mut c_void, *const Vr, usize, *mut T) -> Fmi2Status;
 
 /// The C functions of an FMI 2.0 Co-Simulation binary and their names, declared
 /// once in fmi2-sys.
@@ -512,7 +515,7 @@ pub struct Instance<'a> {
 unsafe impl Send for Instance<'_> {}
 
 macro_rules! check {
-    ($self:ident, $name:literal, $call:expr) => {{
+    ($self:ident, $name:expr, $call:expr) => {{
         // SAFETY: a live component of this FMU, and slices whose lengths are the counts.
         let status = unsafe { $call };
         if status == Fmi2Status::Ok || status == Fmi2Status::Warning {
@@ -576,37 +579,53 @@ impl Instance<'_> {
     pub fn reset(&mut self) -> Result<(), CallError> {
         check!(self, "fmi2Reset", (self.f().fmi2Reset)(self.component))
     }
-    pub fn set_real(&mut self, vr: &[Vr], v: &[f64]) -> Result<(), CallError> {
+    /// fmi2Set{Type} through `function`, one value per reference.
+    #[inline]
+    fn set_values<T>(
+        &mut self,
+        name: &'static str,
+        function: SetFn<T>,
+        vr: &[Vr],
+        v: &[T],
+    ) -> Result<(), CallError> {
         assert_eq!(vr.len(), v.len());
         check!(
             self,
-            "fmi2SetReal",
-            (self.f().fmi2SetReal)(self.component, vr.as_ptr(), vr.len(), v.as_ptr())
+            name,
+            function(self.component, vr.as_ptr(), vr.len(), v.as_ptr())
         )
+    }
+    /// fmi2Get{Type} through `function`, one value per reference.
+    #[inline]
+    fn get_values<T>(
+        &mut self,
+        name: &'static str,
+        function: GetFn<T>,
+        vr: &[Vr],
+        v: &mut [T],
+    ) -> Result<(), CallError> {
+        assert_eq!(vr.len(), v.len());
+        check!(
+            self,
+            name,
+            function(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
+        )
+    }
+    pub fn set_real(&mut self, vr: &[Vr], v: &[f64]) -> Result<(), CallError> {
+        let f = self.f().fmi2SetReal;
+        self.set_values("fmi2SetReal", f, vr, v)
     }
     pub fn get_real(&mut self, vr: &[Vr], v: &mut [f64]) -> Result<(), CallError> {
-        assert_eq!(vr.len(), v.len());
-        check!(
-            self,
-            "fmi2GetReal",
-            (self.f().fmi2GetReal)(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
-        )
+        let f = self.f().fmi2GetReal;
+        self.get_values("fmi2GetReal", f, vr, v)
     }
     pub fn set_integer(&mut self, vr: &[Vr], v: &[i32]) -> Result<(), CallError> {
-        assert_eq!(vr.len(), v.len());
-        check!(
-            self,
-            "fmi2SetInteger",
-            (self.f().fmi2SetInteger)(self.component, vr.as_ptr(), vr.len(), v.as_ptr())
-        )
+        let f = self.f().fmi2SetInteger;
+        self.set_values("fmi2SetInteger", f, vr, v)
     }
     pub fn get_integer(&mut self, vr: &[Vr], v: &mut [i32]) -> Result<(), CallError> {
-        assert_eq!(vr.len(), v.len());
-        check!(
-            self,
-            "fmi2GetInteger",
-            (self.f().fmi2GetInteger)(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
-        )
+        let f = self.f().fmi2GetInteger;
+        self.get_values("fmi2GetInteger", f, vr, v)
     }
     pub fn set_boolean(&mut self, vr: &[Vr], v: &[bool]) -> Result<(), CallError> {
         let mut buffer = BoolBuffer::new(v.len());
@@ -614,20 +633,14 @@ impl Instance<'_> {
         for (o, b) in ints.iter_mut().zip(v) {
             *o = *b as c_int;
         }
-        check!(
-            self,
-            "fmi2SetBoolean",
-            (self.f().fmi2SetBoolean)(self.component, vr.as_ptr(), vr.len(), ints.as_ptr())
-        )
+        let f = self.f().fmi2SetBoolean;
+        self.set_values("fmi2SetBoolean", f, vr, ints)
     }
     pub fn get_boolean(&mut self, vr: &[Vr], v: &mut [bool]) -> Result<(), CallError> {
         let mut buffer = BoolBuffer::new(vr.len());
         let ints = buffer.ints();
-        check!(
-            self,
-            "fmi2GetBoolean",
-            (self.f().fmi2GetBoolean)(self.component, vr.as_ptr(), vr.len(), ints.as_mut_ptr())
-        )?;
+        let f = self.f().fmi2GetBoolean;
+        self.get_values("fmi2GetBoolean", f, vr, ints)?;
         for (o, i) in v.iter_mut().zip(ints.iter()) {
             *o = *i != 0;
         }

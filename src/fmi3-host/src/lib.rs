@@ -33,6 +33,9 @@ type Inst = *mut c_void;
 type Vr = u32;
 type Status = c_int;
 type LogCallback = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+/// fmi3Get{Type} and fmi3Set{Type} of a type whose values are `T`.
+type GetFn<T> = unsafe extern "C" fn(Inst, *const Vr, usize, *mut T, usize) -> Status;
+type SetFn<T> = unsafe extern "C" fn(Inst, *const Vr, usize, *const T, usize) -> Status;
 
 /// fmi3Status values.
 pub const OK: Status = 0;
@@ -494,10 +497,18 @@ impl Instance3<'_> {
         self.check("fmi3SetFloat64", s)
     }
 
-    pub fn get_int32(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), CallError3> {
-        // SAFETY: vrs and out hold the counts passed.
+    /// A get of one value per reference (`nValues` = `out.len()`) through `function`.
+    fn get_values<T>(
+        &mut self,
+        name: &'static str,
+        function: GetFn<T>,
+        vrs: &[u32],
+        out: &mut [T],
+    ) -> Result<(), CallError3> {
+        // SAFETY: a function of this FMU's table on a live instance; vrs and out hold
+        // the counts passed.
         let s = unsafe {
-            (self.f().fmi3GetInt32)(
+            function(
                 self.instance,
                 vrs.as_ptr(),
                 vrs.len(),
@@ -505,41 +516,21 @@ impl Instance3<'_> {
                 out.len(),
             )
         };
-        self.check("fmi3GetInt32", s)
+        self.check(name, s)
     }
 
-    pub fn get_float32(&mut self, vrs: &[u32], out: &mut [f32]) -> Result<(), CallError3> {
-        // SAFETY: vrs and out hold the counts passed.
+    /// A set of one value per reference (`nValues` = `values.len()`) through `function`.
+    fn set_values<T>(
+        &mut self,
+        name: &'static str,
+        function: SetFn<T>,
+        vrs: &[u32],
+        values: &[T],
+    ) -> Result<(), CallError3> {
+        // SAFETY: a function of this FMU's table on a live instance; vrs and values
+        // hold the counts passed.
         let s = unsafe {
-            (self.f().fmi3GetFloat32)(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-                out.len(),
-            )
-        };
-        self.check("fmi3GetFloat32", s)
-    }
-
-    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), CallError3> {
-        // SAFETY: vrs and out hold the counts passed.
-        let s = unsafe {
-            (self.f().fmi3GetInt64)(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-                out.len(),
-            )
-        };
-        self.check("fmi3GetInt64", s)
-    }
-
-    pub fn set_int64(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), CallError3> {
-        // SAFETY: vrs and values hold the counts passed.
-        let s = unsafe {
-            (self.f().fmi3SetInt64)(
+            function(
                 self.instance,
                 vrs.as_ptr(),
                 vrs.len(),
@@ -547,7 +538,27 @@ impl Instance3<'_> {
                 values.len(),
             )
         };
-        self.check("fmi3SetInt64", s)
+        self.check(name, s)
+    }
+
+    pub fn get_int32(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), CallError3> {
+        let f = self.f().fmi3GetInt32;
+        self.get_values("fmi3GetInt32", f, vrs, out)
+    }
+
+    pub fn get_float32(&mut self, vrs: &[u32], out: &mut [f32]) -> Result<(), CallError3> {
+        let f = self.f().fmi3GetFloat32;
+        self.get_values("fmi3GetFloat32", f, vrs, out)
+    }
+
+    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), CallError3> {
+        let f = self.f().fmi3GetInt64;
+        self.get_values("fmi3GetInt64", f, vrs, out)
+    }
+
+    pub fn set_int64(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), CallError3> {
+        let f = self.f().fmi3SetInt64;
+        self.set_values("fmi3SetInt64", f, vrs, values)
     }
 
     /// fmi3GetBoolean into `bool`s, through bytes (at most 16 values: no allocation).
@@ -574,17 +585,8 @@ impl Instance3<'_> {
 
     /// fmi3SetBoolean from raw bytes (any non-zero byte is true).
     pub fn set_boolean_bytes(&mut self, vrs: &[u32], values: &[u8]) -> Result<(), CallError3> {
-        // SAFETY: vrs and values hold the counts passed.
-        let s = unsafe {
-            (self.f().fmi3SetBoolean)(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        };
-        self.check("fmi3SetBoolean", s)
+        let f = self.f().fmi3SetBoolean;
+        self.set_values("fmi3SetBoolean", f, vrs, values)
     }
 
     #[inline]

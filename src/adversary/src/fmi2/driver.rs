@@ -104,14 +104,11 @@ impl<'t, 'f> Driver<'t, 'f> {
 
     /// One random call.
     pub fn one_call(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        if self.s.live.is_empty() && !e.chance(10) {
-            self.s.legal = e.chance(70);
-            return self.call_instantiate(e);
-        }
         // Most calls follow the calling sequence, so that runs get deep into
         // stepping; the others are any function with any arguments.
-        self.s.legal = e.chance(70);
-        self.s.chosen = None;
+        if self.s.begin_call(e, 70) {
+            return self.call_instantiate(e);
+        }
         let function = if self.s.legal {
             self.legal_next(e)
         } else {

@@ -85,17 +85,14 @@ impl<'t, 'f> Driver3<'t, 'f> {
 
     /// One random call.
     pub fn one_call(&mut self, e: &mut impl Entropy) -> Result<(), Violation> {
-        if self.s.live.is_empty() && !e.chance(10) {
-            self.s.legal = e.chance(70);
-            return self.call_instantiate(e);
-        }
         // Most calls follow the calling sequence: FMI 3.0 has 75 functions, a third
         // of them refused in every state (modes and capabilities the FMUs do not
         // declare), and each refusal sends the instance to the error state; with
         // fewer illegal calls than in FMI 2.0 the runs still get deep into stepping
         // and Model Exchange.
-        self.s.legal = e.chance(85);
-        self.s.chosen = None;
+        if self.s.begin_call(e, 85) {
+            return self.call_instantiate(e);
+        }
         // An illegal call is any function, or (half the time) the one the sequence
         // would make next, with hostile arguments.
         let function = if self.s.legal || e.chance(50) {
