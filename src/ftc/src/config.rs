@@ -50,8 +50,9 @@ pub enum Detection {
     /// filtered for the detection alone. `r` is the TDE residual `H` low-passed with
     /// `filter_time` here (the control keeps its own `H̄`); joint `i` is faulty when
     /// `|M(q) r|_i > torque_i + M_ii (b + widening · w_i)`, where
-    /// - `b = (μ C τ² + μ C^(1/3) (resolution/2)^(2/3)) / T_d` is Levant's accuracy of the
-    ///   velocity estimate for samples `τ` apart and for quantized angles (`C = λ3 / 1.1`,
+    /// - `b = (μ C τ² + μ C^(1/3) (δ/2)^(2/3)) / T_d` is Levant's accuracy of the
+    ///   velocity estimate for samples `τ` apart and for angles quantized to
+    ///   `δ` = [`ControllerConfig::q_resolution`] (`C = λ3 / 1.1`,
     ///   μ = [`crate::SAMPLING_ACCURACY`], [`crate::NOISE_ACCURACY`]), as it shows in an
     ///   acceleration filtered over `T_d`;
     /// - `w` is held and decays with `T_d`: the largest change between samples of the
@@ -70,8 +71,6 @@ pub enum Detection {
         torque: [f64; 3],
         /// The gain on the held command change and disagreement `w` (dimensionless, ≥ 0).
         widening: f64,
-        /// The quantum of the measured angles (rad, ≥ 0; FMU `q_resolution`).
-        resolution: f64,
         /// Time constant (s, > 0) of the detection's own low-pass of the TDE residual
         /// (FMU `detection_filter_time`); at least one sampling interval.
         filter_time: f64,
@@ -102,7 +101,8 @@ pub struct ControllerConfig {
     /// The quantum of the measured angles (rad, ≥ 0; FMU `q_resolution`), 0 = ideal. When
     /// positive, the TDE residual is computed in integrated form from the angles
     /// themselves and the torque thresholds widen by the quantum's bound
-    /// ([`crate::QuantizedTde`]).
+    /// ([`crate::QuantizedTde`]); [`Detection::Adaptive`] also widens by Levant's accuracy
+    /// for this quantum.
     pub q_resolution: f64,
 }
 
@@ -259,12 +259,10 @@ impl ControllerConfig {
             Detection::Adaptive {
                 torque,
                 widening,
-                resolution,
                 filter_time,
             } => {
                 positive("detection_filter_time", filter_time)?;
                 non_negative("threshold_widening", widening)?;
-                non_negative("q_resolution", resolution)?;
                 torque
                     .iter()
                     .try_for_each(|&t| positive("torque_threshold", t))

@@ -5,8 +5,9 @@ use crate::error::ControlError;
 use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
 use crate::math::{all_finite, NominalModel, Vec3};
 use crate::motion::motion_residual;
-use crate::quantized::{torque_bound, QuantizedTde, QuantizedTdeState};
+use crate::quantized::{QuantizedTde, QuantizedTdeState};
 use crate::reference::Reference;
+use crate::residual::{TorqueResidual, PRIOR_DECAY, PRIOR_GAIN};
 
 /// The position measurement of one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,7 +142,8 @@ pub struct ControllerState {
     /// The command issued two samples back, `τ_{k−2}`.
     pub tau_prev2: Vec3,
     /// The motion residual of [`Detection::Torque`] low-passed with `filter_time` (N m):
-    /// see [`motion_residual`].
+    /// see [`motion_residual`]; 0 when the test does not read it
+    /// ([`TorqueResidual::Motion`]).
     pub motion_residual: Vec3,
 }
 
@@ -211,31 +213,6 @@ pub const NOISE_ACCURACY: f64 = 1.5;
 /// away drops the flag within about one such time. Raising is unchanged (the filtered
 /// residual against the threshold, sample by sample), so the delays are too.
 pub const HOLD_FILTERS: f64 = 5.0;
-
-/// How the torque thresholds ([`crate::Detection::Torque`], [`crate::Detection::Adaptive`])
-/// account for the differentiator's prior. The differentiator starts from the
-/// reference's velocity; when the arm is elsewhere (a start from rest: 0.63 rad/s off on
-/// joint 2) it works the mismatch `δ` off, its acceleration estimate carries it, and the
-/// TDE turns it into command (up to ~400 N.m) and rings with the residual filter for
-/// tens of milliseconds: a transient the controller caused and knows the size of. At the
-/// first step from the prior, `δ` is measured against the chord velocity of the first
-/// interval; the thresholds widen by `|M| b`, `b = PRIOR_GAIN δ / T_f`, decaying with
-/// `PRIOR_DECAY T_f` (`T_f` = `filter_time`). No inhibition: a fault that comes after
-/// the ringing (a 12 N.m bias on joint 1 at 0.1 s from rest) is flagged as without it,
-/// and a start on the reference (δ ≈ 0) widens nothing. Measured on the fault-free runs
-/// from rest (`study`'s condition matrix), with the margin of the fixed thresholds.
-pub const PRIOR_GAIN: f64 = 2.5;
-/// See [`PRIOR_GAIN`].
-pub const PRIOR_DECAY: f64 = 4.0;
-
-/// [`PRIOR_GAIN`] for [`crate::Detection::Torque`]'s motion residual. The motion residual
-/// does not see the prior transient itself (it is real motion driven by real commands);
-/// it sees it only under a Jacobi master, which drives the plant with the command of the
-/// predicted position, and the transient makes that differ from the committed one: a
-/// tenth of what the TDE residual carries. Measured on the fault-free start from rest
-/// under the plain Jacobi master at 1 ms (`study`'s condition matrix), with the margin of
-/// the fixed thresholds.
-pub const PRIOR_GAIN_MOTION: f64 = 0.25;
 
 fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
     if all_finite(v) {
@@ -504,9 +481,13 @@ impl Controller {
             (Detection::Adaptive { .. }, None) => Vec3::zeros(),
             _ => hbar,
         };
+        // The residual the test reads, and below the widening of its thresholds, from the
+        // one residual the configuration chooses (see [`TorqueResidual`]).
+        let tested = TorqueResidual::of(cfg);
         // The default test's residual: the torque the measured motion needs minus the
-        // commands held over the last two intervals, with the residual filter (48).
-        let motion = match prev {
+        // commands held over the last two intervals, with the residual filter (48);
+        // computed only when the test reads it.
+        let motion = || match prev {
             Some((_, st)) if st.dt_prev > 0.0 => {
                 let r = motion_residual(
                     &m,
@@ -523,12 +504,7 @@ impl Controller {
             }
             _ => Vec3::zeros(),
         };
-        // With quantized angles the second difference divides the quantum by h²: the
-        // torque test then reads the quantized TDE's residual in integrated form instead.
-        let fault_estimate = match (cfg.detection, quantized) {
-            (Detection::Torque(_), None) => motion,
-            _ => m * detection_residual,
-        };
+        let fault_estimate = tested.residual(&m, &hbar, &detection_residual, motion);
         let x = match cfg.detection {
             Detection::Torque(th) => (fault_estimate, th),
             Detection::Acceleration(th) => (hbar, th),
@@ -544,12 +520,10 @@ impl Controller {
                 // acceleration), against the chord velocity of the last interval, beyond
                 // what the angles' quantum allows; as an acceleration over the filter's
                 // time, the time its residual takes to forget it.
-                if let (Detection::Adaptive { resolution, .. }, EstimatorState::Soed(_)) =
-                    (cfg.detection, estimator)
-                {
+                if let EstimatorState::Soed(_) = estimator {
                     let chord = (q - state.q_prev) / dt;
                     let d = (qd - qdd * (2.0 * dt) - chord).abs();
-                    change += d.map(|x| (x - resolution / dt).max(0.0) / detection_filter);
+                    change += d.map(|x| (x - cfg.q_resolution / dt).max(0.0) / detection_filter);
                 }
                 let w = state.widening * (-dt / detection_filter).exp();
                 w.zip_map(&change, f64::max)
@@ -557,8 +531,7 @@ impl Controller {
             None => Vec3::zeros(),
         };
         // The differentiator's prior error as an acceleration error of the TDE: set at
-        // the first step from the prior, then decaying (see [`PRIOR_GAIN`]). As a torque
-        // it is `|M| b` row by row: the inertia couples a joint's error into the others'.
+        // the first step from the prior, then decaying (see [`PRIOR_GAIN`]).
         let prior_time = cfg.filter_time.max(dt);
         let prior_bound = if prev.is_some() {
             state.prior_bound * (-dt / (PRIOR_DECAY * prior_time)).exp()
@@ -566,17 +539,15 @@ impl Controller {
         } else {
             Vec3::zeros()
         };
-        // With quantized angles the TDE does not use the differentiator's acceleration:
-        // the widening is the quantized residual's own bound.
-        let prior_torque = match quantized {
-            Some(qz) => torque_bound(&m, &qz.bound),
-            None => torque_bound(&m, &prior_bound),
-        };
+        // The bound the TDE that runs the control knows on what is not the fault in its
+        // residual: with quantized angles the quantized TDE's own (it does not use the
+        // differentiator's acceleration, and the differentiator starts from a velocity
+        // the samples allow), else the differentiator's prior error.
+        let tde_bound = quantized.map_or(prior_bound, |qz| qz.bound);
         let threshold: [f64; 3] = match cfg.detection {
             Detection::Adaptive {
                 torque,
                 widening: k,
-                resolution,
                 ..
             } => {
                 // Levant's accuracy of the velocity estimate, for samples `dt` apart and
@@ -587,13 +558,14 @@ impl Controller {
                     VelocitySource::Soed(soed) => {
                         let c = soed.lambda3 / 1.1;
                         (SAMPLING_ACCURACY * c * dt * dt
-                            + NOISE_ACCURACY * c.cbrt() * (0.5 * resolution).powf(2.0 / 3.0))
+                            + NOISE_ACCURACY * c.cbrt() * (0.5 * cfg.q_resolution).powf(2.0 / 3.0))
                             / detection_filter
                     }
                     _ => 0.0,
                 };
+                let known = tested.widening(&m, &tde_bound);
                 std::array::from_fn(|i| {
-                    torque[i] + m[(i, i)] * (bound + k * widening[i]) + prior_torque[i]
+                    torque[i] + m[(i, i)] * (bound + k * widening[i]) + known[i]
                 })
             }
             // The motion residual is the model's uncertainty whatever the step and
@@ -602,16 +574,11 @@ impl Controller {
             // interval by the command computed from the predicted position, and the
             // differentiator's prior transient after a start from rest makes that differ
             // from the committed one: widened by the same known bound, scaled to what the
-            // motion residual sees of it (see [`PRIOR_GAIN_MOTION`]).
-            // With quantized angles the residual is the quantized TDE's, widened by its
-            // own bound in full.
+            // motion residual sees of it (see [`crate::PRIOR_GAIN_MOTION`]). With quantized
+            // angles the residual is the quantized TDE's, widened by its own bound in full.
             Detection::Torque(th) => {
-                let share = if quantized.is_some() {
-                    1.0
-                } else {
-                    PRIOR_GAIN_MOTION / PRIOR_GAIN
-                };
-                std::array::from_fn(|i| th[i] + prior_torque[i] * share)
+                let known = tested.widening(&m, &tde_bound);
+                std::array::from_fn(|i| th[i] + known[i])
             }
             Detection::Acceleration(th) => th,
         };
@@ -670,7 +637,11 @@ impl Controller {
             q_prev2: prev.map_or(q, |p| p.1.q_prev),
             tau_prev: tau,
             tau_prev2: prev.map_or(tau, |p| p.1.tau_prev),
-            motion_residual: motion,
+            motion_residual: if tested == TorqueResidual::Motion {
+                fault_estimate
+            } else {
+                Vec3::zeros()
+            },
         };
         Ok((
             ControlOutput {

@@ -20,13 +20,14 @@
 //! - the study's reference trajectory: [`paper_reference`];
 //! - the controllers CTC (51), PFTC (16)-(18), AFTC (35)-(37) with TDE (29) and fault
 //!   detection (30): [`Controller`], [`ControllerConfig`]; the default detection test's residual from
-//!   the measured motion: [`motion_residual`].
+//!   the measured motion: [`motion_residual`]; the residual a torque test reads, with its
+//!   thresholds' widening: [`TorqueResidual`].
 
 // Physics-free and FMI-free control laws: nothing here needs unsafe code.
 #![forbid(unsafe_code)]
 
 // Leaf first: math, motion, error, reference, estimator, quantized, reaching, surface,
-// config, controller.
+// config, residual, controller.
 mod config;
 mod controller;
 mod error;
@@ -36,12 +37,13 @@ mod motion;
 mod quantized;
 mod reaching;
 mod reference;
+mod residual;
 mod surface;
 
 pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
-    HOLD_FILTERS, NOISE_ACCURACY, PRIOR_DECAY, PRIOR_GAIN, PRIOR_GAIN_MOTION, SAMPLING_ACCURACY,
+    HOLD_FILTERS, NOISE_ACCURACY, SAMPLING_ACCURACY,
 };
 pub use error::ControlError;
 pub use estimator::{
@@ -53,4 +55,5 @@ pub use motion::motion_residual;
 pub use quantized::{QuantizedResidual, QuantizedTde, QuantizedTdeState, Stages, QUANTUM_GAIN};
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};
 pub use reference::{paper_reference, Reference};
+pub use residual::{TorqueResidual, PRIOR_DECAY, PRIOR_GAIN, PRIOR_GAIN_MOTION};
 pub use surface::Surface;

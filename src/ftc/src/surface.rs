@@ -42,6 +42,16 @@ pub enum Surface {
 }
 
 impl Surface {
+    /// The NFTSM surface (12) with the settings of the paper's section V:
+    /// `σ1 = 0.8`, `σ2 = 1`, `φ = 1.5`, `l/p = 9/7`.
+    pub const SECTION_V: Surface = Surface::Nftsm {
+        sigma1: 0.8,
+        sigma2: 1.0,
+        phi: 1.5,
+        l: 9.0,
+        p: 7.0,
+    };
+
     /// The sliding variable `s`, elementwise: (10b), (11) or (12).
     pub fn value(&self, e: &Vec3, ed: &Vec3) -> Vec3 {
         match *self {
@@ -147,14 +157,7 @@ mod tests {
                 k2: 1.5,
                 a2: 5.0 / 7.0,
             },
-            // The study's NFTSM settings.
-            Surface::Nftsm {
-                sigma1: 0.8,
-                sigma2: 1.0,
-                phi: 1.5,
-                l: 9.0,
-                p: 7.0,
-            },
+            Surface::SECTION_V,
         ]
     }
 
@@ -180,14 +183,7 @@ mod tests {
     fn surface_formulas() {
         let e = Vec3::new(0.3, -0.2, 0.0);
         let ed = Vec3::new(-0.5, 0.4, 2.0);
-        let s = Surface::Nftsm {
-            sigma1: 0.8,
-            sigma2: 1.0,
-            phi: 1.5,
-            l: 9.0,
-            p: 7.0,
-        }
-        .value(&e, &ed);
+        let s = Surface::SECTION_V.value(&e, &ed);
         let want0 = 0.3 + 0.8 * 0.3f64.powf(1.5) - 0.5f64.powf(9.0 / 7.0);
         // A few ulps of the ~0.5 value.
         assert!((s[0] - want0).abs() < 1e-15);

@@ -4,7 +4,7 @@
 use ftc::*;
 
 mod support;
-use support::{study_nftsm, study_super_twisting, DT, PRINTED_SOED};
+use support::{study_super_twisting, DT, PRINTED_SOED};
 
 const OMEGA: f64 = std::f64::consts::PI / 5.0;
 
@@ -33,7 +33,7 @@ fn coupled(q: &Vec3, qd: &Vec3) -> (Mat3, Vec3) {
 fn controller(law: Law, reaching: ReachingLaw, velocity: VelocitySource, tf: f64) -> Controller {
     Controller::new(ControllerConfig {
         law,
-        surface: study_nftsm(),
+        surface: Surface::SECTION_V,
         reaching,
         velocity,
         filter_time: tf,
@@ -42,6 +42,11 @@ fn controller(law: Law, reaching: ReachingLaw, velocity: VelocitySource, tf: f64
         q_resolution: 0.0,
     })
     .unwrap()
+}
+
+/// AFTC with the section V super-twisting law: [`controller`].
+fn aftc_stw(velocity: VelocitySource, tf: f64) -> Controller {
+    controller(Law::Aftc, study_super_twisting(), velocity, tf)
 }
 
 /// One sample of a closed-loop run.
@@ -115,19 +120,21 @@ fn constant_disturbance(_t: f64) -> Vec3 {
     DTAU
 }
 
+/// The toy plant under the constant disturbance for 12 s (exact with one RK4 substep),
+/// run to the end.
+fn toy_run(ctl: &Controller) -> Vec<Sample> {
+    let (run, err) = simulate(ctl, toy, constant_disturbance, 12.0, 1);
+    assert!(err.is_none() && run.len() == 12001, "{err:?}");
+    run
+}
+
 #[test]
 fn aftc_tde_is_exact_with_measured_velocity() {
     // With measured velocity, q̈_k = (q̇_k − q̇_{k−1})/dt is the mean acceleration over the last
     // interval; for a constant M and b = 0 that is exactly a_{k−1} + M⁻¹ dτ, so H = M⁻¹ dτ from
     // the first valid sample on, up to rounding (|q̇| ≈ 1, ulp/dt ≈ 2e-13).
-    let ctl = controller(
-        Law::Aftc,
-        study_super_twisting(),
-        VelocitySource::Measured,
-        0.0,
-    );
-    let (run, err) = simulate(&ctl, toy, constant_disturbance, 12.0, 1);
-    assert!(err.is_none() && run.len() == 12001);
+    let ctl = aftc_stw(VelocitySource::Measured, 0.0);
+    let run = toy_run(&ctl);
     let d = toy_m().lu().solve(&DTAU).unwrap();
     let r_err = max_after(&run[1..], 0.0, |o| (o.residual - d).amax());
     let f_err = max_after(&run[1..], 0.0, |o| (toy_m() * o.residual - DTAU).amax());
@@ -146,14 +153,8 @@ fn aftc_tde_is_exact_with_measured_velocity() {
 
 #[test]
 fn aftc_tde_converges_with_backward_differences() {
-    let ctl = controller(
-        Law::Aftc,
-        study_super_twisting(),
-        VelocitySource::BackwardDifference,
-        0.01,
-    );
-    let (run, err) = simulate(&ctl, toy, constant_disturbance, 12.0, 1);
-    assert!(err.is_none() && run.len() == 12001);
+    let ctl = aftc_stw(VelocitySource::BackwardDifference, 0.01);
+    let run = toy_run(&ctl);
     let d = toy_m().lu().solve(&DTAU).unwrap();
     let r_err = max_after(&run, 2.0, |o| (o.residual - d).amax());
     let f_err = max_after(&run, 2.0, |o| (o.fault_estimate - DTAU).amax());
@@ -181,8 +182,7 @@ fn aftc_beats_pftc_under_disturbance() {
     let mut e = [0.0; 2];
     for (i, law) in [Law::Pftc, Law::Aftc].into_iter().enumerate() {
         let ctl = controller(law, cont, VelocitySource::Measured, 0.0);
-        let (run, err) = simulate(&ctl, toy, constant_disturbance, 12.0, 1);
-        assert!(err.is_none() && run.len() == 12001);
+        let run = toy_run(&ctl);
         e[i] = max_after(&run, 6.0, |o| o.error.amax());
     }
     println!(
@@ -208,7 +208,7 @@ fn ctc_tracks_without_disturbance_and_offsets_with_one() {
     assert!(e < 1e-4, "{e}");
     // With the constant disturbance CTC does not compensate: ë + 10 ė + 15 e = M⁻¹dτ, so e
     // settles at M⁻¹dτ/15 = (0.033, −0.044, 0.05) (up to the same O(dt) effect).
-    let (run, _) = simulate(&ctl, toy, constant_disturbance, 12.0, 1);
+    let run = toy_run(&ctl);
     let want = toy_m().lu().solve(&DTAU).unwrap() / 15.0;
     let off = max_after(&run, 6.0, |o| (o.error - want).amax());
     assert!(off < 1e-4, "{off}");
@@ -226,12 +226,7 @@ fn detection_and_isolation_on_a_coupled_model() {
             Vec3::zeros()
         }
     };
-    let ctl = controller(
-        Law::Aftc,
-        study_super_twisting(),
-        VelocitySource::Measured,
-        0.01,
-    );
+    let ctl = aftc_stw(VelocitySource::Measured, 0.01);
     let (run, err) = simulate(&ctl, coupled, fault, 6.0, 2);
     assert!(err.is_none() && run.len() == 6001);
     // Healthy: the residual is only the TDE's O(dt) error (the model is exact but evaluated at

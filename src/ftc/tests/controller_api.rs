@@ -28,11 +28,28 @@ fn after_first(ctl: &Controller, m: &Measurement, r: &Reference) -> ControllerSt
 
 /// The controller for `valid_config()` with another velocity source.
 fn with_velocity(velocity: VelocitySource) -> Controller {
+    with_filter(velocity, valid_config().filter_time)
+}
+
+/// The controller for `valid_config()` with another velocity source and residual filter.
+fn with_filter(velocity: VelocitySource, filter_time: f64) -> Controller {
     Controller::new(ControllerConfig {
         velocity,
+        filter_time,
         ..valid_config()
     })
     .unwrap()
+}
+
+/// The samples `Q`, `QD` from a fresh state: the state after the first, and the
+/// second's output and state.
+fn two_samples(
+    ctl: &Controller,
+    r: &Reference,
+) -> (ControllerState, ControlOutput, ControllerState) {
+    let st0 = after_first(ctl, &meas(Q[0], QD[0]), r);
+    let (o, st1) = ctl.update(&toy, &st0, &meas(Q[1], QD[1]), r, DT).unwrap();
+    (st0, o, st1)
 }
 
 fn reference() -> Reference {
@@ -107,14 +124,8 @@ fn second_sample_estimates_and_tde() {
     let ([q0, q1], [qd0, qd1]) = (Q, QD);
     let r = reference();
     // BD: q̇ = (q1 − q0)/dt; q̈ = (q1 − 2q0 + q0)/dt² (history filled with q0).
-    let ctl = Controller::new(ControllerConfig {
-        velocity: VelocitySource::BackwardDifference,
-        filter_time: 0.0,
-        ..valid_config()
-    })
-    .unwrap();
-    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
-    let (o, st1) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    let ctl = with_filter(VelocitySource::BackwardDifference, 0.0);
+    let (st0, o, st1) = two_samples(&ctl, &r);
     assert!((o.velocity - (q1 - q0) / DT).amax() < 1e-12);
     assert!((o.acceleration - (q1 - q0) / (DT * DT)).amax() < 1e-9);
     // H = q̈ − f_0 − (M⁻¹u)_0; with T_f = 0, H̄ = H.
@@ -123,17 +134,13 @@ fn second_sample_estimates_and_tde() {
     // Super-twisting integral: z1 = −dt K2 sign(s0).
     assert_eq!(st1.z, st0.s_prev.map(|s| -DT * 6.0 * s.signum()));
     // Measured: q̈ = (qd1 − qd0)/dt.
-    let ctl = with_velocity(VelocitySource::Measured);
-    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
-    let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    let (_, o, _) = two_samples(&with_velocity(VelocitySource::Measured), &r);
     assert_eq!(o.velocity, qd1);
     assert!((o.acceleration - (qd1 - qd0) / DT).amax() < 1e-12);
     // SOED: one Euler step of (45) with the newest sample, from the start moved one
     // interval ahead.
     let soed = Soed::levant(6.0);
-    let ctl = with_velocity(VelocitySource::Soed(soed));
-    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
-    let (o, _) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    let (_, o, _) = two_samples(&with_velocity(VelocitySource::Soed(soed)), &r);
     let start = SoedState {
         z0: q0,
         z1: r.qd,
@@ -147,16 +154,10 @@ fn second_sample_estimates_and_tde() {
 #[test]
 fn aftc_compensates_the_filtered_residual() {
     // u = M (ë_eq + q̈_ref − H̄ − v) + b with H̄ the low-passed TDE residual.
-    let ([q0, q1], [qd0, qd1]) = (Q, QD);
+    let ([_, q1], [qd0, qd1]) = (Q, QD);
     let r = reference();
-    let ctl = Controller::new(ControllerConfig {
-        velocity: VelocitySource::Measured,
-        filter_time: 0.01,
-        ..valid_config()
-    })
-    .unwrap();
-    let st0 = after_first(&ctl, &meas(q0, qd0), &r);
-    let (o, st1) = ctl.update(&toy, &st0, &meas(q1, qd1), &r, DT).unwrap();
+    let ctl = with_filter(VelocitySource::Measured, 0.01);
+    let (st0, o, st1) = two_samples(&ctl, &r);
     let mem = st0.tde.unwrap();
     let h = (qd1 - qd0) / DT - mem.f - mem.minv_u;
     let hbar = low_pass(&Vec3::zeros(), &h, DT, 0.01);
@@ -169,6 +170,62 @@ fn aftc_compensates_the_filtered_residual() {
         - hbar
         - ctl.config.reaching.accel(&o.sliding, &st1.z);
     assert!((o.tau - (m * a + b)).amax() < 1e-9);
+}
+
+/// The torque test reads one residual, chosen from the configuration: the motion
+/// residual (computed, and its filter kept, only then), the quantized TDE's `M H̄`, or
+/// `M r` of the TDE; its thresholds widen by that residual's own share of the TDE's bound.
+#[test]
+fn the_tested_residual_comes_from_the_configuration() {
+    let r = reference();
+    let adaptive = Detection::Adaptive {
+        torque: [1.0; 3],
+        widening: 0.3,
+        filter_time: 0.05,
+    };
+    let cases = [
+        (Detection::Torque([1.0; 3]), 0.0, TorqueResidual::Motion),
+        (
+            Detection::Torque([1.0; 3]),
+            1e-4,
+            TorqueResidual::QuantizedTde,
+        ),
+        (adaptive, 0.0, TorqueResidual::Tde),
+        (adaptive, 1e-4, TorqueResidual::Tde),
+        (Detection::Acceleration([1.0; 3]), 0.0, TorqueResidual::Tde),
+    ];
+    for (detection, q_resolution, want) in cases {
+        let config = ControllerConfig {
+            detection,
+            q_resolution,
+            ..valid_config()
+        };
+        assert_eq!(TorqueResidual::of(&config), want, "{detection:?}");
+        let ctl = Controller::new(config).unwrap();
+        // Three samples: the motion residual needs two intervals.
+        let (_, _, st1) = two_samples(&ctl, &r);
+        let (o, st2) = ctl
+            .update(&toy, &st1, &meas(Q[1] * 1.001, QD[1]), &r, DT)
+            .unwrap();
+        let (m, _) = toy(&Q[1], &QD[1]);
+        if want == TorqueResidual::Motion {
+            assert_ne!(st2.motion_residual, Vec3::zeros());
+            assert_eq!(o.fault_estimate, st2.motion_residual);
+        } else {
+            assert_eq!(st2.motion_residual, Vec3::zeros(), "{detection:?}");
+        }
+        if want == TorqueResidual::QuantizedTde {
+            assert_eq!(o.fault_estimate, m * o.residual);
+        }
+    }
+    // The widening: the motion residual sees PRIOR_GAIN_MOTION / PRIOR_GAIN of the bound.
+    let (m, _) = toy(&Q[0], &QD[0]);
+    let bound = Vec3::new(1.0, 2.0, 3.0);
+    let full = TorqueResidual::Tde.widening(&m, &bound);
+    assert_eq!(full, m.abs() * bound);
+    assert_eq!(TorqueResidual::QuantizedTde.widening(&m, &bound), full);
+    let motion = TorqueResidual::Motion.widening(&m, &bound);
+    assert!((motion - full * (PRIOR_GAIN_MOTION / PRIOR_GAIN)).amax() < 1e-15);
 }
 
 #[test]

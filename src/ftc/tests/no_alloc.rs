@@ -5,7 +5,6 @@ use ftc::*;
 mod support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use support::study_nftsm;
 
 struct Counting;
 
@@ -71,7 +70,6 @@ fn update_does_not_allocate() {
         Detection::Adaptive {
             torque: [1.0; 3],
             widening: 1.0,
-            resolution: 1e-4,
             filter_time: 0.05,
         },
     ];
@@ -84,7 +82,7 @@ fn update_does_not_allocate() {
                 let ctl = Controller {
                     config: ControllerConfig {
                         law,
-                        surface: study_nftsm(),
+                        surface: Surface::SECTION_V,
                         reaching,
                         velocity,
                         filter_time: 0.01,

@@ -113,7 +113,6 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
         items::Detection::Adaptive => Detection::Adaptive {
             torque: values.get(V.torque_threshold),
             widening: g(V.threshold_widening),
-            resolution: g(V.q_resolution),
             filter_time: g(V.detection_filter_time),
         },
     };

@@ -1,5 +1,5 @@
 //! What the controller's test files share: the sampling interval and the section V
-//! settings of the surface and the reaching law.
+//! settings of the reaching law (the surface's are the crate's [`Surface::SECTION_V`]).
 // Each test file compiles its own copy and uses only some of these.
 #![allow(dead_code)]
 
@@ -7,17 +7,6 @@ use ftc::*;
 
 /// The sampling interval of the study, 1 ms.
 pub const DT: f64 = 1e-3;
-
-/// The NFTSM surface with the section V settings (l/p = 9/7, phi = 1.5).
-pub fn study_nftsm() -> Surface {
-    Surface::Nftsm {
-        sigma1: 0.8,
-        sigma2: 1.0,
-        phi: 1.5,
-        l: 9.0,
-        p: 7.0,
-    }
-}
 
 /// The super-twisting reaching law with the section V gains K1 = 5, K2 = 6.
 pub fn study_super_twisting() -> ReachingLaw {
@@ -39,7 +28,7 @@ pub const PRINTED_SOED: Soed = Soed {
 pub fn valid_config() -> ControllerConfig {
     ControllerConfig {
         law: Law::Aftc,
-        surface: study_nftsm(),
+        surface: Surface::SECTION_V,
         reaching: study_super_twisting(),
         velocity: VelocitySource::Soed(PRINTED_SOED),
         filter_time: 0.01,
