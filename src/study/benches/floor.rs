@@ -12,16 +12,9 @@
 mod common;
 
 use criterion::Criterion;
-use fmi2_export::{Description, Model};
-use fmu_models::AftcFmu;
-use ftc::{paper_reference, Controller, ControllerState, Measurement};
+use ftc::paper_reference;
 use puma560::{FaultScenario, Plant, State, Vec3};
 use std::hint::black_box;
-
-fn nominal(q: &Vec3, qd: &Vec3) -> (puma560::Mat3, Vec3) {
-    let rb = puma560::rigid_body(q, qd);
-    (rb.m, rb.v + rb.g)
-}
 
 fn main() {
     println!("{}", common::machine());
@@ -38,31 +31,8 @@ fn main() {
     let state = State::new(r.q + Vec3::new(1e-4, -2e-4, 3e-4), r.qd);
     let tau = Vec3::new(12.0, -60.0, 8.0);
 
-    let values = Description::new(AftcFmu::definition())
-        .expect("valid definition")
-        .start_values;
-    let config = fmu_models::aftc::configuration(&values).expect("default configuration");
-    let controller = Controller::new(config).expect("valid configuration");
-    let nominal = |q: &Vec3, qd: &Vec3| nominal(q, qd);
     // A controller in its steady regime: 200 samples along the reference first.
-    let dt = 1e-3;
-    let mut st = ControllerState::new();
-    let meas_at = |k: usize| {
-        let r = paper_reference(omega, t + k as f64 * dt);
-        Measurement {
-            q: r.q + Vec3::new(1e-4, -2e-4, 3e-4),
-            qd: r.qd,
-        }
-    };
-    for k in 0..200 {
-        let reference = paper_reference(omega, t + k as f64 * dt);
-        st = controller
-            .update(&nominal, &st, &meas_at(k), &reference, dt)
-            .expect("update")
-            .1;
-    }
-    let meas = meas_at(200);
-    let reference = paper_reference(omega, t + 200.0 * dt);
+    let steady = common::steady(common::default_config());
 
     let mut g = c.benchmark_group("floor");
     g.bench_function("acceleration", |b| {
@@ -81,12 +51,12 @@ fn main() {
     });
     g.bench_function("controller_update", |b| {
         b.iter(|| {
-            controller.update(
-                &nominal,
-                black_box(&st),
-                black_box(&meas),
-                black_box(&reference),
-                black_box(dt),
+            steady.controller.update(
+                &common::nominal,
+                black_box(&steady.state),
+                black_box(&steady.meas),
+                black_box(&steady.reference),
+                black_box(steady.dt),
             )
         })
     });

@@ -103,3 +103,67 @@ pub fn criterion_median_ns(dir: &std::path::Path, group: &str, id: &str) -> Opti
     let end = value.find([',', '}'])?;
     value[..end].trim().parse().ok()
 }
+
+/// The nominal model of the benchmarks' controllers: the plant's rigid-body terms
+/// (`M`, `V + G`).
+pub fn nominal(q: &puma560::Vec3, qd: &puma560::Vec3) -> (puma560::Mat3, puma560::Vec3) {
+    let rb = puma560::rigid_body(q, qd);
+    (rb.m, rb.v + rb.g)
+}
+
+/// The controller configuration of Aftc.fmu's start values (the default AFTC).
+pub fn default_config() -> ftc::ControllerConfig {
+    use fmi2_export::Model;
+    let values = fmi2_export::Description::new(fmu_models::AftcFmu::definition())
+        .expect("valid definition")
+        .start_values;
+    fmu_models::aftc::configuration(&values).expect("default configuration")
+}
+
+/// A controller in its steady regime, and the inputs of its next update.
+pub struct Steady {
+    pub controller: ftc::Controller,
+    pub state: ftc::ControllerState,
+    pub meas: ftc::Measurement,
+    pub reference: ftc::Reference,
+    pub dt: f64,
+}
+
+/// A controller of `config` after 200 samples at 1 ms along the paper's reference from
+/// t = 12 s (after the fault of paper1), the angles off the reference by (1, −2, 3)e-4 rad
+/// and rounded to `config.q_resolution` when it is positive; with the measurement and
+/// the reference of the next sample.
+pub fn steady(config: ftc::ControllerConfig) -> Steady {
+    use ftc::{paper_reference, Controller, ControllerState, Measurement};
+    let omega = std::f64::consts::PI / 5.0;
+    let (t, dt) = (12.0, 1e-3);
+    let controller = Controller::new(config).expect("valid configuration");
+    let quantum = config.q_resolution;
+    let meas_at = |k: usize| {
+        let r = paper_reference(omega, t + k as f64 * dt);
+        let q = r.q + puma560::Vec3::new(1e-4, -2e-4, 3e-4);
+        Measurement {
+            q: if quantum > 0.0 {
+                q.map(|x| (x / quantum).round() * quantum)
+            } else {
+                q
+            },
+            qd: r.qd,
+        }
+    };
+    let mut state = ControllerState::new();
+    for k in 0..200 {
+        let reference = paper_reference(omega, t + k as f64 * dt);
+        state = controller
+            .update(&nominal, &state, &meas_at(k), &reference, dt)
+            .expect("update")
+            .1;
+    }
+    Steady {
+        controller,
+        state,
+        meas: meas_at(200),
+        reference: paper_reference(omega, t + 200.0 * dt),
+        dt,
+    }
+}
