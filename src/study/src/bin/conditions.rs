@@ -7,7 +7,15 @@
 //! ```text
 //! cargo run --release -p fmu-build && cargo run --release -p study --bin conditions
 //! ```
+//!
+//! `--json` prints, instead of the table, every run's measures for the fmpy test of the
+//! matrix (tests/python/test_conditions_fmpy.py): `{"custom_faults": [{label, joint
+//! (1-based), kind, value, time}], "conditions": [{name, step, pattern, jacobi, encoder,
+//! runs: {LABEL: {samples, flagged_samples, first_detection: [s or null; 3], rmse}}}]}`,
+//! the run labels `fault-free from rest`, `fault-free on the reference`, `paper1`,
+//! `startup bias` and each custom fault's label; reals in shortest round-trip form.
 
+use serde_json::{json, Map, Value};
 use std::process::ExitCode;
 use study::closed_loop::Trace;
 use study::conditions::{
@@ -23,7 +31,22 @@ fn ms(iso: &Isolation, window: f64) -> String {
     }
 }
 
-fn row(c: &Condition, extra: &[(String, String)]) -> Result<(String, [f64; 3]), String> {
+/// What `--json` keeps of a run.
+fn measures(t: &Trace) -> Value {
+    json!({
+        "samples": t.time.len(),
+        "flagged_samples": flagged_samples(t).0,
+        "first_detection": t.first_detection(0.0),
+        "rmse": t.rmse(0.0),
+    })
+}
+
+/// The row of `c`; every run's [`measures`] go into `runs` by label.
+fn row(
+    c: &Condition,
+    extra: &[(String, String)],
+    runs: &mut Map<String, Value>,
+) -> Result<(String, [f64; 3]), String> {
     let (p, f) = fmu_build::packaged_fmus();
     let run = |mut s: study::closed_loop::Scenario| {
         s.controller.extend(extra.iter().cloned());
@@ -42,11 +65,21 @@ fn row(c: &Condition, extra: &[(String, String)]) -> Result<(String, [f64; 3]), 
     let p1 = run(paper1())?;
     let p1_iso = Isolation::of(&p1, 0, 10.0);
     let rmse = p1.rmse(0.0);
-    let startup = Isolation::of(&run(startup_bias())?, 0, STARTUP_FAULT_TIME);
+    let startup_run = run(startup_bias())?;
+    let startup = Isolation::of(&startup_run, 0, STARTUP_FAULT_TIME);
+    for (label, t) in [
+        ("fault-free from rest", &rest),
+        ("fault-free on the reference", &reference),
+        ("paper1", &p1),
+        ("startup bias", &startup_run),
+    ] {
+        runs.insert(label.into(), measures(t));
+    }
     let mut custom = Vec::new();
     for fault in CUSTOM_FAULTS {
         let t = run(fault.scenario())?;
         custom.push(ms(&Isolation::of(&t, fault.joint, fault.time), w));
+        runs.insert(fault.label(), measures(&t));
     }
     Ok((
         format!(
@@ -80,8 +113,12 @@ fn main() -> ExitCode {
                 .map(|(n, v)| (n.to_string(), v.to_string()))
         })
         .collect();
-    println!("| condition | fault-free from rest: samples flagged | fault-free on the reference: samples flagged | paper1: delay (ms) | 12 N.m bias at 0.1 s from rest: delay (ms) | custom faults: delay (ms), bias j1 / j2 / j3, gain +100 % j2 / loss 50 % j2 / loss 75 % j3 | paper1: RMSE (rad) |");
-    println!("|---|---|---|---|---|---|---|");
+    let as_json = args.iter().any(|a| a == "--json");
+    if !as_json {
+        println!("| condition | fault-free from rest: samples flagged | fault-free on the reference: samples flagged | paper1: delay (ms) | 12 N.m bias at 0.1 s from rest: delay (ms) | custom faults: delay (ms), bias j1 / j2 / j3, gain +100 % j2 / loss 50 % j2 / loss 75 % j3 | paper1: RMSE (rad) |");
+        println!("|---|---|---|---|---|---|---|");
+    }
+    let mut conditions = Vec::new();
     let mut maxima = Vec::new();
     // `--only TEXT`: the conditions whose name contains TEXT.
     let only = args
@@ -92,16 +129,37 @@ fn main() -> ExitCode {
         .iter()
         .filter(|c| only.as_ref().is_none_or(|o| c.name.contains(o.as_str())))
     {
-        match row(c, &extra) {
+        let mut runs = Map::new();
+        match row(c, &extra, &mut runs) {
             Ok((line, healthy)) => {
-                println!("{line}");
+                if !as_json {
+                    println!("{line}");
+                }
                 maxima.push((c.name, healthy));
+                conditions.push(json!({
+                    "name": c.name, "step": c.step, "pattern": c.pattern,
+                    "jacobi": c.jacobi, "encoder": c.encoder, "runs": runs,
+                }));
             }
             Err(e) => {
                 eprintln!("{e}");
                 return ExitCode::FAILURE;
             }
         }
+    }
+    if as_json {
+        let faults: Vec<Value> = CUSTOM_FAULTS
+            .iter()
+            .map(|f| {
+                json!({"label": f.label(), "joint": f.joint + 1, "kind": f.kind,
+                       "value": f.value, "time": f.time})
+            })
+            .collect();
+        println!(
+            "{}",
+            json!({"custom_faults": faults, "conditions": conditions})
+        );
+        return ExitCode::SUCCESS;
     }
     println!();
     for (name, m) in maxima {
