@@ -316,7 +316,7 @@ pub fn claims(study: &Study) -> Vec<Claim> {
                     links(bd.rmse)
                 ),
                 format!(
-                    "residual noise (RMS step change of fault_estimate on [1, 10) s, N.m): SOED {} vs BD {}",
+                    "residual noise (RMS step change of the TDE residual H̄, `residual`, on [1, 10) s, rad/s²): SOED {} vs BD {}",
                     links(so.residual_noise),
                     links(bd.residual_noise)
                 ),

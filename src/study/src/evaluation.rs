@@ -150,8 +150,10 @@ pub struct VelocityEstimate {
     pub estimate_max: [f64; 3],
     /// RMSE of the tracking error (whole run).
     pub rmse: [f64; 3],
-    /// RMS of the step-to-step change of `fault_estimate` over [1 s, 10 s) (N.m):
-    /// the residual's noise in the healthy part.
+    /// RMS of the step-to-step change of the TDE residual H̄ (`residual`) over
+    /// [1 s, 10 s) (rad/s²): the noise the velocity estimate puts into the residual in
+    /// the healthy part (`fault_estimate`, the motion residual of the default test,
+    /// does not use the estimate).
     pub residual_noise: [f64; 3],
 }
 
@@ -351,7 +353,7 @@ fn velocity_summary(r: &CaseResult, s: &ControllerSettings) -> VelocityEstimate 
         }
         if (1.0..FAULT_1_TIME).contains(&time) && k > 0 {
             for i in 0..3 {
-                let d = t.fault_estimate[k][i] - t.fault_estimate[k - 1][i];
+                let d = t.residual[k][i] - t.residual[k - 1][i];
                 noise[i] += d * d;
             }
             m += 1;
