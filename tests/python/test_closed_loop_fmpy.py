@@ -8,18 +8,14 @@ Scenario: fault 1 of the paper (fault_scenario = paper1), the arm starting on th
 (plant qd0[2] = -pi/5), 30 s at h = 1 ms, the controller's default parameters.
 """
 
-import math
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 
-from fmpy_support import names
+from fmpy_support import ON_REFERENCE, closed_loop
 from closed_loop_support import (  # noqa: F401  (fixtures)
-    OMEGA,
     RMSE_BOUND,
     ROOT,
     assert_fault_1_isolated,
@@ -38,61 +34,12 @@ TOL = 1e-9  # rad
 
 
 
-class Slave:
-    def __init__(self, path, name):
-        md = read_model_description(str(path))
-        self.vars = {v.name: v for v in md.modelVariables}
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)),
-                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate()
-
-    def vr(self, names_):
-        return [self.vars[n].valueReference for n in names_]
-
-    def enum(self, name, item):
-        return {i.name: int(i.value) for i in self.vars[name].declaredType.items}[item]
-
-
 def fmpy_loop(plant_path, controller_path, stop=STOP, h=H, pattern=None):
-    """The loop at fixed steps h (t_k = k h), or, with ``pattern``, at those step sizes in
-    turn (t_(k+1) = t_k + pattern[k mod n], the last step ending on ``stop``)."""
-    plant = Slave(plant_path, "plant")
-    ctrl = Slave(controller_path, "controller")
-    for s in (plant, ctrl):
-        s.fmu.setupExperiment(startTime=0.0, stopTime=stop)
-    plant.fmu.setInteger(plant.vr(["fault_scenario"]), [plant.enum("fault_scenario", "paper1")])
-    plant.fmu.setReal(plant.vr(["qd0[2]"]), [-OMEGA])
-    for s in (plant, ctrl):
-        s.fmu.enterInitializationMode()
-        s.fmu.exitInitializationMode()
-    y_vr = plant.vr(names("q") + names("qd"))
-    u_vr = ctrl.vr(names("q") + names("qd"))
-    tau_c, tau_p = ctrl.vr(names("tau")), plant.vr(names("tau"))
-    det_vr = ctrl.vr(names("fault_detected"))
-    if pattern:
-        n, t = 0, 0.0
-        while t < stop - 1e-9 * pattern[0]:
-            t += pattern[n % len(pattern)]
-            n += 1
-    else:
-        n = math.ceil(stop / h - 1e-9)
-    time, q, tau, det = np.empty(n), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3), bool)
-    t = 0.0
-    for k in range(n):
-        step = stop - t if k + 1 == n else (pattern[k % len(pattern)] if pattern else h)
-        y = plant.fmu.getReal(y_vr)        # 1. read q, qd from the plant
-        ctrl.fmu.setReal(u_vr, y)          # 2. set them on the controller,
-        u = ctrl.fmu.getReal(tau_c)        #    read its torque
-        plant.fmu.setReal(tau_p, u)        # 3. set it on the plant
-        time[k], q[k], tau[k] = t, y[:3], u
-        det[k] = ctrl.fmu.getBoolean(det_vr)
-        plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)  # 4. step both
-        ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-        t = t + step if pattern else (k + 1) * h
-    for s in (plant, ctrl):
-        s.fmu.terminate()
-        s.fmu.freeInstance()
-    return {"time": time, "q": q, "tau": tau, "detected": det}
+    """The loop (``fmpy_support.closed_loop``) on fault 1 of the paper, the arm starting
+    on the reference, at fixed steps h (t_k = k h), or, with ``pattern``, at those step
+    sizes in turn (t_(k+1) = t_k + pattern[k mod n], the last step ending on ``stop``)."""
+    return closed_loop(plant_path, controller_path, stop, step=h, pattern=pattern or (),
+                       plant=(*ON_REFERENCE, ("fault_scenario", "paper1")))
 
 
 @pytest.fixture(scope="module")

@@ -8,8 +8,6 @@ Scenario of the closed loop: fault 1 of the paper, the arm starting on the refer
 h = 1 ms, the controller's defaults (as test_closed_loop_fmpy.py).
 """
 
-import math
-
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
@@ -17,7 +15,6 @@ from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 from closed_loop_support import (  # noqa: F401  (fixtures)
-    OMEGA,
     RMSE_BOUND,
     assert_fault_1_isolated,
     packaged,
@@ -25,7 +22,6 @@ from closed_loop_support import (  # noqa: F401  (fixtures)
 )
 from test_closed_loop_fmpy import fmpy_loop
 
-STOP = 30.0
 H = 1e-3
 
 
@@ -96,42 +92,9 @@ class Slave3:
         return {i.name: int(i.value) for i in self.vars[name].declaredType.items}[item]
 
 
-def fmpy3_loop(plant_path, controller_path, stop=STOP, h=H):
-    """fmpy_loop of test_closed_loop_fmpy.py, call for call, with FMI 3.0 arrays."""
-    plant = Slave3(plant_path, "plant")
-    ctrl = Slave3(controller_path, "controller")
-    plant.fmu.setInt64([plant.vr("fault_scenario")], [plant.enum("fault_scenario", "paper1")])
-    plant.fmu.setFloat64([plant.vr("qd0")], [0.0, -OMEGA, 0.0])
-    for s in (plant, ctrl):
-        s.fmu.enterInitializationMode(startTime=0.0, stopTime=stop)
-        s.fmu.exitInitializationMode()
-    y_vr = [plant.vr("q"), plant.vr("qd")]
-    u_vr = [ctrl.vr("q"), ctrl.vr("qd")]
-    tau_c, tau_p = [ctrl.vr("tau")], [plant.vr("tau")]
-    det_vr = [ctrl.vr("fault_detected")]
-    n = math.ceil(stop / h - 1e-9)
-    time, q, tau, det = np.empty(n), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3), bool)
-    t = 0.0
-    for k in range(n):
-        step = stop - t if k + 1 == n else h
-        y = plant.fmu.getFloat64(y_vr, nValues=6)
-        ctrl.fmu.setFloat64(u_vr, y)
-        u = ctrl.fmu.getFloat64(tau_c, nValues=3)
-        plant.fmu.setFloat64(tau_p, u)
-        time[k], q[k], tau[k] = t, y[:3], u
-        det[k] = ctrl.fmu.getBoolean(det_vr, nValues=3)
-        for s in (plant, ctrl):
-            event, terminate, early, last = s.fmu.doStep(t, step)
-            assert not (event or terminate or early) and last == t + step
-        t = (k + 1) * h
-    for s in (plant, ctrl):
-        s.fmu.terminate()
-        s.fmu.freeInstance()
-    return {"time": time, "q": q, "tau": tau, "detected": det}
-
-
 def test_fmu3slave_loop_gives_the_fmi2_loop_results_to_the_bit(fmi3, packaged):  # noqa: F811
-    run3 = fmpy3_loop(fmi3["Puma560.fmu"], fmi3["Aftc.fmu"])
+    # fmpy_loop's closed loop on the FMI 3.0 FMUs runs FMU3Slave with the FMI 3.0 arrays.
+    run3 = fmpy_loop(fmi3["Puma560.fmu"], fmi3["Aftc.fmu"])
     run2 = fmpy_loop(packaged["Puma560.fmu"], packaged["Aftc.fmu"])
     assert len(run3["time"]) == 30000
     assert np.array_equal(run3["time"], run2["time"])
