@@ -58,24 +58,14 @@ class Slave:
     FMI 2.0 names of the interface page on both: ``name[i]`` (and ``fault[i].kind``) is
     element i of the FMI 3.0 array ``name`` (``fault.kind``)."""
 
-    def __init__(self, path, name, log=None):
-        """``log(status, category, message)`` receives what an FMI 3.0 instance logs."""
+    def __init__(self, path, name):
         md = read_model_description(str(path))
         self.fmi3 = md.fmiVersion.startswith("3")
         self.vars = {v.name: v for v in md.modelVariables}
         kind = FMU3Slave if self.fmi3 else FMU2Slave
         self.fmu = kind(guid=md.guid, unzipDirectory=extract(str(path)),
                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        if self.fmi3:
-            self.fmu.instantiate(logMessage=None if log is None else (
-                lambda env, status, category, message: log(status, category.decode(), message.decode())))
-        else:
-            assert log is None, "FMI 2.0 instances log to fmpy's default logger"
-            self.fmu.instantiate()
-
-    def enum(self, name, item):
-        """The integer of enumeration item ``item`` of variable ``name``."""
-        return {i.name: int(i.value) for i in self.vars[name].declaredType.items}[item]
+        self.fmu.instantiate()
 
     @staticmethod
     def _value(var, value):
