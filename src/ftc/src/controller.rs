@@ -2,7 +2,10 @@
 
 use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
 use crate::error::ControlError;
-use crate::estimator::{low_pass, BackwardDifferenceState, SoedRates, SoedState};
+use crate::estimator::{
+    intervals_differ, low_pass, tde_low_pass, tde_reweight, BackwardDifferenceState, SoedRates,
+    SoedState,
+};
 use crate::math::{all_finite, NominalModel, Vec3};
 use crate::motion::motion_residual;
 use crate::quantized::{torque_bound, QuantizedTde, QuantizedTdeState};
@@ -90,6 +93,12 @@ pub struct TdeMemory {
     pub f: Vec3,
     /// `M⁻¹ u` of the command issued at the previous sample.
     pub minv_u: Vec3,
+    /// The acceleration estimate `q̈` the previous sample's TDE used.
+    pub qdd: Vec3,
+    /// The interval `qdd` was weighted for in the residual filter (s): the interval it acts
+    /// over as far as the previous sample knew (see [`crate::tde_low_pass`]); 0 at a first
+    /// sample (no filter update).
+    pub qdd_step: f64,
 }
 
 /// Everything the controller carries from one sample to the next. Time-independent: the
@@ -109,10 +118,11 @@ pub struct ControllerState {
     /// The detection flags of the previous sample (for the hysteresis).
     pub fault_detected: [bool; 3],
     /// The sampling interval that ended at the previous sample (s); 0 before the
-    /// second sample. The SOED's state is a prediction one such interval ahead
-    /// ([`crate::Soed::step`]); an interval of another length re-times it first.
+    /// second sample.
     pub dt_prev: f64,
-    /// The rates of the SOED's last step (for [`SoedRates::restep`]).
+    /// The rates of the SOED's last step (for [`SoedRates::restep`]). The SOED's state is
+    /// a prediction one step of `soed_rates.step` ahead ([`crate::Soed::step`]); a sample
+    /// after an interval of another length re-times it first.
     pub soed_rates: SoedRates,
     /// The held command change `w` of [`crate::Detection::Adaptive`] at the previous
     /// sample (rad/s²; kept for every detection).
@@ -169,9 +179,9 @@ impl ControllerState {
     pub fn predicted_position(&self, last: &Measurement, dt: f64) -> Vec3 {
         match self.estimator {
             Some(EstimatorState::Soed(st))
-                if self.dt_prev > 0.0 && (dt - self.dt_prev).abs() > 1e-9 * dt =>
+                if self.soed_rates.step > 0.0 && intervals_differ(dt, self.soed_rates.step) =>
             {
-                self.soed_rates.restep(&st, self.dt_prev, dt).z0
+                self.soed_rates.restep(&st, self.soed_rates.step, dt).z0
             }
             Some(EstimatorState::Soed(st)) => st.z0,
             Some(EstimatorState::SoedStart(st)) => st.ahead(dt).z0,
@@ -266,8 +276,10 @@ impl Controller {
     ///    SOED `z0 = q, z1 = q̇_ref, z2 = q̈_ref` (the reference as prior, reported as
     ///    `q̇`, `q̈`; [`EstimatorState::SoedStart`]); BD history filled with `q`, so
     ///    `q̇ = q̈ = 0`; Measured `q̇ = meas.qd` and `q̈ = 0`. Afterwards: SOED advances (45)
-    ///    over `dt` with the newest sample `x = q_k` ([`crate::Soed::step`]; the first time
-    ///    from the start moved [`crate::SoedState::ahead`] by `dt`) and uses `z1` as `q̇`,
+    ///    with the newest sample `x = q_k` ([`crate::Soed::step`]; the first time
+    ///    from the start moved [`crate::SoedState::ahead`] by `dt`) over its prediction of
+    ///    the next interval (`dt`; after an interval of another length than the one before,
+    ///    that one), re-timed first to the interval that came, and uses `z1` as `q̇`,
     ///    `z2` or `v1` as `q̈` ([`crate::SoedAcceleration`]);
     ///    BD `q̇ = (q_k − q_{k−1})/dt` (43) and `q̈` the second difference (44) (its
     ///    unequal-interval form if the previous interval differed); Measured `q̇ = meas.qd`,
@@ -279,7 +291,9 @@ impl Controller {
     ///    minus what the nominal model predicted for the command applied over it. At the first
     ///    sample `H = 0`. The filtered residual starts at `H̄ = 0` (the filter state (48) at
     ///    rest) and is then `H̄_k = low_pass(H̄_{k−1}, H_k, dt, filter_time)`; at the first
-    ///    sample it stays 0. With `q_resolution` > 0, `H̄` is instead the residual in
+    ///    sample it stays 0. When the SOED's step differs from `dt` (unequal intervals), each
+    ///    input of the filter is weighted by the interval it is held over
+    ///    ([`crate::tde_low_pass`], [`crate::tde_reweight`]). With `q_resolution` > 0, `H̄` is instead the residual in
     ///    integrated form of [`crate::QuantizedTde`] (no differentiated acceleration), the
     ///    SOED runs with [`crate::QuantizedTde::tuned`] gains and starts from
     ///    [`crate::QuantizedTde::start_velocity`], and the torque thresholds widen by `|M|`
@@ -384,19 +398,38 @@ impl Controller {
                 Vec3::zeros(),
             ),
             (VelocitySource::Soed(soed), Some(EstimatorState::Soed(st))) => {
-                // The state predicts the sample one previous interval ahead; a sample
-                // that comes after another interval is compared with the prediction
-                // moved along the state's own quadratic. Without that, alternating
-                // intervals correlate the correction's step with its sign and bias the
-                // velocity estimate (1.0/1.1 ms steps: 6e-3 rad of tracking error).
+                // The state predicts the sample one step (its prediction of the interval)
+                // ahead; a sample that comes after another interval is compared with the
+                // prediction moved along the state's own quadratic. Without that,
+                // alternating intervals correlate the correction's step with its sign and
+                // bias the velocity estimate (1.0/1.1 ms steps: 6e-3 rad of tracking error).
                 // Intervals that differ by the rounding of a master's clock (t_k - t_(k-1)
                 // of equal steps) are equal steps.
-                let st = if state.dt_prev > 0.0 && (dt - state.dt_prev).abs() > 1e-9 * dt {
-                    state.soed_rates.restep(&st, state.dt_prev, dt)
+                let was = state.soed_rates.step;
+                let st = if was > 0.0 && intervals_differ(dt, was) {
+                    state.soed_rates.restep(&st, was, dt)
                 } else {
                     st
                 };
-                let (st, qd, qdd, rates) = soed.step_with_rates(&st, &q, dt);
+                // The step pairs the state with the newest sample and so predicts the next
+                // one: the velocity it reports (the command's) is that of the next sample
+                // time, t_k + step, and its acceleration v1 is the rate that moves its
+                // velocity estimate over the step (see crate::tde_low_pass). The next
+                // interval is unknown when the command is computed; the step takes the
+                // interval before the last: the last at fixed steps, exact for steps
+                // alternating between two lengths, where stepping over the last interval
+                // predicts the wrong one at every sample (1/3 ms steps: 2 ms off). A wrong
+                // guess costs one sample: the next one re-times the state and re-weights
+                // the residual filter to the interval that came. Measured on a known
+                // disturbance (tests/unequal_intervals.rs, 1/3 ms steps): the TDE's mean
+                // 4.9e-2 rad/s² off before, 7e-3 with this prediction alone, 1.8e-2 to
+                // 4e-2 with the filter's weighting alone, 2.7e-3 with both.
+                let step = if state.dt_prev > 0.0 && intervals_differ(dt, state.dt_prev) {
+                    state.dt_prev
+                } else {
+                    dt
+                };
+                let (st, qd, qdd, rates) = soed.step_with_rates(&st, &q, step);
                 soed_rates = rates;
                 (EstimatorState::Soed(st), qd, qdd)
             }
@@ -463,10 +496,38 @@ impl Controller {
                 dt,
             )
         });
-        let hbar = match (quantized, h_raw) {
-            (Some(qz), _) => qz.residual,
-            (None, Some(h)) => low_pass(&state.hbar, &h, dt, cfg.filter_time),
-            (None, None) => Vec3::zeros(),
+        // The interval the acceleration estimate acts over: the SOED's step (its
+        // prediction of the next interval), for the other estimators the elapsed one.
+        let qdd_step = match estimator {
+            EstimatorState::Soed(_) => soed_rates.step,
+            _ => dt,
+        };
+        let hbar = match (quantized, h_raw, state.tde) {
+            (Some(qz), _, _) => qz.residual,
+            (None, Some(h), Some(mem)) => {
+                // Each input of the filter weighted by the interval it is held over (see
+                // crate::tde_low_pass); the previous update's acceleration by the
+                // interval that came. At fixed steps both are dt: (48) as before.
+                let reweight = mem.qdd_step > 0.0 && intervals_differ(dt, mem.qdd_step);
+                if reweight || intervals_differ(dt, qdd_step) {
+                    let hbar = if reweight {
+                        tde_reweight(&state.hbar, &mem.qdd, mem.qdd_step, dt, cfg.filter_time)
+                    } else {
+                        state.hbar
+                    };
+                    tde_low_pass(
+                        &hbar,
+                        &qdd,
+                        qdd_step,
+                        &(mem.f + mem.minv_u),
+                        dt,
+                        cfg.filter_time,
+                    )
+                } else {
+                    low_pass(&state.hbar, &h, dt, cfg.filter_time)
+                }
+            }
+            (None, _, _) => Vec3::zeros(),
         };
 
         // 5. Super-twisting integral.
@@ -656,7 +717,12 @@ impl Controller {
             estimator: Some(estimator),
             z,
             s_prev: s,
-            tde: Some(TdeMemory { f, minv_u }),
+            tde: Some(TdeMemory {
+                f,
+                minv_u,
+                qdd,
+                qdd_step: if prev.is_some() { qdd_step } else { 0.0 },
+            }),
             hbar,
             fault_detected,
             dt_prev: if prev.is_some() { dt } else { 0.0 },

@@ -174,6 +174,7 @@ impl Soed {
             rates.w[j] = w;
         }
         rates.taylor = taylor > 0.0;
+        rates.step = dt;
         let acceleration = match self.acceleration {
             SoedAcceleration::Z2 => out.z2,
             SoedAcceleration::V1 => rate,
@@ -183,13 +184,17 @@ impl Soed {
 }
 
 /// The right-hand side of (45) that one [`Soed::step`] used (`ż0 = v0`, `ż1 = v1`,
-/// `ż2 = w`, evaluated with its sample), and whether it added the Taylor term.
+/// `ż2 = w`, evaluated with its sample), whether it added the Taylor term, and the
+/// length of the step (0 when no step was taken).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SoedRates {
     pub v0: Vec3,
     pub v1: Vec3,
     pub w: Vec3,
     pub taylor: bool,
+    /// The interval the step was taken over (s): the step predicts the sample this long
+    /// after the one it was given.
+    pub step: f64,
 }
 
 impl SoedRates {
@@ -218,6 +223,65 @@ impl SoedRates {
             z2: stepped.z2 + self.w * d,
         }
     }
+}
+
+/// Whether two sampling intervals differ by more than the rounding of a master's clock
+/// (`t_k − t_(k−1)` of equal steps differ by a few ulps): equal steps are stepped, filtered
+/// and paired exactly as at a fixed step.
+pub fn intervals_differ(a: f64, b: f64) -> bool {
+    (a - b).abs() > 1e-9 * a.abs().max(b.abs())
+}
+
+/// The TDE residual (29) low-passed by (48) when the acceleration estimate and the command
+/// it is paired with are held over intervals of different lengths.
+///
+/// Derivation. (48) is `T_f dH̄/dt + H̄ = q̈(t) − a(t)` with `a = f + M⁻¹u` the nominal
+/// model's acceleration of the command. Both inputs are piecewise constant, each over its
+/// own interval: the command `a_(k−1)` holds over the sampling interval `dt = t_k − t_(k−1)`
+/// that ends at the sample; the differentiator's acceleration `q̈_k` (`v1`, the rate of its
+/// velocity estimate) is the rate its step moves the velocity estimate with, over the
+/// step's own length `qdd_step` (the differentiator's prediction of the next interval,
+/// [`SoedRates::step`]). By superposition, each input held over its interval adds
+/// `(1 − exp(−interval / T_f))` times itself to the filter, and the filter's state decays
+/// over the time that passed:
+///
+/// ```text
+/// H̄_k = exp(−dt/T_f) H̄_(k−1) + (1 − exp(−qdd_step/T_f)) q̈_k − (1 − exp(−dt/T_f)) a_(k−1)
+/// ```
+///
+/// Why it matters: over many samples the filter then integrates `Σ qdd_step q̈_k`, the
+/// change of the differentiator's own velocity estimate, which follows the measured motion;
+/// weighted by the elapsed intervals instead, the accelerations of the steps before long
+/// intervals count for more than they acted, and the differentiator's chatter (which
+/// differs between the steps after short and after long intervals) becomes a bias (steps
+/// alternating 1/3 ms: the residual 0.03 rad/s² off on joints 1 and 3 of the study's
+/// reference). With `qdd_step = dt` it is [`low_pass`] of `q̈_k − a_(k−1)` (the caller uses
+/// [`low_pass`] itself there, so that fixed steps keep their rounding); `T_f = 0` passes
+/// `q̈_k − a_(k−1)` through.
+pub fn tde_low_pass(
+    hbar: &Vec3,
+    qdd: &Vec3,
+    qdd_step: f64,
+    model: &Vec3,
+    dt: f64,
+    time_constant: f64,
+) -> Vec3 {
+    if time_constant <= 0.0 {
+        return qdd - model;
+    }
+    let gain = |h: f64| -(-h / time_constant).exp_m1();
+    hbar * (-dt / time_constant).exp() + qdd * gain(qdd_step) - model * gain(dt)
+}
+
+/// [`tde_low_pass`]'s last update re-weighted once the interval its acceleration estimate
+/// `qdd` acted over is known: it was weighted for `was` (the predicted interval), it acted
+/// over `now`. The same correction as [`SoedRates::restep`] makes for the differentiator.
+pub fn tde_reweight(hbar: &Vec3, qdd: &Vec3, was: f64, now: f64, time_constant: f64) -> Vec3 {
+    if time_constant <= 0.0 {
+        return *hbar;
+    }
+    let gain = |h: f64| -(-h / time_constant).exp_m1();
+    hbar + qdd * (gain(now) - gain(was))
 }
 
 /// Memory of the backward differences (43), (44): the two previous samples

@@ -45,8 +45,8 @@ pub use controller::{
 };
 pub use error::ControlError;
 pub use estimator::{
-    low_pass, BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedRates,
-    SoedState,
+    intervals_differ, low_pass, tde_low_pass, tde_reweight, BackwardDifferenceState, Soed,
+    SoedAcceleration, SoedDiscretization, SoedRates, SoedState,
 };
 pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
 pub use motion::motion_residual;

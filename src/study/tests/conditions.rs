@@ -1,13 +1,12 @@
 //! The fault diagnosis and the tracking under the host conditions of the condition
 //! matrix (`study::conditions`), through the packaged FMUs' C ABI with the default
-//! parameters. `conditions_that_hold` asserts what this version achieves;
-//! `every_condition_of_the_matrix` asserts the whole goal and fails today (run it with
-//! `-- --ignored`; the README's condition table is its measurement).
+//! parameters. `every_condition_of_the_matrix` asserts the whole goal (the README's
+//! condition table is its measurement).
 
 use study::closed_loop::Trace;
 use study::conditions::{
     fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
-    Condition, Fault, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
+    Condition, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
 };
 
 fn run(c: &Condition, s: study::closed_loop::Scenario) -> Trace {
@@ -22,20 +21,13 @@ fn condition(name: &str) -> Condition {
         .expect("a condition")
 }
 
-/// Every failure of `c` against the goal, as text (empty when it holds); of the custom
-/// faults, those `custom` selects.
-fn failures(
-    c: &Condition,
-    from_rest: bool,
-    custom: impl Fn(&Fault) -> bool,
-    startup: bool,
-    rmse_bound: bool,
-) -> Vec<String> {
+/// Every failure of `c` against the goal, as text (empty when it holds).
+fn failures(c: &Condition) -> Vec<String> {
     let mut out = Vec::new();
-    let mut free = vec![("on the reference", fault_free_on_reference())];
-    if from_rest {
-        free.push(("from rest", fault_free_from_rest()));
-    }
+    let free = [
+        ("on the reference", fault_free_on_reference()),
+        ("from rest", fault_free_from_rest()),
+    ];
     for (label, s) in free {
         let (n, _) = flagged_samples(&run(c, s));
         if n > 0 {
@@ -53,28 +45,26 @@ fn failures(
     }
     let rmse = t.rmse(0.0);
     println!("{}: paper1 {iso:?}, RMSE {rmse:?}", c.name);
-    if rmse_bound && rmse.iter().any(|r| *r > c.rmse_bound()) {
+    if rmse.iter().any(|r| *r > c.rmse_bound()) {
         out.push(format!(
             "{}: paper1 RMSE {rmse:?} > {:e}",
             c.name,
             c.rmse_bound()
         ));
     }
-    for fault in CUSTOM_FAULTS.iter().filter(|f| custom(f)) {
+    for fault in &CUSTOM_FAULTS {
         let iso = Isolation::of(&run(c, fault.scenario()), fault.joint, fault.time);
         println!("{}: {}: {iso:?}", c.name, fault.label());
         if !iso.holds(w) {
             out.push(format!("{}: {}: {iso:?}", c.name, fault.label()));
         }
     }
-    if startup {
-        let iso = Isolation::of(&run(c, startup_bias()), 0, STARTUP_FAULT_TIME);
-        if !iso.holds(0.05) {
-            out.push(format!(
-                "{}: 12 N.m bias at 0.1 s from rest: {iso:?}",
-                c.name
-            ));
-        }
+    let iso = Isolation::of(&run(c, startup_bias()), 0, STARTUP_FAULT_TIME);
+    if !iso.holds(0.05) {
+        out.push(format!(
+            "{}: 12 N.m bias at 0.1 s from rest: {iso:?}",
+            c.name
+        ));
     }
     out
 }
@@ -90,23 +80,6 @@ const DIAGNOSIS_HOLDS: [&str; 7] = [
     "steps 1 / 3 ms",
     "Jacobi, h = 1 ms",
 ];
-
-/// At 0.5, 1, 2 and 5 ms, with steps alternating 1.0/1.1 ms and 1/3 ms, under a
-/// Jacobi master and with a 16-bit encoder at 1 ms (RMSE <= 5e-4 rad there): no flag
-/// in a fault-free run from rest or on the reference, paper1 on joint 1 only within 50 ms (100 ms at 5 ms) and staying up, every custom fault
-/// (biases and gain faults) isolated on its joint within the same delay and staying up,
-/// and the 12 N.m bias on joint 1 from t = 0.1 s from rest flagged within 50 ms with no
-/// flag before it; paper1's tracking RMSE within its bound everywhere but with 1/3 ms
-/// steps (1.2e-3, 1.0e-3, 1.7e-3 rad: the TDE's tracking, not the diagnosis).
-#[test]
-fn conditions_that_hold() {
-    let mut all = Vec::new();
-    for name in DIAGNOSIS_HOLDS.iter().chain(&["16-bit encoder, h = 1 ms"]) {
-        let rmse = *name != "steps 1 / 3 ms";
-        all.extend(failures(&condition(name), true, |_| true, true, rmse));
-    }
-    assert!(all.is_empty(), "{all:#?}");
-}
 
 /// The widening for the differentiator's prior of the default test
 /// (`ftc::PRIOR_GAIN_MOTION`, `ftc::PRIOR_DECAY`) comes from the fault-free starts from
@@ -139,14 +112,18 @@ fn prior_widening_comes_from_the_starts_from_rest() {
     );
 }
 
-/// The whole goal: every condition, fault-free from rest and on the reference, paper1,
-/// the custom faults and the start-up bias. Fails today (see the README).
+/// The whole goal: at 0.5, 1, 2 and 5 ms, with steps alternating 1.0/1.1 ms and 1/3 ms,
+/// under a Jacobi master and with a 16-bit encoder at 1 ms: no flag in a fault-free run
+/// from rest or on the reference, paper1 on joint 1 only within 50 ms (100 ms at 5 ms) and
+/// staying up, every custom fault (biases and gain faults) isolated on its joint within the
+/// same delay and staying up, the 12 N.m bias on joint 1 from t = 0.1 s from rest flagged
+/// within 50 ms with no flag before it, and paper1's tracking RMSE within its bound
+/// (1e-3 rad, 5e-3 at 5 ms, 5e-4 with the encoder).
 #[test]
-#[ignore = "the goal of the condition matrix is not reached yet; see the README's condition table"]
 fn every_condition_of_the_matrix() {
     let mut all = Vec::new();
     for c in &CONDITIONS {
-        all.extend(failures(c, true, |_| true, true, true));
+        all.extend(failures(c));
     }
     assert!(all.is_empty(), "{} failures: {all:#?}", all.len());
 }

@@ -9,9 +9,10 @@ use ftc::{
 };
 
 /// The layout of the controller's part of an FMU state, written first: 2 added the
-/// quantized-angle TDE's filters, 3 the motion residual's samples and commands (states
-/// of layout 1 had no marker and are refused).
-pub(super) const LAYOUT: u8 = 3;
+/// quantized-angle TDE's filters, 3 the motion residual's samples and commands, 4 the
+/// differentiator's step length and the TDE's last acceleration with its filter interval
+/// (states of layout 1 had no marker and are refused).
+pub(super) const LAYOUT: u8 = 4;
 
 pub(super) fn write_sample(w: &mut Writer<'_>, s: &Sample) {
     w.f64(s.time);
@@ -124,9 +125,13 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     let tde = s.tde.unwrap_or(TdeMemory {
         f: Vec3::zeros(),
         minv_u: Vec3::zeros(),
+        qdd: Vec3::zeros(),
+        qdd_step: 0.0,
     });
     write_vec(w, &tde.f);
     write_vec(w, &tde.minv_u);
+    write_vec(w, &tde.qdd);
+    w.f64(tde.qdd_step);
     write_vec(w, &s.hbar);
     for d in s.fault_detected {
         w.bool(d);
@@ -136,6 +141,7 @@ fn write_state(w: &mut Writer<'_>, s: &ControllerState) {
     write_vec(w, &s.soed_rates.v1);
     write_vec(w, &s.soed_rates.w);
     w.bool(s.soed_rates.taylor);
+    w.f64(s.soed_rates.step);
     write_vec(w, &s.widening);
     write_vec(w, &s.q_prev);
     write_vec(w, &s.detection_residual);
@@ -180,6 +186,17 @@ fn read_quantized(r: &mut Reader<'_>) -> Result<QuantizedTdeState, String> {
     })
 }
 
+/// A stored interval: finite and not negative (0 = none yet).
+fn interval(dt: f64) -> Result<f64, String> {
+    if dt.is_finite() && dt >= 0.0 {
+        Ok(dt)
+    } else {
+        Err(format!(
+            "the controller state holds an invalid sampling interval {dt}"
+        ))
+    }
+}
+
 fn read_soed(r: &mut Reader<'_>) -> Result<SoedState, String> {
     Ok(SoedState {
         z0: read_vec(r)?,
@@ -210,22 +227,20 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
     let has_tde = r.bool()?;
     let f = read_vec(r)?;
     let minv_u = read_vec(r)?;
+    let qdd = read_vec(r)?;
+    let qdd_step = interval(r.f64()?)?;
     let hbar = read_vec(r)?;
     let mut fault_detected = [false; 3];
     for d in fault_detected.iter_mut() {
         *d = r.bool()?;
     }
-    let dt_prev = r.f64()?;
-    if !(dt_prev.is_finite() && dt_prev >= 0.0) {
-        return Err(format!(
-            "the controller state holds an invalid sampling interval {dt_prev}"
-        ));
-    }
+    let dt_prev = interval(r.f64()?)?;
     let soed_rates = ftc::SoedRates {
         v0: read_vec(r)?,
         v1: read_vec(r)?,
         w: read_vec(r)?,
         taylor: r.bool()?,
+        step: interval(r.f64()?)?,
     };
     let widening = read_vec(r)?;
     let q_prev = read_vec(r)?;
@@ -240,7 +255,12 @@ fn read_state(r: &mut Reader<'_>) -> Result<ControllerState, String> {
         estimator,
         z,
         s_prev,
-        tde: has_tde.then_some(TdeMemory { f, minv_u }),
+        tde: has_tde.then_some(TdeMemory {
+            f,
+            minv_u,
+            qdd,
+            qdd_step,
+        }),
         hbar,
         fault_detected,
         dt_prev,
