@@ -15,8 +15,7 @@ and 1 / 3 ms; the Jacobi master at 1 ms; the 16-bit encoder at 1 ms. In each:
   the Rust matrix's custom faults (``study::conditions::CUSTOM_FAULTS``, onsets off every
   step grid; each fault runs under two or three conditions);
 - paper1's tracking RMSE over the 30 s <= 1e-3 rad per link (5e-3 at 5 ms, 5e-4 with the
-  encoder). With 1/3 ms steps it is not met yet (1.2e-3, 1.0e-3, 1.7e-3 rad): that one
-  assertion is an expected failure, strict, so that it shows when it is fixed;
+  encoder), 1/3 ms steps included;
 - every run gives the Rust master's numbers (``cargo run --release -p study --bin
   conditions -- --json``, the same runs through the C ABI): the same number of samples,
   of flagged samples, first-detection times per joint identical to the bit, the same RMSE.
@@ -98,9 +97,6 @@ CONDITIONS = [
 ]
 BY_NAME = {c.name: c for c in CONDITIONS}
 NAMES = list(BY_NAME)
-# paper1's RMSE with steps alternating 1 / 3 ms is above its bound today (the TDE's
-# tracking over unequal intervals, not the diagnosis).
-RMSE_NOT_MET = {"steps 1 / 3 ms"}
 
 
 @pytest.fixture(scope="module")
@@ -220,12 +216,7 @@ def test_paper1_is_isolated_on_joint_1(name, run):
     print(f"{name}: paper1 flagged on joint 1 {delay * 1e3:.1f} ms after the onset")
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(
-        strict=True, reason="paper1's RMSE with 1/3 ms steps is 1.2e-3 rad, above 1e-3"))
-    if n in RMSE_NOT_MET else n
-    for n in NAMES
-])
+@pytest.mark.parametrize("name", NAMES)
 def test_paper1_tracking_rmse(name, run):
     r = rmse(run(name, "paper1"))
     print(f"{name}: paper1 RMSE {r} rad")
