@@ -6,7 +6,7 @@
 //! - `--check-descriptions`: fail if they differ from the code;
 //! - `--write-readme`: rewrite the README's parameter table from the Aftc model.
 //!
-//! The reference run of the plant without FMI is `cargo run -p study --bin reference-plant`.
+//! The reference run of the plant without FMI is `cargo run -p cosim --bin reference-plant`.
 
 use clap::Parser;
 use fmu_build::BuildError;

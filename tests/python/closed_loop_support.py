@@ -2,8 +2,8 @@
 the packaged files, the Rust master's reference runs and the comparisons.
 
 The reference runs come from the Rust master of the project driving the same packaged FMUs
-through their C ABI: ``cargo run --release -p study --bin closed-loop`` (see
-src/study/src/bin/closed-loop.rs), Gauss-Seidel in the interface page's order by default,
+through their C ABI: ``cargo run --release -p cosim --bin closed-loop`` (see
+src/cosim/src/bin/closed-loop.rs), Gauss-Seidel in the interface page's order by default,
 or with ``--jacobi --as fmpy-ssp|ecos|libcosim`` the Jacobi loop of an SSP runner, with that
 runner's first exchange and clock reproduced to the bit.
 """
@@ -80,7 +80,7 @@ def rust_run(packaged, tmp_path_factory):
     reference unless ``plant=`` says otherwise; cached per session."""
     cache = {}
     folder = tmp_path_factory.mktemp("rust")
-    cargo("build", "--release", "-q", "-p", "study", "--bin", "closed-loop")
+    cargo("build", "--release", "-q", "-p", "cosim", "--bin", "closed-loop")
     binary = target_dir() / "release" / "closed-loop"
 
     def run(*args, plant=tuple(PAPER1), stop=30.0):

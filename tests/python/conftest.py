@@ -66,7 +66,7 @@ def reference(tmp_path_factory):
         if key not in cache:
             out = folder / f"{signal}-{stop}.csv"
             cargo(
-                "run", "--release", "-q", "-p", "study", "--bin", "reference-plant", "--",
+                "run", "--release", "-q", "-p", "cosim", "--bin", "reference-plant", "--",
                 str(out), "--signal", signal, "--stop", repr(stop),
             )
             cache[key] = read_csv(out)

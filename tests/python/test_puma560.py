@@ -1,6 +1,6 @@
 """Puma560.fmu as third-party importers see it: fmpy (validation, FMU2Slave, simulate_fmu)
 and the FMU Manipulation Toolbox's checker, compared with the Rust reference of the physics
-crate (`cargo run --release -p study --bin reference-plant`, see src/study/src/reference.rs).
+crate (`cargo run --release -p cosim --bin reference-plant`, see src/cosim/src/reference.rs).
 
 The reference experiment: uncertainty on, fault scenario paper1, q0 = qd0 = 0, max_step
 1 ms, communication points t_k = k h with h = 1 ms up to 12 s, the torque input evaluated at

@@ -15,8 +15,8 @@
 
 use campaign::run::Fmus;
 use campaign::spec::Campaign;
+use cosim::closed_loop::Scenario;
 use std::time::Instant;
-use study::closed_loop::Scenario;
 use study::{run_cases, Case, Fault, Purpose};
 
 fn median(mut v: Vec<f64>) -> f64 {

@@ -17,7 +17,7 @@ pub enum Error {
     Scenario {
         id: usize,
         #[source]
-        source: study::Error,
+        source: cosim::Error,
     },
     /// The `[controller]`/`[plant]` tables pass alone but not together.
     #[error("{origin}: the [controller]/[plant] tables are refused: {source}")]

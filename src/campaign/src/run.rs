@@ -3,16 +3,16 @@
 //! The loop is the interface page's master order (read q, qd from the plant; set them
 //! on the controller; read its tau; set tau on the plant; step both), written here on
 //! the public API of `fmi2_host` because a campaign's step may be a repeating
-//! pattern of sizes. With one step size it is `study::closed_loop::run_fmus` to
+//! pattern of sizes. With one step size it is `cosim::closed_loop::run_fmus` to
 //! the bit (a test checks it). It records only what a row of `scenarios.csv` needs.
 
 use crate::output::Row;
 use crate::spec::{Campaign, Scenario};
 use crate::Error;
+use cosim::closed_loop::joint_vectors;
 use fmi2_host::Fmu;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
-use study::closed_loop::joint_vectors;
 
 /// The two packaged FMUs, loaded.
 pub struct Fmus {
@@ -59,8 +59,8 @@ pub fn run_scenario_on(
     s: &Scenario,
     points: &[(f64, f64)],
 ) -> Result<Outcome, Error> {
-    let context = |source: study::Error| Error::Scenario { id: s.id, source };
-    let (mut plant, mut ctrl) = study::closed_loop::initialized_pair(
+    let context = |source: cosim::Error| Error::Scenario { id: s.id, source };
+    let (mut plant, mut ctrl) = cosim::closed_loop::initialized_pair(
         &fmus.plant,
         &fmus.controller,
         &campaign.plant_parameters(s),

@@ -588,7 +588,7 @@ impl Campaign {
         loop {
             let t = time(k);
             let next = time(k + 1);
-            // The same tolerance as `study::closed_loop::Scenario::steps`.
+            // The same tolerance as `cosim::closed_loop::Scenario::steps`.
             if next >= self.duration - 1e-9 * self.steps[k % n] {
                 points.push((t, self.duration - t));
                 break;

@@ -1,32 +1,16 @@
-//! Why a run, the study or one of its tools failed.
+//! Why the study or one of its tools failed.
 
 use std::path::PathBuf;
 
-/// An error of the study's loops, runner and tools.
+/// An error of the study's runner and tools.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// Building or packaging the FMUs.
     #[error(transparent)]
     Build(#[from] fmu_build::BuildError),
-    /// Loading an FMU.
+    /// A closed loop, or a call on the FMUs outside one (the controller's settings).
     #[error(transparent)]
-    Load(#[from] fmi2_host::LoadError),
-    /// An FMI 2.0 call that returned an error status, with what the FMU logged.
-    #[error(transparent)]
-    Call(#[from] fmi2_host::CallError),
-    /// An FMI 3.0 call that returned an error status, with what the FMU logged.
-    #[error(transparent)]
-    Call3(#[from] fmi3_host::CallError3),
-    /// What a host's by-name API or instantiation refused (an unknown variable, a
-    /// value that does not parse, an FMU that returned no instance), in its words.
-    #[error("{0}")]
-    Host(String),
-    /// A parameter the models' own description refuses (the direct loop).
-    #[error("{0}")]
-    Parameter(String),
-    /// A model refused to initialize or to step (the direct loop), with its message.
-    #[error("{0}")]
-    Model(String),
+    Loop(#[from] cosim::Error),
     /// The command line or a `--params` file.
     #[error("{0}")]
     Usage(String),
@@ -57,27 +41,17 @@ impl Error {
     }
 }
 
-/// The exit of one of the study's tools: success, or `<tool>: <error>` on stderr
-/// and failure.
-pub fn exit_with<E: std::fmt::Display>(
-    tool: &str,
-    result: Result<(), E>,
-) -> std::process::ExitCode {
-    match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("{tool}: {e}");
-            std::process::ExitCode::FAILURE
+/// What the hosts refuse is a [`cosim::Error`] whether in a loop or not.
+macro_rules! through_cosim {
+    ($($from:ty),*) => {$(
+        impl From<$from> for Error {
+            fn from(e: $from) -> Error {
+                Error::Loop(e.into())
+            }
         }
-    }
+    )*};
 }
-
-/// The hosts' by-name API reports refusals as text.
-impl From<String> for Error {
-    fn from(message: String) -> Error {
-        Error::Host(message)
-    }
-}
+through_cosim!(fmi2_host::LoadError, fmi2_host::CallError, String);
 
 /// For the one module that still reports errors as text (the host-conditions
 /// sweep); goes with it when that module returns [`Error`].

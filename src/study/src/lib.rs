@@ -2,7 +2,7 @@
 //!
 //! [`run_study`] builds and packages `Puma560.fmu` and `Aftc.fmu` if needed, loads
 //! them with the master of [`fmi2_host`] (unzip, dlopen, C ABI), runs every
-//! scenario of section V in parallel through [`crate::closed_loop::run_fmus`] (each
+//! scenario of section V in parallel through [`cosim::closed_loop::run_fmus`] (each
 //! scenario with its own instances), and evaluates the runs: Tables I and II (RMSE of
 //! the tracking error per link against the published values), the fault detection
 //! and isolation of Figs. 2, 4 and 6, the BD / SOED comparison of Fig. 7, the surface
@@ -23,22 +23,24 @@
 #![forbid(unsafe_code)]
 
 pub mod claims;
-pub mod closed_loop;
-pub mod closed_loop3;
 pub mod conditions;
 mod error;
 pub mod evaluation;
 mod format;
 pub mod options;
 pub mod output;
-pub mod reference;
 pub mod runner;
 pub mod scenarios;
 pub mod settings;
 
+// The closed loops and reference runs live in `cosim`; their paths under `study::`
+// stay for the study's modules, benches and the tools that drive the study.
+pub use cosim::{closed_loop, closed_loop3, reference};
+
 // The study's API at the crate root, as before the split into modules.
 pub use claims::{claims, claims_markdown, claims_text};
-pub use error::{exit_with, Error};
+pub use cosim::exit_with;
+pub use error::Error;
 pub use evaluation::{
     convergence_time, CaseResult, Claim, Convergence, Detection, Row, Study, Table,
     VelocityEstimate,

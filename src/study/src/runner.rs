@@ -47,7 +47,7 @@ pub fn run_cases(
                     }),
                     Err(e) => Err(Error::Case {
                         case: case.id.clone(),
-                        source: Box::new(e),
+                        source: Box::new(e.into()),
                     }),
                 }
                 .map(|trace| CaseResult {

@@ -2,8 +2,8 @@
 //! order of the interface page, against the paper's claims for the default
 //! controller (AFTC, NFTSM, super-twisting, SOED) and against the direct Rust loop.
 
+use cosim::closed_loop::{run_direct, run_fmus, run_fmus_jacobi, JacobiMaster, Scenario, Trace};
 use fmi2_host::Fmu;
-use study::closed_loop::{run_direct, run_fmus, run_fmus_jacobi, JacobiMaster, Scenario, Trace};
 
 fn fmus() -> &'static (Fmu, Fmu) {
     fmu_build::packaged_fmus()

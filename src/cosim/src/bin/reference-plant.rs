@@ -1,15 +1,15 @@
 //! The plant's physics run directly (no FMI) for a documented input:
 //!
 //! ```text
-//! cargo run --release -p study --bin reference-plant -- <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]
+//! cargo run --release -p cosim --bin reference-plant -- <out.csv> [--signal sine|step] [--stop <s>] [--step <s>]
 //! ```
 //!
-//! See [`study::reference`]; the importer tests compare the FMU against it.
+//! See [`cosim::reference`]; the importer tests compare the FMU against it.
 
 use clap::Parser;
+use cosim::reference::{write_reference, Experiment, Signal};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use study::reference::{write_reference, Experiment, Signal};
 
 /// The reference run of the plant's physics without FMI, written as CSV
 /// (time,q1,q2,q3,qd1,qd2,qd3 at every communication point).

@@ -9,7 +9,7 @@
 //! `communicationStepSize`) split into `ceil(h / max_step)` RK4 substeps inside
 //! [`puma560::Plant::step`], as `fmi2DoStep` does.
 //!
-//! `cargo run --release -p study --bin reference-plant -- <out.csv> [--signal sine|step]
+//! `cargo run --release -p cosim --bin reference-plant -- <out.csv> [--signal sine|step]
 //! [--stop <s>] [--step <s>]` writes one row per communication point (t = 0 included):
 //! `time,q1,q2,q3,qd1,qd2,qd3`, every number in Rust's shortest round-trip form.
 
@@ -39,7 +39,7 @@ impl Signal {
         match name {
             "sine" => Ok(Signal::Sine),
             "step" => Ok(Signal::Step),
-            _ => Err(Error::Usage(format!(
+            _ => Err(Error::Experiment(format!(
                 "unknown signal '{name}' (sine or step)"
             ))),
         }
@@ -127,7 +127,7 @@ impl Experiment {
     /// Runs the experiment; one row per communication point, `t_0` included.
     pub fn run(&self) -> Result<Vec<Row>, Error> {
         if !(self.step > 0.0 && self.max_step > 0.0 && self.stop >= self.start) {
-            return Err(Error::Usage(format!(
+            return Err(Error::Experiment(format!(
                 "invalid experiment: step {} and max_step {} must be > 0, stop {} >= start {}",
                 self.step, self.max_step, self.stop, self.start
             )));

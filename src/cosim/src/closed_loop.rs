@@ -204,7 +204,8 @@ pub fn values_for<M: Model>(parameters: &Parameters) -> Result<(Description, Val
 
 /// The controller outputs a closed loop reads each step, in the order of `u` in
 /// [`Recorder::record`].
-const CONTROLLER_OUTPUTS: [&str; 5] = ["tau", "error", "residual", "fault_estimate", "sliding"];
+pub(crate) const CONTROLLER_OUTPUTS: [&str; 5] =
+    ["tau", "error", "residual", "fault_estimate", "sliding"];
 
 /// What a closed loop keeps of each communication point t_k (before the step from
 /// t_k): the plant's outputs `y` = (q, qd), the controller's outputs `u` = (tau,
@@ -630,20 +631,15 @@ pub fn run_fmus_jacobi(
         trace.record(t, &y, &u, d);
         plant.set_real(&vr.plant_tau, &u[..3])?;
         ctrl.set_real(&vr.ctrl_in, &y_in)?;
-        if let Err(err) = plant.do_step(t, h) {
-            trace.stopped = Some(err.to_string());
-            break;
-        }
-        if let Err(err) = ctrl.do_step(t, h) {
-            trace.stopped = Some(err.to_string());
-            break;
-        }
+        // Both steps, then both reads: the first that fails ends the run there.
         let mut y_next = [0.0; 6];
-        if let Err(err) = plant.get_real(&vr.plant_out, &mut y_next) {
-            trace.stopped = Some(err.to_string());
-            break;
-        }
-        if let Err(err) = ctrl.get_real(&vr.ctrl_out, &mut u) {
+        let stepped = (|| {
+            plant.do_step(t, h)?;
+            ctrl.do_step(t, h)?;
+            plant.get_real(&vr.plant_out, &mut y_next)?;
+            ctrl.get_real(&vr.ctrl_out, &mut u)
+        })();
+        if let Err(err) = stepped {
             trace.stopped = Some(err.to_string());
             break;
         }

@@ -3,7 +3,7 @@
 //! importer tests (tests/python) compare fmpy, Ecos and libcosim with.
 //!
 //! ```text
-//! cargo run --release -p study --bin closed-loop -- --out FILE.csv
+//! cargo run --release -p cosim --bin closed-loop -- --out FILE.csv
 //!     [--plant NAME=VALUE]... [--controller NAME=VALUE]... [--stop T] [--step H]
 //!     [--steps H1,H2,...]
 //!     [--jacobi [--as fmpy-ssp|ecos|libcosim] [--jacobi-start outputs|zero]
@@ -11,10 +11,10 @@
 //! ```
 //!
 //! - default: the master order of the interface page (Gauss-Seidel,
-//!   [`study::closed_loop::run_fmus`]);
+//!   [`cosim::closed_loop::run_fmus`]);
 //! - `--jacobi`: both FMUs stepped on the values exchanged after the previous step, as
-//!   the SSP runners do ([`study::closed_loop::run_fmus_jacobi`]). `--as` takes a
-//!   runner's conventions ([`study::closed_loop::JacobiMaster`]); `--jacobi-start`
+//!   the SSP runners do ([`cosim::closed_loop::run_fmus_jacobi`]). `--as` takes a
+//!   runner's conventions ([`cosim::closed_loop::JacobiMaster`]); `--jacobi-start`
 //!   says what is exchanged before the first step: the FMUs' outputs after
 //!   initialization (`outputs`, the default: Ecos, libcosim) or zeros (`zero`: fmpy's
 //!   `simulate_ssp`); `--clock` how t_k is computed: `product` k h (the default),
@@ -32,13 +32,13 @@
 //! 17 significant digits, the flags as 0/1; tau is the torque the plant gets on
 //! [t_k, t_k + h].
 
+use cosim::closed_loop::{
+    run_fmus, run_fmus_jacobi, Clock, JacobiMaster, JacobiStart, Scenario, Trace,
+};
 use fmi2_host::Fmu;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use study::closed_loop::{
-    run_fmus, run_fmus_jacobi, Clock, JacobiMaster, JacobiStart, Scenario, Trace,
-};
 
 /// The SSP runners whose conventions `--as` takes.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -165,8 +165,8 @@ fn options(cli: Cli) -> Options {
     }
 }
 
-fn write_csv(path: &Path, trace: &Trace) -> Result<(), study::Error> {
-    let err = |e: std::io::Error| study::Error::io(path)(e);
+fn write_csv(path: &Path, trace: &Trace) -> Result<(), cosim::Error> {
+    let err = |e: std::io::Error| cosim::Error::io(path)(e);
     let file = std::fs::File::create(path).map_err(err)?;
     let mut w = std::io::BufWriter::new(file);
     writeln!(
@@ -228,5 +228,5 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn main() -> ExitCode {
-    study::exit_with("closed-loop", run())
+    cosim::exit_with("closed-loop", run())
 }

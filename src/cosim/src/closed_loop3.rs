@@ -3,12 +3,9 @@
 //! controller; read its outputs; set tau on the plant; step both), with FMI 3.0
 //! arrays: one value reference per vector.
 
-use crate::closed_loop::{Recorder, Scenario, Summary, Trace};
+use crate::closed_loop::{Recorder, Scenario, Summary, Trace, CONTROLLER_OUTPUTS};
 use crate::Error;
 use fmi3_host::{Fmu3, Instance3};
-
-/// The controller's outputs in the order the recorder takes them (as the FMI 2.0 loop).
-const CONTROLLER_OUTPUTS: [&str; 5] = ["tau", "error", "residual", "fault_estimate", "sliding"];
 
 pub fn run_fmus3(plant_fmu: &Fmu3, ctrl_fmu: &Fmu3, s: &Scenario) -> Result<Trace, Error> {
     let mut trace = Trace::default();
@@ -65,7 +62,7 @@ fn fmu3_loop<R: Recorder>(
     let n = s.steps();
     let mut t = 0.0;
     for k in 0..n {
-        let h = if k + 1 == n { s.stop_time - t } else { s.step };
+        let (h, next) = s.step_from(k, n, t);
         if let Err(err) = plant.get_float64(&plant_out, &mut y) {
             rec.stop(err.to_string());
             break;
@@ -83,7 +80,7 @@ fn fmu3_loop<R: Recorder>(
             break;
         }
         ctrl.do_step(t, h).map_err(|(x, _)| x)?;
-        t = (k + 1) as f64 * s.step;
+        t = next;
     }
     let _ = plant.terminate();
     let _ = ctrl.terminate();

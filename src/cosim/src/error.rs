@@ -1,0 +1,76 @@
+//! Why a closed loop or a reference run failed.
+
+use std::path::PathBuf;
+
+/// An error of the closed loops, the reference runs and their binaries.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Loading an FMU.
+    #[error(transparent)]
+    Load(#[from] fmi2_host::LoadError),
+    /// An FMI 2.0 call that returned an error status, with what the FMU logged.
+    #[error(transparent)]
+    Call(#[from] fmi2_host::CallError),
+    /// An FMI 3.0 call that returned an error status, with what the FMU logged.
+    #[error(transparent)]
+    Call3(#[from] fmi3_host::CallError3),
+    /// What a host's by-name API or instantiation refused (an unknown variable, a
+    /// value that does not parse, an FMU that returned no instance), in its words.
+    #[error("{0}")]
+    Host(String),
+    /// A parameter the models' own description refuses (the direct loop).
+    #[error("{0}")]
+    Parameter(String),
+    /// A model refused to initialize or to step (the direct loop), with its message.
+    #[error("{0}")]
+    Model(String),
+    /// A reference experiment that cannot run (a step that is not positive, an
+    /// unknown input signal).
+    #[error("{0}")]
+    Experiment(String),
+    /// Reading or writing a file.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Error {
+        let path = path.into();
+        move |source| Error::Io { path, source }
+    }
+}
+
+/// The exit of one of the project's tools: success, or `<tool>: <error>` on stderr
+/// and failure.
+pub fn exit_with<E: std::fmt::Display>(
+    tool: &str,
+    result: Result<(), E>,
+) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{tool}: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+/// The hosts' by-name API reports refusals as text.
+impl From<String> for Error {
+    fn from(message: String) -> Error {
+        Error::Host(message)
+    }
+}
+
+/// For the one module that still reports errors as text (the study's host-conditions
+/// sweep); goes with it when that module returns a typed error.
+impl From<Error> for String {
+    fn from(e: Error) -> String {
+        e.to_string()
+    }
+}
