@@ -55,6 +55,15 @@ def find(meta, **want):
     return None
 
 
+def table_runs(meta, fault):
+    """(name, colour, line style, case) of each controller's Table I/II run under `fault`
+    that the study holds, in the order of CONTROLLERS."""
+    for name, col, ls in CONTROLLERS:
+        case = find(meta, purpose="table", controller=name, fault=fault)
+        if case is not None:
+            yield name, col, ls, case
+
+
 def fault_items(meta):
     """The plant's fault_scenario items of fault 1 and fault 2 in this study."""
     f2 = "paper2Loss" if meta["loss"] else "paper2"
@@ -181,10 +190,7 @@ def fig_errors(meta, series, outdir, fault, number):
     fig, axes = plt.subplots(3, 1, figsize=(12, 10), sharex=True)
     for j in JOINTS:
         ax = axes[j - 1]
-        for name, col, ls in CONTROLLERS:
-            case = find(meta, purpose="table", controller=name, fault=fault)
-            if case is None:
-                continue
+        for name, col, ls, case in table_runs(meta, fault):
             d = series[case["id"]]
             y = d[f"error{j}"]
             label = name + (" (diverged)" if case.get("stopped_at") is not None else "")
@@ -193,9 +199,8 @@ def fig_errors(meta, series, outdir, fault, number):
         ax.set_ylim(-1.0, 1.0)
         ax.axhspan(-1e-4, 1e-4, color="k", alpha=0.04)
         mark_faults(ax, meta, fault)
-        for name, col, ls in CONTROLLERS:
-            case = find(meta, purpose="table", controller=name, fault=fault)
-            if case is not None and case.get("stopped_at") is not None:
+        for name, _, _, case in table_runs(meta, fault):
+            if case.get("stopped_at") is not None:
                 ax.axvline(case["stopped_at"], color="red", lw=1.0, ls="-.",
                            label=f"{name}: fmi2Discard at {case['stopped_at']:.2f} s")
         ax.set_ylabel(f"e{j} = q{j} - q_ref{j} (rad)")
@@ -213,10 +218,7 @@ def fig_torques(meta, series, outdir, fault):
     for j in JOINTS:
         ax = axes[j - 1]
         finite = []
-        for name, col, ls in CONTROLLERS:
-            case = find(meta, purpose="table", controller=name, fault=fault)
-            if case is None:
-                continue
+        for name, col, ls, case in table_runs(meta, fault):
             d = series[case["id"]]
             y = d[f"tau{j}"]
             diverged = case.get("stopped_at") is not None

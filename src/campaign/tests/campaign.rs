@@ -5,11 +5,11 @@
 use campaign::output::{self, Row};
 use campaign::run::{run_scenario, Fmus};
 use campaign::spec::Campaign;
+use cosim::closed_loop::{run_fmus, Scenario};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
-use study::closed_loop::{run_fmus, Scenario};
 
 fn fmus() -> &'static Fmus {
     static F: OnceLock<Fmus> = OnceLock::new();
@@ -231,11 +231,7 @@ fn an_interrupted_campaign_resumes_to_the_same_file() {
         .args(["--resume", "--quiet"])
         .output()
         .expect("runs");
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
-    );
+    assert_succeeded(&resumed);
     for name in ["scenarios.csv", "summary.json"] {
         assert_eq!(
             std::fs::read_to_string(out.join(name)).expect("resumed"),
@@ -263,11 +259,7 @@ fn a_batch_prints_the_rows_of_its_ids() {
         .stdin(std::fs::File::open(&file).expect("file"))
         .output()
         .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_succeeded(&out);
     let text = String::from_utf8(out.stdout).expect("utf-8");
     let ids: Vec<usize> = text
         .lines()
@@ -282,6 +274,15 @@ fn a_batch_prints_the_rows_of_its_ids() {
 }
 
 /// `campaign run FILE --out OUT`, for more arguments.
+/// A run of the campaign binary that succeeded, or its stderr.
+fn assert_succeeded(out: &std::process::Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn campaign_run(file: &std::path::Path, out: &std::path::Path) -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_campaign"));
     command.arg("run").arg(file).arg("--out").arg(out);

@@ -84,25 +84,23 @@ fn main() {
     }
     let (mut ac, mut ar, mut aq) = (Vec::new(), Vec::new(), Vec::new());
     let (mut rc, mut rr, mut rq) = (Vec::new(), Vec::new(), Vec::new());
-    for rep in 0..reps {
-        // Alternate which goes first, so that drift favours neither.
-        let (c, r) = if rep % 2 == 0 {
-            let c = time(&acc_c);
-            (c, time(&acc_r))
+    // The C and the Rust time of one kernel, in turn; which goes first alternates
+    // with the rep, so that drift favours neither.
+    let pair = |rep: usize, c_kernel: &dyn Fn(usize) -> f64, r_kernel: &dyn Fn(usize) -> f64| {
+        if rep.is_multiple_of(2) {
+            let c = time(c_kernel);
+            (c, time(r_kernel))
         } else {
-            let r = time(&acc_r);
-            (time(&acc_c), r)
-        };
+            let r = time(r_kernel);
+            (time(c_kernel), r)
+        }
+    };
+    for rep in 0..reps {
+        let (c, r) = pair(rep, &acc_c, &acc_r);
         ac.push(c);
         ar.push(r);
         aq.push(r / c);
-        let (c, r) = if rep % 2 == 0 {
-            let c = time(&rk4_c);
-            (c, time(&rk4_r))
-        } else {
-            let r = time(&rk4_r);
-            (time(&rk4_c), r)
-        };
+        let (c, r) = pair(rep, &rk4_c, &rk4_r);
         rc.push(c);
         rr.push(r);
         rq.push(r / c);
