@@ -5,7 +5,7 @@
 use ftc::*;
 
 mod support;
-use support::{study_nftsm, study_super_twisting};
+use support::study_super_twisting;
 
 const OMEGA: f64 = std::f64::consts::PI / 5.0;
 
@@ -27,7 +27,7 @@ fn controller() -> Controller {
     let soed = Soed::levant(2000.0).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
     Controller::new(ControllerConfig {
         law: Law::Aftc,
-        surface: study_nftsm(),
+        surface: Surface::SECTION_V,
         reaching: study_super_twisting(),
         velocity: VelocitySource::Soed(soed),
         filter_time: 0.01,

@@ -57,10 +57,6 @@ through_cosim!(
     fmi2_host::Error,
     fmi2_host::VariableError,
     fmi2_host::InstantiateError,
-    fmi3_host::CallError3,
-    fmi3_host::Error3,
-    fmi3_host::VariableError3,
-    fmi3_host::InstantiateError3,
     String
 );
 
