@@ -32,13 +32,16 @@ done
 bash tests/setup-venv.sh
 cargo run --release -p fmu-build >&2
 cargo build --release -p campaign >&2
-bin=target/release/campaign
+# Cargo's target folder: ./target unless CARGO_TARGET_DIR says otherwise.
+build="${CARGO_TARGET_DIR:-$PWD/target}"
+bin="$build/release/campaign"
 # Refuses a wrong file or parameter table before anything runs; names the campaign.
 name=$("$bin" check "$file" | sed -n 's/^\(.*\): [0-9]* scenarios of .*/\1/p' | tr -c 'A-Za-z0-9._\n-' '_')
 # The campaign's folder (the runner's default when --out is not given).
 out="${out:-target/campaign/$name}"
 if [ -n "$ray" ]; then
-  .venv/bin/python scripts/campaign_ray.py "$file" --address "$ray" --out "$out" $resume
+  .venv/bin/python scripts/campaign_ray.py "$file" --address "$ray" --out "$out" \
+    --binary "$bin" --fmus "$build/fmu" $resume
 else
   "$bin" run "$file" --out "$out" ${jobs:+--jobs "$jobs"} $resume
 fi
