@@ -7,32 +7,24 @@
 #
 #   bash scripts/bench_callgrind_fmi3.sh [T1 T2 [DIR]]   (default 5 15 seconds at h = 1 ms)
 #
-# With DIR (a copy of target/fmu/fmi3 made before a change), the FMI 3.0 loop is also
-# counted on the FMUs of DIR, so a change reads as instructions per step before -> after.
-set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-cd "$root"
+# With DIR (a copy of target/fmu made before a change: the FMI 2.0 FMUs, and the FMI 3.0
+# ones in DIR/fmi3), both loops are also counted on the FMUs of DIR, so a change reads
+# as instructions per step before -> after, for both versions side by side.
+source "$(dirname "$0")/callgrind_common.sh"
 t1=${1:-5}
 t2=${2:-15}
 against=${3:-}
-source scripts/callgrind_common.sh
 callgrind_setup fmi3_tax
 steps=$(python3 -c "print(round(($t2 - $t1) / 1e-3))")
-declare -A per_step
-modes=(direct fmi2 fmi3)
-[ -n "$against" ] && modes+=(against)
-for mode in "${modes[@]}"; do
-  if [ "$mode" = against ]; then
-    a=$(count fmi3 "$t1" "$against")
-    b=$(count fmi3 "$t2" "$against")
-  else
-    a=$(count "$mode" "$t1")
-    b=$(count "$mode" "$t2")
-  fi
-  per_step[$mode]=$(python3 -c "print(($b - $a) / $steps)")
-  printf '%-7s %s s: %s instructions, %s s: %s, per step %.0f\n' "$mode" "$t1" "$a" "$t2" "$b" "${per_step[$mode]}"
+for mode in direct fmi2 fmi3; do
+  per_unit "$mode" "$t1" "$t2" "$steps" "$mode"
 done
-python3 -c "print('in instructions: FMI 2.0 (b)/(a) %.3f, FMI 3.0 (c)/(a) %.3f, (c)/(b) %.3f' % (${per_step[fmi2]} / ${per_step[direct]}, ${per_step[fmi3]} / ${per_step[direct]}, ${per_step[fmi3]} / ${per_step[fmi2]}))"
+echo "in instructions: FMI 2.0 (b)/(a) $(ratio fmi2 direct), FMI 3.0 (c)/(a) $(ratio fmi3 direct), (c)/(b) $(ratio fmi3 fmi2)"
 if [ -n "$against" ]; then
-  python3 -c "print('FMI 3.0 on %s: (d)/(a) %.3f; FMI 3.0 per step beyond the direct loop: %.0f -> %.0f instructions' % ('$against', ${per_step[against]} / ${per_step[direct]}, ${per_step[against]} - ${per_step[direct]}, ${per_step[fmi3]} - ${per_step[direct]}))"
+  for mode in fmi2 fmi3; do
+    per_unit "$mode@DIR" "$t1" "$t2" "$steps" "$mode" "$against"
+  done
+  for v in fmi2 fmi3; do
+    echo "$v on $against -> this build: $(python3 -c "print('%.0f -> %.0f instructions per step, tax %.3f -> %.3f' % (${per[$v@DIR]}, ${per[$v]}, ${per[$v@DIR]} / ${per[direct]}, ${per[$v]} / ${per[direct]}))")"
+  done
 fi

@@ -4,7 +4,8 @@
 //! state machine's state and the transitions both versions make), the C-boundary
 //! firewall and pointer checks ([`boundary`]), the six FMU-state calls
 //! ([`fmu_state`]) and the envelope of a serialized state ([`envelope`]), the
-//! per-binary description cache ([`cache`]), the logger of an importer's C callback
+//! per-binary description cache ([`cache`]), the value-reference table of the hot gets
+//! and sets with the checks they remember ([`value_table`]), the logger of an importer's C callback
 //! ([`log`]), which communication points a step
 //! accepts ([`time`]) and what both modelDescription.xml share ([`xml`]).
 //!
@@ -18,7 +19,7 @@
 compile_error!("fmi-export needs panic = \"unwind\" (the panic firewall of every C entry point)");
 
 // Leaf first: time, xml, description, envelope, log; boundary; fmu_state, cache;
-// core; session.
+// core; session; value_table (the hot gets' and sets' checks).
 pub mod boundary;
 pub mod cache;
 pub mod core;
@@ -28,6 +29,7 @@ pub mod fmu_state;
 pub mod log;
 pub mod session;
 pub mod time;
+pub mod value_table;
 pub mod xml;
 
 pub use boundary::Status;

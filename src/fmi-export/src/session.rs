@@ -250,8 +250,18 @@ impl<M: Model, S: StateMachine> Session<M, S> {
     /// ([`Core::refresh`]); a group that cannot be computed answers with the model's
     /// refusal and the state of the instance does not change (other groups can still be
     /// read, a step that needs the group fails on its own).
+    /// A read of current groups (every read between two steps but the first) costs
+    /// one test: what the state allows is looked at only when something is stale.
     #[inline]
     pub fn refresh(&mut self, function: &str, needs: u64) -> Result<(), Status> {
+        if needs & self.core.stale == 0 {
+            return Ok(());
+        }
+        self.refresh_stale(function, needs)
+    }
+
+    #[inline(never)]
+    fn refresh_stale(&mut self, function: &str, needs: u64) -> Result<(), Status> {
         let compute = self.compute();
         match self.core.refresh(needs, compute, &self.logger) {
             Ok(()) => Ok(()),

@@ -7,6 +7,7 @@ use fmi_export::core::Core;
 use fmi_export::envelope::Envelope;
 use fmi_export::fmu_state::{SavesState, StateNames};
 use fmi_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
+use fmi_export::value_table::{within_runs, Calls, ValueTable, FLOAT64};
 use fmi_export::Access;
 use fmi_model::state::Writer;
 use fmi_model::{Causality, Logger, Model, Store, Values, VarType, Variability, Variable};
@@ -150,6 +151,12 @@ pub struct Instance<M: Model> {
     pub(crate) description: &'static Description,
     /// Logger, state, values, model, time and interface (shared with the FMI 3.0 layer).
     pub(crate) session: Session<M, FmuState>,
+    /// What the hot gets and sets check of each Real and Boolean value reference
+    /// ([`fmi_export::value_table`], shared with the FMI 3.0 layer).
+    pub(crate) reals: ValueTable,
+    pub(crate) booleans: ValueTable,
+    /// The last checked references of the hot gets and sets.
+    pub(crate) calls: Calls,
 }
 
 fmi_export::impl_guarded!(Instance, FmuState);
@@ -170,6 +177,9 @@ impl<M: Model> Instance<M> {
             model_type: std::any::TypeId::of::<M>(),
             description,
             session: Session::new(description, logger, me),
+            reals: ValueTable::of_store::<FmuState>(description, Store::Real),
+            booleans: ValueTable::of_store::<FmuState>(description, Store::Boolean),
+            calls: Calls::default(),
         }
     }
 
@@ -248,13 +258,21 @@ impl<M: Model> Instance<M> {
         self.session.refresh(function, needs)
     }
 
+    /// References checked by the last call go the short way
+    /// ([`Session::get_remembered`]), others are checked in full and remembered.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        if let Err(s) = self.prepare_get("fmi2GetReal", Store::Real, vrs) {
+        const F: &str = "fmi2GetReal";
+        let c = &self.calls.get_float64;
+        if let Some(s) = self.session.get_remembered(F, c, vrs, out, |v| &v.reals, |x| x) {
+            return s;
+        }
+        if let Err(s) = self.prepare_get(F, Store::Real, vrs) {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = self.session.core.values.reals[vr as usize];
         }
+        self.calls.get_float64.remember(&self.reals, vrs);
         Status::Ok
     }
 
@@ -269,12 +287,19 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        if let Err(s) = self.prepare_get("fmi2GetBoolean", Store::Boolean, vrs) {
+        const F: &str = "fmi2GetBoolean";
+        let c = &self.calls.get_boolean;
+        let remembered = (self.session).get_remembered(F, c, vrs, out, |v| &v.booleans, i32::from);
+        if let Some(s) = remembered {
+            return s;
+        }
+        if let Err(s) = self.prepare_get(F, Store::Boolean, vrs) {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = self.session.core.values.booleans[vr as usize] as i32;
         }
+        self.calls.get_boolean.remember(&self.booleans, vrs);
         Status::Ok
     }
 
@@ -354,8 +379,23 @@ impl<M: Model> Instance<M> {
     }
 
     /// All values are checked before any is stored, so a refused call changes nothing.
+    /// References checked by the last call go the short way
+    /// ([`Session::set_remembered`]), others are checked in full and remembered.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi2SetReal";
+        let c = &self.calls.set_float64;
+        let remembered = (self.session).set_remembered(
+            c,
+            FLOAT64,
+            vrs,
+            values,
+            within_runs,
+            |v| &mut v.reals,
+            |x| x,
+        );
+        if remembered {
+            return Status::Ok;
+        }
         let mut effect = Effect::default();
         for (&vr, &x) in vrs.iter().zip(values) {
             let a = match self.settable(F, Store::Real, vr, &mut effect) {
@@ -366,7 +406,11 @@ impl<M: Model> Instance<M> {
                 return self.refuse_real(F, self.variable_of(a), x);
             }
         }
-        self.commit(F, effect, vrs, |k| values[k], |v| &mut v.reals)
+        let status = self.commit(F, effect, vrs, |k| values[k], |v| &mut v.reals);
+        if status == Status::Ok {
+            self.calls.set_float64.remember(&self.reals, vrs);
+        }
+        status
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
@@ -407,13 +451,31 @@ impl<M: Model> Instance<M> {
     /// Any non-zero fmi2Boolean is true, as in C.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: &str = "fmi2SetBoolean";
+        let c = &self.calls.set_boolean;
+        let any = |_: &[_], _: &[i32]| true;
+        let remembered = (self.session).set_remembered(
+            c,
+            FLOAT64,
+            vrs,
+            values,
+            any,
+            |v| &mut v.booleans,
+            |x| x != 0,
+        );
+        if remembered {
+            return Status::Ok;
+        }
         let mut effect = Effect::default();
         for &vr in vrs {
             if let Err(s) = self.settable(F, Store::Boolean, vr, &mut effect) {
                 return s;
             }
         }
-        self.commit(F, effect, vrs, |k| values[k] != 0, |v| &mut v.booleans)
+        let status = self.commit(F, effect, vrs, |k| values[k] != 0, |v| &mut v.booleans);
+        if status == Status::Ok {
+            self.calls.set_boolean.remember(&self.booleans, vrs);
+        }
+        status
     }
 
     /// Stores checked values ([`Session::commit`]).

@@ -562,6 +562,7 @@ impl Instance<'_> {
             (self.f().fmi2ExitInitializationMode)(self.component)
         )
     }
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
         check!(
             self,
@@ -611,10 +612,12 @@ impl Instance<'_> {
             function(self.component, vr.as_ptr(), vr.len(), v.as_mut_ptr())
         )
     }
+    #[inline]
     pub fn set_real(&mut self, vr: &[Vr], v: &[f64]) -> Result<(), CallError> {
         let f = self.f().fmi2SetReal;
         self.set_values("fmi2SetReal", f, vr, v)
     }
+    #[inline]
     pub fn get_real(&mut self, vr: &[Vr], v: &mut [f64]) -> Result<(), CallError> {
         let f = self.f().fmi2GetReal;
         self.get_values("fmi2GetReal", f, vr, v)
@@ -627,6 +630,7 @@ impl Instance<'_> {
         let f = self.f().fmi2GetInteger;
         self.get_values("fmi2GetInteger", f, vr, v)
     }
+    #[inline]
     pub fn set_boolean(&mut self, vr: &[Vr], v: &[bool]) -> Result<(), CallError> {
         let mut buffer = BoolBuffer::new(v.len());
         let ints = buffer.ints();
@@ -636,6 +640,7 @@ impl Instance<'_> {
         let f = self.f().fmi2SetBoolean;
         self.set_values("fmi2SetBoolean", f, vr, ints)
     }
+    #[inline]
     pub fn get_boolean(&mut self, vr: &[Vr], v: &mut [bool]) -> Result<(), CallError> {
         let mut buffer = BoolBuffer::new(vr.len());
         let ints = buffer.ints();

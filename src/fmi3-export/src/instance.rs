@@ -3,12 +3,12 @@
 //! drives (same calls, same arithmetic).
 
 use crate::description::Fmi3Description;
-use crate::value_table::{Calls, ValueTable};
 use fmi_export::boundary::Guarded;
 use fmi_export::core::Core;
 use fmi_export::envelope::Envelope;
 use fmi_export::fmu_state::{SavesState, StateNames};
 use fmi_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
+use fmi_export::value_table::{Calls, ValueTable};
 use fmi_model::state::Writer;
 use fmi_model::{Logger, Model};
 
@@ -131,9 +131,10 @@ pub struct Instance<M: Model> {
     /// terminateSimulation.
     pub(crate) session: Session<M, FmuState>,
     /// What the get and set calls check of each value reference, and where its values
-    /// are ([`crate::value_table`]).
+    /// are ([`fmi_export::value_table`], built by [`crate::value_table`]).
     pub(crate) table: ValueTable,
-    /// The last checked references of the hot gets and sets ([`crate::value_table::Checked`]).
+    /// The last checked references of the hot gets and sets
+    /// ([`fmi_export::value_table::Checked`]).
     pub(crate) calls: Calls,
 }
 
@@ -155,7 +156,7 @@ impl<M: Model> Instance<M> {
             model_type: std::any::TypeId::of::<M>(),
             description,
             session: Session::new(&description.base, logger, me),
-            table: ValueTable::new::<FmuState>(description),
+            table: crate::value_table::table::<FmuState>(description),
             calls: Calls::default(),
         }
     }

@@ -5,15 +5,15 @@
 //! date when a computed variable is read.
 //!
 //! Each reference is checked with one entry of the instance's value table
-//! ([`crate::value_table`]): one test for "known, of this family and, for a set,
+//! ([`fmi_export::value_table`]): one test for "known, of this family and, for a set,
 //! settable now"; a refusal goes to a cold path that finds out which rule was broken
 //! and says so.
 
 use crate::description::{Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
 use crate::instance::{FmuState, Instance, Status};
-use crate::value_table::{
-    copy_run, read_runs, settable_now, within_runs, write_runs, Checked, Slot, BOOLEAN, COMPUTED,
-    CONTIGUOUS, FLOAT64, INT32, INT64, TUNABLE,
+use fmi_export::value_table::{
+    copy_run, settable_now, within_runs, Slot, BOOLEAN, COMPUTED, CONTIGUOUS, FLOAT64, INT32,
+    INT64, TUNABLE,
 };
 use fmi_export::boundary::Guarded;
 use fmi_model::{Model, Values};
@@ -136,13 +136,8 @@ impl<M: Model> Instance<M> {
     pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         const F: &str = "fmi3GetFloat64";
         let c = &self.calls.get_float64;
-        if c.holds(vrs) && self.readable(c, out.len()) {
-            if let Err(s) = self.refresh_for(F, (c.flags, c.needs)) {
-                return s;
-            }
-            let reals = &self.session.core.values.reals;
-            read_runs(self.calls.get_float64.runs(), out, reals, |x| x);
-            return Status::Ok;
+        if let Some(s) = self.session.get_remembered(F, c, vrs, out, |v| &v.reals, |x| x) {
+            return s;
         }
         if let Err(s) = self.checked_reads(F, Family::Float64, vrs, out.len()) {
             return s;
@@ -151,24 +146,6 @@ impl<M: Model> Instance<M> {
         self.gather(vrs, out, time, reals, |x| x);
         self.calls.get_float64.remember(&self.table, vrs);
         Status::Ok
-    }
-
-    /// Whether a get of the references checked in `c` into `n_values` values passes
-    /// the checks that depend on the call (the count, computed values before
-    /// Initialization Mode); if not, the full check refuses it.
-    #[inline(always)]
-    fn readable(&self, c: &Checked, n_values: usize) -> bool {
-        c.total == n_values
-            && (c.flags & COMPUTED == 0 || self.session.state != FmuState::Instantiated)
-    }
-
-    /// The refresh a get of the references checked in `c` needs.
-    #[inline(always)]
-    fn refresh_for(&mut self, function: &str, (flags, needs): (u8, u64)) -> Result<(), Status> {
-        if flags & COMPUTED != 0 {
-            self.session.refresh(function, needs)?;
-        }
-        Ok(())
     }
 
     /// Int32 (FMI 2.0 Integers) and Int64 (enumerations) share the integer store.
@@ -191,13 +168,11 @@ impl<M: Model> Instance<M> {
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [u8]) -> Status {
         const F: &str = "fmi3GetBoolean";
         let c = &self.calls.get_boolean;
-        if c.holds(vrs) && self.readable(c, out.len()) {
-            if let Err(s) = self.refresh_for(F, (c.flags, c.needs)) {
-                return s;
-            }
-            let booleans = &self.session.core.values.booleans;
-            read_runs(self.calls.get_boolean.runs(), out, booleans, |b| b as u8);
-            return Status::Ok;
+        let remembered = self
+            .session
+            .get_remembered(F, c, vrs, out, |v| &v.booleans, |b| b as u8);
+        if let Some(s) = remembered {
+            return s;
         }
         if let Err(s) = self.checked_reads(F, Family::Boolean, vrs, out.len()) {
             return s;
@@ -341,25 +316,20 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Whether a set of the references checked in `c` with `n_values` values may go
-    /// the short way: settable now, the count right, no tuning (which the full path
-    /// hands to the model).
-    #[inline(always)]
-    fn writable(&self, c: &Checked, family: u32, n_values: usize) -> bool {
-        c.settable & settable_now(self.session.state as u32, family) != 0
-            && c.total == n_values
-            && c.flags & TUNABLE == 0
-    }
-
     /// All values are checked before any is stored, so a refused call changes nothing.
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi3SetFloat64";
         let c = &self.calls.set_float64;
-        if c.holds(vrs) && self.writable(c, FLOAT64, values.len()) && within_runs(c.runs(), values)
-        {
-            let reals = &mut self.session.core.values.reals;
-            write_runs(self.calls.set_float64.runs(), values, reals, |x| x);
-            self.session.core.stale |= self.calls.set_float64.invalidates;
+        let remembered = (self.session).set_remembered(
+            c,
+            FLOAT64,
+            vrs,
+            values,
+            within_runs,
+            |v| &mut v.reals,
+            |x| x,
+        );
+        if remembered {
             return Status::Ok;
         }
         let checked = self.checked_writes(F, Family::Float64, vrs, values, |inst, s, vr, i, x| {
@@ -469,10 +439,17 @@ impl<M: Model> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[u8]) -> Status {
         const F: &str = "fmi3SetBoolean";
         let c = &self.calls.set_boolean;
-        if c.holds(vrs) && self.writable(c, BOOLEAN, values.len()) {
-            let booleans = &mut self.session.core.values.booleans;
-            write_runs(self.calls.set_boolean.runs(), values, booleans, |x| x != 0);
-            self.session.core.stale |= self.calls.set_boolean.invalidates;
+        let any = |_: &[_], _: &[u8]| true;
+        let remembered = (self.session).set_remembered(
+            c,
+            BOOLEAN,
+            vrs,
+            values,
+            any,
+            |v| &mut v.booleans,
+            |x| x != 0,
+        );
+        if remembered {
             return Status::Ok;
         }
         let any = |_: &mut Self, _: &Slot, _, _, _| Ok(());
@@ -518,7 +495,7 @@ pub enum Family {
 }
 
 impl Family {
-    /// The family's index in the value table ([`crate::value_table`]); the families
+    /// The family's index in the value table ([`fmi_export::value_table`]); the families
     /// without variables share one that no slot has.
     #[inline(always)]
     const fn index(self) -> u32 {

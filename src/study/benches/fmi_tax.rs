@@ -6,7 +6,9 @@
 //!   fmi2SetReal, fmi2GetBoolean, fmi2DoStep),
 //!
 //! interleaved (a, b, a, b, ...) in one process; prints the median of (b)/(a) over
-//! the pairs (goal <= 1.10) and the loop's speed as multiples of real time. Both
+//! the pairs (goal <= 1.10) and the loop's speed as multiples of real time.
+//! `--instructions direct|fmi2 STOP` is one lean run for callgrind
+//! ([`common::instructions`]). Both
 //! record only a summary (final state, RMSE), checked first against the recorded
 //! runs `run_direct` / `run_fmus`, whose trace costs are shown too.
 //!
@@ -18,48 +20,12 @@
 mod common;
 
 use common::{full_run, machine, median, timed};
-use study::closed_loop::{
-    run_direct, run_direct_summary, run_fmus, run_fmus_summary, Scenario, Summary,
-};
-
-/// `--instructions direct|fmus STOP`: one lean run of (a) or (b) of STOP seconds on
-/// the FMUs packaged already (no build), for counting instructions under
-/// `valgrind --tool=callgrind` (scripts/bench_callgrind.sh takes differences of
-/// two stop times, so that loading and set-up cancel out).
-fn instructions(args: &[String]) {
-    let i = args
-        .iter()
-        .position(|a| a == "--instructions")
-        .expect("called with --instructions");
-    let mode = args.get(i + 1).map(String::as_str).unwrap_or("direct");
-    let stop: f64 = args.get(i + 2).and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let mut scenario = Scenario::paper()
-        .plant("fault_scenario", "paper1")
-        .on_reference();
-    scenario.stop_time = stop;
-    let summary = match mode {
-        "direct" => run_direct_summary(&scenario).expect("direct loop"),
-        "fmus" => {
-            let load = |spec| {
-                fmi2_host::Fmu::load(&fmu_build::fmu_path(spec))
-                    .expect("packaged FMU (run `cargo run --release -p fmu-build` first)")
-            };
-            let (plant, ctrl) = (load(&fmu_build::PUMA560), load(&fmu_build::AFTC));
-            run_fmus_summary(&plant, &ctrl, &scenario).expect("FMU loop")
-        }
-        other => panic!("--instructions {other}: use direct or fmus"),
-    };
-    println!(
-        "{mode} {stop} s: {} samples, RMSE {:?}",
-        summary.samples,
-        summary.rmse()
-    );
-}
+use study::closed_loop::{run_direct, run_direct_summary, run_fmus, run_fmus_summary, Summary};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.iter().any(|a| a == "--instructions") {
-        return instructions(&args);
+        return common::instructions(&args);
     }
     let full = full_run();
     let reps = common::arg("--reps").unwrap_or(if full { 15 } else { 1 });

@@ -2,6 +2,8 @@
 #![allow(dead_code)]
 
 use fmi2_host::Fmu;
+use fmi3_host::Fmu3;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// `nproc`, the CPU model of /proc/cpuinfo and the date (UTC): printed above every
@@ -79,6 +81,88 @@ pub fn fmus() -> (Fmu, Fmu) {
     let plant = Fmu::load(&fmu_build::fmu_path(&fmu_build::PUMA560)).expect("load Puma560.fmu");
     let ctrl = Fmu::load(&fmu_build::fmu_path(&fmu_build::AFTC)).expect("load Aftc.fmu");
     (plant, ctrl)
+}
+
+/// The FMI 2.0 plant and controller packaged in `dir` (default `target/fmu`), and the
+/// FMI 3.0 ones in its folder `fmi3` (default `target/fmu/fmi3`), packaged already.
+pub fn packaged(dir: Option<&Path>) -> ((Fmu, Fmu), (Fmu3, Fmu3)) {
+    let path = |spec: &fmu_build::FmuSpec, fmi3: bool| {
+        let file = format!("{}.fmu", spec.model_identifier());
+        match (dir, fmi3) {
+            (Some(d), false) => d.join(file),
+            (Some(d), true) => d.join("fmi3").join(file),
+            (None, false) => fmu_build::fmu_path(spec),
+            (None, true) => fmu_build::fmi3::fmu3_path(spec),
+        }
+    };
+    let fail = |p: PathBuf, e: String| -> ! {
+        panic!(
+            "{}: {e} (run `cargo run --release -p fmu-build` first)",
+            p.display()
+        )
+    };
+    let load2 = |spec| {
+        let p = path(spec, false);
+        Fmu::load(&p).unwrap_or_else(|e| fail(p, e.to_string()))
+    };
+    let load3 = |spec| {
+        let p = path(spec, true);
+        Fmu3::load(&p).unwrap_or_else(|e| fail(p, e.to_string()))
+    };
+    (
+        (load2(&fmu_build::PUMA560), load2(&fmu_build::AFTC)),
+        (
+            load3(&fmu_build::fmi3::PUMA560),
+            load3(&fmu_build::fmi3::AFTC),
+        ),
+    )
+}
+
+/// The directory after `name` on the command line.
+pub fn dir_arg(args: &[String], name: &str) -> Option<PathBuf> {
+    let i = args.iter().position(|a| a == name)?;
+    Some(PathBuf::from(
+        args.get(i + 1)
+            .unwrap_or_else(|| panic!("{name} needs a directory")),
+    ))
+}
+
+/// `--instructions direct|fmi2|fmi3 STOP [DIR]`: one lean run of the paper's loop
+/// (fault paper1) of STOP seconds, by the models' Rust code or through the FMI 2.0 or
+/// FMI 3.0 FMUs packaged already (those of DIR, a copy of `target/fmu`, if given), for
+/// counting instructions under `valgrind --tool=callgrind` (the callgrind scripts
+/// take differences of two stop times, so that loading and set-up cancel out).
+pub fn instructions(args: &[String]) {
+    use study::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
+    let i = args
+        .iter()
+        .position(|a| a == "--instructions")
+        .expect("called with --instructions");
+    let mode = args.get(i + 1).map(String::as_str).unwrap_or("direct");
+    let stop: f64 = args.get(i + 2).and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    let dir = args.get(i + 3).map(PathBuf::from);
+    let mut scenario = Scenario::paper()
+        .plant("fault_scenario", "paper1")
+        .on_reference();
+    scenario.stop_time = stop;
+    let summary = match mode {
+        "direct" => run_direct_summary(&scenario).expect("direct loop"),
+        "fmi2" => {
+            let ((plant, ctrl), _) = packaged(dir.as_deref());
+            run_fmus_summary(&plant, &ctrl, &scenario).expect("FMI 2.0 loop")
+        }
+        "fmi3" => {
+            let (_, (plant, ctrl)) = packaged(dir.as_deref());
+            study::closed_loop3::run_fmus3_summary(&plant, &ctrl, &scenario)
+                .expect("FMI 3.0 loop")
+        }
+        other => panic!("--instructions {other}: use direct, fmi2 or fmi3"),
+    };
+    println!(
+        "{mode} {stop} s: {} samples, RMSE {:?}",
+        summary.samples,
+        summary.rmse()
+    );
 }
 
 /// The benchmarks' scenario: fault 1 of the paper from the reference, 30 s for a full
