@@ -210,7 +210,9 @@ impl<M: Model> Core<M> {
         self.compute(todo, compute, log)
     }
 
-    #[inline(never)]
+    /// Inlined into the one out-of-line caller of a read, [`crate::session::Session`]'s
+    /// refresh of stale groups (a call less per read of computed values).
+    #[inline]
     fn compute(&mut self, mut todo: u64, compute: Compute, log: &Logger) -> Result<(), ModelError> {
         if compute == Compute::Initialize {
             self.model.initialize(self.start_time, &self.values, log)?;
@@ -272,7 +274,8 @@ impl<M: Model> Core<M> {
         if !point.is_finite() {
             return Err(StepRefusal::PointNotFinite);
         }
-        if !(step.is_finite() && step > 0.0) {
+        // Positive and finite in two comparisons (NaN fails the first).
+        if !(step > 0.0 && step <= f64::MAX) {
             return Err(StepRefusal::StepNotPositive);
         }
         // The point a master normally passes is the FMU's time itself: no tolerance

@@ -69,6 +69,8 @@ macro_rules! state_machine {
         }
 
         impl $name {
+            /// Every state.
+            pub const ALL: u32 = $name::mask(&[$($name::$variant),*]);
             /// The mask of `states` (a function's allowed states).
             pub const fn mask(states: &[$name]) -> u32 {
                 let mut bits = 0;

@@ -222,14 +222,7 @@ impl Checked {
     /// Whether `vrs` are the references held, one by one.
     #[inline(always)]
     pub fn holds(&self, vrs: &[u32]) -> bool {
-        if vrs.len() != self.count {
-            return false;
-        }
-        let mut same = true;
-        for (a, b) in vrs.iter().zip(&self.vrs) {
-            same &= a == b;
-        }
-        same
+        vrs.len() == self.count && vrs.iter().zip(&self.vrs).all(|(a, b)| a == b)
     }
 
     /// The runs of the store, in the order of the references.
@@ -292,13 +285,75 @@ pub fn settable_now(state: u32, family: u32) -> u32 {
 }
 
 /// The calls of an instance that remember their last checked references: the hot
-/// gets and sets of a co-simulation step.
+/// gets and sets of a co-simulation step, indexed by [`Hot::CALL`] (reals, Booleans).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Calls {
-    pub get_float64: Checked,
-    pub set_float64: Checked,
-    pub get_boolean: Checked,
-    pub set_boolean: Checked,
+    pub get: [Checked; 2],
+    pub set: [Checked; 2],
+}
+
+impl Calls {
+    /// Remembers the references of a get of `T` that passed the full check.
+    pub fn remember_get<T: Hot>(&mut self, table: &ValueTable, vrs: &[u32]) {
+        self.get[T::CALL].remember(table, vrs);
+    }
+    /// Remembers the references of a set of `T` that passed the full check.
+    pub fn remember_set<T: Hot>(&mut self, table: &ValueTable, vrs: &[u32]) {
+        self.set[T::CALL].remember(table, vrs);
+    }
+}
+
+/// A type of the values of a hot get or set as the C ABI passes them: a real
+/// (`f64`), an FMI 2.0 Boolean (a C `int`) or an FMI 3.0 Boolean (a byte); the store
+/// of [`Values`] it lives in, how it converts, and what a set checks of each value.
+pub trait Hot: Copy {
+    type Stored: Copy;
+    /// The index of its calls in [`Calls`].
+    const CALL: usize;
+    fn store(v: &Values) -> &Vec<Self::Stored>;
+    fn store_mut(v: &mut Values) -> &mut Vec<Self::Stored>;
+    fn read(s: Self::Stored) -> Self;
+    fn write(self) -> Self::Stored;
+    /// Whether each of `values` may be set in its run (a real within its bounds).
+    fn within(runs: &[Run], values: &[Self]) -> bool;
+}
+
+/// The [`Hot`] types: `type => stored, store, call, |stored| read, |value| write,
+/// within;` (any non-zero Boolean is true, as in C).
+macro_rules! hot {
+    ($($t:ty => $stored:ty, $field:ident, $call:literal, |$s:ident| $read:expr,
+        |$x:ident| $write:expr, $within:expr;)*) => {$(
+        impl Hot for $t {
+            type Stored = $stored;
+            const CALL: usize = $call;
+            #[inline(always)]
+            fn store(v: &Values) -> &Vec<$stored> {
+                &v.$field
+            }
+            #[inline(always)]
+            fn store_mut(v: &mut Values) -> &mut Vec<$stored> {
+                &mut v.$field
+            }
+            #[inline(always)]
+            fn read($s: $stored) -> $t {
+                $read
+            }
+            #[inline(always)]
+            fn write(self) -> $stored {
+                let $x = self;
+                $write
+            }
+            #[inline(always)]
+            fn within(runs: &[Run], values: &[$t]) -> bool {
+                ($within)(runs, values)
+            }
+        }
+    )*};
+}
+hot! {
+    f64 => f64, reals, 0, |s| s, |x| x, within_runs;
+    i32 => bool, booleans, 1, |s| s as i32, |x| x != 0, |_, _| true;
+    u8 => bool, booleans, 1, |s| s as u8, |x| x != 0, |_, _| true;
 }
 
 /// Copies `src` into `dst` as `f` converts each value (the shorter length, which is
@@ -381,8 +436,9 @@ pub fn within_runs(runs: &[Run], values: &[f64]) -> bool {
     let mut ok = true;
     for r in runs {
         let (here, after) = rest.split_at(r.len as usize);
+        // `&`, not `&&`: no branch per value.
         for &x in here {
-            ok &= r.lo <= x && x <= r.hi;
+            ok &= (r.lo <= x) & (x <= r.hi);
         }
         rest = after;
     }
@@ -392,23 +448,21 @@ pub fn within_runs(runs: &[Run], values: &[f64]) -> bool {
 /// The short way of the hot gets and sets, the same for both versions: a call whose
 /// value references are those `c` remembers.
 impl<M: Model, S: StateMachine> Session<M, S> {
-    /// A get of the references `c` holds into `out`: what depends on the call (the
-    /// count, computed values not before Initialization Mode) checked, the outputs
-    /// refreshed, the runs of `store` copied as `f` converts them. `None` when the
-    /// call is not one `c` answers: the full check takes it.
+    /// A get of the references `calls` holds for `T` into `out`: what depends on the
+    /// call (the count, computed values not before Initialization Mode) checked, the
+    /// outputs refreshed, the runs of the store copied. `None` when the call is not one
+    /// `calls` answers: the full check takes it.
     #[inline(always)]
-    pub fn get_remembered<T: Copy, V: Copy>(
+    pub fn get_remembered<T: Hot>(
         &mut self,
         function: &str,
-        c: &Checked,
+        calls: &Calls,
         vrs: &[u32],
         out: &mut [T],
-        store: impl Fn(&Values) -> &Vec<V>,
-        f: impl Fn(V) -> T + Copy,
     ) -> Option<Status> {
+        let c = &calls.get[T::CALL];
         let computed = c.flags & COMPUTED != 0;
-        if !(c.holds(vrs) && c.total == out.len() && !(computed && self.state == S::INSTANTIATED))
-        {
+        if !(c.holds(vrs) && c.total == out.len() && !(computed && self.state == S::INSTANTIATED)) {
             return None;
         }
         if computed {
@@ -416,34 +470,36 @@ impl<M: Model, S: StateMachine> Session<M, S> {
                 return Some(s);
             }
         }
-        read_runs(c.runs(), out, store(&self.core.values), f);
+        read_runs(c.runs(), out, T::store(&self.core.values), T::read);
         Some(Status::Ok)
     }
 
-    /// A set of `values` to the references `c` holds, of `family`: settable in this
-    /// state, the count right, no tuning (which the full path hands to the model),
-    /// each value as `within` says; then stored in the runs of `store` as `f` converts
-    /// them and the groups they feed marked stale. False when the call is not one `c`
-    /// answers (nothing is stored): the full check takes it.
+    /// A set of `values` to the references `calls` holds for `T`, of `family`:
+    /// settable in this state, the count right, no tuning (which the full path hands to
+    /// the model), each value as [`Hot::within`] says; then stored in the runs of the
+    /// store and the groups they feed marked stale. False when the call is not one
+    /// `calls` answers (nothing is stored): the full check takes it.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    pub fn set_remembered<T: Copy, V: Copy>(
+    pub fn set_remembered<T: Hot>(
         &mut self,
-        c: &Checked,
+        calls: &Calls,
         family: u32,
         vrs: &[u32],
         values: &[T],
-        within: impl Fn(&[Run], &[T]) -> bool,
-        store: impl Fn(&mut Values) -> &mut Vec<V>,
-        f: impl Fn(T) -> V + Copy,
     ) -> bool {
+        let c = &calls.set[T::CALL];
         let ok = c.holds(vrs)
             && c.settable & settable_now(self.state.bits(), family) != 0
             && c.total == values.len()
             && c.flags & TUNABLE == 0
-            && within(c.runs(), values);
+            && T::within(c.runs(), values);
         if ok {
-            write_runs(c.runs(), values, store(&mut self.core.values), f);
+            write_runs(
+                c.runs(),
+                values,
+                T::store_mut(&mut self.core.values),
+                T::write,
+            );
             self.core.stale |= c.invalidates;
         }
         ok

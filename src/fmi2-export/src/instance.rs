@@ -7,7 +7,7 @@ use fmi_export::core::Core;
 use fmi_export::envelope::Envelope;
 use fmi_export::fmu_state::{SavesState, StateNames};
 use fmi_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
-use fmi_export::value_table::{within_runs, Calls, ValueTable, FLOAT64};
+use fmi_export::value_table::{Calls, Hot, ValueTable, FLOAT64};
 use fmi_export::Access;
 use fmi_model::state::Writer;
 use fmi_model::{Causality, Logger, Model, Store, Values, VarType, Variability, Variable};
@@ -41,38 +41,16 @@ pub mod mask {
     const fn m(states: &[FmuState]) -> u32 {
         FmuState::mask(states)
     }
-    pub const SET_DEBUG_LOGGING: u32 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-        Error,
-    ]);
+    /// Every state but fatal.
+    pub const SET_DEBUG_LOGGING: u32 = FmuState::ALL & !(Fatal as u32);
     pub const SETUP_EXPERIMENT: u32 = m(&[Instantiated]);
     pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
     pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
-    pub const TERMINATE: u32 = m(&[
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        EventMode,
-        ContinuousTimeMode,
-    ]);
+    /// After initialization, until terminated (not in error).
+    pub const TERMINATE: u32 = GET & !m(&[InitializationMode, Terminated, Error]);
     pub const RESET: u32 = SET_DEBUG_LOGGING;
-    pub const GET: u32 = m(&[
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-        Error,
-    ]);
+    /// From initialization mode on, also after an error.
+    pub const GET: u32 = SET_DEBUG_LOGGING & !(Instantiated as u32);
     /// In continuous-time mode only continuous inputs (checked per variable).
     pub const SET: u32 = m(&[
         Instantiated,
@@ -98,22 +76,11 @@ pub mod mask {
     pub const COMPLETED_INTEGRATOR_STEP: u32 = m(&[ContinuousTimeMode]);
     pub const SET_TIME: u32 = m(&[EventMode, ContinuousTimeMode]);
     pub const SET_CONTINUOUS_STATES: u32 = m(&[ContinuousTimeMode]);
-    pub const GET_EVENT_INDICATORS: u32 = m(&[
-        InitializationMode,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-        Error,
-    ]);
+    /// Model Exchange's states from initialization mode on, also after an error.
+    pub const GET_EVENT_INDICATORS: u32 = GET & !m(&[StepComplete, StepFailed, StepCanceled]);
     pub const GET_CONTINUOUS_STATES: u32 = GET_EVENT_INDICATORS;
-    pub const GET_DERIVATIVES: u32 = m(&[EventMode, ContinuousTimeMode, Terminated, Error]);
-    pub const GET_NOMINALS: u32 = m(&[
-        Instantiated,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-        Error,
-    ]);
+    pub const GET_DERIVATIVES: u32 = GET_EVENT_INDICATORS & !(InitializationMode as u32);
+    pub const GET_NOMINALS: u32 = GET_DERIVATIVES | Instantiated as u32;
 }
 
 /// What a set of checked values does besides storing them: the output groups it
@@ -152,9 +119,8 @@ pub struct Instance<M: Model> {
     /// Logger, state, values, model, time and interface (shared with the FMI 3.0 layer).
     pub(crate) session: Session<M, FmuState>,
     /// What the hot gets and sets check of each Real and Boolean value reference
-    /// ([`fmi_export::value_table`], shared with the FMI 3.0 layer).
-    pub(crate) reals: ValueTable,
-    pub(crate) booleans: ValueTable,
+    /// ([`fmi_export::value_table`], shared with the FMI 3.0 layer), by [`Hot::CALL`].
+    pub(crate) tables: [ValueTable; 2],
     /// The last checked references of the hot gets and sets.
     pub(crate) calls: Calls,
 }
@@ -177,8 +143,8 @@ impl<M: Model> Instance<M> {
             model_type: std::any::TypeId::of::<M>(),
             description,
             session: Session::new(description, logger, me),
-            reals: ValueTable::of_store::<FmuState>(description, Store::Real),
-            booleans: ValueTable::of_store::<FmuState>(description, Store::Boolean),
+            tables: [Store::Real, Store::Boolean]
+                .map(|store| ValueTable::of_store::<FmuState>(description, store)),
             calls: Calls::default(),
         }
     }
@@ -260,20 +226,30 @@ impl<M: Model> Instance<M> {
 
     /// References checked by the last call go the short way
     /// ([`Session::get_remembered`]), others are checked in full and remembered.
-    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        const F: &str = "fmi2GetReal";
-        let c = &self.calls.get_float64;
-        if let Some(s) = self.session.get_remembered(F, c, vrs, out, |v| &v.reals, |x| x) {
+    #[inline(always)]
+    fn get_hot<T: Hot>(
+        &mut self,
+        function: &str,
+        store: Store,
+        vrs: &[u32],
+        out: &mut [T],
+    ) -> Status {
+        if let Some(s) = self.session.get_remembered(function, &self.calls, vrs, out) {
             return s;
         }
-        if let Err(s) = self.prepare_get(F, Store::Real, vrs) {
+        if let Err(s) = self.prepare_get(function, store, vrs) {
             return s;
         }
+        let values = T::store(&self.session.core.values);
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.session.core.values.reals[vr as usize];
+            *o = T::read(values[vr as usize]);
         }
-        self.calls.get_float64.remember(&self.reals, vrs);
+        self.calls.remember_get::<T>(&self.tables[T::CALL], vrs);
         Status::Ok
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        self.get_hot("fmi2GetReal", Store::Real, vrs, out)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
@@ -287,20 +263,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        const F: &str = "fmi2GetBoolean";
-        let c = &self.calls.get_boolean;
-        let remembered = (self.session).get_remembered(F, c, vrs, out, |v| &v.booleans, i32::from);
-        if let Some(s) = remembered {
-            return s;
-        }
-        if let Err(s) = self.prepare_get(F, Store::Boolean, vrs) {
-            return s;
-        }
-        for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.session.core.values.booleans[vr as usize] as i32;
-        }
-        self.calls.get_boolean.remember(&self.booleans, vrs);
-        Status::Ok
+        self.get_hot("fmi2GetBoolean", Store::Boolean, vrs, out)
     }
 
     /// The access entry of `vr` if it may be set now, its effect added to `effect`.
@@ -383,17 +346,10 @@ impl<M: Model> Instance<M> {
     /// ([`Session::set_remembered`]), others are checked in full and remembered.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi2SetReal";
-        let c = &self.calls.set_float64;
-        let remembered = (self.session).set_remembered(
-            c,
-            FLOAT64,
-            vrs,
-            values,
-            within_runs,
-            |v| &mut v.reals,
-            |x| x,
-        );
-        if remembered {
+        if self
+            .session
+            .set_remembered(&self.calls, FLOAT64, vrs, values)
+        {
             return Status::Ok;
         }
         let mut effect = Effect::default();
@@ -406,11 +362,7 @@ impl<M: Model> Instance<M> {
                 return self.refuse_real(F, self.variable_of(a), x);
             }
         }
-        let status = self.commit(F, effect, vrs, |k| values[k], |v| &mut v.reals);
-        if status == Status::Ok {
-            self.calls.set_float64.remember(&self.reals, vrs);
-        }
-        status
+        self.commit_hot(F, effect, vrs, values)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
@@ -451,18 +403,10 @@ impl<M: Model> Instance<M> {
     /// Any non-zero fmi2Boolean is true, as in C.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: &str = "fmi2SetBoolean";
-        let c = &self.calls.set_boolean;
-        let any = |_: &[_], _: &[i32]| true;
-        let remembered = (self.session).set_remembered(
-            c,
-            FLOAT64,
-            vrs,
-            values,
-            any,
-            |v| &mut v.booleans,
-            |x| x != 0,
-        );
-        if remembered {
+        if self
+            .session
+            .set_remembered(&self.calls, FLOAT64, vrs, values)
+        {
             return Status::Ok;
         }
         let mut effect = Effect::default();
@@ -471,9 +415,21 @@ impl<M: Model> Instance<M> {
                 return s;
             }
         }
-        let status = self.commit(F, effect, vrs, |k| values[k] != 0, |v| &mut v.booleans);
+        self.commit_hot(F, effect, vrs, values)
+    }
+
+    /// [`Self::commit`] for a hot set, whose references are remembered when it succeeds.
+    #[inline(always)]
+    fn commit_hot<T: Hot>(
+        &mut self,
+        function: &str,
+        effect: Effect,
+        vrs: &[u32],
+        values: &[T],
+    ) -> Status {
+        let status = self.commit(function, effect, vrs, |k| values[k].write(), T::store_mut);
         if status == Status::Ok {
-            self.calls.set_boolean.remember(&self.booleans, vrs);
+            self.calls.remember_set::<T>(&self.tables[T::CALL], vrs);
         }
         status
     }

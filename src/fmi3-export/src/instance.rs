@@ -40,15 +40,8 @@ pub mod mask {
     const fn m(states: &[FmuState]) -> u32 {
         FmuState::mask(states)
     }
-    pub const SET_DEBUG_LOGGING: u32 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepMode,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-        Error,
-    ]);
+    /// Every state but Fatal.
+    pub const SET_DEBUG_LOGGING: u32 = FmuState::ALL & !(Fatal as u32);
     pub const ENTER_INITIALIZATION_MODE: u32 = m(&[Instantiated]);
     pub const EXIT_INITIALIZATION_MODE: u32 = m(&[InitializationMode]);
     pub const TERMINATE: u32 = m(&[StepMode, EventMode, ContinuousTimeMode]);
@@ -56,21 +49,8 @@ pub mod mask {
     /// In Instantiated, only values that are not computed (parameters, inputs). Not in
     /// Error: after fmi3Error only a restored FMU state, fmi3Reset or fmi3FreeInstance
     /// go on (FMI 3.0, 2.2.3), unlike FMI 2.0, whose error state allows the getters.
-    pub const GET: u32 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepMode,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-    ]);
-    pub const SET: u32 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepMode,
-        EventMode,
-        ContinuousTimeMode,
-    ]);
+    pub const GET: u32 = SET_DEBUG_LOGGING & !(Error as u32);
+    pub const SET: u32 = GET & !(Terminated as u32);
     pub const FMU_STATE: u32 = SET_DEBUG_LOGGING;
     pub const DO_STEP: u32 = m(&[StepMode]);
     /// Model Exchange (FMI 3.0, 3.2).
@@ -80,21 +60,11 @@ pub mod mask {
     pub const COMPLETED_INTEGRATOR_STEP: u32 = m(&[ContinuousTimeMode]);
     pub const SET_TIME: u32 = m(&[EventMode, ContinuousTimeMode]);
     pub const SET_CONTINUOUS_STATES: u32 = m(&[ContinuousTimeMode]);
-    pub const GET_CONTINUOUS: u32 = m(&[
-        InitializationMode,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-    ]);
+    /// From Initialization Mode on, in Model Exchange's states, not after an error.
+    pub const GET_CONTINUOUS: u32 = GET & !m(&[Instantiated, StepMode]);
     /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators (Model
     /// Exchange only, FMI 3.0, 2.3.2): from Instantiated on, not after an error.
-    pub const NUMBER_OF: u32 = m(&[
-        Instantiated,
-        InitializationMode,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-    ]);
+    pub const NUMBER_OF: u32 = GET & !(StepMode as u32);
 }
 
 pub use fmi_export::boundary::Status;

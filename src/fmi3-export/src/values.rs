@@ -11,11 +11,11 @@
 
 use crate::description::{Fmi3Type, Fmi3Variable, TIME_VALUE_REFERENCE};
 use crate::instance::{FmuState, Instance, Status};
-use fmi_export::value_table::{
-    copy_run, settable_now, within_runs, Slot, BOOLEAN, COMPUTED, CONTIGUOUS, FLOAT64, INT32,
-    INT64, TUNABLE,
-};
 use fmi_export::boundary::Guarded;
+use fmi_export::value_table::{
+    copy_run, settable_now, Hot, Slot, BOOLEAN, COMPUTED, CONTIGUOUS, FLOAT64, INT32, INT64,
+    TUNABLE,
+};
 use fmi_model::{Model, Values};
 
 impl<M: Model> Instance<M> {
@@ -135,8 +135,7 @@ impl<M: Model> Instance<M> {
 
     pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         const F: &str = "fmi3GetFloat64";
-        let c = &self.calls.get_float64;
-        if let Some(s) = self.session.get_remembered(F, c, vrs, out, |v| &v.reals, |x| x) {
+        if let Some(s) = self.session.get_remembered(F, &self.calls, vrs, out) {
             return s;
         }
         if let Err(s) = self.checked_reads(F, Family::Float64, vrs, out.len()) {
@@ -144,7 +143,7 @@ impl<M: Model> Instance<M> {
         }
         let (time, reals) = (self.session.core.time, &self.session.core.values.reals);
         self.gather(vrs, out, time, reals, |x| x);
-        self.calls.get_float64.remember(&self.table, vrs);
+        self.calls.remember_get::<f64>(&self.table, vrs);
         Status::Ok
     }
 
@@ -167,11 +166,7 @@ impl<M: Model> Instance<M> {
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [u8]) -> Status {
         const F: &str = "fmi3GetBoolean";
-        let c = &self.calls.get_boolean;
-        let remembered = self
-            .session
-            .get_remembered(F, c, vrs, out, |v| &v.booleans, |b| b as u8);
-        if let Some(s) = remembered {
+        if let Some(s) = self.session.get_remembered(F, &self.calls, vrs, out) {
             return s;
         }
         if let Err(s) = self.checked_reads(F, Family::Boolean, vrs, out.len()) {
@@ -179,7 +174,7 @@ impl<M: Model> Instance<M> {
         }
         let booleans = &self.session.core.values.booleans;
         self.gather(vrs, out, 0, booleans, |b| b as u8);
-        self.calls.get_boolean.remember(&self.table, vrs);
+        self.calls.remember_get::<u8>(&self.table, vrs);
         Status::Ok
     }
 
@@ -308,6 +303,22 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
+    /// [`Self::store`] for a hot set, whose references are remembered when it succeeds.
+    #[inline(always)]
+    fn store_remembered<T: Hot>(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        values: &[T],
+        effect: (u64, u8),
+    ) -> Status {
+        let status = self.store(function, vrs, values, effect, T::store_mut, T::write);
+        if status == Status::Ok {
+            self.calls.remember_set::<T>(&self.table, vrs);
+        }
+        status
+    }
+
     /// The name of element `i` of `v` as a user writes it (`q[2]`, or the scalar's name).
     fn element_name(v: &Fmi3Variable, i: usize) -> String {
         match v.dimension {
@@ -319,17 +330,10 @@ impl<M: Model> Instance<M> {
     /// All values are checked before any is stored, so a refused call changes nothing.
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi3SetFloat64";
-        let c = &self.calls.set_float64;
-        let remembered = (self.session).set_remembered(
-            c,
-            FLOAT64,
-            vrs,
-            values,
-            within_runs,
-            |v| &mut v.reals,
-            |x| x,
-        );
-        if remembered {
+        if self
+            .session
+            .set_remembered(&self.calls, FLOAT64, vrs, values)
+        {
             return Status::Ok;
         }
         let checked = self.checked_writes(F, Family::Float64, vrs, values, |inst, s, vr, i, x| {
@@ -340,13 +344,7 @@ impl<M: Model> Instance<M> {
             }
         });
         match checked {
-            Ok(effect) => {
-                let status = self.store(F, vrs, values, effect, |v| &mut v.reals, |x| x);
-                if status == Status::Ok {
-                    self.calls.set_float64.remember(&self.table, vrs);
-                }
-                status
-            }
+            Ok(effect) => self.store_remembered(F, vrs, values, effect),
             Err(s) => s,
         }
     }
@@ -438,29 +436,15 @@ impl<M: Model> Instance<M> {
     /// Any non-zero byte is true, as in C.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[u8]) -> Status {
         const F: &str = "fmi3SetBoolean";
-        let c = &self.calls.set_boolean;
-        let any = |_: &[_], _: &[u8]| true;
-        let remembered = (self.session).set_remembered(
-            c,
-            BOOLEAN,
-            vrs,
-            values,
-            any,
-            |v| &mut v.booleans,
-            |x| x != 0,
-        );
-        if remembered {
+        if self
+            .session
+            .set_remembered(&self.calls, BOOLEAN, vrs, values)
+        {
             return Status::Ok;
         }
         let any = |_: &mut Self, _: &Slot, _, _, _| Ok(());
         match self.checked_writes(F, Family::Boolean, vrs, values, any) {
-            Ok(effect) => {
-                let status = self.store(F, vrs, values, effect, |v| &mut v.booleans, |x| x != 0);
-                if status == Status::Ok {
-                    self.calls.set_boolean.remember(&self.table, vrs);
-                }
-                status
-            }
+            Ok(effect) => self.store_remembered(F, vrs, values, effect),
             Err(s) => s,
         }
     }

@@ -50,8 +50,18 @@ fn main() {
     assert_eq!(a, b, "the FMI 2.0 loop differs from the direct loop");
     assert_eq!(a, c, "the FMI 3.0 loop differs from the direct loop");
     if let Some(((fmus2, fmus3), dir)) = &against {
-        assert_eq!(a, before3(fmus3), "the FMI 3.0 loop on {} differs", dir.display());
-        assert_eq!(a, before2(fmus2), "the FMI 2.0 loop on {} differs", dir.display());
+        assert_eq!(
+            a,
+            before3(fmus3),
+            "the FMI 3.0 loop on {} differs",
+            dir.display()
+        );
+        assert_eq!(
+            a,
+            before2(fmus2),
+            "the FMI 2.0 loop on {} differs",
+            dir.display()
+        );
     }
 
     let (mut ta, mut tb, mut tc) = (Vec::new(), Vec::new(), Vec::new());
@@ -95,7 +105,10 @@ fn main() {
     let verdict = |r: f64| if r <= 1.10 { "met" } else { "NOT met" };
     let mut taxes = vec![("FMI 2.0 tax (b)/(a)", &rb), ("FMI 3.0 tax (c)/(a)", &rc)];
     if let Some((_, dir)) = &against {
-        println!("(d), (e): the FMI 3.0 and FMI 2.0 FMUs of {}", dir.display());
+        println!(
+            "(d), (e): the FMI 3.0 and FMI 2.0 FMUs of {}",
+            dir.display()
+        );
         taxes.push(("FMI 3.0 tax of (d), (d)/(a)", &rd));
         taxes.push(("FMI 2.0 tax of (e), (e)/(a)", &re));
     }

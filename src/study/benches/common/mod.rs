@@ -153,8 +153,7 @@ pub fn instructions(args: &[String]) {
         }
         "fmi3" => {
             let (_, (plant, ctrl)) = packaged(dir.as_deref());
-            study::closed_loop3::run_fmus3_summary(&plant, &ctrl, &scenario)
-                .expect("FMI 3.0 loop")
+            study::closed_loop3::run_fmus3_summary(&plant, &ctrl, &scenario).expect("FMI 3.0 loop")
         }
         other => panic!("--instructions {other}: use direct, fmi2 or fmi3"),
     };
