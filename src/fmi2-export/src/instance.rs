@@ -346,10 +346,7 @@ impl<M: Model> Instance<M> {
     /// ([`Session::set_remembered`]), others are checked in full and remembered.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi2SetReal";
-        if self
-            .session
-            .set_remembered(&self.calls, FLOAT64, vrs, values)
-        {
+        if self.set_remembered(vrs, values) {
             return Status::Ok;
         }
         let mut effect = Effect::default();
@@ -403,10 +400,7 @@ impl<M: Model> Instance<M> {
     /// Any non-zero fmi2Boolean is true, as in C.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: &str = "fmi2SetBoolean";
-        if self
-            .session
-            .set_remembered(&self.calls, FLOAT64, vrs, values)
-        {
+        if self.set_remembered(vrs, values) {
             return Status::Ok;
         }
         let mut effect = Effect::default();
@@ -416,6 +410,13 @@ impl<M: Model> Instance<M> {
             }
         }
         self.commit_hot(F, effect, vrs, values)
+    }
+
+    /// The short way of a hot set ([`Session::set_remembered`]; FMI 2.0's tables are
+    /// of family [`FLOAT64`], index 0).
+    #[inline(always)]
+    fn set_remembered<T: Hot>(&mut self, vrs: &[u32], values: &[T]) -> bool {
+        (self.session).set_remembered(&self.calls, FLOAT64, vrs, values)
     }
 
     /// [`Self::commit`] for a hot set, whose references are remembered when it succeeds.

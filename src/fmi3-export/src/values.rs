@@ -133,18 +133,33 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        const F: &str = "fmi3GetFloat64";
-        if let Some(s) = self.session.get_remembered(F, &self.calls, vrs, out) {
+    /// A get of reals or Booleans: references checked by the last call go the short
+    /// way ([`fmi_export::session::Session::get_remembered`]), others are checked in
+    /// full and remembered; `time` is the value of the independent variable.
+    #[inline(always)]
+    fn get_hot<T: Hot>(
+        &mut self,
+        function: &str,
+        family: Family,
+        vrs: &[u32],
+        out: &mut [T],
+        time: T,
+    ) -> Status {
+        if let Some(s) = self.session.get_remembered(function, &self.calls, vrs, out) {
             return s;
         }
-        if let Err(s) = self.checked_reads(F, Family::Float64, vrs, out.len()) {
+        if let Err(s) = self.checked_reads(function, family, vrs, out.len()) {
             return s;
         }
-        let (time, reals) = (self.session.core.time, &self.session.core.values.reals);
-        self.gather(vrs, out, time, reals, |x| x);
-        self.calls.remember_get::<f64>(&self.table, vrs);
+        let store = T::store(&self.session.core.values);
+        self.gather(vrs, out, time, store, T::read);
+        self.calls.remember_get::<T>(&self.table, vrs);
         Status::Ok
+    }
+
+    pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        let time = self.session.core.time;
+        self.get_hot("fmi3GetFloat64", Family::Float64, vrs, out, time)
     }
 
     /// Int32 (FMI 2.0 Integers) and Int64 (enumerations) share the integer store.
@@ -165,17 +180,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [u8]) -> Status {
-        const F: &str = "fmi3GetBoolean";
-        if let Some(s) = self.session.get_remembered(F, &self.calls, vrs, out) {
-            return s;
-        }
-        if let Err(s) = self.checked_reads(F, Family::Boolean, vrs, out.len()) {
-            return s;
-        }
-        let booleans = &self.session.core.values.booleans;
-        self.gather(vrs, out, 0, booleans, |b| b as u8);
-        self.calls.remember_get::<u8>(&self.table, vrs);
-        Status::Ok
+        self.get_hot("fmi3GetBoolean", Family::Boolean, vrs, out, 0)
     }
 
     /// A set's refusal of `vr`, which is not settable by a set of `family` now: not

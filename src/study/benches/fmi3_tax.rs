@@ -23,21 +23,16 @@
 
 mod common;
 
-use common::{full_run, machine, median, packaged, timed};
+use common::{machine, median, packaged, timed};
 use fmi2_host::Fmu;
 use fmi3_host::Fmu3;
 use study::closed_loop::{run_direct_summary, run_fmus_summary};
 use study::closed_loop3::run_fmus3_summary;
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "--instructions") {
-        return common::instructions(&args);
-    }
-    let full = full_run();
-    let reps = common::arg("--reps").unwrap_or(if full { 15 } else { 1 });
-    let scenario = common::paper1_scenario(full);
-    let (plant, ctrl) = common::fmus();
+    let Some((args, reps, scenario, (plant, ctrl))) = common::tax_setup() else {
+        return;
+    };
     let (_, (plant3, ctrl3)) = packaged(None);
     let against = common::dir_arg(&args, "--against").map(|d| (packaged(Some(&d)), d));
     let direct = || run_direct_summary(&scenario).expect("direct loop");

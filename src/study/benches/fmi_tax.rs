@@ -19,18 +19,13 @@
 
 mod common;
 
-use common::{full_run, machine, median, timed};
+use common::{machine, median, timed};
 use study::closed_loop::{run_direct, run_direct_summary, run_fmus, run_fmus_summary, Summary};
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "--instructions") {
-        return common::instructions(&args);
-    }
-    let full = full_run();
-    let reps = common::arg("--reps").unwrap_or(if full { 15 } else { 1 });
-    let scenario = common::paper1_scenario(full);
-    let (plant, ctrl) = common::fmus();
+    let Some((_, reps, scenario, (plant, ctrl))) = common::tax_setup() else {
+        return;
+    };
     let direct = || run_direct_summary(&scenario).expect("direct loop");
     let fmus = || run_fmus_summary(&plant, &ctrl, &scenario).expect("FMU loop");
 

@@ -164,6 +164,21 @@ pub fn instructions(args: &[String]) {
     );
 }
 
+/// What the tax benchmarks start with: `None` when the command line asks for one lean
+/// run (`--instructions`, done here), else the command line, the repetitions
+/// (`--reps N`; 15 for a full run, 1 otherwise), the scenario and the packaged FMI 2.0
+/// FMUs (built first).
+pub fn tax_setup() -> Option<(Vec<String>, usize, study::closed_loop::Scenario, (Fmu, Fmu))> {
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--instructions") {
+        instructions(&args);
+        return None;
+    }
+    let full = full_run();
+    let reps = arg("--reps").unwrap_or(if full { 15 } else { 1 });
+    Some((args, reps, paper1_scenario(full), fmus()))
+}
+
 /// The benchmarks' scenario: fault 1 of the paper from the reference, 30 s for a full
 /// run (`cargo bench`), 1 s otherwise.
 pub fn paper1_scenario(full: bool) -> study::closed_loop::Scenario {
