@@ -30,7 +30,14 @@ use study::closed_loop::{run_direct_summary, run_fmus_summary};
 use study::closed_loop3::run_fmus3_summary;
 
 fn main() {
-    let Some((args, reps, scenario, (plant, ctrl))) = common::tax_setup() else {
+    let Some(common::TaxRun {
+        args,
+        reps,
+        scenario,
+        plant,
+        ctrl,
+    }) = common::tax_setup()
+    else {
         return;
     };
     let (_, (plant3, ctrl3)) = packaged(None);

@@ -23,7 +23,14 @@ use common::{machine, median, timed};
 use study::closed_loop::{run_direct, run_direct_summary, run_fmus, run_fmus_summary, Summary};
 
 fn main() {
-    let Some((_, reps, scenario, (plant, ctrl))) = common::tax_setup() else {
+    let Some(common::TaxRun {
+        reps,
+        scenario,
+        plant,
+        ctrl,
+        ..
+    }) = common::tax_setup()
+    else {
         return;
     };
     let direct = || run_direct_summary(&scenario).expect("direct loop");

@@ -164,11 +164,19 @@ pub fn instructions(args: &[String]) {
     );
 }
 
-/// What the tax benchmarks start with: `None` when the command line asks for one lean
-/// run (`--instructions`, done here), else the command line, the repetitions
-/// (`--reps N`; 15 for a full run, 1 otherwise), the scenario and the packaged FMI 2.0
-/// FMUs (built first).
-pub fn tax_setup() -> Option<(Vec<String>, usize, study::closed_loop::Scenario, (Fmu, Fmu))> {
+/// What a tax benchmark runs: the command line, the repetitions (`--reps N`; 15 for a
+/// full run, 1 otherwise), the scenario and the packaged FMI 2.0 FMUs (built first).
+pub struct TaxRun {
+    pub args: Vec<String>,
+    pub reps: usize,
+    pub scenario: study::closed_loop::Scenario,
+    pub plant: Fmu,
+    pub ctrl: Fmu,
+}
+
+/// The start of the tax benchmarks: `None` when the command line asks for one lean run
+/// (`--instructions`, done here).
+pub fn tax_setup() -> Option<TaxRun> {
     let args: Vec<String> = std::env::args().collect();
     if args.iter().any(|a| a == "--instructions") {
         instructions(&args);
@@ -176,7 +184,14 @@ pub fn tax_setup() -> Option<(Vec<String>, usize, study::closed_loop::Scenario, 
     }
     let full = full_run();
     let reps = arg("--reps").unwrap_or(if full { 15 } else { 1 });
-    Some((args, reps, paper1_scenario(full), fmus()))
+    let (plant, ctrl) = fmus();
+    Some(TaxRun {
+        args,
+        reps,
+        scenario: paper1_scenario(full),
+        plant,
+        ctrl,
+    })
 }
 
 /// The benchmarks' scenario: fault 1 of the paper from the reference, 30 s for a full
