@@ -23,16 +23,10 @@ use common::{machine, median, timed};
 use study::closed_loop::{run_direct, run_direct_summary, run_fmus, run_fmus_summary, Summary};
 
 fn main() {
-    let Some(common::TaxRun {
-        reps,
-        scenario,
-        plant,
-        ctrl,
-        ..
-    }) = common::tax_setup()
-    else {
+    let Some(run) = common::tax_setup() else {
         return;
     };
+    let (reps, scenario, plant, ctrl) = (run.reps, run.scenario, run.plant, run.ctrl);
     let direct = || run_direct_summary(&scenario).expect("direct loop");
     let fmus = || run_fmus_summary(&plant, &ctrl, &scenario).expect("FMU loop");
 
