@@ -21,42 +21,30 @@ pub type Vec3 = nalgebra::Vector3<f64>;
 /// Joint-space 3x3 matrix.
 pub type Mat3 = nalgebra::Matrix3<f64>;
 
+/// Declares each `NAME = value` of a kind of the model's constants (`"what, unit": ...;`)
+/// as a documented `pub const NAME: f64`: the values read as a table, as printed.
+macro_rules! model_constants {
+    ($($what:literal: $($name:ident = $value:expr),+;)+) => {
+        $($(
+            #[doc = concat!($what, ": `", stringify!($name), " = ", stringify!($value), "`.")]
+            pub const $name: f64 = $value;
+        )+)+
+    };
+}
+
 /// Model constants of Armstrong, Khatib & Burdick (1986), abbreviated form.
 pub mod constants {
-    /// Link inertial constants, kg m².
-    pub const I1: f64 = 1.43;
-    pub const I2: f64 = 1.75;
-    pub const I3: f64 = 1.38;
-    pub const I4: f64 = 0.69;
-    pub const I5: f64 = 0.372;
-    pub const I6: f64 = 0.333;
-    pub const I7: f64 = 0.298;
-    pub const I8: f64 = -0.134;
-    pub const I9: f64 = 0.0238;
-    pub const I10: f64 = -0.0213;
-    pub const I11: f64 = -0.0142;
-    pub const I12: f64 = -0.011;
-    pub const I13: f64 = -0.00379;
-    pub const I14: f64 = 0.00164;
-    pub const I15: f64 = 0.00125;
-    pub const I16: f64 = 0.00124;
-    pub const I17: f64 = 0.000642;
-    pub const I18: f64 = 0.000431;
-    pub const I19: f64 = 0.0003;
-    pub const I20: f64 = -0.000202;
-    pub const I21: f64 = -0.0001;
-    pub const I22: f64 = -0.000058;
-    pub const I23: f64 = 0.00004;
-    /// Motor (armature) inertias reflected to the joints, kg m².
-    pub const IM1: f64 = 1.14;
-    pub const IM2: f64 = 4.71;
-    pub const IM3: f64 = 0.827;
-    /// Gravity constants, N m.
-    pub const G1: f64 = -37.2;
-    pub const G2: f64 = -8.44;
-    pub const G3: f64 = 1.02;
-    pub const G4: f64 = 0.249;
-    pub const G5: f64 = -0.0282;
+    model_constants! {
+        "Link inertial constant, kg m²":
+            I1 = 1.43, I2 = 1.75, I3 = 1.38, I4 = 0.69, I5 = 0.372, I6 = 0.333, I7 = 0.298,
+            I8 = -0.134, I9 = 0.0238, I10 = -0.0213, I11 = -0.0142, I12 = -0.011,
+            I13 = -0.00379, I14 = 0.00164, I15 = 0.00125, I16 = 0.00124, I17 = 0.000642,
+            I18 = 0.000431, I19 = 0.0003, I20 = -0.000202, I21 = -0.0001, I22 = -0.000058,
+            I23 = 0.00004;
+        "Motor (armature) inertia reflected to the joint, kg m²":
+            IM1 = 1.14, IM2 = 4.71, IM3 = 0.827;
+        "Gravity constant, N m": G1 = -37.2, G2 = -8.44, G3 = 1.02, G4 = 0.249, G5 = -0.0282;
+    }
 
     /// Onset of the first fault of each paper scenario, s.
     pub const PAPER_FAULT_TIME_1: f64 = 10.0;
@@ -289,49 +277,88 @@ pub fn solve_spd(m: &Mat3, b: &Vec3) -> Option<Vec3> {
     {
         return None;
     }
-    ldlt_solve(a11, a21, a31, a22, a32, a33, b)
+    Ldlt::new(a11, a21, a31, a22, a32, a33)?.solve(b)
 }
 
-/// The LDLᵀ solve of [`solve_spd`] on the lower triangle of a symmetric matrix, with
-/// the pivot and result checks but without [`solve_spd`]'s checks of the inputs: for
-/// callers whose matrix is symmetric by construction. Non-finite inputs still give
-/// `None` (a non-finite entry of the matrix fails a pivot or reaches the solution,
-/// a non-finite right-hand side reaches x3), so the result is that of [`solve_spd`].
-#[inline]
-#[allow(clippy::too_many_arguments)]
-fn ldlt_solve(
-    a11: f64,
-    a21: f64,
-    a31: f64,
-    a22: f64,
-    a32: f64,
-    a33: f64,
-    b: &Vec3,
-) -> Option<Vec3> {
-    let d1 = a11;
-    if !pivot_ok(d1) {
-        return None;
+/// The LDLᵀ factors of a symmetric 3x3 matrix (unit lower L, diagonal D), with
+/// positive finite pivots: [`solve_spd`] without its checks of the inputs, for callers
+/// whose matrix is symmetric by construction. Non-finite inputs still give `None` (a
+/// non-finite entry of the matrix fails a pivot or reaches the solution, a non-finite
+/// right-hand side reaches x3), so the result is that of [`solve_spd`].
+#[derive(Clone, Copy, Debug)]
+struct Ldlt {
+    d1: f64,
+    d2: f64,
+    d3: f64,
+    l21: f64,
+    l31: f64,
+    l32: f64,
+}
+
+impl Ldlt {
+    /// Factors the matrix of lower triangle `a11; a21 a22; a31 a32 a33`; `None` if a
+    /// pivot is not positive and finite.
+    #[inline]
+    fn new(a11: f64, a21: f64, a31: f64, a22: f64, a32: f64, a33: f64) -> Option<Self> {
+        let d1 = a11;
+        if !pivot_ok(d1) {
+            return None;
+        }
+        let l21 = a21 / d1;
+        let l31 = a31 / d1;
+        let d2 = a22 - l21 * a21;
+        if !pivot_ok(d2) {
+            return None;
+        }
+        let l32 = (a32 - l31 * a21) / d2;
+        let d3 = a33 - l31 * a31 - l32 * l32 * d2;
+        if !pivot_ok(d3) {
+            return None;
+        }
+        Some(Self {
+            d1,
+            d2,
+            d3,
+            l21,
+            l31,
+            l32,
+        })
     }
-    let l21 = a21 / d1;
-    let l31 = a31 / d1;
-    let d2 = a22 - l21 * a21;
-    if !pivot_ok(d2) {
-        return None;
+
+    /// The factors of M, symmetric by construction (`mass_t` writes m12, m13, m23 once
+    /// for both triangles), from its lower triangle.
+    #[inline]
+    fn of_mass(m: &Mat3) -> Option<Self> {
+        Self::new(
+            m[(0, 0)],
+            m[(1, 0)],
+            m[(2, 0)],
+            m[(1, 1)],
+            m[(2, 1)],
+            m[(2, 2)],
+        )
     }
-    let l32 = (a32 - l31 * a21) / d2;
-    let d3 = a33 - l31 * a31 - l32 * l32 * d2;
-    if !pivot_ok(d3) {
-        return None;
+
+    /// x of `L D Lᵀ x = b`; `None` if x is not finite.
+    #[inline]
+    fn solve(&self, b: &Vec3) -> Option<Vec3> {
+        let Self {
+            d1,
+            d2,
+            d3,
+            l21,
+            l31,
+            l32,
+        } = *self;
+        // L y = b, D z = y, Lᵀ x = z.
+        let y1 = b[0];
+        let y2 = b[1] - l21 * y1;
+        let y3 = b[2] - l31 * y1 - l32 * y2;
+        let x3 = y3 / d3;
+        let x2 = y2 / d2 - l32 * x3;
+        let x1 = y1 / d1 - l21 * x2 - l31 * x3;
+        (finite(x1) && finite(x2) && finite(x3)).then(|| Vec3::new(x1, x2, x3))
     }
-    // L y = b, D z = y, Lᵀ x = z.
-    let y1 = b[0];
-    let y2 = b[1] - l21 * y1;
-    let y3 = b[2] - l31 * y1 - l32 * y2;
-    let x3 = y3 / d3;
-    let x2 = y2 / d2 - l32 * x3;
-    let x1 = y1 / d1 - l21 * x2 - l31 * x3;
-    let x = Vec3::new(x1, x2, x3);
-    (finite(x1) && finite(x2) && finite(x3)).then_some(x)
 }
 
 /// A usable LDLᵀ pivot: positive and finite (NaN and ±inf fail).
@@ -563,18 +590,7 @@ impl Plant {
         if self.uncertainty {
             rhs -= friction_t(q[0], tr.s2, tr.c2, tr.s3, qd) + disturbance(qd);
         }
-        // M is symmetric by construction (mass_t writes m12, m13, m23 once for both
-        // triangles): the solve skips solve_spd's input checks, same arithmetic.
-        let qdd = ldlt_solve(
-            m[(0, 0)],
-            m[(1, 0)],
-            m[(2, 0)],
-            m[(1, 1)],
-            m[(2, 1)],
-            m[(2, 2)],
-            &rhs,
-        );
-        (qdd, tau)
+        (Ldlt::of_mass(&m).and_then(|f| f.solve(&rhs)), tau)
     }
 
     /// Advance from `t` by `h` with classic RK4 over [`substep_count`]`(h, max_step)` equal

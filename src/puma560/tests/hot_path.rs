@@ -53,6 +53,19 @@ fn plants() -> [Plant; 4] {
     ]
 }
 
+/// `per_plant` random cases from `seed` for each of [`plants`].
+fn cases(seed: u64, per_plant: usize) -> Vec<(Plant, f64, State, Vec3)> {
+    let mut rng = Rng::new(seed);
+    let mut v = Vec::new();
+    for p in plants() {
+        for _ in 0..per_plant {
+            let (t, s, tau) = random_case(&mut rng);
+            v.push((p, t, s, tau));
+        }
+    }
+    v
+}
+
 /// q̈ as the equations read, from the public pieces and the checked solver.
 fn reference_acceleration(p: &Plant, t: f64, s: &State, tau0: &Vec3) -> Option<Vec3> {
     let tau = p.actuator_torque(t, &s.q, &s.qd, tau0);
@@ -65,41 +78,33 @@ fn reference_acceleration(p: &Plant, t: f64, s: &State, tau0: &Vec3) -> Option<V
 
 #[test]
 fn acceleration_is_the_checked_solve_to_the_bit() {
-    let mut rng = Rng::new(0x5eed);
-    for p in plants() {
-        for _ in 0..2000 {
-            let (t, s, tau) = random_case(&mut rng);
-            let (qdd, _) = p.acceleration(t, &s, &tau).expect("finite state");
-            assert_eq!(Some(qdd), reference_acceleration(&p, t, &s, &tau));
-        }
+    for (p, t, s, tau) in cases(0x5eed, 2000) {
+        let (qdd, _) = p.acceleration(t, &s, &tau).expect("finite state");
+        assert_eq!(Some(qdd), reference_acceleration(&p, t, &s, &tau));
     }
 }
 
 #[test]
 fn one_substep_is_classic_rk4_on_acceleration_to_the_bit() {
-    let mut rng = Rng::new(0xbeef);
-    for p in plants() {
-        for _ in 0..500 {
-            let (t, s, tau) = random_case(&mut rng);
-            for h in [1e-3, 5e-4] {
-                let acc = |tt: f64, st: &State| p.acceleration(tt, st, &tau).expect("finite").0;
-                let half = 0.5 * h;
-                let k1a = acc(t, &s);
-                let s2 = State::new(s.q + half * s.qd, s.qd + half * k1a);
-                let k2a = acc(t + half, &s2);
-                let s3 = State::new(s.q + half * s2.qd, s.qd + half * k2a);
-                let k3a = acc(t + half, &s3);
-                let s4 = State::new(s.q + h * s3.qd, s.qd + h * k3a);
-                let k4a = acc(t + h, &s4);
-                let w = h / 6.0;
-                let want = State::new(
-                    s.q + w * (s.qd + 2.0 * (s2.qd + s3.qd) + s4.qd),
-                    s.qd + w * (k1a + 2.0 * (k2a + k3a) + k4a),
-                );
-                // max_step = h (one substep) and 1 ms >= h: the same single substep.
-                assert_eq!(p.step(t, &s, &tau, h, h), Ok(want));
-                assert_eq!(p.step(t, &s, &tau, h, 1e-3), Ok(want));
-            }
+    for (p, t, s, tau) in cases(0xbeef, 500) {
+        for h in [1e-3, 5e-4] {
+            let acc = |tt: f64, st: &State| p.acceleration(tt, st, &tau).expect("finite").0;
+            let half = 0.5 * h;
+            let k1a = acc(t, &s);
+            let s2 = State::new(s.q + half * s.qd, s.qd + half * k1a);
+            let k2a = acc(t + half, &s2);
+            let s3 = State::new(s.q + half * s2.qd, s.qd + half * k2a);
+            let k3a = acc(t + half, &s3);
+            let s4 = State::new(s.q + h * s3.qd, s.qd + h * k3a);
+            let k4a = acc(t + h, &s4);
+            let w = h / 6.0;
+            let want = State::new(
+                s.q + w * (s.qd + 2.0 * (s2.qd + s3.qd) + s4.qd),
+                s.qd + w * (k1a + 2.0 * (k2a + k3a) + k4a),
+            );
+            // max_step = h (one substep) and 1 ms >= h: the same single substep.
+            assert_eq!(p.step(t, &s, &tau, h, h), Ok(want));
+            assert_eq!(p.step(t, &s, &tau, h, 1e-3), Ok(want));
         }
     }
 }

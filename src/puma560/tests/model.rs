@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{random_states, Rng};
 use nalgebra::SymmetricEigen;
 use puma560::constants::*;
 use puma560::*;
@@ -73,12 +73,9 @@ fn christoffel_terms(mass: &dyn Fn(&Vec3) -> Mat3, q: &Vec3, qd: &Vec3) -> Vec3 
 /// Largest |V - Σ Γ q̇ q̇| / (Σ|q̇j|)² over random states, per joint, and the largest
 /// absolute error (N m).
 fn max_christoffel_error(mass: &dyn Fn(&Vec3) -> Mat3, seed: u64) -> (Vec3, f64) {
-    let mut rng = Rng::new(seed);
     let mut worst = Vec3::zeros();
     let mut worst_abs = 0.0_f64;
-    for _ in 0..N {
-        let q = rng.config();
-        let qd = rng.vec3(-3.0, 3.0);
+    for (q, qd) in random_states(seed, N) {
         let err = velocity_terms(&q, &qd) - christoffel_terms(mass, &q, &qd);
         let scale = qd.abs().sum().powi(2);
         for i in 0..3 {
@@ -142,10 +139,7 @@ fn gravity_is_gradient_of_potential() {
 
 #[test]
 fn rigid_body_matches_separate_functions() {
-    let mut rng = Rng::new(0x5eed_0005);
-    for _ in 0..1000 {
-        let q = rng.config();
-        let qd = rng.vec3(-3.0, 3.0);
+    for (q, qd) in random_states(0x5eed_0005, 1000) {
         let rb = rigid_body(&q, &qd);
         // Same code path on the same trigonometry: bitwise equal.
         assert_eq!(rb.m, mass_matrix(&q));
@@ -160,10 +154,7 @@ fn rigid_body_matches_separate_functions() {
 #[test]
 fn velocity_terms_match_printed_b_c_matrices() {
     // Independent transcription of equations.md (B and C as matrices) at a few states.
-    let mut rng = Rng::new(0x5eed_0006);
-    for _ in 0..1000 {
-        let q = rng.config();
-        let qd = rng.vec3(-3.0, 3.0);
+    for (q, qd) in random_states(0x5eed_0006, 1000) {
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
         let (s23, c23) = (q[1] + q[2]).sin_cos();

@@ -43,3 +43,13 @@ impl Rng {
         self.vec3(-PI, PI)
     }
 }
+
+/// `n` random states from `seed`: a configuration in [-π, π]³ and velocities in
+/// [-3, 3]³ rad/s each.
+pub fn random_states(seed: u64, n: usize) -> impl Iterator<Item = (Vec3, Vec3)> {
+    let mut rng = Rng::new(seed);
+    (0..n).map(move |_| {
+        let q = rng.config();
+        (q, rng.vec3(-3.0, 3.0))
+    })
+}
