@@ -24,7 +24,7 @@ pub type Mat3 = nalgebra::Matrix3<f64>;
 /// Declares each `NAME = value` of a kind of the model's constants (`"what, unit": ...;`)
 /// as a documented `pub const NAME: f64`: the values read as a table, as printed.
 macro_rules! model_constants {
-    ($($what:literal: $($name:ident = $value:expr),+;)+) => {
+    ($($what:literal: $($name:ident = $value:literal),+;)+) => {
         $($(
             #[doc = concat!($what, ": `", stringify!($name), " = ", stringify!($value), "`.")]
             pub const $name: f64 = $value;
