@@ -287,12 +287,10 @@ pub fn solve_spd(m: &Mat3, b: &Vec3) -> Option<Vec3> {
 /// right-hand side reaches x3), so the result is that of [`solve_spd`].
 #[derive(Clone, Copy, Debug)]
 struct Ldlt {
-    d1: f64,
-    d2: f64,
-    d3: f64,
-    l21: f64,
-    l31: f64,
-    l32: f64,
+    /// The pivots d1, d2, d3 of D.
+    d: [f64; 3],
+    /// L's entries below the diagonal: l21, l31, l32.
+    l: [f64; 3],
 }
 
 impl Ldlt {
@@ -316,12 +314,8 @@ impl Ldlt {
             return None;
         }
         Some(Self {
-            d1,
-            d2,
-            d3,
-            l21,
-            l31,
-            l32,
+            d: [d1, d2, d3],
+            l: [l21, l31, l32],
         })
     }
 
@@ -342,14 +336,7 @@ impl Ldlt {
     /// x of `L D Lᵀ x = b`; `None` if x is not finite.
     #[inline]
     fn solve(&self, b: &Vec3) -> Option<Vec3> {
-        let Self {
-            d1,
-            d2,
-            d3,
-            l21,
-            l31,
-            l32,
-        } = *self;
+        let ([d1, d2, d3], [l21, l31, l32]) = (self.d, self.l);
         // L y = b, D z = y, Lᵀ x = z.
         let y1 = b[0];
         let y2 = b[1] - l21 * y1;
