@@ -4,12 +4,14 @@
 
 pub mod docs;
 mod error;
+mod exit;
 pub mod fixtures;
 pub mod fmi3;
 pub mod ssp;
 pub mod toolchain;
 
 pub use error::BuildError;
+pub use exit::{exit_with, exit_with_code};
 use fmi2_export::{ContinuousModel, Description, Model, ModelDefinition};
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -20,17 +20,11 @@ pub enum ToolError {
         source: std::io::Error,
     },
     #[error(transparent)]
-    Load(#[from] fmi2_host::LoadError),
-    #[error(transparent)]
-    Call(#[from] fmi2_host::CallError),
-    #[error(transparent)]
-    Call3(#[from] fmi3_host::CallError3),
-    #[error(transparent)]
     Run(#[from] RunError),
     #[error(transparent)]
     Violation(#[from] Violation),
-    /// What the FMI 2.0 importer refused (an unknown variable, an FMU that returned no
-    /// instance, a library that did not unload).
+    /// What the FMI 2.0 importer refused (loading, a call's error status, an unknown
+    /// variable, an FMU that returned no instance, a library that did not unload).
     #[error(transparent)]
     Host(#[from] fmi2_host::Error),
     /// What the FMI 3.0 importer refused.
@@ -48,22 +42,10 @@ impl ToolError {
     }
 }
 
-/// The importers' refusals by kind (each is one of the host's `Error`s).
-macro_rules! from_host_errors {
-    ($($variant:ident: $host:ty => $($e:ty),*;)*) => {$($(
-        impl From<$e> for ToolError {
-            fn from(e: $e) -> ToolError {
-                ToolError::$variant(<$host>::from(e))
-            }
-        }
-    )*)*};
-}
-from_host_errors! {
-    Host: fmi2_host::Error => fmi2_host::VariableError, fmi2_host::InstantiateError,
-        fmi2_host::LibraryError;
-    Host3: fmi3_host::Error3 => fmi3_host::LoadError3, fmi3_host::VariableError3,
-        fmi3_host::InstantiateError3;
-}
+fmu_loader::from_host_errors!(ToolError {
+    Host: fmi2_host,
+    Host3: fmi3_host
+});
 
 /// The resident set size of this process in KiB (0 where /proc is not there).
 pub fn rss_kib() -> u64 {
@@ -122,14 +104,15 @@ pub fn lifecycle(
 
 /// The exit status of a tool: success, 1 when a property it checks does not hold
 /// (`Ok(false)`), 2 with the error on standard error when it could not run.
+#[cfg(feature = "tools")]
 pub fn exit_code(tool: &str, result: Result<bool, ToolError>) -> std::process::ExitCode {
     use std::process::ExitCode;
-    match result {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::FAILURE,
-        Err(e) => {
-            eprintln!("{tool}: {e}");
-            ExitCode::from(2)
+    let holds = |h| {
+        if h {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::FAILURE
         }
-    }
+    };
+    fmu_build::exit_with_code(tool, result.map(holds), 2)
 }

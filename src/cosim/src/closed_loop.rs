@@ -8,6 +8,7 @@ use fmi2_export::{Description, Logger, Model, Values, VarType};
 use fmi2_host::Fmu;
 use fmu_models::{AftcFmu, Puma560Fmu};
 
+use crate::exchange::{Exchanged, LoopInstance};
 use crate::Error;
 
 /// Parameters by name and value text (numbers, enumeration items, true/false).
@@ -448,24 +449,11 @@ pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result
 }
 
 /// Both FMUs of a scenario, instantiated, parameterized and initialized, with the
-/// value references a closed loop exchanges.
+/// value references a closed loop exchanges (one per vector element).
 struct FmuPair<'a> {
     plant: fmi2_host::Instance<'a>,
     ctrl: fmi2_host::Instance<'a>,
-    vr: Exchanged,
-}
-
-/// The value references a closed loop exchanges.
-#[derive(Clone, Copy)]
-struct Exchanged {
-    /// The plant's q[1..3], qd[1..3].
-    plant_out: [u32; 6],
-    plant_tau: [u32; 3],
-    /// The controller's q[1..3], qd[1..3].
-    ctrl_in: [u32; 6],
-    /// The controller's [`CONTROLLER_OUTPUTS`], three each.
-    ctrl_out: [u32; 15],
-    detected: [u32; 3],
+    vr: Exchanged<3>,
 }
 
 impl<'a> FmuPair<'a> {
@@ -474,11 +462,15 @@ impl<'a> FmuPair<'a> {
             initialized_pair(plant_fmu, ctrl_fmu, &s.plant, &s.controller, s.stop_time)?;
         let pi = &plant_fmu.info;
         let ci = &ctrl_fmu.info;
+        let mut ctrl_out = [[0; 3]; 5];
+        for (vr, name) in ctrl_out.iter_mut().zip(CONTROLLER_OUTPUTS) {
+            *vr = ci.vr3(name)?;
+        }
         let vr = Exchanged {
-            plant_out: joint_vectors(pi, &["q", "qd"])?,
+            plant_out: [pi.vr3("q")?, pi.vr3("qd")?],
             plant_tau: pi.vr3("tau")?,
-            ctrl_in: joint_vectors(ci, &["q", "qd"])?,
-            ctrl_out: joint_vectors(ci, &CONTROLLER_OUTPUTS)?,
+            ctrl_in: [ci.vr3("q")?, ci.vr3("qd")?],
+            ctrl_out,
             detected: ci.vr3("fault_detected")?,
         };
         Ok(FmuPair { plant, ctrl, vr })
@@ -491,11 +483,22 @@ fn fmu_loop<R: Recorder>(
     s: &Scenario,
     rec: &mut R,
 ) -> Result<(), Error> {
-    let FmuPair {
-        mut plant,
-        mut ctrl,
-        vr,
-    } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
+    let FmuPair { plant, ctrl, vr } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
+    gauss_seidel(plant, ctrl, &vr, s, rec)
+}
+
+/// The loop in the master order of the interface page, on two initialized instances:
+/// read q, qd from the plant; set them on the controller; read its outputs; set tau
+/// on the plant; step both. A refused read of the plant's or the controller's
+/// outputs, or a refused plant step, ends the run there (recorded as a stop) and
+/// both instances are terminated; any other refusal is the run's error.
+pub(crate) fn gauss_seidel<I: LoopInstance, R: Recorder, const J: usize>(
+    mut plant: I,
+    mut ctrl: I,
+    vr: &Exchanged<J>,
+    s: &Scenario,
+    rec: &mut R,
+) -> Result<(), Error> {
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
@@ -503,27 +506,30 @@ fn fmu_loop<R: Recorder>(
     let mut t = 0.0;
     for k in 0..n {
         let (h, next) = s.step_from(k, n, t);
-        if let Err(err) = plant.get_real(&vr.plant_out, &mut y) {
+        if let Err(err) = plant.get_reals(vr.plant_out(), &mut y) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.set_real(&vr.ctrl_in, &y)?;
-        if let Err(err) = ctrl.get_real(&vr.ctrl_out, &mut u) {
+        ctrl.set_reals(vr.ctrl_in(), &y).map_err(Into::into)?;
+        if let Err(err) = ctrl.get_reals(vr.ctrl_out(), &mut u) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.get_boolean(&vr.detected, &mut d)?;
-        plant.set_real(&vr.plant_tau, &u[..3])?;
+        ctrl.get_booleans(&vr.detected, &mut d)
+            .map_err(Into::into)?;
+        plant
+            .set_reals(&vr.plant_tau, &u[..3])
+            .map_err(Into::into)?;
         rec.record(t, &y, &u, d);
-        if let Err(err) = plant.do_step(t, h) {
+        if let Err(err) = plant.step(t, h) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.do_step(t, h)?;
+        ctrl.step(t, h).map_err(Into::into)?;
         t = next;
     }
-    let _ = plant.terminate();
-    let _ = ctrl.terminate();
+    plant.end();
+    ctrl.end();
     Ok(())
 }
 
@@ -606,13 +612,13 @@ pub fn run_fmus_jacobi(
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
-    plant.get_real(&vr.plant_out, &mut y)?;
+    plant.get_real(vr.plant_out(), &mut y)?;
     let mut y_in = match start {
         JacobiStart::Outputs => y,
         JacobiStart::Zero => [0.0; 6],
     };
-    ctrl.set_real(&vr.ctrl_in, &y_in)?;
-    ctrl.get_real(&vr.ctrl_out, &mut u)?;
+    ctrl.set_real(vr.ctrl_in(), &y_in)?;
+    ctrl.get_real(vr.ctrl_out(), &mut u)?;
     ctrl.get_boolean(&vr.detected, &mut d)?;
     if start == JacobiStart::Zero {
         u[..3].fill(0.0);
@@ -630,14 +636,14 @@ pub fn run_fmus_jacobi(
         };
         trace.record(t, &y, &u, d);
         plant.set_real(&vr.plant_tau, &u[..3])?;
-        ctrl.set_real(&vr.ctrl_in, &y_in)?;
+        ctrl.set_real(vr.ctrl_in(), &y_in)?;
         // Both steps, then both reads: the first that fails ends the run there.
         let mut y_next = [0.0; 6];
         let stepped = (|| {
             plant.do_step(t, h)?;
             ctrl.do_step(t, h)?;
-            plant.get_real(&vr.plant_out, &mut y_next)?;
-            ctrl.get_real(&vr.ctrl_out, &mut u)
+            plant.get_real(vr.plant_out(), &mut y_next)?;
+            ctrl.get_real(vr.ctrl_out(), &mut u)
         })();
         if let Err(err) = stepped {
             trace.stopped = Some(err.to_string());

@@ -1,9 +1,9 @@
-//! The closed loop through the FMI 3.0 FMUs' C ABI, call for call the loop of
-//! [`crate::closed_loop::run_fmus`] (read q, qd from the plant; set them on the
-//! controller; read its outputs; set tau on the plant; step both), with FMI 3.0
-//! arrays: one value reference per vector.
+//! The closed loop through the FMI 3.0 FMUs' C ABI: the loop of
+//! [`crate::closed_loop::run_fmus`] (written once for both versions over
+//! [`crate::exchange::LoopInstance`]), with FMI 3.0 arrays: one value reference per vector.
 
-use crate::closed_loop::{Recorder, Scenario, Summary, Trace, CONTROLLER_OUTPUTS};
+use crate::closed_loop::{gauss_seidel, Recorder, Scenario, Summary, Trace, CONTROLLER_OUTPUTS};
+use crate::exchange::Exchanged;
 use crate::Error;
 use fmi3_host::{Fmu3, Instance3};
 
@@ -45,44 +45,19 @@ fn fmu3_loop<R: Recorder>(
     s: &Scenario,
     rec: &mut R,
 ) -> Result<(), Error> {
-    let mut plant = open(plant_fmu, "plant", &s.plant, s.stop_time)?;
-    let mut ctrl = open(ctrl_fmu, "controller", &s.controller, s.stop_time)?;
+    let plant = open(plant_fmu, "plant", &s.plant, s.stop_time)?;
+    let ctrl = open(ctrl_fmu, "controller", &s.controller, s.stop_time)?;
     let (pi, ci) = (&plant_fmu.info, &ctrl_fmu.info);
-    let plant_out = [pi.vr("q")?, pi.vr("qd")?];
-    let plant_tau = [pi.vr("tau")?];
-    let ctrl_in = [ci.vr("q")?, ci.vr("qd")?];
-    let mut ctrl_out = [0u32; 5];
+    let mut ctrl_out = [[0u32; 1]; 5];
     for (o, name) in ctrl_out.iter_mut().zip(CONTROLLER_OUTPUTS) {
-        *o = ci.vr(name)?;
+        *o = [ci.vr(name)?];
     }
-    let detected_vr = [ci.vr("fault_detected")?];
-    let mut y = [0.0; 6];
-    let mut u = [0.0; 15];
-    let mut d = [false; 3];
-    let n = s.steps();
-    let mut t = 0.0;
-    for k in 0..n {
-        let (h, next) = s.step_from(k, n, t);
-        if let Err(err) = plant.get_float64(&plant_out, &mut y) {
-            rec.stop(err.to_string());
-            break;
-        }
-        ctrl.set_float64(&ctrl_in, &y)?;
-        if let Err(err) = ctrl.get_float64(&ctrl_out, &mut u) {
-            rec.stop(err.to_string());
-            break;
-        }
-        ctrl.get_boolean(&detected_vr, &mut d)?;
-        plant.set_float64(&plant_tau, &u[..3])?;
-        rec.record(t, &y, &u, d);
-        if let Err((err, _)) = plant.do_step(t, h) {
-            rec.stop(err.to_string());
-            break;
-        }
-        ctrl.do_step(t, h).map_err(|(x, _)| x)?;
-        t = next;
-    }
-    let _ = plant.terminate();
-    let _ = ctrl.terminate();
-    Ok(())
+    let vr = Exchanged {
+        plant_out: [[pi.vr("q")?], [pi.vr("qd")?]],
+        plant_tau: [pi.vr("tau")?],
+        ctrl_in: [[ci.vr("q")?], [ci.vr("qd")?]],
+        ctrl_out,
+        detected: [ci.vr("fault_detected")?],
+    };
+    gauss_seidel(plant, ctrl, &vr, s, rec)
 }

@@ -5,20 +5,12 @@ use std::path::PathBuf;
 /// An error of the closed loops, the reference runs and their binaries.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// Loading an FMU.
-    #[error(transparent)]
-    Load(#[from] fmi2_host::LoadError),
-    /// An FMI 2.0 call that returned an error status, with what the FMU logged.
-    #[error(transparent)]
-    Call(#[from] fmi2_host::CallError),
-    /// An FMI 3.0 call that returned an error status, with what the FMU logged.
-    #[error(transparent)]
-    Call3(#[from] fmi3_host::CallError3),
     /// A refusal reported as text (the host-conditions sweep).
     #[error("{0}")]
     Host(String),
-    /// What the FMI 2.0 host refused (an unknown variable, a value that does not
-    /// parse, an FMU that returned no instance).
+    /// What the FMI 2.0 host refused (loading an FMU, a call's error status with what
+    /// the FMU logged, an unknown variable, a value that does not parse, an FMU that
+    /// returned no instance).
     #[error(transparent)]
     Host2(#[from] fmi2_host::Error),
     /// What the FMI 3.0 host refused.
@@ -51,35 +43,10 @@ impl Error {
     }
 }
 
-/// The exit of one of the project's tools: success, or `<tool>: <error>` on stderr
-/// and failure.
-pub fn exit_with<E: std::fmt::Display>(
-    tool: &str,
-    result: Result<(), E>,
-) -> std::process::ExitCode {
-    match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("{tool}: {e}");
-            std::process::ExitCode::FAILURE
-        }
-    }
-}
-
-/// The hosts' typed refusals by kind (each is one of the host's `Error`s).
-macro_rules! from_host_errors {
-    ($($variant:ident: $host:ty => $($e:ty),*;)*) => {$($(
-        impl From<$e> for Error {
-            fn from(e: $e) -> Error {
-                Error::$variant(<$host>::from(e))
-            }
-        }
-    )*)*};
-}
-from_host_errors! {
-    Host2: fmi2_host::Error => fmi2_host::VariableError, fmi2_host::InstantiateError;
-    Host3: fmi3_host::Error3 => fmi3_host::VariableError3, fmi3_host::InstantiateError3;
-}
+fmu_loader::from_host_errors!(Error {
+    Host2: fmi2_host,
+    Host3: fmi3_host
+});
 
 /// Other tools report refusals as text.
 impl From<String> for Error {

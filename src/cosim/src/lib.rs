@@ -6,6 +6,8 @@
 //!   models' Rust code ([`closed_loop::run_direct`], no FMI in between), what a run
 //!   records ([`closed_loop::Trace`], [`closed_loop::Summary`]);
 //! - [`closed_loop3`]: the loop through the FMI 3.0 FMUs, call for call;
+//! - [`exchange`]: what that loop needs of each host ([`exchange::LoopInstance`]), so
+//!   that it is written once for both;
 //! - [`reference`]: the plant's physics alone for a documented input, which the
 //!   importer tests compare Puma560.fmu with.
 //!
@@ -21,6 +23,9 @@
 pub mod closed_loop;
 pub mod closed_loop3;
 mod error;
+pub mod exchange;
 pub mod reference;
 
-pub use error::{exit_with, Error};
+pub use error::Error;
+/// The exit of one of the project's tools (the closed-loop binary, the study's).
+pub use fmu_build::exit_with;

@@ -2,23 +2,18 @@
 //! archive ([`LoadError`]), reading its model description ([`DescriptionError`]),
 //! finding a variable or a value by name ([`VariableError`]), instantiating
 //! ([`InstantiateError`]), an FMI function's error status ([`CallError`]), and
-//! [`Error`], any of them (what the by-name API returns).
+//! [`Error`], any of them (what the by-name API returns). Those every host has are
+//! `fmu-loader`'s, for the version [`Fmi2`].
 
 use crate::xml::XmlError;
 use fmi2_sys::Fmi2Status;
 use fmu_loader::LibraryError;
 
-/// Why [`crate::Fmu::load`] failed; each names the file.
-#[derive(Debug, thiserror::Error)]
-pub enum LoadError {
-    #[error("{0}: {1}")]
-    Open(String, #[source] std::io::Error),
-    #[error("{0}: not a readable FMU archive: {1}")]
-    Archive(String, #[source] zip::result::ZipError),
-    #[error("{0}: modelDescription.xml: {1}")]
-    ModelDescription(String, #[source] DescriptionError),
-    #[error("{0}: {1}")]
-    Binary(String, #[source] BinaryError),
+fmu_loader::fmi_version! {
+    /// FMI 2.0, for the errors every host has ([`fmu_loader`]'s).
+    Fmi2 { Status = Fmi2Status, Description = DescriptionError, Variable = VariableError,
+        Binary = BinaryError, Instantiate = InstantiateError }
+    Load = LoadError, Call = CallError, Any = Error;
 }
 
 /// What is wrong with the binary of an FMU.
@@ -85,32 +80,6 @@ pub enum InstantiateError {
     Refused { log: Vec<String> },
 }
 
-/// An error status from a call, with what the FMU logged.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{function} returned {status:?}: {}", log.join("; "))]
-pub struct CallError {
-    pub status: Fmi2Status,
-    pub function: &'static str,
-    pub log: Vec<String>,
-}
-
-/// Any error of the importer.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error(transparent)]
-    Load(#[from] LoadError),
-    #[error(transparent)]
-    Description(#[from] DescriptionError),
-    #[error(transparent)]
-    Variable(#[from] VariableError),
-    #[error(transparent)]
-    Instantiate(#[from] InstantiateError),
-    #[error(transparent)]
-    Call(#[from] CallError),
-    #[error(transparent)]
-    Library(#[from] LibraryError),
-}
-
 /// For the callers that still report errors as text.
 macro_rules! into_text {
     ($($e:ty),*) => {$(
@@ -121,4 +90,4 @@ macro_rules! into_text {
         }
     )*};
 }
-into_text!(Error, VariableError, InstantiateError);
+into_text!(VariableError, InstantiateError);

@@ -11,12 +11,14 @@
 mod error;
 pub mod xml;
 
+pub use error::host_errors;
 pub use error::{
-    BinaryError, CallError, DescriptionError, Error, InstantiateError, LoadError, VariableError,
+    BinaryError, CallError, DescriptionError, Error, Fmi2, InstantiateError, LoadError,
+    VariableError,
 };
 
 use fmi2_sys::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2Status};
-use fmu_loader::{ExtractError, Library};
+use fmu_loader::Library;
 use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::{Path, PathBuf};
@@ -213,6 +215,17 @@ impl ModelInfo {
     }
 }
 
+/// The function `name` of `library` as `unsafe extern "C" fn(types) -> ret`, or the
+/// error of a missing symbol (`?`), in an `unsafe fn` whose caller promises that
+/// `library`'s `fmi2*` symbols have the types of the FMI 2.0 headers.
+macro_rules! function {
+    ($library:ident, $name:ident: ($($t:ty),*) -> $ret:ty) => {
+        // SAFETY: the type is the function's type in the headers (the list of fmi2-sys,
+        // checked by its test), as the caller of the enclosing function promises.
+        unsafe { $library.function::<unsafe extern "C" fn($($t),*) -> $ret>(stringify!($name))? }
+    };
+}
+
 /// A loaded FMU: the extracted archive, its description and its binary.
 pub struct Fmu {
     pub info: ModelInfo,
@@ -227,14 +240,7 @@ pub struct Fmu {
 impl Fmu {
     /// Unzips `path` into a fresh temporary folder and loads its linux64 binary.
     pub fn load(path: &Path) -> Result<Fmu, LoadError> {
-        let at = || path.display().to_string();
-        let dir = fmu_loader::extract(path, "fmu").map_err(|e| match e {
-            ExtractError::Open(e) => LoadError::Open(at(), e),
-            ExtractError::Archive(e) | ExtractError::Extract(e) => LoadError::Archive(at(), e),
-        })?;
-        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-            .map_err(|e| LoadError::Open(format!("{}: modelDescription.xml", at()), e))?;
-        let info = ModelInfo::parse(&xml).map_err(|e| LoadError::ModelDescription(at(), e))?;
+        let (dir, info) = fmu_loader::unpack::<Fmi2, _>(path, "fmu", ModelInfo::parse)?;
         let binary = dir
             .join("binaries/linux64")
             .join(format!("{}.so", info.model_identifier));
@@ -242,10 +248,7 @@ impl Fmu {
         let library = Library::open(&binary).map_err(|e| binary_error(e.into()))?;
         // SAFETY: the library just loaded is an FMI 2.0 binary, whose `fmi2*` symbols
         // have the types of the headers (what an FMU promises).
-        let functions = unsafe { Self::bind(&library) }.map_err(|e| binary_error(e.into()))?;
-        // SAFETY: as for `bind`.
-        let model_exchange =
-            unsafe { Self::bind_model_exchange(&library) }.map_err(binary_error)?;
+        let (functions, model_exchange) = unsafe { Self::bind(&library) }.map_err(binary_error)?;
         Ok(Fmu {
             info,
             dir,
@@ -255,70 +258,47 @@ impl Fmu {
         })
     }
 
-    /// Looks up the 34 common and Co-Simulation functions of the list in fmi2-sys.
+    /// Looks up the 34 common and Co-Simulation functions of the list in fmi2-sys,
+    /// and the 10 Model Exchange functions: all of them, or none (a
+    /// Co-Simulation-only binary); some but not all is an error.
     ///
     /// # Safety
     /// `library`'s `fmi2*` symbols must have the types of the FMI 2.0 headers.
-    unsafe fn bind(library: &Library) -> Result<Functions, LibraryError> {
+    unsafe fn bind(
+        library: &Library,
+    ) -> Result<(Functions, Option<ModelExchangeFunctions>), BinaryError> {
+        let found: Vec<bool> = MODEL_EXCHANGE_FUNCTION_NAMES
+            .iter()
+            .map(|n| library.symbol(n).is_ok())
+            .collect();
+        if let (true, Some(k)) = (found.contains(&true), found.iter().position(|f| !f)) {
+            return Err(BinaryError::PartialModelExchange(
+                MODEL_EXCHANGE_FUNCTION_NAMES[k],
+            ));
+        }
+        let model_exchange = found.contains(&true);
         macro_rules! bind {
             (
                 common { $($c:ident as $cr:ident ($($ca:ident : $ct:ty),*) -> $cret:ty;)* }
                 model_exchange { $($m:ident as $mr:ident ($($ma:ident : $mt:ty),*) -> $mret:ty;)* }
                 co_simulation { $($s:ident as $sr:ident ($($sa:ident : $st:ty),*) -> $sret:ty;)* }
-            ) => {
-                Functions {
-                    // SAFETY: each field's type is the function's type in the headers
-                    // (checked by fmi2-sys's test), as the caller promises.
-                    $($c: unsafe {
-                        library.function::<unsafe extern "C" fn($($ct),*) -> $cret>(stringify!($c))?
-                    },)*
-                    // SAFETY: as for the common functions.
-                    $($s: unsafe {
-                        library.function::<unsafe extern "C" fn($($st),*) -> $sret>(stringify!($s))?
-                    },)*
-                }
-            };
+            ) => {{
+                let co_simulation = Functions {
+                    $($c: function!(library, $c: ($($ct),*) -> $cret),)*
+                    $($s: function!(library, $s: ($($st),*) -> $sret),)*
+                };
+                let model_exchange = if model_exchange {
+                    Some(ModelExchangeFunctions {
+                        $($m: function!(library, $m: ($($mt),*) -> $mret),)*
+                    })
+                } else {
+                    None
+                };
+                (co_simulation, model_exchange)
+            }};
         }
-        Ok(fmi2_sys::with_fmi2_functions!(bind))
-    }
-
-    /// Looks up the 10 Model Exchange functions of the list: all of them, or none (a
-    /// Co-Simulation-only binary); some but not all is an error.
-    ///
-    /// # Safety
-    /// As for [`Fmu::bind`].
-    unsafe fn bind_model_exchange(
-        library: &Library,
-    ) -> Result<Option<ModelExchangeFunctions>, BinaryError> {
-        let found: Vec<bool> = MODEL_EXCHANGE_FUNCTION_NAMES
-            .iter()
-            .map(|n| library.symbol(n).is_ok())
-            .collect();
-        if found.iter().all(|f| !f) {
-            return Ok(None);
-        }
-        if let Some(k) = found.iter().position(|f| !f) {
-            return Err(BinaryError::PartialModelExchange(
-                MODEL_EXCHANGE_FUNCTION_NAMES[k],
-            ));
-        }
-        macro_rules! bind {
-            (
-                common { $($c:ident as $cr:ident ($($ca:ident : $ct:ty),*) -> $cret:ty;)* }
-                model_exchange { $($name:ident as $rust:ident ($($arg:ident : $ty:ty),*) -> $ret:ty;)* }
-                co_simulation { $($s:ident as $sr:ident ($($sa:ident : $st:ty),*) -> $sret:ty;)* }
-            ) => {
-                ModelExchangeFunctions {
-                    // SAFETY: each field's type is the function's type in the headers
-                    // (checked by fmi2-sys's test), as the caller promises.
-                    $($name: unsafe {
-                        library
-                            .function::<unsafe extern "C" fn($($ty),*) -> $ret>(stringify!($name))?
-                    },)*
-                }
-            };
-        }
-        Ok(Some(fmi2_sys::with_fmi2_functions!(bind)))
+        let bound = || -> Result<_, LibraryError> { Ok(fmi2_sys::with_fmi2_functions!(bind)) };
+        Ok(bound()?)
     }
 
     /// The resource location an importer passes: a percent-encoded file URI.
@@ -588,7 +568,9 @@ impl Instance<'_> {
         vr: &[Vr],
         v: &[T],
     ) -> Result<(), CallError> {
-        assert_eq!(vr.len(), v.len());
+        if vr.len() != v.len() {
+            return Err(self.count_error(name, vr.len(), v.len()));
+        }
         check!(
             self,
             name,
@@ -604,7 +586,9 @@ impl Instance<'_> {
         vr: &[Vr],
         v: &mut [T],
     ) -> Result<(), CallError> {
-        assert_eq!(vr.len(), v.len());
+        if vr.len() != v.len() {
+            return Err(self.count_error(name, vr.len(), v.len()));
+        }
         check!(
             self,
             name,
@@ -637,6 +621,9 @@ impl Instance<'_> {
         self.set_values("fmi2SetBoolean", f, vr, ints)
     }
     pub fn get_boolean(&mut self, vr: &[Vr], v: &mut [bool]) -> Result<(), CallError> {
+        if vr.len() != v.len() {
+            return Err(self.count_error("fmi2GetBoolean", vr.len(), v.len()));
+        }
         let mut buffer = BoolBuffer::new(vr.len());
         let ints = buffer.ints();
         let f = self.f().fmi2GetBoolean;
@@ -663,6 +650,20 @@ impl Instance<'_> {
         FmuState {
             pointer,
             owner: self.component,
+        }
+    }
+
+    /// Refuses a get or set whose value references and values differ in number,
+    /// before calling the FMU (it could not tell how many values the caller has).
+    #[cold]
+    #[inline(never)]
+    fn count_error(&self, function: &'static str, references: usize, values: usize) -> CallError {
+        CallError {
+            status: Fmi2Status::Error,
+            function,
+            log: vec![format!(
+                "{references} value references but {values} values (not called)"
+            )],
         }
     }
 

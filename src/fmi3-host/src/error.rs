@@ -2,23 +2,18 @@
 //! loading ([`LoadError3`]), reading the model description ([`DescriptionError3`]),
 //! a variable or value by name ([`VariableError3`]), instantiating
 //! ([`InstantiateError3`]), an FMI function's error status ([`CallError3`]), and
-//! [`Error3`], any of them (what the by-name API returns).
+//! [`Error3`], any of them (what the by-name API returns). Those every host has are
+//! `fmu-loader`'s, for the version [`Fmi3`].
 
 use fmu_loader::LibraryError;
 use std::ffi::c_int;
 
-/// Why [`crate::Fmu3::load`] failed; each names the file.
-#[derive(Debug, thiserror::Error)]
-pub enum LoadError3 {
-    #[error("{0}: {1}")]
-    Open(String, #[source] std::io::Error),
-    #[error("{0}: not a readable FMU archive: {1}")]
-    Archive(String, #[source] zip::result::ZipError),
-    #[error("{0}: modelDescription.xml: {1}")]
-    ModelDescription(String, #[source] DescriptionError3),
-    /// The binary does not load or lacks a function of [`crate::Functions`].
-    #[error("{0}: {1}")]
-    Binary(String, #[source] LibraryError),
+fmu_loader::fmi_version! {
+    /// FMI 3.0, for the errors every host has ([`fmu_loader`]'s); a binary that does
+    /// not load or lacks a function of [`crate::Functions`] is a `LibraryError`.
+    Fmi3 { Status = c_int, Description = DescriptionError3, Variable = VariableError3,
+        Binary = LibraryError, Instantiate = InstantiateError3 }
+    Load = LoadError3, Call = CallError3, Any = Error3;
 }
 
 /// What the master cannot read in an FMI 3.0 model description.
@@ -80,30 +75,4 @@ pub enum InstantiateError3 {
         function: &'static str,
         log: Vec<String>,
     },
-}
-
-/// A status other than fmi3OK and fmi3Warning, with what the FMU logged.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{function} returned {status}: {}", log.join("; "))]
-pub struct CallError3 {
-    pub status: c_int,
-    pub function: &'static str,
-    pub log: Vec<String>,
-}
-
-/// Any error of the FMI 3.0 importer.
-#[derive(Debug, thiserror::Error)]
-pub enum Error3 {
-    #[error(transparent)]
-    Load(#[from] LoadError3),
-    #[error(transparent)]
-    Description(#[from] DescriptionError3),
-    #[error(transparent)]
-    Variable(#[from] VariableError3),
-    #[error(transparent)]
-    Instantiate(#[from] InstantiateError3),
-    #[error(transparent)]
-    Call(#[from] CallError3),
-    #[error(transparent)]
-    Library(#[from] LibraryError),
 }

@@ -8,12 +8,13 @@
 // is sound.
 #![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
 
-use fmu_loader::{ExtractError, Library, LibraryError};
+use fmu_loader::{Library, LibraryError};
 
 mod error;
 mod raw;
+pub use error::host_errors;
 pub use error::{
-    CallError3, DescriptionError3, Error3, InstantiateError3, LoadError3, VariableError3,
+    CallError3, DescriptionError3, Error3, Fmi3, InstantiateError3, LoadError3, VariableError3,
 };
 pub use raw::{RawFunction, RawFunctions, RAW_FUNCTION_NAMES};
 
@@ -125,14 +126,7 @@ impl Drop for Fmu3 {
 impl Fmu3 {
     /// Unzips `path` into a fresh temporary folder and loads its x86_64-linux binary.
     pub fn load(path: &Path) -> Result<Fmu3, LoadError3> {
-        let at = || path.display().to_string();
-        let dir = fmu_loader::extract(path, "fmu3").map_err(|e| match e {
-            ExtractError::Open(e) => LoadError3::Open(at(), e),
-            ExtractError::Archive(e) | ExtractError::Extract(e) => LoadError3::Archive(at(), e),
-        })?;
-        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-            .map_err(|e| LoadError3::Open(format!("{}: modelDescription.xml", at()), e))?;
-        let info = ModelInfo3::parse(&xml).map_err(|e| LoadError3::ModelDescription(at(), e))?;
+        let (dir, info) = fmu_loader::unpack::<Fmi3, _>(path, "fmu3", ModelInfo3::parse)?;
         let binary = dir
             .join("binaries")
             .join(PLATFORM)
@@ -311,6 +305,17 @@ unsafe extern "C" fn log_message(
     unsafe { LogSink3::push_from_c(env, status, category, message, |m| m) };
 }
 
+/// Why a get or set with more values than its buffer holds is not called.
+#[cold]
+fn beyond(n_values: usize, len: usize) -> String {
+    format!("nValues {n_values} beyond the {len} values of the buffer (not called)")
+}
+
+#[cold]
+fn at_most_16(n: usize) -> String {
+    format!("at most 16 Booleans per call, not {n} (not called)")
+}
+
 /// The out-arguments of fmi3DoStep.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepResult {
@@ -318,6 +323,18 @@ pub struct StepResult {
     pub terminate_simulation: bool,
     pub early_return: bool,
     pub last_successful_time: f64,
+}
+
+/// Methods `name(&mut self, vrs, values)` that get or set one value per reference
+/// through the function of the table named in `get_values(fmi3GetInt32, &mut [i32])`.
+macro_rules! values {
+    ($($(#[$doc:meta])* $method:ident: $via:ident($function:ident, $values:ty);)*) => {$(
+        $(#[$doc])*
+        pub fn $method(&mut self, vrs: &[u32], values: $values) -> Result<(), CallError3> {
+            let f = self.f().$function;
+            self.$via(stringify!($function), f, vrs, values)
+        }
+    )*};
 }
 
 /// One instance of a loaded FMI 3.0 FMU.
@@ -360,6 +377,18 @@ impl Instance3<'_> {
         }
     }
 
+    /// A call refused before it reaches the FMU (arguments that would make it read
+    /// or write past the caller's buffers), as an error status with the reason.
+    #[cold]
+    #[inline(never)]
+    fn refusal(&self, function: &'static str, reason: String) -> CallError3 {
+        CallError3 {
+            status: ERROR,
+            function,
+            log: vec![reason],
+        }
+    }
+
     fn f(&self) -> &Functions {
         &self.fmu.functions
     }
@@ -370,10 +399,14 @@ impl Instance3<'_> {
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), CallError3> {
-        let owned: Vec<CString> = categories
+        let Ok(owned) = categories
             .iter()
-            .map(|c| CString::new(*c).expect("no NUL"))
-            .collect();
+            .map(|c| CString::new(*c))
+            .collect::<Result<Vec<CString>, _>>()
+        else {
+            let message = "a category holds a NUL byte (not called)".to_string();
+            return Err(self.refusal("fmi3SetDebugLogging", message));
+        };
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: ptrs holds ptrs.len() C strings that outlive the call.
         let s =
@@ -440,7 +473,9 @@ impl Instance3<'_> {
         out: &mut [f64],
         n_values: usize,
     ) -> Result<(), CallError3> {
-        assert!(n_values <= out.len(), "nValues beyond the buffer");
+        if n_values > out.len() {
+            return Err(self.refusal("fmi3GetFloat64", beyond(n_values, out.len())));
+        }
         // SAFETY: vrs and out hold at least the counts passed.
         let s = unsafe {
             (self.f().fmi3GetFloat64)(
@@ -483,7 +518,9 @@ impl Instance3<'_> {
         values: &[f64],
         n_values: usize,
     ) -> Result<(), CallError3> {
-        assert!(n_values <= values.len(), "nValues beyond the buffer");
+        if n_values > values.len() {
+            return Err(self.refusal("fmi3SetFloat64", beyond(n_values, values.len())));
+        }
         // SAFETY: vrs and values hold at least the counts passed.
         let s = unsafe {
             (self.f().fmi3SetFloat64)(
@@ -541,31 +578,20 @@ impl Instance3<'_> {
         self.check(name, s)
     }
 
-    pub fn get_int32(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), CallError3> {
-        let f = self.f().fmi3GetInt32;
-        self.get_values("fmi3GetInt32", f, vrs, out)
-    }
-
-    pub fn get_float32(&mut self, vrs: &[u32], out: &mut [f32]) -> Result<(), CallError3> {
-        let f = self.f().fmi3GetFloat32;
-        self.get_values("fmi3GetFloat32", f, vrs, out)
-    }
-
-    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), CallError3> {
-        let f = self.f().fmi3GetInt64;
-        self.get_values("fmi3GetInt64", f, vrs, out)
-    }
-
-    pub fn set_int64(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), CallError3> {
-        let f = self.f().fmi3SetInt64;
-        self.set_values("fmi3SetInt64", f, vrs, values)
+    values! {
+        get_int32: get_values(fmi3GetInt32, &mut [i32]);
+        get_float32: get_values(fmi3GetFloat32, &mut [f32]);
+        get_int64: get_values(fmi3GetInt64, &mut [i64]);
+        set_int64: set_values(fmi3SetInt64, &[i64]);
     }
 
     /// fmi3GetBoolean into `bool`s, through bytes (at most 16 values: no allocation).
     #[inline]
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), CallError3> {
         let mut bytes = [0u8; 16];
-        assert!(out.len() <= bytes.len(), "at most 16 Booleans per call");
+        if out.len() > bytes.len() {
+            return Err(self.refusal("fmi3GetBoolean", at_most_16(out.len())));
+        }
         // SAFETY: vrs holds vrs.len() references, bytes at least out.len() values.
         let s = unsafe {
             (self.f().fmi3GetBoolean)(
@@ -583,10 +609,9 @@ impl Instance3<'_> {
         Ok(())
     }
 
-    /// fmi3SetBoolean from raw bytes (any non-zero byte is true).
-    pub fn set_boolean_bytes(&mut self, vrs: &[u32], values: &[u8]) -> Result<(), CallError3> {
-        let f = self.f().fmi3SetBoolean;
-        self.set_values("fmi3SetBoolean", f, vrs, values)
+    values! {
+        /// fmi3SetBoolean from raw bytes (any non-zero byte is true).
+        set_boolean_bytes: set_values(fmi3SetBoolean, &[u8]);
     }
 
     #[inline]

@@ -7,6 +7,9 @@
 // Every unsafe operation is in a block that says why it is sound.
 #![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
 
+mod error;
+pub use error::{unpack, CallError, FmiVersion, HostError, LoadError};
+
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};

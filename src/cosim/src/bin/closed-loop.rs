@@ -105,18 +105,27 @@ struct Cli {
     fmu_dir: Option<PathBuf>,
 }
 
-fn pair(text: &str) -> Result<(String, String), String> {
+/// A command-line value that does not parse.
+#[derive(Debug, thiserror::Error)]
+enum ArgError {
+    #[error("expected NAME=VALUE")]
+    NotAPair,
+    #[error("expected a positive number")]
+    NotPositive,
+}
+
+fn pair(text: &str) -> Result<(String, String), ArgError> {
     text.split_once('=')
         .map(|(n, v)| (n.to_string(), v.to_string()))
         .filter(|(n, _)| !n.is_empty())
-        .ok_or_else(|| "expected NAME=VALUE".to_string())
+        .ok_or(ArgError::NotAPair)
 }
 
-fn positive(text: &str) -> Result<f64, String> {
+fn positive(text: &str) -> Result<f64, ArgError> {
     text.parse::<f64>()
         .ok()
         .filter(|x| x.is_finite() && *x > 0.0)
-        .ok_or_else(|| "expected a positive number".to_string())
+        .ok_or(ArgError::NotPositive)
 }
 
 struct Options {
