@@ -8,7 +8,7 @@ use fmi2_export::{Description, Logger, Model, Values, VarType};
 use fmi2_host::Fmu;
 use fmu_models::{AftcFmu, Puma560Fmu};
 
-use crate::exchange::{Exchanged, LoopInstance};
+use crate::exchange::{Exchanged, LoopInstance, CONTROLLER_OUTPUTS};
 use crate::Error;
 
 /// Parameters by name and value text (numbers, enumeration items, true/false).
@@ -202,11 +202,6 @@ pub fn values_for<M: Model>(parameters: &Parameters) -> Result<(Description, Val
     }
     Ok((d, values))
 }
-
-/// The controller outputs a closed loop reads each step, in the order of `u` in
-/// [`Recorder::record`].
-pub(crate) const CONTROLLER_OUTPUTS: [&str; 5] =
-    ["tau", "error", "residual", "fault_estimate", "sliding"];
 
 /// What a closed loop keeps of each communication point t_k (before the step from
 /// t_k): the plant's outputs `y` = (q, qd), the controller's outputs `u` = (tau,
@@ -460,19 +455,8 @@ impl<'a> FmuPair<'a> {
     fn open(plant_fmu: &'a Fmu, ctrl_fmu: &'a Fmu, s: &Scenario) -> Result<Self, Error> {
         let (plant, ctrl) =
             initialized_pair(plant_fmu, ctrl_fmu, &s.plant, &s.controller, s.stop_time)?;
-        let pi = &plant_fmu.info;
-        let ci = &ctrl_fmu.info;
-        let mut ctrl_out = [[0; 3]; 5];
-        for (vr, name) in ctrl_out.iter_mut().zip(CONTROLLER_OUTPUTS) {
-            *vr = ci.vr3(name)?;
-        }
-        let vr = Exchanged {
-            plant_out: [pi.vr3("q")?, pi.vr3("qd")?],
-            plant_tau: pi.vr3("tau")?,
-            ctrl_in: [ci.vr3("q")?, ci.vr3("qd")?],
-            ctrl_out,
-            detected: ci.vr3("fault_detected")?,
-        };
+        let (pi, ci) = (&plant_fmu.info, &ctrl_fmu.info);
+        let vr = Exchanged::of(|name| Ok(pi.vr3(name)?), |name| Ok(ci.vr3(name)?))?;
         Ok(FmuPair { plant, ctrl, vr })
     }
 }

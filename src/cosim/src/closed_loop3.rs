@@ -2,7 +2,7 @@
 //! [`crate::closed_loop::run_fmus`] (written once for both versions over
 //! [`crate::exchange::LoopInstance`]), with FMI 3.0 arrays: one value reference per vector.
 
-use crate::closed_loop::{gauss_seidel, Recorder, Scenario, Summary, Trace, CONTROLLER_OUTPUTS};
+use crate::closed_loop::{gauss_seidel, Recorder, Scenario, Summary, Trace};
 use crate::exchange::Exchanged;
 use crate::Error;
 use fmi3_host::{Fmu3, Instance3};
@@ -48,16 +48,6 @@ fn fmu3_loop<R: Recorder>(
     let plant = open(plant_fmu, "plant", &s.plant, s.stop_time)?;
     let ctrl = open(ctrl_fmu, "controller", &s.controller, s.stop_time)?;
     let (pi, ci) = (&plant_fmu.info, &ctrl_fmu.info);
-    let mut ctrl_out = [[0u32; 1]; 5];
-    for (o, name) in ctrl_out.iter_mut().zip(CONTROLLER_OUTPUTS) {
-        *o = [ci.vr(name)?];
-    }
-    let vr = Exchanged {
-        plant_out: [[pi.vr("q")?], [pi.vr("qd")?]],
-        plant_tau: [pi.vr("tau")?],
-        ctrl_in: [[ci.vr("q")?], [ci.vr("qd")?]],
-        ctrl_out,
-        detected: [ci.vr("fault_detected")?],
-    };
+    let vr = Exchanged::of(|name| Ok([pi.vr(name)?]), |name| Ok([ci.vr(name)?]))?;
     gauss_seidel(plant, ctrl, &vr, s, rec)
 }

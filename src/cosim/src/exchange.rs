@@ -64,6 +64,11 @@ loop_instance!(
     |instance, t, h| instance.do_step(t, h).map(|_| ()).map_err(|(e, _)| e)
 );
 
+/// The controller outputs a closed loop reads each step, in the order of `u` in
+/// [`crate::closed_loop::Recorder::record`].
+pub(crate) const CONTROLLER_OUTPUTS: [&str; 5] =
+    ["tau", "error", "residual", "fault_estimate", "sliding"];
+
 /// The value references a closed loop exchanges, `J` per joint vector.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Exchanged<const J: usize> {
@@ -72,13 +77,33 @@ pub(crate) struct Exchanged<const J: usize> {
     pub plant_tau: [u32; J],
     /// The controller's q, qd.
     pub ctrl_in: [[u32; J]; 2],
-    /// The controller's `CONTROLLER_OUTPUTS` (tau, error, residual, fault_estimate,
-    /// sliding).
+    /// The controller's [`CONTROLLER_OUTPUTS`].
     pub ctrl_out: [[u32; J]; 5],
     pub detected: [u32; J],
 }
 
 impl<const J: usize> Exchanged<J> {
+    /// The value references of the vectors of the interface page, `plant` and `ctrl`
+    /// giving those of one vector of each FMU by its name.
+    pub fn of(
+        plant: impl Fn(&str) -> Result<[u32; J], Error>,
+        ctrl: impl Fn(&str) -> Result<[u32; J], Error>,
+    ) -> Result<Self, Error> {
+        let plant_out = [plant("q")?, plant("qd")?];
+        let plant_tau = plant("tau")?;
+        let ctrl_in = [ctrl("q")?, ctrl("qd")?];
+        let mut ctrl_out = [[0; J]; 5];
+        for (vr, name) in ctrl_out.iter_mut().zip(CONTROLLER_OUTPUTS) {
+            *vr = ctrl(name)?;
+        }
+        Ok(Exchanged {
+            plant_out,
+            plant_tau,
+            ctrl_in,
+            ctrl_out,
+            detected: ctrl("fault_detected")?,
+        })
+    }
     #[inline]
     pub fn plant_out(&self) -> &[u32] {
         self.plant_out.as_flattened()

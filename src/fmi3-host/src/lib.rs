@@ -325,6 +325,18 @@ pub struct StepResult {
     pub last_successful_time: f64,
 }
 
+/// Methods `name(&mut self)` that call the function of the table named after them
+/// with the instance as the only argument.
+macro_rules! instance_calls {
+    ($($method:ident: $function:ident;)*) => {$(
+        pub fn $method(&mut self) -> Result<(), CallError3> {
+            // SAFETY: a live instance of this FMU, the function's only argument.
+            let s = unsafe { (self.f().$function)(self.instance) };
+            self.check(stringify!($function), s)
+        }
+    )*};
+}
+
 /// Methods `name(&mut self, vrs, values)` that get or set one value per reference
 /// through the function of the table named in `get_values(fmi3GetInt32, &mut [i32])`.
 macro_rules! values {
@@ -433,28 +445,11 @@ impl Instance3<'_> {
         self.check("fmi3EnterInitializationMode", s)
     }
 
-    pub fn exit_initialization_mode(&mut self) -> Result<(), CallError3> {
-        // SAFETY: a live instance.
-        let s = unsafe { (self.f().fmi3ExitInitializationMode)(self.instance) };
-        self.check("fmi3ExitInitializationMode", s)
-    }
-
-    pub fn enter_event_mode(&mut self) -> Result<(), CallError3> {
-        // SAFETY: a live instance.
-        let s = unsafe { (self.f().fmi3EnterEventMode)(self.instance) };
-        self.check("fmi3EnterEventMode", s)
-    }
-
-    pub fn terminate(&mut self) -> Result<(), CallError3> {
-        // SAFETY: a live instance.
-        let s = unsafe { (self.f().fmi3Terminate)(self.instance) };
-        self.check("fmi3Terminate", s)
-    }
-
-    pub fn reset(&mut self) -> Result<(), CallError3> {
-        // SAFETY: a live instance.
-        let s = unsafe { (self.f().fmi3Reset)(self.instance) };
-        self.check("fmi3Reset", s)
+    instance_calls! {
+        exit_initialization_mode: fmi3ExitInitializationMode;
+        enter_event_mode: fmi3EnterEventMode;
+        terminate: fmi3Terminate;
+        reset: fmi3Reset;
     }
 
     /// fmi3GetFloat64 with nValues = `out.len()`.
