@@ -414,7 +414,7 @@ impl Instance3<'_> {
         let Ok(owned) = categories
             .iter()
             .map(|c| CString::new(*c))
-            .collect::<Result<Vec<CString>, _>>()
+            .collect::<Result<Vec<_>, _>>()
         else {
             let message = "a category holds a NUL byte (not called)".to_string();
             return Err(self.refusal("fmi3SetDebugLogging", message));
