@@ -8,6 +8,7 @@ use fmi2_export::{Description, Logger, Model, Values, VarType};
 use fmi2_host::Fmu;
 use fmu_models::{AftcFmu, Puma560Fmu};
 
+use crate::exchange::{Exchanged, LoopInstance, CONTROLLER_OUTPUTS};
 use crate::Error;
 
 /// Parameters by name and value text (numbers, enumeration items, true/false).
@@ -201,11 +202,6 @@ pub fn values_for<M: Model>(parameters: &Parameters) -> Result<(Description, Val
     }
     Ok((d, values))
 }
-
-/// The controller outputs a closed loop reads each step, in the order of `u` in
-/// [`Recorder::record`].
-pub(crate) const CONTROLLER_OUTPUTS: [&str; 5] =
-    ["tau", "error", "residual", "fault_estimate", "sliding"];
 
 /// What a closed loop keeps of each communication point t_k (before the step from
 /// t_k): the plant's outputs `y` = (q, qd), the controller's outputs `u` = (tau,
@@ -448,39 +444,19 @@ pub fn run_fmus_summary(plant_fmu: &Fmu, ctrl_fmu: &Fmu, s: &Scenario) -> Result
 }
 
 /// Both FMUs of a scenario, instantiated, parameterized and initialized, with the
-/// value references a closed loop exchanges.
+/// value references a closed loop exchanges (one per vector element).
 struct FmuPair<'a> {
     plant: fmi2_host::Instance<'a>,
     ctrl: fmi2_host::Instance<'a>,
-    vr: Exchanged,
-}
-
-/// The value references a closed loop exchanges.
-#[derive(Clone, Copy)]
-struct Exchanged {
-    /// The plant's q[1..3], qd[1..3].
-    plant_out: [u32; 6],
-    plant_tau: [u32; 3],
-    /// The controller's q[1..3], qd[1..3].
-    ctrl_in: [u32; 6],
-    /// The controller's [`CONTROLLER_OUTPUTS`], three each.
-    ctrl_out: [u32; 15],
-    detected: [u32; 3],
+    vr: Exchanged<3>,
 }
 
 impl<'a> FmuPair<'a> {
     fn open(plant_fmu: &'a Fmu, ctrl_fmu: &'a Fmu, s: &Scenario) -> Result<Self, Error> {
         let (plant, ctrl) =
             initialized_pair(plant_fmu, ctrl_fmu, &s.plant, &s.controller, s.stop_time)?;
-        let pi = &plant_fmu.info;
-        let ci = &ctrl_fmu.info;
-        let vr = Exchanged {
-            plant_out: joint_vectors(pi, &["q", "qd"])?,
-            plant_tau: pi.vr3("tau")?,
-            ctrl_in: joint_vectors(ci, &["q", "qd"])?,
-            ctrl_out: joint_vectors(ci, &CONTROLLER_OUTPUTS)?,
-            detected: ci.vr3("fault_detected")?,
-        };
+        let (pi, ci) = (&plant_fmu.info, &ctrl_fmu.info);
+        let vr = Exchanged::of(|name| Ok(pi.vr3(name)?), |name| Ok(ci.vr3(name)?))?;
         Ok(FmuPair { plant, ctrl, vr })
     }
 }
@@ -491,11 +467,22 @@ fn fmu_loop<R: Recorder>(
     s: &Scenario,
     rec: &mut R,
 ) -> Result<(), Error> {
-    let FmuPair {
-        mut plant,
-        mut ctrl,
-        vr,
-    } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
+    let FmuPair { plant, ctrl, vr } = FmuPair::open(plant_fmu, ctrl_fmu, s)?;
+    gauss_seidel(plant, ctrl, &vr, s, rec)
+}
+
+/// The loop in the master order of the interface page, on two initialized instances:
+/// read q, qd from the plant; set them on the controller; read its outputs; set tau
+/// on the plant; step both. A refused read of the plant's or the controller's
+/// outputs, or a refused plant step, ends the run there (recorded as a stop) and
+/// both instances are terminated; any other refusal is the run's error.
+pub(crate) fn gauss_seidel<I: LoopInstance, R: Recorder, const J: usize>(
+    mut plant: I,
+    mut ctrl: I,
+    vr: &Exchanged<J>,
+    s: &Scenario,
+    rec: &mut R,
+) -> Result<(), Error> {
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
@@ -503,27 +490,30 @@ fn fmu_loop<R: Recorder>(
     let mut t = 0.0;
     for k in 0..n {
         let (h, next) = s.step_from(k, n, t);
-        if let Err(err) = plant.get_real(&vr.plant_out, &mut y) {
+        if let Err(err) = plant.get_reals(vr.plant_out(), &mut y) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.set_real(&vr.ctrl_in, &y)?;
-        if let Err(err) = ctrl.get_real(&vr.ctrl_out, &mut u) {
+        ctrl.set_reals(vr.ctrl_in(), &y).map_err(Into::into)?;
+        if let Err(err) = ctrl.get_reals(vr.ctrl_out(), &mut u) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.get_boolean(&vr.detected, &mut d)?;
-        plant.set_real(&vr.plant_tau, &u[..3])?;
+        ctrl.get_booleans(&vr.detected, &mut d)
+            .map_err(Into::into)?;
+        plant
+            .set_reals(&vr.plant_tau, &u[..3])
+            .map_err(Into::into)?;
         rec.record(t, &y, &u, d);
-        if let Err(err) = plant.do_step(t, h) {
+        if let Err(err) = plant.step(t, h) {
             rec.stop(err.to_string());
             break;
         }
-        ctrl.do_step(t, h)?;
+        ctrl.step(t, h).map_err(Into::into)?;
         t = next;
     }
-    let _ = plant.terminate();
-    let _ = ctrl.terminate();
+    plant.end();
+    ctrl.end();
     Ok(())
 }
 
@@ -606,13 +596,13 @@ pub fn run_fmus_jacobi(
     let mut y = [0.0; 6];
     let mut u = [0.0; 15];
     let mut d = [false; 3];
-    plant.get_real(&vr.plant_out, &mut y)?;
+    plant.get_real(vr.plant_out(), &mut y)?;
     let mut y_in = match start {
         JacobiStart::Outputs => y,
         JacobiStart::Zero => [0.0; 6],
     };
-    ctrl.set_real(&vr.ctrl_in, &y_in)?;
-    ctrl.get_real(&vr.ctrl_out, &mut u)?;
+    ctrl.set_real(vr.ctrl_in(), &y_in)?;
+    ctrl.get_real(vr.ctrl_out(), &mut u)?;
     ctrl.get_boolean(&vr.detected, &mut d)?;
     if start == JacobiStart::Zero {
         u[..3].fill(0.0);
@@ -630,14 +620,14 @@ pub fn run_fmus_jacobi(
         };
         trace.record(t, &y, &u, d);
         plant.set_real(&vr.plant_tau, &u[..3])?;
-        ctrl.set_real(&vr.ctrl_in, &y_in)?;
+        ctrl.set_real(vr.ctrl_in(), &y_in)?;
         // Both steps, then both reads: the first that fails ends the run there.
         let mut y_next = [0.0; 6];
         let stepped = (|| {
             plant.do_step(t, h)?;
             ctrl.do_step(t, h)?;
-            plant.get_real(&vr.plant_out, &mut y_next)?;
-            ctrl.get_real(&vr.ctrl_out, &mut u)
+            plant.get_real(vr.plant_out(), &mut y_next)?;
+            ctrl.get_real(vr.ctrl_out(), &mut u)
         })();
         if let Err(err) = stepped {
             trace.stopped = Some(err.to_string());
