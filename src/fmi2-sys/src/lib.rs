@@ -10,7 +10,8 @@
 //! and [`SIGNATURES`] here, the `#[no_mangle]` symbols and the in-process tables in
 //! `fmi2-export`, and the dlsym binding in `fmi2-host`. A test
 //! (`tests/headers.rs`) checks every declaration against the official headers
-//! (vendored in `headers/` under their BSD license); a signature that differs fails it.
+//! (vendored, unchanged, in `vendor/fmi2-headers/` under their BSD license); a
+//! signature that differs fails it.
 //!
 //! Hand-written rather than generated with bindgen (the `fmi-sys` crate): bindgen
 //! needs libclang at build time on every machine that builds the FMUs, for forty

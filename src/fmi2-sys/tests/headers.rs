@@ -1,12 +1,12 @@
 //! The Rust declarations of `fmi2-sys` against the official FMI 2.0.5 headers
-//! (`headers/`): the same functions, common, Model Exchange and Co-Simulation, each
-//! with the same parameter and result types; the same base types, status values and
+//! (`vendor/fmi2-headers/`): the same functions, common, Model Exchange and
+//! Co-Simulation, each with the same parameter and result types; the same base types, status values and
 //! event info.
 
 use fmi2_sys::{Fmi2Status, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES, SIGNATURES};
 
-const FUNCTION_TYPES: &str = include_str!("../headers/fmi2FunctionTypes.h");
-const TYPES_PLATFORM: &str = include_str!("../headers/fmi2TypesPlatform.h");
+const FUNCTION_TYPES: &str = include_str!("../vendor/fmi2-headers/fmi2FunctionTypes.h");
+const TYPES_PLATFORM: &str = include_str!("../vendor/fmi2-headers/fmi2TypesPlatform.h");
 
 /// The Model Exchange functions of the header, which a Co-Simulation-only FMU does
 /// not export (written out here, independently of the list under test).
