@@ -1,7 +1,7 @@
 //! The Rust declarations of `fmi2-sys` against the official FMI 2.0.5 headers
 //! (`vendor/fmi2-headers/`): the same functions, common, Model Exchange and
-//! Co-Simulation, each with the same parameter and result types; the same base types, status values and
-//! event info.
+//! Co-Simulation, each with the same parameter and result types; the same base
+//! types, status values and event info.
 
 use fmi2_sys::{Fmi2Status, FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES, SIGNATURES};
 
