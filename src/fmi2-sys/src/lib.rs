@@ -110,223 +110,246 @@ pub struct Fmi2CallbackFunctions {
 ///
 /// `as` names the export layer's generic implementation (`fmi2_export::ffi`, and
 /// `fmi2_export::me` for Model Exchange); a function without a result returns `()`.
+///
+/// The list writes each shape of signature once: `fn` a function written out, `call`
+/// one on an instance (`c: Fmi2Component` first, an `Fmi2Status` back), and the
+/// families of one shape by their names and element types (`instance`: the instance
+/// alone; `values`: get and set of variables, with `order` of real derivatives;
+/// `status`: the status kinds; `reals_out`: an array of continuous-state reals).
+/// `__fmi2_expand!` writes them out before the callback sees them, so the callback
+/// gets every function as `name as rust(arguments) -> result;`.
 #[macro_export]
 macro_rules! with_fmi2_functions {
     ($($callback:ident)::+ $(; $($prefix:tt)*)?) => {
-        $($callback)::+! {
-            $($($prefix)*)?
-            common {
-            fmi2GetTypesPlatform as get_types_platform() -> *const ::core::ffi::c_char;
-            fmi2GetVersion as get_version() -> *const ::core::ffi::c_char;
-            fmi2SetDebugLogging as set_debug_logging(
-                c: $crate::Fmi2Component,
-                logging_on: $crate::Fmi2Boolean,
-                n_categories: usize,
-                categories: *const $crate::Fmi2String
-            ) -> $crate::Fmi2Status;
-            fmi2Instantiate as instantiate(
-                instance_name: $crate::Fmi2String,
-                fmu_type: $crate::Fmi2Type,
-                fmu_guid: $crate::Fmi2String,
-                fmu_resource_location: $crate::Fmi2String,
-                functions: *const $crate::Fmi2CallbackFunctions,
-                visible: $crate::Fmi2Boolean,
-                logging_on: $crate::Fmi2Boolean
-            ) -> $crate::Fmi2Component;
-            fmi2FreeInstance as free_instance(c: $crate::Fmi2Component) -> ();
-            fmi2SetupExperiment as setup_experiment(
-                c: $crate::Fmi2Component,
-                tolerance_defined: $crate::Fmi2Boolean,
-                tolerance: $crate::Fmi2Real,
-                start_time: $crate::Fmi2Real,
-                stop_time_defined: $crate::Fmi2Boolean,
-                stop_time: $crate::Fmi2Real
-            ) -> $crate::Fmi2Status;
-            fmi2EnterInitializationMode as enter_initialization_mode(
-                c: $crate::Fmi2Component
-            ) -> $crate::Fmi2Status;
-            fmi2ExitInitializationMode as exit_initialization_mode(
-                c: $crate::Fmi2Component
-            ) -> $crate::Fmi2Status;
-            fmi2Terminate as terminate(c: $crate::Fmi2Component) -> $crate::Fmi2Status;
-            fmi2Reset as reset(c: $crate::Fmi2Component) -> $crate::Fmi2Status;
-            fmi2GetReal as get_real(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *mut $crate::Fmi2Real
-            ) -> $crate::Fmi2Status;
-            fmi2GetInteger as get_integer(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *mut $crate::Fmi2Integer
-            ) -> $crate::Fmi2Status;
-            fmi2GetBoolean as get_boolean(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *mut $crate::Fmi2Boolean
-            ) -> $crate::Fmi2Status;
-            fmi2GetString as get_string(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *mut $crate::Fmi2String
-            ) -> $crate::Fmi2Status;
-            fmi2SetReal as set_real(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *const $crate::Fmi2Real
-            ) -> $crate::Fmi2Status;
-            fmi2SetInteger as set_integer(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *const $crate::Fmi2Integer
-            ) -> $crate::Fmi2Status;
-            fmi2SetBoolean as set_boolean(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *const $crate::Fmi2Boolean
-            ) -> $crate::Fmi2Status;
-            fmi2SetString as set_string(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                value: *const $crate::Fmi2String
-            ) -> $crate::Fmi2Status;
-            fmi2GetFMUstate as get_fmu_state(
-                c: $crate::Fmi2Component,
-                fmu_state: *mut $crate::Fmi2FMUstate
-            ) -> $crate::Fmi2Status;
-            fmi2SetFMUstate as set_fmu_state(
-                c: $crate::Fmi2Component,
-                fmu_state: $crate::Fmi2FMUstate
-            ) -> $crate::Fmi2Status;
-            fmi2FreeFMUstate as free_fmu_state(
-                c: $crate::Fmi2Component,
-                fmu_state: *mut $crate::Fmi2FMUstate
-            ) -> $crate::Fmi2Status;
-            fmi2SerializedFMUstateSize as serialized_fmu_state_size(
-                c: $crate::Fmi2Component,
-                fmu_state: $crate::Fmi2FMUstate,
-                size: *mut usize
-            ) -> $crate::Fmi2Status;
-            fmi2SerializeFMUstate as serialize_fmu_state(
-                c: $crate::Fmi2Component,
-                fmu_state: $crate::Fmi2FMUstate,
-                serialized_state: *mut $crate::Fmi2Byte,
-                size: usize
-            ) -> $crate::Fmi2Status;
-            fmi2DeSerializeFMUstate as deserialize_fmu_state(
-                c: $crate::Fmi2Component,
-                serialized_state: *const $crate::Fmi2Byte,
-                size: usize,
-                fmu_state: *mut $crate::Fmi2FMUstate
-            ) -> $crate::Fmi2Status;
-            fmi2GetDirectionalDerivative as get_directional_derivative(
-                c: $crate::Fmi2Component,
-                v_unknown_ref: *const $crate::Fmi2ValueReference,
-                n_unknown: usize,
-                v_known_ref: *const $crate::Fmi2ValueReference,
-                n_known: usize,
-                dv_known: *const $crate::Fmi2Real,
-                dv_unknown: *mut $crate::Fmi2Real
-            ) -> $crate::Fmi2Status;
+        $crate::__fmi2_expand! {
+            [$($callback)::+] [$($($prefix)*)?] []
+            common [] {
+                fn fmi2GetTypesPlatform as get_types_platform() -> *const ::core::ffi::c_char;
+                fn fmi2GetVersion as get_version() -> *const ::core::ffi::c_char;
+                call fmi2SetDebugLogging as set_debug_logging(
+                    logging_on: $crate::Fmi2Boolean,
+                    n_categories: usize,
+                    categories: *const $crate::Fmi2String
+                );
+                fn fmi2Instantiate as instantiate(
+                    instance_name: $crate::Fmi2String,
+                    fmu_type: $crate::Fmi2Type,
+                    fmu_guid: $crate::Fmi2String,
+                    fmu_resource_location: $crate::Fmi2String,
+                    functions: *const $crate::Fmi2CallbackFunctions,
+                    visible: $crate::Fmi2Boolean,
+                    logging_on: $crate::Fmi2Boolean
+                ) -> $crate::Fmi2Component;
+                fn fmi2FreeInstance as free_instance(c: $crate::Fmi2Component) -> ();
+                call fmi2SetupExperiment as setup_experiment(
+                    tolerance_defined: $crate::Fmi2Boolean,
+                    tolerance: $crate::Fmi2Real,
+                    start_time: $crate::Fmi2Real,
+                    stop_time_defined: $crate::Fmi2Boolean,
+                    stop_time: $crate::Fmi2Real
+                );
+                instance {
+                    fmi2EnterInitializationMode as enter_initialization_mode,
+                    fmi2ExitInitializationMode as exit_initialization_mode,
+                    fmi2Terminate as terminate, fmi2Reset as reset,
+                }
+                values(mut) {
+                    fmi2GetReal as get_real: Fmi2Real, fmi2GetInteger as get_integer: Fmi2Integer,
+                    fmi2GetBoolean as get_boolean: Fmi2Boolean, fmi2GetString as get_string: Fmi2String,
+                }
+                values(const) {
+                    fmi2SetReal as set_real: Fmi2Real, fmi2SetInteger as set_integer: Fmi2Integer,
+                    fmi2SetBoolean as set_boolean: Fmi2Boolean, fmi2SetString as set_string: Fmi2String,
+                }
+                call fmi2GetFMUstate as get_fmu_state(fmu_state: *mut $crate::Fmi2FMUstate);
+                call fmi2SetFMUstate as set_fmu_state(fmu_state: $crate::Fmi2FMUstate);
+                call fmi2FreeFMUstate as free_fmu_state(fmu_state: *mut $crate::Fmi2FMUstate);
+                call fmi2SerializedFMUstateSize as serialized_fmu_state_size(
+                    fmu_state: $crate::Fmi2FMUstate,
+                    size: *mut usize
+                );
+                call fmi2SerializeFMUstate as serialize_fmu_state(
+                    fmu_state: $crate::Fmi2FMUstate,
+                    serialized_state: *mut $crate::Fmi2Byte,
+                    size: usize
+                );
+                call fmi2DeSerializeFMUstate as deserialize_fmu_state(
+                    serialized_state: *const $crate::Fmi2Byte,
+                    size: usize,
+                    fmu_state: *mut $crate::Fmi2FMUstate
+                );
+                call fmi2GetDirectionalDerivative as get_directional_derivative(
+                    v_unknown_ref: *const $crate::Fmi2ValueReference,
+                    n_unknown: usize,
+                    v_known_ref: *const $crate::Fmi2ValueReference,
+                    n_known: usize,
+                    dv_known: *const $crate::Fmi2Real,
+                    dv_unknown: *mut $crate::Fmi2Real
+                );
             }
-            model_exchange {
-            fmi2EnterEventMode as enter_event_mode(c: $crate::Fmi2Component) -> $crate::Fmi2Status;
-            fmi2NewDiscreteStates as new_discrete_states(
-                c: $crate::Fmi2Component,
-                event_info: *mut $crate::Fmi2EventInfo
-            ) -> $crate::Fmi2Status;
-            fmi2EnterContinuousTimeMode as enter_continuous_time_mode(
-                c: $crate::Fmi2Component
-            ) -> $crate::Fmi2Status;
-            fmi2CompletedIntegratorStep as completed_integrator_step(
-                c: $crate::Fmi2Component,
-                no_set_fmu_state_prior_to_current_point: $crate::Fmi2Boolean,
-                enter_event_mode: *mut $crate::Fmi2Boolean,
-                terminate_simulation: *mut $crate::Fmi2Boolean
-            ) -> $crate::Fmi2Status;
-            fmi2SetTime as set_time(c: $crate::Fmi2Component, time: $crate::Fmi2Real) -> $crate::Fmi2Status;
-            fmi2SetContinuousStates as set_continuous_states(
-                c: $crate::Fmi2Component,
-                x: *const $crate::Fmi2Real,
-                nx: usize
-            ) -> $crate::Fmi2Status;
-            fmi2GetDerivatives as get_derivatives(
-                c: $crate::Fmi2Component,
-                derivatives: *mut $crate::Fmi2Real,
-                nx: usize
-            ) -> $crate::Fmi2Status;
-            fmi2GetEventIndicators as get_event_indicators(
-                c: $crate::Fmi2Component,
-                event_indicators: *mut $crate::Fmi2Real,
-                ni: usize
-            ) -> $crate::Fmi2Status;
-            fmi2GetContinuousStates as get_continuous_states(
-                c: $crate::Fmi2Component,
-                x: *mut $crate::Fmi2Real,
-                nx: usize
-            ) -> $crate::Fmi2Status;
-            fmi2GetNominalsOfContinuousStates as get_nominals_of_continuous_states(
-                c: $crate::Fmi2Component,
-                x_nominal: *mut $crate::Fmi2Real,
-                nx: usize
-            ) -> $crate::Fmi2Status;
+            model_exchange [] {
+                instance { fmi2EnterEventMode as enter_event_mode }
+                call fmi2NewDiscreteStates as new_discrete_states(
+                    event_info: *mut $crate::Fmi2EventInfo
+                );
+                instance { fmi2EnterContinuousTimeMode as enter_continuous_time_mode }
+                call fmi2CompletedIntegratorStep as completed_integrator_step(
+                    no_set_fmu_state_prior_to_current_point: $crate::Fmi2Boolean,
+                    enter_event_mode: *mut $crate::Fmi2Boolean,
+                    terminate_simulation: *mut $crate::Fmi2Boolean
+                );
+                call fmi2SetTime as set_time(time: $crate::Fmi2Real);
+                call fmi2SetContinuousStates as set_continuous_states(
+                    x: *const $crate::Fmi2Real,
+                    nx: usize
+                );
+                reals_out {
+                    fmi2GetDerivatives as get_derivatives(derivatives, nx),
+                    fmi2GetEventIndicators as get_event_indicators(event_indicators, ni),
+                    fmi2GetContinuousStates as get_continuous_states(x, nx),
+                    fmi2GetNominalsOfContinuousStates
+                        as get_nominals_of_continuous_states(x_nominal, nx),
+                }
             }
-            co_simulation {
-            fmi2SetRealInputDerivatives as set_real_input_derivatives(
+            co_simulation [] {
+                values(const, order) {
+                    fmi2SetRealInputDerivatives as set_real_input_derivatives: Fmi2Real,
+                }
+                values(mut, order) {
+                    fmi2GetRealOutputDerivatives as get_real_output_derivatives: Fmi2Real,
+                }
+                call fmi2DoStep as do_step(
+                    current_communication_point: $crate::Fmi2Real,
+                    communication_step_size: $crate::Fmi2Real,
+                    no_set_fmu_state_prior_to_current_point: $crate::Fmi2Boolean
+                );
+                instance { fmi2CancelStep as cancel_step }
+                status {
+                    fmi2GetStatus as get_status: Fmi2Status,
+                    fmi2GetRealStatus as get_real_status: Fmi2Real,
+                    fmi2GetIntegerStatus as get_integer_status: Fmi2Integer,
+                    fmi2GetBooleanStatus as get_boolean_status: Fmi2Boolean,
+                    fmi2GetStringStatus as get_string_status: Fmi2String,
+                }
+            }
+        }
+    };
+}
+
+/// The list of [`with_fmi2_functions!`] written out, one statement at a time: `[the
+/// callback] [its tokens] [the groups done] group [its functions done] { still to
+/// write } the groups still to write`. A family is written out by
+/// [`__fmi2_family!`], which pushes its functions back (`@push`).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_expand {
+    // The functions of a family, after those of the group done, and what is left of
+    // the family (if it is written out a function at a time) in front of the rest.
+    (
+        @push [$($new:tt)*] [$($left:tt)*]
+        $cb:tt $prefix:tt $done:tt $group:ident [$($acc:tt)*] { $($more:tt)* } $($groups:tt)*
+    ) => {
+        $crate::__fmi2_expand! {
+            $cb $prefix $done $group [$($acc)* $($new)*] { $($left)* $($more)* } $($groups)*
+        }
+    };
+    // Every group written out: the callback.
+    ([$($callback:tt)*] [$($prefix:tt)*] [$($done:tt)*]) => {
+        $($callback)*! { $($prefix)* $($done)* }
+    };
+    // A group written out.
+    ($cb:tt $prefix:tt [$($done:tt)*] $group:ident [$($acc:tt)*] {} $($groups:tt)*) => {
+        $crate::__fmi2_expand! { $cb $prefix [$($done)* $group { $($acc)* }] $($groups)* }
+    };
+    // A function of its own shape, as written.
+    (
+        $cb:tt $prefix:tt $done:tt $group:ident [$($acc:tt)*]
+        { fn $n:ident as $r:ident ($($a:ident : $t:ty),*) -> $ret:ty; $($more:tt)* }
+        $($groups:tt)*
+    ) => {
+        $crate::__fmi2_expand! {
+            $cb $prefix $done $group [$($acc)* $n as $r ($($a : $t),*) -> $ret;]
+            { $($more)* } $($groups)*
+        }
+    };
+    // A call on an instance (`c`, first) with its arguments, answering a status.
+    (
+        $cb:tt $prefix:tt $done:tt $group:ident [$($acc:tt)*]
+        { call $n:ident as $r:ident ($($a:ident : $t:ty),*); $($more:tt)* }
+        $($groups:tt)*
+    ) => {
+        $crate::__fmi2_expand! {
+            $cb $prefix $done $group
+            [$($acc)* $n as $r (c: $crate::Fmi2Component $(, $a : $t)*) -> $crate::Fmi2Status;]
+            { $($more)* } $($groups)*
+        }
+    };
+    // A family: its functions from `__fmi2_family!`.
+    (
+        $cb:tt $prefix:tt $done:tt $group:ident $acc:tt
+        { $kind:ident $(($($how:tt)*))? { $($family:tt)* } $($more:tt)* }
+        $($groups:tt)*
+    ) => {
+        $crate::__fmi2_family! {
+            $kind $(($($how)*))? { $($family)* }
+            ($cb $prefix $done $group $acc { $($more)* } $($groups)*)
+        }
+    };
+}
+
+/// The families of [`with_fmi2_functions!`], each a shape written once: the names
+/// (and element types) of its functions in, their signatures out (to
+/// [`__fmi2_expand!`], with the state it passed).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_family {
+    // Nothing (left) of a family.
+    ($kind:ident $(($($how:tt)*))? {} ($($state:tt)*)) => {
+        $crate::__fmi2_expand! { @push [] [] $($state)* }
+    };
+    // The instance alone.
+    (instance { $($n:ident as $r:ident),* $(,)? } ($($state:tt)*)) => {
+        $crate::__fmi2_expand! {
+            @push [$($n as $r (c: $crate::Fmi2Component) -> $crate::Fmi2Status;)*] [] $($state)*
+        }
+    };
+    // fmi2Get* (`values(mut)`) and fmi2Set* (`values(const)`) of one variable type:
+    // the values of the value references, an array of `nvr`; with `order`, the
+    // derivatives of real inputs or outputs, of the order of each.
+    // (A function at a time: `order` is optional.)
+    (
+        values($pointer:tt $(, $order:ident)?)
+        { $n:ident as $r:ident : $t:ident $(, $($rest:tt)*)? } ($($state:tt)*)
+    ) => {
+        $crate::__fmi2_expand! {
+            @push [$n as $r (
                 c: $crate::Fmi2Component,
                 vr: *const $crate::Fmi2ValueReference,
                 nvr: usize,
-                order: *const $crate::Fmi2Integer,
-                value: *const $crate::Fmi2Real
-            ) -> $crate::Fmi2Status;
-            fmi2GetRealOutputDerivatives as get_real_output_derivatives(
-                c: $crate::Fmi2Component,
-                vr: *const $crate::Fmi2ValueReference,
-                nvr: usize,
-                order: *const $crate::Fmi2Integer,
-                value: *mut $crate::Fmi2Real
-            ) -> $crate::Fmi2Status;
-            fmi2DoStep as do_step(
-                c: $crate::Fmi2Component,
-                current_communication_point: $crate::Fmi2Real,
-                communication_step_size: $crate::Fmi2Real,
-                no_set_fmu_state_prior_to_current_point: $crate::Fmi2Boolean
-            ) -> $crate::Fmi2Status;
-            fmi2CancelStep as cancel_step(c: $crate::Fmi2Component) -> $crate::Fmi2Status;
-            fmi2GetStatus as get_status(
+                $($order: *const $crate::Fmi2Integer,)?
+                value: *$pointer $crate::$t
+            ) -> $crate::Fmi2Status;]
+            [values($pointer $(, $order)?) { $($($rest)*)? }] $($state)*
+        }
+    };
+    // fmi2Get*Status: the status of one kind.
+    (status { $($n:ident as $r:ident : $t:ident),* $(,)? } ($($state:tt)*)) => {
+        $crate::__fmi2_expand! {
+            @push [$($n as $r (
                 c: $crate::Fmi2Component,
                 s: $crate::Fmi2StatusKind,
-                value: *mut $crate::Fmi2Status
-            ) -> $crate::Fmi2Status;
-            fmi2GetRealStatus as get_real_status(
+                value: *mut $crate::$t
+            ) -> $crate::Fmi2Status;)*] [] $($state)*
+        }
+    };
+    // A real per continuous state (or event indicator), into an array of its size.
+    (reals_out { $($n:ident as $r:ident ($array:ident, $size:ident)),* $(,)? } ($($state:tt)*)) => {
+        $crate::__fmi2_expand! {
+            @push [$($n as $r (
                 c: $crate::Fmi2Component,
-                s: $crate::Fmi2StatusKind,
-                value: *mut $crate::Fmi2Real
-            ) -> $crate::Fmi2Status;
-            fmi2GetIntegerStatus as get_integer_status(
-                c: $crate::Fmi2Component,
-                s: $crate::Fmi2StatusKind,
-                value: *mut $crate::Fmi2Integer
-            ) -> $crate::Fmi2Status;
-            fmi2GetBooleanStatus as get_boolean_status(
-                c: $crate::Fmi2Component,
-                s: $crate::Fmi2StatusKind,
-                value: *mut $crate::Fmi2Boolean
-            ) -> $crate::Fmi2Status;
-            fmi2GetStringStatus as get_string_status(
-                c: $crate::Fmi2Component,
-                s: $crate::Fmi2StatusKind,
-                value: *mut $crate::Fmi2String
-            ) -> $crate::Fmi2Status;
-            }
+                $array: *mut $crate::Fmi2Real,
+                $size: usize
+            ) -> $crate::Fmi2Status;)*] [] $($state)*
         }
     };
 }
