@@ -265,3 +265,62 @@ pub unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
         CStr::from_ptr(p).to_str().ok()
     }
 }
+
+/// Entry points of a version's C ABI that are each one call of a firewall of the
+/// calling module (`call::<M>(instance, function, mask, body)` or one of its shape,
+/// named first): `$c` the instance pointer, `$status` the version's status, `$model`
+/// the trait the model implements; then one line per function: its Rust name and C
+/// arguments after the instance, its C name and allowed states, and the body run on the
+/// checked instance (`|inst, f|`: `f` the C name, for the messages).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! firewalled_entry_points {
+    (
+        $firewall:ident, $c:ty, $status:ty, $model:path;
+        $(
+            $(#[$attr:meta])*
+            $name:ident($($arg:ident: $ty:ty),*) = $function:literal, $mask:expr
+                => |$inst:ident $(, $f:ident)?| $body:expr;
+        )*
+    ) => {
+        $(
+            $(#[$attr])*
+            ///
+            /// # Safety
+            /// The version's pointer rules.
+            pub unsafe fn $name<M: $model>(c: $c, $($arg: $ty),*) -> $status {
+                $(let $f: &'static str = $function;)?
+                $firewall::<M>(c, $function, $mask, |$inst| $body)
+            }
+        )*
+    };
+}
+
+/// `me_call`, the firewall of a version's Model Exchange calls: that of the calling
+/// module's `call` (for the version's `Instance` with its `session`), then the check
+/// that the instance runs Model Exchange (a Co-Simulation one is refused by name),
+/// then `body`. `$c` the instance pointer, `$status` the version's status.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! model_exchange_firewall {
+    ($c:ty, $status:ty) => {
+        /// A Model Exchange call: [`call`], the check that the instance runs Model
+        /// Exchange, then `body`.
+        ///
+        /// # Safety
+        /// As for [`call`].
+        unsafe fn me_call<M: $crate::fmi_model::ContinuousModel>(
+            c: $c,
+            function: &str,
+            allowed: u32,
+            body: impl FnOnce(&mut Instance<M>) -> Status,
+        ) -> $status {
+            call::<M>(c, function, allowed, |inst| {
+                match inst.session.model_exchange_only(function) {
+                    Ok(()) => body(inst),
+                    Err(s) => s,
+                }
+            })
+        }
+    };
+}

@@ -284,75 +284,22 @@ macro_rules! fmu_state_entry_points {
         $c:ty, $status:ty, $byte:ty, $mask:expr,
         [$get:literal, $set:literal, $free:literal, $size:literal, $serialize:literal, $deserialize:literal]
     ) => {
-        /// # Safety
-        /// The version's pointer rules.
-        pub unsafe fn get_fmu_state<M: $crate::fmi_model::Model>(
-            c: $c,
-            state: *mut *mut std::ffi::c_void,
-        ) -> $status {
-            call::<M>(c, $get, $mask, |inst| {
-                $crate::fmu_state::get(inst, $get, state)
-            })
-        }
-
-        /// # Safety
-        /// The version's pointer rules.
-        pub unsafe fn set_fmu_state<M: $crate::fmi_model::Model>(
-            c: $c,
-            state: *mut std::ffi::c_void,
-        ) -> $status {
-            call::<M>(c, $set, $mask, |inst| {
-                $crate::fmu_state::set(inst, $set, state)
-            })
-        }
-
-        /// # Safety
-        /// The version's pointer rules.
-        pub unsafe fn free_fmu_state<M: $crate::fmi_model::Model>(
-            c: $c,
-            state: *mut *mut std::ffi::c_void,
-        ) -> $status {
-            call::<M>(c, $free, $mask, |inst| {
-                $crate::fmu_state::free(inst, $free, state)
-            })
-        }
-
-        /// # Safety
-        /// The version's pointer rules.
-        pub unsafe fn serialized_fmu_state_size<M: $crate::fmi_model::Model>(
-            c: $c,
-            state: *mut std::ffi::c_void,
-            size: *mut usize,
-        ) -> $status {
-            call::<M>(c, $size, $mask, |inst| {
-                $crate::fmu_state::serialized_size(inst, $size, state, size)
-            })
-        }
-
-        /// # Safety
-        /// The version's pointer rules.
-        pub unsafe fn serialize_fmu_state<M: $crate::fmi_model::Model>(
-            c: $c,
-            state: *mut std::ffi::c_void,
-            bytes: *mut $byte,
-            size: usize,
-        ) -> $status {
-            call::<M>(c, $serialize, $mask, |inst| {
-                $crate::fmu_state::serialize(inst, $serialize, state, bytes as *mut u8, size)
-            })
-        }
-
-        /// # Safety
-        /// The version's pointer rules.
-        pub unsafe fn deserialize_fmu_state<M: $crate::fmi_model::Model>(
-            c: $c,
-            bytes: *const $byte,
-            size: usize,
-            state: *mut *mut std::ffi::c_void,
-        ) -> $status {
-            call::<M>(c, $deserialize, $mask, |inst| {
-                $crate::fmu_state::deserialize(inst, $deserialize, bytes as *const u8, size, state)
-            })
+        $crate::firewalled_entry_points! {
+            call, $c, $status, $crate::fmi_model::Model;
+            get_fmu_state(state: *mut *mut std::ffi::c_void) = $get, $mask
+                => |inst| $crate::fmu_state::get(inst, $get, state);
+            set_fmu_state(state: *mut std::ffi::c_void) = $set, $mask
+                => |inst| $crate::fmu_state::set(inst, $set, state);
+            free_fmu_state(state: *mut *mut std::ffi::c_void) = $free, $mask
+                => |inst| $crate::fmu_state::free(inst, $free, state);
+            serialized_fmu_state_size(state: *mut std::ffi::c_void, size: *mut usize) = $size, $mask
+                => |inst| $crate::fmu_state::serialized_size(inst, $size, state, size);
+            serialize_fmu_state(state: *mut std::ffi::c_void, bytes: *mut $byte, size: usize)
+                = $serialize, $mask
+                => |inst| $crate::fmu_state::serialize(inst, $serialize, state, bytes as *mut u8, size);
+            deserialize_fmu_state(bytes: *const $byte, size: usize, state: *mut *mut std::ffi::c_void)
+                = $deserialize, $mask
+                => |inst| $crate::fmu_state::deserialize(inst, $deserialize, bytes as *const u8, size, state);
         }
     };
 }

@@ -375,6 +375,20 @@ pub fn declared<T>(model_exchange: &Option<T>) -> &T {
         .expect("Model Exchange instances exist only for descriptions that declare it")
 }
 
+/// The arrays of one element per continuous state a Model Exchange importer reads
+/// ([`Session::get_state_array`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateArray {
+    /// The state vector as the model holds it.
+    States,
+    /// The state vector, the model initialized first in initialization mode.
+    StatesInitialized,
+    Derivatives,
+    Nominals,
+    /// The event indicators (the model declares none; only the empty call succeeds).
+    EventIndicators,
+}
+
 /// Model Exchange (FMI 2.0 chapter 3, FMI 3.0 section 3): the calls on the continuous
 /// states, with the version's function names and the names of its array size
 /// arguments ([`Continuous`]) in the messages.
@@ -472,23 +486,53 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         })
     }
 
-    /// The state vector as the model holds it.
-    pub fn get_continuous_states(
+    /// One of the arrays a Model Exchange importer reads per continuous state
+    /// (`which`), into `out`: as many elements as the model has states, else the
+    /// refusal naming the version's size argument.
+    pub fn get_state_array(
         &mut self,
         function: &str,
         states: Continuous<'_>,
-        x: &mut [f64],
+        which: StateArray,
+        out: &mut [f64],
     ) -> Status {
-        self.on_states(function, states, x.len(), |s| {
-            s.core.model.get_continuous_states(x);
-            Status::Ok
+        match which {
+            StateArray::StatesInitialized => {
+                return self.get_continuous_states_initialized(function, states, out)
+            }
+            StateArray::EventIndicators => {
+                return self.get_event_indicators(function, states, out)
+            }
+            _ => {}
+        }
+        self.on_states(function, states, out.len(), |s| match which {
+            // Computed as a get of the derivative variables computes them: a discard
+            // (an acceleration the dynamics cannot give) is reported, not hidden.
+            StateArray::Derivatives => {
+                if let Err(status) = s.refresh(function, states.derivative_needs) {
+                    return status;
+                }
+                for (d, &vr) in out.iter_mut().zip(states.derivatives) {
+                    *d = s.core.values.reals[vr as usize];
+                }
+                Status::Ok
+            }
+            // The model has no information on the scale of its states: 1.0 each.
+            StateArray::Nominals => {
+                out.fill(1.0);
+                Status::Ok
+            }
+            _ => {
+                s.core.model.get_continuous_states(out);
+                Status::Ok
+            }
         })
     }
 
-    /// [`Session::get_continuous_states`], but in initialization mode the states
-    /// follow the parameters set so far (q0, qd0): the model initializes first (the
-    /// FMI 2.0 layer; the FMI 3.0 layer answers the states as they stand).
-    pub fn get_continuous_states_initialized(
+    /// The state vector, but in initialization mode the states follow the parameters
+    /// set so far (q0, qd0): the model initializes first (the FMI 2.0 layer; the FMI
+    /// 3.0 layer answers the states as they stand).
+    fn get_continuous_states_initialized(
         &mut self,
         function: &str,
         states: Continuous<'_>,
@@ -503,44 +547,12 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
                 return self.model_failure(function, e);
             }
         }
-        self.get_continuous_states(function, states, x)
-    }
-
-    /// Computed as a get of the derivative variables computes them: a discard (an
-    /// acceleration the dynamics cannot give) is reported, not hidden.
-    pub fn get_derivatives(
-        &mut self,
-        function: &str,
-        states: Continuous<'_>,
-        dx: &mut [f64],
-    ) -> Status {
-        self.on_states(function, states, dx.len(), |s| {
-            if let Err(status) = s.refresh(function, states.derivative_needs) {
-                return status;
-            }
-            for (d, &vr) in dx.iter_mut().zip(states.derivatives) {
-                *d = s.core.values.reals[vr as usize];
-            }
-            Status::Ok
-        })
-    }
-
-    /// The model has no information on the scale of its states: 1.0 each.
-    pub fn get_nominals(
-        &mut self,
-        function: &str,
-        states: Continuous<'_>,
-        nominals: &mut [f64],
-    ) -> Status {
-        self.on_states(function, states, nominals.len(), |_| {
-            nominals.fill(1.0);
-            Status::Ok
-        })
+        self.get_state_array(function, states, StateArray::States, x)
     }
 
     /// The model declares no event indicators (numberOfEventIndicators = 0): only the
     /// empty call succeeds.
-    pub fn get_event_indicators(
+    fn get_event_indicators(
         &mut self,
         function: &str,
         states: Continuous<'_>,

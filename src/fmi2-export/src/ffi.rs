@@ -233,111 +233,64 @@ pub unsafe fn setup_experiment<M: Model>(
     })
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(
-        c,
-        "fmi2EnterInitializationMode",
-        mask::ENTER_INITIALIZATION_MODE,
-        |inst| inst.enter_initialization_mode(),
-    )
+// The calls that are one firewalled call of the instance (`|inst, f|`: `f` the C name).
+fmi_export::firewalled_entry_points! {
+    call, Fmi2Component, Fmi2Status, Model;
+    enter_initialization_mode() = "fmi2EnterInitializationMode", mask::ENTER_INITIALIZATION_MODE
+        => |inst| inst.enter_initialization_mode();
+    exit_initialization_mode() = "fmi2ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
+        => |inst| inst.exit_initialization_mode();
+    terminate() = "fmi2Terminate", mask::TERMINATE => |inst| inst.terminate();
+    reset() = "fmi2Reset", mask::RESET => |inst| inst.reset();
+    /// The model has no String variables: any value reference is unknown.
+    get_string(vr: *const Fmi2ValueReference, n: usize, _value: *mut Fmi2String)
+        = "fmi2GetString", mask::GET => |inst, f| no_strings(inst, f, vr, n);
+    set_string(vr: *const Fmi2ValueReference, n: usize, _value: *const Fmi2String)
+        = "fmi2SetString", mask::SET => |inst, f| no_strings(inst, f, vr, n);
+    do_step(point: f64, step: f64, _no_set_fmu_state_prior: Fmi2Boolean)
+        = "fmi2DoStep", mask::DO_STEP => |inst| inst.do_step(point, step);
+    // Declared unsupported in the model description; bound so importers can load us
+    // (only the instance is looked at).
+    /// fmi2GetDirectionalDerivative: declared unsupported.
+    get_directional_derivative() = "fmi2GetDirectionalDerivative", mask::DIRECTIONAL_DERIVATIVE
+        => |inst, f| not_supported(inst, f, "providesDirectionalDerivative is false");
+    /// fmi2SetRealInputDerivatives: declared unsupported.
+    set_real_input_derivatives() = "fmi2SetRealInputDerivatives", mask::SET_INPUT_DERIVATIVES
+        => |inst, f| not_supported(inst, f, "canInterpolateInputs is false");
+    /// fmi2GetRealOutputDerivatives: declared unsupported.
+    get_real_output_derivatives() = "fmi2GetRealOutputDerivatives", mask::GET_OUTPUT_DERIVATIVES
+        => |inst, f| not_supported(inst, f, "maxOutputDerivativeOrder is 0");
+    /// fmi2CancelStep: never a step to cancel.
+    cancel_step() = "fmi2CancelStep", mask::CANCEL_STEP
+        => |inst, f| not_supported(inst, f, "steps are never asynchronous");
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(
-        c,
-        "fmi2ExitInitializationMode",
-        mask::EXIT_INITIALIZATION_MODE,
-        |inst| inst.exit_initialization_mode(),
-    )
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(c, "fmi2Terminate", mask::TERMINATE, |inst| inst.terminate())
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(c, "fmi2Reset", mask::RESET, |inst| inst.reset())
-}
-
-macro_rules! getter {
-    ($name:ident, $fname:literal, $ty:ty, $method:ident) => {
-        /// # Safety
-        /// FMI 2.0 pointer rules.
-        pub unsafe fn $name<M: Model>(
-            c: Fmi2Component,
-            vr: *const Fmi2ValueReference,
-            n: usize,
-            value: *mut $ty,
-        ) -> Fmi2Status {
-            call::<M>(c, $fname, mask::GET, |inst| {
-                let (Some(vrs), Some(out)) = (slice(vr, n), slice_mut(value, n)) else {
-                    return inst.fail($fname, "vr or value is null but nvr > 0");
-                };
-                inst.$method(vrs, out)
-            })
+/// The get and set of the variable types the models have: the arrays checked, then
+/// the instance's get or set of the type.
+macro_rules! values {
+    ($($name:ident($pointer:tt $ty:ty, $slice:ident) = $fname:literal, $mask:ident;)*) => {
+        fmi_export::firewalled_entry_points! {
+            call, Fmi2Component, Fmi2Status, Model;
+            $(
+                $name(vr: *const Fmi2ValueReference, n: usize, value: *$pointer $ty)
+                    = $fname, mask::$mask => |inst, f| {
+                        let (Some(vrs), Some(values)) = (slice(vr, n), $slice(value, n)) else {
+                            return inst.fail(f, "vr or value is null but nvr > 0");
+                        };
+                        inst.$name(vrs, values)
+                    };
+            )*
         }
     };
 }
 
-macro_rules! setter {
-    ($name:ident, $fname:literal, $ty:ty, $method:ident) => {
-        /// # Safety
-        /// FMI 2.0 pointer rules.
-        pub unsafe fn $name<M: Model>(
-            c: Fmi2Component,
-            vr: *const Fmi2ValueReference,
-            n: usize,
-            value: *const $ty,
-        ) -> Fmi2Status {
-            call::<M>(c, $fname, mask::SET, |inst| {
-                let (Some(vrs), Some(vals)) = (slice(vr, n), slice(value, n)) else {
-                    return inst.fail($fname, "vr or value is null but nvr > 0");
-                };
-                inst.$method(vrs, vals)
-            })
-        }
-    };
-}
-
-getter!(get_real, "fmi2GetReal", f64, get_real);
-getter!(get_integer, "fmi2GetInteger", c_int, get_integer);
-getter!(get_boolean, "fmi2GetBoolean", Fmi2Boolean, get_boolean);
-setter!(set_real, "fmi2SetReal", f64, set_real);
-setter!(set_integer, "fmi2SetInteger", c_int, set_integer);
-setter!(set_boolean, "fmi2SetBoolean", Fmi2Boolean, set_boolean);
-
-/// The model has no String variables: any value reference is unknown.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    _value: *mut Fmi2String,
-) -> Fmi2Status {
-    const F: &str = "fmi2GetString";
-    call::<M>(c, F, mask::GET, |inst| no_strings(inst, F, vr, n))
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    _value: *const Fmi2String,
-) -> Fmi2Status {
-    const F: &str = "fmi2SetString";
-    call::<M>(c, F, mask::SET, |inst| no_strings(inst, F, vr, n))
+values! {
+    get_real(mut f64, slice_mut) = "fmi2GetReal", GET;
+    get_integer(mut c_int, slice_mut) = "fmi2GetInteger", GET;
+    get_boolean(mut Fmi2Boolean, slice_mut) = "fmi2GetBoolean", GET;
+    set_real(const f64, slice) = "fmi2SetReal", SET;
+    set_integer(const c_int, slice) = "fmi2SetInteger", SET;
+    set_boolean(const Fmi2Boolean, slice) = "fmi2SetBoolean", SET;
 }
 
 unsafe fn no_strings<M: Model>(
@@ -356,89 +309,14 @@ unsafe fn no_strings<M: Model>(
     }
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn do_step<M: Model>(
-    c: Fmi2Component,
-    point: f64,
-    step: f64,
-    _no_set_fmu_state_prior: Fmi2Boolean,
-) -> Fmi2Status {
-    call::<M>(c, "fmi2DoStep", mask::DO_STEP, |inst| {
-        inst.do_step(point, step)
-    })
-}
-
-/// Declared unsupported in the model description; bound so importers can load us.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn unsupported<M: Model>(
-    c: Fmi2Component,
-    function: &str,
-    allowed: u32,
-    why: &str,
-) -> Fmi2Status {
-    call::<M>(c, function, allowed, |inst| {
-        inst.fail(function, &format!("not supported: {why}"))
-    })
+/// A function declared unsupported: an error naming why.
+fn not_supported<M: Model>(inst: &mut Instance<M>, function: &str, why: &str) -> Status {
+    inst.fail(function, &format!("not supported: {why}"))
 }
 
 /// fmi2GetTypesPlatform and fmi2GetVersion.
 pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
 pub const VERSION: &std::ffi::CStr = c"2.0";
-
-/// fmi2GetDirectionalDerivative: declared unsupported.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_directional_derivative<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2GetDirectionalDerivative",
-        mask::DIRECTIONAL_DERIVATIVE,
-        "providesDirectionalDerivative is false",
-    )
-}
-
-/// fmi2SetRealInputDerivatives: declared unsupported.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_real_input_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2SetRealInputDerivatives",
-        mask::SET_INPUT_DERIVATIVES,
-        "canInterpolateInputs is false",
-    )
-}
-
-/// fmi2GetRealOutputDerivatives: declared unsupported.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_real_output_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2GetRealOutputDerivatives",
-        mask::GET_OUTPUT_DERIVATIVES,
-        "maxOutputDerivativeOrder is 0",
-    )
-}
-
-/// fmi2CancelStep: never a step to cancel.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2CancelStep",
-        mask::CANCEL_STEP,
-        "steps are never asynchronous",
-    )
-}
 
 /// The fmi2Get*Status calls: the value of a status kind that has one here
 /// (`answer`), else Discard with a message saying why (`missing`); no asynchronous step

@@ -14,7 +14,7 @@ use crate::ffi::call;
 use crate::instance::{mask, Instance, Status};
 use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE, FMI2_TRUE};
 use fmi_export::boundary::{slice, slice_mut, Guarded};
-use fmi_export::session::{declared, Continuous};
+use fmi_export::session::{declared, Continuous, StateArray};
 use fmi_model::{Category, ContinuousModel};
 
 impl<M: ContinuousModel> Instance<M> {
@@ -26,6 +26,29 @@ impl<M: ContinuousModel> Instance<M> {
             indicators: "ni",
             derivatives: &me.derivatives,
             derivative_needs: me.derivative_needs,
+        }
+    }
+
+    /// An array per continuous state into `out` (`n` of them, the C argument
+    /// `count`), or the refusal of a null `array`.
+    ///
+    /// # Safety
+    /// `out` is null or valid for `n` writes.
+    unsafe fn state_array(
+        &mut self,
+        function: &str,
+        which: StateArray,
+        out: *mut f64,
+        n: usize,
+        array: &str,
+        count: &str,
+    ) -> Status {
+        match slice_mut(out, n) {
+            Some(out) => {
+                let states = self.continuous();
+                self.session.get_state_array(function, states, which, out)
+            }
+            None => self.fail(function, &format!("{array} is null but {count} > 0")),
         }
     }
 
@@ -55,173 +78,78 @@ impl<M: ContinuousModel> Instance<M> {
     }
 }
 
-/// A Model Exchange call: the firewall and sequence check of [`call`], then the check
-/// that the instance runs Model Exchange, then `body`.
-///
-/// # Safety
-/// As for [`call`].
-unsafe fn me_call<M: ContinuousModel>(
-    c: Fmi2Component,
-    function: &str,
-    allowed: u32,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi2Status {
-    call::<M>(c, function, allowed, |inst| {
-        match inst.session.model_exchange_only(function) {
-            Ok(()) => body(inst),
-            Err(s) => s,
-        }
-    })
+fmi_export::model_exchange_firewall!(Fmi2Component, Fmi2Status);
+
+fmi_export::firewalled_entry_points! {
+    call, Fmi2Component, Fmi2Status, ContinuousModel;
+    /// fmi2ExitInitializationMode of a model exported for both interfaces.
+    exit_initialization_mode() = "fmi2ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
+        => |inst, f| inst.session.exit_initialization_mode_either(f);
 }
 
-/// fmi2ExitInitializationMode of a model exported for both interfaces.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    const F: &str = "fmi2ExitInitializationMode";
-    call::<M>(c, F, mask::EXIT_INITIALIZATION_MODE, |inst| {
-        inst.session.exit_initialization_mode_either(F)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    me_call::<M>(c, "fmi2EnterEventMode", mask::ENTER_EVENT_MODE, |inst| {
-        inst.session.enter_event_mode()
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn new_discrete_states<M: ContinuousModel>(
-    c: Fmi2Component,
-    event_info: *mut Fmi2EventInfo,
-) -> Fmi2Status {
-    const F: &str = "fmi2NewDiscreteStates";
-    me_call::<M>(c, F, mask::NEW_DISCRETE_STATES, |inst| {
-        match slice_mut(event_info, 1) {
+// The Model Exchange calls (`|inst, f|`: `f` the C name).
+fmi_export::firewalled_entry_points! {
+    me_call, Fmi2Component, Fmi2Status, ContinuousModel;
+    enter_event_mode() = "fmi2EnterEventMode", mask::ENTER_EVENT_MODE
+        => |inst| inst.session.enter_event_mode();
+    new_discrete_states(event_info: *mut Fmi2EventInfo)
+        = "fmi2NewDiscreteStates", mask::NEW_DISCRETE_STATES
+        => |inst, f| match slice_mut(event_info, 1) {
             Some([info]) => inst.new_discrete_states(info),
-            _ => inst.fail(F, "fmi2eventInfo is null or misaligned"),
-        }
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    me_call::<M>(
-        c,
-        "fmi2EnterContinuousTimeMode",
-        mask::ENTER_CONTINUOUS_TIME_MODE,
-        |inst| inst.session.enter_continuous_time_mode(),
-    )
-}
-
-/// The model has no state events and no step-dependent discrete states: an event is
-/// never requested (completedIntegratorStepNotNeeded is declared, but the call is
-/// answered for importers that make it).
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn completed_integrator_step<M: ContinuousModel>(
-    c: Fmi2Component,
-    _no_set_fmu_state_prior: Fmi2Boolean,
-    enter_event_mode: *mut Fmi2Boolean,
-    terminate_simulation: *mut Fmi2Boolean,
-) -> Fmi2Status {
-    const F: &str = "fmi2CompletedIntegratorStep";
-    me_call::<M>(c, F, mask::COMPLETED_INTEGRATOR_STEP, |inst| {
-        match (
-            slice_mut(enter_event_mode, 1),
-            slice_mut(terminate_simulation, 1),
-        ) {
+            _ => inst.fail(f, "fmi2eventInfo is null or misaligned"),
+        };
+    enter_continuous_time_mode() = "fmi2EnterContinuousTimeMode", mask::ENTER_CONTINUOUS_TIME_MODE
+        => |inst| inst.session.enter_continuous_time_mode();
+    /// The model has no state events and no step-dependent discrete states: an event
+    /// is never requested (completedIntegratorStepNotNeeded is declared, but the call
+    /// is answered for importers that make it).
+    completed_integrator_step(
+        _no_set_fmu_state_prior: Fmi2Boolean,
+        enter_event_mode: *mut Fmi2Boolean,
+        terminate_simulation: *mut Fmi2Boolean
+    ) = "fmi2CompletedIntegratorStep", mask::COMPLETED_INTEGRATOR_STEP
+        => |inst, f| match (slice_mut(enter_event_mode, 1), slice_mut(terminate_simulation, 1)) {
             (Some([enter]), Some([terminate])) => {
                 *enter = FMI2_FALSE;
                 *terminate = FMI2_FALSE;
                 Status::Ok
             }
-            _ => inst.fail(F, "enterEventMode or terminateSimulation is null"),
-        }
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_time<M: ContinuousModel>(c: Fmi2Component, time: f64) -> Fmi2Status {
-    const F: &str = "fmi2SetTime";
-    me_call::<M>(c, F, mask::SET_TIME, |inst| inst.session.set_time(F, time))
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_continuous_states<M: ContinuousModel>(
-    c: Fmi2Component,
-    x: *const f64,
-    nx: usize,
-) -> Fmi2Status {
-    const F: &str = "fmi2SetContinuousStates";
-    me_call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
-        match slice(x, nx) {
+            _ => inst.fail(f, "enterEventMode or terminateSimulation is null"),
+        };
+    set_time(time: f64) = "fmi2SetTime", mask::SET_TIME
+        => |inst, f| inst.session.set_time(f, time);
+    set_continuous_states(x: *const f64, nx: usize)
+        = "fmi2SetContinuousStates", mask::SET_CONTINUOUS_STATES
+        => |inst, f| match slice(x, nx) {
             Some(x) => {
                 let states = inst.continuous();
-                inst.session.set_continuous_states(F, states, x)
+                inst.session.set_continuous_states(f, states, x)
             }
-            None => inst.fail(F, "x is null but nx > 0"),
-        }
-    })
+            None => inst.fail(f, "x is null but nx > 0"),
+        };
 }
 
-macro_rules! getter {
-    ($name:ident, $fname:literal, $mask:expr, $method:ident, $array:literal, $count:literal) => {
-        /// # Safety
-        /// FMI 2.0 pointer rules.
-        pub unsafe fn $name<M: ContinuousModel>(
-            c: Fmi2Component,
-            out: *mut f64,
-            n: usize,
-        ) -> Fmi2Status {
-            me_call::<M>(c, $fname, $mask, |inst| match slice_mut(out, n) {
-                Some(out) => {
-                    let states = inst.continuous();
-                    inst.session.$method($fname, states, out)
-                }
-                None => inst.fail($fname, concat!($array, " is null but ", $count, " > 0")),
-            })
+/// The reads of an array per continuous state: `out` of `n` elements (the C names of
+/// the array and of its size for the messages), the array named by the `StateArray`
+/// given.
+macro_rules! state_arrays {
+    ($($name:ident = $function:literal, $mask:ident, $which:ident, $array:literal, $count:literal;)*) => {
+        fmi_export::firewalled_entry_points! {
+            me_call, Fmi2Component, Fmi2Status, ContinuousModel;
+            $(
+                $name(out: *mut f64, n: usize) = $function, mask::$mask
+                    => |inst, f| inst.state_array(f, StateArray::$which, out, n, $array, $count);
+            )*
         }
     };
 }
 
-getter!(
-    get_derivatives,
-    "fmi2GetDerivatives",
-    mask::GET_DERIVATIVES,
-    get_derivatives,
-    "derivatives",
-    "nx"
-);
-getter!(
-    get_event_indicators,
-    "fmi2GetEventIndicators",
-    mask::GET_EVENT_INDICATORS,
-    get_event_indicators,
-    "eventIndicators",
-    "ni"
-);
-getter!(
-    get_continuous_states,
-    "fmi2GetContinuousStates",
-    mask::GET_CONTINUOUS_STATES,
-    get_continuous_states_initialized,
-    "x",
-    "nx"
-);
-getter!(
-    get_nominals_of_continuous_states,
-    "fmi2GetNominalsOfContinuousStates",
-    mask::GET_NOMINALS,
-    get_nominals,
-    "x_nominal",
-    "nx"
-);
+state_arrays! {
+    get_derivatives = "fmi2GetDerivatives", GET_DERIVATIVES, Derivatives, "derivatives", "nx";
+    get_event_indicators = "fmi2GetEventIndicators", GET_EVENT_INDICATORS, EventIndicators,
+        "eventIndicators", "ni";
+    get_continuous_states = "fmi2GetContinuousStates", GET_CONTINUOUS_STATES, StatesInitialized,
+        "x", "nx";
+    get_nominals_of_continuous_states = "fmi2GetNominalsOfContinuousStates", GET_NOMINALS,
+        Nominals, "x_nominal", "nx";
+}

@@ -32,15 +32,10 @@ macro_rules! export_fmi3 {
             pub extern "C" fn fmi3GetVersion() -> *const c_char {
                 f::VERSION.as_ptr()
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetDebugLogging(
-                c: Fmi3Instance,
-                on: bool,
-                n: usize,
-                cats: *const Fmi3String,
-            ) -> Fmi3Status {
-                f::set_debug_logging::<M>(c, on, n, cats)
-            }
+            $crate::__fmi3_forward!(
+                fmi3SetDebugLogging(c: Fmi3Instance, on: bool, n: usize, cats: *const Fmi3String)
+                    -> Fmi3Status => f::set_debug_logging;
+            );
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -94,30 +89,19 @@ macro_rules! export_fmi3 {
                     log,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
-                f::free_instance::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterInitializationMode(
-                c: Fmi3Instance,
-                tol_defined: bool,
-                tol: f64,
-                start: f64,
-                stop_defined: bool,
-                stop: f64,
-            ) -> Fmi3Status {
-                f::enter_initialization_mode::<M>(c, tol_defined, tol, start, stop_defined, stop)
-            }
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(c: Fmi3Instance) -> Fmi3Status {
-                f::terminate::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(c: Fmi3Instance) -> Fmi3Status {
-                f::reset::<M>(c)
-            }
+            $crate::__fmi3_forward!(
+                fmi3FreeInstance(c: Fmi3Instance) -> () => f::free_instance;
+                fmi3EnterInitializationMode(
+                    c: Fmi3Instance,
+                    tol_defined: bool,
+                    tol: f64,
+                    start: f64,
+                    stop_defined: bool,
+                    stop: f64
+                ) -> Fmi3Status => f::enter_initialization_mode;
+                fmi3Terminate(c: Fmi3Instance) -> Fmi3Status => f::terminate;
+                fmi3Reset(c: Fmi3Instance) -> Fmi3Status => f::reset;
+            );
 
             // The types the models' variables have.
             $crate::__fmi3_get_set!(
@@ -158,50 +142,24 @@ macro_rules! export_fmi3 {
                 fmi3GetVariableDependencies(_dependent: Vr, _element_dependent: *mut usize, _independents: *mut Vr, _element_independents: *mut usize, _kinds: *mut i32, _n: usize) => "providesPerElementDependencies is false; the ModelStructure declares the dependencies";
             );
 
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFMUState(
-                c: Fmi3Instance,
-                s: *mut *mut c_void,
-            ) -> Fmi3Status {
-                f::get_fmu_state::<M>(c, s)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFMUState(c: Fmi3Instance, s: *mut c_void) -> Fmi3Status {
-                f::set_fmu_state::<M>(c, s)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeFMUState(
-                c: Fmi3Instance,
-                s: *mut *mut c_void,
-            ) -> Fmi3Status {
-                f::free_fmu_state::<M>(c, s)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-                c: Fmi3Instance,
-                s: *mut c_void,
-                size: *mut usize,
-            ) -> Fmi3Status {
-                f::serialized_fmu_state_size::<M>(c, s, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializeFMUState(
-                c: Fmi3Instance,
-                s: *mut c_void,
-                bytes: *mut u8,
-                size: usize,
-            ) -> Fmi3Status {
-                f::serialize_fmu_state::<M>(c, s, bytes, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3DeserializeFMUState(
-                c: Fmi3Instance,
-                bytes: *const u8,
-                size: usize,
-                s: *mut *mut c_void,
-            ) -> Fmi3Status {
-                f::deserialize_fmu_state::<M>(c, bytes, size, s)
-            }
+            // FMU state (`fmi_export::fmu_state`).
+            $crate::__fmi3_forward!(
+                fmi3GetFMUState(c: Fmi3Instance, s: *mut *mut c_void) -> Fmi3Status
+                    => f::get_fmu_state;
+                fmi3SetFMUState(c: Fmi3Instance, s: *mut c_void) -> Fmi3Status => f::set_fmu_state;
+                fmi3FreeFMUState(c: Fmi3Instance, s: *mut *mut c_void) -> Fmi3Status
+                    => f::free_fmu_state;
+                fmi3SerializedFMUStateSize(c: Fmi3Instance, s: *mut c_void, size: *mut usize)
+                    -> Fmi3Status => f::serialized_fmu_state_size;
+                fmi3SerializeFMUState(c: Fmi3Instance, s: *mut c_void, bytes: *mut u8, size: usize)
+                    -> Fmi3Status => f::serialize_fmu_state;
+                fmi3DeserializeFMUState(
+                    c: Fmi3Instance,
+                    bytes: *const u8,
+                    size: usize,
+                    s: *mut *mut c_void
+                ) -> Fmi3Status => f::deserialize_fmu_state;
+            );
 
             $crate::__fmi3_unsupported!(
                 fmi3GetDirectionalDerivative(_unknowns: *const Vr, _nu: usize, _knowns: *const Vr, _nk: usize, _seed: *const f64, _ns: usize, _sensitivity: *mut f64, _nsens: usize) => "providesDirectionalDerivatives is false";
@@ -220,28 +178,18 @@ macro_rules! export_fmi3 {
                 fmi3EnterStepMode() => "hasEventMode is false: Initialization Mode leads to Step Mode";
                 fmi3GetOutputDerivatives(_vr: *const Vr, _nvr: usize, _orders: *const i32, _v: *mut f64, _n: usize) => "maxOutputDerivativeOrder is 0";
             );
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3DoStep(
-                c: Fmi3Instance,
-                t: f64,
-                h: f64,
-                no_prior: bool,
-                event_handling_needed: *mut bool,
-                terminate: *mut bool,
-                early_return: *mut bool,
-                last_successful_time: *mut f64,
-            ) -> Fmi3Status {
-                f::do_step::<M>(
-                    c,
-                    t,
-                    h,
-                    no_prior,
-                    event_handling_needed,
-                    terminate,
-                    early_return,
-                    last_successful_time,
-                )
-            }
+            $crate::__fmi3_forward!(
+                fmi3DoStep(
+                    c: Fmi3Instance,
+                    t: f64,
+                    h: f64,
+                    no_prior: bool,
+                    event_handling_needed: *mut bool,
+                    terminate: *mut bool,
+                    early_return: *mut bool,
+                    last_successful_time: *mut f64
+                ) -> Fmi3Status => f::do_step;
+            );
             $crate::__fmi3_unsupported!(
                 fmi3ActivateModelPartition(_clock: Vr, _t: f64) => "Scheduled Execution is not declared";
             );
@@ -278,10 +226,9 @@ macro_rules! __fmi3_cs_only {
                 log,
             )
         }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
-            f::exit_initialization_mode::<M>(c)
-        }
+        $crate::__fmi3_forward!(
+            fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status => f::exit_initialization_mode;
+        );
         $crate::__fmi3_unsupported!(
             fmi3EnterEventMode() => "hasEventMode is false";
             fmi3UpdateDiscreteStates(_need_update: *mut bool, _terminate: *mut bool, _nominals_changed: *mut bool, _values_changed: *mut bool, _next_defined: *mut bool, _next: *mut f64) => "the FMU has no Event Mode";
@@ -361,6 +308,22 @@ macro_rules! __fmi3_unsupported {
             #[no_mangle]
             pub unsafe extern "C" fn $name(c: Fmi3Instance, $($arg: $ty),*) -> Fmi3Status {
                 f::unsupported::<M>(c, stringify!($name), $why)
+            }
+        )*
+    };
+}
+
+/// Symbols that are each the call of a generic entry point (`module::function`, of
+/// [`crate::ffi`] or [`crate::me`]) for the model `M` with the C arguments, in order.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_forward {
+    ($($name:ident($($arg:ident: $ty:ty),*) -> $ret:ty => $module:ident::$function:ident;)*) => {
+        $(
+            #[no_mangle]
+            #[allow(clippy::too_many_arguments, clippy::unused_unit)]
+            pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+                $module::$function::<M>($($arg),*)
             }
         )*
     };

@@ -238,68 +238,30 @@ pub unsafe fn free_instance<M: Model>(c: Fmi3Instance) {
     }));
 }
 
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn set_debug_logging<M: Model>(
-    c: Fmi3Instance,
-    logging_on: bool,
-    n: usize,
-    categories: *const Fmi3String,
-) -> Fmi3Status {
-    const F: &str = "fmi3SetDebugLogging";
-    call::<M>(c, F, mask::SET_DEBUG_LOGGING, |inst| {
-        match slice(categories, n) {
-            Some(cats) => set_debug_logging_checked(inst, F, logging_on, cats),
-            None => inst.fail(F, "categories is null but nCategories > 0"),
-        }
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn enter_initialization_mode<M: Model>(
-    c: Fmi3Instance,
-    tolerance_defined: bool,
-    tolerance: f64,
-    start_time: f64,
-    stop_time_defined: bool,
-    stop_time: f64,
-) -> Fmi3Status {
-    call::<M>(
-        c,
-        "fmi3EnterInitializationMode",
-        mask::ENTER_INITIALIZATION_MODE,
-        |inst| {
-            inst.enter_initialization_mode(
-                tolerance_defined.then_some(tolerance),
-                start_time,
-                stop_time_defined.then_some(stop_time),
-            )
-        },
-    )
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    call::<M>(
-        c,
-        "fmi3ExitInitializationMode",
-        mask::EXIT_INITIALIZATION_MODE,
-        |inst| inst.exit_initialization_mode(),
-    )
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn terminate<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    call::<M>(c, "fmi3Terminate", mask::TERMINATE, |inst| inst.terminate())
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn reset<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    call::<M>(c, "fmi3Reset", mask::RESET, |inst| inst.reset())
+// The calls that are one firewalled call of the instance (`|inst, f|`: `f` the C name).
+fmi_export::firewalled_entry_points! {
+    call, Fmi3Instance, Fmi3Status, Model;
+    set_debug_logging(logging_on: bool, n: usize, categories: *const Fmi3String)
+        = "fmi3SetDebugLogging", mask::SET_DEBUG_LOGGING => |inst, f| match slice(categories, n) {
+            Some(cats) => set_debug_logging_checked(inst, f, logging_on, cats),
+            None => inst.fail(f, "categories is null but nCategories > 0"),
+        };
+    enter_initialization_mode(
+        tolerance_defined: bool,
+        tolerance: f64,
+        start_time: f64,
+        stop_time_defined: bool,
+        stop_time: f64
+    ) = "fmi3EnterInitializationMode", mask::ENTER_INITIALIZATION_MODE
+        => |inst| inst.enter_initialization_mode(
+            tolerance_defined.then_some(tolerance),
+            start_time,
+            stop_time_defined.then_some(stop_time),
+        );
+    exit_initialization_mode() = "fmi3ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
+        => |inst| inst.exit_initialization_mode();
+    terminate() = "fmi3Terminate", mask::TERMINATE => |inst| inst.terminate();
+    reset() = "fmi3Reset", mask::RESET => |inst| inst.reset();
 }
 
 /// A function of a mode or capability this FMU does not declare: an error naming why.
@@ -439,28 +401,25 @@ pub unsafe fn no_variables<M: Model>(
     })
 }
 
-/// # Safety
-/// FMI 3.0 pointer rules.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn do_step<M: Model>(
-    c: Fmi3Instance,
-    point: f64,
-    step: f64,
-    _no_set_fmu_state_prior: bool,
-    event_handling_needed: *mut bool,
-    terminate_simulation: *mut bool,
-    early_return: *mut bool,
-    last_successful_time: *mut f64,
-) -> Fmi3Status {
-    const F: &str = "fmi3DoStep";
-    call::<M>(c, F, mask::DO_STEP, |inst| {
+fmi_export::firewalled_entry_points! {
+    call, Fmi3Instance, Fmi3Status, Model;
+    #[allow(clippy::too_many_arguments)]
+    do_step(
+        point: f64,
+        step: f64,
+        _no_set_fmu_state_prior: bool,
+        event_handling_needed: *mut bool,
+        terminate_simulation: *mut bool,
+        early_return: *mut bool,
+        last_successful_time: *mut f64
+    ) = "fmi3DoStep", mask::DO_STEP => |inst, f| {
         if event_handling_needed.is_null()
             || terminate_simulation.is_null()
             || early_return.is_null()
             || last_successful_time.is_null()
         {
             return inst.fail(
-                F,
+                f,
                 "eventHandlingNeeded, terminateSimulation, earlyReturn and lastSuccessfulTime must not be null",
             );
         }
@@ -470,7 +429,7 @@ pub unsafe fn do_step<M: Model>(
         *early_return = false;
         *last_successful_time = last;
         status
-    })
+    };
 }
 
 // FMU state: the calls both versions share (`fmi_export::fmu_state`), on what

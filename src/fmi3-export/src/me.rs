@@ -7,7 +7,7 @@ use crate::description::Fmi3Description;
 use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, Instantiation, LogCallback};
 use crate::instance::{mask, Instance, Status};
 use fmi_export::boundary::{slice, slice_mut, Guarded};
-use fmi_export::session::{declared, Continuous};
+use fmi_export::session::{declared, Continuous, StateArray};
 use fmi_model::ContinuousModel;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -24,6 +24,27 @@ impl<M: ContinuousModel> Instance<M> {
             indicators: "nEventIndicators",
             derivatives: &me.derivative_elements,
             derivative_needs: me.derivative_needs,
+        }
+    }
+
+    /// An array per continuous state into `out` (`n` of them), or the refusal of a
+    /// null array.
+    ///
+    /// # Safety
+    /// `out` is null or valid for `n` writes.
+    unsafe fn state_array(
+        &mut self,
+        function: &str,
+        which: StateArray,
+        out: *mut f64,
+        n: usize,
+    ) -> Status {
+        match slice_mut(out, n) {
+            Some(out) => {
+                let states = self.continuous();
+                self.session.get_state_array(function, states, which, out)
+            }
+            None => self.fail(function, "the array is null but its size > 0"),
         }
     }
 }
@@ -62,67 +83,29 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
 
-/// A Model Exchange call: the firewall and sequence check of [`call`], then the check
-/// that the instance runs Model Exchange (a Co-Simulation one is refused by name),
-/// then `body`.
-///
-/// # Safety
-/// As for [`call`].
-unsafe fn me_call<M: ContinuousModel>(
-    c: Fmi3Instance,
-    function: &str,
-    allowed: u32,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi3Status {
-    call::<M>(c, function, allowed, |inst| {
-        match inst.session.model_exchange_only(function) {
-            Ok(()) => body(inst),
-            Err(s) => s,
-        }
-    })
+fmi_export::model_exchange_firewall!(Fmi3Instance, Fmi3Status);
+
+fmi_export::firewalled_entry_points! {
+    call, Fmi3Instance, Fmi3Status, ContinuousModel;
+    exit_initialization_mode() = "fmi3ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
+        => |inst, f| inst.session.exit_initialization_mode_either(f);
 }
 
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
-    const F: &str = "fmi3ExitInitializationMode";
-    call::<M>(c, F, mask::EXIT_INITIALIZATION_MODE, |inst| {
-        inst.session.exit_initialization_mode_either(F)
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
-    const F: &str = "fmi3EnterEventMode";
-    me_call::<M>(c, F, mask::ENTER_EVENT_MODE, |inst| {
-        inst.session.enter_event_mode()
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi3Instance) -> Fmi3Status {
-    const F: &str = "fmi3EnterContinuousTimeMode";
-    me_call::<M>(c, F, mask::ENTER_CONTINUOUS_TIME_MODE, |inst| {
-        inst.session.enter_continuous_time_mode()
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn update_discrete_states<M: ContinuousModel>(
-    c: Fmi3Instance,
-    discrete_states_need_update: *mut bool,
-    terminate_simulation: *mut bool,
-    nominals_changed: *mut bool,
-    values_changed: *mut bool,
-    next_event_time_defined: *mut bool,
-    next_event_time: *mut f64,
-) -> Fmi3Status {
-    const F: &str = "fmi3UpdateDiscreteStates";
-    me_call::<M>(c, F, mask::UPDATE_DISCRETE_STATES, |inst| {
+// The Model Exchange calls (`|inst, f|`: `f` the C name).
+fmi_export::firewalled_entry_points! {
+    me_call, Fmi3Instance, Fmi3Status, ContinuousModel;
+    enter_event_mode() = "fmi3EnterEventMode", mask::ENTER_EVENT_MODE
+        => |inst| inst.session.enter_event_mode();
+    enter_continuous_time_mode() = "fmi3EnterContinuousTimeMode", mask::ENTER_CONTINUOUS_TIME_MODE
+        => |inst| inst.session.enter_continuous_time_mode();
+    update_discrete_states(
+        discrete_states_need_update: *mut bool,
+        terminate_simulation: *mut bool,
+        nominals_changed: *mut bool,
+        values_changed: *mut bool,
+        next_event_time_defined: *mut bool,
+        next_event_time: *mut f64
+    ) = "fmi3UpdateDiscreteStates", mask::UPDATE_DISCRETE_STATES => |inst, f| {
         if discrete_states_need_update.is_null()
             || terminate_simulation.is_null()
             || nominals_changed.is_null()
@@ -130,7 +113,7 @@ pub unsafe fn update_discrete_states<M: ContinuousModel>(
             || next_event_time_defined.is_null()
             || next_event_time.is_null()
         {
-            return inst.fail(F, "an output argument is null");
+            return inst.fail(f, "an output argument is null");
         }
         let next = inst.session.next_time_event();
         *discrete_states_need_update = false;
@@ -140,95 +123,49 @@ pub unsafe fn update_discrete_states<M: ContinuousModel>(
         *next_event_time_defined = next.is_some();
         *next_event_time = next.unwrap_or(0.0);
         Status::Ok
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn completed_integrator_step<M: ContinuousModel>(
-    c: Fmi3Instance,
-    enter_event_mode: *mut bool,
-    terminate_simulation: *mut bool,
-) -> Fmi3Status {
-    const F: &str = "fmi3CompletedIntegratorStep";
-    me_call::<M>(c, F, mask::COMPLETED_INTEGRATOR_STEP, |inst| {
+    };
+    completed_integrator_step(enter_event_mode: *mut bool, terminate_simulation: *mut bool)
+        = "fmi3CompletedIntegratorStep", mask::COMPLETED_INTEGRATOR_STEP => |inst, f| {
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
-            return inst.fail(F, "enterEventMode or terminateSimulation is null");
+            return inst.fail(f, "enterEventMode or terminateSimulation is null");
         }
         *enter_event_mode = false;
         *terminate_simulation = false;
         Status::Ok
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn set_time<M: ContinuousModel>(c: Fmi3Instance, time: f64) -> Fmi3Status {
-    const F: &str = "fmi3SetTime";
-    me_call::<M>(c, F, mask::SET_TIME, |inst| inst.session.set_time(F, time))
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn set_continuous_states<M: ContinuousModel>(
-    c: Fmi3Instance,
-    x: *const f64,
-    n: usize,
-) -> Fmi3Status {
-    const F: &str = "fmi3SetContinuousStates";
-    me_call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
-        match slice(x, n) {
+    };
+    set_time(time: f64) = "fmi3SetTime", mask::SET_TIME
+        => |inst, f| inst.session.set_time(f, time);
+    set_continuous_states(x: *const f64, n: usize)
+        = "fmi3SetContinuousStates", mask::SET_CONTINUOUS_STATES
+        => |inst, f| match slice(x, n) {
             Some(x) => {
                 let states = inst.continuous();
-                inst.session.set_continuous_states(F, states, x)
+                inst.session.set_continuous_states(f, states, x)
             }
-            None => inst.fail(F, "continuousStates is null but nContinuousStates > 0"),
-        }
-    })
+            None => inst.fail(f, "continuousStates is null but nContinuousStates > 0"),
+        };
 }
 
-macro_rules! getter {
-    ($name:ident, $fname:literal, $method:ident) => {
-        /// # Safety
-        /// FMI 3.0 pointer rules.
-        pub unsafe fn $name<M: ContinuousModel>(
-            c: Fmi3Instance,
-            out: *mut f64,
-            n: usize,
-        ) -> Fmi3Status {
-            me_call::<M>(c, $fname, mask::GET_CONTINUOUS, |inst| {
-                match slice_mut(out, n) {
-                    Some(out) => {
-                        let states = inst.continuous();
-                        inst.session.$method($fname, states, out)
-                    }
-                    None => inst.fail($fname, "the array is null but its size > 0"),
-                }
-            })
+/// The reads of an array per continuous state: `out` of `n` elements, the array
+/// named by the `StateArray` given.
+macro_rules! state_arrays {
+    ($($name:ident = $function:literal, $which:ident;)*) => {
+        fmi_export::firewalled_entry_points! {
+            me_call, Fmi3Instance, Fmi3Status, ContinuousModel;
+            $(
+                $name(out: *mut f64, n: usize) = $function, mask::GET_CONTINUOUS
+                    => |inst, f| inst.state_array(f, StateArray::$which, out, n);
+            )*
         }
     };
 }
 
-getter!(
-    get_continuous_states,
-    "fmi3GetContinuousStates",
-    get_continuous_states
-);
-getter!(
-    get_continuous_state_derivatives,
-    "fmi3GetContinuousStateDerivatives",
-    get_derivatives
-);
-getter!(
-    get_nominals_of_continuous_states,
-    "fmi3GetNominalsOfContinuousStates",
-    get_nominals
-);
-getter!(
-    get_event_indicators,
-    "fmi3GetEventIndicators",
-    get_event_indicators
-);
+state_arrays! {
+    get_continuous_states = "fmi3GetContinuousStates", States;
+    get_continuous_state_derivatives = "fmi3GetContinuousStateDerivatives", Derivatives;
+    get_nominals_of_continuous_states = "fmi3GetNominalsOfContinuousStates", Nominals;
+    get_event_indicators = "fmi3GetEventIndicators", EventIndicators;
+}
 
 /// fmi3GetNumberOfContinuousStates (`event_indicators` false) and
 /// fmi3GetNumberOfEventIndicators (true; the model declares none).
@@ -295,38 +232,33 @@ macro_rules! __fmi3_model_exchange {
                 log,
             )
         }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
-            me::exit_initialization_mode::<M>(c)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status {
-            me::enter_event_mode::<M>(c)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-            c: Fmi3Instance,
-            need_update: *mut bool,
-            terminate: *mut bool,
-            nominals_changed: *mut bool,
-            values_changed: *mut bool,
-            next_defined: *mut bool,
-            next: *mut f64,
-        ) -> Fmi3Status {
-            me::update_discrete_states::<M>(
-                c,
-                need_update,
-                terminate,
-                nominals_changed,
-                values_changed,
-                next_defined,
-                next,
-            )
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status {
-            me::enter_continuous_time_mode::<M>(c)
-        }
+        $crate::__fmi3_forward!(
+            fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status
+                => me::exit_initialization_mode;
+            fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status => me::enter_event_mode;
+            fmi3UpdateDiscreteStates(
+                c: Fmi3Instance,
+                need_update: *mut bool,
+                terminate: *mut bool,
+                nominals_changed: *mut bool,
+                values_changed: *mut bool,
+                next_defined: *mut bool,
+                next: *mut f64
+            ) -> Fmi3Status => me::update_discrete_states;
+            fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status
+                => me::enter_continuous_time_mode;
+            fmi3SetTime(c: Fmi3Instance, t: f64) -> Fmi3Status => me::set_time;
+            fmi3SetContinuousStates(c: Fmi3Instance, x: *const f64, n: usize) -> Fmi3Status
+                => me::set_continuous_states;
+            fmi3GetContinuousStateDerivatives(c: Fmi3Instance, dx: *mut f64, n: usize)
+                -> Fmi3Status => me::get_continuous_state_derivatives;
+            fmi3GetEventIndicators(c: Fmi3Instance, z: *mut f64, n: usize) -> Fmi3Status
+                => me::get_event_indicators;
+            fmi3GetContinuousStates(c: Fmi3Instance, x: *mut f64, n: usize) -> Fmi3Status
+                => me::get_continuous_states;
+            fmi3GetNominalsOfContinuousStates(c: Fmi3Instance, x: *mut f64, n: usize)
+                -> Fmi3Status => me::get_nominals_of_continuous_states;
+        );
         #[no_mangle]
         pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
             c: Fmi3Instance,
@@ -335,50 +267,6 @@ macro_rules! __fmi3_model_exchange {
             terminate: *mut bool,
         ) -> Fmi3Status {
             me::completed_integrator_step::<M>(c, enter_event_mode, terminate)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, t: f64) -> Fmi3Status {
-            me::set_time::<M>(c, t)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetContinuousStates(
-            c: Fmi3Instance,
-            x: *const f64,
-            n: usize,
-        ) -> Fmi3Status {
-            me::set_continuous_states::<M>(c, x, n)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-            c: Fmi3Instance,
-            dx: *mut f64,
-            n: usize,
-        ) -> Fmi3Status {
-            me::get_continuous_state_derivatives::<M>(c, dx, n)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetEventIndicators(
-            c: Fmi3Instance,
-            z: *mut f64,
-            n: usize,
-        ) -> Fmi3Status {
-            me::get_event_indicators::<M>(c, z, n)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetContinuousStates(
-            c: Fmi3Instance,
-            x: *mut f64,
-            n: usize,
-        ) -> Fmi3Status {
-            me::get_continuous_states::<M>(c, x, n)
-        }
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-            c: Fmi3Instance,
-            x: *mut f64,
-            n: usize,
-        ) -> Fmi3Status {
-            me::get_nominals_of_continuous_states::<M>(c, x, n)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
