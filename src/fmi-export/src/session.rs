@@ -500,9 +500,7 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
             StateArray::StatesInitialized => {
                 return self.get_continuous_states_initialized(function, states, out)
             }
-            StateArray::EventIndicators => {
-                return self.get_event_indicators(function, states, out)
-            }
+            StateArray::EventIndicators => return self.get_event_indicators(function, states, out),
             _ => {}
         }
         self.on_states(function, states, out.len(), |s| match which {

@@ -70,6 +70,34 @@ pub fn initial(i: Initial) -> &'static str {
     }
 }
 
+/// The opening of a variable's element, the same in FMI 2.0 (`ScalarVariable`) and
+/// FMI 3.0 (`Float64`, ...): its name, value reference, description, causality,
+/// variability and initial, the tag left open for what the version adds.
+#[allow(clippy::too_many_arguments)]
+pub fn variable_open(
+    w: &mut String,
+    element: &str,
+    name: &str,
+    value_reference: u32,
+    description: &str,
+    c: Causality,
+    v: Variability,
+    i: Option<Initial>,
+) {
+    let _ = write!(
+        w,
+        r#"    <{element} name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+        escape(name),
+        value_reference,
+        escape(description),
+        causality(c),
+        variability(v)
+    );
+    if let Some(i) = i {
+        let _ = write!(w, r#" initial="{}""#, initial(i));
+    }
+}
+
 /// The UnitDefinitions element, the same in FMI 2.0 and FMI 3.0.
 pub fn unit_definitions(w: &mut String, def: &ModelDefinition) {
     if !def.units.is_empty() {

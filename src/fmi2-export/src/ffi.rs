@@ -11,6 +11,7 @@ use fmi_export::boundary::{
     c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
     slice_mut, Guarded,
 };
+use fmi_export::log::callback_logger;
 use fmi_model::{Category, Model};
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -123,9 +124,9 @@ pub unsafe fn instantiate<M: Model>(
         }
         let functions = &*functions;
         let name = c_str(instance_name);
-        let logger = crate::logger::logger(
-            functions.logger,
-            functions.component_environment,
+        let logger = callback_logger(
+            (functions.logger, functions.component_environment),
+            crate::logger::SEND,
             name.unwrap_or(""),
             logging_on != 0,
         );
@@ -321,112 +322,65 @@ pub const VERSION: &std::ffi::CStr = c"2.0";
 /// The fmi2Get*Status calls: the value of a status kind that has one here
 /// (`answer`), else Discard with a message saying why (`missing`); no asynchronous step
 /// is ever pending.
+///
+/// # Safety
+/// `value` is null or valid for a write.
 unsafe fn status<M: Model, T>(
-    c: Fmi2Component,
-    function: &'static str,
+    inst: &mut Instance<M>,
+    function: &str,
     value: *mut T,
-    answer: impl FnOnce(&Instance<M>) -> Option<T>,
+    answer: Option<T>,
     missing: impl FnOnce() -> String,
-) -> Fmi2Status {
-    call::<M>(c, function, mask::GET_STATUS, |inst| {
-        if value.is_null() {
-            return inst.fail(function, "value is null");
+) -> Status {
+    if value.is_null() {
+        return inst.fail(function, "value is null");
+    }
+    match answer {
+        Some(v) => {
+            *value = v;
+            Status::Ok
         }
-        match answer(inst) {
-            Some(v) => {
-                *value = v;
-                Status::Ok
-            }
-            None => {
-                let why = missing();
-                inst.logger()
-                    .log(Category::StatusDiscard, &format!("{function}: {why}"));
-                Status::Discard
-            }
+        None => {
+            let why = missing();
+            inst.logger()
+                .log(Category::StatusDiscard, &format!("{function}: {why}"));
+            Status::Discard
         }
-    })
+    }
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Status,
-) -> Fmi2Status {
-    status::<M, _>(
-        c,
-        "fmi2GetStatus",
-        value,
-        |_| None,
-        || match kind {
+fmi_export::firewalled_entry_points! {
+    call, Fmi2Component, Fmi2Status, Model;
+    get_status(kind: c_int, value: *mut Fmi2Status) = "fmi2GetStatus", mask::GET_STATUS
+        => |inst, f| status(inst, f, value, None, || match kind {
             FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS => {
                 "no asynchronous step is ever pending".into()
             }
             _ => format!("status kind {kind} has no fmi2Status value"),
-        },
-    )
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_real_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut f64,
-) -> Fmi2Status {
-    let answer = |inst: &Instance<M>| {
-        (kind == FMI2_LAST_SUCCESSFUL_TIME).then(|| inst.last_successful_time())
-    };
-    status::<M, _>(c, "fmi2GetRealStatus", value, answer, || {
-        format!("status kind {kind} has no Real value (fmi2LastSuccessfulTime = 2 has)")
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_integer_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut c_int,
-) -> Fmi2Status {
-    status::<M, _>(
-        c,
-        "fmi2GetIntegerStatus",
-        value,
-        |_| None,
-        || format!("status kind {kind} has no Integer value"),
-    )
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_boolean_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Boolean,
-) -> Fmi2Status {
-    let answer =
-        |inst: &Instance<M>| (kind == FMI2_TERMINATED).then(|| inst.terminated() as Fmi2Boolean);
-    status::<M, _>(c, "fmi2GetBooleanStatus", value, answer, || {
-        format!("status kind {kind} has no Boolean value (fmi2Terminated = 3 has)")
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_string_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2String,
-) -> Fmi2Status {
-    status::<M, _>(
-        c,
-        "fmi2GetStringStatus",
-        value,
-        |_| None,
-        || format!("status kind {kind} has no String value"),
-    )
+        });
+    get_real_status(kind: c_int, value: *mut f64) = "fmi2GetRealStatus", mask::GET_STATUS
+        => |inst, f| {
+            let answer = (kind == FMI2_LAST_SUCCESSFUL_TIME).then(|| inst.last_successful_time());
+            status(inst, f, value, answer, || {
+                format!("status kind {kind} has no Real value (fmi2LastSuccessfulTime = 2 has)")
+            })
+        };
+    get_integer_status(kind: c_int, value: *mut c_int) = "fmi2GetIntegerStatus", mask::GET_STATUS
+        => |inst, f| status(inst, f, value, None, || {
+            format!("status kind {kind} has no Integer value")
+        });
+    get_boolean_status(kind: c_int, value: *mut Fmi2Boolean)
+        = "fmi2GetBooleanStatus", mask::GET_STATUS
+        => |inst, f| {
+            let answer = (kind == FMI2_TERMINATED).then(|| inst.terminated() as Fmi2Boolean);
+            status(inst, f, value, answer, || {
+                format!("status kind {kind} has no Boolean value (fmi2Terminated = 3 has)")
+            })
+        };
+    get_string_status(kind: c_int, value: *mut Fmi2String) = "fmi2GetStringStatus", mask::GET_STATUS
+        => |inst, f| status(inst, f, value, None, || {
+            format!("status kind {kind} has no String value")
+        });
 }
 
 // FMU state: the calls shared with the FMI 3.0 layer (`fmi_export::fmu_state`), on

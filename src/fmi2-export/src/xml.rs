@@ -69,18 +69,16 @@ pub fn model_description_of(
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in def.variables.iter().enumerate() {
         let _ = writeln!(w, "    <!-- index {} -->", i + 1);
-        let _ = write!(
+        variable_open(
             w,
-            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
-            escape(&v.name),
+            "ScalarVariable",
+            &v.name,
             v.value_reference,
-            escape(&v.description),
-            causality(v.causality),
-            variability(v.variability)
+            &v.description,
+            v.causality,
+            v.variability,
+            v.initial,
         );
-        if let Some(i) = v.initial {
-            let _ = write!(w, r#" initial="{}""#, initial(i));
-        }
         let _ = writeln!(w, ">");
         let start = match v.start {
             Some(s) => format!(r#" start="{}""#, start_text(s)),

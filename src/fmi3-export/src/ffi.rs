@@ -7,12 +7,13 @@
 
 use crate::description::Fmi3Description;
 use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
-use crate::logger::{logger, Fmi3LogMessageCallback};
+use crate::logger::{Fmi3LogMessageCallback, SEND};
 use crate::values::Family;
 use fmi_export::boundary::{
     c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
     slice_mut, Guarded,
 };
+use fmi_export::log::callback_logger;
 use fmi_model::{Category, Logger, Model};
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -100,7 +101,12 @@ impl Instantiation {
         log_message: Option<Fmi3LogMessageCallback>,
     ) -> Option<Self> {
         let name = c_str(instance_name);
-        let logger = logger(log_message, environment, name.unwrap_or(""), logging_on);
+        let logger = callback_logger(
+            (log_message, environment),
+            SEND,
+            name.unwrap_or(""),
+            logging_on,
+        );
         let this = Instantiation {
             function,
             logger,
@@ -211,9 +217,9 @@ pub unsafe fn instantiate_not_declared(
     log_message: Option<Fmi3LogMessageCallback>,
 ) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let logger = logger(
-            log_message,
-            environment,
+        let logger = callback_logger(
+            (log_message, environment),
+            SEND,
             c_str(instance_name).unwrap_or(""),
             false,
         );

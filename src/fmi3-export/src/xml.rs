@@ -3,8 +3,8 @@
 
 use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
 use fmi_export::xml::{
-    causality, default_experiment, dependency_attributes, escape, guid_of, initial, log_categories,
-    real_text, root_start, start_text, type_definitions, unit_definitions, variability,
+    default_experiment, dependency_attributes, escape, guid_of, log_categories, real_text,
+    root_start, start_text, type_definitions, unit_definitions, variable_open,
 };
 use fmi_model::{Category, Causality, ModelDefinition, VarType};
 use std::fmt::Write;
@@ -112,18 +112,16 @@ pub fn model_description(d: &Fmi3Description, token: &str, date_time: Option<&st
             Fmi3Type::Boolean => "Boolean",
             Fmi3Type::Enumeration(_) => "Enumeration",
         };
-        let _ = write!(
+        variable_open(
             w,
-            r#"    <{element} name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
-            escape(&v.name),
+            element,
+            &v.name,
             v.value_reference,
-            escape(&v.description),
-            causality(s.causality),
-            variability(s.variability)
+            &v.description,
+            s.causality,
+            s.variability,
+            s.initial,
         );
-        if let Some(i) = s.initial {
-            let _ = write!(w, r#" initial="{}""#, initial(i));
-        }
         match &s.ty {
             VarType::Real {
                 unit,
