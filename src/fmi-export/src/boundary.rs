@@ -324,3 +324,61 @@ macro_rules! model_exchange_firewall {
         }
     };
 }
+
+/// A version's firewall, in its entry points' module: `instance`, the instance
+/// pointer resolved to the version's `Instance` (checked by its magic number and the
+/// model's type), and `call::<M>(c, function, mask, body)`, the firewall around every
+/// instance function ([`guarded_call`]: the instance resolved, the calling sequence
+/// checked against `mask`, `body` run, a panic turned into an error), its status
+/// made the version's by `$status_of`; and `free_instance`, the version's
+/// `$free_instance` function.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! firewall {
+    ($c:ty, $status:ty, $status_of:expr, $magic:expr, $free_instance:literal) => {
+        /// Resolves the instance pointer to our instance, checking it is one.
+        ///
+        /// # Safety
+        /// `c` must be null or a pointer returned by this layer's instantiation (a
+        /// freed or foreign pointer is caught by the magic number only on a
+        /// best-effort basis).
+        unsafe fn instance<'a, M: $crate::fmi_model::Model>(c: $c) -> Option<&'a mut Instance<M>> {
+            $crate::boundary::checked_instance(c, $magic, std::any::TypeId::of::<M>())
+        }
+
+        /// The firewall around every instance function: resolves the instance, checks
+        /// the calling sequence against `allowed`, runs `body`, and turns a panic into
+        /// an error.
+        ///
+        /// # Safety
+        /// As for [`instance`].
+        pub unsafe fn call<M: $crate::fmi_model::Model>(
+            c: $c,
+            function: &str,
+            allowed: u32,
+            body: impl FnOnce(&mut Instance<M>) -> Status,
+        ) -> $status {
+            let model_type = std::any::TypeId::of::<M>();
+            let status =
+                $crate::boundary::guarded_call(c, $magic, model_type, function, allowed, body);
+            $status_of(status)
+        }
+
+        /// Frees the instance (and its count as a user of the description).
+        ///
+        /// # Safety
+        /// `c` is null or was returned by this layer's instantiation and not freed.
+        pub unsafe fn free_instance<M: $crate::fmi_model::Model>(c: $c) {
+            let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                if let Some(inst) = instance::<M>(c) {
+                    inst.logger()
+                        .log($crate::fmi_model::Category::Calls, $free_instance);
+                    inst.magic = 0;
+                    let description = inst.description;
+                    drop(Box::from_raw(c as *mut Instance<M>));
+                    description.base.remove_user();
+                }
+            }));
+        }
+    };
+}

@@ -364,6 +364,8 @@ pub struct Continuous<'a> {
     /// `nContinuousStates`) and of the event indicators (`ni`, `nEventIndicators`).
     pub count: &'static str,
     pub indicators: &'static str,
+    /// The version's name of the state vector argument (`x`, `continuousStates`).
+    pub array: &'static str,
     pub derivatives: &'a [u32],
     pub derivative_needs: u64,
 }
@@ -473,8 +475,12 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
         &mut self,
         function: &str,
         states: Continuous<'_>,
-        x: &[f64],
+        x: Option<&[f64]>,
     ) -> Status {
+        let Some(x) = x else {
+            let (array, count) = (states.array, states.count);
+            return self.fail(function, &format!("{array} is null but {count} > 0"));
+        };
         self.on_states(function, states, x.len(), |s| {
             match s.core.model.set_continuous_states(x) {
                 Ok(()) => {
@@ -488,14 +494,19 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
 
     /// One of the arrays a Model Exchange importer reads per continuous state
     /// (`which`), into `out`: as many elements as the model has states, else the
-    /// refusal naming the version's size argument.
+    /// refusal naming the version's size argument; no array (a null pointer) is
+    /// refused with `null`.
     pub fn get_state_array(
         &mut self,
         function: &str,
         states: Continuous<'_>,
         which: StateArray,
-        out: &mut [f64],
+        out: Option<&mut [f64]>,
+        null: &str,
     ) -> Status {
+        let Some(out) = out else {
+            return self.fail(function, null);
+        };
         match which {
             StateArray::StatesInitialized => {
                 return self.get_continuous_states_initialized(function, states, out)
@@ -545,7 +556,7 @@ impl<M: ContinuousModel, S: StateMachine> Session<M, S> {
                 return self.model_failure(function, e);
             }
         }
-        self.get_state_array(function, states, StateArray::States, x)
+        self.get_state_array(function, states, StateArray::States, Some(x), "")
     }
 
     /// The model declares no event indicators (numberOfEventIndicators = 0): only the

@@ -8,8 +8,7 @@
 use crate::description::Description;
 use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
 use fmi_export::boundary::{
-    c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
-    slice_mut, Guarded,
+    c_str, set_debug_logging as set_debug_logging_checked, slice, slice_mut, Guarded,
 };
 use fmi_export::log::callback_logger;
 use fmi_model::{Category, Model};
@@ -35,36 +34,15 @@ pub fn fmi2_status(s: Status) -> Fmi2Status {
     }
 }
 
-/// Resolves the component pointer to our instance, checking it is one.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by our fmi2Instantiate (a freed or
-/// foreign pointer is caught by the magic number only on a best-effort basis).
-unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
-    checked_instance(c, INSTANCE_MAGIC, std::any::TypeId::of::<M>())
-}
-
-/// The firewall around every instance function: resolves the instance, checks the
-/// calling sequence against `mask`, runs `body`, and turns a panic into an error.
-///
-/// # Safety
-/// As for [`instance`].
-pub unsafe fn call<M: Model>(
-    c: Fmi2Component,
-    function: &str,
-    allowed: u32,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi2Status {
-    let model_type = std::any::TypeId::of::<M>();
-    fmi2_status(guarded_call(
-        c,
-        INSTANCE_MAGIC,
-        model_type,
-        function,
-        allowed,
-        body,
-    ))
-}
+// `instance` (the component pointer resolved to our instance) and `call` (the
+// firewall around every instance function).
+fmi_export::firewall!(
+    Fmi2Component,
+    Fmi2Status,
+    fmi2_status,
+    INSTANCE_MAGIC,
+    "fmi2FreeInstance"
+);
 
 /// Decodes a percent-encoded `file:` URI (`file:///a%20b`, `file:/a`,
 /// `file://localhost/a`) into a path.
@@ -182,20 +160,6 @@ pub unsafe fn instantiate<M: Model>(
         Box::into_raw(Box::new(inst)) as Fmi2Component
     }));
     result.unwrap_or(std::ptr::null_mut())
-}
-
-/// # Safety
-/// `c` is null or was returned by fmi2Instantiate and not freed.
-pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        if let Some(inst) = instance::<M>(c) {
-            inst.logger().log(Category::Calls, "fmi2FreeInstance");
-            inst.magic = 0;
-            let description = inst.description;
-            drop(Box::from_raw(c as *mut Instance<M>));
-            description.remove_user();
-        }
-    }));
 }
 
 /// # Safety

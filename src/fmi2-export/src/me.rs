@@ -24,31 +24,9 @@ impl<M: ContinuousModel> Instance<M> {
             states: me.states.len(),
             count: "nx",
             indicators: "ni",
+            array: "x",
             derivatives: &me.derivatives,
             derivative_needs: me.derivative_needs,
-        }
-    }
-
-    /// An array per continuous state into `out` (`n` of them, the C argument
-    /// `count`), or the refusal of a null `array`.
-    ///
-    /// # Safety
-    /// `out` is null or valid for `n` writes.
-    unsafe fn state_array(
-        &mut self,
-        function: &str,
-        which: StateArray,
-        out: *mut f64,
-        n: usize,
-        array: &str,
-        count: &str,
-    ) -> Status {
-        match slice_mut(out, n) {
-            Some(out) => {
-                let states = self.continuous();
-                self.session.get_state_array(function, states, which, out)
-            }
-            None => self.fail(function, &format!("{array} is null but {count} > 0")),
         }
     }
 
@@ -120,12 +98,9 @@ fmi_export::firewalled_entry_points! {
         => |inst, f| inst.session.set_time(f, time);
     set_continuous_states(x: *const f64, nx: usize)
         = "fmi2SetContinuousStates", mask::SET_CONTINUOUS_STATES
-        => |inst, f| match slice(x, nx) {
-            Some(x) => {
-                let states = inst.continuous();
-                inst.session.set_continuous_states(f, states, x)
-            }
-            None => inst.fail(f, "x is null but nx > 0"),
+        => |inst, f| {
+            let states = inst.continuous();
+            inst.session.set_continuous_states(f, states, slice(x, nx))
         };
 }
 
@@ -137,8 +112,10 @@ macro_rules! state_arrays {
         fmi_export::firewalled_entry_points! {
             me_call, Fmi2Component, Fmi2Status, ContinuousModel;
             $(
-                $name(out: *mut f64, n: usize) = $function, mask::$mask
-                    => |inst, f| inst.state_array(f, StateArray::$which, out, n, $array, $count);
+                $name(out: *mut f64, n: usize) = $function, mask::$mask => |inst, f| {
+                    let (states, null) = (inst.continuous(), concat!($array, " is null but ", $count, " > 0"));
+                    inst.session.get_state_array(f, states, StateArray::$which, slice_mut(out, n), null)
+                };
             )*
         }
     };

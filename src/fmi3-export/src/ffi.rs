@@ -10,11 +10,10 @@ use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
 use crate::logger::{Fmi3LogMessageCallback, SEND};
 use crate::values::Family;
 use fmi_export::boundary::{
-    c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
-    slice_mut, Guarded,
+    c_str, set_debug_logging as set_debug_logging_checked, slice, slice_mut, Guarded,
 };
 use fmi_export::log::callback_logger;
-use fmi_model::{Category, Logger, Model};
+use fmi_model::{Logger, Model};
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -50,29 +49,15 @@ impl From<Status> for Fmi3Status {
 /// fmi3GetVersion.
 pub const VERSION: &CStr = c"3.0";
 
-/// Resolves the instance pointer to our instance, checking it is one.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by our fmi3InstantiateCoSimulation (a
-/// freed or foreign pointer is caught by the magic number on a best-effort basis).
-unsafe fn instance<'a, M: Model>(c: Fmi3Instance) -> Option<&'a mut Instance<M>> {
-    checked_instance(c, INSTANCE_MAGIC, std::any::TypeId::of::<M>())
-}
-
-/// The firewall around every instance function: resolves the instance, checks the
-/// calling sequence against `allowed`, runs `body`, and turns a panic into an error.
-///
-/// # Safety
-/// As for [`instance`].
-pub unsafe fn call<M: Model>(
-    c: Fmi3Instance,
-    function: &str,
-    allowed: u32,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi3Status {
-    let model_type = std::any::TypeId::of::<M>();
-    guarded_call(c, INSTANCE_MAGIC, model_type, function, allowed, body).into()
-}
+// `instance` (the instance pointer resolved to our instance) and `call` (the
+// firewall around every instance function).
+fmi_export::firewall!(
+    Fmi3Instance,
+    Fmi3Status,
+    Fmi3Status::from,
+    INSTANCE_MAGIC,
+    "fmi3FreeInstance"
+);
 
 /// What every fmi3Instantiate* checks alike (instance name, instantiation token,
 /// resource path), done: the logger and the description, to which the interface adds
@@ -228,20 +213,6 @@ pub unsafe fn instantiate_not_declared(
         ));
     }));
     std::ptr::null_mut()
-}
-
-/// # Safety
-/// `c` is null or was returned by fmi3InstantiateCoSimulation and not freed.
-pub unsafe fn free_instance<M: Model>(c: Fmi3Instance) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        if let Some(inst) = instance::<M>(c) {
-            inst.logger().log(Category::Calls, "fmi3FreeInstance");
-            inst.magic = 0;
-            let description = inst.description;
-            drop(Box::from_raw(c as *mut Instance<M>));
-            description.base.remove_user();
-        }
-    }));
 }
 
 // The calls that are one firewalled call of the instance (`|inst, f|`: `f` the C name).

@@ -22,29 +22,9 @@ impl<M: ContinuousModel> Instance<M> {
             states: me.state_elements.len(),
             count: NX,
             indicators: "nEventIndicators",
+            array: "continuousStates",
             derivatives: &me.derivative_elements,
             derivative_needs: me.derivative_needs,
-        }
-    }
-
-    /// An array per continuous state into `out` (`n` of them), or the refusal of a
-    /// null array.
-    ///
-    /// # Safety
-    /// `out` is null or valid for `n` writes.
-    unsafe fn state_array(
-        &mut self,
-        function: &str,
-        which: StateArray,
-        out: *mut f64,
-        n: usize,
-    ) -> Status {
-        match slice_mut(out, n) {
-            Some(out) => {
-                let states = self.continuous();
-                self.session.get_state_array(function, states, which, out)
-            }
-            None => self.fail(function, "the array is null but its size > 0"),
         }
     }
 }
@@ -137,12 +117,9 @@ fmi_export::firewalled_entry_points! {
         => |inst, f| inst.session.set_time(f, time);
     set_continuous_states(x: *const f64, n: usize)
         = "fmi3SetContinuousStates", mask::SET_CONTINUOUS_STATES
-        => |inst, f| match slice(x, n) {
-            Some(x) => {
-                let states = inst.continuous();
-                inst.session.set_continuous_states(f, states, x)
-            }
-            None => inst.fail(f, "continuousStates is null but nContinuousStates > 0"),
+        => |inst, f| {
+            let states = inst.continuous();
+            inst.session.set_continuous_states(f, states, slice(x, n))
         };
 }
 
@@ -153,8 +130,10 @@ macro_rules! state_arrays {
         fmi_export::firewalled_entry_points! {
             me_call, Fmi3Instance, Fmi3Status, ContinuousModel;
             $(
-                $name(out: *mut f64, n: usize) = $function, mask::GET_CONTINUOUS
-                    => |inst, f| inst.state_array(f, StateArray::$which, out, n);
+                $name(out: *mut f64, n: usize) = $function, mask::GET_CONTINUOUS => |inst, f| {
+                    let (states, null) = (inst.continuous(), "the array is null but its size > 0");
+                    inst.session.get_state_array(f, states, StateArray::$which, slice_mut(out, n), null)
+                };
             )*
         }
     };
