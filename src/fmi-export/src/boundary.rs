@@ -8,14 +8,16 @@ use fmi_model::{Failure, ModelError};
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// Outcome of a call, mapped to fmi2Status or fmi3Status by the C layer.
+/// Outcome of a call, with the values fmi2Status and fmi3Status give these five (FMI
+/// 3.0's `fmi3Status` is exactly this; FMI 2.0's adds Pending).
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
 }
 
 /// An instance behind a C boundary: its logger and its state machine's state, from
@@ -279,7 +281,7 @@ macro_rules! firewalled_entry_points {
         $firewall:ident, $c:ty, $status:ty, $model:path;
         $(
             $(#[$attr:meta])*
-            $name:ident($($arg:ident: $ty:ty),*) = $function:literal, $mask:expr
+            $name:ident($($arg:ident: $ty:ty),*) = $function:expr, $mask:expr
                 => |$inst:ident $(, $f:ident)?| $body:expr;
         )*
     ) => {
@@ -296,14 +298,18 @@ macro_rules! firewalled_entry_points {
     };
 }
 
-/// `me_call`, the firewall of a version's Model Exchange calls: that of the calling
-/// module's `call` (for the version's `Instance` with its `session`), then the check
-/// that the instance runs Model Exchange (a Co-Simulation one is refused by name),
-/// then `body`. `$c` the instance pointer, `$status` the version's status.
+/// The Model Exchange calls both versions make alike, in a version's Model Exchange
+/// module (with its `call`, `Instance` with its `session` and `continuous()`, `Status`
+/// and `mask`): `me_call`, the firewall of the Model Exchange calls (that of `call`,
+/// then the check that the instance runs Model Exchange: a Co-Simulation one is
+/// refused by name, then the body), and the entry points exit_initialization_mode
+/// (either interface), enter_event_mode, enter_continuous_time_mode, set_time and
+/// set_continuous_states. `$prefix` the version's prefix of the C names (`"fmi2"`),
+/// `$c` the instance pointer, `$status` the version's status.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! model_exchange_firewall {
-    ($c:ty, $status:ty) => {
+macro_rules! model_exchange_entry_points {
+    ($prefix:literal, $c:ty, $status:ty) => {
         /// A Model Exchange call: [`call`], the check that the instance runs Model
         /// Exchange, then `body`.
         ///
@@ -321,6 +327,32 @@ macro_rules! model_exchange_firewall {
                     Err(s) => s,
                 }
             })
+        }
+
+        $crate::firewalled_entry_points! {
+            call, $c, $status, $crate::fmi_model::ContinuousModel;
+            /// Leaving initialization mode, for either interface of a model exported
+            /// for both.
+            exit_initialization_mode()
+                = concat!($prefix, "ExitInitializationMode"), mask::EXIT_INITIALIZATION_MODE
+                => |inst, f| inst.session.exit_initialization_mode_either(f);
+        }
+
+        $crate::firewalled_entry_points! {
+            me_call, $c, $status, $crate::fmi_model::ContinuousModel;
+            enter_event_mode() = concat!($prefix, "EnterEventMode"), mask::ENTER_EVENT_MODE
+                => |inst| inst.session.enter_event_mode();
+            enter_continuous_time_mode()
+                = concat!($prefix, "EnterContinuousTimeMode"), mask::ENTER_CONTINUOUS_TIME_MODE
+                => |inst| inst.session.enter_continuous_time_mode();
+            set_time(time: f64) = concat!($prefix, "SetTime"), mask::SET_TIME
+                => |inst, f| inst.session.set_time(f, time);
+            set_continuous_states(x: *const f64, n: usize)
+                = concat!($prefix, "SetContinuousStates"), mask::SET_CONTINUOUS_STATES
+                => |inst, f| {
+                    let states = inst.continuous();
+                    inst.session.set_continuous_states(f, states, $crate::boundary::slice(x, n))
+                };
         }
     };
 }

@@ -13,7 +13,7 @@
 use crate::ffi::call;
 use crate::instance::{mask, Instance, Status};
 use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE, FMI2_TRUE};
-use fmi_export::boundary::{slice, slice_mut, Guarded};
+use fmi_export::boundary::{slice_mut, Guarded};
 use fmi_export::session::{declared, Continuous, StateArray};
 use fmi_model::{Category, ContinuousModel};
 
@@ -56,28 +56,18 @@ impl<M: ContinuousModel> Instance<M> {
     }
 }
 
-fmi_export::model_exchange_firewall!(Fmi2Component, Fmi2Status);
-
-fmi_export::firewalled_entry_points! {
-    call, Fmi2Component, Fmi2Status, ContinuousModel;
-    /// fmi2ExitInitializationMode of a model exported for both interfaces.
-    exit_initialization_mode() = "fmi2ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
-        => |inst, f| inst.session.exit_initialization_mode_either(f);
-}
+// me_call and the Model Exchange calls both versions make alike.
+fmi_export::model_exchange_entry_points!("fmi2", Fmi2Component, Fmi2Status);
 
 // The Model Exchange calls (`|inst, f|`: `f` the C name).
 fmi_export::firewalled_entry_points! {
     me_call, Fmi2Component, Fmi2Status, ContinuousModel;
-    enter_event_mode() = "fmi2EnterEventMode", mask::ENTER_EVENT_MODE
-        => |inst| inst.session.enter_event_mode();
     new_discrete_states(event_info: *mut Fmi2EventInfo)
         = "fmi2NewDiscreteStates", mask::NEW_DISCRETE_STATES
         => |inst, f| match slice_mut(event_info, 1) {
             Some([info]) => inst.new_discrete_states(info),
             _ => inst.fail(f, "fmi2eventInfo is null or misaligned"),
         };
-    enter_continuous_time_mode() = "fmi2EnterContinuousTimeMode", mask::ENTER_CONTINUOUS_TIME_MODE
-        => |inst| inst.session.enter_continuous_time_mode();
     /// The model has no state events and no step-dependent discrete states: an event
     /// is never requested (completedIntegratorStepNotNeeded is declared, but the call
     /// is answered for importers that make it).
@@ -93,14 +83,6 @@ fmi_export::firewalled_entry_points! {
                 Status::Ok
             }
             _ => inst.fail(f, "enterEventMode or terminateSimulation is null"),
-        };
-    set_time(time: f64) = "fmi2SetTime", mask::SET_TIME
-        => |inst, f| inst.session.set_time(f, time);
-    set_continuous_states(x: *const f64, nx: usize)
-        = "fmi2SetContinuousStates", mask::SET_CONTINUOUS_STATES
-        => |inst, f| {
-            let states = inst.continuous();
-            inst.session.set_continuous_states(f, states, slice(x, nx))
         };
 }
 

@@ -37,58 +37,29 @@ macro_rules! export_fmi3 {
                     -> Fmi3Status => f::set_debug_logging;
             );
 
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-                name: Fmi3String,
-                token: Fmi3String,
-                resources: Fmi3String,
-                visible: bool,
-                logging_on: bool,
-                event_mode_used: bool,
-                early_return_allowed: bool,
-                required: *const Vr,
-                n_required: usize,
-                env: *mut c_void,
-                log: Log,
-                intermediate: *const c_void,
-            ) -> Fmi3Instance {
-                f::instantiate_co_simulation::<M>(
+            $crate::__fmi3_instantiate!(
+                fmi3InstantiateCoSimulation(
+                    event_mode_used: bool,
+                    early_return_allowed: bool,
+                    required: *const Vr,
+                    n_required: usize;
+                    intermediate: *const c_void
+                ) => |args| f::instantiate_co_simulation::<M>(
                     description,
-                    name,
-                    token,
-                    resources,
-                    visible,
-                    logging_on,
+                    args,
                     event_mode_used,
                     early_return_allowed,
                     required,
                     n_required,
-                    env,
-                    log,
                     intermediate,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-                name: Fmi3String,
-                _token: Fmi3String,
-                _resources: Fmi3String,
-                _visible: bool,
-                _logging_on: bool,
-                env: *mut c_void,
-                log: Log,
-                _clock_update: *const c_void,
-                _lock: *const c_void,
-                _unlock: *const c_void,
-            ) -> Fmi3Instance {
-                f::instantiate_not_declared(
-                    "fmi3InstantiateScheduledExecution",
-                    "Scheduled Execution",
-                    name,
-                    env,
-                    log,
-                )
-            }
+                );
+                fmi3InstantiateScheduledExecution(
+                    ;
+                    _clock_update: *const c_void,
+                    _lock: *const c_void,
+                    _unlock: *const c_void
+                ) => |args| f::instantiate_not_declared(args, "Scheduled Execution");
+            );
             $crate::__fmi3_forward!(
                 fmi3FreeInstance(c: Fmi3Instance) -> () => f::free_instance;
                 fmi3EnterInitializationMode(
@@ -208,24 +179,10 @@ macro_rules! __fmi3_cs_only {
         }
         $crate::fmi_export::description_cache!($crate::Fmi3Description, build_description);
 
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-            name: Fmi3String,
-            _token: Fmi3String,
-            _resources: Fmi3String,
-            _visible: bool,
-            _logging_on: bool,
-            env: *mut c_void,
-            log: Log,
-        ) -> Fmi3Instance {
-            f::instantiate_not_declared(
-                "fmi3InstantiateModelExchange",
-                "Model Exchange",
-                name,
-                env,
-                log,
-            )
-        }
+        $crate::__fmi3_instantiate!(
+            fmi3InstantiateModelExchange(;)
+                => |args| f::instantiate_not_declared(args, "Model Exchange");
+        );
         $crate::__fmi3_forward!(
             fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status => f::exit_initialization_mode;
         );
@@ -324,6 +281,46 @@ macro_rules! __fmi3_forward {
             #[allow(clippy::too_many_arguments, clippy::unused_unit)]
             pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
                 $module::$function::<M>($($arg),*)
+            }
+        )*
+    };
+}
+
+/// The fmi3Instantiate* symbols: the arguments every one has (instance name,
+/// instantiation token, resource path, visible, logging on; environment and logger
+/// after the interface's own, given before and after the `;`) made one
+/// [`crate::ffi::InstantiateArgs`] (`args`) for the body.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_instantiate {
+    ($(
+        $name:ident($($before:ident: $bt:ty),*; $($after:ident: $at:ty),*)
+            => |$args:ident| $body:expr;
+    )*) => {
+        $(
+            #[no_mangle]
+            #[allow(clippy::too_many_arguments)]
+            pub unsafe extern "C" fn $name(
+                name: Fmi3String,
+                token: Fmi3String,
+                resources: Fmi3String,
+                _visible: bool,
+                logging_on: bool,
+                $($before: $bt,)*
+                env: *mut c_void,
+                log: Log,
+                $($after: $at),*
+            ) -> Fmi3Instance {
+                let $args = $crate::ffi::InstantiateArgs {
+                    function: stringify!($name),
+                    instance_name: name,
+                    token,
+                    resource_path: resources,
+                    logging_on,
+                    environment: env,
+                    log_message: log,
+                };
+                $body
             }
         )*
     };

@@ -24,27 +24,9 @@ pub type Fmi3String = *const c_char;
 /// true, never an invalid Rust `bool`); by-value arguments are C `bool`s.
 pub type Fmi3BooleanByte = u8;
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fmi3Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl From<Status> for Fmi3Status {
-    fn from(s: Status) -> Self {
-        match s {
-            Status::Ok => Fmi3Status::Ok,
-            Status::Warning => Fmi3Status::Warning,
-            Status::Discard => Fmi3Status::Discard,
-            Status::Error => Fmi3Status::Error,
-            Status::Fatal => Fmi3Status::Fatal,
-        }
-    }
-}
+/// `fmi3Status`: the outcome of a call as the layer has it (`fmi_export::Status`,
+/// `#[repr(C)]` with FMI 3.0's values).
+pub type Fmi3Status = Status;
 
 /// fmi3GetVersion.
 pub const VERSION: &CStr = c"3.0";
@@ -54,10 +36,22 @@ pub const VERSION: &CStr = c"3.0";
 fmi_export::firewall!(
     Fmi3Instance,
     Fmi3Status,
-    Fmi3Status::from,
+    std::convert::identity,
     INSTANCE_MAGIC,
     "fmi3FreeInstance"
 );
+
+/// The arguments every fmi3Instantiate* has (the interface's own come apart), with
+/// the function's name.
+pub struct InstantiateArgs {
+    pub function: &'static str,
+    pub instance_name: Fmi3String,
+    pub token: Fmi3String,
+    pub resource_path: Fmi3String,
+    pub logging_on: bool,
+    pub environment: *mut c_void,
+    pub log_message: Option<Fmi3LogMessageCallback>,
+}
 
 /// What every fmi3Instantiate* checks alike (instance name, instantiation token,
 /// resource path), done: the logger and the description, to which the interface adds
@@ -69,31 +63,40 @@ pub(crate) struct Instantiation {
 }
 
 impl Instantiation {
-    /// Checks the arguments; `None` when they are refused (the refusal is logged).
+    /// Behind the panic firewall: the common checks of `args`, then `finish` (the
+    /// interface's checks and the new instance); null when either refuses.
     ///
     /// # Safety
     /// Pointers as the FMI 3.0 standard defines them (null where a value is required
     /// is refused).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) unsafe fn begin(
-        function: &'static str,
+    pub(crate) unsafe fn guarded(
         description: fn() -> &'static Fmi3Description,
-        instance_name: Fmi3String,
-        token: Fmi3String,
-        resource_path: Fmi3String,
-        logging_on: bool,
-        environment: *mut c_void,
-        log_message: Option<Fmi3LogMessageCallback>,
+        args: InstantiateArgs,
+        finish: impl FnOnce(Self) -> Option<Fmi3Instance>,
+    ) -> Fmi3Instance {
+        let result = catch_unwind(AssertUnwindSafe(|| {
+            Self::begin(description, &args).and_then(finish)
+        }));
+        result.ok().flatten().unwrap_or(std::ptr::null_mut())
+    }
+
+    /// Checks the arguments; `None` when they are refused (the refusal is logged).
+    ///
+    /// # Safety
+    /// As for [`Instantiation::guarded`].
+    unsafe fn begin(
+        description: fn() -> &'static Fmi3Description,
+        args: &InstantiateArgs,
     ) -> Option<Self> {
-        let name = c_str(instance_name);
+        let name = c_str(args.instance_name);
         let logger = callback_logger(
-            (log_message, environment),
+            (args.log_message, args.environment),
             SEND,
             name.unwrap_or(""),
-            logging_on,
+            args.logging_on,
         );
         let this = Instantiation {
-            function,
+            function: args.function,
             logger,
             description: description(),
         };
@@ -104,7 +107,7 @@ impl Instantiation {
             return this.refuse("instanceName is empty");
         }
         let expected = &this.description.instantiation_token;
-        match c_str(token) {
+        match c_str(args.token) {
             Some(t) if t == expected => {}
             Some(t) => {
                 return this.refuse(&format!(
@@ -113,7 +116,7 @@ impl Instantiation {
             }
             None => return this.refuse("instantiationToken is null or not UTF-8"),
         }
-        if !resource_path.is_null() && c_str(resource_path).is_none() {
+        if !args.resource_path.is_null() && c_str(args.resource_path).is_none() {
             return this.refuse("resourcePath is not UTF-8");
         }
         Some(this)
@@ -142,33 +145,16 @@ impl Instantiation {
 /// # Safety
 /// Pointers as the FMI 3.0 standard defines them (null where a value is required is
 /// refused).
-#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate_co_simulation<M: Model>(
     description: fn() -> &'static Fmi3Description,
-    instance_name: Fmi3String,
-    token: Fmi3String,
-    resource_path: Fmi3String,
-    _visible: bool,
-    logging_on: bool,
+    args: InstantiateArgs,
     event_mode_used: bool,
     early_return_allowed: bool,
     required_intermediate: *const Fmi3ValueReference,
     n_required_intermediate: usize,
-    environment: *mut c_void,
-    log_message: Option<Fmi3LogMessageCallback>,
     intermediate_update: *const c_void,
 ) -> Fmi3Instance {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        let this = Instantiation::begin(
-            "fmi3InstantiateCoSimulation",
-            description,
-            instance_name,
-            token,
-            resource_path,
-            logging_on,
-            environment,
-            log_message,
-        )?;
+    Instantiation::guarded(description, args, |this| {
         if event_mode_used {
             return this
                 .refuse("eventModeUsed is true, but this FMU declares hasEventMode=\"false\"");
@@ -185,8 +171,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             ));
         }
         Some(this.create::<M>(false))
-    }));
-    result.ok().flatten().unwrap_or(std::ptr::null_mut())
+    })
 }
 
 /// Model Exchange and Scheduled Execution are not declared: instantiation is refused
@@ -194,22 +179,13 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
 ///
 /// # Safety
 /// FMI 3.0 pointer rules.
-pub unsafe fn instantiate_not_declared(
-    function: &str,
-    interface: &str,
-    instance_name: Fmi3String,
-    environment: *mut c_void,
-    log_message: Option<Fmi3LogMessageCallback>,
-) -> Fmi3Instance {
+pub unsafe fn instantiate_not_declared(args: InstantiateArgs, interface: &str) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let logger = callback_logger(
-            (log_message, environment),
-            SEND,
-            c_str(instance_name).unwrap_or(""),
-            false,
-        );
+        let name = c_str(args.instance_name).unwrap_or("");
+        let logger = callback_logger((args.log_message, args.environment), SEND, name, false);
         logger.error(&format!(
-            "{function}: this FMU does not declare {interface}; use fmi3InstantiateCoSimulation"
+            "{}: this FMU does not declare {interface}; use fmi3InstantiateCoSimulation",
+            args.function
         ));
     }));
     std::ptr::null_mut()
@@ -252,7 +228,7 @@ pub unsafe fn unsupported<M: Model>(c: Fmi3Instance, function: &str, why: &str) 
     let result = catch_unwind(AssertUnwindSafe(|| {
         inst.fail(function, &format!("not supported: {why}"))
     }));
-    result.unwrap_or(Status::Error).into()
+    result.unwrap_or(Status::Error)
 }
 
 /// The element type of a get/set family the models have (Float64, Int32, Int64 for

@@ -4,13 +4,11 @@
 //! derivative variables, computed by the model's `calculate_outputs`.
 
 use crate::description::Fmi3Description;
-use crate::ffi::{call, Fmi3Instance, Fmi3Status, Fmi3String, Instantiation, LogCallback};
+use crate::ffi::{call, Fmi3Instance, Fmi3Status, InstantiateArgs, Instantiation};
 use crate::instance::{mask, Instance, Status};
-use fmi_export::boundary::{slice, slice_mut, Guarded};
+use fmi_export::boundary::{slice_mut, Guarded};
 use fmi_export::session::{declared, Continuous, StateArray};
 use fmi_model::ContinuousModel;
-use std::ffi::c_void;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// The size argument of the continuous-state arrays in FMI 3.0's messages.
 const NX: &str = "nContinuousStates";
@@ -33,51 +31,24 @@ impl<M: ContinuousModel> Instance<M> {
 ///
 /// # Safety
 /// Pointers as the FMI 3.0 standard defines them.
-#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
     description: fn() -> &'static Fmi3Description,
-    instance_name: Fmi3String,
-    token: Fmi3String,
-    resource_path: Fmi3String,
-    _visible: bool,
-    logging_on: bool,
-    environment: *mut c_void,
-    log_message: Option<LogCallback>,
+    args: InstantiateArgs,
 ) -> Fmi3Instance {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        let this = Instantiation::begin(
-            "fmi3InstantiateModelExchange",
-            description,
-            instance_name,
-            token,
-            resource_path,
-            logging_on,
-            environment,
-            log_message,
-        )?;
+    Instantiation::guarded(description, args, |this| {
         if this.description.model_exchange.is_none() {
             return this.refuse("this FMU does not declare Model Exchange");
         }
         Some(this.create::<M>(true))
-    }));
-    result.ok().flatten().unwrap_or(std::ptr::null_mut())
+    })
 }
 
-fmi_export::model_exchange_firewall!(Fmi3Instance, Fmi3Status);
-
-fmi_export::firewalled_entry_points! {
-    call, Fmi3Instance, Fmi3Status, ContinuousModel;
-    exit_initialization_mode() = "fmi3ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
-        => |inst, f| inst.session.exit_initialization_mode_either(f);
-}
+// me_call and the Model Exchange calls both versions make alike.
+fmi_export::model_exchange_entry_points!("fmi3", Fmi3Instance, Fmi3Status);
 
 // The Model Exchange calls (`|inst, f|`: `f` the C name).
 fmi_export::firewalled_entry_points! {
     me_call, Fmi3Instance, Fmi3Status, ContinuousModel;
-    enter_event_mode() = "fmi3EnterEventMode", mask::ENTER_EVENT_MODE
-        => |inst| inst.session.enter_event_mode();
-    enter_continuous_time_mode() = "fmi3EnterContinuousTimeMode", mask::ENTER_CONTINUOUS_TIME_MODE
-        => |inst| inst.session.enter_continuous_time_mode();
     update_discrete_states(
         discrete_states_need_update: *mut bool,
         terminate_simulation: *mut bool,
@@ -113,14 +84,6 @@ fmi_export::firewalled_entry_points! {
         *terminate_simulation = false;
         Status::Ok
     };
-    set_time(time: f64) = "fmi3SetTime", mask::SET_TIME
-        => |inst, f| inst.session.set_time(f, time);
-    set_continuous_states(x: *const f64, n: usize)
-        = "fmi3SetContinuousStates", mask::SET_CONTINUOUS_STATES
-        => |inst, f| {
-            let states = inst.continuous();
-            inst.session.set_continuous_states(f, states, slice(x, n))
-        };
 }
 
 /// The reads of an array per continuous state: `out` of `n` elements, the array
@@ -190,27 +153,9 @@ macro_rules! __fmi3_model_exchange {
             .expect("the model definition is checked by the model's tests")
         }
         $crate::fmi_export::description_cache!($crate::Fmi3Description, build_description);
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-            name: Fmi3String,
-            token: Fmi3String,
-            resources: Fmi3String,
-            visible: bool,
-            logging_on: bool,
-            env: *mut c_void,
-            log: Log,
-        ) -> Fmi3Instance {
-            me::instantiate_model_exchange::<M>(
-                description,
-                name,
-                token,
-                resources,
-                visible,
-                logging_on,
-                env,
-                log,
-            )
-        }
+        $crate::__fmi3_instantiate!(
+            fmi3InstantiateModelExchange(;) => |args| me::instantiate_model_exchange::<M>(description, args);
+        );
         $crate::__fmi3_forward!(
             fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status
                 => me::exit_initialization_mode;
