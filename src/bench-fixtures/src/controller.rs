@@ -36,18 +36,11 @@ pub struct TrivialController {
 }
 
 impl Model for TrivialController {
-    fn definition() -> ModelDefinition {
-        let (variables, _) = ControllerVariables::declarations();
-        crate::definition(
-            "TrivialController",
-            "the controller's interface, tau = qdd_ref - e - 2 de/dt",
-            variables,
-        )
-    }
-
-    fn new() -> Self {
-        TrivialController::default()
-    }
+    fixture_identity!(
+        ControllerVariables,
+        "TrivialController",
+        "the controller's interface, tau = qdd_ref - e - 2 de/dt"
+    );
 
     fn initialize(
         &mut self,

@@ -14,6 +14,22 @@
 //! The cdylibs `plant-fmu` and `controller-fmu` export them; `cargo run --release
 //! -p fmu-build --bin package-fixtures` packages them into target/fmu/fixtures/.
 
+/// `definition` and `new` of a fixture, in its `impl Model`: its identifier and
+/// description with the variables of its `model_variables!` struct, and a model
+/// before initialization its `Default`.
+macro_rules! fixture_identity {
+    ($variables:ty, $identifier:literal, $description:literal) => {
+        fn definition() -> ModelDefinition {
+            let (variables, _) = <$variables>::declarations();
+            crate::definition($identifier, $description, variables)
+        }
+
+        fn new() -> Self {
+            Self::default()
+        }
+    };
+}
+
 pub mod controller;
 pub mod plant;
 

@@ -32,18 +32,11 @@ impl Model for TrivialPlant {
     /// The step reads only the state and the input.
     const STEP_USES_OUTPUTS: bool = false;
 
-    fn definition() -> ModelDefinition {
-        let (variables, _) = PlantVariables::declarations();
-        crate::definition(
-            "TrivialPlant",
-            "the plant's interface, q'' = tau",
-            variables,
-        )
-    }
-
-    fn new() -> Self {
-        TrivialPlant::default()
-    }
+    fixture_identity!(
+        PlantVariables,
+        "TrivialPlant",
+        "the plant's interface, q'' = tau"
+    );
 
     fn initialize(
         &mut self,

@@ -253,6 +253,21 @@ pub struct Unit {
     pub display: Vec<(&'static str, f64)>,
 }
 
+impl Unit {
+    /// The unit `name` of these exponents of the base units kg, m, s and rad, without
+    /// display units.
+    pub fn new(name: &'static str, [kg, m, s, rad]: [i32; 4]) -> Self {
+        Unit {
+            name,
+            kg,
+            m,
+            s,
+            rad,
+            display: Vec::new(),
+        }
+    }
+}
+
 /// An enumeration type: items get the values 1, 2, ... in declaration order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnumerationType {

@@ -3,7 +3,6 @@
 
 use fmi2_export::ffi::file_uri_to_path;
 use fmi2_export::instance::{FmuState, Instance, Status};
-use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
     Description, EnumerationType, Logger, Model, ModelDefinition, ModelError, Start, Unit, Values,
     Variable,
@@ -20,14 +19,7 @@ struct Integrator {
 
 fn definition(variables: Vec<Variable>) -> ModelDefinition {
     ModelDefinition {
-        units: vec![Unit {
-            name: "s",
-            kg: 0,
-            m: 0,
-            s: 1,
-            rad: 0,
-            display: vec![],
-        }],
+        units: vec![Unit::new("s", [0, 0, 1, 0])],
         enumerations: vec![EnumerationType {
             name: "Mode",
             description: "mode",
@@ -82,13 +74,7 @@ impl Model for Integrator {
         }
         Ok(())
     }
-    fn save_state(&self, out: &mut Vec<u8>) {
-        Writer(out).f64(self.x);
-    }
-    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
-        self.x = r.f64()?;
-        Ok(())
-    }
+    support::x_is_the_state!();
 }
 
 fn description() -> &'static Description {

@@ -3,7 +3,6 @@
 //! gain `k`, which must stay below 10), counting the computations of each group.
 
 use fmi2_export::instance::{FmuState, Instance, Status};
-use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
     Description, Logger, Model, ModelDefinition, ModelError, Start, Values, Variable,
 };
@@ -87,13 +86,7 @@ impl Model for Toy {
         self.x += self.k * v.real(U) * h;
         Ok(())
     }
-    fn save_state(&self, out: &mut Vec<u8>) {
-        Writer(out).f64(self.x);
-    }
-    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
-        self.x = r.f64()?;
-        Ok(())
-    }
+    support::x_is_the_state!();
 }
 
 fn counts() -> [usize; 2] {

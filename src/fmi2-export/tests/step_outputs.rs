@@ -3,7 +3,6 @@
 //! time whenever they are read.
 
 use fmi2_export::instance::{Instance, Status};
-use fmi2_export::state::{Reader, Writer};
 use fmi2_export::{
     Description, Logger, Model, ModelDefinition, ModelError, Start, Values, Variable,
 };
@@ -56,13 +55,7 @@ impl<const USES: bool> Model for Integrator<USES> {
         self.x += v.real(0) * h;
         Ok(())
     }
-    fn save_state(&self, out: &mut Vec<u8>) {
-        Writer(out).f64(self.x);
-    }
-    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
-        self.x = r.f64()?;
-        Ok(())
-    }
+    support::x_is_the_state!();
 }
 
 /// Initializes, then runs `steps` of: read y, set u = 1, step; then reads y once
