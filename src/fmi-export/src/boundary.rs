@@ -8,14 +8,16 @@ use fmi_model::{Failure, ModelError};
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// Outcome of a call, mapped to fmi2Status or fmi3Status by the C layer.
+/// Outcome of a call, with the values fmi2Status and fmi3Status give these five (FMI
+/// 3.0's `fmi3Status` is exactly this; FMI 2.0's adds Pending).
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
 }
 
 /// An instance behind a C boundary: its logger and its state machine's state, from
@@ -264,4 +266,151 @@ pub unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
     } else {
         CStr::from_ptr(p).to_str().ok()
     }
+}
+
+/// Entry points of a version's C ABI that are each one call of a firewall of the
+/// calling module (`call::<M>(instance, function, mask, body)` or one of its shape,
+/// named first): `$c` the instance pointer, `$status` the version's status, `$model`
+/// the trait the model implements; then one line per function: its Rust name and C
+/// arguments after the instance, its C name and allowed states, and the body run on the
+/// checked instance (`|inst, f|`: `f` the C name, for the messages).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! firewalled_entry_points {
+    (
+        $firewall:ident, $c:ty, $status:ty, $model:path;
+        $(
+            $(#[$attr:meta])*
+            $name:ident($($arg:ident: $ty:ty),*) = $function:expr, $mask:expr
+                => |$inst:ident $(, $f:ident)?| $body:expr;
+        )*
+    ) => {
+        $(
+            $(#[$attr])*
+            ///
+            /// # Safety
+            /// The version's pointer rules.
+            pub unsafe fn $name<M: $model>(c: $c, $($arg: $ty),*) -> $status {
+                $(let $f: &'static str = $function;)?
+                $firewall::<M>(c, $function, $mask, |$inst| $body)
+            }
+        )*
+    };
+}
+
+/// The Model Exchange calls both versions make alike, in a version's Model Exchange
+/// module (with its `call`, `Instance` with its `session` and `continuous()`, `Status`
+/// and `mask`): `me_call`, the firewall of the Model Exchange calls (that of `call`,
+/// then the check that the instance runs Model Exchange: a Co-Simulation one is
+/// refused by name, then the body), and the entry points exit_initialization_mode
+/// (either interface), enter_event_mode, enter_continuous_time_mode, set_time and
+/// set_continuous_states. `$prefix` the version's prefix of the C names (`"fmi2"`),
+/// `$c` the instance pointer, `$status` the version's status.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! model_exchange_entry_points {
+    ($prefix:literal, $c:ty, $status:ty) => {
+        /// A Model Exchange call: [`call`], the check that the instance runs Model
+        /// Exchange, then `body`.
+        ///
+        /// # Safety
+        /// As for [`call`].
+        unsafe fn me_call<M: $crate::fmi_model::ContinuousModel>(
+            c: $c,
+            function: &str,
+            allowed: u32,
+            body: impl FnOnce(&mut Instance<M>) -> Status,
+        ) -> $status {
+            call::<M>(c, function, allowed, |inst| {
+                match inst.session.model_exchange_only(function) {
+                    Ok(()) => body(inst),
+                    Err(s) => s,
+                }
+            })
+        }
+
+        $crate::firewalled_entry_points! {
+            call, $c, $status, $crate::fmi_model::ContinuousModel;
+            /// Leaving initialization mode, for either interface of a model exported
+            /// for both.
+            exit_initialization_mode()
+                = concat!($prefix, "ExitInitializationMode"), mask::EXIT_INITIALIZATION_MODE
+                => |inst, f| inst.session.exit_initialization_mode_either(f);
+        }
+
+        $crate::firewalled_entry_points! {
+            me_call, $c, $status, $crate::fmi_model::ContinuousModel;
+            enter_event_mode() = concat!($prefix, "EnterEventMode"), mask::ENTER_EVENT_MODE
+                => |inst| inst.session.enter_event_mode();
+            enter_continuous_time_mode()
+                = concat!($prefix, "EnterContinuousTimeMode"), mask::ENTER_CONTINUOUS_TIME_MODE
+                => |inst| inst.session.enter_continuous_time_mode();
+            set_time(time: f64) = concat!($prefix, "SetTime"), mask::SET_TIME
+                => |inst, f| inst.session.set_time(f, time);
+            set_continuous_states(x: *const f64, n: usize)
+                = concat!($prefix, "SetContinuousStates"), mask::SET_CONTINUOUS_STATES
+                => |inst, f| {
+                    let states = inst.continuous();
+                    inst.session.set_continuous_states(f, states, $crate::boundary::slice(x, n))
+                };
+        }
+    };
+}
+
+/// A version's firewall, in its entry points' module: `instance`, the instance
+/// pointer resolved to the version's `Instance` (checked by its magic number and the
+/// model's type), and `call::<M>(c, function, mask, body)`, the firewall around every
+/// instance function ([`guarded_call`]: the instance resolved, the calling sequence
+/// checked against `mask`, `body` run, a panic turned into an error), its status
+/// made the version's by `$status_of`; and `free_instance`, the version's
+/// `$free_instance` function.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! firewall {
+    ($c:ty, $status:ty, $status_of:expr, $magic:expr, $free_instance:literal) => {
+        /// Resolves the instance pointer to our instance, checking it is one.
+        ///
+        /// # Safety
+        /// `c` must be null or a pointer returned by this layer's instantiation (a
+        /// freed or foreign pointer is caught by the magic number only on a
+        /// best-effort basis).
+        unsafe fn instance<'a, M: $crate::fmi_model::Model>(c: $c) -> Option<&'a mut Instance<M>> {
+            $crate::boundary::checked_instance(c, $magic, std::any::TypeId::of::<M>())
+        }
+
+        /// The firewall around every instance function: resolves the instance, checks
+        /// the calling sequence against `allowed`, runs `body`, and turns a panic into
+        /// an error.
+        ///
+        /// # Safety
+        /// As for [`instance`].
+        pub unsafe fn call<M: $crate::fmi_model::Model>(
+            c: $c,
+            function: &str,
+            allowed: u32,
+            body: impl FnOnce(&mut Instance<M>) -> Status,
+        ) -> $status {
+            let model_type = std::any::TypeId::of::<M>();
+            let status =
+                $crate::boundary::guarded_call(c, $magic, model_type, function, allowed, body);
+            $status_of(status)
+        }
+
+        /// Frees the instance (and its count as a user of the description).
+        ///
+        /// # Safety
+        /// `c` is null or was returned by this layer's instantiation and not freed.
+        pub unsafe fn free_instance<M: $crate::fmi_model::Model>(c: $c) {
+            let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                if let Some(inst) = instance::<M>(c) {
+                    inst.logger()
+                        .log($crate::fmi_model::Category::Calls, $free_instance);
+                    inst.magic = 0;
+                    let description = inst.description;
+                    drop(Box::from_raw(c as *mut Instance<M>));
+                    description.base.remove_user();
+                }
+            }));
+        }
+    };
 }

@@ -8,9 +8,9 @@
 use crate::description::Description;
 use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
 use fmi_export::boundary::{
-    c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
-    slice_mut, Guarded,
+    c_str, set_debug_logging as set_debug_logging_checked, slice, slice_mut, Guarded,
 };
+use fmi_export::log::callback_logger;
 use fmi_model::{Category, Model};
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -34,36 +34,15 @@ pub fn fmi2_status(s: Status) -> Fmi2Status {
     }
 }
 
-/// Resolves the component pointer to our instance, checking it is one.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by our fmi2Instantiate (a freed or
-/// foreign pointer is caught by the magic number only on a best-effort basis).
-unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
-    checked_instance(c, INSTANCE_MAGIC, std::any::TypeId::of::<M>())
-}
-
-/// The firewall around every instance function: resolves the instance, checks the
-/// calling sequence against `mask`, runs `body`, and turns a panic into an error.
-///
-/// # Safety
-/// As for [`instance`].
-pub unsafe fn call<M: Model>(
-    c: Fmi2Component,
-    function: &str,
-    allowed: u32,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi2Status {
-    let model_type = std::any::TypeId::of::<M>();
-    fmi2_status(guarded_call(
-        c,
-        INSTANCE_MAGIC,
-        model_type,
-        function,
-        allowed,
-        body,
-    ))
-}
+// `instance` (the component pointer resolved to our instance) and `call` (the
+// firewall around every instance function).
+fmi_export::firewall!(
+    Fmi2Component,
+    Fmi2Status,
+    fmi2_status,
+    INSTANCE_MAGIC,
+    "fmi2FreeInstance"
+);
 
 /// Decodes a percent-encoded `file:` URI (`file:///a%20b`, `file:/a`,
 /// `file://localhost/a`) into a path.
@@ -123,9 +102,9 @@ pub unsafe fn instantiate<M: Model>(
         }
         let functions = &*functions;
         let name = c_str(instance_name);
-        let logger = crate::logger::logger(
-            functions.logger,
-            functions.component_environment,
+        let logger = callback_logger(
+            (functions.logger, functions.component_environment),
+            crate::logger::SEND,
             name.unwrap_or(""),
             logging_on != 0,
         );
@@ -184,20 +163,6 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// # Safety
-/// `c` is null or was returned by fmi2Instantiate and not freed.
-pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        if let Some(inst) = instance::<M>(c) {
-            inst.logger().log(Category::Calls, "fmi2FreeInstance");
-            inst.magic = 0;
-            let description = inst.description;
-            drop(Box::from_raw(c as *mut Instance<M>));
-            description.remove_user();
-        }
-    }));
-}
-
-/// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn set_debug_logging<M: Model>(
     c: Fmi2Component,
@@ -233,111 +198,64 @@ pub unsafe fn setup_experiment<M: Model>(
     })
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(
-        c,
-        "fmi2EnterInitializationMode",
-        mask::ENTER_INITIALIZATION_MODE,
-        |inst| inst.enter_initialization_mode(),
-    )
+// The calls that are one firewalled call of the instance (`|inst, f|`: `f` the C name).
+fmi_export::firewalled_entry_points! {
+    call, Fmi2Component, Fmi2Status, Model;
+    enter_initialization_mode() = "fmi2EnterInitializationMode", mask::ENTER_INITIALIZATION_MODE
+        => |inst| inst.enter_initialization_mode();
+    exit_initialization_mode() = "fmi2ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
+        => |inst| inst.exit_initialization_mode();
+    terminate() = "fmi2Terminate", mask::TERMINATE => |inst| inst.terminate();
+    reset() = "fmi2Reset", mask::RESET => |inst| inst.reset();
+    /// The model has no String variables: any value reference is unknown.
+    get_string(vr: *const Fmi2ValueReference, n: usize, _value: *mut Fmi2String)
+        = "fmi2GetString", mask::GET => |inst, f| no_strings(inst, f, vr, n);
+    set_string(vr: *const Fmi2ValueReference, n: usize, _value: *const Fmi2String)
+        = "fmi2SetString", mask::SET => |inst, f| no_strings(inst, f, vr, n);
+    do_step(point: f64, step: f64, _no_set_fmu_state_prior: Fmi2Boolean)
+        = "fmi2DoStep", mask::DO_STEP => |inst| inst.do_step(point, step);
+    // Declared unsupported in the model description; bound so importers can load us
+    // (only the instance is looked at).
+    /// fmi2GetDirectionalDerivative: declared unsupported.
+    get_directional_derivative() = "fmi2GetDirectionalDerivative", mask::DIRECTIONAL_DERIVATIVE
+        => |inst, f| not_supported(inst, f, "providesDirectionalDerivative is false");
+    /// fmi2SetRealInputDerivatives: declared unsupported.
+    set_real_input_derivatives() = "fmi2SetRealInputDerivatives", mask::SET_INPUT_DERIVATIVES
+        => |inst, f| not_supported(inst, f, "canInterpolateInputs is false");
+    /// fmi2GetRealOutputDerivatives: declared unsupported.
+    get_real_output_derivatives() = "fmi2GetRealOutputDerivatives", mask::GET_OUTPUT_DERIVATIVES
+        => |inst, f| not_supported(inst, f, "maxOutputDerivativeOrder is 0");
+    /// fmi2CancelStep: never a step to cancel.
+    cancel_step() = "fmi2CancelStep", mask::CANCEL_STEP
+        => |inst, f| not_supported(inst, f, "steps are never asynchronous");
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(
-        c,
-        "fmi2ExitInitializationMode",
-        mask::EXIT_INITIALIZATION_MODE,
-        |inst| inst.exit_initialization_mode(),
-    )
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(c, "fmi2Terminate", mask::TERMINATE, |inst| inst.terminate())
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    call::<M>(c, "fmi2Reset", mask::RESET, |inst| inst.reset())
-}
-
-macro_rules! getter {
-    ($name:ident, $fname:literal, $ty:ty, $method:ident) => {
-        /// # Safety
-        /// FMI 2.0 pointer rules.
-        pub unsafe fn $name<M: Model>(
-            c: Fmi2Component,
-            vr: *const Fmi2ValueReference,
-            n: usize,
-            value: *mut $ty,
-        ) -> Fmi2Status {
-            call::<M>(c, $fname, mask::GET, |inst| {
-                let (Some(vrs), Some(out)) = (slice(vr, n), slice_mut(value, n)) else {
-                    return inst.fail($fname, "vr or value is null but nvr > 0");
-                };
-                inst.$method(vrs, out)
-            })
+/// The get and set of the variable types the models have: the arrays checked, then
+/// the instance's get or set of the type.
+macro_rules! values {
+    ($($name:ident($pointer:tt $ty:ty, $slice:ident) = $fname:literal, $mask:ident;)*) => {
+        fmi_export::firewalled_entry_points! {
+            call, Fmi2Component, Fmi2Status, Model;
+            $(
+                $name(vr: *const Fmi2ValueReference, n: usize, value: *$pointer $ty)
+                    = $fname, mask::$mask => |inst, f| {
+                        let (Some(vrs), Some(values)) = (slice(vr, n), $slice(value, n)) else {
+                            return inst.fail(f, "vr or value is null but nvr > 0");
+                        };
+                        inst.$name(vrs, values)
+                    };
+            )*
         }
     };
 }
 
-macro_rules! setter {
-    ($name:ident, $fname:literal, $ty:ty, $method:ident) => {
-        /// # Safety
-        /// FMI 2.0 pointer rules.
-        pub unsafe fn $name<M: Model>(
-            c: Fmi2Component,
-            vr: *const Fmi2ValueReference,
-            n: usize,
-            value: *const $ty,
-        ) -> Fmi2Status {
-            call::<M>(c, $fname, mask::SET, |inst| {
-                let (Some(vrs), Some(vals)) = (slice(vr, n), slice(value, n)) else {
-                    return inst.fail($fname, "vr or value is null but nvr > 0");
-                };
-                inst.$method(vrs, vals)
-            })
-        }
-    };
-}
-
-getter!(get_real, "fmi2GetReal", f64, get_real);
-getter!(get_integer, "fmi2GetInteger", c_int, get_integer);
-getter!(get_boolean, "fmi2GetBoolean", Fmi2Boolean, get_boolean);
-setter!(set_real, "fmi2SetReal", f64, set_real);
-setter!(set_integer, "fmi2SetInteger", c_int, set_integer);
-setter!(set_boolean, "fmi2SetBoolean", Fmi2Boolean, set_boolean);
-
-/// The model has no String variables: any value reference is unknown.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    _value: *mut Fmi2String,
-) -> Fmi2Status {
-    const F: &str = "fmi2GetString";
-    call::<M>(c, F, mask::GET, |inst| no_strings(inst, F, vr, n))
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    _value: *const Fmi2String,
-) -> Fmi2Status {
-    const F: &str = "fmi2SetString";
-    call::<M>(c, F, mask::SET, |inst| no_strings(inst, F, vr, n))
+values! {
+    get_real(mut f64, slice_mut) = "fmi2GetReal", GET;
+    get_integer(mut c_int, slice_mut) = "fmi2GetInteger", GET;
+    get_boolean(mut Fmi2Boolean, slice_mut) = "fmi2GetBoolean", GET;
+    set_real(const f64, slice) = "fmi2SetReal", SET;
+    set_integer(const c_int, slice) = "fmi2SetInteger", SET;
+    set_boolean(const Fmi2Boolean, slice) = "fmi2SetBoolean", SET;
 }
 
 unsafe fn no_strings<M: Model>(
@@ -356,199 +274,77 @@ unsafe fn no_strings<M: Model>(
     }
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn do_step<M: Model>(
-    c: Fmi2Component,
-    point: f64,
-    step: f64,
-    _no_set_fmu_state_prior: Fmi2Boolean,
-) -> Fmi2Status {
-    call::<M>(c, "fmi2DoStep", mask::DO_STEP, |inst| {
-        inst.do_step(point, step)
-    })
-}
-
-/// Declared unsupported in the model description; bound so importers can load us.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn unsupported<M: Model>(
-    c: Fmi2Component,
-    function: &str,
-    allowed: u32,
-    why: &str,
-) -> Fmi2Status {
-    call::<M>(c, function, allowed, |inst| {
-        inst.fail(function, &format!("not supported: {why}"))
-    })
+/// A function declared unsupported: an error naming why.
+fn not_supported<M: Model>(inst: &mut Instance<M>, function: &str, why: &str) -> Status {
+    inst.fail(function, &format!("not supported: {why}"))
 }
 
 /// fmi2GetTypesPlatform and fmi2GetVersion.
 pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
 pub const VERSION: &std::ffi::CStr = c"2.0";
 
-/// fmi2GetDirectionalDerivative: declared unsupported.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_directional_derivative<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2GetDirectionalDerivative",
-        mask::DIRECTIONAL_DERIVATIVE,
-        "providesDirectionalDerivative is false",
-    )
-}
-
-/// fmi2SetRealInputDerivatives: declared unsupported.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_real_input_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2SetRealInputDerivatives",
-        mask::SET_INPUT_DERIVATIVES,
-        "canInterpolateInputs is false",
-    )
-}
-
-/// fmi2GetRealOutputDerivatives: declared unsupported.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_real_output_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2GetRealOutputDerivatives",
-        mask::GET_OUTPUT_DERIVATIVES,
-        "maxOutputDerivativeOrder is 0",
-    )
-}
-
-/// fmi2CancelStep: never a step to cancel.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    unsupported::<M>(
-        c,
-        "fmi2CancelStep",
-        mask::CANCEL_STEP,
-        "steps are never asynchronous",
-    )
-}
-
 /// The fmi2Get*Status calls: the value of a status kind that has one here
 /// (`answer`), else Discard with a message saying why (`missing`); no asynchronous step
 /// is ever pending.
+///
+/// # Safety
+/// `value` is null or valid for a write.
 unsafe fn status<M: Model, T>(
-    c: Fmi2Component,
-    function: &'static str,
+    inst: &mut Instance<M>,
+    function: &str,
     value: *mut T,
-    answer: impl FnOnce(&Instance<M>) -> Option<T>,
+    answer: Option<T>,
     missing: impl FnOnce() -> String,
-) -> Fmi2Status {
-    call::<M>(c, function, mask::GET_STATUS, |inst| {
-        if value.is_null() {
-            return inst.fail(function, "value is null");
+) -> Status {
+    if value.is_null() {
+        return inst.fail(function, "value is null");
+    }
+    match answer {
+        Some(v) => {
+            *value = v;
+            Status::Ok
         }
-        match answer(inst) {
-            Some(v) => {
-                *value = v;
-                Status::Ok
-            }
-            None => {
-                let why = missing();
-                inst.logger()
-                    .log(Category::StatusDiscard, &format!("{function}: {why}"));
-                Status::Discard
-            }
+        None => {
+            let why = missing();
+            inst.logger()
+                .log(Category::StatusDiscard, &format!("{function}: {why}"));
+            Status::Discard
         }
-    })
+    }
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Status,
-) -> Fmi2Status {
-    status::<M, _>(
-        c,
-        "fmi2GetStatus",
-        value,
-        |_| None,
-        || match kind {
+fmi_export::firewalled_entry_points! {
+    call, Fmi2Component, Fmi2Status, Model;
+    get_status(kind: c_int, value: *mut Fmi2Status) = "fmi2GetStatus", mask::GET_STATUS
+        => |inst, f| status(inst, f, value, None, || match kind {
             FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS => {
                 "no asynchronous step is ever pending".into()
             }
             _ => format!("status kind {kind} has no fmi2Status value"),
-        },
-    )
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_real_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut f64,
-) -> Fmi2Status {
-    let answer = |inst: &Instance<M>| {
-        (kind == FMI2_LAST_SUCCESSFUL_TIME).then(|| inst.last_successful_time())
-    };
-    status::<M, _>(c, "fmi2GetRealStatus", value, answer, || {
-        format!("status kind {kind} has no Real value (fmi2LastSuccessfulTime = 2 has)")
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_integer_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut c_int,
-) -> Fmi2Status {
-    status::<M, _>(
-        c,
-        "fmi2GetIntegerStatus",
-        value,
-        |_| None,
-        || format!("status kind {kind} has no Integer value"),
-    )
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_boolean_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Boolean,
-) -> Fmi2Status {
-    let answer =
-        |inst: &Instance<M>| (kind == FMI2_TERMINATED).then(|| inst.terminated() as Fmi2Boolean);
-    status::<M, _>(c, "fmi2GetBooleanStatus", value, answer, || {
-        format!("status kind {kind} has no Boolean value (fmi2Terminated = 3 has)")
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_string_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2String,
-) -> Fmi2Status {
-    status::<M, _>(
-        c,
-        "fmi2GetStringStatus",
-        value,
-        |_| None,
-        || format!("status kind {kind} has no String value"),
-    )
+        });
+    get_real_status(kind: c_int, value: *mut f64) = "fmi2GetRealStatus", mask::GET_STATUS
+        => |inst, f| {
+            let answer = (kind == FMI2_LAST_SUCCESSFUL_TIME).then(|| inst.last_successful_time());
+            status(inst, f, value, answer, || {
+                format!("status kind {kind} has no Real value (fmi2LastSuccessfulTime = 2 has)")
+            })
+        };
+    get_integer_status(kind: c_int, value: *mut c_int) = "fmi2GetIntegerStatus", mask::GET_STATUS
+        => |inst, f| status(inst, f, value, None, || {
+            format!("status kind {kind} has no Integer value")
+        });
+    get_boolean_status(kind: c_int, value: *mut Fmi2Boolean)
+        = "fmi2GetBooleanStatus", mask::GET_STATUS
+        => |inst, f| {
+            let answer = (kind == FMI2_TERMINATED).then(|| inst.terminated() as Fmi2Boolean);
+            status(inst, f, value, answer, || {
+                format!("status kind {kind} has no Boolean value (fmi2Terminated = 3 has)")
+            })
+        };
+    get_string_status(kind: c_int, value: *mut Fmi2String) = "fmi2GetStringStatus", mask::GET_STATUS
+        => |inst, f| status(inst, f, value, None, || {
+            format!("status kind {kind} has no String value")
+        });
 }
 
 // FMU state: the calls shared with the FMI 3.0 layer (`fmi_export::fmu_state`), on

@@ -13,8 +13,8 @@
 use crate::ffi::call;
 use crate::instance::{mask, Instance, Status};
 use fmi2_sys::{Fmi2Boolean, Fmi2Component, Fmi2EventInfo, Fmi2Status, FMI2_FALSE, FMI2_TRUE};
-use fmi_export::boundary::{slice, slice_mut, Guarded};
-use fmi_export::session::{declared, Continuous};
+use fmi_export::boundary::{slice_mut, Guarded};
+use fmi_export::session::{declared, Continuous, StateArray};
 use fmi_model::{Category, ContinuousModel};
 
 impl<M: ContinuousModel> Instance<M> {
@@ -24,6 +24,7 @@ impl<M: ContinuousModel> Instance<M> {
             states: me.states.len(),
             count: "nx",
             indicators: "ni",
+            array: "x",
             derivatives: &me.derivatives,
             derivative_needs: me.derivative_needs,
         }
@@ -55,173 +56,59 @@ impl<M: ContinuousModel> Instance<M> {
     }
 }
 
-/// A Model Exchange call: the firewall and sequence check of [`call`], then the check
-/// that the instance runs Model Exchange, then `body`.
-///
-/// # Safety
-/// As for [`call`].
-unsafe fn me_call<M: ContinuousModel>(
-    c: Fmi2Component,
-    function: &str,
-    allowed: u32,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi2Status {
-    call::<M>(c, function, allowed, |inst| {
-        match inst.session.model_exchange_only(function) {
-            Ok(()) => body(inst),
-            Err(s) => s,
-        }
-    })
-}
+// me_call and the Model Exchange calls both versions make alike.
+fmi_export::model_exchange_entry_points!("fmi2", Fmi2Component, Fmi2Status);
 
-/// fmi2ExitInitializationMode of a model exported for both interfaces.
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn exit_initialization_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    const F: &str = "fmi2ExitInitializationMode";
-    call::<M>(c, F, mask::EXIT_INITIALIZATION_MODE, |inst| {
-        inst.session.exit_initialization_mode_either(F)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn enter_event_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    me_call::<M>(c, "fmi2EnterEventMode", mask::ENTER_EVENT_MODE, |inst| {
-        inst.session.enter_event_mode()
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn new_discrete_states<M: ContinuousModel>(
-    c: Fmi2Component,
-    event_info: *mut Fmi2EventInfo,
-) -> Fmi2Status {
-    const F: &str = "fmi2NewDiscreteStates";
-    me_call::<M>(c, F, mask::NEW_DISCRETE_STATES, |inst| {
-        match slice_mut(event_info, 1) {
+// The Model Exchange calls (`|inst, f|`: `f` the C name).
+fmi_export::firewalled_entry_points! {
+    me_call, Fmi2Component, Fmi2Status, ContinuousModel;
+    new_discrete_states(event_info: *mut Fmi2EventInfo)
+        = "fmi2NewDiscreteStates", mask::NEW_DISCRETE_STATES
+        => |inst, f| match slice_mut(event_info, 1) {
             Some([info]) => inst.new_discrete_states(info),
-            _ => inst.fail(F, "fmi2eventInfo is null or misaligned"),
-        }
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: Fmi2Component) -> Fmi2Status {
-    me_call::<M>(
-        c,
-        "fmi2EnterContinuousTimeMode",
-        mask::ENTER_CONTINUOUS_TIME_MODE,
-        |inst| inst.session.enter_continuous_time_mode(),
-    )
-}
-
-/// The model has no state events and no step-dependent discrete states: an event is
-/// never requested (completedIntegratorStepNotNeeded is declared, but the call is
-/// answered for importers that make it).
-///
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn completed_integrator_step<M: ContinuousModel>(
-    c: Fmi2Component,
-    _no_set_fmu_state_prior: Fmi2Boolean,
-    enter_event_mode: *mut Fmi2Boolean,
-    terminate_simulation: *mut Fmi2Boolean,
-) -> Fmi2Status {
-    const F: &str = "fmi2CompletedIntegratorStep";
-    me_call::<M>(c, F, mask::COMPLETED_INTEGRATOR_STEP, |inst| {
-        match (
-            slice_mut(enter_event_mode, 1),
-            slice_mut(terminate_simulation, 1),
-        ) {
+            _ => inst.fail(f, "fmi2eventInfo is null or misaligned"),
+        };
+    /// The model has no state events and no step-dependent discrete states: an event
+    /// is never requested (completedIntegratorStepNotNeeded is declared, but the call
+    /// is answered for importers that make it).
+    completed_integrator_step(
+        _no_set_fmu_state_prior: Fmi2Boolean,
+        enter_event_mode: *mut Fmi2Boolean,
+        terminate_simulation: *mut Fmi2Boolean
+    ) = "fmi2CompletedIntegratorStep", mask::COMPLETED_INTEGRATOR_STEP
+        => |inst, f| match (slice_mut(enter_event_mode, 1), slice_mut(terminate_simulation, 1)) {
             (Some([enter]), Some([terminate])) => {
                 *enter = FMI2_FALSE;
                 *terminate = FMI2_FALSE;
                 Status::Ok
             }
-            _ => inst.fail(F, "enterEventMode or terminateSimulation is null"),
-        }
-    })
+            _ => inst.fail(f, "enterEventMode or terminateSimulation is null"),
+        };
 }
 
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_time<M: ContinuousModel>(c: Fmi2Component, time: f64) -> Fmi2Status {
-    const F: &str = "fmi2SetTime";
-    me_call::<M>(c, F, mask::SET_TIME, |inst| inst.session.set_time(F, time))
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_continuous_states<M: ContinuousModel>(
-    c: Fmi2Component,
-    x: *const f64,
-    nx: usize,
-) -> Fmi2Status {
-    const F: &str = "fmi2SetContinuousStates";
-    me_call::<M>(c, F, mask::SET_CONTINUOUS_STATES, |inst| {
-        match slice(x, nx) {
-            Some(x) => {
-                let states = inst.continuous();
-                inst.session.set_continuous_states(F, states, x)
-            }
-            None => inst.fail(F, "x is null but nx > 0"),
-        }
-    })
-}
-
-macro_rules! getter {
-    ($name:ident, $fname:literal, $mask:expr, $method:ident, $array:literal, $count:literal) => {
-        /// # Safety
-        /// FMI 2.0 pointer rules.
-        pub unsafe fn $name<M: ContinuousModel>(
-            c: Fmi2Component,
-            out: *mut f64,
-            n: usize,
-        ) -> Fmi2Status {
-            me_call::<M>(c, $fname, $mask, |inst| match slice_mut(out, n) {
-                Some(out) => {
-                    let states = inst.continuous();
-                    inst.session.$method($fname, states, out)
-                }
-                None => inst.fail($fname, concat!($array, " is null but ", $count, " > 0")),
-            })
+/// The reads of an array per continuous state: `out` of `n` elements (the C names of
+/// the array and of its size for the messages), the array named by the `StateArray`
+/// given.
+macro_rules! state_arrays {
+    ($($name:ident = $function:literal, $mask:ident, $which:ident, $array:literal, $count:literal;)*) => {
+        fmi_export::firewalled_entry_points! {
+            me_call, Fmi2Component, Fmi2Status, ContinuousModel;
+            $(
+                $name(out: *mut f64, n: usize) = $function, mask::$mask => |inst, f| {
+                    let (states, null) = (inst.continuous(), concat!($array, " is null but ", $count, " > 0"));
+                    inst.session.get_state_array(f, states, StateArray::$which, slice_mut(out, n), null)
+                };
+            )*
         }
     };
 }
 
-getter!(
-    get_derivatives,
-    "fmi2GetDerivatives",
-    mask::GET_DERIVATIVES,
-    get_derivatives,
-    "derivatives",
-    "nx"
-);
-getter!(
-    get_event_indicators,
-    "fmi2GetEventIndicators",
-    mask::GET_EVENT_INDICATORS,
-    get_event_indicators,
-    "eventIndicators",
-    "ni"
-);
-getter!(
-    get_continuous_states,
-    "fmi2GetContinuousStates",
-    mask::GET_CONTINUOUS_STATES,
-    get_continuous_states_initialized,
-    "x",
-    "nx"
-);
-getter!(
-    get_nominals_of_continuous_states,
-    "fmi2GetNominalsOfContinuousStates",
-    mask::GET_NOMINALS,
-    get_nominals,
-    "x_nominal",
-    "nx"
-);
+state_arrays! {
+    get_derivatives = "fmi2GetDerivatives", GET_DERIVATIVES, Derivatives, "derivatives", "nx";
+    get_event_indicators = "fmi2GetEventIndicators", GET_EVENT_INDICATORS, EventIndicators,
+        "eventIndicators", "ni";
+    get_continuous_states = "fmi2GetContinuousStates", GET_CONTINUOUS_STATES, StatesInitialized,
+        "x", "nx";
+    get_nominals_of_continuous_states = "fmi2GetNominalsOfContinuousStates", GET_NOMINALS,
+        Nominals, "x_nominal", "nx";
+}

@@ -7,13 +7,13 @@
 
 use crate::description::Fmi3Description;
 use crate::instance::{mask, Instance, Status, INSTANCE_MAGIC};
-use crate::logger::{logger, Fmi3LogMessageCallback};
+use crate::logger::{Fmi3LogMessageCallback, SEND};
 use crate::values::Family;
 use fmi_export::boundary::{
-    c_str, checked_instance, guarded_call, set_debug_logging as set_debug_logging_checked, slice,
-    slice_mut, Guarded,
+    c_str, set_debug_logging as set_debug_logging_checked, slice, slice_mut, Guarded,
 };
-use fmi_model::{Category, Logger, Model};
+use fmi_export::log::callback_logger;
+use fmi_model::{Logger, Model};
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -24,53 +24,33 @@ pub type Fmi3String = *const c_char;
 /// true, never an invalid Rust `bool`); by-value arguments are C `bool`s.
 pub type Fmi3BooleanByte = u8;
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fmi3Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl From<Status> for Fmi3Status {
-    fn from(s: Status) -> Self {
-        match s {
-            Status::Ok => Fmi3Status::Ok,
-            Status::Warning => Fmi3Status::Warning,
-            Status::Discard => Fmi3Status::Discard,
-            Status::Error => Fmi3Status::Error,
-            Status::Fatal => Fmi3Status::Fatal,
-        }
-    }
-}
+/// `fmi3Status`: the outcome of a call as the layer has it (`fmi_export::Status`,
+/// `#[repr(C)]` with FMI 3.0's values).
+pub type Fmi3Status = Status;
 
 /// fmi3GetVersion.
 pub const VERSION: &CStr = c"3.0";
 
-/// Resolves the instance pointer to our instance, checking it is one.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by our fmi3InstantiateCoSimulation (a
-/// freed or foreign pointer is caught by the magic number on a best-effort basis).
-unsafe fn instance<'a, M: Model>(c: Fmi3Instance) -> Option<&'a mut Instance<M>> {
-    checked_instance(c, INSTANCE_MAGIC, std::any::TypeId::of::<M>())
-}
+// `instance` (the instance pointer resolved to our instance) and `call` (the
+// firewall around every instance function).
+fmi_export::firewall!(
+    Fmi3Instance,
+    Fmi3Status,
+    std::convert::identity,
+    INSTANCE_MAGIC,
+    "fmi3FreeInstance"
+);
 
-/// The firewall around every instance function: resolves the instance, checks the
-/// calling sequence against `allowed`, runs `body`, and turns a panic into an error.
-///
-/// # Safety
-/// As for [`instance`].
-pub unsafe fn call<M: Model>(
-    c: Fmi3Instance,
-    function: &str,
-    allowed: u32,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> Fmi3Status {
-    let model_type = std::any::TypeId::of::<M>();
-    guarded_call(c, INSTANCE_MAGIC, model_type, function, allowed, body).into()
+/// The arguments every fmi3Instantiate* has (the interface's own come apart), with
+/// the function's name.
+pub struct InstantiateArgs {
+    pub function: &'static str,
+    pub instance_name: Fmi3String,
+    pub token: Fmi3String,
+    pub resource_path: Fmi3String,
+    pub logging_on: bool,
+    pub environment: *mut c_void,
+    pub log_message: Option<Fmi3LogMessageCallback>,
 }
 
 /// What every fmi3Instantiate* checks alike (instance name, instantiation token,
@@ -83,26 +63,40 @@ pub(crate) struct Instantiation {
 }
 
 impl Instantiation {
-    /// Checks the arguments; `None` when they are refused (the refusal is logged).
+    /// Behind the panic firewall: the common checks of `args`, then `finish` (the
+    /// interface's checks and the new instance); null when either refuses.
     ///
     /// # Safety
     /// Pointers as the FMI 3.0 standard defines them (null where a value is required
     /// is refused).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) unsafe fn begin(
-        function: &'static str,
+    pub(crate) unsafe fn guarded(
         description: fn() -> &'static Fmi3Description,
-        instance_name: Fmi3String,
-        token: Fmi3String,
-        resource_path: Fmi3String,
-        logging_on: bool,
-        environment: *mut c_void,
-        log_message: Option<Fmi3LogMessageCallback>,
+        args: InstantiateArgs,
+        finish: impl FnOnce(Self) -> Option<Fmi3Instance>,
+    ) -> Fmi3Instance {
+        let result = catch_unwind(AssertUnwindSafe(|| {
+            Self::begin(description, &args).and_then(finish)
+        }));
+        result.ok().flatten().unwrap_or(std::ptr::null_mut())
+    }
+
+    /// Checks the arguments; `None` when they are refused (the refusal is logged).
+    ///
+    /// # Safety
+    /// As for [`Instantiation::guarded`].
+    unsafe fn begin(
+        description: fn() -> &'static Fmi3Description,
+        args: &InstantiateArgs,
     ) -> Option<Self> {
-        let name = c_str(instance_name);
-        let logger = logger(log_message, environment, name.unwrap_or(""), logging_on);
+        let name = c_str(args.instance_name);
+        let logger = callback_logger(
+            (args.log_message, args.environment),
+            SEND,
+            name.unwrap_or(""),
+            args.logging_on,
+        );
         let this = Instantiation {
-            function,
+            function: args.function,
             logger,
             description: description(),
         };
@@ -113,7 +107,7 @@ impl Instantiation {
             return this.refuse("instanceName is empty");
         }
         let expected = &this.description.instantiation_token;
-        match c_str(token) {
+        match c_str(args.token) {
             Some(t) if t == expected => {}
             Some(t) => {
                 return this.refuse(&format!(
@@ -122,7 +116,7 @@ impl Instantiation {
             }
             None => return this.refuse("instantiationToken is null or not UTF-8"),
         }
-        if !resource_path.is_null() && c_str(resource_path).is_none() {
+        if !args.resource_path.is_null() && c_str(args.resource_path).is_none() {
             return this.refuse("resourcePath is not UTF-8");
         }
         Some(this)
@@ -151,33 +145,16 @@ impl Instantiation {
 /// # Safety
 /// Pointers as the FMI 3.0 standard defines them (null where a value is required is
 /// refused).
-#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate_co_simulation<M: Model>(
     description: fn() -> &'static Fmi3Description,
-    instance_name: Fmi3String,
-    token: Fmi3String,
-    resource_path: Fmi3String,
-    _visible: bool,
-    logging_on: bool,
+    args: InstantiateArgs,
     event_mode_used: bool,
     early_return_allowed: bool,
     required_intermediate: *const Fmi3ValueReference,
     n_required_intermediate: usize,
-    environment: *mut c_void,
-    log_message: Option<Fmi3LogMessageCallback>,
     intermediate_update: *const c_void,
 ) -> Fmi3Instance {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        let this = Instantiation::begin(
-            "fmi3InstantiateCoSimulation",
-            description,
-            instance_name,
-            token,
-            resource_path,
-            logging_on,
-            environment,
-            log_message,
-        )?;
+    Instantiation::guarded(description, args, |this| {
         if event_mode_used {
             return this
                 .refuse("eventModeUsed is true, but this FMU declares hasEventMode=\"false\"");
@@ -194,8 +171,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             ));
         }
         Some(this.create::<M>(false))
-    }));
-    result.ok().flatten().unwrap_or(std::ptr::null_mut())
+    })
 }
 
 /// Model Exchange and Scheduled Execution are not declared: instantiation is refused
@@ -203,103 +179,42 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
 ///
 /// # Safety
 /// FMI 3.0 pointer rules.
-pub unsafe fn instantiate_not_declared(
-    function: &str,
-    interface: &str,
-    instance_name: Fmi3String,
-    environment: *mut c_void,
-    log_message: Option<Fmi3LogMessageCallback>,
-) -> Fmi3Instance {
+pub unsafe fn instantiate_not_declared(args: InstantiateArgs, interface: &str) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let logger = logger(
-            log_message,
-            environment,
-            c_str(instance_name).unwrap_or(""),
-            false,
-        );
+        let name = c_str(args.instance_name).unwrap_or("");
+        let logger = callback_logger((args.log_message, args.environment), SEND, name, false);
         logger.error(&format!(
-            "{function}: this FMU does not declare {interface}; use fmi3InstantiateCoSimulation"
+            "{}: this FMU does not declare {interface}; use fmi3InstantiateCoSimulation",
+            args.function
         ));
     }));
     std::ptr::null_mut()
 }
 
-/// # Safety
-/// `c` is null or was returned by fmi3InstantiateCoSimulation and not freed.
-pub unsafe fn free_instance<M: Model>(c: Fmi3Instance) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        if let Some(inst) = instance::<M>(c) {
-            inst.logger().log(Category::Calls, "fmi3FreeInstance");
-            inst.magic = 0;
-            let description = inst.description;
-            drop(Box::from_raw(c as *mut Instance<M>));
-            description.base.remove_user();
-        }
-    }));
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn set_debug_logging<M: Model>(
-    c: Fmi3Instance,
-    logging_on: bool,
-    n: usize,
-    categories: *const Fmi3String,
-) -> Fmi3Status {
-    const F: &str = "fmi3SetDebugLogging";
-    call::<M>(c, F, mask::SET_DEBUG_LOGGING, |inst| {
-        match slice(categories, n) {
-            Some(cats) => set_debug_logging_checked(inst, F, logging_on, cats),
-            None => inst.fail(F, "categories is null but nCategories > 0"),
-        }
-    })
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn enter_initialization_mode<M: Model>(
-    c: Fmi3Instance,
-    tolerance_defined: bool,
-    tolerance: f64,
-    start_time: f64,
-    stop_time_defined: bool,
-    stop_time: f64,
-) -> Fmi3Status {
-    call::<M>(
-        c,
-        "fmi3EnterInitializationMode",
-        mask::ENTER_INITIALIZATION_MODE,
-        |inst| {
-            inst.enter_initialization_mode(
-                tolerance_defined.then_some(tolerance),
-                start_time,
-                stop_time_defined.then_some(stop_time),
-            )
-        },
-    )
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    call::<M>(
-        c,
-        "fmi3ExitInitializationMode",
-        mask::EXIT_INITIALIZATION_MODE,
-        |inst| inst.exit_initialization_mode(),
-    )
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn terminate<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    call::<M>(c, "fmi3Terminate", mask::TERMINATE, |inst| inst.terminate())
-}
-
-/// # Safety
-/// FMI 3.0 pointer rules.
-pub unsafe fn reset<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    call::<M>(c, "fmi3Reset", mask::RESET, |inst| inst.reset())
+// The calls that are one firewalled call of the instance (`|inst, f|`: `f` the C name).
+fmi_export::firewalled_entry_points! {
+    call, Fmi3Instance, Fmi3Status, Model;
+    set_debug_logging(logging_on: bool, n: usize, categories: *const Fmi3String)
+        = "fmi3SetDebugLogging", mask::SET_DEBUG_LOGGING => |inst, f| match slice(categories, n) {
+            Some(cats) => set_debug_logging_checked(inst, f, logging_on, cats),
+            None => inst.fail(f, "categories is null but nCategories > 0"),
+        };
+    enter_initialization_mode(
+        tolerance_defined: bool,
+        tolerance: f64,
+        start_time: f64,
+        stop_time_defined: bool,
+        stop_time: f64
+    ) = "fmi3EnterInitializationMode", mask::ENTER_INITIALIZATION_MODE
+        => |inst| inst.enter_initialization_mode(
+            tolerance_defined.then_some(tolerance),
+            start_time,
+            stop_time_defined.then_some(stop_time),
+        );
+    exit_initialization_mode() = "fmi3ExitInitializationMode", mask::EXIT_INITIALIZATION_MODE
+        => |inst| inst.exit_initialization_mode();
+    terminate() = "fmi3Terminate", mask::TERMINATE => |inst| inst.terminate();
+    reset() = "fmi3Reset", mask::RESET => |inst| inst.reset();
 }
 
 /// A function of a mode or capability this FMU does not declare: an error naming why.
@@ -313,7 +228,7 @@ pub unsafe fn unsupported<M: Model>(c: Fmi3Instance, function: &str, why: &str) 
     let result = catch_unwind(AssertUnwindSafe(|| {
         inst.fail(function, &format!("not supported: {why}"))
     }));
-    result.unwrap_or(Status::Error).into()
+    result.unwrap_or(Status::Error)
 }
 
 /// The element type of a get/set family the models have (Float64, Int32, Int64 for
@@ -439,28 +354,25 @@ pub unsafe fn no_variables<M: Model>(
     })
 }
 
-/// # Safety
-/// FMI 3.0 pointer rules.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn do_step<M: Model>(
-    c: Fmi3Instance,
-    point: f64,
-    step: f64,
-    _no_set_fmu_state_prior: bool,
-    event_handling_needed: *mut bool,
-    terminate_simulation: *mut bool,
-    early_return: *mut bool,
-    last_successful_time: *mut f64,
-) -> Fmi3Status {
-    const F: &str = "fmi3DoStep";
-    call::<M>(c, F, mask::DO_STEP, |inst| {
+fmi_export::firewalled_entry_points! {
+    call, Fmi3Instance, Fmi3Status, Model;
+    #[allow(clippy::too_many_arguments)]
+    do_step(
+        point: f64,
+        step: f64,
+        _no_set_fmu_state_prior: bool,
+        event_handling_needed: *mut bool,
+        terminate_simulation: *mut bool,
+        early_return: *mut bool,
+        last_successful_time: *mut f64
+    ) = "fmi3DoStep", mask::DO_STEP => |inst, f| {
         if event_handling_needed.is_null()
             || terminate_simulation.is_null()
             || early_return.is_null()
             || last_successful_time.is_null()
         {
             return inst.fail(
-                F,
+                f,
                 "eventHandlingNeeded, terminateSimulation, earlyReturn and lastSuccessfulTime must not be null",
             );
         }
@@ -470,7 +382,7 @@ pub unsafe fn do_step<M: Model>(
         *early_return = false;
         *last_successful_time = last;
         status
-    })
+    };
 }
 
 // FMU state: the calls both versions share (`fmi_export::fmu_state`), on what
