@@ -1,5 +1,5 @@
-//! Arguments both versions' drivers pass the same way: instance names, the
-//! categories of SetDebugLogging, the experiment (FMI 2.0's fmi2SetupExperiment,
+//! Arguments both versions' drivers pass the same way: instance names and
+//! identities (GUID, instantiation token) as C strings or null, the categories of SetDebugLogging, the experiment (FMI 2.0's fmi2SetupExperiment,
 //! FMI 3.0's fmi3EnterInitializationMode).
 
 use super::entropy::{wild_real, HUGE_COUNTS};
@@ -26,6 +26,40 @@ pub fn instance_name(choice: usize, valid: &mut bool) -> Option<Vec<u8>> {
         }
         3 => Some(b"100%% %s %n %d".to_vec()),
         _ => Some(b"adversary".to_vec()),
+    }
+}
+
+/// The identity an instantiation passes (FMI 2.0's GUID, FMI 3.0's instantiation
+/// token): the FMU's own `own`, or (by `choice`) null, another FMU's (`foreign`),
+/// the own one with a trailing space or an empty one, which clear `valid`.
+pub fn identity(choice: usize, own: &str, foreign: &str, valid: &mut bool) -> Option<String> {
+    let identity = match choice {
+        0 => None,
+        1 => Some(foreign.to_string()),
+        2 => Some(format!("{own} ")),
+        3 => Some(String::new()),
+        _ => Some(own.to_string()),
+    };
+    *valid &= identity.as_deref() == Some(own);
+    identity
+}
+
+/// A string argument of an instantiation as C gets it: a C string, or null.
+pub struct CArg(Option<CString>);
+
+impl CArg {
+    /// The bytes (which hold no NUL) as a C string, or null.
+    pub fn new(bytes: Option<impl Into<Vec<u8>>>) -> Self {
+        CArg(bytes.map(|b| CString::new(b).expect("no NUL")))
+    }
+    pub fn ptr(&self) -> *const c_char {
+        self.0.as_ref().map_or(null(), |c| c.as_ptr())
+    }
+}
+
+impl std::fmt::Debug for CArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
     }
 }
 

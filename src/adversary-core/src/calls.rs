@@ -5,6 +5,7 @@
 //! instantiation's result.
 
 use super::arguments::Experiment;
+use super::mirror::Mirror;
 use super::recorder::Recorder;
 use super::report::{Expect, Status, Violation, ERROR, OK, OK_OR_ERROR};
 use super::session::{Before, Comp, Session, Version};
@@ -45,21 +46,19 @@ impl<V: Version> Session<'_, V> {
         &mut self,
         e: &mut impl Entropy,
         function: usize,
-        (allowed, exits_initialization): (impl Fn(&V::Mirror) -> bool, bool),
+        (allowed, exits_initialization): (impl Fn(&Mirror<V::State>) -> bool, bool),
         call: impl FnOnce(&V::Functions, *mut c_void) -> Status,
-        then: impl FnOnce(&mut V::Mirror),
+        then: impl FnOnce(&mut Mirror<V::State>),
     ) -> Result<(), Violation> {
         let comp = self.pick_comp(e);
         let expect = if self.refused_unless(comp, allowed) {
             ERROR
-        } else if exits_initialization && self.mirror(comp).is_some_and(V::hostile) {
+        } else if exits_initialization && self.mirror(comp).is_some_and(|m| m.hostile) {
             Expect::OneOf(OK_OR_ERROR)
         } else {
             OK
         };
-        let c = self.comp_ptr(comp);
-        self.note(V::NAMES[function].to_string());
-        let before = self.before(comp);
+        let (c, before) = self.start(comp, V::NAMES[function].to_string());
         let got = call(self.f, c);
         self.check(function, comp, got, expect, before)?;
         if let (Some(m), Status::Ok) = (self.mirror_mut(comp), got) {
@@ -75,23 +74,20 @@ impl<V: Version> Session<'_, V> {
         &mut self,
         e: &mut impl Entropy,
         function: usize,
-        allowed: impl Fn(&V::Mirror) -> bool,
+        allowed: impl Fn(&Mirror<V::State>) -> bool,
         call: impl FnOnce(&V::Functions, *mut c_void, &Experiment) -> Status,
-        then: impl FnOnce(&mut V::Mirror),
+        then: impl FnOnce(&mut Mirror<V::State>),
     ) -> Result<(), Violation> {
         let comp = self.pick_comp(e);
         let x = Experiment::pick(e, self.legal);
         let refused = self.refused_unless(comp, allowed) || !x.valid();
-        let c = self.comp_ptr(comp);
-        self.note(format!("{}({})", V::NAMES[function], x.describe()));
-        let before = self.before(comp);
+        let (c, before) = self.start(comp, format!("{}({})", V::NAMES[function], x.describe()));
         let got = call(self.f, c, &x);
         self.check(function, comp, got, Expect::error_if(refused, OK), before)?;
         if let (Some(m), Status::Ok) = (self.mirror_mut(comp), got) {
-            let (time, start_time, stop_time) = V::times_mut(m);
-            *start_time = x.start;
-            *time = x.start;
-            *stop_time = x.stop_time();
+            m.start_time = x.start;
+            m.time = x.start;
+            m.stop_time = x.stop_time();
             then(m);
         }
         Ok(())
@@ -145,7 +141,7 @@ impl<V: Version> Session<'_, V> {
         self.check(function, comp, got, expect, before)?;
         if let (Some(m), Some(kept)) = (self.mirror_mut(comp), kept) {
             match got {
-                Status::Ok => *V::hostile_mut(m) |= hostile,
+                Status::Ok => m.hostile |= hostile,
                 Status::Error if tuning_refusable => *m = kept,
                 _ => {}
             }

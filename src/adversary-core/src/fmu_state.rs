@@ -3,6 +3,7 @@
 //! with null, zeroed, foreign and damaged arguments.
 
 use super::entropy::HUGE_COUNTS;
+use super::mirror::Mirror;
 use super::report::{Expect, Status, Violation, ERROR, OK, OK_OR_ERROR};
 use super::session::{Comp, Session, Slot, Version};
 use super::Entropy;
@@ -25,7 +26,7 @@ impl<V: Version> Session<'_, V> {
     }
 
     fn state_refused(&self, comp: Comp) -> bool {
-        self.refused_unless(comp, V::fmu_state_allowed)
+        self.refused_unless(comp, Mirror::alive)
     }
 
     /// Records a state the FMU made (`own`: one of ours it overwrote in place).
@@ -35,7 +36,7 @@ impl<V: Version> Session<'_, V> {
         own: Option<usize>,
         before: *mut c_void,
         p: *mut c_void,
-        m: V::Mirror,
+        m: Mirror<V::State>,
     ) -> Result<(), Violation> {
         match own {
             Some(k) => {
@@ -70,12 +71,10 @@ impl<V: Version> Session<'_, V> {
         };
         let before = p;
         let expect = Expect::error_if(self.state_refused(comp) || null_outer, OK);
-        let c = self.comp_ptr(comp);
-        self.note(format!(
-            "{}(*state {p:?}, null {null_outer})",
-            V::NAMES[function]
-        ));
-        let counts = self.before(comp);
+        let (c, counts) = self.start(
+            comp,
+            format!("{}(*state {p:?}, null {null_outer})", V::NAMES[function]),
+        );
         let outer = if null_outer { null_mut() } else { &mut p };
         // SAFETY: hostile but readable arguments; the FMU must check them.
         let got = unsafe { V::get_fmu_state(self.f, c, outer) };
@@ -92,13 +91,11 @@ impl<V: Version> Session<'_, V> {
         let comp = self.pick_comp(e);
         let (own, p) = self.pick_state(e);
         let fits = match (self.mirror(comp), own) {
-            (Some(m), Some(k)) => V::fits(m, &self.states[k].m),
+            (Some(m), Some(k)) => m.fits(&self.states[k].m),
             _ => false,
         };
         let expect = Expect::error_if(self.state_refused(comp) || !fits, OK);
-        let c = self.comp_ptr(comp);
-        self.note(format!("{}({p:?}, ours {own:?})", V::NAMES[function]));
-        let counts = self.before(comp);
+        let (c, counts) = self.start(comp, format!("{}({p:?}, ours {own:?})", V::NAMES[function]));
         // SAFETY: as above.
         let got = unsafe { V::set_fmu_state(self.f, c, p) };
         self.check(function, comp, got, expect, counts)?;
@@ -115,12 +112,13 @@ impl<V: Version> Session<'_, V> {
         let (own, mut p) = self.pick_state(e);
         let not_ours = !p.is_null() && own.is_none();
         let expect = Expect::error_if(self.state_refused(comp) || null_outer || not_ours, OK);
-        let c = self.comp_ptr(comp);
-        self.note(format!(
-            "{}(*state {p:?}, ours {own:?}, null {null_outer})",
-            V::NAMES[function]
-        ));
-        let counts = self.before(comp);
+        let (c, counts) = self.start(
+            comp,
+            format!(
+                "{}(*state {p:?}, ours {own:?}, null {null_outer})",
+                V::NAMES[function]
+            ),
+        );
         let outer = if null_outer { null_mut() } else { &mut p };
         // SAFETY: as above.
         let got = unsafe { V::free_fmu_state(self.f, c, outer) };
@@ -141,12 +139,13 @@ impl<V: Version> Session<'_, V> {
         let null_size = !self.legal && e.chance(8);
         let expect = Expect::error_if(self.state_refused(comp) || null_size || own.is_none(), OK);
         let mut size = 0usize;
-        let c = self.comp_ptr(comp);
-        self.note(format!(
-            "{}({p:?}, ours {own:?}, null {null_size})",
-            V::NAMES[function]
-        ));
-        let counts = self.before(comp);
+        let (c, counts) = self.start(
+            comp,
+            format!(
+                "{}({p:?}, ours {own:?}, null {null_size})",
+                V::NAMES[function]
+            ),
+        );
         let out = if null_size { null_mut() } else { &mut size };
         // SAFETY: as above.
         let got = unsafe { V::serialized_size(self.f, c, p, out) };
@@ -167,7 +166,7 @@ impl<V: Version> Session<'_, V> {
                 let mut s = 0usize;
                 // SAFETY: one of our states, a live instance, a local out-argument.
                 let st = unsafe { V::serialized_size(self.f, l.c, p, &mut s) };
-                if V::fmu_state_allowed(&l.m) && st != Status::Ok {
+                if l.m.alive() && st != Status::Ok {
                     return Err(self.violation(format!(
                         "{} failed on a valid state",
                         V::NAMES[V::FMU_STATE_FUNCTIONS[3]]
@@ -186,12 +185,13 @@ impl<V: Version> Session<'_, V> {
         };
         let refused = self.state_refused(comp) || own.is_none() || given != size || null_buf;
         let expect = Expect::error_if(refused, OK);
-        let c = self.comp_ptr(comp);
-        self.note(format!(
-            "{}({p:?}, ours {own:?}, size {given} of {size}, null {null_buf})",
-            V::NAMES[function]
-        ));
-        let counts = self.before(comp);
+        let (c, counts) = self.start(
+            comp,
+            format!(
+                "{}({p:?}, ours {own:?}, size {given} of {size}, null {null_buf})",
+                V::NAMES[function]
+            ),
+        );
         let bytes = if null_buf {
             null_mut()
         } else {
@@ -213,7 +213,10 @@ impl<V: Version> Session<'_, V> {
 
     /// The bytes to deserialize: a state of ours (intact with its model, or
     /// damaged), another FMU's, or noise; and the size passed.
-    fn pick_bytes(&mut self, e: &mut impl Entropy) -> (Vec<u8>, usize, bool, Option<V::Mirror>) {
+    fn pick_bytes(
+        &mut self,
+        e: &mut impl Entropy,
+    ) -> (Vec<u8>, usize, bool, Option<Mirror<V::State>>) {
         if !self.serialized.is_empty() && e.chance(85) {
             let (good, m) = self.serialized[e.below(self.serialized.len())].clone();
             let len = good.len();
@@ -271,8 +274,8 @@ impl<V: Version> Session<'_, V> {
         let refused = self.state_refused(comp) || null_outer || null_bytes && size > 0;
         let expect = match (&model, self.mirror(comp)) {
             _ if refused => ERROR,
-            (Some(m), Some(inst)) if V::fits(inst, m) => {
-                if V::restore_may_refuse(m) {
+            (Some(m), Some(inst)) if inst.fits(m) => {
+                if m.restore_may_refuse() {
                     Expect::OneOf(OK_OR_ERROR)
                 } else {
                     OK
@@ -280,14 +283,12 @@ impl<V: Version> Session<'_, V> {
             }
             _ => ERROR,
         };
-        let c = self.comp_ptr(comp);
-        self.note(format!(
+        let (c, counts) = self.start(comp, format!(
             "{}({} bytes, size {size}, null {null_bytes}, into {p:?} ours {own:?}, null {null_outer}, intact {})",
             V::NAMES[function],
             bytes.len(),
             model.is_some()
         ));
-        let counts = self.before(comp);
         let data = if null_bytes { null() } else { bytes.as_ptr() };
         let outer = if null_outer { null_mut() } else { &mut p };
         // SAFETY: `size` bytes at `data` unless it is null (refused when size > 0).

@@ -8,11 +8,12 @@
 //! models' step rules.
 //!
 //! A version plugs in by implementing [`session::Version`] (its function table, its
-//! model of an instance, the FMU-state functions) and a driver that owns a
-//! [`session::Session`] of it.
+//! states, which [`Mirror`] models an instance in, the FMU-state functions) and a
+//! driver that owns a [`session::Session`] of it.
 //!
 //! The pieces, by concern: `entropy` (where the choices come from), `report`
-//! (statuses, expectations, counters, errors), `recorder` (the logger), `session`
+//! (statuses, expectations, counters, errors), `recorder` (the logger), `mirror`
+//! (the model of one instance), `session`
 //! (the instances and states of a run, the check of every call), `calls` (the
 //! calls both versions make the same way), `fmu_state` (the FMU-state calls, the
 //! same in both versions), `legal` (the legal runs the tests compare, over each
@@ -24,6 +25,7 @@ mod calls;
 pub mod entropy;
 mod fmu_state;
 pub mod legal;
+pub mod mirror;
 pub mod recorder;
 pub mod report;
 pub mod rules;
@@ -32,6 +34,7 @@ pub mod values;
 
 pub use entropy::{ByteSource, Entropy, XorShift};
 pub use legal::LegalCalls;
+pub use mirror::{Mirror, StateMachine};
 pub use recorder::{record3, Recorder, CATEGORIES};
 pub use report::{RunError, Stats, Status, Violation, CALLS};
 pub use rules::{Foreign, StepRules};

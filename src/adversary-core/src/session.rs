@@ -1,10 +1,11 @@
 //! The machinery both versions' drivers share: the instances and FMU states a run
-//! made, with the model of each ([`Version::Mirror`]), the choice of which component
+//! made, with the model of each ([`Mirror`]), the choice of which component
 //! a call goes to, and the check of every returned status against what the model
 //! expects (the state it implies, the logged message it needs, no panic inside, no
 //! write into a buffer the FMU was not given).
 
 use super::arguments::Categories;
+use super::mirror::{Mirror, StateMachine};
 use super::recorder::Recorder;
 use super::report::OK;
 use super::report::{Expect, Stats, Status, Trace, Violation, CALLS};
@@ -18,8 +19,8 @@ use std::sync::atomic::Ordering;
 /// FMU-state calls (`fmu_state.rs`), which are the same in both versions.
 pub trait Version {
     type Functions;
-    /// The model of one instance, or of the instance a state was taken from.
-    type Mirror: Clone + Debug;
+    /// The version's states (the export layer's enum of them).
+    type State: StateMachine;
     /// "fmi2" or "fmi3".
     const PREFIX: &'static str;
     /// The functions the driver calls, by number (for [`Stats`]).
@@ -27,21 +28,6 @@ pub trait Version {
     /// The numbers of fmi*GetFMUstate, SetFMUstate, FreeFMUstate,
     /// SerializedFMUstateSize, SerializeFMUstate, DeSerializeFMUstate.
     const FMU_STATE_FUNCTIONS: [usize; 6];
-
-    /// The instance enters the error state (a call returned Error).
-    fn enter_error(m: &mut Self::Mirror);
-    /// The FMU-state functions (and the others allowed in any state but fatal).
-    fn fmu_state_allowed(m: &Self::Mirror) -> bool;
-    /// A state taken from `state` may be restored into an instance like `instance`.
-    fn fits(instance: &Self::Mirror, state: &Self::Mirror) -> bool;
-    /// Restoring `state` from bytes may be refused by the model (hostile parameters
-    /// past initialization are checked again).
-    fn restore_may_refuse(state: &Self::Mirror) -> bool;
-    /// The model's numbers may refuse or diverge (see the mirrors' `hostile`).
-    fn hostile(m: &Self::Mirror) -> bool;
-    fn hostile_mut(m: &mut Self::Mirror) -> &mut bool;
-    /// The model's time, start time and stop time.
-    fn times_mut(m: &mut Self::Mirror) -> (&mut f64, &mut f64, &mut Option<f64>);
 
     /// # Safety
     /// The FMI function of that name with these arguments.
@@ -163,10 +149,10 @@ pub struct Session<'f, V: Version> {
     /// be refused.
     pub foreign_state: *mut c_void,
     pub foreign_bytes: &'f [u8],
-    pub live: Vec<Live<V::Mirror>>,
-    pub states: Vec<Slot<V::Mirror>>,
+    pub live: Vec<Live<Mirror<V::State>>>,
+    pub states: Vec<Slot<Mirror<V::State>>>,
     /// Serialized states of this FMU, with the model of what they hold.
-    pub serialized: Vec<(Vec<u8>, V::Mirror)>,
+    pub serialized: Vec<(Vec<u8>, Mirror<V::State>)>,
     /// A zeroed, aligned buffer passed where a component or an FMU state is expected.
     zero: Box<[u64; 512]>,
     pub stats: Stats,
@@ -247,14 +233,14 @@ impl<'f, V: Version> Session<'f, V> {
     }
 
     /// The model of the instance, when the call reaches one.
-    pub fn mirror(&self, comp: Comp) -> Option<&V::Mirror> {
+    pub fn mirror(&self, comp: Comp) -> Option<&Mirror<V::State>> {
         match comp {
             Comp::Live(i) => Some(&self.live[i].m),
             _ => None,
         }
     }
 
-    pub fn mirror_mut(&mut self, comp: Comp) -> Option<&mut V::Mirror> {
+    pub fn mirror_mut(&mut self, comp: Comp) -> Option<&mut Mirror<V::State>> {
         match comp {
             Comp::Live(i) => Some(&mut self.live[i].m),
             _ => None,
@@ -262,7 +248,7 @@ impl<'f, V: Version> Session<'f, V> {
     }
 
     /// The call is refused (Error): no instance, or not allowed in its state.
-    pub fn refused_unless(&self, comp: Comp, allowed: impl Fn(&V::Mirror) -> bool) -> bool {
+    pub fn refused_unless(&self, comp: Comp, allowed: impl Fn(&Mirror<V::State>) -> bool) -> bool {
         match self.mirror(comp) {
             Some(m) => !allowed(m),
             None => true,
@@ -280,6 +266,15 @@ impl<'f, V: Version> Session<'f, V> {
                 discards: 0,
             },
         }
+    }
+
+    /// Starts a call of `comp` that the trace notes as `call`: the component pointer
+    /// to pass, and the messages the instance had logged before it (for
+    /// [`Session::check`]).
+    pub fn start(&mut self, comp: Comp, call: String) -> (*mut c_void, Before) {
+        let c = self.comp_ptr(comp);
+        self.note(call);
+        (c, self.before(comp))
     }
 
     /// Checks a status against the expectation and updates the model of instance
@@ -318,7 +313,7 @@ impl<'f, V: Version> Session<'f, V> {
             let errors = l.log.errors() - before.errors;
             let discards = l.log.discards() - before.discards;
             if got == Status::Error {
-                V::enter_error(&mut l.m);
+                l.m.state = V::State::ERROR;
                 if l.has_logger && l.enabled[2] && errors == 0 {
                     return Err(self.violation(format!(
                         "{name} returned {} without a message",
@@ -410,14 +405,11 @@ impl<'f, V: Version> Session<'f, V> {
         let cats = Categories::pick(e);
         let (n, ptr) = cats.arguments(e);
         let valid = cats.valid(n, ptr);
-        let refused = self.refused_unless(comp, V::fmu_state_allowed) || !valid;
-        let c = self.comp_ptr(comp);
-        self.note(format!(
-            "{}(on {on}, n {n}, {:?})",
-            V::NAMES[function],
-            cats.names
-        ));
-        let before = self.before(comp);
+        let refused = self.refused_unless(comp, Mirror::alive) || !valid;
+        let (c, before) = self.start(
+            comp,
+            format!("{}(on {on}, n {n}, {:?})", V::NAMES[function], cats.names),
+        );
         // SAFETY: `n` category pointers at `ptr` unless it is null or n is huge.
         let got = unsafe { V::set_debug_logging(self.f, c, on, n, ptr) };
         // The categories change after the check: an error is logged under the

@@ -25,7 +25,7 @@ use fmu_build::{AFTC, PUMA560};
 use std::collections::BTreeSet;
 use std::ffi::CStr;
 
-use compliance::support::load;
+use compliance::support::{exported_symbols, load};
 
 /// The value of attribute `name` in the first tag of `text` that has it.
 fn attribute<'a>(text: &'a str, name: &str) -> Option<&'a str> {
@@ -43,28 +43,14 @@ fn exports_exactly_the_fmi2_functions_of_the_declared_interfaces() {
             .dir
             .join("binaries/linux64")
             .join(format!("{}.so", spec.model_identifier()));
-        let out = std::process::Command::new("nm")
-            .args(["-D", "--defined-only"])
-            .arg(&so)
-            .output()
-            .expect("nm (binutils) runs");
-        assert!(out.status.success(), "nm failed");
-        let text = String::from_utf8_lossy(&out.stdout);
-        let exported: BTreeSet<&str> = text
-            .lines()
-            .filter_map(|l| {
-                let mut f = l.split_whitespace();
-                let (_addr, kind, name) = (f.next()?, f.next()?, f.next()?);
-                // Absolute symbols are symbol-version markers, not bindable names.
-                (!matches!(kind, "A" | "a")).then_some(name)
-            })
-            .collect();
-        let mut expected: BTreeSet<&str> = FUNCTION_NAMES.into_iter().collect();
+        let symbols = exported_symbols(&so);
+        let exported: BTreeSet<String> = symbols.keys().cloned().collect();
+        let mut expected: BTreeSet<String> = FUNCTION_NAMES.map(String::from).into();
         assert_eq!(expected.len(), 34);
         let declares_me = fmu.info.xml.contains("<ModelExchange ");
         assert_eq!(declares_me, spec.model_exchange());
         if declares_me {
-            expected.extend(MODEL_EXCHANGE_FUNCTION_NAMES);
+            expected.extend(MODEL_EXCHANGE_FUNCTION_NAMES.map(String::from));
         }
         let missing: Vec<_> = expected.difference(&exported).collect();
         let extra: Vec<_> = exported.difference(&expected).collect();
@@ -74,12 +60,9 @@ fn exports_exactly_the_fmi2_functions_of_the_declared_interfaces() {
             spec.model_identifier()
         );
         // Every one is a function (text), none data.
-        for l in text.lines() {
-            let f: Vec<&str> = l.split_whitespace().collect();
-            if let [_, kind, name] = f.as_slice() {
-                if name.starts_with("fmi2") {
-                    assert_eq!(*kind, "T", "{name} is a function");
-                }
+        for (name, kind) in &symbols {
+            if name.starts_with("fmi2") {
+                assert_eq!(kind, "T", "{name} is a function");
             }
         }
     }

@@ -13,8 +13,20 @@ use compliance::support::initialized;
 
 const H: f64 = 1e-3;
 
+/// Steps at 0 that advance the time, but barely: (steps before, h) with the
+/// smallest subnormal, the smallest normal and a tiny h.
+const BARELY_ADVANCING: [(usize, f64); 3] = [(0, 5e-324), (0, f64::MIN_POSITIVE), (0, 1e-300)];
+
 fn start(fmu: &Fmu, t0: f64) -> Instance<'_> {
     initialized(fmu, "short steps", t0, &[])
+}
+
+/// `steps` steps of H from 0: the time reached.
+fn steps_of_h(inst: &mut Instance<'_>, steps: usize) -> f64 {
+    for k in 0..steps {
+        inst.do_step(k as f64 * H, H).unwrap();
+    }
+    steps as f64 * H
 }
 
 /// Every Real output, read now.
@@ -72,20 +84,12 @@ fn aftc_refuses_steps_shorter_than_it_can_sample() {
     let (_, ctrl) = fmu_build::packaged_fmus();
     // (steps before, h): at 0 even a subnormal step advances the time; at 3 ms a
     // step of 1e-15 s does, by a few ulps.
-    let cases = [
-        (0, 5e-324),
-        (0, f64::MIN_POSITIVE),
-        (0, 1e-300),
-        (0, 1e-12),
-        (3, 1e-12),
-        (3, 1e-15),
-    ];
+    let cases = BARELY_ADVANCING
+        .into_iter()
+        .chain([(0, 1e-12), (3, 1e-12), (3, 1e-15)]);
     for (steps_before, h) in cases {
         let mut inst = start(ctrl, 0.0);
-        for k in 0..steps_before {
-            inst.do_step(k as f64 * H, H).unwrap();
-        }
-        let t = steps_before as f64 * H;
+        let t = steps_of_h(&mut inst, steps_before);
         let before = outputs(&mut inst).unwrap();
         assert!(t + h != t);
         assert_refused(&mut inst, t, h, "smallest step");
@@ -105,21 +109,15 @@ fn aftc_refuses_steps_shorter_than_it_can_sample() {
 fn a_tiny_step_of_the_plant_changes_no_output_and_the_run_goes_on() {
     let (plant, _) = fmu_build::packaged_fmus();
     // (steps before, h): subnormal and tiny steps at 0, one ulp of the time at 3 ms.
-    let cases = [
-        (0, 5e-324),
-        (0, f64::MIN_POSITIVE),
-        (0, 1e-300),
-        (3, fmi2_export::time::ulp(3.0 * H)),
-    ];
+    let cases = BARELY_ADVANCING
+        .into_iter()
+        .chain([(3, fmi2_export::time::ulp(3.0 * H))]);
     for (steps_before, h) in cases {
         let mut inst = start(plant, 0.0);
         // A torque, so that the arm moves.
         let tau = plant.info.vr3("tau").unwrap();
         inst.set_real(&tau, &[5.0, 20.0, -3.0]).unwrap();
-        for k in 0..steps_before {
-            inst.do_step(k as f64 * H, H).unwrap();
-        }
-        let t = steps_before as f64 * H;
+        let t = steps_of_h(&mut inst, steps_before);
         let before = outputs(&mut inst).unwrap();
         inst.do_step(t, h)
             .unwrap_or_else(|e| panic!("h = {h:e} at {t}: {e}"));

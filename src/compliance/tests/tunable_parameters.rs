@@ -5,9 +5,8 @@
 
 use fmi2_export::ffi::Fmi2Status;
 use fmi2_host::{Fmu, Instance};
-use std::ffi::{c_char, c_void};
-use std::ptr::null_mut;
 
+use compliance::raw_state;
 use compliance::support::{initialized, logged};
 
 const H: f64 = 1e-3;
@@ -212,52 +211,12 @@ fn an_invalid_tuning_is_refused_and_changes_nothing() {
     assert!(ctrl.set_by_name("controller", "CTC").is_err());
 }
 
-fn get_state(c: &Instance<'_>) -> *mut c_void {
-    let mut s = null_mut();
-    assert_eq!(
-        unsafe { (c.f().fmi2GetFMUstate)(c.component, &mut s) },
-        Fmi2Status::Ok
-    );
-    s
-}
-
-fn serialized(c: &Instance<'_>, s: *mut c_void) -> Vec<u8> {
-    let f = c.f();
-    let mut size = 0usize;
-    assert_eq!(
-        unsafe { (f.fmi2SerializedFMUstateSize)(c.component, s, &mut size) },
-        Fmi2Status::Ok
-    );
-    let mut bytes = vec![0u8; size];
-    assert_eq!(
-        unsafe {
-            (f.fmi2SerializeFMUstate)(c.component, s, bytes.as_mut_ptr() as *mut c_char, size)
-        },
-        Fmi2Status::Ok
-    );
-    bytes
-}
-
+/// A state deserialized from `bytes` restored into `c` (and freed).
 fn restore_bytes(c: &Instance<'_>, bytes: &[u8]) {
-    let f = c.f();
-    let mut s = null_mut();
-    let st = unsafe {
-        (f.fmi2DeSerializeFMUstate)(
-            c.component,
-            bytes.as_ptr() as *const c_char,
-            bytes.len(),
-            &mut s,
-        )
-    };
+    let (st, s) = raw_state::deserialize(c, bytes);
     assert_eq!(st, Fmi2Status::Ok, "{:?}", c.log.messages());
-    assert_eq!(
-        unsafe { (f.fmi2SetFMUstate)(c.component, s) },
-        Fmi2Status::Ok
-    );
-    assert_eq!(
-        unsafe { (f.fmi2FreeFMUstate)(c.component, &mut s) },
-        Fmi2Status::Ok
-    );
+    raw_state::set_state(c, s);
+    raw_state::free_state(c, s);
 }
 
 /// A state taken after a tuning carries the tuned values: restored into instances
@@ -277,21 +236,19 @@ fn the_fmu_state_keeps_tuned_values() {
     };
     let mut tuned = Loop::new(&plant, &[]);
     tuned.run(1.0, 0.0, tune);
-    let (ps, cs) = (get_state(&tuned.plant), get_state(&tuned.ctrl));
-    let (pb, cb) = (serialized(&tuned.plant, ps), serialized(&tuned.ctrl, cs));
+    let (ps, cs) = (
+        raw_state::get_state(&tuned.plant),
+        raw_state::get_state(&tuned.ctrl),
+    );
+    let (pb, cb) = (
+        raw_state::serialize(&tuned.plant, ps),
+        raw_state::serialize(&tuned.ctrl, cs),
+    );
     let expected = tuned.run(1.5, 0.0, |_, _, _| {});
 
     // In memory, into the same instances.
-    unsafe {
-        assert_eq!(
-            (tuned.plant.f().fmi2SetFMUstate)(tuned.plant.component, ps),
-            Fmi2Status::Ok
-        );
-        assert_eq!(
-            (tuned.ctrl.f().fmi2SetFMUstate)(tuned.ctrl.component, cs),
-            Fmi2Status::Ok
-        );
-    }
+    raw_state::set_state(&tuned.plant, ps);
+    raw_state::set_state(&tuned.ctrl, cs);
     tuned.k = 1000;
     let again = tuned.run(1.5, 0.0, |_, _, _| {});
     assert_eq!(again.trace, expected.trace, "in-memory state");

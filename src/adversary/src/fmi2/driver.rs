@@ -3,7 +3,7 @@
 //! and sets are in `values.rs`, the FMU-state calls are shared (`../fmu_state.rs`).
 
 use super::{Fmi2, Group, Mirror, State, Target};
-use crate::arguments::{instance_name, Experiment};
+use crate::arguments::{identity, instance_name, CArg, Experiment};
 use crate::recorder::Recorder;
 use crate::report::{Expect, Stats, Status, Violation, ERROR, OK};
 use crate::rules::Step;
@@ -12,7 +12,7 @@ use crate::values::Family;
 use crate::{Entropy, LegalCalls};
 use fmi2_export::{Description, Store, Variable};
 use fmi2_host::Functions;
-use std::ffi::{c_char, c_int, CString};
+use std::ffi::{c_char, c_int};
 use std::ptr::null;
 
 /// The variables of each store (Real, Integer, Boolean).
@@ -92,7 +92,7 @@ impl<'t, 'f> Driver<'t, 'f> {
             _keep: keep,
             has_logger: true,
             enabled: [true, true, true, true, false, false],
-            m: Mirror::new(),
+            m: Mirror::new(false),
         });
         Ok(())
     }
@@ -181,6 +181,8 @@ impl<'t, 'f> Driver<'t, 'f> {
                 4 if states => 19,
                 _ => 20,
             },
+            // The driver frees its Model Exchange instances at once: none is here.
+            State::EventMode | State::ContinuousTimeMode => 4,
         }
     }
 
@@ -215,14 +217,8 @@ impl<'t, 'f> Driver<'t, 'f> {
         // tests/compliance_me.rs), so the sequence stays one of Co-Simulation instances.
         let model_exchange = fmu_type == 0 && self.t.description.model_exchange.is_some();
         valid &= fmu_type == 1 || model_exchange;
-        let guid: Option<String> = match pick(&mut || e.below(14)) {
-            0 => None,
-            1 => Some(self.t.foreign.identity.clone()),
-            2 => Some(format!("{} ", self.t.guid)),
-            3 => Some(String::new()),
-            _ => Some(self.t.guid.clone()),
-        };
-        valid &= guid.as_deref() == Some(self.t.guid.as_str());
+        let (own, foreign) = (&self.t.guid, &self.t.foreign.identity);
+        let guid = identity(pick(&mut || e.below(14)), own, foreign, &mut valid);
         let resource: Option<Vec<u8>> = match pick(&mut || e.below(14)) {
             0 => None,
             k @ 1..=4 => {
@@ -250,20 +246,17 @@ impl<'t, 'f> Driver<'t, 'f> {
         if !has_logger {
             callbacks.logger = None;
         }
-        let c_name = name.map(|n| CString::new(n).expect("no NUL"));
-        let c_guid = guid.map(|g| CString::new(g).expect("no NUL"));
-        let c_res = resource.map(|r| CString::new(r).expect("no NUL"));
+        let (c_name, c_guid, c_res) = (CArg::new(name), CArg::new(guid), CArg::new(resource));
         self.s.note(format!(
             "fmi2Instantiate(name {c_name:?}, type {fmu_type}, guid {c_guid:?}, resource {c_res:?}, functions {with_functions}, logger {has_logger}, loggingOn {logging_on})"
         ));
-        let opt = |s: &Option<CString>| s.as_ref().map_or(null(), |c| c.as_ptr());
         // SAFETY: C strings or null; the callbacks outlive the instance.
         let c = unsafe {
             (self.f().fmi2Instantiate)(
-                opt(&c_name),
+                c_name.ptr(),
                 fmu_type,
-                opt(&c_guid),
-                opt(&c_res),
+                c_guid.ptr(),
+                c_res.ptr(),
                 if with_functions { &*callbacks } else { null() },
                 e.below(2) as c_int,
                 logging_on,
@@ -286,7 +279,7 @@ impl<'t, 'f> Driver<'t, 'f> {
                 _keep: Some(callbacks),
                 has_logger,
                 enabled: [true, true, true, true, on, on],
-                m: Mirror::new(),
+                m: Mirror::new(false),
             });
         }
         Ok(())
@@ -332,7 +325,7 @@ impl<'t, 'f> Driver<'t, 'f> {
             6 => m.state = State::InitializationMode,
             7 => m.state = State::StepComplete,
             8 => m.state = State::Terminated,
-            9 => *m = Mirror::new(),
+            9 => m.reset(),
             _ => {}
         };
         let simple = (allowed, function == 7);
@@ -350,11 +343,10 @@ impl<'t, 'f> Driver<'t, 'f> {
             }
             _ => ERROR,
         };
-        let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "fmi2DoStep(t {point:e}, h {h:e}) at model time {time:e}"
-        ));
-        let before = self.s.before(comp);
+        let (c, before) = self.s.start(
+            comp,
+            format!("fmi2DoStep(t {point:e}, h {h:e}) at model time {time:e}"),
+        );
         // SAFETY: scalar arguments.
         let got = unsafe { (self.f().fmi2DoStep)(c, point, h, e.below(2) as c_int) };
         let got = Status::from(got);
@@ -368,7 +360,7 @@ impl<'t, 'f> Driver<'t, 'f> {
                 }
                 Status::Discard => {
                     m.state = State::StepFailed;
-                    m.terminated = true;
+                    m.halted = true;
                 }
                 _ => {}
             }
@@ -390,16 +382,16 @@ impl<'t, 'f> Driver<'t, 'f> {
         } else {
             Expect::Exactly(Status::Discard)
         };
-        let c = self.s.comp_ptr(comp);
         let name = fmi2_host::FUNCTION_NAMES[function];
-        self.s
-            .note(format!("{name}(kind {kind}, value null {null_value})"));
+        let (c, before) = self.s.start(
+            comp,
+            format!("{name}(kind {kind}, value null {null_value})"),
+        );
         let f = self.f();
         let mut status = fmi2_export::ffi::Fmi2Status::Pending;
         let mut real = f64::NAN;
         let mut int: c_int = -7;
         let mut string: *const c_char = null();
-        let before = self.s.before(comp);
         fn out<T>(p: &mut T, null: bool) -> *mut T {
             if null {
                 std::ptr::null_mut()
@@ -426,11 +418,10 @@ impl<'t, 'f> Driver<'t, 'f> {
                     m.time
                 )));
             }
-            if function == 32 && int != m.terminated as c_int {
-                return Err(self.s.violation(format!(
-                    "fmi2Terminated is {int}, expected {}",
-                    m.terminated
-                )));
+            if function == 32 && int != m.halted as c_int {
+                return Err(self
+                    .s
+                    .violation(format!("fmi2Terminated is {int}, expected {}", m.halted)));
             }
         }
         Ok(())
@@ -442,11 +433,9 @@ impl<'t, 'f> Driver<'t, 'f> {
         let order = [1 as c_int; 3];
         let mut values = [0.0f64; 3];
         let n = e.pick(&[0, 1, 3]);
-        let c = self.s.comp_ptr(comp);
         let name = fmi2_host::FUNCTION_NAMES[function];
-        self.s.note(format!("{name}(n {n})"));
+        let (c, before) = self.s.start(comp, format!("{name}(n {n})"));
         let f = self.f();
-        let before = self.s.before(comp);
         // SAFETY: arrays of 3 values, n at most 3.
         let got = unsafe {
             match function {

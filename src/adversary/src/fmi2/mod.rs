@@ -14,18 +14,15 @@ use fmi2_export::{Causality, Initial, Variability, Variable};
 use fmi2_host::Functions;
 use std::ffi::{c_char, c_int, c_void};
 
-/// The FMI 2.0 Co-Simulation states (section 4.2.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
-}
+/// The FMI 2.0 states (Co-Simulation, section 4.2.4): the export layer's enum of
+/// the standard's states; which functions each allows is [`Group`]'s, the oracle's
+/// own. The driver keeps only Co-Simulation instances, which never reach the Model
+/// Exchange modes.
+pub use fmi2_export::instance::FmuState as State;
+
+/// What the driver knows of one instance (or of the instance an FMU state was
+/// taken from).
+pub type Mirror = adversary_core::Mirror<State>;
 
 /// The functions of the standard's calling-sequence table, by the set of states
 /// they are allowed in (FMI 2.0, table of section 4.2.4).
@@ -72,44 +69,6 @@ impl Group {
     }
 }
 
-/// What the driver knows of one instance (or of the instance an FMU state was
-/// taken from).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Mirror {
-    pub state: State,
-    pub time: f64,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-    /// fmi2Terminated: set by a discarded step.
-    pub terminated: bool,
-    /// A parameter was changed or an input was given a large value: the model's
-    /// numbers may then refuse (fmi2Error) or diverge (fmi2Discard), so the calls
-    /// that compute are allowed those outcomes. Otherwise they must succeed.
-    pub hostile: bool,
-}
-
-impl Mirror {
-    pub(crate) fn new() -> Self {
-        Mirror {
-            state: State::Instantiated,
-            time: 0.0,
-            start_time: 0.0,
-            stop_time: None,
-            terminated: false,
-            hostile: false,
-        }
-    }
-    /// Times far from any experiment of the models (a wild start time): the model's
-    /// numbers may give out there.
-    pub(crate) fn extreme(&self) -> bool {
-        self.time.abs() > 1e6 || self.start_time.abs() > 1e6
-    }
-    /// Time, start time and stop time, for [`crate::StepRules`].
-    pub(crate) fn times(&self) -> (f64, f64, Option<f64>) {
-        (self.time, self.start_time, self.stop_time)
-    }
-}
-
 /// What the standard says about setting a variable, from its attributes.
 pub(crate) fn settable(v: &Variable, s: State) -> bool {
     match s {
@@ -131,32 +90,11 @@ pub struct Fmi2;
 
 impl Version for Fmi2 {
     type Functions = Functions;
-    type Mirror = Mirror;
+    type State = State;
     const PREFIX: &'static str = "fmi2";
     const NAMES: &'static [&'static str] = &fmi2_host::FUNCTION_NAMES;
     const FMU_STATE_FUNCTIONS: [usize; 6] = [18, 19, 20, 21, 22, 23];
 
-    fn enter_error(m: &mut Mirror) {
-        m.state = State::Error;
-    }
-    fn fmu_state_allowed(m: &Mirror) -> bool {
-        Group::AnyButFatal.allows(m.state)
-    }
-    fn fits(_instance: &Mirror, _state: &Mirror) -> bool {
-        true
-    }
-    fn restore_may_refuse(m: &Mirror) -> bool {
-        m.hostile && !matches!(m.state, State::Instantiated | State::InitializationMode)
-    }
-    fn hostile(m: &Mirror) -> bool {
-        m.hostile
-    }
-    fn hostile_mut(m: &mut Mirror) -> &mut bool {
-        &mut m.hostile
-    }
-    fn times_mut(m: &mut Mirror) -> (&mut f64, &mut f64, &mut Option<f64>) {
-        (&mut m.time, &mut m.start_time, &mut m.stop_time)
-    }
     unsafe fn get_fmu_state(f: &Functions, c: *mut c_void, s: *mut *mut c_void) -> Status {
         (f.fmi2GetFMUstate)(c, s).into()
     }

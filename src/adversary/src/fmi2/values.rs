@@ -53,11 +53,9 @@ impl Driver<'_, '_> {
         } else {
             self.get_expectation(comp, store, &r.vrs)
         };
-        let c = self.s.comp_ptr(comp);
         let name = fmi2_host::FUNCTION_NAMES[function];
-        self.s.note(format!("{name}({})", r.describe()));
+        let (c, before) = self.s.start(comp, format!("{name}({})", r.describe()));
         let f = self.f();
-        let before = self.s.before(comp);
         let len = if r.huge { 0 } else { r.n };
         let mut reals = Out::new(len, POISON_REAL, r.null_value);
         let mut ints = Out::new(len, POISON_INT, r.null_value);
@@ -97,7 +95,7 @@ impl Driver<'_, '_> {
         // Terminated after a good step: a read computes the final values.
         let computes = any_computed
             && (matches!(m.state, State::InitializationMode | State::StepComplete)
-                || m.state == State::Terminated && !m.terminated);
+                || m.state == State::Terminated && !m.halted);
         if computes && (m.hostile || m.extreme()) {
             Expect::OneOf(COMPUTE)
         } else {
@@ -192,14 +190,12 @@ impl Driver<'_, '_> {
                 (&mut hostile, &mut tunes),
             )
         };
-        let c = self.s.comp_ptr(comp);
         let name = fmi2_host::FUNCTION_NAMES[function];
-        self.s.note(format!(
-            "{name}({}, values {reals:?}{ints:?})",
-            r.describe()
-        ));
+        let (c, before) = self.s.start(
+            comp,
+            format!("{name}({}, values {reals:?}{ints:?})", r.describe()),
+        );
         let f = self.f();
-        let before = self.s.before(comp);
         let (vr, n, null_value) = (r.vr_ptr(), r.n, r.null_value);
         // SAFETY: n values at each pointer unless it is null (or n is huge, when both
         // are null): the FMU must refuse those before reading.

@@ -4,14 +4,13 @@
 //! gets and sets in `values.rs`, the FMU-state calls are shared (`../fmu_state.rs`).
 
 use super::{Fmi3, Group3, Mirror3, State3, Target3};
-use crate::arguments::{instance_name, Experiment};
+use crate::arguments::{identity, instance_name, CArg, Experiment};
 use crate::recorder::{record3, Recorder};
 use crate::report::{Expect, Stats, Status, Violation, ERROR};
 use crate::rules::Step;
 use crate::session::{Comp, Live, Session};
 use crate::{Entropy, LegalCalls};
 use fmi3_host::{RawFunction as F, RawFunctions};
-use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 /// Drives one FMI 3.0 FMU through random call sequences: every FMI 3.0 function, in
@@ -290,14 +289,8 @@ impl<'t, 'f> Driver3<'t, 'f> {
         let pick = |e: &mut dyn FnMut(usize) -> usize, n: usize| if legal { 99 } else { e(n) };
         let mut below = |n: usize| e.below(n);
         let name = instance_name(pick(&mut below, 12), &mut valid);
-        let token: Option<String> = match pick(&mut below, 14) {
-            0 => None,
-            1 => Some(self.t.foreign.identity.clone()),
-            2 => Some(format!("{} ", self.t.token)),
-            3 => Some(String::new()),
-            _ => Some(self.t.token.clone()),
-        };
-        valid &= token.as_deref() == Some(self.t.token.as_str());
+        let (own, foreign) = (&self.t.token, &self.t.foreign.identity);
+        let token = identity(pick(&mut below, 14), own, foreign, &mut valid);
         // A resource path: any UTF-8 path (FMI 3.0 passes a path, not a URI), or null.
         let resource: Option<Vec<u8>> = match pick(&mut below, 10) {
             0 => None,
@@ -328,10 +321,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
         let visible = below(5) == 0;
         let log = Box::new(Recorder::default());
         let logger = has_logger.then_some(record3 as unsafe extern "C" fn(_, _, _, _));
-        let c_name = name.map(|n| CString::new(n).expect("no NUL"));
-        let c_token = token.map(|g| CString::new(g).expect("no NUL"));
-        let c_res = resource.map(|r| CString::new(r).expect("no NUL"));
-        let opt = |s: &Option<CString>| s.as_ref().map_or(null(), |c| c.as_ptr());
+        let (c_name, c_token, c_res) = (CArg::new(name), CArg::new(token), CArg::new(resource));
         let f = self.f();
         let env = log.environment();
         // SAFETY: C strings or null, `n_required` references at `required_ptr` unless
@@ -341,9 +331,9 @@ impl<'t, 'f> Driver3<'t, 'f> {
                 F::fmi3InstantiateCoSimulation => {
                     valid &= !event_mode_used && n_required == 0;
                     (f.fmi3InstantiateCoSimulation)(
-                        opt(&c_name),
-                        opt(&c_token),
-                        opt(&c_res),
+                        c_name.ptr(),
+                        c_token.ptr(),
+                        c_res.ptr(),
                         visible,
                         logging_on,
                         event_mode_used,
@@ -357,13 +347,13 @@ impl<'t, 'f> Driver3<'t, 'f> {
                 }
                 F::fmi3InstantiateModelExchange => {
                     valid &= self.t.model_exchange();
-                    let (n, t, r) = (opt(&c_name), opt(&c_token), opt(&c_res));
+                    let (n, t, r) = (c_name.ptr(), c_token.ptr(), c_res.ptr());
                     (f.fmi3InstantiateModelExchange)(n, t, r, visible, logging_on, env, logger)
                 }
                 _ => {
                     // Scheduled Execution is not declared.
                     valid = false;
-                    let (n, t, r) = (opt(&c_name), opt(&c_token), opt(&c_res));
+                    let (n, t, r) = (c_name.ptr(), c_token.ptr(), c_res.ptr());
                     let none = null();
                     (f.fmi3InstantiateScheduledExecution)(
                         n, t, r, visible, logging_on, env, logger, none, none, none,
@@ -427,7 +417,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
             F::fmi3ExitInitializationMode if m.me => m.state = State3::EventMode,
             F::fmi3ExitInitializationMode => m.state = State3::StepMode,
             F::fmi3Terminate => m.state = State3::Terminated,
-            _ => *m = Mirror3::new(m.me),
+            _ => m.reset(),
         };
         let simple = (allowed, function == F::fmi3ExitInitializationMode);
         self.s.call_simple(e, function as usize, simple, call, then)
@@ -448,11 +438,12 @@ impl<'t, 'f> Driver3<'t, 'f> {
             }
             _ => ERROR,
         };
-        let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "fmi3DoStep(t {point:e}, h {h:e}, null outputs {null_out}) at model time {time:e}"
-        ));
-        let before = self.s.before(comp);
+        let (c, before) = self.s.start(
+            comp,
+            format!(
+                "fmi3DoStep(t {point:e}, h {h:e}, null outputs {null_out}) at model time {time:e}"
+            ),
+        );
         let (mut event, mut terminate, mut early, mut last) = (true, false, true, f64::NAN);
         let out = |p: &mut bool| if null_out { null_mut() } else { p as *mut bool };
         let last_ptr = if null_out {
@@ -518,10 +509,8 @@ impl<'t, 'f> Driver3<'t, 'f> {
         let mut qualifiers = [0i32; 3];
         let mut size = 0usize;
         let n = e.pick(&[0, 1, 3]);
-        let c = self.s.comp_ptr(comp);
-        self.s.note(format!("{}(n {n})", function.name()));
+        let (c, before) = self.s.start(comp, format!("{}(n {n})", function.name()));
         let f = self.f();
-        let before = self.s.before(comp);
         let (vp, x, xm) = (vr.as_ptr(), values.as_ptr(), values.as_mut_ptr());
         let (cm, qm) = (counters.as_mut_ptr(), qualifiers.as_mut_ptr());
         // SAFETY: arrays of 3 values, n at most 3.

@@ -98,13 +98,14 @@ impl Driver3<'_, '_> {
             | F::fmi3GetNumberOfContinuousStates => Expect::error_if(null_flags, OK),
             _ => OK,
         };
-        let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "{}(n {n}, null {null_array}, t {t:e}, null flags {null_flags})",
-            function.name()
-        ));
+        let (c, before) = self.s.start(
+            comp,
+            format!(
+                "{}(n {n}, null {null_array}, t {t:e}, null flags {null_flags})",
+                function.name()
+            ),
+        );
         let f = self.f();
-        let before = self.s.before(comp);
         let mut flags = [true; 5];
         let mut next = f64::NAN;
         let mut count = usize::MAX;

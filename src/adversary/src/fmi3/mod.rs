@@ -27,19 +27,21 @@ use super::session::Version;
 use fmi3_host::{RawFunction as F, RawFunctions, RAW_FUNCTION_NAMES};
 use std::ffi::{c_char, c_int, c_void};
 
-/// The FMI 3.0 states the FMUs reach.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State3 {
-    Instantiated,
-    InitializationMode,
-    /// Co-Simulation.
-    StepMode,
-    /// Model Exchange.
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-    Fatal,
+/// The FMI 3.0 states the FMUs reach: the export layer's enum of the standard's
+/// states; which functions each allows is [`Group3`]'s, the oracle's own.
+pub use fmi3_export::instance::FmuState as State3;
+
+/// What the driver knows of one instance (or of the instance an FMU state was
+/// taken from).
+pub type Mirror3 = adversary_core::Mirror<State3>;
+
+/// A read of a computed value computes in the instance's state.
+pub(crate) fn computes(m: &Mirror3) -> bool {
+    use State3::*;
+    matches!(
+        m.state,
+        InitializationMode | StepMode | EventMode | ContinuousTimeMode | Terminated
+    ) && !m.halted
 }
 
 /// The functions by the set of states they are allowed in.
@@ -98,58 +100,12 @@ impl Group3 {
     }
 }
 
-/// What the driver knows of one instance (or of the instance an FMU state was
-/// taken from).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Mirror3 {
-    pub state: State3,
-    /// Instantiated for Model Exchange.
-    pub me: bool,
-    pub time: f64,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-    /// A step was discarded (terminateSimulation): no further step.
-    pub halted: bool,
-    /// A parameter was changed, an input or a continuous state given a large value:
-    /// the calls that compute may refuse or diverge.
-    pub hostile: bool,
-}
-
-impl Mirror3 {
-    pub(crate) fn new(me: bool) -> Self {
-        Mirror3 {
-            state: State3::Instantiated,
-            me,
-            time: 0.0,
-            start_time: 0.0,
-            stop_time: None,
-            halted: false,
-            hostile: false,
-        }
-    }
-    pub(crate) fn extreme(&self) -> bool {
-        self.time.abs() > 1e6 || self.start_time.abs() > 1e6
-    }
-    /// Time, start time and stop time, for [`crate::StepRules`].
-    pub(crate) fn times(&self) -> (f64, f64, Option<f64>) {
-        (self.time, self.start_time, self.stop_time)
-    }
-    /// A read of a computed value computes in this state.
-    pub(crate) fn computes(&self) -> bool {
-        use State3::*;
-        matches!(
-            self.state,
-            InitializationMode | StepMode | EventMode | ContinuousTimeMode | Terminated
-        ) && !self.halted
-    }
-}
-
 /// FMI 3.0 for the shared machinery.
 pub struct Fmi3;
 
 impl Version for Fmi3 {
     type Functions = RawFunctions;
-    type Mirror = Mirror3;
+    type State = State3;
     const PREFIX: &'static str = "fmi3";
     const NAMES: &'static [&'static str] = RAW_FUNCTION_NAMES;
     const FMU_STATE_FUNCTIONS: [usize; 6] = [
@@ -161,29 +117,6 @@ impl Version for Fmi3 {
         F::fmi3DeserializeFMUState as usize,
     ];
 
-    fn enter_error(m: &mut Mirror3) {
-        m.state = State3::Error;
-    }
-    fn fmu_state_allowed(m: &Mirror3) -> bool {
-        Group3::AnyButFatal.allows(m.state)
-    }
-    /// A state holds the modes of its interface: Model Exchange states go to Model
-    /// Exchange instances only, Co-Simulation ones to Co-Simulation instances.
-    fn fits(instance: &Mirror3, state: &Mirror3) -> bool {
-        instance.me == state.me
-    }
-    fn restore_may_refuse(m: &Mirror3) -> bool {
-        m.hostile && !matches!(m.state, State3::Instantiated | State3::InitializationMode)
-    }
-    fn hostile(m: &Mirror3) -> bool {
-        m.hostile
-    }
-    fn hostile_mut(m: &mut Mirror3) -> &mut bool {
-        &mut m.hostile
-    }
-    fn times_mut(m: &mut Mirror3) -> (&mut f64, &mut f64, &mut Option<f64>) {
-        (&mut m.time, &mut m.start_time, &mut m.stop_time)
-    }
     unsafe fn get_fmu_state(f: &RawFunctions, c: *mut c_void, s: *mut *mut c_void) -> Status {
         Status::from_fmi3((f.fmi3GetFMUState)(c, s))
     }

@@ -4,7 +4,7 @@
 //! elements) and the state, one call per family, and the check of what a get read.
 
 use super::driver::Driver3;
-use super::{Group3, Mirror3, State3};
+use super::{computes, Group3, Mirror3, State3};
 use crate::entropy::wild_real;
 use crate::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
 use crate::session::Comp;
@@ -140,14 +140,11 @@ impl Driver3<'_, '_> {
             let m = self.s.mirror(comp).expect("an instance");
             self.get_expectation(m, k, &r.vrs)
         };
-        let c = self.s.comp_ptr(comp);
-        self.s.note(format!(
-            "{}({}, nValues {n_values})",
-            function.name(),
-            r.describe()
-        ));
+        let (c, before) = self.s.start(
+            comp,
+            format!("{}({}, nValues {n_values})", function.name(), r.describe()),
+        );
         let f = self.f();
-        let before = self.s.before(comp);
         // The buffers hold nValues values (never fewer, so that an FMU that wrote
         // past a wrong count would write into them, not past them).
         let len = if r.huge { 0 } else { n_values };
@@ -190,7 +187,7 @@ impl Driver3<'_, '_> {
             .any(|v| computed(d, v));
         if any_computed && m.state == State3::Instantiated {
             ERROR
-        } else if any_computed && m.computes() && (m.hostile || m.extreme()) {
+        } else if any_computed && computes(m) && (m.hostile || m.extreme()) {
             Expect::OneOf(COMPUTE)
         } else {
             OK
@@ -296,19 +293,20 @@ impl Driver3<'_, '_> {
                 (&mut hostile, &mut tunes),
             )
         };
-        let c = self.s.comp_ptr(comp);
         let shown = if k == 0 {
             format!("{:?}", &reals[..reals.len().min(12)])
         } else {
             format!("{:?}", &longs[..longs.len().min(12)])
         };
-        self.s.note(format!(
-            "{}({}, nValues {n_values}, values {shown})",
-            function.name(),
-            r.describe()
-        ));
+        let (c, before) = self.s.start(
+            comp,
+            format!(
+                "{}({}, nValues {n_values}, values {shown})",
+                function.name(),
+                r.describe()
+            ),
+        );
         let f = self.f();
-        let before = self.s.before(comp);
         let (vr, n, null) = (r.vr_ptr(), r.n, r.null_value);
         // SAFETY: n references and at least n_values values at the pointers unless
         // null (both null with huge counts): the FMU must refuse those before reading.
@@ -446,11 +444,10 @@ impl Driver3<'_, '_> {
         let r = Request::pick(e, self.s.legal, &self.families.0[k]);
         let group = if get { Group3::Get } else { Group3::Set };
         let expect = Expect::error_if(self.refused(comp, group) || r.n > 0, OK);
-        let c = self.s.comp_ptr(comp);
-        self.s
-            .note(format!("{}({})", function.name(), r.describe()));
+        let (c, before) = self
+            .s
+            .start(comp, format!("{}({})", function.name(), r.describe()));
         let f = self.f();
-        let before = self.s.before(comp);
         // Room for n values of any type (8 bytes each, sizes included), or null.
         let len = if r.huge { 0 } else { r.n };
         let mut buffer = Out::new(len, 0u64, r.null_value);

@@ -1,19 +1,7 @@
 //! The binary and the archive.
 
 use crate::common::*;
-
-fn tool_output(tool: &str, args: &[&str]) -> String {
-    let out = std::process::Command::new(tool)
-        .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run {tool} (binutils): {e}"));
-    assert!(
-        out.status.success(),
-        "{tool} {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use compliance::support::{exported_symbols, tool_output};
 
 #[test]
 fn binary_dependencies_and_exports() {
@@ -40,20 +28,14 @@ fn binary_dependencies_and_exports() {
     for lib in &needed {
         assert!(allowed.contains(lib), "unexpected dependency {lib}");
     }
-    let symbols = tool_output("nm", &["-D", "--defined-only", so]);
-    let exported: BTreeSet<&str> = symbols
-        .lines()
-        .filter_map(|l| {
-            let mut fields = l.split_whitespace();
-            let (_addr, kind, name) = (fields.next()?, fields.next()?, fields.next()?);
-            // Only what a linker can bind: functions and data; not versions.
-            (!matches!(kind, "A" | "a")).then_some(name)
-        })
+    let exported: BTreeSet<String> = exported_symbols(std::path::Path::new(so))
+        .into_keys()
         .collect();
     // The plant declares Model Exchange too: its 10 functions besides the 34.
-    let expected: BTreeSet<&str> = FUNCTION_NAMES
+    let expected: BTreeSet<String> = FUNCTION_NAMES
         .into_iter()
         .chain(fmi2_host::MODEL_EXCHANGE_FUNCTION_NAMES)
+        .map(String::from)
         .collect();
     assert_eq!(exported, expected, "exported symbols");
     assert_eq!(FUNCTION_NAMES.len(), 34);

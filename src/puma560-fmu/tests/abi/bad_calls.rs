@@ -97,9 +97,7 @@ fn setting_an_output_is_refused() {
 #[test]
 fn refused_set_changes_nothing() {
     let fmu = load();
-    let tau = vr3(&fmu, "tau");
-    let mut inst = initialized(&fmu, "atomic set");
-    set3(&mut inst, tau, [1.0, 2.0, 3.0]);
+    let (mut inst, tau) = torqued(&fmu, "atomic set");
     assert_error(
         inst.set_real(&[tau[0], tau[1], tau[2]], &[9.0, 9.0, f64::NAN]),
         &["tau[3]", "not a finite number"],
@@ -208,42 +206,46 @@ fn null_pointers_with_elements_are_refused() {
     let vr0 = [vr(&fmu, "tau[1]")];
     let mut y = [0.0];
     let mut n = [0 as c_int];
-    type Call = fn(&Instance<'_>, *const u32, *mut f64, *mut c_int) -> Fmi2Status;
-    let calls: [(&str, Call); 8] = [
-        ("fmi2GetReal", |i, v, r, _| unsafe {
-            (i.f().fmi2GetReal)(i.component, v, 1, r)
-        }),
-        ("fmi2SetReal", |i, v, r, _| unsafe {
-            (i.f().fmi2SetReal)(i.component, v, 1, r)
-        }),
-        ("fmi2GetInteger", |i, v, _, n| unsafe {
-            (i.f().fmi2GetInteger)(i.component, v, 1, n)
-        }),
-        ("fmi2SetInteger", |i, v, _, n| unsafe {
-            (i.f().fmi2SetInteger)(i.component, v, 1, n)
-        }),
-        ("fmi2GetBoolean", |i, v, _, n| unsafe {
-            (i.f().fmi2GetBoolean)(i.component, v, 1, n)
-        }),
-        ("fmi2SetBoolean", |i, v, _, n| unsafe {
-            (i.f().fmi2SetBoolean)(i.component, v, 1, n)
-        }),
-        ("fmi2GetString", |i, v, _, _| unsafe {
-            (i.f().fmi2GetString)(i.component, v, 1, null_mut())
-        }),
-        ("fmi2SetString", |i, v, _, _| unsafe {
-            (i.f().fmi2SetString)(i.component, v, 1, null())
-        }),
+    // The get or set `name` of one element, the value at `r` (Real) or `n` (Integer,
+    // Boolean; String: null).
+    let call = |name: &str, i: &Instance<'_>, v: *const u32, r: *mut f64, n: *mut c_int| {
+        let (f, c) = (i.f(), i.component);
+        // SAFETY: one reference and one value at the pointers unless they are null,
+        // which the FMU must refuse before reading or writing.
+        unsafe {
+            match name {
+                "fmi2GetReal" => (f.fmi2GetReal)(c, v, 1, r),
+                "fmi2SetReal" => (f.fmi2SetReal)(c, v, 1, r),
+                "fmi2GetInteger" => (f.fmi2GetInteger)(c, v, 1, n),
+                "fmi2SetInteger" => (f.fmi2SetInteger)(c, v, 1, n),
+                "fmi2GetBoolean" => (f.fmi2GetBoolean)(c, v, 1, n),
+                "fmi2SetBoolean" => (f.fmi2SetBoolean)(c, v, 1, n),
+                "fmi2GetString" => (f.fmi2GetString)(c, v, 1, null_mut()),
+                _ => (f.fmi2SetString)(c, v, 1, null()),
+            }
+        }
+    };
+    let names = [
+        "fmi2GetReal",
+        "fmi2SetReal",
+        "fmi2GetInteger",
+        "fmi2SetInteger",
     ];
-    for (name, call) in calls {
+    let more = [
+        "fmi2GetBoolean",
+        "fmi2SetBoolean",
+        "fmi2GetString",
+        "fmi2SetString",
+    ];
+    for name in names.into_iter().chain(more) {
         // Null vr.
         let inst = initialized(&fmu, "null vr");
-        let st = call(&inst, null(), y.as_mut_ptr(), n.as_mut_ptr());
+        let st = call(name, &inst, null(), y.as_mut_ptr(), n.as_mut_ptr());
         assert_raw_error(&inst, st, &[name, "null"]);
         // Null values (Real and Integer/Boolean families).
         if !name.contains("String") {
             let inst = initialized(&fmu, "null values");
-            let st = call(&inst, vr0.as_ptr(), null_mut(), null_mut());
+            let st = call(name, &inst, vr0.as_ptr(), null_mut(), null_mut());
             assert_raw_error(&inst, st, &[name, "null"]);
         }
     }

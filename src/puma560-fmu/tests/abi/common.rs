@@ -53,6 +53,15 @@ pub fn initialized<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
     initialized_with(fmu, name, &[], 0.0, None)
 }
 
+/// [`initialized`], with the torques tau = (1, 2, 3) N m applied: the instance and
+/// tau's value references.
+pub fn torqued<'a>(fmu: &'a Fmu, name: &str) -> (Instance<'a>, [u32; 3]) {
+    let tau = vr3(fmu, "tau");
+    let mut inst = initialized(fmu, name);
+    set3(&mut inst, tau, [1.0, 2.0, 3.0]);
+    (inst, tau)
+}
+
 /// Instantiated with the `(name, value)` parameters set, the experiment set up from
 /// `start` (to `stop`), initialized.
 pub fn initialized_with<'a>(

@@ -50,14 +50,40 @@ fn instantiate_refusals_are_logged() {
     }
 }
 
+/// The arguments of a raw fmi2Instantiate of an FMU: its GUID, the instance name,
+/// callbacks that log into [`RAW_LOG`] under `env`, the address of the test's own
+/// marker.
+struct Raw {
+    guid: CString,
+    name: CString,
+    env: *mut c_void,
+    callbacks: Fmi2CallbackFunctions,
+}
+
+impl Raw {
+    fn new(fmu: &Fmu, name: &str, marker: &'static u64) -> Self {
+        let env = marker as *const u64 as *mut c_void;
+        Raw {
+            guid: CString::new(fmu.info.guid.clone()).unwrap(),
+            name: CString::new(name).unwrap(),
+            env,
+            callbacks: raw_callbacks(env),
+        }
+    }
+}
+
 #[test]
 fn instantiate_with_null_arguments() {
     let fmu = load();
     let f = &fmu.functions;
-    let guid = CString::new(fmu.info.guid.clone()).unwrap();
-    let name = CString::new("raw").unwrap();
-    let env = &MARKER_NULL_ARGUMENTS as *const u64 as *mut c_void;
-    let callbacks = raw_callbacks(env);
+    let Raw {
+        guid,
+        name,
+        env,
+        callbacks,
+    } = Raw::new(&fmu, "raw", &MARKER_NULL_ARGUMENTS);
+    // SAFETY: C strings or null, callbacks that outlive the instances, each
+    // instance freed once.
     unsafe {
         // NULL instance name: refused with a logged reason.
         let c = (f.fmi2Instantiate)(null(), 1, guid.as_ptr(), null(), &callbacks, 0, 0);
@@ -84,10 +110,13 @@ fn instantiate_with_null_arguments() {
 fn logger_gets_the_component_environment() {
     let fmu = load();
     let f = &fmu.functions;
-    let guid = CString::new(fmu.info.guid.clone()).unwrap();
-    let name = CString::new("environment check").unwrap();
-    let env = &MARKER_ENVIRONMENT as *const u64 as *mut c_void;
-    let callbacks = raw_callbacks(env);
+    let Raw {
+        guid,
+        name,
+        env,
+        callbacks,
+    } = Raw::new(&fmu, "environment check", &MARKER_ENVIRONMENT);
+    // SAFETY: C strings, callbacks that outlive the instance, freed once.
     unsafe {
         let c = (f.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 1);
         assert!(!c.is_null());

@@ -96,9 +96,7 @@ fn status_kinds() {
 #[test]
 fn divergence_discards_the_step_and_terminates() {
     let fmu = load();
-    let tau = vr3(&fmu, "tau");
-    let mut inst = initialized(&fmu, "diverge");
-    set3(&mut inst, tau, [1.0, 2.0, 3.0]);
+    let (mut inst, tau) = torqued(&fmu, "diverge");
     inst.do_step(0.0, 0.1).unwrap();
     inst.do_step(0.1, 0.1).unwrap();
     let before = get3(&mut inst, vr3(&fmu, "q"));
