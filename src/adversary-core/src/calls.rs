@@ -5,14 +5,29 @@
 //! instantiation's result.
 
 use super::arguments::Experiment;
+use super::legal::LegalCalls;
 use super::mirror::Mirror;
 use super::recorder::Recorder;
 use super::report::{Expect, Status, Violation, ERROR, OK, OK_OR_ERROR};
-use super::session::{Before, Comp, Session, Version};
+use super::session::{Before, Comp, Live, Session, Version};
 use super::Entropy;
 use std::ffi::{c_char, c_void, CStr};
 
 impl<V: Version> Session<'_, V> {
+    /// Frees all states (through a live instance, or a fresh Co-Simulation one of
+    /// `t` when none is left) and all instances.
+    pub fn cleanup<T: LegalCalls<V = V>>(&mut self, t: &T) -> Result<(), Violation> {
+        if !self.states.is_empty() && self.live.is_empty() {
+            let log = Box::new(Recorder::default());
+            let Ok((c, keep)) = t.instantiate(c"cleanup", &log) else {
+                let function = T::INSTANTIATE;
+                return Err(self.violation(format!("a valid {function} returned NULL")));
+            };
+            (self.live).push(Live::new(c, (log, keep), true, false, Mirror::new(false)));
+        }
+        self.free_everything()
+    }
+
     /// A function without arguments that returns the static string `expected`
     /// (fmi2GetTypesPlatform, fmi*GetVersion).
     pub fn call_static_string(

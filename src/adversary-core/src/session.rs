@@ -121,6 +121,29 @@ pub struct Live<M> {
     pub m: M,
 }
 
+impl<M> Live<M> {
+    /// The instance `c` an instantiation returned, logging into `log` (with a logger
+    /// function if `has_logger`), with what must outlive it; every category on but
+    /// the two that fmi*Instantiate's loggingOn switches (the calls, the events).
+    pub fn new(
+        c: *mut c_void,
+        (log, keep): (Box<Recorder>, Option<Box<dyn std::any::Any>>),
+        has_logger: bool,
+        logging_on: bool,
+        m: M,
+    ) -> Self {
+        let on = logging_on;
+        Live {
+            c,
+            log,
+            _keep: keep,
+            has_logger,
+            enabled: [true, true, true, true, on, on],
+            m,
+        }
+    }
+}
+
 /// One FMU state the run made.
 pub struct Slot<M> {
     pub ptr: *mut c_void,

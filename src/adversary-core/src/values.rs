@@ -91,6 +91,16 @@ impl Request {
     }
 }
 
+/// The value a set gives a variable that starts at `start`: the start value in legal
+/// calls and half the others, a value scaled around it otherwise.
+pub fn near_start(e: &mut impl Entropy, legal: bool, start: f64) -> f64 {
+    if legal || e.chance(50) {
+        start
+    } else {
+        start * e.uniform(0.5, 1.5)
+    }
+}
+
 /// A buffer a get writes `len` values into, filled with `poison` first; or null.
 pub struct Out<T> {
     pub values: Vec<T>,

@@ -9,7 +9,7 @@ use crate::report::{Expect, Stats, Status, Violation, ERROR, OK};
 use crate::rules::Step;
 use crate::session::{Comp, Live, Session};
 use crate::values::Family;
-use crate::{Entropy, LegalCalls};
+use crate::Entropy;
 use fmi2_export::{Description, Store, Variable};
 use fmi2_host::Functions;
 use std::ffi::{c_char, c_int};
@@ -75,26 +75,7 @@ impl<'t, 'f> Driver<'t, 'f> {
 
     /// Frees all states (through a live or a fresh instance) and all instances.
     pub fn cleanup(&mut self) -> Result<(), Violation> {
-        if !self.s.states.is_empty() && self.s.live.is_empty() {
-            self.instantiate_valid()?;
-        }
-        self.s.free_everything()
-    }
-
-    fn instantiate_valid(&mut self) -> Result<(), Violation> {
-        let log = Box::new(Recorder::default());
-        let Ok((c, keep)) = self.t.instantiate(c"cleanup", &log) else {
-            return Err(self.s.violation("a valid fmi2Instantiate returned NULL"));
-        };
-        self.s.live.push(Live {
-            c,
-            log,
-            _keep: keep,
-            has_logger: true,
-            enabled: [true, true, true, true, false, false],
-            m: Mirror::new(false),
-        });
-        Ok(())
+        self.s.cleanup(self.t)
     }
 
     /// Error for a call without an instance, or one not allowed in its state.
@@ -272,15 +253,9 @@ impl<'t, 'f> Driver<'t, 'f> {
             return Ok(());
         }
         if !c.is_null() {
-            let on = logging_on != 0;
-            self.s.live.push(Live {
-                c,
-                log,
-                _keep: Some(callbacks),
-                has_logger,
-                enabled: [true, true, true, true, on, on],
-                m: Mirror::new(false),
-            });
+            let (on, keep) = (logging_on != 0, Some(callbacks as Box<dyn std::any::Any>));
+            let live = Live::new(c, (log, keep), has_logger, on, Mirror::new(false));
+            self.s.live.push(live);
         }
         Ok(())
     }

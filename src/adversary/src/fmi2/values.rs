@@ -7,7 +7,7 @@ use super::{settable, Group, State};
 use crate::entropy::wild_real;
 use crate::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
 use crate::session::Comp;
-use crate::values::{in_ptr, Out, Request};
+use crate::values::{in_ptr, near_start, Out, Request};
 use crate::Entropy;
 use fmi2_export::{Causality, Start, Store, VarType, Variability};
 use std::ffi::{c_char, c_int};
@@ -228,11 +228,7 @@ impl Driver<'_, '_> {
                 Store::Real => reals.push(match v {
                     Some(v) if legal || e.chance(60) => match v.start {
                         Some(Start::Real(s)) if v.causality != Causality::Input => {
-                            if legal || e.chance(50) {
-                                s
-                            } else {
-                                s * e.uniform(0.5, 1.5)
-                            }
+                            near_start(e, legal, s)
                         }
                         _ => e.uniform(-20.0, 20.0),
                     },

@@ -9,7 +9,7 @@ use crate::recorder::{record3, Recorder};
 use crate::report::{Expect, Stats, Status, Violation, ERROR};
 use crate::rules::Step;
 use crate::session::{Comp, Live, Session};
-use crate::{Entropy, LegalCalls};
+use crate::Entropy;
 use fmi3_host::{RawFunction as F, RawFunctions};
 use std::ptr::{null, null_mut};
 
@@ -44,23 +44,7 @@ impl<'t, 'f> Driver3<'t, 'f> {
 
     /// Frees all states (through a live or a fresh instance) and all instances.
     pub fn cleanup(&mut self) -> Result<(), Violation> {
-        if !self.s.states.is_empty() && self.s.live.is_empty() {
-            let log = Box::new(Recorder::default());
-            let Ok((c, keep)) = self.t.instantiate(c"cleanup", &log) else {
-                return Err(self
-                    .s
-                    .violation("a valid fmi3InstantiateCoSimulation returned NULL"));
-            };
-            self.s.live.push(Live {
-                c,
-                log,
-                _keep: keep,
-                has_logger: true,
-                enabled: [true, true, true, true, false, false],
-                m: Mirror3::new(false),
-            });
-        }
-        self.s.free_everything()
+        self.s.cleanup(self.t)
     }
 
     /// Error for a call without an instance, or one not allowed in its state.
@@ -367,14 +351,8 @@ impl<'t, 'f> Driver3<'t, 'f> {
         ));
         (self.s).check_instantiation(function as usize, c, valid, has_logger, &log)?;
         if !c.is_null() {
-            self.s.live.push(Live {
-                c,
-                log,
-                _keep: None,
-                has_logger,
-                enabled: [true, true, true, true, logging_on, logging_on],
-                m: Mirror3::new(function == F::fmi3InstantiateModelExchange),
-            });
+            let m = Mirror3::new(function == F::fmi3InstantiateModelExchange);
+            (self.s.live).push(Live::new(c, (log, None), has_logger, logging_on, m));
         }
         Ok(())
     }

@@ -8,7 +8,7 @@ use super::{computes, Group3, Mirror3, State3};
 use crate::entropy::wild_real;
 use crate::report::{Expect, Status, Violation, COMPUTE, ERROR, OK};
 use crate::session::Comp;
-use crate::values::{in_ptr, Family, Out, Request};
+use crate::values::{in_ptr, near_start, Family, Out, Request};
 use crate::Entropy;
 use fmi2_export::{Causality, Initial, Start, Variability};
 use fmi3_export::description::TIME_VALUE_REFERENCE;
@@ -24,6 +24,17 @@ const POISON_BYTE: u8 = 0xa5;
 /// The value references of each family with variables, by index
 /// ([`family_of`]): Float64 (and the time), Int32, Int64, Boolean.
 pub(super) struct Families(pub [Family; 4]);
+
+/// The call of `$function` of the table `$f` with `$arguments` when it is one of
+/// `$name`s (the functions whose arguments are alike), `$otherwise` when not.
+macro_rules! with_values_and_count {
+    ($function:expr, $f:expr, $arguments:tt, [$($name:ident),* $(,)?] else $otherwise:expr) => {
+        match $function {
+            $(F::$name => ($f.$name)$arguments,)*
+            _ => $otherwise,
+        }
+    };
+}
 
 /// The family index of a get or set with variables.
 fn family_of(function: F) -> usize {
@@ -339,11 +350,7 @@ impl Driver3<'_, '_> {
                 match k {
                     0 => reals.push(match (v, start) {
                         (Some(_), Some(Start::Real(s))) if !input && (legal || e.chance(60)) => {
-                            if legal || e.chance(50) {
-                                s
-                            } else {
-                                s * e.uniform(0.5, 1.5)
-                            }
+                            near_start(e, legal, s)
                         }
                         // A valid but huge input now and then: the plant diverges
                         // (Discard), as a master's runaway controller would make it.
@@ -457,28 +464,17 @@ impl Driver3<'_, '_> {
         // SAFETY: n references and room for n values unless null: the FMU must refuse
         // any reference before it reads or writes a value.
         let got = unsafe {
-            match function {
-                F::fmi3GetFloat32 => (f.fmi3GetFloat32)(c, vr, n, p.cast(), n),
-                F::fmi3GetInt8 => (f.fmi3GetInt8)(c, vr, n, p.cast(), n),
-                F::fmi3GetUInt8 => (f.fmi3GetUInt8)(c, vr, n, p.cast(), n),
-                F::fmi3GetInt16 => (f.fmi3GetInt16)(c, vr, n, p.cast(), n),
-                F::fmi3GetUInt16 => (f.fmi3GetUInt16)(c, vr, n, p.cast(), n),
-                F::fmi3GetUInt32 => (f.fmi3GetUInt32)(c, vr, n, p.cast(), n),
-                F::fmi3GetUInt64 => (f.fmi3GetUInt64)(c, vr, n, p.cast(), n),
-                F::fmi3GetString => (f.fmi3GetString)(c, vr, n, p.cast(), n),
+            with_values_and_count!(function, f, (c, vr, n, p.cast(), n), [
+                fmi3GetFloat32, fmi3GetInt8, fmi3GetUInt8, fmi3GetInt16, fmi3GetUInt16,
+                fmi3GetUInt32, fmi3GetUInt64, fmi3GetString, fmi3SetFloat32, fmi3SetInt8,
+                fmi3SetUInt8, fmi3SetInt16, fmi3SetUInt16, fmi3SetUInt32, fmi3SetUInt64,
+                fmi3SetString,
+            ] else match function {
                 F::fmi3GetBinary => (f.fmi3GetBinary)(c, vr, n, s, p.cast(), n),
-                F::fmi3GetClock => (f.fmi3GetClock)(c, vr, n, p.cast()),
-                F::fmi3SetFloat32 => (f.fmi3SetFloat32)(c, vr, n, p.cast(), n),
-                F::fmi3SetInt8 => (f.fmi3SetInt8)(c, vr, n, p.cast(), n),
-                F::fmi3SetUInt8 => (f.fmi3SetUInt8)(c, vr, n, p.cast(), n),
-                F::fmi3SetInt16 => (f.fmi3SetInt16)(c, vr, n, p.cast(), n),
-                F::fmi3SetUInt16 => (f.fmi3SetUInt16)(c, vr, n, p.cast(), n),
-                F::fmi3SetUInt32 => (f.fmi3SetUInt32)(c, vr, n, p.cast(), n),
-                F::fmi3SetUInt64 => (f.fmi3SetUInt64)(c, vr, n, p.cast(), n),
-                F::fmi3SetString => (f.fmi3SetString)(c, vr, n, p.cast(), n),
                 F::fmi3SetBinary => (f.fmi3SetBinary)(c, vr, n, s, p.cast(), n),
+                F::fmi3GetClock => (f.fmi3GetClock)(c, vr, n, p.cast()),
                 _ => (f.fmi3SetClock)(c, vr, n, p.cast()),
-            }
+            })
         };
         self.checked(function, comp, got, expect, before)?;
         Ok(())

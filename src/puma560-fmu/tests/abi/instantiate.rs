@@ -50,10 +50,11 @@ fn instantiate_refusals_are_logged() {
     }
 }
 
-/// The arguments of a raw fmi2Instantiate of an FMU: its GUID, the instance name,
-/// callbacks that log into [`RAW_LOG`] under `env`, the address of the test's own
-/// marker.
+/// A raw fmi2Instantiate of the plant, past the checks of `fmi2_host`: the FMU,
+/// its GUID, the instance name, callbacks that log into [`RAW_LOG`] under `env`
+/// (the address of the test's own marker).
 struct Raw {
+    fmu: Fmu,
     guid: CString,
     name: CString,
     env: *mut c_void,
@@ -61,46 +62,56 @@ struct Raw {
 }
 
 impl Raw {
-    fn new(fmu: &Fmu, name: &str, marker: &'static u64) -> Self {
+    fn new(name: &str, marker: &'static u64) -> Self {
+        let fmu = load();
         let env = marker as *const u64 as *mut c_void;
         Raw {
             guid: CString::new(fmu.info.guid.clone()).unwrap(),
             name: CString::new(name).unwrap(),
             env,
             callbacks: raw_callbacks(env),
+            fmu,
         }
+    }
+
+    /// fmi2Instantiate of Co-Simulation with these pointers (null or not).
+    fn instantiate(
+        &self,
+        name: *const c_char,
+        guid: *const c_char,
+        callbacks: *const Fmi2CallbackFunctions,
+        logging_on: bool,
+    ) -> *mut c_void {
+        let f = &self.fmu.functions;
+        // SAFETY: C strings or null, callbacks (or null) that outlive the instance.
+        unsafe { (f.fmi2Instantiate)(name, 1, guid, null(), callbacks, 0, logging_on as c_int) }
     }
 }
 
 #[test]
 fn instantiate_with_null_arguments() {
-    let fmu = load();
-    let f = &fmu.functions;
-    let Raw {
-        guid,
-        name,
-        env,
-        callbacks,
-    } = Raw::new(&fmu, "raw", &MARKER_NULL_ARGUMENTS);
-    // SAFETY: C strings or null, callbacks that outlive the instances, each
-    // instance freed once.
+    let raw = Raw::new("raw", &MARKER_NULL_ARGUMENTS);
+    let (f, env) = (&raw.fmu.functions, raw.env);
+    let (name, guid) = (raw.name.as_ptr(), raw.guid.as_ptr());
+    // NULL instance name: refused with a logged reason.
+    assert!(raw
+        .instantiate(null(), guid, &raw.callbacks, false)
+        .is_null());
+    assert_logged(&raw_messages(env), &["fmi2Instantiate", "instanceName"]);
+    // NULL GUID.
+    assert!(raw
+        .instantiate(name, null(), &raw.callbacks, false)
+        .is_null());
+    assert_logged(&raw_messages(env), &["fmi2Instantiate", "GUID"]);
+    // NULL callbacks: NULL, nothing to log to.
+    assert!(raw.instantiate(name, guid, null(), false).is_null());
+    // No logger function at all is tolerated.
+    let mut silent = raw_callbacks(env);
+    silent.logger = None;
+    let c = raw.instantiate(name, guid, &silent, true);
+    assert!(!c.is_null());
+    // SAFETY: a live instance, freed once.
     unsafe {
-        // NULL instance name: refused with a logged reason.
-        let c = (f.fmi2Instantiate)(null(), 1, guid.as_ptr(), null(), &callbacks, 0, 0);
-        assert!(c.is_null());
-        assert_logged(&raw_messages(env), &["fmi2Instantiate", "instanceName"]);
-        // NULL GUID.
-        let c = (f.fmi2Instantiate)(name.as_ptr(), 1, null(), null(), &callbacks, 0, 0);
-        assert!(c.is_null());
-        assert_logged(&raw_messages(env), &["fmi2Instantiate", "GUID"]);
-        // NULL callbacks: NULL, nothing to log to.
-        let c = (f.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), null(), 0, 0);
-        assert!(c.is_null());
-        // No logger function at all is tolerated.
-        let mut silent = raw_callbacks(env);
-        silent.logger = None;
-        let c = (f.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &silent, 0, 1);
-        assert!(!c.is_null());
         assert_eq!((f.fmi2DoStep)(c, 0.0, H, 1), Fmi2Status::Error);
         (f.fmi2FreeInstance)(c);
     }
@@ -108,18 +119,12 @@ fn instantiate_with_null_arguments() {
 
 #[test]
 fn logger_gets_the_component_environment() {
-    let fmu = load();
-    let f = &fmu.functions;
-    let Raw {
-        guid,
-        name,
-        env,
-        callbacks,
-    } = Raw::new(&fmu, "environment check", &MARKER_ENVIRONMENT);
-    // SAFETY: C strings, callbacks that outlive the instance, freed once.
+    let raw = Raw::new("environment check", &MARKER_ENVIRONMENT);
+    let (f, env) = (&raw.fmu.functions, raw.env);
+    let c = raw.instantiate(raw.name.as_ptr(), raw.guid.as_ptr(), &raw.callbacks, true);
+    assert!(!c.is_null());
+    // SAFETY: a live instance, freed once.
     unsafe {
-        let c = (f.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 1);
-        assert!(!c.is_null());
         assert_eq!((f.fmi2EnterInitializationMode)(c), Fmi2Status::Ok);
         assert_eq!((f.fmi2ExitInitializationMode)(c), Fmi2Status::Ok);
         assert_eq!((f.fmi2DoStep)(c, 1.0, H, 1), Fmi2Status::Error);
