@@ -36,22 +36,30 @@ pub use adversary_core::{
 };
 pub use recorder::record3;
 
-/// [`Sequence`] for a driver type `$ty<'t, 'f>` from its inherent `one_call` and
-/// `cleanup`, and a `Drop` that frees what a run left.
+/// For a driver type `$ty<'t, 'f>` (its session `s` of a run on its target `t`): its
+/// counters, the [`Sequence`] of its inherent `one_call` with the session's cleanup,
+/// and a `Drop` that frees what a run left.
 macro_rules! sequence_of_driver {
     ($ty:ident) => {
+        impl $ty<'_, '_> {
+            /// The counters of the calls made so far, by the version's function numbers.
+            pub fn stats(&self) -> &$crate::Stats {
+                &self.s.stats
+            }
+        }
+
         impl $crate::Sequence for $ty<'_, '_> {
             fn one_call<E: $crate::Entropy>(&mut self, e: &mut E) -> Result<(), $crate::Violation> {
                 $ty::one_call(self, e)
             }
             fn cleanup(&mut self) -> Result<(), $crate::Violation> {
-                $ty::cleanup(self)
+                self.s.cleanup(self.t)
             }
         }
 
         impl Drop for $ty<'_, '_> {
             fn drop(&mut self) {
-                let _ = $ty::cleanup(self);
+                let _ = self.s.cleanup(self.t);
             }
         }
     };

@@ -5,7 +5,7 @@
 use super::{Fmi2, Group, Mirror, State, Target};
 use crate::arguments::{identity, instance_name, CArg, Experiment};
 use crate::recorder::Recorder;
-use crate::report::{Expect, Stats, Status, Violation, ERROR, OK};
+use crate::report::{Expect, Status, Violation, ERROR, OK};
 use crate::rules::Step;
 use crate::session::{Comp, Live, Session};
 use crate::values::Family;
@@ -64,18 +64,8 @@ impl<'t, 'f> Driver<'t, 'f> {
         }
     }
 
-    /// The counters of the calls made so far.
-    pub fn stats(&self) -> &Stats {
-        &self.s.stats
-    }
-
     pub(super) fn f(&self) -> &'f Functions {
         self.t.functions
-    }
-
-    /// Frees all states (through a live or a fresh instance) and all instances.
-    pub fn cleanup(&mut self) -> Result<(), Violation> {
-        self.s.cleanup(self.t)
     }
 
     /// Error for a call without an instance, or one not allowed in its state.

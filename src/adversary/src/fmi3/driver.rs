@@ -6,7 +6,7 @@
 use super::{Fmi3, Group3, Mirror3, State3, Target3};
 use crate::arguments::{identity, instance_name, CArg, Experiment};
 use crate::recorder::{record3, Recorder};
-use crate::report::{Expect, Stats, Status, Violation, ERROR};
+use crate::report::{Expect, Status, Violation, ERROR};
 use crate::rules::Step;
 use crate::session::{Comp, Live, Session};
 use crate::Entropy;
@@ -33,18 +33,8 @@ impl<'t, 'f> Driver3<'t, 'f> {
         }
     }
 
-    /// The counters of the calls made so far, by [`fmi3_host::RAW_FUNCTION_NAMES`].
-    pub fn stats(&self) -> &Stats {
-        &self.s.stats
-    }
-
     pub(super) fn f(&self) -> &'f RawFunctions {
         self.t.functions
-    }
-
-    /// Frees all states (through a live or a fresh instance) and all instances.
-    pub fn cleanup(&mut self) -> Result<(), Violation> {
-        self.s.cleanup(self.t)
     }
 
     /// Error for a call without an instance, or one not allowed in its state.
