@@ -5,13 +5,29 @@
 //! instantiation's result.
 
 use super::arguments::Experiment;
+use super::legal::LegalCalls;
+use super::mirror::Mirror;
 use super::recorder::Recorder;
 use super::report::{Expect, Status, Violation, ERROR, OK, OK_OR_ERROR};
-use super::session::{Before, Comp, Session, Version};
+use super::session::{Before, Comp, Live, Session, Version};
 use super::Entropy;
 use std::ffi::{c_char, c_void, CStr};
 
 impl<V: Version> Session<'_, V> {
+    /// Frees all states (through a live instance, or a fresh Co-Simulation one of
+    /// `t` when none is left) and all instances.
+    pub fn cleanup<T: LegalCalls<V = V>>(&mut self, t: &T) -> Result<(), Violation> {
+        if !self.states.is_empty() && self.live.is_empty() {
+            let log = Box::new(Recorder::default());
+            let Ok((c, keep)) = t.instantiate(c"cleanup", &log) else {
+                let function = T::INSTANTIATE;
+                return Err(self.violation(format!("a valid {function} returned NULL")));
+            };
+            (self.live).push(Live::new(c, (log, keep), true, false, Mirror::new(false)));
+        }
+        self.free_everything()
+    }
+
     /// A function without arguments that returns the static string `expected`
     /// (fmi2GetTypesPlatform, fmi*GetVersion).
     pub fn call_static_string(
@@ -45,21 +61,19 @@ impl<V: Version> Session<'_, V> {
         &mut self,
         e: &mut impl Entropy,
         function: usize,
-        (allowed, exits_initialization): (impl Fn(&V::Mirror) -> bool, bool),
+        (allowed, exits_initialization): (impl Fn(&Mirror<V::State>) -> bool, bool),
         call: impl FnOnce(&V::Functions, *mut c_void) -> Status,
-        then: impl FnOnce(&mut V::Mirror),
+        then: impl FnOnce(&mut Mirror<V::State>),
     ) -> Result<(), Violation> {
         let comp = self.pick_comp(e);
         let expect = if self.refused_unless(comp, allowed) {
             ERROR
-        } else if exits_initialization && self.mirror(comp).is_some_and(V::hostile) {
+        } else if exits_initialization && self.mirror(comp).is_some_and(|m| m.hostile) {
             Expect::OneOf(OK_OR_ERROR)
         } else {
             OK
         };
-        let c = self.comp_ptr(comp);
-        self.note(V::NAMES[function].to_string());
-        let before = self.before(comp);
+        let (c, before) = self.start(comp, V::NAMES[function].to_string());
         let got = call(self.f, c);
         self.check(function, comp, got, expect, before)?;
         if let (Some(m), Status::Ok) = (self.mirror_mut(comp), got) {
@@ -75,23 +89,20 @@ impl<V: Version> Session<'_, V> {
         &mut self,
         e: &mut impl Entropy,
         function: usize,
-        allowed: impl Fn(&V::Mirror) -> bool,
+        allowed: impl Fn(&Mirror<V::State>) -> bool,
         call: impl FnOnce(&V::Functions, *mut c_void, &Experiment) -> Status,
-        then: impl FnOnce(&mut V::Mirror),
+        then: impl FnOnce(&mut Mirror<V::State>),
     ) -> Result<(), Violation> {
         let comp = self.pick_comp(e);
         let x = Experiment::pick(e, self.legal);
         let refused = self.refused_unless(comp, allowed) || !x.valid();
-        let c = self.comp_ptr(comp);
-        self.note(format!("{}({})", V::NAMES[function], x.describe()));
-        let before = self.before(comp);
+        let (c, before) = self.start(comp, format!("{}({})", V::NAMES[function], x.describe()));
         let got = call(self.f, c, &x);
         self.check(function, comp, got, Expect::error_if(refused, OK), before)?;
         if let (Some(m), Status::Ok) = (self.mirror_mut(comp), got) {
-            let (time, start_time, stop_time) = V::times_mut(m);
-            *start_time = x.start;
-            *time = x.start;
-            *stop_time = x.stop_time();
+            m.start_time = x.start;
+            m.time = x.start;
+            m.stop_time = x.stop_time();
             then(m);
         }
         Ok(())
@@ -145,7 +156,7 @@ impl<V: Version> Session<'_, V> {
         self.check(function, comp, got, expect, before)?;
         if let (Some(m), Some(kept)) = (self.mirror_mut(comp), kept) {
             match got {
-                Status::Ok => *V::hostile_mut(m) |= hostile,
+                Status::Ok => m.hostile |= hostile,
                 Status::Error if tuning_refusable => *m = kept,
                 _ => {}
             }
