@@ -12,11 +12,11 @@ and 1 / 3 ms; the Jacobi master at 1 ms; the 16-bit encoder at 1 ms. In each:
 - paper1 (on the reference) flagged on joint 1 only, within 50 ms of the onset at 10 s
   (100 ms at 5 ms), the flag staying up, nothing before; the same for the 12 N.m bias on
   joint 1 from t = 0.1 s from rest (no blanket inhibition of the start) and for two of
-  the Rust matrix's custom faults (``study::conditions::CUSTOM_FAULTS``, onsets off every
+  the Rust matrix's custom faults (``conditions::CUSTOM_FAULTS``, onsets off every
   step grid; each fault runs under two or three conditions);
 - paper1's tracking RMSE over the 30 s <= 1e-3 rad per link (5e-3 at 5 ms, 5e-4 with the
   encoder), 1/3 ms steps included;
-- every run gives the Rust master's numbers (``cargo run --release -p study --bin
+- every run gives the Rust master's numbers (``cargo run --release -p conditions --bin
   conditions -- --json``, the same runs through the C ABI): the same number of samples,
   of flagged samples, first-detection times per joint identical to the bit, the same RMSE.
 
@@ -56,7 +56,7 @@ FAULTS_PER_CONDITION = 2
 
 @dataclass(frozen=True)
 class Condition:
-    """How the host runs the loop (``study::conditions::Condition``)."""
+    """How the host runs the loop (``conditions::Condition``)."""
     name: str
     step: float
     pattern: tuple = ()
@@ -103,7 +103,7 @@ NAMES = list(BY_NAME)
 def rust_matrix(packaged):  # noqa: F811
     """The Rust master's measures of every run of the matrix (the conditions binary's
     ``--json``), on the same packaged FMUs."""
-    cargo("build", "--release", "-q", "-p", "study", "--bin", "conditions")
+    cargo("build", "--release", "-q", "-p", "conditions", "--bin", "conditions")
     result = subprocess.run([str(target_dir() / "release" / "conditions"), "--json"],
                             capture_output=True, text=True, timeout=1200)
     assert result.returncode == 0, result.stderr

@@ -2,10 +2,10 @@
 //! the closed loop against the FMI 2.0 one, the state machine, the argument checks,
 //! discard, FMU states and threads.
 
+use cosim::closed_loop::{run_fmus, Scenario};
+use cosim::closed_loop3::run_fmus3;
 use fmi3_host::{Fmu3, Instance3, InstantiateError3, DISCARD, ERROR};
 use std::sync::OnceLock;
-use study::closed_loop::{run_fmus, Scenario};
-use study::closed_loop3::run_fmus3;
 
 use compliance::support::logged;
 

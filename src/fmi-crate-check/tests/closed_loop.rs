@@ -1,7 +1,7 @@
 //! The closed loop of the packaged FMUs driven by the `fmi` crate (rust-fmi's importer,
 //! written independently of this project: its own unzipping, XML schema, bindgen
 //! bindings and libloading), in FMI 2.0 and in FMI 3.0, against the project's own
-//! master (`study::closed_loop::run_fmus`, `study::closed_loop3::run_fmus3`) on the
+//! master (`cosim::closed_loop::run_fmus`, `cosim::closed_loop3::run_fmus3`) on the
 //! same scenario: equal to the bit, step for step (same calls, same arithmetic in the
 //! FMUs; the importer only moves the numbers).
 //!
@@ -14,7 +14,7 @@ use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _};
 use fmi::traits::FmiImport as _;
-use study::closed_loop::{Scenario, Trace};
+use cosim::closed_loop::{Scenario, Trace};
 
 const STOP: f64 = 11.0;
 const H: f64 = 1e-3;
@@ -266,7 +266,7 @@ fn fmi3_loop(s: &Scenario, fault_scenario: i64) -> Record {
 fn the_fmi_crate_drives_the_fmi2_loop_to_the_projects_results() {
     let (plant, ctrl) = fmu_build::packaged_fmus();
     let s = scenario();
-    let project = study::closed_loop::run_fmus(plant, ctrl, &s).expect("project loop");
+    let project = cosim::closed_loop::run_fmus(plant, ctrl, &s).expect("project loop");
     let project = Record::of(&project);
     let paper1 = plant
         .info
@@ -287,7 +287,7 @@ fn the_fmi_crate_drives_the_fmi3_loop_to_the_projects_results() {
         load(&fmu_build::fmi3::AFTC),
     );
     let s = scenario();
-    let project = study::closed_loop3::run_fmus3(&plant, &ctrl, &s).expect("project loop");
+    let project = cosim::closed_loop3::run_fmus3(&plant, &ctrl, &s).expect("project loop");
     let project = Record::of(&project);
     let paper1 = fmu_build::packaged_fmus()
         .0
@@ -299,6 +299,6 @@ fn the_fmi_crate_drives_the_fmi3_loop_to_the_projects_results() {
     theirs.assert_fault_1_detected();
     // And the FMI 3.0 loop is the FMI 2.0 loop (same model code, same arithmetic).
     let (plant2, ctrl2) = fmu_build::packaged_fmus();
-    let fmi2 = study::closed_loop::run_fmus(plant2, ctrl2, &s).expect("FMI 2.0 loop");
+    let fmi2 = cosim::closed_loop::run_fmus(plant2, ctrl2, &s).expect("FMI 2.0 loop");
     theirs.assert_bit_equal(&Record::of(&fmi2), "FMI 3.0 against FMI 2.0");
 }

@@ -41,7 +41,7 @@ fn configurations() -> [(&'static str, &'static str, ControllerConfig); 4] {
             "quantized",
             "quantized (q_resolution = 2π/2^16)",
             ControllerConfig {
-                q_resolution: study::conditions::ENCODER_16_BIT,
+                q_resolution: conditions::ENCODER_16_BIT,
                 ..default
             },
         ),

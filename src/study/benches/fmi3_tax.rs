@@ -22,10 +22,10 @@
 mod common;
 
 use common::{full_run, machine, median, timed};
+use cosim::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
+use cosim::closed_loop3::run_fmus3_summary;
 use fmi3_host::Fmu3;
 use std::path::{Path, PathBuf};
-use study::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
-use study::closed_loop3::run_fmus3_summary;
 
 /// The FMI 3.0 plant and controller packaged in `dir` (default `target/fmu/fmi3`).
 fn fmus3(dir: Option<&Path>) -> (Fmu3, Fmu3) {

@@ -18,7 +18,7 @@
 mod common;
 
 use common::{full_run, machine, median, timed};
-use study::closed_loop::{
+use cosim::closed_loop::{
     run_direct, run_direct_summary, run_fmus, run_fmus_summary, Scenario, Summary,
 };
 

@@ -15,10 +15,10 @@
 mod common;
 
 use common::{full_run, machine, median, timed};
+use cosim::closed_loop::{run_fmus, run_fmus_summary, Scenario};
 use fmi2_host::Fmu;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
-use study::closed_loop::{run_fmus, run_fmus_summary, Scenario};
 
 /// Runs `n` copies of `scenario` on `jobs` threads; returns the wall time and the
 /// mean time of one scenario as its thread saw it.

@@ -347,10 +347,8 @@ pub fn claims_markdown(study: &Study) -> String {
     for c in &study.claims {
         let _ = writeln!(
             s,
-            "- **{}**: {}\n  - {}",
-            c.verdict(),
-            c.statement,
-            c.evidence.join("\n  - ")
+            "{}",
+            c.render(&format!("- **{}**:", c.verdict()), "  - ")
         );
     }
     s
@@ -360,13 +358,7 @@ pub fn claims_markdown(study: &Study) -> String {
 pub fn claims_text(study: &Study) -> String {
     let mut s = String::from("\nClaims of the paper\n");
     for c in &study.claims {
-        let _ = writeln!(
-            s,
-            "{:<5} {}\n      {}",
-            c.verdict(),
-            c.statement,
-            c.evidence.join("\n      ")
-        );
+        let _ = writeln!(s, "{}", c.render(&format!("{:<5}", c.verdict()), "      "));
     }
     s
 }

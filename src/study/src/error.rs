@@ -56,14 +56,5 @@ through_cosim!(
     fmi2_host::CallError,
     fmi2_host::Error,
     fmi2_host::VariableError,
-    fmi2_host::InstantiateError,
-    String
+    fmi2_host::InstantiateError
 );
-
-/// For the one module that still reports errors as text (the host-conditions
-/// sweep); goes with it when that module returns [`Error`].
-impl From<Error> for String {
-    fn from(e: Error) -> String {
-        e.to_string()
-    }
-}

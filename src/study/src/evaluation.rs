@@ -1,13 +1,13 @@
 //! The evaluation of the runs: the tables' rows, the detection, convergence and
 //! velocity summaries, and the [`Study`] that holds them.
 
-use crate::closed_loop::Trace;
 use crate::options::Options;
 use crate::scenarios::{
     Case, Fault, Purpose, AFTC_STW, CONVERGENCE_BOUND, ENCODER_RESOLUTION, FAULT_1_TIME, OFFSET,
     PAPER_TABLE_I, PAPER_TABLE_II, STARTUP, VARIANTS,
 };
 use crate::settings::ControllerSettings;
+use cosim::closed_loop::Trace;
 use std::time::Duration;
 
 /// A finished case.
@@ -94,6 +94,12 @@ impl Claim {
         } else {
             "FAILS"
         }
+    }
+    /// `verdict statement`, then each item of the evidence on a line of its own
+    /// after `bullet`.
+    pub fn render(&self, verdict: &str, bullet: &str) -> String {
+        let items = self.evidence.join(&format!("\n{bullet}"));
+        format!("{verdict} {}\n{bullet}{items}", self.statement)
     }
 }
 

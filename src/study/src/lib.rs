@@ -23,7 +23,6 @@
 #![forbid(unsafe_code)]
 
 pub mod claims;
-pub mod conditions;
 mod error;
 pub mod evaluation;
 mod format;
@@ -33,13 +32,8 @@ pub mod runner;
 pub mod scenarios;
 pub mod settings;
 
-// The closed loops and reference runs live in `cosim`; their paths under `study::`
-// stay for the study's modules, benches and the tools that drive the study.
-pub use cosim::{closed_loop, closed_loop3, reference};
-
 // The study's API at the crate root, as before the split into modules.
 pub use claims::{claims, claims_markdown, claims_text};
-pub use cosim::exit_with;
 pub use error::Error;
 pub use evaluation::{
     convergence_time, CaseResult, Claim, Convergence, Detection, Row, Study, Table,

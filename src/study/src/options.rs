@@ -1,7 +1,7 @@
 //! The study's command line and `--params` files.
 
-use crate::closed_loop::Parameters;
 use crate::Error;
+use cosim::closed_loop::Parameters;
 use std::path::PathBuf;
 
 /// Command-line options of the study (see [`Options::parse`]).
@@ -70,20 +70,32 @@ struct Cli {
     params: Vec<PathBuf>,
 }
 
-fn positive_number(text: &str) -> Result<f64, String> {
-    let x: f64 = text.parse().map_err(|e| format!("{e}"))?;
+/// Why a number of the command line is refused.
+#[derive(Debug, thiserror::Error)]
+enum NumberError {
+    #[error(transparent)]
+    Real(#[from] std::num::ParseFloatError),
+    #[error(transparent)]
+    Count(#[from] std::num::ParseIntError),
+    #[error("must be a positive number")]
+    NotPositive,
+    #[error("must be at least 1")]
+    Zero,
+}
+
+fn positive_number(text: &str) -> Result<f64, NumberError> {
+    let x: f64 = text.parse()?;
     if x.is_finite() && x > 0.0 {
         Ok(x)
     } else {
-        Err("must be a positive number".into())
+        Err(NumberError::NotPositive)
     }
 }
 
-fn at_least_one(text: &str) -> Result<usize, String> {
-    match text.parse::<usize>() {
-        Ok(0) => Err("must be at least 1".into()),
-        Ok(n) => Ok(n),
-        Err(e) => Err(format!("{e}")),
+fn at_least_one(text: &str) -> Result<usize, NumberError> {
+    match text.parse::<usize>()? {
+        0 => Err(NumberError::Zero),
+        n => Ok(n),
     }
 }
 

@@ -2,12 +2,12 @@
 //! evaluation and the claims.
 
 use crate::claims::claims;
-use crate::closed_loop::{run_fmus, Trace};
 use crate::evaluation::{evaluate, is_singularity, CaseResult, Study};
 use crate::options::Options;
 use crate::scenarios::{cases, Case};
 use crate::settings::controller_settings;
 use crate::Error;
+use cosim::closed_loop::{run_fmus, Trace};
 use fmi2_host::Fmu;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;

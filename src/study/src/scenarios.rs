@@ -1,8 +1,8 @@
 //! The scenarios of section V: the paper's constants (fault onsets, the published
 //! tables, the readings' bounds), the table rows, and the cases the study runs.
 
-use crate::closed_loop::Scenario;
 use crate::options::Options;
+use cosim::closed_loop::Scenario;
 
 /// Fault onsets of the paper's scenarios (s).
 pub const FAULT_1_TIME: f64 = 10.0;

@@ -1,33 +1,46 @@
 //! The controller's parameters the evaluation needs, read back from the Aftc FMU,
 //! and the velocity estimate recovered from its outputs.
 
-use crate::closed_loop::Parameters;
 use crate::Error;
+use cosim::closed_loop::Parameters;
 use fmi2_host::Fmu;
 
-/// Controller parameters the evaluation needs, read back from an `Aftc` instance
-/// (with the study's common parameters applied) through fmi2GetReal.
-#[derive(Clone, Debug, Default)]
-pub struct ControllerSettings {
-    pub omega: f64,
-    /// `threshold[i]` (rad/s2), the paper's (30).
-    pub threshold: [f64; 3],
-    /// `torque_threshold[i]` (N.m).
-    pub torque_threshold: [f64; 3],
-    /// `detection` item.
-    pub detection: String,
-    pub sigma1: f64,
-    pub sigma2: f64,
-    pub phi: f64,
-    pub l: f64,
-    pub p: f64,
-    pub ntsm_k: f64,
-    pub ntsm_a: f64,
-    pub ftsm_k1: f64,
-    pub ftsm_a1: f64,
-    pub ftsm_k2: f64,
-    pub ftsm_a2: f64,
+/// Declares [`ControllerSettings`] with the real scalars the evaluation reads, each
+/// field named as the FMU's variable it is read from, so that the list is written once.
+macro_rules! controller_settings_with_scalars {
+    ($($name:ident),* $(,)?) => {
+        /// Controller parameters the evaluation needs, read back from an `Aftc` instance
+        /// (with the study's common parameters applied) through fmi2GetReal.
+        #[derive(Clone, Debug, Default)]
+        pub struct ControllerSettings {
+            $(
+                #[doc = concat!("The controller's `", stringify!($name), "`.")]
+                pub $name: f64,
+            )*
+            /// `threshold[i]` (rad/s2), the paper's (30).
+            pub threshold: [f64; 3],
+            /// `torque_threshold[i]` (N.m).
+            pub torque_threshold: [f64; 3],
+            /// `detection` item.
+            pub detection: String,
+        }
+
+        impl ControllerSettings {
+            /// Reads every real scalar by its name with `get`, in the order declared.
+            fn read_scalars(
+                &mut self,
+                mut get: impl FnMut(&str) -> Result<f64, Error>,
+            ) -> Result<(), Error> {
+                $(self.$name = get(stringify!($name))?;)*
+                Ok(())
+            }
+        }
+    };
 }
+
+controller_settings_with_scalars!(
+    omega, sigma1, sigma2, phi, l, p, ntsm_k, ntsm_a, ftsm_k1, ftsm_a1, ftsm_k2, ftsm_a2,
+);
 
 /// Reads the parameters the evaluation needs back from an `Aftc` instance with
 /// `parameters` applied (initialized, as a master would, then fmi2GetReal).
@@ -48,21 +61,8 @@ pub fn controller_settings(
         inst.get_real(&[info.vr(name)?], &mut v)?;
         Ok(v[0])
     };
-    let mut s = ControllerSettings {
-        omega: get("omega")?,
-        sigma1: get("sigma1")?,
-        sigma2: get("sigma2")?,
-        phi: get("phi")?,
-        l: get("l")?,
-        p: get("p")?,
-        ntsm_k: get("ntsm_k")?,
-        ntsm_a: get("ntsm_a")?,
-        ftsm_k1: get("ftsm_k1")?,
-        ftsm_a1: get("ftsm_a1")?,
-        ftsm_k2: get("ftsm_k2")?,
-        ftsm_a2: get("ftsm_a2")?,
-        ..Default::default()
-    };
+    let mut s = ControllerSettings::default();
+    s.read_scalars(&mut get)?;
     for i in 0..3 {
         s.threshold[i] = get(&format!("threshold[{}]", i + 1))?;
         s.torque_threshold[i] = get(&format!("torque_threshold[{}]", i + 1))?;

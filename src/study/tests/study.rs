@@ -3,10 +3,10 @@
 //! files, the velocity estimate recovered from the FMU outputs, FTSM's discard, and
 //! the command line.
 
+use cosim::closed_loop::Scenario;
 use fmi2_host::Fmu;
 use std::path::PathBuf;
 use std::sync::OnceLock;
-use study::closed_loop::Scenario;
 use study::{self, Case, Fault, Options, Purpose, Study, VARIANTS};
 
 fn fmus() -> &'static (Fmu, Fmu) {

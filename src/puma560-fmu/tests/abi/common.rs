@@ -74,7 +74,7 @@ pub fn initialized_with<'a>(
 
 /// The torque input of the documented reference experiment.
 pub fn tau_of(t: f64) -> [f64; 3] {
-    study::reference::Signal::Sine.tau(t)
+    cosim::reference::Signal::Sine.tau(t)
 }
 
 pub fn v3(x: [f64; 3]) -> Vec3 {

@@ -192,7 +192,7 @@ fn variable_step_sizes_and_accumulated_time() {
 fn reference_experiment_matches_the_fmu() {
     // The first 0.5 s of the documented reference (`reference-plant`), through the ABI.
     let fmu = load();
-    let experiment = study::reference::Experiment {
+    let experiment = cosim::reference::Experiment {
         stop: 0.5,
         ..Default::default()
     };

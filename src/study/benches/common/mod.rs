@@ -83,8 +83,8 @@ pub fn fmus() -> (Fmu, Fmu) {
 
 /// The benchmarks' scenario: fault 1 of the paper from the reference, 30 s for a full
 /// run (`cargo bench`), 1 s otherwise.
-pub fn paper1_scenario(full: bool) -> study::closed_loop::Scenario {
-    let mut scenario = study::closed_loop::Scenario::paper()
+pub fn paper1_scenario(full: bool) -> cosim::closed_loop::Scenario {
+    let mut scenario = cosim::closed_loop::Scenario::paper()
         .plant("fault_scenario", "paper1")
         .on_reference();
     if !full {

@@ -64,5 +64,5 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn main() -> ExitCode {
-    study::exit_with("study", run())
+    cosim::exit_with("study", run())
 }

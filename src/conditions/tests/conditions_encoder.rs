@@ -3,9 +3,10 @@
 //! there (the fixed `torque_threshold` widened by the quantum's bound, `ftc::QuantizedTde`)
 //! come from the fault-free runs.
 
-use study::conditions::{
-    fault_free_from_rest, fault_free_on_reference, threshold_ratio, CONDITIONS,
-};
+use conditions::{fault_free_from_rest, fault_free_on_reference, threshold_ratio, CONDITIONS};
+
+mod common;
+use common::largest_below_one;
 
 /// Fault-free 30 s from rest and on the reference with the encoder: the healthy torque
 /// residual stays below its threshold on every joint (no flag) and comes within a
@@ -30,10 +31,7 @@ fn encoder_thresholds_come_from_the_fault_free_runs() {
             "{} {label}: largest |fault_estimate| / detection_threshold {r:.3?}",
             c.name
         );
-        for (i, x) in r.iter().enumerate() {
-            assert!(*x < 1.0, "{label}: joint {} flagged: {r:?}", i + 1);
-            worst = worst.max(*x);
-        }
+        worst = worst.max(largest_below_one(label, r));
     }
     assert!(
         worst >= 0.5,

@@ -1,15 +1,18 @@
 //! The fault diagnosis and the tracking under the host conditions of the condition
-//! matrix (`study::conditions`), through the packaged FMUs' C ABI with the default
+//! matrix (the `conditions` crate), through the packaged FMUs' C ABI with the default
 //! parameters. `every_condition_of_the_matrix` asserts the whole goal (the README's
 //! condition table is its measurement).
 
-use study::closed_loop::Trace;
-use study::conditions::{
+use conditions::{
     fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
     Condition, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
 };
+use cosim::closed_loop::{Scenario, Trace};
 
-fn run(c: &Condition, s: study::closed_loop::Scenario) -> Trace {
+mod common;
+use common::largest_below_one;
+
+fn run(c: &Condition, s: Scenario) -> Trace {
     let (p, f) = fmu_build::packaged_fmus();
     c.run(p, f, &s).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -81,6 +84,18 @@ const DIAGNOSIS_HOLDS: [&str; 7] = [
     "Jacobi, h = 1 ms",
 ];
 
+/// The largest of `ratio` over the joints and the conditions of [`DIAGNOSIS_HOLDS`],
+/// none of them reaching 1 (printed as `what`, per condition).
+fn largest_where_the_diagnosis_holds(what: &str, ratio: impl Fn(&Condition) -> [f64; 3]) -> f64 {
+    let mut worst = f64::NEG_INFINITY;
+    for name in DIAGNOSIS_HOLDS {
+        let r = ratio(&condition(name));
+        println!("{name}: {what} {r:.3?}");
+        worst = worst.max(largest_below_one(name, r));
+    }
+    worst
+}
+
 /// The widening for the differentiator's prior of the default test
 /// (`ftc::PRIOR_GAIN_MOTION`, `ftc::PRIOR_DECAY`) comes from the fault-free starts from
 /// rest (only the Jacobi master's uses it: measured 0.57 on joint 2): under the conditions where the start
@@ -92,20 +107,14 @@ const DIAGNOSIS_HOLDS: [&str; 7] = [
 fn prior_widening_comes_from_the_starts_from_rest() {
     let (p, f) = fmu_build::packaged_fmus();
     let fixed = fmu_models::aftc::DEFAULT_TORQUE_THRESHOLD;
-    let mut worst = f64::NEG_INFINITY;
-    for name in DIAGNOSIS_HOLDS {
-        let c = condition(name);
-        let s = study::closed_loop::Scenario {
-            stop_time: 0.3,
-            ..fault_free_from_rest()
-        };
-        let r = study::conditions::widening_use(&c, p, f, &s, fixed).expect("runs");
-        println!("{name}: largest share of the prior widening used {r:.3?}");
-        for (i, x) in r.iter().enumerate() {
-            assert!(*x < 1.0, "{name}: joint {} flagged: {r:?}", i + 1);
-            worst = worst.max(*x);
-        }
-    }
+    let s = Scenario {
+        stop_time: 0.3,
+        ..fault_free_from_rest()
+    };
+    let worst =
+        largest_where_the_diagnosis_holds("largest share of the prior widening used", |c| {
+            conditions::widening_use(c, p, f, &s, fixed).expect("runs")
+        });
     assert!(
         worst >= 0.5,
         "the healthy start uses at most {worst:.3} of the prior widening: PRIOR_GAIN_MOTION / PRIOR_DECAY are stale (too wide)"
@@ -136,15 +145,11 @@ fn every_condition_of_the_matrix() {
 #[test]
 fn torque_thresholds_come_from_the_fault_free_runs() {
     let (p, f) = fmu_build::packaged_fmus();
-    let mut worst = 0.0f64;
-    for name in DIAGNOSIS_HOLDS {
-        let c = condition(name);
-        let r =
-            study::conditions::threshold_ratio(&c, p, f, &fault_free_on_reference()).expect("runs");
-        println!("{name}: largest |fault_estimate| / detection_threshold {r:.3?}");
-        assert!(r.iter().all(|x| *x < 1.0), "{name}: flagged: {r:?}");
-        worst = r.iter().copied().fold(worst, f64::max);
-    }
+    let s = fault_free_on_reference();
+    let worst =
+        largest_where_the_diagnosis_holds("largest |fault_estimate| / detection_threshold", |c| {
+            conditions::threshold_ratio(c, p, f, &s).expect("runs")
+        });
     assert!(
         worst >= 0.5,
         "the healthy residual peaks at {worst:.3} of the thresholds, below 1/2: stale (too wide)"
@@ -164,13 +169,13 @@ fn adaptive_thresholds_come_from_the_fault_free_runs() {
     let mut worst = [0.0f64; 3];
     for c in &CONDITIONS {
         let s = fault_free_on_reference().controller("detection", "adaptive");
-        let r = study::conditions::threshold_ratio(c, p, f, &s).expect("runs");
+        let r = conditions::threshold_ratio(c, p, f, &s).expect("runs");
         println!(
             "{}: largest |fault_estimate| / detection_threshold {r:.3?}",
             c.name
         );
+        largest_below_one(c.name, r);
         for i in 0..3 {
-            assert!(r[i] < 1.0, "{}: joint {} flagged: {r:?}", c.name, i + 1);
             worst[i] = worst[i].max(r[i]);
         }
     }

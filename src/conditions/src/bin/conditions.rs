@@ -5,7 +5,7 @@
 //! joint, and paper1's tracking RMSE; then the healthy residual maxima per condition.
 //!
 //! ```text
-//! cargo run --release -p fmu-build && cargo run --release -p study --bin conditions
+//! cargo run --release -p fmu-build && cargo run --release -p conditions --bin conditions
 //! ```
 //!
 //! `--json` prints, instead of the table, every run's measures for the fmpy test of the
@@ -15,13 +15,13 @@
 //! the run labels `fault-free from rest`, `fault-free on the reference`, `paper1`,
 //! `startup bias` and each custom fault's label; reals in shortest round-trip form.
 
+use conditions::{
+    fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
+    Condition, Error, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
+};
+use cosim::closed_loop::{Scenario, Trace};
 use serde_json::{json, Map, Value};
 use std::process::ExitCode;
-use study::closed_loop::Trace;
-use study::conditions::{
-    fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
-    Condition, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
-};
 
 fn ms(iso: &Isolation, window: f64) -> String {
     let mark = if iso.holds(window) { "" } else { " ✗" };
@@ -46,9 +46,9 @@ fn row(
     c: &Condition,
     extra: &[(String, String)],
     runs: &mut Map<String, Value>,
-) -> Result<(String, [f64; 3]), String> {
+) -> Result<(String, [f64; 3]), Error> {
     let (p, f) = fmu_build::packaged_fmus();
-    let run = |mut s: study::closed_loop::Scenario| {
+    let run = |mut s: Scenario| {
         s.controller.extend(extra.iter().cloned());
         c.run(p, f, &s)
     };
