@@ -3,7 +3,7 @@
 
 use crate::BuildError;
 use fmi2_export::xml::{escape, real_text};
-use fmi2_export::{Causality, Description, Start, VarType, Variable};
+use fmi2_export::{Causality, Description, ModelDefinition, Start, VarType, Variable};
 
 fn causality(v: &Variable) -> &'static str {
     match v.causality {
@@ -79,15 +79,13 @@ pub fn index_html(d: &Description) -> String {
         }
         enums.push_str("</ol>\n");
     }
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{name}</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left}}</style>
-</head><body>
-<h1>{name}</h1>
-<p>{description}</p>
-<p>FMI 2.0 {interfaces}, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>, version {version}, license {license}.</p>
-{model_exchange}
+    let interfaces = if d.model_exchange.is_some() {
+        "Model Exchange and Co-Simulation"
+    } else {
+        "Co-Simulation"
+    };
+    let body = format!(
+        r#"{model_exchange}
 <h2>Model</h2>
 {doc}
 <h2>Variables</h2>
@@ -95,20 +93,8 @@ pub fn index_html(d: &Description) -> String {
 {rows}</table>
 <h2>Enumerations</h2>
 {enums}
-</body></html>
 "#,
-        name = escape(def.model_name),
-        description = escape(def.description),
-        id = escape(def.model_identifier),
-        guid = escape(&d.guid),
-        version = escape(def.version),
-        license = escape(def.license),
         doc = def.documentation_html,
-        interfaces = if d.model_exchange.is_some() {
-            "Model Exchange and Co-Simulation"
-        } else {
-            "Co-Simulation"
-        },
         model_exchange = match &d.model_exchange {
             Some(me) => {
                 let name = |vr: &u32| {
@@ -125,6 +111,55 @@ pub fn index_html(d: &Description) -> String {
             }
             None => String::new(),
         },
+    );
+    let identity = Identity {
+        title: def.model_name.to_string(),
+        standard: format!("FMI 2.0 {interfaces}"),
+        key: ("GUID", &d.guid),
+        separator: " ",
+        note: "",
+    };
+    html_page(def, &identity, &body)
+}
+
+/// What the head of an FMU's documentation says of it, in either FMI version.
+pub struct Identity<'a> {
+    /// The page's title and heading (plain text).
+    pub title: String,
+    /// The standard and interfaces, e.g. `FMI 2.0 Co-Simulation`.
+    pub standard: String,
+    /// The identifying attribute of the description and its value (the GUID, the
+    /// instantiation token).
+    pub key: (&'a str, &'a str),
+    /// Between that value and the version (a space or a line break).
+    pub separator: &'a str,
+    /// HTML after the license, in the same paragraph.
+    pub note: &'a str,
+}
+
+/// An FMU's documentation/index.html: the head, the heading, the model's description
+/// and `identity`, then `body` (HTML, ending with a line break).
+pub fn html_page(def: &ModelDefinition, identity: &Identity, body: &str) -> String {
+    let (key, value) = identity.key;
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left}}</style>
+</head><body>
+<h1>{title}</h1>
+<p>{description}</p>
+<p>{standard}, modelIdentifier <code>{id}</code>, {key} <code>{value}</code>,{separator}version {version}, license {license}.{note}</p>
+{body}</body></html>
+"#,
+        title = escape(&identity.title),
+        description = escape(def.description),
+        standard = identity.standard,
+        id = escape(def.model_identifier),
+        value = escape(value),
+        separator = identity.separator,
+        version = escape(def.version),
+        license = escape(def.license),
+        note = identity.note,
     )
 }
 

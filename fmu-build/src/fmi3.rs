@@ -98,17 +98,8 @@ pub fn index_html(d: &Fmi3Description) -> String {
             escape(&v.description)
         ));
     }
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{name} (FMI 3.0)</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left}}</style>
-</head><body>
-<h1>{name} (FMI 3.0)</h1>
-<p>{description}</p>
-<p>FMI 3.0 Co-Simulation, modelIdentifier <code>{id}</code>, instantiationToken <code>{token}</code>,
-version {version}, license {license}. The same model code as the FMI 2.0 {id}.fmu: the same
-calls give the same numbers to the bit.</p>
-<h2>FMI 3.0 names</h2>
+    let body = format!(
+        r#"<h2>FMI 3.0 names</h2>
 <p>Every per-joint vector of the FMI 2.0 FMU, the scalars <code>name[1]</code>, <code>name[2]</code>,
 <code>name[3]</code>, is one FMI 3.0 array <code>name</code> of three elements (element i is joint i);
 <code>fault[i].kind</code>, <code>fault[i].time</code>, <code>fault[i].value</code> and
@@ -127,17 +118,22 @@ fmi2LastSuccessfulTime statuses). Event Mode is not declared (<code>hasEventMode
 {rows}</table>
 <h2>Model</h2>
 {doc}
-</body></html>
 "#,
-        name = escape(def.model_name),
-        description = escape(def.description),
-        id = escape(def.model_identifier),
-        token = escape(&d.instantiation_token),
-        version = escape(def.version),
-        license = escape(def.license),
         doc = def.documentation_html,
         model_exchange = model_exchange_html(d),
-    )
+    );
+    let note = format!(
+        " The same model code as the FMI 2.0 {}.fmu: the same\ncalls give the same numbers to the bit.",
+        escape(def.model_identifier)
+    );
+    let identity = docs::Identity {
+        title: format!("{} (FMI 3.0)", def.model_name),
+        standard: "FMI 3.0 Co-Simulation".into(),
+        key: ("instantiationToken", &d.instantiation_token),
+        separator: "\n",
+        note: &note,
+    };
+    docs::html_page(def, &identity, &body)
 }
 
 /// What the documentation says of Model Exchange, when the FMU declares it.
