@@ -691,34 +691,28 @@ mod tests {
             assert!(e.contains(want), "{e:?} does not contain {want:?}");
             assert!(e.starts_with("t.toml"), "{e}");
         }
-        let e = Campaign::parse(
-            "name = \"t\"\nduration = -1\nstep = 1e-3\nstart = \"rest\"\n",
-            "t.toml",
-        )
-        .expect_err("negative duration")
-        .to_string();
-        assert!(e.contains("line 2: `duration`"), "{e}");
-        let e = Campaign::parse(
-            "name = \"t\"\nduration = 1\nstep = [1e-3, 0]\nstart = \"rest\"\n",
-            "t.toml",
-        )
-        .expect_err("zero step")
-        .to_string();
-        assert!(e.contains("line 3: `step`: 0 is not a step"), "{e}");
-        let e = Campaign::parse(
-            "name = \"t\"\nduration = 1\nstep = 1e-3\nstart = \"moving\"\n",
-            "t.toml",
-        )
-        .expect_err("bad start")
-        .to_string();
-        assert!(e.contains("line 4: `start`"), "{e}");
-        let e = Campaign::parse(
-            "name = \"t\"\nstep = 1e-3\nstart = \"rest\"\n[[grid]]\nkind=\"none\"\ncount=1\n",
-            "t.toml",
-        )
-        .expect_err("no duration")
-        .to_string();
-        assert!(e.contains("missing field `duration`"), "{e}");
+        // Whole documents: the header's own keys.
+        for (text, want) in [
+            (
+                "name = \"t\"\nduration = -1\nstep = 1e-3\nstart = \"rest\"\n",
+                "line 2: `duration`",
+            ),
+            (
+                "name = \"t\"\nduration = 1\nstep = [1e-3, 0]\nstart = \"rest\"\n",
+                "line 3: `step`: 0 is not a step",
+            ),
+            (
+                "name = \"t\"\nduration = 1\nstep = 1e-3\nstart = \"moving\"\n",
+                "line 4: `start`",
+            ),
+            (
+                "name = \"t\"\nstep = 1e-3\nstart = \"rest\"\n[[grid]]\nkind=\"none\"\ncount=1\n",
+                "missing field `duration`",
+            ),
+        ] {
+            let e = Campaign::parse(text, "t.toml").expect_err(text).to_string();
+            assert!(e.contains(want), "{e:?} does not contain {want:?}");
+        }
     }
 
     #[test]
