@@ -28,6 +28,14 @@ def simulate_logged(path, messages, **options):
     return simulate_fmu(path, logger=lambda *args: messages.append(args[-1]), **options)
 
 
+def simulate_to_a_discard(path, **options):
+    """A run of 1 s at 1 ms through ``simulate_fmu`` that the FMU is expected to end early
+    (fmi2Discard); returns the result and what the FMU logged."""
+    messages = []
+    result = simulate_logged(path, messages, stop_time=1.0, output_interval=1e-3, **options)
+    return result, messages
+
+
 def fmutool_check(path):
     """Runs ``fmutool -check`` on ``path`` and asserts it found the FMU compliant with
     FMI 2.0 and reported no error."""
@@ -58,14 +66,31 @@ class Slave:
     FMI 2.0 names of the interface page on both: ``name[i]`` (and ``fault[i].kind``) is
     element i of the FMI 3.0 array ``name`` (``fault.kind``)."""
 
-    def __init__(self, path, name):
+    def __init__(self, path, name, record_log=False):
+        """With ``record_log`` (FMI 2.0), what the instance logs is appended to
+        ``messages`` (text) by a logger of its own: fmpy's default logger goes through its
+        printf proxy, which keeps one process-wide logger, and after a
+        ``simulate_fmu(logger=...)`` elsewhere in the process that one may be gone."""
         md = read_model_description(str(path))
         self.fmi3 = md.fmiVersion.startswith("3")
         self.vars = {v.name: v for v in md.modelVariables}
         kind = FMU3Slave if self.fmi3 else FMU2Slave
         self.fmu = kind(guid=md.guid, unzipDirectory=extract(str(path)),
                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate()
+        self.messages = []
+        if record_log:
+            assert not self.fmi3, "record_log is for FMI 2.0 instances"
+            from fmpy import calloc, free
+            from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+            self.callbacks = fmi2CallbackFunctions()
+            self.callbacks.logger = fmi2CallbackLoggerTYPE(
+                lambda env, name, status, category, message: self.messages.append(message.decode()))
+            self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+            self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+            self.fmu.instantiate(callbacks=self.callbacks)
+        else:
+            self.fmu.instantiate()
 
     @staticmethod
     def _value(var, value):

@@ -20,7 +20,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from fmpy_support import fmutool_check, names, simulate_logged
+from fmpy_support import fmutool_check, names, simulate_to_a_discard
 
 H = 1e-3
 STOP = 12.0
@@ -351,12 +351,8 @@ def test_simulate_fmu_stops_at_a_discarded_step(fmu_path):
     # A torque that makes the state overflow in the first step: fmi2DoStep returns
     # fmi2Discard, fmpy asks fmi2GetBooleanStatus(fmi2Terminated) (true) and
     # fmi2GetRealStatus(fmi2LastSuccessfulTime) (0) and ends the simulation there.
-    messages = []
-    result = simulate_logged(
+    result, messages = simulate_to_a_discard(
         fmu_path,
-        messages,
-        stop_time=1.0,
-        output_interval=H,
         start_values={n: 1e300 for n in names("tau")},
         output=names("q"),
     )

@@ -16,7 +16,7 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException  # fmpy raises it for FMI 2.0 calls too
 
-from fmpy_support import names, simulate_logged
+from fmpy_support import names, simulate_logged, simulate_to_a_discard
 
 H = 1e-3
 
@@ -35,12 +35,8 @@ def torque_table(switch_time, huge):
 
 
 def test_plant_diverging_mid_run_stops_at_the_last_successful_time(fmu_path):
-    messages = []
-    result = simulate_logged(
+    result, messages = simulate_to_a_discard(
         fmu_path,
-        messages,
-        stop_time=1.0,
-        output_interval=H,
         input=torque_table(0.25, 1e300),
         output=names("q") + names("qd") + names("tau_actual"),
     )
