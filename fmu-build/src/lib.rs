@@ -9,7 +9,7 @@ pub mod fmi3;
 pub mod ssp;
 pub mod toolchain;
 
-pub use error::BuildError;
+pub use error::{BuildError, SsdError, ValueError};
 use fmi2_export::{ContinuousModel, Description, Model, ModelDefinition};
 use std::io::Write;
 use std::path::{Path, PathBuf};

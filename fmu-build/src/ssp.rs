@@ -6,7 +6,7 @@
 //! of the same type), so that the archive never ships a wiring the FMUs do not have.
 //! ssp/README.md says how Ecos, libcosim and fmpy run it.
 
-use crate::{fmu_dir, workspace_root, BuildError, FmuSpec, ALL};
+use crate::{fmu_dir, workspace_root, BuildError, FmuSpec, SsdError, ValueError, ALL};
 use fmi2_export::{Causality, VarType};
 // The importer's XML reader, shared with the model-description reader.
 use fmi2_host::xml::start_tags;
@@ -46,7 +46,7 @@ struct Ssd {
     connections: Vec<(String, String, String, String)>,
 }
 
-fn read_ssd(xml: &str) -> Result<Ssd, String> {
+fn read_ssd(xml: &str) -> Result<Ssd, SsdError> {
     let tags = start_tags(xml)?;
     let mut ssd = Ssd::default();
     let mut current: Option<String> = None;
@@ -58,13 +58,19 @@ fn read_ssd(xml: &str) -> Result<Ssd, String> {
             tag.attributes
                 .get(name)
                 .cloned()
-                .ok_or_else(|| format!("<{}> at byte {} has no {name} attribute", tag.name, tag.at))
+                .ok_or_else(|| SsdError::MissingAttribute {
+                    tag: tag.name.clone(),
+                    at: tag.at,
+                    attribute: name.into(),
+                })
         };
-        let component = |current: &Option<String>| {
-            current
-                .clone()
-                .ok_or_else(|| format!("<{}> at byte {} outside a component", tag.name, tag.at))
+        let outside = |parent| SsdError::Outside {
+            tag: tag.name.clone(),
+            at: tag.at,
+            parent,
         };
+        let component =
+            |current: &Option<String>| current.clone().ok_or_else(|| outside("a component"));
         match tag.name.as_str() {
             "ssd:SystemStructureDescription" => ssd.version = attr("version")?,
             "ssd:Component" => {
@@ -74,7 +80,7 @@ fn read_ssd(xml: &str) -> Result<Ssd, String> {
                     ..Component::default()
                 };
                 if ssd.components.insert(name.clone(), c).is_some() {
-                    return Err(format!("two components named {name}"));
+                    return Err(SsdError::TwoComponents(name));
                 }
                 current = Some(name);
             }
@@ -83,9 +89,9 @@ fn read_ssd(xml: &str) -> Result<Ssd, String> {
                 pending_connector = Some((attr("name")?, attr("kind")?));
             }
             "ssc:Real" | "ssc:Integer" | "ssc:Boolean" | "ssc:String" | "ssc:Enumeration" => {
-                let (name, kind) = pending_connector.take().ok_or_else(|| {
-                    format!("<{}> at byte {} outside a connector", tag.name, tag.at)
-                })?;
+                let (name, kind) = pending_connector
+                    .take()
+                    .ok_or_else(|| outside("a connector"))?;
                 let c = component(&current)?;
                 ssd.components
                     .get_mut(&c)
@@ -98,9 +104,9 @@ fn read_ssd(xml: &str) -> Result<Ssd, String> {
                 pending_parameter = Some(attr("name")?);
             }
             "ssv:Real" | "ssv:Integer" | "ssv:Boolean" | "ssv:String" | "ssv:Enumeration" => {
-                let name = pending_parameter.take().ok_or_else(|| {
-                    format!("<{}> at byte {} outside a parameter", tag.name, tag.at)
-                })?;
+                let name = pending_parameter
+                    .take()
+                    .ok_or_else(|| outside("a parameter"))?;
                 let c = component(&current)?;
                 ssd.components
                     .get_mut(&c)
@@ -121,10 +127,10 @@ fn read_ssd(xml: &str) -> Result<Ssd, String> {
         }
     }
     if let Some((name, _)) = pending_connector {
-        return Err(format!("connector {name} has no type element"));
+        return Err(SsdError::UntypedConnector(name));
     }
     if let Some(name) = pending_parameter {
-        return Err(format!("parameter {name} has no value element"));
+        return Err(SsdError::NoValue(name));
     }
     Ok(ssd)
 }
@@ -141,139 +147,164 @@ fn connector_type(ty: &VarType) -> &'static str {
 
 /// Checks the SSD text against the model definitions of the project's FMUs; returns
 /// the FMU of each component by name.
-fn check(xml: &str, specs: &[FmuSpec]) -> Result<BTreeMap<String, FmuSpec>, String> {
+fn check(xml: &str, specs: &[FmuSpec]) -> Result<BTreeMap<String, FmuSpec>, SsdError> {
     let ssd = read_ssd(xml)?;
     if ssd.version != "1.0" {
-        return Err(format!("SSP version {:?}, expected \"1.0\"", ssd.version));
+        return Err(SsdError::Version(ssd.version));
     }
     if ssd.components.is_empty() {
-        return Err("no component".into());
+        return Err(SsdError::NoComponent);
     }
     let mut fmus = BTreeMap::new();
     for (name, c) in &ssd.components {
         let spec = specs
             .iter()
             .find(|s| c.source == format!("resources/{}.fmu", s.model_identifier()))
-            .ok_or_else(|| {
-                format!(
-                    "component {name}: source {:?} is none of resources/<modelIdentifier>.fmu",
-                    c.source
-                )
+            .ok_or_else(|| SsdError::UnknownSource {
+                component: name.clone(),
+                file: c.source.clone(),
             })?;
         let d = spec.description();
+        let no_variable = |what, variable: &String| SsdError::NoVariable {
+            component: name.clone(),
+            what,
+            name: variable.clone(),
+            file: c.source.clone(),
+        };
         for (connector, kind, ty) in &c.connectors {
-            let v = d.by_name(connector).ok_or_else(|| {
-                format!(
-                    "component {name}: {connector} is no variable of {}",
-                    c.source
-                )
-            })?;
+            let v = d
+                .by_name(connector)
+                .ok_or_else(|| no_variable("", connector))?;
             let want = match v.causality {
                 Causality::Input => "input",
                 Causality::Output => "output",
                 Causality::Parameter => "parameter",
                 Causality::CalculatedParameter => "calculatedParameter",
                 _ => {
-                    return Err(format!(
-                        "component {name}: {connector} has causality {:?}, not a connector",
-                        v.causality
-                    ))
+                    return Err(SsdError::NotAConnector {
+                        component: name.clone(),
+                        connector: connector.clone(),
+                        causality: v.causality,
+                    })
                 }
             };
             if kind != want {
-                return Err(format!(
-                    "component {name}: connector {connector} is kind {kind}, the variable is {want}"
-                ));
+                return Err(SsdError::Kind {
+                    component: name.clone(),
+                    connector: connector.clone(),
+                    kind: kind.clone(),
+                    variable: want,
+                });
             }
             if ty != connector_type(&v.ty) {
-                return Err(format!(
-                    "component {name}: connector {connector} is {ty}, the variable is {}",
-                    connector_type(&v.ty)
-                ));
+                return Err(SsdError::ConnectorType {
+                    component: name.clone(),
+                    connector: connector.clone(),
+                    element: ty.clone(),
+                    variable: connector_type(&v.ty),
+                });
             }
         }
         for (parameter, ty, value) in &c.parameters {
-            let v = d.by_name(parameter).ok_or_else(|| {
-                format!(
-                    "component {name}: parameter {parameter} is no variable of {}",
-                    c.source
-                )
-            })?;
+            let v = d
+                .by_name(parameter)
+                .ok_or_else(|| no_variable("parameter ", parameter))?;
             if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-                return Err(format!(
-                    "component {name}: {parameter} has causality {:?}, it cannot be bound",
-                    v.causality
-                ));
+                return Err(SsdError::Unbindable {
+                    component: name.clone(),
+                    parameter: parameter.clone(),
+                    causality: v.causality,
+                });
             }
-            let bad =
-                |why: String| format!("component {name}: parameter {parameter} = {value}: {why}");
+            let bad = |why: ValueError| SsdError::BadValue {
+                component: name.clone(),
+                parameter: parameter.clone(),
+                value: value.clone(),
+                why,
+            };
             match (&v.ty, ty.as_str()) {
                 (VarType::Real { .. }, "ssv:Real") => {
                     value
                         .parse::<f64>()
                         .ok()
                         .filter(|x| x.is_finite())
-                        .ok_or_else(|| bad("not a finite number".into()))?;
+                        .ok_or_else(|| bad(ValueError::NotFinite))?;
                 }
                 (VarType::Integer, "ssv:Integer") => {
-                    value.parse::<i32>().map_err(|e| bad(e.to_string()))?;
+                    value.parse::<i32>().map_err(|e| bad(e.into()))?;
                 }
                 (VarType::Boolean, "ssv:Boolean") => {
-                    value.parse::<bool>().map_err(|e| bad(e.to_string()))?;
+                    value.parse::<bool>().map_err(|e| bad(e.into()))?;
                 }
                 // SSP 1.0 runners (Ecos, fmpy) set enumerations as integers: bind the
                 // item's value with ssv:Integer.
                 (VarType::Enumeration(t), "ssv:Integer") => {
-                    let x = value.parse::<i32>().map_err(|e| bad(e.to_string()))?;
+                    let x = value.parse::<i32>().map_err(|e| bad(e.into()))?;
                     let e = d.enumeration(t).expect("declared enumeration");
                     if !e.contains(x) {
-                        return Err(bad(format!("no item of {t} has the value {x}")));
+                        return Err(bad(ValueError::NoItem {
+                            enumeration: t.to_string(),
+                            value: x,
+                        }));
                     }
                 }
                 (t, other) => {
-                    return Err(bad(format!("bound as {other}, the variable is {t:?}")));
+                    return Err(bad(ValueError::BoundAs {
+                        element: other.into(),
+                        variable: format!("{t:?}"),
+                    }));
                 }
             }
         }
         fmus.insert(name.clone(), *spec);
     }
     if ssd.connections.is_empty() {
-        return Err("no connection".into());
+        return Err(SsdError::NoConnection);
     }
     let mut fed = BTreeMap::new();
     for (se, sc, ee, ec) in &ssd.connections {
+        let connection = format!("{se}.{sc} -> {ee}.{ec}");
         let find = |e: &String, c: &String| {
             ssd.components
                 .get(e)
-                .ok_or_else(|| format!("connection {se}.{sc} -> {ee}.{ec}: no component {e}"))?
+                .ok_or_else(|| SsdError::NoElement {
+                    connection: connection.clone(),
+                    component: e.clone(),
+                })?
                 .connectors
                 .iter()
                 .find(|(n, _, _)| n == c)
                 .cloned()
-                .ok_or_else(|| {
-                    format!("connection {se}.{sc} -> {ee}.{ec}: {e} has no connector {c}")
+                .ok_or_else(|| SsdError::NoConnector {
+                    connection: connection.clone(),
+                    component: e.clone(),
+                    connector: c.clone(),
                 })
         };
         let (_, start_kind, start_ty) = find(se, sc)?;
         let (_, end_kind, end_ty) = find(ee, ec)?;
         if start_kind != "output" || end_kind != "input" {
-            return Err(format!(
-                "connection {se}.{sc} -> {ee}.{ec} goes from {start_kind} to {end_kind}, not output to input"
-            ));
+            return Err(SsdError::Direction {
+                connection,
+                from: start_kind,
+                to: end_kind,
+            });
         }
         if start_ty != end_ty {
-            return Err(format!(
-                "connection {se}.{sc} -> {ee}.{ec}: {start_ty} to {end_ty}"
-            ));
+            return Err(SsdError::Types {
+                connection,
+                from: start_ty,
+                to: end_ty,
+            });
         }
         if fed.insert((ee.clone(), ec.clone()), ()).is_some() {
-            return Err(format!("{ee}.{ec} is the end of two connections"));
+            return Err(SsdError::TwoConnections(format!("{ee}.{ec}")));
         }
     }
     for (name, c) in &ssd.components {
         for (connector, kind, _) in &c.connectors {
             if kind == "input" && !fed.contains_key(&(name.clone(), connector.clone())) {
-                return Err(format!("input {name}.{connector} is not connected"));
+                return Err(SsdError::Unconnected(format!("{name}.{connector}")));
             }
         }
     }
@@ -285,9 +316,9 @@ fn check(xml: &str, specs: &[FmuSpec]) -> Result<BTreeMap<String, FmuSpec>, Stri
 pub fn package(fmus: &[PathBuf]) -> Result<PathBuf, BuildError> {
     let source = ssd_path();
     let xml = std::fs::read_to_string(&source).map_err(BuildError::io(&source))?;
-    let components = check(&xml, &ALL).map_err(|message| BuildError::Ssd {
+    let components = check(&xml, &ALL).map_err(|e| BuildError::Ssd {
         path: source.clone(),
-        message,
+        source: Box::new(e),
     })?;
     let mut resources: Vec<(String, &Path)> = Vec::new();
     for spec in components.values() {
@@ -421,6 +452,7 @@ mod tests {
             let Err(err) = check(&bad, &ALL) else {
                 panic!("{to}: accepted");
             };
+            let err = err.to_string();
             assert!(err.contains(message), "{to}: {err}");
         }
     }
