@@ -212,6 +212,23 @@ impl Ctx<'_> {
             what: what.to_string(),
         }
     }
+
+    /// The value of `items` named `text`, the text of `key` at `span`; else the error
+    /// that `text` `refused` (what the key takes).
+    fn item<T: Copy>(
+        &self,
+        key: &str,
+        span: Range<usize>,
+        text: &str,
+        items: &[(&str, T)],
+        refused: &str,
+    ) -> Result<T, SpecError> {
+        items
+            .iter()
+            .find(|(name, _)| *name == text)
+            .map(|(_, value)| *value)
+            .ok_or_else(|| self.err(key, span, format!("`{text}` {refused}")))
+    }
 }
 
 /// Plant parameters a campaign sets itself, per scenario.
@@ -313,17 +330,13 @@ impl Campaign {
                 ));
             }
         }
-        let start = match raw.start.get_ref().as_str() {
-            "reference" => Start::Reference,
-            "rest" => Start::Rest,
-            other => {
-                return Err(c.err(
-                    "start",
-                    raw.start.span(),
-                    format!("`{other}` is neither `reference` nor `rest`"),
-                ))
-            }
-        };
+        let start = c.item(
+            "start",
+            raw.start.span(),
+            raw.start.get_ref(),
+            &[("reference", Start::Reference), ("rest", Start::Rest)],
+            "is neither `reference` nor `rest`",
+        )?;
         let controller = parameters(&c, "controller", raw.controller)?;
         let plant = parameters(&c, "plant", raw.plant)?;
         for p in &plant {
@@ -406,17 +419,13 @@ impl Campaign {
             }
             let mut fault_kinds = Vec::new();
             for k in &kinds {
-                fault_kinds.push(match k.as_str() {
-                    "bias" => FaultKind::Bias,
-                    "gain" => FaultKind::Gain,
-                    other => {
-                        return Err(c.err(
-                            "grid.kind",
-                            g.kind.span(),
-                            format!("`{other}` is not a kind (bias, gain or none)"),
-                        ))
-                    }
-                });
+                fault_kinds.push(c.item(
+                    "grid.kind",
+                    g.kind.span(),
+                    k,
+                    &[("bias", FaultKind::Bias), ("gain", FaultKind::Gain)],
+                    "is not a kind (bias, gain or none)",
+                )?);
             }
             if let Some(count) = &g.count {
                 return Err(c.err(

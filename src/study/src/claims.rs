@@ -1,6 +1,6 @@
 //! The paper's claims, judged on the study's runs, and their reports.
 
-use crate::evaluation::{is_singularity, Claim, Convergence, Study, Table};
+use crate::evaluation::{is_singularity, Claim, Convergence, Stop, Study, Table};
 use crate::format::{links, opt_time, sci};
 use crate::scenarios::{
     Fault, CONVERGENCE_BOUND, DETECTION_WINDOW, ENCODER_RESOLUTION, OFFSET, STARTUP,
@@ -202,8 +202,12 @@ pub fn claims(study: &Study) -> Vec<Claim> {
             opt_time(c.per_link[2]),
             links(c.max_error)
         );
-        if let Some(t) = c.stopped_at {
-            let _ = write!(s, ", stopped at t = {t:.3} s (the FMU refused to go on)");
+        if let Some(stop) = &c.stopped {
+            let _ = write!(
+                s,
+                ", stopped at t = {:.3} s (the FMU refused to go on)",
+                stop.at
+            );
         }
         s
     };
@@ -242,7 +246,7 @@ pub fn claims(study: &Study) -> Vec<Claim> {
                         a - b
                     ),
                 ),
-                (Some(a), None) if ft.stopped_at.is_some_and(|s| s <= a) => (
+                (Some(a), None) if ft.stopped.as_ref().is_some_and(|s| s.at <= a) => (
                     true,
                     "FTSM hit its singularity before NFTSM had converged; NFTSM converged without one"
                         .to_string(),
@@ -263,15 +267,15 @@ pub fn claims(study: &Study) -> Vec<Claim> {
                 evidence: vec![
                     match &nf.stopped {
                         None => "NFTSM: ran to the end".to_string(),
-                        Some(m) => format!("NFTSM: stopped: {m}"),
+                        Some(stop) => format!("NFTSM: stopped: {}", stop.message),
                     },
-                    match (&ft.stopped, ft.stopped_at) {
-                        (Some(m), Some(t)) => format!(
+                    match &ft.stopped {
+                        Some(Stop { message: m, at: t }) => format!(
                             "FTSM: stopped at t = {t:.3} s{}: {}",
                             if is_singularity(m) { " by its singularity" } else { "" },
                             m.lines().next().unwrap_or("")
                         ),
-                        _ => "FTSM: ran to the end (no singularity met in this run)".to_string(),
+                        None => "FTSM: ran to the end (no singularity met in this run)".to_string(),
                     },
                 ],
             });

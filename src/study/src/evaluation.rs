@@ -19,6 +19,25 @@ pub struct CaseResult {
     pub elapsed: Duration,
 }
 
+/// Why and where a run ended before its stop time (the FMU refused a step).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stop {
+    /// The FMU's message.
+    pub message: String,
+    /// The last time recorded.
+    pub at: f64,
+}
+
+impl Stop {
+    /// How `t` ended, when it ended early.
+    pub fn of(t: &Trace) -> Option<Stop> {
+        t.stopped.as_ref().map(|message| Stop {
+            message: message.clone(),
+            at: t.time.last().copied().unwrap_or(0.0),
+        })
+    }
+}
+
 /// A row of a table: measured and published RMSE per link.
 #[derive(Clone, Debug)]
 pub struct Row {
@@ -27,9 +46,7 @@ pub struct Row {
     /// None for the fault-free table (the paper prints none).
     pub paper: Option<[f64; 3]>,
     /// Set when the run ended early (the RMSE then covers the recorded part).
-    pub stopped: Option<String>,
-    /// Where it ended.
-    pub stopped_at: Option<f64>,
+    pub stopped: Option<Stop>,
 }
 
 impl Row {
@@ -51,12 +68,9 @@ impl Row {
     }
     /// "diverged at t s" for a run that ended early.
     pub fn status(&self) -> Option<String> {
-        self.stopped.as_ref().map(|_| {
-            format!(
-                "diverged, fmi2Discard at t = {:.3} s",
-                self.stopped_at.unwrap_or(f64::NAN)
-            )
-        })
+        self.stopped
+            .as_ref()
+            .map(|stop| format!("diverged, fmi2Discard at t = {:.3} s", stop.at))
     }
 }
 
@@ -134,9 +148,8 @@ pub struct Convergence {
     pub all: Option<f64>,
     /// End of the window: the fault onset, or where the run stopped.
     pub window_end: f64,
-    /// The discard message when the run stopped early.
-    pub stopped: Option<String>,
-    pub stopped_at: Option<f64>,
+    /// Set when the run stopped early.
+    pub stopped: Option<Stop>,
     /// Largest |e| per link over the window.
     pub max_error: [f64; 3],
     /// RMSE per link over the whole recorded run.
@@ -228,12 +241,7 @@ fn tables(o: &Options, results: &[CaseResult]) -> Vec<Table> {
                         controller: v,
                         measured: r.trace.rmse(0.0),
                         paper: paper.map(|p| p[k]),
-                        stopped: r.trace.stopped.clone(),
-                        stopped_at: r
-                            .trace
-                            .stopped
-                            .as_ref()
-                            .map(|_| r.trace.time.last().copied().unwrap_or(0.0)),
+                        stopped: Stop::of(&r.trace),
                     })
                 })
                 .collect(),
@@ -310,12 +318,9 @@ pub fn convergence_time(t: &Trace, bound: f64, window_end: f64) -> ([Option<f64>
 
 fn convergence_summary(r: &CaseResult, stop_time: f64) -> Convergence {
     let t = &r.trace;
-    let stopped_at = t
-        .stopped
-        .as_ref()
-        .map(|_| t.time.last().copied().unwrap_or(0.0));
+    let stopped = Stop::of(t);
     let onset = r.case.fault.first_onset().unwrap_or(stop_time);
-    let window_end = stopped_at.map_or(onset, |s| s.min(onset));
+    let window_end = stopped.as_ref().map_or(onset, |s| s.at.min(onset));
     let (per_link, all) = convergence_time(t, CONVERGENCE_BOUND, window_end);
     let mut max_error = [0.0f64; 3];
     for (time, e) in t.time.iter().zip(&t.error) {
@@ -332,8 +337,7 @@ fn convergence_summary(r: &CaseResult, stop_time: f64) -> Convergence {
         per_link,
         all,
         window_end,
-        stopped: t.stopped.clone(),
-        stopped_at,
+        stopped,
         max_error,
         rmse: t.rmse(0.0),
     }

@@ -36,7 +36,7 @@ pub mod settings;
 pub use claims::{claims, claims_markdown, claims_text};
 pub use error::Error;
 pub use evaluation::{
-    convergence_time, CaseResult, Claim, Convergence, Detection, Row, Study, Table,
+    convergence_time, CaseResult, Claim, Convergence, Detection, Row, Stop, Study, Table,
     VelocityEstimate,
 };
 pub use options::{parse_params, usage, Options};

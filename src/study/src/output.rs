@@ -2,7 +2,7 @@
 //! script, and one decimated time series per case.
 
 use crate::claims::claims_markdown;
-use crate::evaluation::{CaseResult, Study};
+use crate::evaluation::{CaseResult, Stop, Study};
 use crate::format::{links, sci};
 use crate::scenarios::{Fault, Purpose, CONVERGENCE_BOUND, VARIANTS};
 use crate::settings::ControllerSettings;
@@ -173,11 +173,7 @@ pub fn study_json(study: &Study) -> String {
                 "encoder": c.encoder,
                 "q0": c.q0,
                 "stopped": r.trace.stopped,
-                "stopped_at": r
-                    .trace
-                    .stopped
-                    .as_ref()
-                    .map(|_| r.trace.time.last().copied().unwrap_or(0.0)),
+                "stopped_at": Stop::of(&r.trace).map(|stop| stop.at),
                 "rmse": r.trace.rmse(0.0),
                 "elapsed": r.elapsed.as_secs_f64(),
             })
@@ -193,7 +189,7 @@ pub fn study_json(study: &Study) -> String {
                 "id": c.case_id,
                 "all": c.all,
                 "per_link": c.per_link,
-                "stopped_at": c.stopped_at,
+                "stopped_at": c.stopped.as_ref().map(|stop| stop.at),
             })
         })
         .collect();

@@ -2,7 +2,7 @@
 //! evaluation and the claims.
 
 use crate::claims::claims;
-use crate::evaluation::{evaluate, is_singularity, CaseResult, Study};
+use crate::evaluation::{evaluate, is_singularity, CaseResult, Stop, Study};
 use crate::options::Options;
 use crate::scenarios::{cases, Case};
 use crate::settings::controller_settings;
@@ -59,11 +59,11 @@ pub fn run_cases(
                 if progress {
                     match &r {
                         Ok(res) => {
-                            let note = match &res.trace.stopped {
-                                Some(m) => format!(
+                            let note = match Stop::of(&res.trace) {
+                                Some(stop) => format!(
                                     " (stopped at t = {:.3} s: {})",
-                                    res.trace.time.last().copied().unwrap_or(0.0),
-                                    if is_singularity(m) {
+                                    stop.at,
+                                    if is_singularity(&stop.message) {
                                         "FTSM singularity"
                                     } else {
                                         "discard"
