@@ -180,10 +180,17 @@ def run_ecos(ssp, stop):
     return time, q, detected, scenario
 
 
-def test_ecos(integer_ssp, rust_run):
-    time, q, detected, scenario = run_ecos(integer_ssp, STOP)
+def run_integer_ssp(run, ssp, rust_run, runner):
+    """The SSP that binds ``fault_scenario`` as an integer (paper1's item, 2) through
+    ``run`` (``run_ecos``, ``run_libcosim``) for STOP s, and the Rust Jacobi loop stepped
+    as ``runner`` steps it: ``time, q, detected`` of the runner, and the Rust run."""
+    time, q, detected, scenario = run(ssp, STOP)
     assert scenario == 2
-    rust = rust_run("--jacobi", "--as", "ecos")
+    return time, q, detected, rust_run("--jacobi", "--as", runner)
+
+
+def test_ecos(integer_ssp, rust_run):
+    time, q, detected, rust = run_integer_ssp(run_ecos, integer_ssp, rust_run, "ecos")
     assert np.array_equal(time[:N], rust["time"])
     compare("Ecos", q[:N], rust["q"])
     report("Ecos", time, q, detected)
@@ -237,9 +244,7 @@ def run_libcosim(ssp, stop):
 
 
 def test_libcosim(integer_ssp, rust_run):
-    time, q, detected, scenario = run_libcosim(integer_ssp, STOP)
-    assert scenario == 2
-    rust = rust_run("--jacobi", "--as", "libcosim")
+    time, q, detected, rust = run_integer_ssp(run_libcosim, integer_ssp, rust_run, "libcosim")
     compare("libcosim", q[:-1], rust["q"][1:])
     assert np.array_equal(detected[:-1], rust["detected"][1:])
     report("libcosim", time, q, detected)
