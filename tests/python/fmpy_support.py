@@ -203,7 +203,7 @@ def _starts(var):
 
 def communication_points(stop, step=1e-3, pattern=()):
     """The communication points t_k and steps h_k of the Rust master
-    (``study::closed_loop::Scenario::steps`` and ``step_from``), to the bit: fixed steps
+    (``cosim::closed_loop::Scenario::steps`` and ``step_from``), to the bit: fixed steps
     t_k = k h, or with ``pattern`` those sizes in turn, t_(k+1) = t_k + pattern[k mod n];
     the last step ends on ``stop``."""
     if pattern:
@@ -230,7 +230,7 @@ def closed_loop(plant_path, controller_path, stop, step=1e-3, pattern=(), jacobi
 
     In the interface page's order (Gauss-Seidel): read q, qd from the plant; set them on
     the controller; read its tau; set it on the plant; step both. With ``jacobi``
-    (fixed steps only), as ``study::closed_loop::run_fmus_jacobi`` with its plain master:
+    (fixed steps only), as ``cosim::closed_loop::run_fmus_jacobi`` with its plain master:
     both FMUs stepped on the values exchanged after the previous step (before the first,
     the outputs after initialization), so the torque the plant gets on [t_k, t_k + h] and
     the flags read with it come from the measurement at t_(k-1).
