@@ -1,11 +1,26 @@
 //! The paper's claims, judged on the study's runs, and their reports.
 
-use crate::evaluation::{is_singularity, Claim, Convergence, Stop, Study, Table};
+use crate::evaluation::{is_singularity, Claim, Convergence, Row, Stop, Study, Table};
 use crate::format::{links, opt_time, sci};
 use crate::scenarios::{
     Fault, CONVERGENCE_BOUND, DETECTION_WINDOW, ENCODER_RESOLUTION, OFFSET, STARTUP,
 };
 use std::fmt::Write as _;
+
+/// `table NAME: mean RMSE A a vs B b, C c` for the rows of `t` compared.
+fn mean_rmse_line(t: &Table, first: (&str, &Row), others: &[(&str, &Row)]) -> String {
+    let others: Vec<String> = others
+        .iter()
+        .map(|(name, r)| format!("{name} {}", sci(r.mean())))
+        .collect();
+    format!(
+        "table {}: mean RMSE {} {} vs {}",
+        t.name,
+        first.0,
+        sci(first.1.mean()),
+        others.join(", ")
+    )
+}
 
 /// The paper's claims, judged on the study's runs.
 pub fn claims(study: &Study) -> Vec<Claim> {
@@ -13,8 +28,7 @@ pub fn claims(study: &Study) -> Vec<Claim> {
     let tables: Vec<&Table> = study.tables.iter().collect();
     // 1. AFTC beats its PFTC twin.
     for law in ["Continuous", "Sigmoid", "STW"] {
-        let mut holds = true;
-        let mut ev = Vec::new();
+        let mut checks = Vec::new();
         for t in &tables {
             let (Some(a), Some(p)) = (t.row(&format!("AFTC-{law}")), t.row(&format!("PFTC-{law}")))
             else {
@@ -22,31 +36,27 @@ pub fn claims(study: &Study) -> Vec<Claim> {
             };
             let ok = a.mean() < p.mean();
             let per_link = (0..3).filter(|&i| a.measured[i] < p.measured[i]).count();
-            holds &= ok;
-            ev.push(format!(
-                "table {}: mean RMSE AFTC {} vs PFTC {} ({}; lower on {per_link}/3 links; max {} vs {})",
-                t.name,
-                sci(a.mean()),
-                sci(p.mean()),
-                if ok { "lower" } else { "NOT lower" },
-                sci(a.max()),
-                sci(p.max())
+            checks.push((
+                ok,
+                format!(
+                    "{} ({}; lower on {per_link}/3 links; max {} vs {})",
+                    mean_rmse_line(t, ("AFTC", a), &[("PFTC", p)]),
+                    if ok { "lower" } else { "NOT lower" },
+                    sci(a.max()),
+                    sci(p.max())
+                ),
             ));
         }
-        if !ev.is_empty() {
-            out.push(Claim {
-                statement: format!(
-                    "AFTC-{law} has a lower RMSE than PFTC-{law} (criterion: mean over the three links, in Tables I, II and the fault-free runs)"
-                ),
-                holds,
-                evidence: ev,
-            });
-        }
+        out.extend(Claim::judged(
+            format!(
+                "AFTC-{law} has a lower RMSE than PFTC-{law} (criterion: mean over the three links, in Tables I, II and the fault-free runs)"
+            ),
+            checks,
+        ));
     }
     // 2. Super-twisting beats the continuous and sigmoid laws.
     for family in ["PFTC", "AFTC"] {
-        let mut holds = true;
-        let mut ev = Vec::new();
+        let mut checks = Vec::new();
         for t in tables.iter().filter(|t| t.fault != Fault::None) {
             let get = |law: &str| t.row(&format!("{family}-{law}"));
             let (Some(s), Some(c), Some(g)) = (get("STW"), get("Continuous"), get("Sigmoid"))
@@ -54,30 +64,25 @@ pub fn claims(study: &Study) -> Vec<Claim> {
                 continue;
             };
             let ok = s.mean() < c.mean() && s.mean() < g.mean();
-            holds &= ok;
-            ev.push(format!(
-                "table {}: mean RMSE STW {} vs Continuous {}, Sigmoid {} ({})",
-                t.name,
-                sci(s.mean()),
-                sci(c.mean()),
-                sci(g.mean()),
-                if ok { "lowest" } else { "NOT lowest" }
+            checks.push((
+                ok,
+                format!(
+                    "{} ({})",
+                    mean_rmse_line(t, ("STW", s), &[("Continuous", c), ("Sigmoid", g)]),
+                    if ok { "lowest" } else { "NOT lowest" }
+                ),
             ));
         }
-        if !ev.is_empty() {
-            out.push(Claim {
-                statement: format!(
-                    "within {family}, super-twisting beats the continuous and sigmoid laws (criterion: mean RMSE over the links, Tables I and II)"
-                ),
-                holds,
-                evidence: ev,
-            });
-        }
+        out.extend(Claim::judged(
+            format!(
+                "within {family}, super-twisting beats the continuous and sigmoid laws (criterion: mean RMSE over the links, Tables I and II)"
+            ),
+            checks,
+        ));
     }
     // 3. CTC is worst.
     {
-        let mut holds = true;
-        let mut ev = Vec::new();
+        let mut checks = Vec::new();
         for t in tables.iter().filter(|t| t.fault != Fault::None) {
             let Some(ctc) = t.row("CTC") else { continue };
             let worst_other = t
@@ -87,26 +92,23 @@ pub fn claims(study: &Study) -> Vec<Claim> {
                 .max_by(|a, b| a.mean().total_cmp(&b.mean()));
             if let Some(w) = worst_other {
                 let ok = ctc.mean() > w.mean();
-                holds &= ok;
-                ev.push(format!(
-                    "table {}: CTC mean RMSE {} vs the worst other, {} {} ({})",
-                    t.name,
-                    sci(ctc.mean()),
-                    w.controller,
-                    sci(w.mean()),
-                    if ok { "CTC worst" } else { "CTC NOT worst" }
+                checks.push((
+                    ok,
+                    format!(
+                        "table {}: CTC mean RMSE {} vs the worst other, {} {} ({})",
+                        t.name,
+                        sci(ctc.mean()),
+                        w.controller,
+                        sci(w.mean()),
+                        if ok { "CTC worst" } else { "CTC NOT worst" }
+                    ),
                 ));
             }
         }
-        if !ev.is_empty() {
-            out.push(Claim {
-                statement:
-                    "CTC has the largest RMSE (criterion: mean over the links, Tables I and II)"
-                        .into(),
-                holds,
-                evidence: ev,
-            });
-        }
+        out.extend(Claim::judged(
+            "CTC has the largest RMSE (criterion: mean over the links, Tables I and II)".into(),
+            checks,
+        ));
     }
     // 4. Fault detection and isolation (AFTC-STW runs, fault_detected outputs).
     for d in &study.detections {

@@ -109,6 +109,19 @@ impl Claim {
             "FAILS"
         }
     }
+    /// The claim `statement` judged on `checks` (each a verdict and the line of
+    /// evidence behind it): it holds when every check does; none when there is nothing
+    /// to judge.
+    pub fn judged(statement: String, checks: Vec<(bool, String)>) -> Option<Claim> {
+        if checks.is_empty() {
+            return None;
+        }
+        Some(Claim {
+            statement,
+            holds: checks.iter().all(|(ok, _)| *ok),
+            evidence: checks.into_iter().map(|(_, line)| line).collect(),
+        })
+    }
     /// `verdict statement`, then each item of the evidence on a line of its own
     /// after `bullet`.
     pub fn render(&self, verdict: &str, bullet: &str) -> String {
