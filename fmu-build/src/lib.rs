@@ -10,7 +10,7 @@ pub mod fmi3;
 pub mod ssp;
 pub mod toolchain;
 
-pub use error::BuildError;
+pub use error::{BuildError, SsdError, ValueError};
 pub use exit::{exit_with, exit_with_code};
 use fmi2_export::{ContinuousModel, Description, Model, ModelDefinition};
 use std::io::Write;

@@ -28,6 +28,14 @@ def simulate_logged(path, messages, **options):
     return simulate_fmu(path, logger=lambda *args: messages.append(args[-1]), **options)
 
 
+def simulate_to_a_discard(path, **options):
+    """A run of 1 s at 1 ms through ``simulate_fmu`` that the FMU is expected to end early
+    (fmi2Discard); returns the result and what the FMU logged."""
+    messages = []
+    result = simulate_logged(path, messages, stop_time=1.0, output_interval=1e-3, **options)
+    return result, messages
+
+
 def fmutool_check(path):
     """Runs ``fmutool -check`` on ``path`` and asserts it found the FMU compliant with
     FMI 2.0 and reported no error."""
@@ -58,14 +66,31 @@ class Slave:
     FMI 2.0 names of the interface page on both: ``name[i]`` (and ``fault[i].kind``) is
     element i of the FMI 3.0 array ``name`` (``fault.kind``)."""
 
-    def __init__(self, path, name):
+    def __init__(self, path, name, record_log=False):
+        """With ``record_log`` (FMI 2.0), what the instance logs is appended to
+        ``messages`` (text) by a logger of its own: fmpy's default logger goes through its
+        printf proxy, which keeps one process-wide logger, and after a
+        ``simulate_fmu(logger=...)`` elsewhere in the process that one may be gone."""
         md = read_model_description(str(path))
         self.fmi3 = md.fmiVersion.startswith("3")
         self.vars = {v.name: v for v in md.modelVariables}
         kind = FMU3Slave if self.fmi3 else FMU2Slave
         self.fmu = kind(guid=md.guid, unzipDirectory=extract(str(path)),
                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate()
+        self.messages = []
+        if record_log:
+            assert not self.fmi3, "record_log is for FMI 2.0 instances"
+            from fmpy import calloc, free
+            from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+            self.callbacks = fmi2CallbackFunctions()
+            self.callbacks.logger = fmi2CallbackLoggerTYPE(
+                lambda env, name, status, category, message: self.messages.append(message.decode()))
+            self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+            self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+            self.fmu.instantiate(callbacks=self.callbacks)
+        else:
+            self.fmu.instantiate()
 
     @staticmethod
     def _value(var, value):
@@ -178,7 +203,7 @@ def _starts(var):
 
 def communication_points(stop, step=1e-3, pattern=()):
     """The communication points t_k and steps h_k of the Rust master
-    (``study::closed_loop::Scenario::steps`` and ``step_from``), to the bit: fixed steps
+    (``cosim::closed_loop::Scenario::steps`` and ``step_from``), to the bit: fixed steps
     t_k = k h, or with ``pattern`` those sizes in turn, t_(k+1) = t_k + pattern[k mod n];
     the last step ends on ``stop``."""
     if pattern:
@@ -205,7 +230,7 @@ def closed_loop(plant_path, controller_path, stop, step=1e-3, pattern=(), jacobi
 
     In the interface page's order (Gauss-Seidel): read q, qd from the plant; set them on
     the controller; read its tau; set it on the plant; step both. With ``jacobi``
-    (fixed steps only), as ``study::closed_loop::run_fmus_jacobi`` with its plain master:
+    (fixed steps only), as ``cosim::closed_loop::run_fmus_jacobi`` with its plain master:
     both FMUs stepped on the values exchanged after the previous step (before the first,
     the outputs after initialization), so the torque the plant gets on [t_k, t_k + h] and
     the flags read with it come from the measurement at t_(k-1).

@@ -212,6 +212,23 @@ impl Ctx<'_> {
             what: what.to_string(),
         }
     }
+
+    /// The value of `items` named `text`, the text of `key` at `span`; else the error
+    /// that `text` `refused` (what the key takes).
+    fn item<T: Copy>(
+        &self,
+        key: &str,
+        span: Range<usize>,
+        text: &str,
+        items: &[(&str, T)],
+        refused: &str,
+    ) -> Result<T, SpecError> {
+        items
+            .iter()
+            .find(|(name, _)| *name == text)
+            .map(|(_, value)| *value)
+            .ok_or_else(|| self.err(key, span, format!("`{text}` {refused}")))
+    }
 }
 
 /// Plant parameters a campaign sets itself, per scenario.
@@ -313,17 +330,13 @@ impl Campaign {
                 ));
             }
         }
-        let start = match raw.start.get_ref().as_str() {
-            "reference" => Start::Reference,
-            "rest" => Start::Rest,
-            other => {
-                return Err(c.err(
-                    "start",
-                    raw.start.span(),
-                    format!("`{other}` is neither `reference` nor `rest`"),
-                ))
-            }
-        };
+        let start = c.item(
+            "start",
+            raw.start.span(),
+            raw.start.get_ref(),
+            &[("reference", Start::Reference), ("rest", Start::Rest)],
+            "is neither `reference` nor `rest`",
+        )?;
         let controller = parameters(&c, "controller", raw.controller)?;
         let plant = parameters(&c, "plant", raw.plant)?;
         for p in &plant {
@@ -406,17 +419,13 @@ impl Campaign {
             }
             let mut fault_kinds = Vec::new();
             for k in &kinds {
-                fault_kinds.push(match k.as_str() {
-                    "bias" => FaultKind::Bias,
-                    "gain" => FaultKind::Gain,
-                    other => {
-                        return Err(c.err(
-                            "grid.kind",
-                            g.kind.span(),
-                            format!("`{other}` is not a kind (bias, gain or none)"),
-                        ))
-                    }
-                });
+                fault_kinds.push(c.item(
+                    "grid.kind",
+                    g.kind.span(),
+                    k,
+                    &[("bias", FaultKind::Bias), ("gain", FaultKind::Gain)],
+                    "is not a kind (bias, gain or none)",
+                )?);
             }
             if let Some(count) = &g.count {
                 return Err(c.err(
@@ -691,34 +700,28 @@ mod tests {
             assert!(e.contains(want), "{e:?} does not contain {want:?}");
             assert!(e.starts_with("t.toml"), "{e}");
         }
-        let e = Campaign::parse(
-            "name = \"t\"\nduration = -1\nstep = 1e-3\nstart = \"rest\"\n",
-            "t.toml",
-        )
-        .expect_err("negative duration")
-        .to_string();
-        assert!(e.contains("line 2: `duration`"), "{e}");
-        let e = Campaign::parse(
-            "name = \"t\"\nduration = 1\nstep = [1e-3, 0]\nstart = \"rest\"\n",
-            "t.toml",
-        )
-        .expect_err("zero step")
-        .to_string();
-        assert!(e.contains("line 3: `step`: 0 is not a step"), "{e}");
-        let e = Campaign::parse(
-            "name = \"t\"\nduration = 1\nstep = 1e-3\nstart = \"moving\"\n",
-            "t.toml",
-        )
-        .expect_err("bad start")
-        .to_string();
-        assert!(e.contains("line 4: `start`"), "{e}");
-        let e = Campaign::parse(
-            "name = \"t\"\nstep = 1e-3\nstart = \"rest\"\n[[grid]]\nkind=\"none\"\ncount=1\n",
-            "t.toml",
-        )
-        .expect_err("no duration")
-        .to_string();
-        assert!(e.contains("missing field `duration`"), "{e}");
+        // Whole documents: the header's own keys.
+        for (text, want) in [
+            (
+                "name = \"t\"\nduration = -1\nstep = 1e-3\nstart = \"rest\"\n",
+                "line 2: `duration`",
+            ),
+            (
+                "name = \"t\"\nduration = 1\nstep = [1e-3, 0]\nstart = \"rest\"\n",
+                "line 3: `step`: 0 is not a step",
+            ),
+            (
+                "name = \"t\"\nduration = 1\nstep = 1e-3\nstart = \"moving\"\n",
+                "line 4: `start`",
+            ),
+            (
+                "name = \"t\"\nstep = 1e-3\nstart = \"rest\"\n[[grid]]\nkind=\"none\"\ncount=1\n",
+                "missing field `duration`",
+            ),
+        ] {
+            let e = Campaign::parse(text, "t.toml").expect_err(text).to_string();
+            assert!(e.contains(want), "{e:?} does not contain {want:?}");
+        }
     }
 
     #[test]

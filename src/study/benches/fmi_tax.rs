@@ -20,7 +20,7 @@
 mod common;
 
 use common::{machine, median, timed};
-use study::closed_loop::{run_direct, run_direct_summary, run_fmus, run_fmus_summary, Summary};
+use cosim::closed_loop::{run_direct, run_direct_summary, run_fmus, run_fmus_summary, Summary};
 
 fn main() {
     let Some(run) = common::tax_setup() else {

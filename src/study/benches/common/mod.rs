@@ -133,7 +133,7 @@ pub fn dir_arg(args: &[String], name: &str) -> Option<PathBuf> {
 /// counting instructions under `valgrind --tool=callgrind` (the callgrind scripts
 /// take differences of two stop times, so that loading and set-up cancel out).
 pub fn instructions(args: &[String]) {
-    use study::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
+    use cosim::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
     let i = args
         .iter()
         .position(|a| a == "--instructions")
@@ -153,7 +153,7 @@ pub fn instructions(args: &[String]) {
         }
         "fmi3" => {
             let (_, (plant, ctrl)) = packaged(dir.as_deref());
-            study::closed_loop3::run_fmus3_summary(&plant, &ctrl, &scenario).expect("FMI 3.0 loop")
+            cosim::closed_loop3::run_fmus3_summary(&plant, &ctrl, &scenario).expect("FMI 3.0 loop")
         }
         other => panic!("--instructions {other}: use direct, fmi2 or fmi3"),
     };
@@ -169,7 +169,7 @@ pub fn instructions(args: &[String]) {
 pub struct TaxRun {
     pub args: Vec<String>,
     pub reps: usize,
-    pub scenario: study::closed_loop::Scenario,
+    pub scenario: cosim::closed_loop::Scenario,
     pub plant: Fmu,
     pub ctrl: Fmu,
 }
@@ -196,8 +196,8 @@ pub fn tax_setup() -> Option<TaxRun> {
 
 /// The benchmarks' scenario: fault 1 of the paper from the reference, 30 s for a full
 /// run (`cargo bench`), 1 s otherwise.
-pub fn paper1_scenario(full: bool) -> study::closed_loop::Scenario {
-    let mut scenario = study::closed_loop::Scenario::paper()
+pub fn paper1_scenario(full: bool) -> cosim::closed_loop::Scenario {
+    let mut scenario = cosim::closed_loop::Scenario::paper()
         .plant("fault_scenario", "paper1")
         .on_reference();
     if !full {
