@@ -1,8 +1,8 @@
 //! Controller configuration and its validation.
 
-use crate::estimator::Soed;
 use crate::reaching::ReachingLaw;
 use crate::surface::Surface;
+use diagnosis::{Detection, Soed};
 use std::fmt;
 
 /// The control law.
@@ -31,50 +31,6 @@ pub enum VelocitySource {
     BackwardDifference,
     /// Levant's differentiator (45) of the position.
     Soed(Soed),
-}
-
-/// Fault detection (30): joint `i` is faulty when the residual exceeds its threshold.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Detection {
-    /// Thresholds (N m) on the motion residual [`crate::motion_residual`] low-passed with
-    /// `filter_time` (the default test; FMU name `torque_threshold`): the torque the
-    /// measured angles need minus the commands held over the last two intervals, with no
-    /// differentiator, so the same thresholds hold at any step; widened after the start
-    /// by `|M| b` for the differentiator's prior mismatch (see [`crate::PRIOR_GAIN`];
-    /// nothing on a start on the reference).
-    Torque([f64; 3]),
-    /// Thresholds (rad/s²) on `|H̄|`, the residual as an acceleration, as in the paper's (30)
-    /// (FMU name `threshold`).
-    Acceleration([f64; 3]),
-    /// Torque thresholds that widen where the TDE is known to be poor, on a residual
-    /// filtered for the detection alone. `r` is the TDE residual `H` low-passed with
-    /// `filter_time` here (the control keeps its own `H̄`); joint `i` is faulty when
-    /// `|M(q) r|_i > torque_i + M_ii (b + widening · w_i)`, where
-    /// - `b = (μ C τ² + μ C^(1/3) (δ/2)^(2/3)) / T_d` is Levant's accuracy of the
-    ///   velocity estimate for samples `τ` apart and for angles quantized to
-    ///   `δ` = [`ControllerConfig::q_resolution`] (`C = λ3 / 1.1`,
-    ///   μ = [`crate::SAMPLING_ACCURACY`], [`crate::NOISE_ACCURACY`]), as it shows in an
-    ///   acceleration filtered over `T_d`;
-    /// - `w` is held and decays with `T_d`: the largest change between samples of the
-    ///   commanded acceleration without its TDE term (what the controller itself
-    ///   commands), plus the differentiator's disagreement with the chord velocity of the
-    ///   last interval beyond the quantum, over `T_d` (large while it converges, e.g. from a
-    ///   wrong prior at a start from rest). The TDE term is left out so that a fault does
-    ///   not widen its own threshold;
-    /// - plus `|M| b` for the differentiator's prior mismatch after the start, as
-    ///   [`Detection::Torque`].
-    ///
-    /// (FMU: `detection = adaptive`, `torque_threshold`, `threshold_widening`,
-    /// `detection_filter_time`, `q_resolution`.)
-    Adaptive {
-        /// Fixed part (N m), as [`Detection::Torque`].
-        torque: [f64; 3],
-        /// The gain on the held command change and disagreement `w` (dimensionless, ≥ 0).
-        widening: f64,
-        /// Time constant (s, > 0) of the detection's own low-pass of the TDE residual
-        /// (FMU `detection_filter_time`); at least one sampling interval.
-        filter_time: f64,
-    },
 }
 
 /// Everything that configures a [`crate::Controller`].
@@ -253,20 +209,21 @@ impl ControllerConfig {
                 format!("must lie in [0, 1), got {h}"),
             ));
         }
-        match self.detection {
-            Detection::Acceleration(th) => th.iter().try_for_each(|&t| positive("threshold", t)),
-            Detection::Torque(th) => th.iter().try_for_each(|&t| positive("torque_threshold", t)),
-            Detection::Adaptive {
-                torque,
-                widening,
-                filter_time,
-            } => {
-                positive("detection_filter_time", filter_time)?;
-                non_negative("threshold_widening", widening)?;
-                torque
-                    .iter()
-                    .try_for_each(|&t| positive("torque_threshold", t))
-            }
+        if let Detection::Adaptive {
+            widening,
+            filter_time,
+            ..
+        } = self.detection
+        {
+            positive("detection_filter_time", filter_time)?;
+            non_negative("threshold_widening", widening)?;
         }
+        let (name, thresholds) = match self.detection {
+            Detection::Acceleration(th) => ("threshold", th),
+            Detection::Torque(th) | Detection::Adaptive { torque: th, .. } => {
+                ("torque_threshold", th)
+            }
+        };
+        thresholds.iter().try_for_each(|&t| positive(name, t))
     }
 }

@@ -1,16 +1,15 @@
 //! The controller: one sampled update of CTC, PFTC or AFTC with TDE-based fault detection.
 
-use crate::config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
+use crate::config::{ControllerConfig, InvalidParameter, Law, VelocitySource};
 use crate::error::ControlError;
-use crate::estimator::{
-    intervals_differ, low_pass, tde_low_pass, tde_reweight, BackwardDifferenceState, SoedRates,
-    SoedState,
-};
-use crate::math::{all_finite, NominalModel, Vec3};
-use crate::motion::motion_residual;
-use crate::quantized::{QuantizedTde, QuantizedTdeState};
+use crate::nominal::NominalModel;
 use crate::reference::Reference;
-use crate::residual::{TorqueResidual, PRIOR_DECAY, PRIOR_GAIN};
+use diagnosis::math::{all_finite, Vec3};
+use diagnosis::{
+    flags, intervals_differ, levant_accuracy, low_pass, motion_residual, tde_low_pass,
+    tde_reweight, BackwardDifferenceState, Detection, Hold, QuantizedTde, QuantizedTdeState,
+    SoedRates, SoedState, TorqueResidual, HOLD_FILTERS, PRIOR_DECAY, PRIOR_GAIN,
+};
 
 /// The position measurement of one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,7 +27,14 @@ pub struct ControlOutput {
     pub tau: Vec3,
     /// The filtered TDE residual `H̄` (acceleration, rad/s²), an estimate of `Δ + φ`.
     pub residual: Vec3,
-    /// `M(q) H̄`, the residual as a torque (N m): the fault (plus uncertainty) estimate.
+    /// The fault (plus uncertainty) estimate as a torque (N m): the residual the
+    /// detection test reads ([`TorqueResidual`], chosen when the controller is
+    /// configured). [`Detection::Torque`] (the default) with ideal angles: the motion
+    /// residual ([`motion_residual`], low-passed with `filter_time`); with
+    /// `q_resolution` > 0: `M(q) H̄`, `H̄` the quantized TDE's residual; under
+    /// [`Detection::Adaptive`]: `M(q) r`, `r` the TDE residual low-passed with the
+    /// detection's own `filter_time`; under [`Detection::Acceleration`] (which tests
+    /// `residual`): `M(q) H̄`.
     pub fault_estimate: Vec3,
     /// Detection (30) per joint.
     pub fault_detected: [bool; 3],
@@ -200,29 +206,13 @@ impl ControllerState {
 /// A configured controller. It holds no state: see [`Controller::update`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Controller {
-    /// The configuration. [`ControllerConfig::validate`] it before use (or use
-    /// [`Controller::new`]); `update` does not re-check it.
-    pub config: ControllerConfig,
+    /// The configuration, validated by [`Controller::new`]; `update` does not re-check it.
+    config: ControllerConfig,
+    /// The residual the configuration's detection test reads, chosen once here (the
+    /// configuration does not change without a new `Controller`), so that an update
+    /// does not decide it again.
+    tested: TorqueResidual,
 }
-
-/// The constants μ of Levant's velocity accuracy bounds `|z1 − ẋ| ≤ μ C τ²` (samples τ
-/// apart) and `≤ μ C^(1/3) ε^(2/3)` (samples known to ±ε), as used by
-/// [`crate::Detection::Adaptive`]; measured on the closed loop's fault-free runs
-/// (fmu-build's condition matrix), with the margin of the fixed thresholds.
-pub const SAMPLING_ACCURACY: f64 = 1.0;
-/// See [`SAMPLING_ACCURACY`].
-pub const NOISE_ACCURACY: f64 = 1.5;
-
-/// How long, in residual filter times (`filter_time`, at least one sampling interval),
-/// a raised flag's residual is averaged to decide whether it stays up. Why: above 1 ms
-/// the closed loop chatters at a few samples' period (at 2 ms paper1's fault estimate
-/// on joint 1 alternates between about 8 and 15 N.m around the 12 N.m bias, with a
-/// threshold of 10 and a hold limit of 8 N.m), so a flag tested sample by sample drops
-/// while the fault persists. The average over 5 filter times (50 ms by default) is the
-/// fault's size with the chatter attenuated about 40 times at 2 ms; a fault that goes
-/// away drops the flag within about one such time. Raising is unchanged (the filtered
-/// residual against the threshold, sample by sample), so the delays are too.
-pub const HOLD_FILTERS: f64 = 5.0;
 
 fn check(v: &Vec3, what: &'static str) -> Result<(), ControlError> {
     if all_finite(v) {
@@ -236,7 +226,20 @@ impl Controller {
     /// A controller with a validated configuration.
     pub fn new(config: ControllerConfig) -> Result<Self, InvalidParameter> {
         config.validate()?;
-        Ok(Controller { config })
+        Ok(Controller {
+            config,
+            tested: TorqueResidual::of(&config.detection, config.q_resolution),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ControllerConfig {
+        &self.config
+    }
+
+    /// The residual the detection test reads (reported as `fault_estimate`).
+    pub fn tested_residual(&self) -> TorqueResidual {
+        self.tested
     }
 
     /// One control update at sample `k` (time `t_k`).
@@ -285,12 +288,28 @@ impl Controller {
     ///    `filter_time = 0`, `H̄ = H` and this is (36) literally).
     ///    `ë_eq` is [`crate::Surface::equivalent_error_accel`], `v` is
     ///    [`crate::ReachingLaw::accel`]`(s_k, z_k)`. CTC reports `s` but uses neither.
-    /// 7. **Detection (30)**: `fault_detected[i] = |x_i| > threshold_i` with `x = M H̄`
-    ///    (torque thresholds) or `x = H̄` (acceleration thresholds); a joint flagged at the
-    ///    previous sample stays flagged while `|x̄_i| > (1 − h) threshold_i`
-    ///    (`h = detection_hysteresis`), `x̄` the value of `x` that raised the flag
-    ///    low-passed since over [`HOLD_FILTERS`] filter times; `h = 0` is (30) as
-    ///    written, `|x_i| > threshold_i` at every sample.
+    /// 7. **Detection (30)**: `fault_detected[i] = |x_i| > threshold_i`, `x` the residual
+    ///    the configuration's test reads ([`TorqueResidual`], chosen once by
+    ///    [`Controller::new`]), reported as `fault_estimate` for the torque tests:
+    ///    - [`Detection::Torque`] (the default), ideal angles: `x` the motion residual
+    ///      `M(q) a + V + G − (h_{k−1} τ_{k−2} + h_k τ_{k−1}) / (h_{k−1} + h_k)`
+    ///      ([`motion_residual`], `a` the second difference of the measured angles over
+    ///      the true intervals) low-passed with `filter_time`, against `torque_threshold`
+    ///      widened by [`crate::PRIOR_GAIN_MOTION`]` / `[`PRIOR_GAIN`] of the prior's
+    ///      bound;
+    ///    - [`Detection::Torque`] with `q_resolution` > 0: `x = M H̄`, `H̄` the quantized
+    ///      TDE's residual of step 4, thresholds widened by its bound;
+    ///    - [`Detection::Adaptive`]: `x = M r`, `r` the TDE residual `H` low-passed with
+    ///      the test's own `filter_time`, against the widening thresholds of
+    ///      [`Detection::Adaptive`];
+    ///    - [`Detection::Acceleration`], the paper's (30): `x = H̄` against `threshold`
+    ///      (rad/s²; `fault_estimate` reports `M H̄`).
+    ///
+    ///    A joint flagged at the previous sample stays flagged while
+    ///    `|x̄_i| > (1 − h) threshold_i` (`h = detection_hysteresis`), `x̄` the value of `x`
+    ///    that raised the flag low-passed since over [`HOLD_FILTERS`] filter times (the
+    ///    adaptive test: its own filtered residual); `h = 0` is (30) as written,
+    ///    `|x_i| > threshold_i` at every sample.
     /// 8. The new state stores the estimator, `f_k` and `M⁻¹u_k = a − f_k` (exactly
     ///    `M⁻¹(M a + b)`, no second solve), `s_k`, `z_k`, `H̄_k`.
     ///
@@ -543,8 +562,8 @@ impl Controller {
             _ => hbar,
         };
         // The residual the test reads, and below the widening of its thresholds, from the
-        // one residual the configuration chooses (see [`TorqueResidual`]).
-        let tested = TorqueResidual::of(cfg);
+        // one residual the configuration chose (see [`TorqueResidual`]).
+        let tested = self.tested;
         // The default test's residual: the torque the measured motion needs minus the
         // commands held over the last two intervals, with the residual filter (48);
         // computed only when the test reads it.
@@ -567,9 +586,8 @@ impl Controller {
         };
         let fault_estimate = tested.residual(&m, &hbar, &detection_residual, motion);
         let x = match cfg.detection {
-            Detection::Torque(th) => (fault_estimate, th),
-            Detection::Acceleration(th) => (hbar, th),
-            Detection::Adaptive { torque, .. } => (fault_estimate, torque),
+            Detection::Acceleration(_) => hbar,
+            Detection::Torque(_) | Detection::Adaptive { .. } => fault_estimate,
         };
         // The command change without the TDE term, held with the filter's decay.
         let adaptive = matches!(cfg.detection, Detection::Adaptive { .. });
@@ -605,73 +623,33 @@ impl Controller {
         // differentiator's acceleration, and the differentiator starts from a velocity
         // the samples allow), else the differentiator's prior error.
         let tde_bound = quantized.map_or(prior_bound, |qz| qz.bound);
-        let threshold: [f64; 3] = match cfg.detection {
-            Detection::Adaptive {
-                torque,
-                widening: k,
-                ..
-            } => {
-                // Levant's accuracy of the velocity estimate, for samples `dt` apart and
-                // for a quantum: μ C dt² and μ C^(1/3) (quantum/2)^(2/3), with C the bound
-                // the gains are made for (λ3 = 1.1 C); a velocity error Δv shows in the
-                // detection's filtered acceleration as about Δv / T_d.
-                let bound = match cfg.velocity {
-                    VelocitySource::Soed(soed) => {
-                        let c = soed.lambda3 / 1.1;
-                        (SAMPLING_ACCURACY * c * dt * dt
-                            + NOISE_ACCURACY * c.cbrt() * (0.5 * cfg.q_resolution).powf(2.0 / 3.0))
-                            / detection_filter
-                    }
-                    _ => 0.0,
-                };
-                let known = tested.widening(&m, &tde_bound);
-                std::array::from_fn(|i| {
-                    torque[i] + m[(i, i)] * (bound + k * widening[i]) + known[i]
-                })
-            }
-            // The motion residual is the model's uncertainty whatever the step and
-            // whatever the controller commands, as long as the command it pairs with the
-            // motion is the one applied. Under a Jacobi master the plant is driven over an
-            // interval by the command computed from the predicted position, and the
-            // differentiator's prior transient after a start from rest makes that differ
-            // from the committed one: widened by the same known bound, scaled to what the
-            // motion residual sees of it (see [`crate::PRIOR_GAIN_MOTION`]). With quantized
-            // angles the residual is the quantized TDE's, widened by its own bound in full.
-            Detection::Torque(th) => {
-                let known = tested.widening(&m, &tde_bound);
-                std::array::from_fn(|i| th[i] + known[i])
-            }
-            Detection::Acceleration(th) => th,
-        };
-        let was = prev.map_or([false; 3], |p| p.1.fault_detected);
-        let keep = 1.0 - cfg.detection_hysteresis;
+        let threshold = cfg
+            .detection
+            .thresholds(tested, &m, &tde_bound, &widening, || match cfg.velocity {
+                VelocitySource::Soed(soed) => {
+                    levant_accuracy(soed.lambda3, dt, cfg.q_resolution, detection_filter)
+                }
+                _ => 0.0,
+            });
         // A raised flag is held on the residual averaged over HOLD_FILTERS filter times
         // (see [`HOLD_FILTERS`]): from the value that raised it, low-passed while it
         // stays up. The adaptive test holds on its own slow residual; with no
         // hysteresis the test is (30) as written, memoryless.
-        let hold_time = HOLD_FILTERS * cfg.filter_time.max(dt);
-        let held = cfg.detection_hysteresis > 0.0 && !adaptive;
-        let held_residual = if held {
-            Vec3::from_fn(|i, _| {
-                if was[i] {
-                    let a = -(-dt / hold_time).exp_m1();
-                    state.detection_residual[i] + a * (x.0[i] - state.detection_residual[i])
-                } else {
-                    x.0[i]
-                }
-            })
-        } else {
-            detection_residual
+        let hold = Hold {
+            hysteresis: cfg.detection_hysteresis,
+            averaged: cfg.detection_hysteresis > 0.0 && !adaptive,
+            time: HOLD_FILTERS * cfg.filter_time.max(dt),
         };
-        let fault_detected: [bool; 3] = std::array::from_fn(|i| {
-            if was[i] && held {
-                held_residual[i].abs() > keep * threshold[i]
-            } else if was[i] {
-                x.0[i].abs() > keep * threshold[i]
-            } else {
-                x.0[i].abs() > threshold[i]
-            }
-        });
+        let was = prev.map_or([false; 3], |p| p.1.fault_detected);
+        let (fault_detected, held_residual) = flags(
+            &x,
+            &threshold,
+            was,
+            hold,
+            &state.detection_residual,
+            &detection_residual,
+            dt,
+        );
 
         // 8. State for the next sample.
         let minv_u = a - f;

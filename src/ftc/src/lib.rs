@@ -14,46 +14,39 @@
 //! - sliding surfaces (10b), (11), (12) and their equivalent error accelerations (17): [`Surface`];
 //! - reaching laws sign (18)/(37), continuous (39), sigmoid (40), super-twisting (41), and the
 //!   super-twisting gain rule (42): [`ReachingLaw`], [`super_twisting_gains_ok`];
-//! - velocity/acceleration estimators: backward differences (43), (44)
-//!   ([`BackwardDifferenceState`]) and Levant's second-order exact differentiator (45) ([`Soed`]);
-//! - the TDE residual low-pass filter (48): [`low_pass`];
 //! - the study's reference trajectory: [`paper_reference`];
 //! - the controllers CTC (51), PFTC (16)-(18), AFTC (35)-(37) with TDE (29) and fault
-//!   detection (30): [`Controller`], [`ControllerConfig`]; the default detection test's residual from
-//!   the measured motion: [`motion_residual`]; the residual a torque test reads, with its
-//!   thresholds' widening: [`TorqueResidual`].
+//!   detection (30): [`Controller`], [`ControllerConfig`].
+//!
+//! The fault diagnosis the controller runs (the estimators, the TDE residual's filters,
+//! the motion residual, the quantized-angle TDE, the detection tests) is the crate
+//! `diagnosis`; the types of it that a configuration or a state of this crate carries (and
+//! `Vec3`, `Mat3`, `sig_pow`, `sign`, the crate's notation) are re-exported here, so
+//! that a user of the controller alone needs one dependency.
 
 // Physics-free and FMI-free control laws: nothing here needs unsafe code.
 #![forbid(unsafe_code)]
 
-// Leaf first: math, motion, error, reference, estimator, quantized, reaching, surface,
-// config, residual, controller.
+// Leaf first: nominal, error, reference, reaching, surface, config, controller.
 mod config;
 mod controller;
 mod error;
-mod estimator;
-mod math;
-mod motion;
-mod quantized;
+mod nominal;
 mod reaching;
 mod reference;
-mod residual;
 mod surface;
 
-pub use config::{ControllerConfig, Detection, InvalidParameter, Law, VelocitySource};
+pub use config::{ControllerConfig, InvalidParameter, Law, VelocitySource};
 pub use controller::{
     ControlOutput, Controller, ControllerState, EstimatorState, Measurement, TdeMemory,
-    HOLD_FILTERS, NOISE_ACCURACY, SAMPLING_ACCURACY,
 };
 pub use error::ControlError;
-pub use estimator::{
-    intervals_differ, low_pass, tde_low_pass, tde_reweight, BackwardDifferenceState, Soed,
-    SoedAcceleration, SoedDiscretization, SoedRates, SoedState,
-};
-pub use math::{sig_pow, sign, Mat3, NominalModel, Vec3};
-pub use motion::motion_residual;
-pub use quantized::{QuantizedResidual, QuantizedTde, QuantizedTdeState, Stages, QUANTUM_GAIN};
+pub use nominal::NominalModel;
 pub use reaching::{super_twisting_gains_ok, ReachingLaw};
 pub use reference::{paper_reference, Reference};
-pub use residual::{TorqueResidual, PRIOR_DECAY, PRIOR_GAIN, PRIOR_GAIN_MOTION};
 pub use surface::Surface;
+
+pub use diagnosis::{
+    sig_pow, sign, BackwardDifferenceState, Detection, Mat3, QuantizedTdeState, Soed,
+    SoedAcceleration, SoedDiscretization, SoedRates, SoedState, Stages, TorqueResidual, Vec3,
+};

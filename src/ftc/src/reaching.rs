@@ -1,6 +1,6 @@
 //! Reaching laws (18)/(37), (39), (40), (41) and the super-twisting gain rule (42).
 
-use crate::math::{sig_pow_v, sign, sign_v, Vec3};
+use diagnosis::math::{sig_pow_v, sign, sign_v, Vec3};
 
 /// A reaching law, given as the acceleration `v` with `u_re = −M(q) v`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,6 +1,6 @@
 //! The reference trajectory of the simulation study.
 
-use crate::math::Vec3;
+use diagnosis::math::Vec3;
 
 /// A reference trajectory sample: `q_ref`, `q̇_ref`, `q̈_ref`.
 #[derive(Clone, Copy, Debug, PartialEq)]

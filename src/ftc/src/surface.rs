@@ -1,7 +1,7 @@
 //! Sliding surfaces (10b), (11), (12) and their equivalent error accelerations.
 
 use crate::error::ControlError;
-use crate::math::{abs_pow, all_finite, sig_pow, sig_pow_v, Vec3};
+use diagnosis::math::{abs_pow, all_finite, sig_pow, sig_pow_v, Vec3};
 
 /// A sliding surface `s(e, ė)`, the same scalar gains on every joint.
 #[derive(Clone, Copy, Debug, PartialEq)]

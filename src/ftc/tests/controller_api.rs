@@ -1,5 +1,6 @@
 //! Single-update semantics of the controller and its error handling.
 
+use diagnosis::{low_pass, HOLD_FILTERS, PRIOR_GAIN, PRIOR_GAIN_MOTION};
 use ftc::*;
 
 mod support;
@@ -95,7 +96,7 @@ fn first_sample_semantics() {
             assert_eq!(o.fault_detected, [false; 3]);
             assert_eq!(o.error, q - r.q);
             let ed = want_v - r.qd;
-            assert_eq!(o.sliding, ctl.config.surface.value(&(q - r.q), &ed));
+            assert_eq!(o.sliding, ctl.config().surface.value(&(q - r.q), &ed));
             assert!(st.started());
             assert_eq!(st.z, Vec3::zeros());
             assert_eq!(st.s_prev, o.sliding);
@@ -105,8 +106,12 @@ fn first_sample_semantics() {
             let a = match law {
                 Law::Ctc { kp, kv } => r.qdd - e * kp - ed * kv,
                 _ => {
-                    ctl.config.surface.equivalent_error_accel(&e, &ed).unwrap() + r.qdd
-                        - ctl.config.reaching.accel(&o.sliding, &Vec3::zeros())
+                    ctl.config()
+                        .surface
+                        .equivalent_error_accel(&e, &ed)
+                        .unwrap()
+                        + r.qdd
+                        - ctl.config().reaching.accel(&o.sliding, &Vec3::zeros())
                 }
             };
             assert!((o.tau - (m * a + b)).amax() < 1e-12, "{law:?} {v:?}");
@@ -154,10 +159,10 @@ fn second_sample_estimates_and_tde() {
 #[test]
 fn aftc_compensates_the_filtered_residual() {
     // u = M (ë_eq + q̈_ref − H̄ − v) + b with H̄ the low-passed TDE residual.
-    let ([_, q1], [qd0, qd1]) = (Q, QD);
     let r = reference();
     let ctl = with_filter(VelocitySource::Measured, 0.01);
     let (st0, o, st1) = two_samples(&ctl, &r);
+    let (q1, [qd0, qd1]) = (Q[1], QD);
     let mem = st0.tde.unwrap();
     let h = (qd1 - qd0) / DT - mem.f - mem.minv_u;
     let hbar = low_pass(&Vec3::zeros(), &h, DT, 0.01);
@@ -166,13 +171,18 @@ fn aftc_compensates_the_filtered_residual() {
     assert!((o.residual - h).amax() > 0.5 * h.amax());
     let (e, ed) = (q1 - r.q, qd1 - r.qd);
     let (m, b) = toy(&q1, &qd1);
-    let a = ctl.config.surface.equivalent_error_accel(&e, &ed).unwrap() + r.qdd
+    let a = ctl
+        .config()
+        .surface
+        .equivalent_error_accel(&e, &ed)
+        .unwrap()
+        + r.qdd
         - hbar
-        - ctl.config.reaching.accel(&o.sliding, &st1.z);
+        - ctl.config().reaching.accel(&o.sliding, &st1.z);
     assert!((o.tau - (m * a + b)).amax() < 1e-9);
 }
 
-/// The torque test reads one residual, chosen from the configuration: the motion
+/// The torque test reads one residual, chosen once from the configuration: the motion
 /// residual (computed, and its filter kept, only then), the quantized TDE's `M H̄`, or
 /// `M r` of the TDE; its thresholds widen by that residual's own share of the TDE's bound.
 #[test]
@@ -200,8 +210,14 @@ fn the_tested_residual_comes_from_the_configuration() {
             q_resolution,
             ..valid_config()
         };
-        assert_eq!(TorqueResidual::of(&config), want, "{detection:?}");
+        assert_eq!(
+            TorqueResidual::of(&detection, q_resolution),
+            want,
+            "{detection:?}"
+        );
         let ctl = Controller::new(config).unwrap();
+        // Chosen once, when the controller is configured.
+        assert_eq!(ctl.tested_residual(), want, "{detection:?}");
         // Three samples: the motion residual needs two intervals.
         let (_, _, st1) = two_samples(&ctl, &r);
         let (o, st2) = ctl
@@ -402,7 +418,7 @@ fn motion_position(st: &ControllerState, target: Vec3) -> Vec3 {
 #[test]
 fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_share() {
     // Thresholds 1 N.m, h = 0.25: a flag rises above 1 and drops when the residual,
-    // averaged since the raise over ftc::HOLD_FILTERS filter times (here 5 samples:
+    // averaged since the raise over HOLD_FILTERS filter times (here 5 samples:
     // filter_time = 0, so one sampling interval each), falls below 0.75: a single
     // sample below 0.75 (0.4 after 0.8) does not drop it, a run of them does.
     let r = reference();
@@ -422,7 +438,7 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
     // Joint 1's torque residual (M11 = 2) over the samples, and the flag it must give.
     let mut flags = Vec::new();
     let torques = [0.9, 1.1, 0.8, 0.4, 1.0, 0.4, 0.4, 0.4, 0.4, 0.9, 1.01];
-    let alpha = -(-1.0 / ftc::HOLD_FILTERS).exp_m1();
+    let alpha = -(-1.0 / HOLD_FILTERS).exp_m1();
     let mut held = 0.0;
     let mut expected = Vec::new();
     for (k, &x) in torques.iter().enumerate() {
@@ -448,13 +464,13 @@ fn detection_hysteresis_keeps_a_raised_flag_until_the_residual_falls_below_its_s
     // h = 0 is (30) as written.
     let plain = ControllerConfig {
         detection_hysteresis: 0.0,
-        ..ctl.config
+        ..*ctl.config()
     };
     assert_eq!(plain.validate(), Ok(()));
     for bad in [-0.1, 1.0, f64::NAN] {
         let e = ControllerConfig {
             detection_hysteresis: bad,
-            ..ctl.config
+            ..*ctl.config()
         }
         .validate()
         .unwrap_err();

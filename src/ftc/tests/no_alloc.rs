@@ -79,19 +79,18 @@ fn update_does_not_allocate() {
     {
         for reaching in reachings {
             for law in [Law::Aftc, Law::Pftc, Law::Ctc { kp: 15.0, kv: 10.0 }] {
-                let ctl = Controller {
-                    config: ControllerConfig {
-                        law,
-                        surface: Surface::SECTION_V,
-                        reaching,
-                        velocity,
-                        filter_time: 0.01,
-                        detection,
-                        detection_hysteresis: 0.0,
-                        // Quantized angles (crate::QuantizedTde) for two of the laws.
-                        q_resolution: if law == Law::Pftc { 0.0 } else { 1e-4 },
-                    },
-                };
+                let ctl = Controller::new(ControllerConfig {
+                    law,
+                    surface: Surface::SECTION_V,
+                    reaching,
+                    velocity,
+                    filter_time: 0.01,
+                    detection,
+                    detection_hysteresis: 0.0,
+                    // Quantized angles (crate::QuantizedTde) for two of the laws.
+                    q_resolution: if law == Law::Pftc { 0.0 } else { 1e-4 },
+                })
+                .unwrap();
                 let before = allocations();
                 let mut st = ControllerState::new();
                 let mut q = Vec3::zeros();

@@ -4,18 +4,16 @@
 use super::variables::{items, AftcVariables, V};
 use fmi_model::{Logger, ModelError, Real, Values, Var};
 use ftc::{
-    ControllerConfig, Detection, Law, ReachingLaw, Soed, SoedAcceleration, SoedDiscretization,
-    Surface, VelocitySource,
+    Controller, ControllerConfig, Detection, Law, ReachingLaw, Soed, SoedAcceleration,
+    SoedDiscretization, Surface, VelocitySource,
 };
 
-/// [`configuration`], with a warning when the super-twisting gains miss the gain rule
-/// (42) (legal, but finite-time convergence is no longer guaranteed).
-pub(super) fn checked_configuration(
-    values: &Values,
-    log: &Logger,
-) -> Result<ControllerConfig, ModelError> {
-    let config = configuration(values)?;
-    if let ReachingLaw::SuperTwisting { k1, k2 } = config.reaching {
+/// The [`controller`] the parameters describe, with a warning when the super-twisting
+/// gains miss the gain rule (42) (legal, but finite-time convergence is no longer
+/// guaranteed).
+pub(super) fn checked_controller(values: &Values, log: &Logger) -> Result<Controller, ModelError> {
+    let controller = controller(values)?;
+    if let ReachingLaw::SuperTwisting { k1, k2 } = controller.config().reaching {
         let eps = values.get(V.epsilon_bar);
         if !ftc::super_twisting_gains_ok(k1, k2, eps) {
             log.log(
@@ -26,11 +24,16 @@ pub(super) fn checked_configuration(
             );
         }
     }
-    Ok(config)
+    Ok(controller)
 }
 
-/// The controller configuration the parameters describe.
+/// The controller configuration the parameters describe (validated).
 pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
+    controller(values).map(|c| *c.config())
+}
+
+/// The controller the parameters describe: their configuration, validated.
+pub fn controller(values: &Values) -> Result<Controller, ModelError> {
     let g = |h: Var<Real>| values.get(h);
     for h in [V.eta, V.epsilon_bar, V.pftc_gain, V.q_resolution] {
         if !(g(h) >= 0.0 && g(h).is_finite()) {
@@ -126,8 +129,5 @@ pub fn configuration(values: &Values) -> Result<ControllerConfig, ModelError> {
         detection_hysteresis: g(V.detection_hysteresis),
         q_resolution: g(V.q_resolution),
     };
-    config
-        .validate()
-        .map_err(|e| ModelError::error(e.to_string()))?;
-    Ok(config)
+    Controller::new(config).map_err(|e| ModelError::error(e.to_string()))
 }

@@ -9,14 +9,14 @@ mod config;
 mod state;
 pub mod variables;
 
-pub use config::configuration;
+pub use config::{configuration, controller};
 pub use variables::{
     items, AftcVariables, DEFAULT_DETECTION_FILTER_TIME, DEFAULT_THRESHOLD,
     DEFAULT_THRESHOLD_WIDENING, DEFAULT_TORQUE_THRESHOLD, SOED_C, V,
 };
 
 use crate::{set_vec3, vec3};
-use config::checked_configuration;
+use config::checked_controller;
 use fmi_model::state::{Reader, Writer};
 use fmi_model::{Logger, Model, ModelDefinition, ModelError, Values};
 use ftc::{
@@ -142,14 +142,14 @@ impl Model for AftcFmu {
     }
 
     fn initialize(&mut self, _start: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
-        let config = checked_configuration(values, log)?;
+        let controller = checked_controller(values, log)?;
         *self = AftcFmu::new();
-        self.controller = Some(Controller { config });
+        self.controller = Some(controller);
         self.external_reference = values.item(V.reference)? == items::Reference::External;
         self.omega = values.get(V.omega);
         self.predict_held_measurement = values.get(V.predict_held_measurement);
         if log.is_enabled(fmi_model::Category::Events) {
-            log.event(&format!("initialized: {config:?}"));
+            log.event(&format!("initialized: {:?}", controller.config()));
         }
         Ok(())
     }
@@ -158,11 +158,11 @@ impl Model for AftcFmu {
     /// communication point) uses them; the controller's state (differentiator, TDE
     /// memory, super-twisting integral, flags) carries on.
     fn tune(&mut self, time: f64, values: &Values, log: &Logger) -> Result<(), ModelError> {
-        let config = checked_configuration(values, log)?;
+        let controller = checked_controller(values, log)?;
         if log.is_enabled(fmi_model::Category::Events) {
-            log.event(&format!("t = {time} s: tuned: {config:?}"));
+            log.event(&format!("t = {time} s: tuned: {:?}", controller.config()));
         }
-        self.controller = Some(Controller { config });
+        self.controller = Some(controller);
         Ok(())
     }
 

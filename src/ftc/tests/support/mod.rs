@@ -13,15 +13,8 @@ pub fn study_super_twisting() -> ReachingLaw {
     ReachingLaw::SuperTwisting { k1: 5.0, k2: 6.0 }
 }
 
-/// The SOED (45) as the paper prints it: lambda = 5, an explicit Euler step, z2 as
-/// the acceleration.
-pub const PRINTED_SOED: Soed = Soed {
-    lambda1: 5.0,
-    lambda2: 5.0,
-    lambda3: 5.0,
-    discretization: SoedDiscretization::Euler,
-    acceleration: SoedAcceleration::Z2,
-};
+/// The SOED (45) as the paper prints it (lambda = 5, Euler step, z2).
+pub const PRINTED_SOED: Soed = Soed::PRINTED;
 
 /// A valid configuration: AFTC on the section V surface and reaching law, with the
 /// SOED as printed (lambda = 5, Euler step, z2).

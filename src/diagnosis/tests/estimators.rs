@@ -1,10 +1,14 @@
 //! Velocity/acceleration estimators: backward differences (43), (44) and Levant's
 //! second-order exact differentiator (45), sampled at 1 ms as in the study.
 
-use ftc::{BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState, Vec3};
+use diagnosis::{
+    BackwardDifferenceState, Soed, SoedAcceleration, SoedDiscretization, SoedState, Vec3,
+};
 
-mod support;
-use support::{DT, PRINTED_SOED};
+/// The sampling interval of the study, 1 ms.
+const DT: f64 = 1e-3;
+/// The SOED (45) as the paper prints it.
+const PRINTED_SOED: Soed = Soed::PRINTED;
 
 // ---------------------------------------------------------------------------------------------
 // Backward differences
@@ -81,6 +85,15 @@ fn sig(t: f64) -> (f64, f64, f64) {
     )
 }
 
+/// A test signal: `t ↦ (x, ẋ, ẍ)`.
+trait Signal: Fn(f64) -> (f64, f64, f64) {}
+impl<F: Fn(f64) -> (f64, f64, f64)> Signal for F {}
+
+/// One sample of [`run_soed`]: `(t, z1 − x', z2 − x'', state)`.
+type SoedRow = (f64, f64, f64, SoedState);
+/// One sample of [`run_step`]: `(t, q̇ estimate − x', q̈ estimate − x'', z0 − x(t + dt))`.
+type StepRow = (f64, f64, f64, f64);
+
 fn quantize(x: f64, step: f64) -> f64 {
     if step > 0.0 {
         (x / step).round() * step
@@ -89,28 +102,36 @@ fn quantize(x: f64, step: f64) -> f64 {
     }
 }
 
+/// Samples `f` at 1 ms over `(0, t_end]`, the angle quantized to `step` (0: exact), and
+/// collects what `each(t, x, f(t))` makes of every sample `x` (all joints alike).
+fn sampled<T>(
+    step: f64,
+    f: impl Signal,
+    t_end: f64,
+    mut each: impl FnMut(f64, &Vec3, (f64, f64, f64)) -> T,
+) -> Vec<T> {
+    let n = (t_end / DT).round() as usize;
+    (1..=n)
+        .map(|k| {
+            let t = k as f64 * DT;
+            let exact = f(t);
+            each(t, &Vec3::repeat(quantize(exact.0, step)), exact)
+        })
+        .collect()
+}
+
 /// Runs the SOED at 1 ms on joint 0 over `(0, t_end]`; returns per sample
 /// `(t, z1 − x', z2 − x'', state)`.
-fn run_soed(
-    soed: &Soed,
-    step: f64,
-    f: impl Fn(f64) -> (f64, f64, f64),
-    t_end: f64,
-) -> Vec<(f64, f64, f64, SoedState)> {
-    let n = (t_end / DT).round() as usize;
+fn run_soed(soed: &Soed, step: f64, f: impl Signal, t_end: f64) -> Vec<SoedRow> {
     let mut st = Soed::start(&Vec3::repeat(quantize(f(0.0).0, step)));
-    let mut out = Vec::with_capacity(n);
-    for k in 1..=n {
-        let t = k as f64 * DT;
-        let (x, xd, xdd) = f(t);
-        st = soed.advance(&st, &Vec3::repeat(quantize(x, step)), DT);
-        out.push((t, st.z1[0] - xd, st.z2[0] - xdd, st));
-    }
-    out
+    sampled(step, f, t_end, |t, x, (_, xd, xdd)| {
+        st = soed.advance(&st, x, DT);
+        (t, st.z1[0] - xd, st.z2[0] - xdd, st)
+    })
 }
 
 /// Max |error| of derivative `i` (1 or 2) over `t ≥ from`.
-fn max_err_after(run: &[(f64, f64, f64, SoedState)], from: f64, i: usize) -> f64 {
+fn max_err_after(run: &[SoedRow], from: f64, i: usize) -> f64 {
     run.iter()
         .filter(|r| r.0 >= from)
         .map(|r| if i == 1 { r.1.abs() } else { r.2.abs() })
@@ -118,7 +139,7 @@ fn max_err_after(run: &[(f64, f64, f64, SoedState)], from: f64, i: usize) -> f64
 }
 
 /// The time after which |error of derivative i| stays below `tol`.
-fn settle_time(run: &[(f64, f64, f64, SoedState)], tol: f64, i: usize) -> f64 {
+fn settle_time(run: &[SoedRow], tol: f64, i: usize) -> f64 {
     run.iter()
         .rev()
         .find(|r| (if i == 1 { r.1 } else { r.2 }).abs() >= tol)
@@ -259,12 +280,7 @@ fn soed_paper_gains_cannot_follow_an_acceleration_step() {
 /// Runs `soed.step` at 1 ms over `(0, t_end]`, started from the exact derivatives at 0
 /// (as the controller starts from the reference) moved one sample ahead; returns per
 /// sample `(t, q̇ estimate − x', q̈ estimate − x'', z0 − x(t + dt))`.
-fn run_step(
-    soed: &Soed,
-    step: f64,
-    f: impl Fn(f64) -> (f64, f64, f64),
-    t_end: f64,
-) -> Vec<(f64, f64, f64, f64)> {
+fn run_step(soed: &Soed, step: f64, f: impl Signal, t_end: f64) -> Vec<StepRow> {
     let (x0, v0, a0) = f(0.0);
     let mut st = SoedState {
         z0: Vec3::repeat(quantize(x0, step)),
@@ -272,31 +288,19 @@ fn run_step(
         z2: Vec3::repeat(a0),
     }
     .ahead(DT);
-    let n = (t_end / DT).round() as usize;
-    let mut out = Vec::with_capacity(n);
-    for k in 1..=n {
-        let t = k as f64 * DT;
-        let (x, xd, xdd) = f(t);
-        let (next, v, a) = soed.step(&st, &Vec3::repeat(quantize(x, step)), DT);
+    sampled(step, &f, t_end, |t, x, (_, xd, xdd)| {
+        let (next, v, a) = soed.step(&st, x, DT);
         st = next;
-        out.push((t, v[0] - xd, a[0] - xdd, st.z0[0] - f(t + DT).0));
-    }
-    out
+        (t, v[0] - xd, a[0] - xdd, st.z0[0] - f(t + DT).0)
+    })
 }
 
-fn max_abs(
-    run: &[(f64, f64, f64, f64)],
-    from: f64,
-    pick: impl Fn(&(f64, f64, f64, f64)) -> f64,
-) -> f64 {
+fn max_abs(run: &[StepRow], from: f64, pick: impl Fn(&(f64, f64, f64, f64)) -> f64) -> f64 {
     run.iter()
         .filter(|r| r.0 >= from)
         .map(|r| pick(r).abs())
         .fold(0.0, f64::max)
 }
-
-/// A test signal: `t ↦ (x, ẋ, ẍ)`.
-type Signal = dyn Fn(f64) -> (f64, f64, f64);
 
 /// The study's reference, joint 1: `cos(ωt) − 1`, ω = π/5.
 fn reference(t: f64) -> (f64, f64, f64) {
@@ -313,7 +317,8 @@ fn soed_taylor_with_v1_converges_on_known_signals() {
     // The controller's default form with gains scaled to the signal (C = 6 bounds
     // |x'''| <= 5): velocity z1 and acceleration v1 = ż1.
     let soed = Soed::levant(C).with(SoedDiscretization::Taylor, SoedAcceleration::V1);
-    let signals: [(&str, &Signal); 2] = [("sin t + 0.5 sin 2t", &sig), ("reference", &reference)];
+    let signals: [(&str, &dyn Signal); 2] =
+        [("sin t + 0.5 sin 2t", &sig), ("reference", &reference)];
     for (name, f) in signals {
         let clean = run_step(&soed, 0.0, f, 20.0);
         let (v, a, p) = (

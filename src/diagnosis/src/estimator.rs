@@ -94,6 +94,16 @@ impl SoedState {
 }
 
 impl Soed {
+    /// (45) as the paper prints it: `λ1 = λ2 = λ3 = 5`, an explicit Euler step, `z2` as
+    /// the acceleration (too slow at 1 ms for an abrupt fault: the tests show it).
+    pub const PRINTED: Soed = Soed {
+        lambda1: 5.0,
+        lambda2: 5.0,
+        lambda3: 5.0,
+        discretization: SoedDiscretization::Euler,
+        acceleration: SoedAcceleration::Z2,
+    };
+
     /// Levant's gains for signals whose third derivative is bounded by `c`:
     /// `λ1 = 3 c^(1/3)`, `λ2 = 1.5 c^(1/2)`, `λ3 = 1.1 c`; (45) stepped by explicit Euler
     /// and `z2` as the acceleration, as written.

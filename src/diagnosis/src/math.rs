@@ -1,4 +1,5 @@
-//! Scalar helpers, vector types and the nominal-model trait.
+//! Scalar helpers and vector types, for the diagnosis and for the control laws above it
+//! (`ftc` uses the same ones).
 
 /// A 3-vector (one entry per joint).
 pub type Vec3 = nalgebra::Vector3<f64>;
@@ -32,45 +33,28 @@ pub fn sig_pow(x: f64, c: f64) -> f64 {
 }
 
 /// `|x|^c`, defined as 0 at `x = 0` when `c > 0` and as 1 when `c = 0` (the usual `powf`
-/// values); used only with `c ≥ 0` in this crate.
+/// values); used only with `c ≥ 0` here and in `ftc`.
 #[inline]
-pub(crate) fn abs_pow(x: f64, c: f64) -> f64 {
+pub fn abs_pow(x: f64, c: f64) -> f64 {
     x.abs().powf(c)
 }
 
 /// Elementwise [`sig_pow`].
 #[inline]
-pub(crate) fn sig_pow_v(x: &Vec3, c: f64) -> Vec3 {
+pub fn sig_pow_v(x: &Vec3, c: f64) -> Vec3 {
     x.map(|xi| sig_pow(xi, c))
 }
 
 /// Elementwise [`sign`].
 #[inline]
-pub(crate) fn sign_v(x: &Vec3) -> Vec3 {
+pub fn sign_v(x: &Vec3) -> Vec3 {
     x.map(sign)
 }
 
 /// Whether every entry is finite.
 #[inline]
-pub(crate) fn all_finite(x: &Vec3) -> bool {
+pub fn all_finite(x: &Vec3) -> bool {
     x.iter().all(|v| v.is_finite())
-}
-
-/// The nominal robot model the controller knows: `M(q) q̈ + V(q, q̇) + G(q) = τ`.
-///
-/// `terms(q, q̇)` returns `(M(q), V(q, q̇) + G(q))`. The controller's nominal dynamics are
-/// `f(q, q̇) = −M⁻¹(V + G)`, so that `q̈ = f + M⁻¹τ` for the nominal robot. `M` must be
-/// invertible (symmetric positive definite for a real robot).
-pub trait NominalModel {
-    /// `(M(q), V(q, q̇) + G(q))`.
-    fn terms(&self, q: &Vec3, qd: &Vec3) -> (Mat3, Vec3);
-}
-
-impl<F: Fn(&Vec3, &Vec3) -> (Mat3, Vec3)> NominalModel for F {
-    #[inline]
-    fn terms(&self, q: &Vec3, qd: &Vec3) -> (Mat3, Vec3) {
-        self(q, qd)
-    }
 }
 
 #[cfg(test)]
@@ -97,13 +81,5 @@ mod tests {
         assert_eq!(sig_pow(4.0, 0.5), 2.0);
         assert_eq!(sig_pow(-3.0, 1.0), -3.0);
         assert!(sig_pow(f64::NAN, 0.5).is_nan());
-    }
-
-    #[test]
-    fn closure_is_a_model() {
-        let m = |_q: &Vec3, qd: &Vec3| (Mat3::identity() * 2.0, *qd);
-        let (mm, b) = m.terms(&Vec3::zeros(), &Vec3::new(1.0, 2.0, 3.0));
-        assert_eq!(mm, Mat3::identity() * 2.0);
-        assert_eq!(b, Vec3::new(1.0, 2.0, 3.0));
     }
 }

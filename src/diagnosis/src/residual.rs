@@ -1,10 +1,10 @@
 //! The residuals the torque tests ([`crate::Detection::Torque`],
 //! [`crate::Detection::Adaptive`]) can read, each with the widening of its thresholds by
 //! what the controller knows it put into that residual itself: one interface, chosen
-//! once from the configuration ([`TorqueResidual::of`]), so the test reads whichever it
-//! is the same way.
+//! once when the controller is configured ([`TorqueResidual::of`]), so the test reads
+//! whichever it is the same way.
 
-use crate::config::{ControllerConfig, Detection};
+use crate::detection::Detection;
 use crate::math::{Mat3, Vec3};
 use crate::quantized::torque_bound;
 
@@ -53,10 +53,11 @@ pub enum TorqueResidual {
 }
 
 impl TorqueResidual {
-    /// The residual the configuration's test reads.
-    pub fn of(config: &ControllerConfig) -> TorqueResidual {
-        match config.detection {
-            Detection::Torque(_) if config.q_resolution > 0.0 => TorqueResidual::QuantizedTde,
+    /// The residual the test `detection` reads for angles quantized to `q_resolution`
+    /// (rad, 0 = ideal).
+    pub fn of(detection: &Detection, q_resolution: f64) -> TorqueResidual {
+        match detection {
+            Detection::Torque(_) if q_resolution > 0.0 => TorqueResidual::QuantizedTde,
             Detection::Torque(_) => TorqueResidual::Motion,
             Detection::Adaptive { .. } | Detection::Acceleration(_) => TorqueResidual::Tde,
         }
