@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{8d32b84d-4f66-e333-57c8-52665e16b7b8}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Aftc" guid="{1f0918ba-e1f4-8162-7084-d10d72a899ee}" description="NFTSM fault tolerant controller with super-twisting reaching law and TDE fault diagnosis, with the CTC and PFTC baselines (Van, Ge, Ren)" author="puma560-ftc-fmu contributors" version="0.1.0" copyright="Copyright the puma560-ftc-fmu contributors" license="MIT OR Apache-2.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Aftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -175,15 +175,15 @@
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="fault_estimate[1]" valueReference="21" description="estimated actuator fault plus uncertainty of joint 1 as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fault_estimate[1]" valueReference="21" description="estimated actuator fault plus uncertainty of joint 1 as a torque, the residual the detection test reads: detection = torque (default) with q_resolution = 0 the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time); torque with q_resolution &gt; 0 M(q) H, H the quantized TDE&apos;s residual; adaptive M(q) r, r the TDE residual filtered with detection_filter_time; acceleration (which tests residual) M(q) H" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="fault_estimate[2]" valueReference="22" description="estimated actuator fault plus uncertainty of joint 2 as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fault_estimate[2]" valueReference="22" description="estimated actuator fault plus uncertainty of joint 2 as a torque, the residual the detection test reads: detection = torque (default) with q_resolution = 0 the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time); torque with q_resolution &gt; 0 M(q) H, H the quantized TDE&apos;s residual; adaptive M(q) r, r the TDE residual filtered with detection_filter_time; acceleration (which tests residual) M(q) H" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="fault_estimate[3]" valueReference="23" description="estimated actuator fault plus uncertainty of joint 3 as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fault_estimate[3]" valueReference="23" description="estimated actuator fault plus uncertainty of joint 3 as a torque, the residual the detection test reads: detection = torque (default) with q_resolution = 0 the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time); torque with q_resolution &gt; 0 M(q) H, H the quantized TDE&apos;s residual; adaptive M(q) r, r the TDE residual filtered with detection_filter_time; acceleration (which tests residual) M(q) H" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 25 -->

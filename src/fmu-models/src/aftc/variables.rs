@@ -106,7 +106,7 @@ fmi_model::model_variables! {
         residual[3]: Real = output(0).depends_on(|i| vars![V.q, V.qd[i - 1]]).unit("rad/s2")
             .describe("filtered TDE residual H (estimate of uncertainty plus fault, as an acceleration) of joint {i}"),
         fault_estimate[3]: Real = output(0).depends_on(|_| vars![V.q, V.qd]).unit("N.m")
-            .describe("estimated actuator fault plus uncertainty of joint {i} as a torque: detection = torque (default) the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time), otherwise M(q) H"),
+            .describe("estimated actuator fault plus uncertainty of joint {i} as a torque, the residual the detection test reads: detection = torque (default) with q_resolution = 0 the motion residual M(q) a + V + G - mean command (a the second difference of the angles over the true intervals, filtered with filter_time); torque with q_resolution > 0 M(q) H, H the quantized TDE's residual; adaptive M(q) r, r the TDE residual filtered with detection_filter_time; acceleration (which tests residual) M(q) H"),
         fault_detected[3]: Boolean = output(0).depends_on(|_| vars![V.q, V.qd])
             .describe("actuator {i} is faulty: its residual is beyond its threshold (see detection)"),
         // Widened by |M(q)| (all angles) and, for the adaptive test, by joint i's
