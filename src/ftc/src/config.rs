@@ -57,7 +57,7 @@ pub struct ControllerConfig {
     /// The quantum of the measured angles (rad, ≥ 0; FMU `q_resolution`), 0 = ideal. When
     /// positive, the TDE residual is computed in integrated form from the angles
     /// themselves and the torque thresholds widen by the quantum's bound
-    /// ([`crate::QuantizedTde`]); [`Detection::Adaptive`] also widens by Levant's accuracy
+    /// ([`diagnosis::QuantizedTde`]); [`Detection::Adaptive`] also widens by Levant's accuracy
     /// for this quantum.
     pub q_resolution: f64,
 }

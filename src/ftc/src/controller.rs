@@ -103,7 +103,7 @@ pub struct TdeMemory {
     /// The acceleration estimate `q̈` the previous sample's TDE used.
     pub qdd: Vec3,
     /// The interval `qdd` was weighted for in the residual filter (s): the interval it acts
-    /// over as far as the previous sample knew (see [`crate::tde_low_pass`]); 0 at a first
+    /// over as far as the previous sample knew (see [`diagnosis::tde_low_pass`]); 0 at a first
     /// sample (no filter update).
     pub qdd_step: f64,
 }
@@ -146,7 +146,7 @@ pub struct ControllerState {
     /// inherits from the differentiator's prior ([`PRIOR_GAIN`]); 0 when the prior agreed
     /// with the first samples.
     pub prior_bound: Vec3,
-    /// The quantized-angle TDE's filters ([`crate::QuantizedTde`]; default when
+    /// The quantized-angle TDE's filters ([`diagnosis::QuantizedTde`]; default when
     /// `q_resolution` = 0).
     pub quantized: QuantizedTdeState,
     /// The position two samples back, `q_{k−2}` (for [`Detection::Torque`]'s motion
@@ -273,10 +273,10 @@ impl Controller {
     ///    rest) and is then `H̄_k = low_pass(H̄_{k−1}, H_k, dt, filter_time)`; at the first
     ///    sample it stays 0. When the SOED's step differs from `dt` (unequal intervals), each
     ///    input of the filter is weighted by the interval it is held over
-    ///    ([`crate::tde_low_pass`], [`crate::tde_reweight`]). With `q_resolution` > 0, `H̄` is instead the residual in
-    ///    integrated form of [`crate::QuantizedTde`] (no differentiated acceleration), the
-    ///    SOED runs with [`crate::QuantizedTde::tuned`] gains and starts from
-    ///    [`crate::QuantizedTde::start_velocity`], and the torque thresholds widen by `|M|`
+    ///    ([`diagnosis::tde_low_pass`], [`diagnosis::tde_reweight`]). With `q_resolution` > 0, `H̄` is instead the residual in
+    ///    integrated form of [`diagnosis::QuantizedTde`] (no differentiated acceleration), the
+    ///    SOED runs with [`diagnosis::QuantizedTde::tuned`] gains and starts from
+    ///    [`diagnosis::QuantizedTde::start_velocity`], and the torque thresholds widen by `|M|`
     ///    times the quantized residual's bound instead of the prior's.
     /// 5. **Super-twisting integral**, explicit Euler with the previous `s`:
     ///    `z_k = z_{k−1} − dt K2 sign(s_{k−1})`, `z = 0` at the first sample.
@@ -295,7 +295,7 @@ impl Controller {
     ///      `M(q) a + V + G − (h_{k−1} τ_{k−2} + h_k τ_{k−1}) / (h_{k−1} + h_k)`
     ///      ([`motion_residual`], `a` the second difference of the measured angles over
     ///      the true intervals) low-passed with `filter_time`, against `torque_threshold`
-    ///      widened by [`crate::PRIOR_GAIN_MOTION`]` / `[`PRIOR_GAIN`] of the prior's
+    ///      widened by [`diagnosis::PRIOR_GAIN_MOTION`]` / `[`PRIOR_GAIN`] of the prior's
     ///      bound;
     ///    - [`Detection::Torque`] with `q_resolution` > 0: `x = M H̄`, `H̄` the quantized
     ///      TDE's residual of step 4, thresholds widened by its bound;
@@ -341,7 +341,7 @@ impl Controller {
         check(&reference.qd, "reference")?;
         check(&reference.qdd, "reference")?;
 
-        // Quantized angles (crate::QuantizedTde): the differentiator tuned to the quantum
+        // Quantized angles (diagnosis::QuantizedTde): the differentiator tuned to the quantum
         // and started from a velocity the first samples allow.
         let qtde = (cfg.q_resolution > 0.0).then(|| QuantizedTde {
             time_constant: cfg.filter_time.max(dt),
@@ -410,7 +410,7 @@ impl Controller {
                 // The step pairs the state with the newest sample and so predicts the next
                 // one: the velocity it reports (the command's) is that of the next sample
                 // time, t_k + step, and its acceleration v1 is the rate that moves its
-                // velocity estimate over the step (see crate::tde_low_pass). The next
+                // velocity estimate over the step (see diagnosis::tde_low_pass). The next
                 // interval is unknown when the command is computed; the step takes the
                 // interval before the last: the last at fixed steps, exact for steps
                 // alternating between two lengths, where stepping over the last interval
@@ -480,7 +480,7 @@ impl Controller {
             .and_then(|p| p.1.tde)
             .map(|mem| qdd - mem.f - mem.minv_u);
         // Quantized angles: the residual in integrated form from the angles themselves
-        // (no differentiated acceleration), with its bound (see crate::QuantizedTde).
+        // (no differentiated acceleration), with its bound (see diagnosis::QuantizedTde).
         let quantized = qtde.map(|qt| {
             let a_prev = state.tde.map_or(reference.qdd, |mem| mem.f + mem.minv_u);
             qt.update(
@@ -502,7 +502,7 @@ impl Controller {
             (Some(qz), _, _) => qz.residual,
             (None, Some(h), Some(mem)) => {
                 // Each input of the filter weighted by the interval it is held over (see
-                // crate::tde_low_pass); the previous update's acceleration by the
+                // diagnosis::tde_low_pass); the previous update's acceleration by the
                 // interval that came. At fixed steps both are dt: (48) as before.
                 let reweight = mem.qdd_step > 0.0 && intervals_differ(dt, mem.qdd_step);
                 if reweight || intervals_differ(dt, qdd_step) {
