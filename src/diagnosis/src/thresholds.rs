@@ -112,3 +112,91 @@ pub fn flags(
     });
     (fault_detected, held_residual)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TH: [f64; 3] = [10.0; 3];
+
+    #[test]
+    fn a_flag_rises_above_the_threshold_and_stays_above_the_hysteresis() {
+        let plain = Hold {
+            hysteresis: 0.2,
+            averaged: false,
+            time: 0.05,
+        };
+        let x = Vec3::new(10.5, 9.0, 7.9);
+        let carried = Vec3::new(1.0, 2.0, 3.0);
+        // Fresh: only joint 1 is above its threshold.
+        let (f, r) = flags(&x, &TH, [false; 3], plain, &Vec3::zeros(), &carried, 1e-3);
+        assert_eq!(f, [true, false, false]);
+        assert_eq!(r, carried);
+        // Raised: kept while above 0.8 × 10 = 8 (joint 2 at 9), dropped below (joint 3).
+        let (f, _) = flags(&x, &TH, [true; 3], plain, &Vec3::zeros(), &carried, 1e-3);
+        assert_eq!(f, [true, true, false]);
+    }
+
+    #[test]
+    fn an_averaged_hold_tests_the_residual_low_passed_since_the_raise() {
+        let hold = Hold {
+            hysteresis: 0.2,
+            averaged: true,
+            time: 0.05,
+        };
+        let dt = 1e-3;
+        // Joint 1 raised and held at 12 N m; this sample's residual dropped to 0 (the
+        // chatter of a persisting fault), the average barely moves: the flag stays.
+        let held = Vec3::new(12.0, 0.0, 0.0);
+        let x = Vec3::new(0.0, 11.0, 0.0);
+        let (f, r) = flags(&x, &TH, [true, false, false], hold, &held, &held, dt);
+        let a = 1.0 - (-dt / hold.time).exp();
+        assert!((r[0] - 12.0 * (1.0 - a)).abs() < 1e-12);
+        // Not raised: the residual itself, which raises joint 2.
+        assert_eq!((r[1], r[2]), (11.0, 0.0));
+        assert_eq!(f, [true, true, false]);
+    }
+
+    #[test]
+    fn the_torque_tests_widen_by_their_share_and_the_acceleration_test_does_not() {
+        let m = Mat3::new(2.0, -0.5, 0.0, -0.5, 3.0, 0.1, 0.0, 0.1, 4.0);
+        let bound = Vec3::new(1.0, 2.0, 3.0);
+        let none = || panic!("only the adaptive test asks for Levant's accuracy");
+        let acc = Detection::Acceleration(TH);
+        assert_eq!(
+            acc.thresholds(TorqueResidual::Tde, &m, &bound, &bound, none),
+            TH
+        );
+        let torque = Detection::Torque(TH).thresholds(
+            TorqueResidual::Motion,
+            &m,
+            &bound,
+            &Vec3::zeros(),
+            none,
+        );
+        let known = TorqueResidual::Motion.widening(&m, &bound);
+        assert_eq!(torque, std::array::from_fn(|i| TH[i] + known[i]));
+        let adaptive = Detection::Adaptive {
+            torque: TH,
+            widening: 0.5,
+            filter_time: 0.05,
+        };
+        let w = Vec3::new(0.0, 1.0, 2.0);
+        let th = adaptive.thresholds(TorqueResidual::Tde, &m, &bound, &w, || 0.25);
+        let known = TorqueResidual::Tde.widening(&m, &bound);
+        for i in 0..3 {
+            let want = TH[i] + m[(i, i)] * (0.25 + 0.5 * w[i]) + known[i];
+            assert_eq!(th[i], want, "joint {i}");
+        }
+    }
+
+    #[test]
+    fn levants_accuracy_grows_with_the_step_and_the_quantum() {
+        let (l3, tf) = (2200.0, 0.05);
+        let c = l3 / 1.1;
+        let ideal = levant_accuracy(l3, 1e-3, 0.0, tf);
+        assert!((ideal - SAMPLING_ACCURACY * c * 1e-6 / tf).abs() < 1e-15);
+        assert!(levant_accuracy(l3, 2e-3, 0.0, tf) > 3.9 * ideal);
+        assert!(levant_accuracy(l3, 1e-3, 1e-4, tf) > ideal);
+    }
+}
