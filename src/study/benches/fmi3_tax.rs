@@ -24,10 +24,10 @@
 mod common;
 
 use common::{machine, median, packaged, timed};
-use fmi2_host::Fmu;
-use fmi3_host::Fmu3;
 use cosim::closed_loop::{run_direct_summary, run_fmus_summary};
 use cosim::closed_loop3::run_fmus3_summary;
+use fmi2_host::Fmu;
+use fmi3_host::Fmu3;
 
 fn main() {
     let Some(common::TaxRun {
