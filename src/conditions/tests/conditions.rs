@@ -97,7 +97,7 @@ fn largest_where_the_diagnosis_holds(what: &str, ratio: impl Fn(&Condition) -> [
 }
 
 /// The widening for the differentiator's prior of the default test
-/// (`ftc::PRIOR_GAIN_MOTION`, `ftc::PRIOR_DECAY`) comes from the fault-free starts from
+/// (`diagnosis::PRIOR_GAIN_MOTION`, `diagnosis::PRIOR_DECAY`) comes from the fault-free starts from
 /// rest (only the Jacobi master's uses it: measured 0.57 on joint 2): under the conditions where the start
 /// holds, the healthy torque residual uses less than all of the widening beyond
 /// `torque_threshold` on every joint (no flag), and on some joint at least half of it
@@ -161,7 +161,7 @@ fn torque_thresholds_come_from_the_fault_free_runs() {
 /// joint (no flag), and on every joint some condition comes within a factor 2 of it
 /// (measured: largest ratios 0.640, 0.679, 0.669, margins of about 1.5, that of the fixed
 /// thresholds), so that the defaults of `torque_threshold`,
-/// `threshold_widening`, `ftc::SAMPLING_ACCURACY` and `ftc::NOISE_ACCURACY` fail this
+/// `threshold_widening`, `diagnosis::SAMPLING_ACCURACY` and `diagnosis::NOISE_ACCURACY` fail this
 /// test when they go stale either way.
 #[test]
 fn adaptive_thresholds_come_from_the_fault_free_runs() {

@@ -1,6 +1,6 @@
 //! The 16-bit encoder condition (`q_resolution` = the plant's `encoder_resolution` =
 //! 2π/2^16) through the packaged FMUs: the thresholds the default test compares with
-//! there (the fixed `torque_threshold` widened by the quantum's bound, `ftc::QuantizedTde`)
+//! there (the fixed `torque_threshold` widened by the quantum's bound, `diagnosis::QuantizedTde`)
 //! come from the fault-free runs.
 
 use conditions::{fault_free_from_rest, fault_free_on_reference, threshold_ratio, CONDITIONS};
