@@ -12,6 +12,11 @@
 //!     scenarios.csv, the sorted file and summary.json written at the end),
 //! both on 1 thread, then (b) on 2 threads. Repetitions alternate; prints the
 //! medians per scenario, the ratio (b)/(a) and the 2-thread efficiency T1 / (2 T2).
+//!
+//! N is 96 by default: on 2 threads the thread that finishes first waits for the
+//! other's last scenario, up to one scenario's time, which alone can take the
+//! efficiency down to N / (N + 1) (0.96 at N = 24, 0.99 at 96, 0.998 for the 510 of
+//! the example campaign); fewer scenarios measure that tail more than the scaling.
 
 use campaign::run::Fmus;
 use campaign::spec::Campaign;
@@ -34,7 +39,7 @@ fn arg(name: &str, default: usize) -> usize {
 }
 
 fn main() {
-    let n = arg("--scenarios", 24);
+    let n = arg("--scenarios", 96);
     let reps = arg("--reps", 5);
     let path = fmu_build::workspace_root().join("campaigns/example.toml");
     let full = Campaign::load(&path).expect("the example campaign");
