@@ -277,13 +277,14 @@ pub fn solve_spd(m: &Mat3, b: &Vec3) -> Option<Vec3> {
     {
         return None;
     }
-    let x = Ldlt::new(a11, a21, a31, a22, a32, a33, pivot_ok)?.solve(b);
-    x.iter().all(|&v| finite(v)).then_some(x)
+    Ldlt::new(a11, a21, a31, a22, a32, a33)?.solve(b)
 }
 
-/// The LDLᵀ factors of a symmetric 3x3 matrix (unit lower L, diagonal D) whose pivots
-/// passed a test: [`solve_spd`] without its checks, for callers whose matrix is symmetric
-/// by construction.
+/// The LDLᵀ factors of a symmetric 3x3 matrix (unit lower L, diagonal D), with
+/// positive finite pivots: [`solve_spd`] without its checks of the inputs, for callers
+/// whose matrix is symmetric by construction. Non-finite inputs still give `None` (a
+/// non-finite entry of the matrix fails a pivot or reaches the solution, a non-finite
+/// right-hand side reaches x3), so the result is that of [`solve_spd`].
 #[derive(Clone, Copy, Debug)]
 struct Ldlt {
     /// The pivots d1, d2, d3 of D.
@@ -294,30 +295,22 @@ struct Ldlt {
 
 impl Ldlt {
     /// Factors the matrix of lower triangle `a11; a21 a22; a31 a32 a33`; `None` if a
-    /// pivot fails `usable`.
+    /// pivot is not positive and finite.
     #[inline]
-    fn new(
-        a11: f64,
-        a21: f64,
-        a31: f64,
-        a22: f64,
-        a32: f64,
-        a33: f64,
-        usable: impl Fn(f64) -> bool,
-    ) -> Option<Self> {
+    fn new(a11: f64, a21: f64, a31: f64, a22: f64, a32: f64, a33: f64) -> Option<Self> {
         let d1 = a11;
-        if !usable(d1) {
+        if !pivot_ok(d1) {
             return None;
         }
         let l21 = a21 / d1;
         let l31 = a31 / d1;
         let d2 = a22 - l21 * a21;
-        if !usable(d2) {
+        if !pivot_ok(d2) {
             return None;
         }
         let l32 = (a32 - l31 * a21) / d2;
         let d3 = a33 - l31 * a31 - l32 * l32 * d2;
-        if !usable(d3) {
+        if !pivot_ok(d3) {
             return None;
         }
         Some(Self {
@@ -327,10 +320,7 @@ impl Ldlt {
     }
 
     /// The factors of M, symmetric by construction (`mass_t` writes m12, m13, m23 once
-    /// for both triangles), from its lower triangle. A pivot needs only be positive:
-    /// M's entries are sums of bounded trigonometric terms (each below 12 in magnitude)
-    /// for a finite q and NaN for a q that is not, so a pivot is finite or NaN, and NaN
-    /// fails `d > 0`.
+    /// for both triangles), from its lower triangle.
     #[inline]
     fn of_mass(m: &Mat3) -> Option<Self> {
         Self::new(
@@ -340,14 +330,12 @@ impl Ldlt {
             m[(1, 1)],
             m[(2, 1)],
             m[(2, 2)],
-            |d| d > 0.0,
         )
     }
 
-    /// x of `L D Lᵀ x = b`. Not checked: x is not finite when b is not (or overflows);
-    /// callers test what they keep.
+    /// x of `L D Lᵀ x = b`; `None` if x is not finite.
     #[inline]
-    fn solve(&self, b: &Vec3) -> Vec3 {
+    fn solve(&self, b: &Vec3) -> Option<Vec3> {
         let ([d1, d2, d3], [l21, l31, l32]) = (self.d, self.l);
         // L y = b, D z = y, Lᵀ x = z.
         let y1 = b[0];
@@ -356,16 +344,17 @@ impl Ldlt {
         let x3 = y3 / d3;
         let x2 = y2 / d2 - l32 * x3;
         let x1 = y1 / d1 - l21 * x2 - l31 * x3;
-        Vec3::new(x1, x2, x3)
+        (finite(x1) && finite(x2) && finite(x3)).then(|| Vec3::new(x1, x2, x3))
     }
 }
 
-/// A usable LDLᵀ pivot of any finite symmetric matrix ([`solve_spd`]): positive and
-/// finite (NaN and ±inf fail).
+/// A usable LDLᵀ pivot: positive and finite (NaN and ±inf fail).
 ///
 /// Two comparisons: LLVM folds `d > 0.0 && d.is_finite()` into a floating-point class
 /// test ("positive normal or subnormal") that it lowers to about twenty integer
-/// instructions. For a d above zero, `d <= f64::MAX` is exactly `d.is_finite()`.
+/// instructions, for each of the twelve pivots of an RK4 step, where the C's
+/// `d > 0.0` is one comparison. For a d above zero, `d <= f64::MAX` is exactly
+/// `d.is_finite()`.
 #[inline]
 fn pivot_ok(d: f64) -> bool {
     d > 0.0 && d <= f64::MAX
@@ -569,14 +558,15 @@ impl Plant {
         state: &State,
         tau0: &Vec3,
     ) -> Result<(Vec3, Vec3), Diverged> {
-        match self.dynamics(t, state, tau0) {
-            (Some(qdd), tau) if qdd.iter().all(|&a| finite(a)) => Ok((qdd, tau)),
-            _ => Err(Diverged { time: t }),
+        let (qdd, tau) = self.dynamics(t, state, tau0);
+        match qdd {
+            Some(qdd) => Ok((qdd, tau)),
+            None => Err(Diverged { time: t }),
         }
     }
 
-    /// [`Plant::acceleration`]'s q̈ (None: M not factorizable; q̈ itself is not checked)
-    /// and actuator torque; inlined into the RK4 stages, which use only q̈.
+    /// [`Plant::acceleration`]'s q̈ (None: M not factorizable or q̈ not finite) and
+    /// actuator torque; inlined into the RK4 stages, which use only q̈.
     #[inline(always)]
     fn dynamics(&self, t: f64, state: &State, tau0: &Vec3) -> (Option<Vec3>, Vec3) {
         let (q, qd) = (&state.q, &state.qd);
@@ -587,17 +577,14 @@ impl Plant {
         if self.uncertainty {
             rhs -= friction_t(q[0], tr.s2, tr.c2, tr.s3, qd) + disturbance(qd);
         }
-        (Ldlt::of_mass(&m).map(|f| f.solve(&rhs)), tau)
+        (Ldlt::of_mass(&m).and_then(|f| f.solve(&rhs)), tau)
     }
 
     /// Advance from `t` by `h` with classic RK4 over [`substep_count`]`(h, max_step)` equal
     /// substeps, τ0 held constant (zero-order hold of the command); faults are evaluated at the
     /// stage times since γ(t) is part of the right-hand side.
     ///
-    /// `Err(Diverged)` when M cannot be factorized at a stage (at the stage's time) or a
-    /// substep ends in a state that is not finite (at the substep's end; a stage's
-    /// non-finite q̈ always reaches it through RK4's weighted sums, so the stages do not
-    /// test q̈ themselves): never a silent NaN.
+    /// `Err(Diverged)` as soon as a stage or the state becomes non-finite: never a silent NaN.
     pub fn step(
         &self,
         t: f64,

@@ -1,8 +1,7 @@
 //! The hot path (`Plant::acceleration` and the one-substep `Plant::step`) computes
 //! exactly what the model's public pieces give, to the bit, and still refuses every
 //! non-finite input: the shortcuts taken for speed (no input checks of the symmetric
-//! solve, no substep division for h <= max_step, the stages' q̈ left to the test of the
-//! new state) change no result.
+//! solve, no substep division for h <= max_step) change no result.
 
 mod common;
 
@@ -140,10 +139,9 @@ fn every_non_finite_input_is_refused() {
     }
 }
 
-/// RK4 checked stage by stage: `Err(time)` at the first stage `acceleration` refuses
-/// (M not factorizable or q̈ not finite), or at the end when the new state is not
-/// finite. The step tests the factorization at each stage and everything else once, in
-/// the new state.
+/// RK4 checked stage by stage, as the step was written before its checks moved to the
+/// end of the step: `Err(time)` at the first stage `acceleration` refuses, or at the
+/// end when the new state is not finite.
 fn stage_checked_rk4(p: &Plant, t: f64, s: &State, tau: &Vec3, h: f64) -> Result<State, f64> {
     let acc = |tt: f64, st: &State| p.acceleration(tt, st, tau).map(|(a, _)| a).map_err(|_| tt);
     let half = 0.5 * h;
@@ -189,20 +187,7 @@ fn checking_once_per_step_refuses_what_every_stage_check_refuses() {
                     accepted += 1;
                 }
                 Err(e) => {
-                    // Refused too, at the first stage the reference refuses or later
-                    // in the step; at once when M of the state cannot be factorized
-                    // (it depends on q2 and q3).
-                    let Err(first) = want else {
-                        panic!("case {k}: {s:?} {tau:?} refused at {}", e.time)
-                    };
-                    assert!(
-                        first <= e.time && e.time <= t + 1e-3,
-                        "case {k}: refused at {} for {first}",
-                        e.time
-                    );
-                    if !(s.q[1].is_finite() && s.q[2].is_finite()) {
-                        assert_eq!(e.time, t, "case {k}");
-                    }
+                    assert_eq!(want, Err(e.time), "case {k}: {s:?} {tau:?}");
                     refused += 1;
                 }
             }
