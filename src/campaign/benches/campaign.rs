@@ -103,14 +103,17 @@ fn main() {
         (vec![], vec![], vec![], vec![], vec![]);
     study_run(); // warm-up
     for rep in 0..reps {
-        let (s, c1) = if rep % 2 == 0 {
+        // (a), (b) on 1 and (b) on 2 threads in the order a-b1-b2, then b2-b1-a: each
+        // pair compared is measured next to each other, and drift favours none.
+        let (s, c1, c2) = if rep % 2 == 0 {
             let s = study_run();
-            (s, campaign_run(1))
-        } else {
             let c1 = campaign_run(1);
-            (study_run(), c1)
+            (s, c1, campaign_run(2))
+        } else {
+            let c2 = campaign_run(2);
+            let c1 = campaign_run(1);
+            (study_run(), c1, c2)
         };
-        let c2 = campaign_run(2);
         study.push(s);
         one.push(c1);
         two.push(c2);
