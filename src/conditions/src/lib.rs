@@ -5,6 +5,8 @@
 //! [`threshold_ratio`], [`widening_use`]). The tests (`tests/conditions.rs`,
 //! `tests/conditions_encoder.rs`) judge the measures; the `conditions` binary prints
 //! them as the README's table (or, with `--json`, for the fmpy test of the matrix).
+//! [`ssp_cost`] measures what the SSP runners' Jacobi masters cost against the
+//! interface page's order; the `ssp-cost` binary prints it as ssp/README.md's table.
 //!
 //! The loops are `cosim`'s; this crate only chooses how a host runs them.
 
@@ -16,6 +18,7 @@
 mod error;
 mod matrix;
 mod measures;
+pub mod ssp_cost;
 
 pub use error::Error;
 pub use matrix::{
