@@ -118,21 +118,19 @@ def first_detections(time, detected):
     return out
 
 
-def assert_fault_1_isolated(time, detected, ignore_before=0.0):
+def assert_fault_1_isolated(time, detected):
     """Actuator 1 flagged within 50 ms after the fault and from then on; 2 and 3 never;
-    no flag before the fault. Flags before ``ignore_before`` (a start-up the master itself
-    disturbs) are not judged."""
+    no flag before the fault."""
     after = time >= FAULT_TIME - 1e-9
     k = np.flatnonzero(detected[after, 0])
     assert k.size, "the fault on actuator 1 is never detected"
     t1 = time[after][k[0]]
     assert FAULT_TIME <= t1 <= FAULT_TIME + DETECTION_WINDOW, f"actuator 1 detected at {t1} s"
     assert detected[after][k[0]:, 0].all(), "the flag of actuator 1 drops after the detection"
-    judged = time >= ignore_before - 1e-9
-    before = first_detections(time[judged & ~after], detected[judged & ~after])
+    before = first_detections(time[~after], detected[~after])
     assert before[0] is None, f"actuator 1 flagged at {before[0]} s before the fault"
-    assert not detected[judged, 1].any(), "actuator 2 wrongly flagged"
-    assert not detected[judged, 2].any(), "actuator 3 wrongly flagged"
+    assert not detected[:, 1].any(), "actuator 2 wrongly flagged"
+    assert not detected[:, 2].any(), "actuator 3 wrongly flagged"
     return t1
 
 

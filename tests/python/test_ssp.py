@@ -138,12 +138,10 @@ def test_fmpy_simulate_ssp(packaged, rust_run):  # noqa: F811
     time = r["time"] + H
     report("fmpy simulate_ssp", time, q, detected)
     # simulate_ssp starts every connector at 0: the plant runs its first millisecond
-    # without torque, which the controller's TDE reads as an actuator deficit (up to 8 N.m
-    # on actuator 2, against a threshold of 8). Whatever that flags (the Rust reference the
-    # same, asserted above) is judged as the master's doing and must be over within 0.1 s.
-    start_up = 0.1
-    t1 = assert_fault_1_isolated(time, detected, ignore_before=start_up)
-    print(f"fmpy simulate_ssp: start-up flags {first_detections(time, detected)}, fault detected at {t1:.3f} s")
+    # without torque, which the motion residual sees (about half of actuator 2's threshold,
+    # ssp/README.md) without a flag: none before the fault, as with the other runners.
+    t1 = assert_fault_1_isolated(time, detected)
+    print(f"fmpy simulate_ssp: fault detected at {t1:.3f} s")
 
 
 # ---------------------------------------------------------------------------------------------
