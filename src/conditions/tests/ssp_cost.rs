@@ -34,9 +34,9 @@ fn rows() -> (Vec<Row>, ControllerDefaults) {
     (rows, defaults)
 }
 
-fn row<'a>(rows: &'a [Row], order: Order, predicting: bool) -> &'a Row {
+fn row(rows: &[Row], order: Order, with_defaults: bool) -> &Row {
     rows.iter()
-        .find(|r| r.master.order == order && r.master.controller.is_empty() == predicting)
+        .find(|r| r.master.order == order && r.master.controller.is_empty() == with_defaults)
         .expect("a row of the table")
 }
 
