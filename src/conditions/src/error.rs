@@ -16,3 +16,16 @@ pub enum Error {
         message: String,
     },
 }
+
+impl Error {
+    /// `trace` if its run reached the stop time, else [`Error::Stopped`] for `condition`.
+    pub fn unless_stopped(
+        condition: &'static str,
+        mut trace: cosim::closed_loop::Trace,
+    ) -> Result<cosim::closed_loop::Trace, Error> {
+        match trace.stopped.take() {
+            Some(message) => Err(Error::Stopped { condition, message }),
+            None => Ok(trace),
+        }
+    }
+}

@@ -22,7 +22,7 @@ pub mod ssp_cost;
 
 pub use error::Error;
 pub use matrix::{
-    fault_free_from_rest, fault_free_on_reference, paper1, startup_bias, Condition, Fault,
-    CONDITIONS, CUSTOM_FAULTS, ENCODER_16_BIT, STARTUP_FAULT_TIME,
+    fault_free_from_rest, fault_free_on_reference, paper1, paper1_onset, startup_bias, Condition,
+    Fault, CONDITIONS, CUSTOM_FAULTS, ENCODER_16_BIT, STARTUP_FAULT_TIME,
 };
 pub use measures::{flagged_samples, threshold_ratio, widening_use, Isolation};

@@ -104,13 +104,7 @@ impl Condition {
         } else {
             run_fmus(plant, ctrl, &s)?
         };
-        match t.stopped {
-            Some(message) => Err(Error::Stopped {
-                condition: self.name,
-                message,
-            }),
-            None => Ok(t),
-        }
+        Error::unless_stopped(self.name, t)
     }
 }
 
@@ -210,6 +204,11 @@ pub fn paper1() -> Scenario {
     Scenario::paper()
         .plant("fault_scenario", "paper1")
         .on_reference()
+}
+
+/// The onset of fault 1 of the paper (s), from the plant's own fault scenario.
+pub fn paper1_onset() -> f64 {
+    puma560::FaultScenario::Paper1.onsets()[0].expect("paper1 faults actuator 1")
 }
 
 /// The start-up case: a 12 N.m bias on joint 1 from t = 0.1 s, from rest.

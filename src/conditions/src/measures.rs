@@ -2,7 +2,7 @@
 //! how close the healthy residual comes to the thresholds.
 
 use crate::{Condition, Error};
-use cosim::closed_loop::{Scenario, Trace};
+use cosim::closed_loop::{initialized_pair, joint_vectors, Scenario, Trace};
 use fmi2_host::Fmu;
 
 /// Samples of a trace with any flag up, and the fraction of all samples.
@@ -110,29 +110,12 @@ fn largest_over_run(
     mut ratio_of: impl FnMut(f64, f64) -> Option<f64>,
 ) -> Result<[f64; 3], cosim::Error> {
     let s = c.apply(s.clone());
-    let mut plant = plant_fmu.instantiate("plant", false)?;
-    let mut ctrl = ctrl_fmu.instantiate("controller", false)?;
-    for (name, value) in &s.plant {
-        plant.set_by_name(name, value)?;
-    }
-    for (name, value) in &s.controller {
-        ctrl.set_by_name(name, value)?;
-    }
-    for inst in [&mut plant, &mut ctrl] {
-        inst.setup_experiment(0.0, Some(s.stop_time))?;
-        inst.enter_initialization_mode()?;
-        inst.exit_initialization_mode()?;
-    }
+    let (mut plant, mut ctrl) =
+        initialized_pair(plant_fmu, ctrl_fmu, &s.plant, &s.controller, s.stop_time)?;
     let (pi, ci) = (&plant_fmu.info, &ctrl_fmu.info);
-    let mut y_vr = [0u32; 6];
-    y_vr[..3].copy_from_slice(&pi.vr3("q")?);
-    y_vr[3..].copy_from_slice(&pi.vr3("qd")?);
-    let mut u_vr = [0u32; 6];
-    u_vr[..3].copy_from_slice(&ci.vr3("q")?);
-    u_vr[3..].copy_from_slice(&ci.vr3("qd")?);
-    let mut d_vr = [0u32; 6];
-    d_vr[..3].copy_from_slice(&ci.vr3("fault_estimate")?);
-    d_vr[3..].copy_from_slice(&ci.vr3("detection_threshold")?);
+    let y_vr: [u32; 6] = joint_vectors(pi, &["q", "qd"])?;
+    let u_vr: [u32; 6] = joint_vectors(ci, &["q", "qd"])?;
+    let d_vr: [u32; 6] = joint_vectors(ci, &["fault_estimate", "detection_threshold"])?;
     let (tau_c, tau_p) = (ci.vr3("tau")?, pi.vr3("tau")?);
     let (mut y, mut tau, mut d) = ([0.0; 6], [0.0; 3], [0.0; 6]);
     let mut ratio = [f64::NEG_INFINITY; 3];

@@ -5,7 +5,7 @@
 //! clock, which the importer tests check against the runners themselves), measured
 //! against the controller's own defaults ([`ControllerDefaults`], read from Aftc.fmu).
 
-use crate::{paper1, Error};
+use crate::{paper1, paper1_onset, Error};
 use cosim::closed_loop::{run_fmus, run_fmus_jacobi, JacobiMaster, Trace};
 use fmi2_host::Fmu;
 
@@ -55,11 +55,6 @@ pub const MASTERS: [Master; 6] = [
     },
 ];
 
-/// The onset of fault 1 of the paper (s), from the plant's own fault scenario.
-pub fn fault_time() -> f64 {
-    puma560::FaultScenario::Paper1.onsets()[0].expect("paper1 faults actuator 1")
-}
-
 /// What the measures are judged against: the packaged controller's defaults, read
 /// from an instance of Aftc.fmu on which nothing was set.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,13 +95,7 @@ pub fn run(plant: &Fmu, ctrl: &Fmu, master: &Master) -> Result<Trace, Error> {
         Order::GaussSeidel => run_fmus(plant, ctrl, &s)?,
         Order::Jacobi(m) => run_fmus_jacobi(plant, ctrl, &s, m)?,
     };
-    match trace.stopped {
-        Some(message) => Err(Error::Stopped {
-            condition: master.label,
-            message,
-        }),
-        None => Ok(trace),
-    }
+    Error::unless_stopped(master.label, trace)
 }
 
 /// A row's measures.
@@ -130,7 +119,7 @@ impl Cost {
     /// (under a Jacobi master the controller's `error` output is that of the sample
     /// before); the flags as the master reads them, after each step.
     pub fn of(trace: &Trace, defaults: &ControllerDefaults) -> Cost {
-        let onset = fault_time();
+        let onset = paper1_onset();
         let tracking = Trace {
             error: trace
                 .time
@@ -141,7 +130,8 @@ impl Cost {
                     [0, 1, 2].map(|i| q[i] - r.q[i])
                 })
                 .collect(),
-            ..trace.clone()
+            time: trace.time.clone(),
+            ..Trace::default()
         };
         let mut flagged_before = [0; 3];
         for (t, d) in trace.time.iter().zip(&trace.detected) {

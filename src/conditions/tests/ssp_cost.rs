@@ -2,8 +2,8 @@
 //! rows of `conditions::ssp_cost` (the `ssp-cost` binary prints them), judged by the
 //! claims the page makes, not by its printed numbers.
 
-use conditions::ssp_cost::{fault_time, run, ControllerDefaults, Cost, Master, Order, MASTERS};
-use conditions::Isolation;
+use conditions::ssp_cost::{run, ControllerDefaults, Cost, Master, Order, MASTERS};
+use conditions::{paper1_onset, Isolation};
 use cosim::closed_loop::{values_for, JacobiMaster, Trace};
 
 /// The tracking goal of the project's importer tests (rad, every joint).
@@ -56,7 +56,7 @@ fn the_thresholds_are_the_packaged_controllers_defaults() {
 #[test]
 fn the_pages_claims_hold() {
     let (rows, defaults) = rows();
-    let onset = fault_time();
+    let onset = paper1_onset();
     let h = 1e-3;
     let gauss_seidel = row(&rows, Order::GaussSeidel, true);
     // With the controller's defaults (the prediction of a held measurement on), under

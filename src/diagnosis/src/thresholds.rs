@@ -90,9 +90,14 @@ pub fn flags(
 ) -> ([bool; 3], Vec3) {
     let keep = 1.0 - hold.hysteresis;
     let held_residual = if hold.averaged {
+        // The averaging weight, once per update (and only when a flag is up to use it).
+        let a = if was.contains(&true) {
+            -(-dt / hold.time).exp_m1()
+        } else {
+            0.0
+        };
         Vec3::from_fn(|i, _| {
             if was[i] {
-                let a = -(-dt / hold.time).exp_m1();
                 held[i] + a * (x[i] - held[i])
             } else {
                 x[i]

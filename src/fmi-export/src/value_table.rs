@@ -48,6 +48,33 @@ pub const INT32: u32 = 1;
 pub const INT64: u32 = 2;
 pub const BOOLEAN: u32 = 3;
 
+/// The states of `S` (as bits) in which a variable may be set: before initialization
+/// (Instantiated, Initialization Mode), after it (step complete or Step Mode, Event
+/// Mode) and between events (Continuous-Time Mode), as each version decides the three
+/// for the variable. The one rule of both versions' tables and of FMI 2.0's full check.
+pub fn settable_states<S: StateMachine>(
+    before_init: bool,
+    after_init: bool,
+    between_events: bool,
+) -> u32 {
+    let mut states = 0;
+    if before_init {
+        states |= S::INSTANTIATED.bits() | S::INITIALIZATION_MODE.bits();
+    }
+    if after_init {
+        states |= S::STEPPING.bits() | S::EVENT_MODE.bits();
+    }
+    if between_events {
+        states |= S::CONTINUOUS_TIME_MODE.bits();
+    }
+    states
+}
+
+/// An FMI 2.0 variable settable between events: a continuous input (FMI 2.0, 3.2.3).
+pub fn continuous_input(v: &fmi_model::Variable) -> bool {
+    v.causality == Causality::Input && v.variability == Variability::Continuous
+}
+
 /// The checks and the place of one value reference (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Slot {
@@ -132,16 +159,11 @@ impl ValueTable {
                 return Slot::UNUSED;
             };
             let v = &d.definition.variables[a.variable as usize];
-            let mut states = 0;
-            if a.settable_before_init {
-                states |= S::INSTANTIATED.bits() | S::INITIALIZATION_MODE.bits();
-            }
-            if a.settable_after_init {
-                states |= S::STEPPING.bits() | S::EVENT_MODE.bits();
-            }
-            if v.causality == Causality::Input && v.variability == Variability::Continuous {
-                states |= S::CONTINUOUS_TIME_MODE.bits();
-            }
+            let states = settable_states::<S>(
+                a.settable_before_init,
+                a.settable_after_init,
+                continuous_input(v),
+            );
             let (lo, hi) = Slot::bounds(a.min, a.max);
             Slot {
                 needs: a.needs,
@@ -187,7 +209,7 @@ pub struct Run {
 /// needs no table lookup per reference; what depends on the call itself (its count,
 /// the state, each value) is checked every time, and anything refused is checked
 /// again in full, so the refusal is the one the full check makes.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Checked {
     /// The number of references held (0: none, nothing is remembered).
     count: usize,
@@ -200,22 +222,6 @@ pub struct Checked {
     pub settable: u32,
     runs: usize,
     run: [Run; REMEMBERED],
-}
-
-impl Default for Checked {
-    fn default() -> Self {
-        Checked {
-            count: 0,
-            vrs: [0; REMEMBERED],
-            total: 0,
-            needs: 0,
-            invalidates: 0,
-            flags: 0,
-            settable: 0,
-            runs: 0,
-            run: [Run::default(); REMEMBERED],
-        }
-    }
 }
 
 impl Checked {
@@ -397,7 +403,7 @@ pub fn copy_run<T: Copy, U: Copy>(dst: &mut [T], src: &[U], f: impl Fn(U) -> T) 
 
 /// The values of `runs` of `store` into `out` (their total length), in order.
 #[inline(always)]
-pub fn read_runs<T: Copy, S: Copy>(
+fn read_runs<T: Copy, S: Copy>(
     runs: &[Run],
     out: &mut [T],
     store: &[S],
@@ -414,7 +420,7 @@ pub fn read_runs<T: Copy, S: Copy>(
 
 /// `values` (their total length) into `runs` of `store`, in order.
 #[inline(always)]
-pub fn write_runs<T: Copy, S: Copy>(
+fn write_runs<T: Copy, S: Copy>(
     runs: &[Run],
     values: &[T],
     store: &mut [S],
@@ -431,7 +437,7 @@ pub fn write_runs<T: Copy, S: Copy>(
 
 /// Whether each of `values` lies within the bounds of its run.
 #[inline(always)]
-pub fn within_runs(runs: &[Run], values: &[f64]) -> bool {
+fn within_runs(runs: &[Run], values: &[f64]) -> bool {
     let mut rest = values;
     let mut ok = true;
     for r in runs {

@@ -7,10 +7,10 @@ use fmi_export::core::Core;
 use fmi_export::envelope::Envelope;
 use fmi_export::fmu_state::{SavesState, StateNames};
 use fmi_export::session::{interface_mismatch, interface_name, Session, Snapshot, StateMachine};
-use fmi_export::value_table::{Calls, Hot, ValueTable, FLOAT64};
+use fmi_export::value_table::{continuous_input, settable_states, Calls, Hot, ValueTable, FLOAT64};
 use fmi_export::Access;
 use fmi_model::state::Writer;
-use fmi_model::{Causality, Logger, Model, Store, Values, VarType, Variability, Variable};
+use fmi_model::{Logger, Model, Store, Values, VarType, Variable};
 
 fmi_export::state_machine! {
     /// The states of the FMI 2.0 state machines (Co-Simulation, 4.2.4; Model Exchange,
@@ -286,17 +286,12 @@ impl<M: Model> Instance<M> {
     /// Checks that the variable may be set now.
     #[inline]
     fn check_settable(&mut self, function: &str, a: &Access) -> Result<(), Status> {
-        let ok = match self.session.state {
-            FmuState::Instantiated | FmuState::InitializationMode => a.settable_before_init,
-            FmuState::StepComplete | FmuState::EventMode => a.settable_after_init,
-            // Between events only continuous inputs change (FMI 2.0, 3.2.3).
-            FmuState::ContinuousTimeMode => {
-                let v = self.variable_of(a);
-                v.causality == Causality::Input && v.variability == Variability::Continuous
-            }
-            _ => false,
-        };
-        if ok {
+        let states = settable_states::<FmuState>(
+            a.settable_before_init,
+            a.settable_after_init,
+            continuous_input(self.variable_of(a)),
+        );
+        if states & self.session.state.bits() != 0 {
             Ok(())
         } else {
             Err(self.not_settable(function, self.variable_of(a)))

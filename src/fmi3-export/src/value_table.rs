@@ -7,7 +7,7 @@
 use crate::description::{Fmi3Description, Fmi3Type, TIME_VALUE_REFERENCE};
 use fmi_export::session::StateMachine;
 use fmi_export::value_table::{
-    family_states, flags, Slot, ValueTable, BOOLEAN, FLOAT64, INT32, INT64,
+    family_states, flags, settable_states, Slot, ValueTable, BOOLEAN, FLOAT64, INT32, INT64,
 };
 
 /// The slots of the variables of `d` under the state machine `S` (its states are
@@ -29,17 +29,12 @@ pub(crate) fn table<S: StateMachine>(d: &Fmi3Description) -> ValueTable {
             Fmi3Type::Enumeration(_) => INT64,
             Fmi3Type::Boolean => BOOLEAN,
         };
-        let mut states = 0u32;
-        if a.settable_before_init {
-            states |= S::INSTANTIATED.bits() | S::INITIALIZATION_MODE.bits();
-        }
-        if a.settable_after_init {
-            states |= S::STEPPING.bits() | S::EVENT_MODE.bits();
-            if a.input {
-                // Between events only continuous inputs change (FMI 3.0, 3.2.1).
-                states |= S::CONTINUOUS_TIME_MODE.bits();
-            }
-        }
+        // Between events only continuous inputs change (FMI 3.0, 3.2.1).
+        let states = settable_states::<S>(
+            a.settable_before_init,
+            a.settable_after_init,
+            a.settable_after_init && a.input,
+        );
         let elements = d.elements_of(a);
         let contiguous = !elements.is_empty()
             && (elements.iter().enumerate())

@@ -16,8 +16,8 @@
 //! `startup bias` and each custom fault's label; reals in shortest round-trip form.
 
 use conditions::{
-    fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, startup_bias,
-    Condition, Error, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
+    fault_free_from_rest, fault_free_on_reference, flagged_samples, paper1, paper1_onset,
+    startup_bias, Condition, Error, Isolation, CONDITIONS, CUSTOM_FAULTS, STARTUP_FAULT_TIME,
 };
 use cosim::closed_loop::{Scenario, Trace};
 use serde_json::{json, Map, Value};
@@ -63,7 +63,7 @@ fn row(
     let healthy = std::array::from_fn(|i| torque[i].max(t2[i]));
     let w = c.detection_window();
     let p1 = run(paper1())?;
-    let p1_iso = Isolation::of(&p1, 0, 10.0);
+    let p1_iso = Isolation::of(&p1, 0, paper1_onset());
     let rmse = p1.rmse(0.0);
     let startup_run = run(startup_bias())?;
     let startup = Isolation::of(&startup_run, 0, STARTUP_FAULT_TIME);

@@ -133,7 +133,7 @@ pub fn dir_arg(args: &[String], name: &str) -> Option<PathBuf> {
 /// counting instructions under `valgrind --tool=callgrind` (the callgrind scripts
 /// take differences of two stop times, so that loading and set-up cancel out).
 pub fn instructions(args: &[String]) {
-    use cosim::closed_loop::{run_direct_summary, run_fmus_summary, Scenario};
+    use cosim::closed_loop::{run_direct_summary, run_fmus_summary};
     let i = args
         .iter()
         .position(|a| a == "--instructions")
@@ -141,9 +141,7 @@ pub fn instructions(args: &[String]) {
     let mode = args.get(i + 1).map(String::as_str).unwrap_or("direct");
     let stop: f64 = args.get(i + 2).and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let dir = args.get(i + 3).map(PathBuf::from);
-    let mut scenario = Scenario::paper()
-        .plant("fault_scenario", "paper1")
-        .on_reference();
+    let mut scenario = paper1_scenario(true);
     scenario.stop_time = stop;
     let summary = match mode {
         "direct" => run_direct_summary(&scenario).expect("direct loop"),
